@@ -1,0 +1,75 @@
+cmake_minimum_required(VERSION 3.20)
+project(twip VERSION 0.1.0 LANGUAGES CXX C Fortran)
+
+# Simbody 3.7's headers do not compile as C++20.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Simbody REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost REQUIRED)            # header-only: Boost.Odeint
+find_package(LAPACK REQUIRED)
+find_package(BLAS REQUIRED)
+find_package(Threads REQUIRED)
+find_library(SLICOT_LIBRARY NAMES slicot REQUIRED)
+
+# ---------------------------------------------------------------- library
+file(GLOB_RECURSE TWIP_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+list(FILTER TWIP_SOURCES EXCLUDE REGEX "src/cli/.*")
+add_library(twip_lib ${TWIP_SOURCES})
+set_target_properties(twip_lib PROPERTIES OUTPUT_NAME twip)
+add_library(twip::twip ALIAS twip_lib)
+target_include_directories(twip_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_options(twip_lib PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_definitions(twip_lib PRIVATE
+  TWIP_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/src/io/plot_trajectories.py")
+target_link_libraries(twip_lib
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE ${Simbody_LIBRARIES} yaml-cpp Boost::boost
+          ${SLICOT_LIBRARY} LAPACK::LAPACK BLAS::BLAS gfortran Threads::Threads)
+target_include_directories(twip_lib PRIVATE ${Simbody_INCLUDE_DIR})
+
+# Debian's Simbody is built without NDEBUG and StateImpl.h changes layout under
+# NDEBUG: every translation unit that includes Simbody must be compiled with
+# NDEBUG undefined, or realize() crashes. Those sources live in src/models/full/.
+file(GLOB TWIP_SIMBODY_SOURCES CONFIGURE_DEPENDS src/models/full/*.cpp)
+if(TWIP_SIMBODY_SOURCES)
+  set_source_files_properties(${TWIP_SIMBODY_SOURCES} PROPERTIES COMPILE_OPTIONS "-UNDEBUG")
+endif()
+
+# ---------------------------------------------------------------- CLI
+file(GLOB TWIP_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
+add_executable(twip ${TWIP_CLI_SOURCES})
+target_link_libraries(twip PRIVATE twip_lib nlohmann_json::nlohmann_json)
+target_compile_options(twip PRIVATE -Wall -Wextra)
+
+# ---------------------------------------------------------------- tests
+include(CTest)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(GLOB TWIP_TESTS CONFIGURE_DEPENDS tests/test_*.cpp)
+  add_executable(twip_tests ${TWIP_TESTS})
+  target_link_libraries(twip_tests PRIVATE twip_lib GTest::gtest GTest::gtest_main
+                        nlohmann_json::nlohmann_json yaml-cpp)
+  target_compile_definitions(twip_tests PRIVATE
+    TWIP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    TWIP_CLI="$<TARGET_FILE:twip>")
+  add_dependencies(twip_tests twip)
+  gtest_discover_tests(twip_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()
+
+# ---------------------------------------------------------------- benchmark
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  file(GLOB TWIP_BENCH CONFIGURE_DEPENDS bench/*.cpp)
+  add_executable(twip_bench ${TWIP_BENCH})
+  target_link_libraries(twip_bench PRIVATE twip_lib benchmark::benchmark)
+endif()

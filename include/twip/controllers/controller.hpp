@@ -1,0 +1,65 @@
+#pragma once
+/// @file Controller interface: immutable laws over the tracking error; state lives outside.
+///
+/// input:  t (s), measured canonical state y, controller state z
+/// output: voltages [V_R, V_L] (V), after saturation; dz/dt for controllers with state
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "twip/types.hpp"
+
+namespace twip {
+
+/// Piecewise-linear reference: from t_s on, s = s_m + v_mps (t - t_s) and
+/// heading = heading_rad + heading_rate_radps (t - t_s). Pitch references are zero.
+struct ReferencePoint {
+  double t_s = 0.0;
+  double s_m = 0.0;
+  double v_mps = 0.0;
+  double heading_rad = 0.0;
+  double heading_rate_radps = 0.0;
+};
+
+struct Reference {
+  std::vector<ReferencePoint> points;  ///< sorted by t_s; empty = rest at the origin
+  /// Reference state [s, v, 0, 0, heading, heading_rate] at time t_s.
+  State at(double t_s) const;
+};
+
+/// Options every controller accepts.
+struct ControllerOptions {
+  Reference reference;
+  double saturation_V = 0.0;      ///< |V_i| <= saturation_V; 0 = no saturation (default)
+  double sample_period_s = 0.0;   ///< zero-order hold period; 0 = continuous
+  double boundary_layer = 0.0;    ///< PISMC: sat(sigma/phi) instead of sgn(sigma); 0 = sgn
+};
+
+class Controller {
+ public:
+  explicit Controller(ControllerOptions options) : options_(std::move(options)) {}
+  virtual ~Controller() = default;
+  virtual std::string name() const = 0;
+  /// Dimension of the controller's own state z (0 for static state feedback).
+  virtual int state_dim() const { return 0; }
+  /// Voltages before saturation from the tracking error e = y - reference(t).
+  virtual Input law(double t_s, const State& error, const Eigen::VectorXd& z) const = 0;
+  /// dz/dt for the tracking error e; empty when state_dim() == 0.
+  virtual Eigen::VectorXd state_rate(double t_s, const State& error,
+                                     const Eigen::VectorXd& z) const;
+
+  /// The entry point: saturate(law(t, y - reference(t), z) + offset_V). The offset is a
+  /// voltage added to the command (e.g. `--voltage-offset`); the supply limit bounds the sum.
+  Input voltages(double t_s, const State& y, const Eigen::VectorXd& z,
+                 const Input& offset_V = Input::Zero()) const;
+  /// dz/dt at measured state y.
+  Eigen::VectorXd rate(double t_s, const State& y, const Eigen::VectorXd& z) const;
+  const ControllerOptions& options() const { return options_; }
+
+ private:
+  ControllerOptions options_;
+};
+
+}  // namespace twip

@@ -1,0 +1,143 @@
+#pragma once
+/// @file Control-design layer: rank tests, pole placement, Lyapunov and LQR, as free functions
+/// over Eigen matrices. Placement, Lyapunov and Riccati equations are solved by SLICOT
+/// (SB01BD, SB03MD, SB02OD); nothing here is a hand-written solver.
+///
+/// Sign convention everywhere: state feedback u = -K x, so the closed loop is A - B K
+/// (SLICOT's SB01BD computes F for A + B F; this layer returns K = -F).
+///
+/// Errors: std::invalid_argument for inputs that violate a documented precondition (sizes,
+/// symmetry, definiteness, conjugate pairs, controllability, block structure);
+/// std::runtime_error, naming the SLICOT routine and the meaning of its INFO code, when the
+/// numerical routine itself fails.
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace twip {
+
+/// Rank of the controllability matrix [B, A B, ..., A^(n-1) B], by SVD.
+/// @param[in] A   State matrix (dim n x n).
+/// @param[in] B   Input matrix (dim n x m).
+/// @param[in] tol Singular values <= tol count as zero; tol < 0 selects the default
+///                tol = n * eps * sigma_max, with eps = DBL_EPSILON and sigma_max the largest
+///                singular value of the controllability matrix.
+/// @return rank in [0, n]; n means (A, B) is controllable. The Krylov matrix is badly scaled
+///         for large n or widely spread eigenvalues, so treat this as a diagnostic; place()
+///         relies on SB01BD's orthogonal controllability test instead.
+/// @throws std::invalid_argument if A is not square or B has not n rows.
+int controllability_rank(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double tol = -1);
+
+/// Rank of the observability matrix [C; C A; ...; C A^(n-1)], by SVD (dual of
+/// controllability_rank(A^T, C^T)).
+/// @param[in] A   State matrix (dim n x n).
+/// @param[in] C   Output matrix (dim p x n).
+/// @param[in] tol As in controllability_rank(); default n * eps * sigma_max.
+/// @return rank in [0, n]; n means (C, A) is observable.
+/// @throws std::invalid_argument if A is not square or C has not n columns.
+int observability_rank(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C, double tol = -1);
+
+/// Pole placement by state feedback (SLICOT SB01BD, Varga's Schur method): K with
+/// eig(A - B K) = poles, for the control law u = -K x.
+/// For m = 1 the gain is unique; for m > 1 SB01BD picks one of the many solutions (it
+/// minimizes the norm of each rank-1/rank-2 update), not a robust (Kautsky-Nichols) one.
+/// @param[in] A     State matrix (dim n x n).
+/// @param[in] B     Input matrix (dim n x m), m >= 1.
+/// @param[in] poles Desired closed-loop eigenvalues (dim n). Non-real poles must come in
+///                  exact complex-conjugate pairs (relative mismatch <= 1e-10, any order);
+///                  imaginary parts below that tolerance are treated as zero.
+/// @return K (dim m x n).
+/// @throws std::invalid_argument on wrong sizes, a non-real pole without its conjugate, or an
+///         (A, B) pair that SB01BD finds uncontrollable (some eigenvalue cannot be moved).
+/// @throws std::runtime_error if SB01BD fails numerically (Schur form / reordering).
+Eigen::MatrixXd place(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                      const Eigen::VectorXcd& poles);
+
+/// Solution of the continuous Lyapunov equation M^T P + P M = -Q (paper eq. (3.9)).
+struct LyapunovResult {
+  Eigen::MatrixXd P;           ///< symmetric solution (dim n x n), symmetrized
+  /// Verdict "P is positive definite": smallest eigenvalue of P > n * eps * max |eig(P)|.
+  /// For symmetric positive definite Q this holds exactly when M is Hurwitz (Lyapunov).
+  bool positive_definite = false;
+  /// ||M^T P + P M + Q||_F / ||Q||_F of the returned P (0 if Q = 0).
+  double relative_residual = 0.0;
+  Eigen::VectorXd eigenvalues;  ///< eigenvalues of P, ascending (dim n)
+};
+
+/// Solves M^T P + P M = -Q with SLICOT SB03MD (DICO = 'C', Bartels-Stewart on the real Schur
+/// form of M) and judges whether P is positive definite.
+/// @param[in] M Closed-loop matrix, e.g. A - B K (dim n x n).
+/// @param[in] Q Symmetric right-hand side (dim n x n); positive definite for the stability
+///              test of the paper. Symmetry is required to relative 1e-10 (of max |Q_ij|);
+///              the symmetric part is used.
+/// @return P, the verdict, the residual and the eigenvalues of P.
+/// @throws std::invalid_argument on wrong sizes or non-symmetric Q.
+/// @throws std::runtime_error if SB03MD fails, in particular INFO = n+1: M and -M^T have
+///         (nearly) common eigenvalues (lambda_i + lambda_j ~ 0), so P is not unique.
+LyapunovResult lyap(const Eigen::MatrixXd& M, const Eigen::MatrixXd& Q);
+
+/// Continuous-time LQR design.
+struct LqrResult {
+  Eigen::MatrixXd K;                  ///< optimal gain R^-1 B^T P (dim m x n), u = -K x
+  Eigen::MatrixXd P;                  ///< stabilizing Riccati solution (dim n x n), symmetric
+  Eigen::VectorXcd closed_loop_poles; ///< eig(A - B K) as returned by SB02OD (dim n)
+};
+
+/// Infinite-horizon LQR for x' = A x + B u, cost integral of x^T Q x + u^T R u: solves the
+/// continuous algebraic Riccati equation A^T P + P A - P B R^-1 B^T P + Q = 0 for its
+/// stabilizing solution with SLICOT SB02OD (JOBB = 'B': B and R given, no explicit R^-1), then
+/// K = R^-1 B^T P.
+/// @param[in] A State matrix (dim n x n).
+/// @param[in] B Input matrix (dim n x m).
+/// @param[in] Q State weight (dim n x n), symmetric positive semi-definite.
+/// @param[in] R Input weight (dim m x m), symmetric positive definite.
+/// Symmetry is required to relative 1e-10; definiteness is judged on eigenvalues with a
+/// tolerance n * eps * max |eig|. (A, B) must be stabilizable and (Q, A) detectable.
+/// @return K, P and the closed-loop poles.
+/// @throws std::invalid_argument on wrong sizes, non-symmetric or indefinite weights.
+/// @throws std::runtime_error if SB02OD fails (e.g. Hamiltonian eigenvalues on the imaginary
+///         axis when (A, B) is not stabilizable or (Q, A) not detectable) or if the computed
+///         closed loop is not Hurwitz.
+LqrResult lqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+              const Eigen::MatrixXd& R);
+
+/// Decoupled pole placement for the canonical 6-state / 2-input robot model
+/// (state [s, v, pitch, pitch_rate, heading, heading_rate], inputs [V_R, V_L]).
+///
+/// At upright rest the linearization separates into a "balance" quartet (states 0-3) driven by
+/// the sum of the voltages and a "heading" pair (states 4-5) driven by their difference:
+/// A is block diagonal, the balance rows of B have equal columns and the heading rows opposite
+/// columns. With w = [V_sum, V_diff], V_R = (V_sum + V_diff)/2, V_L = (V_sum - V_diff)/2, each
+/// block is single-input, so its placement is unique (SB01BD again): K_bal (1 x 4) places
+/// balance_poles for (A_bal, b_sum), b_sum = (B_bal(:,V_R) + B_bal(:,V_L))/2, and K_head
+/// (1 x 2) places heading_poles for (A_head, b_diff), b_diff = (B_head(:,V_R) -
+/// B_head(:,V_L))/2. The voltage gain is K = T [K_bal 0; 0 K_head] with
+/// T = [1/2 1/2; 1/2 -1/2] (u = T w), i.e.
+///   row V_R = [ K_bal/2,  K_head/2 ],   row V_L = [ K_bal/2, -K_head/2 ].
+/// Unlike a MIMO place() on the full model, the gain never couples balance and heading.
+///
+/// @param[in] A             State matrix (dim 6 x 6), block diagonal (0-3 | 4-5).
+/// @param[in] B             Input matrix (dim 6 x 2) with the sum/difference structure.
+/// @param[in] balance_poles Closed-loop poles of the balance quartet (dim 4), conjugate-closed.
+/// @param[in] heading_poles Closed-loop poles of the heading pair (dim 2), conjugate-closed.
+/// @return K (dim 2 x 6), rows V_R, V_L, with eig(A - B K) = balance_poles U heading_poles.
+/// @throws std::invalid_argument on wrong sizes, on an entry that breaks the structure (checked
+///         to relative 1e-9 of the largest |A_ij|, resp. |B_ij|; the message names the entry),
+///         on non-conjugate poles, or if a block is uncontrollable.
+Eigen::MatrixXd place_decoupled(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                const Eigen::VectorXcd& balance_poles,
+                                const Eigen::VectorXcd& heading_poles);
+
+/// All ways to split six closed-loop poles into (4 balance, 2 heading), for place_decoupled().
+/// Each side must be closed under conjugation (a non-real pole and its conjugate land on the
+/// same side); splits that are equal as multisets (repeated poles) are listed once. Poles in
+/// each side keep their input order. 15 splits for six distinct real poles.
+/// @param[in] six_poles Candidate poles (dim 6), conjugate-closed as in place().
+/// @return list of (balance poles (dim 4), heading poles (dim 2)).
+/// @throws std::invalid_argument if six_poles has not 6 entries or a non-real pole lacks its
+///         conjugate.
+std::vector<std::pair<Eigen::VectorXcd, Eigen::VectorXcd>> pole_splits(
+    const Eigen::VectorXcd& six_poles);
+
+}  // namespace twip

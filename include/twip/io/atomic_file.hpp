@@ -1,0 +1,53 @@
+#pragma once
+/// @file Atomic file output: a result file is either absent, the old version, or complete.
+///
+/// Output goes to a temporary file in the destination's directory (so the final rename never
+/// crosses a file system), is flushed and fsync'ed, then renamed over the destination. A crash
+/// or exception at any point leaves at most the old file, never a truncated one. Note: the
+/// rename replaces a symlink at `path` itself (not its target), and the new file gets the
+/// default mode (0666 & ~umask), not the mode of the file it replaces.
+#include <memory>
+#include <ostream>
+#include <string>
+
+namespace twip {
+
+/// Writes `content` to `path` atomically. Throws InputError naming the path and the system's
+/// reason (missing or unwritable directory, path is a directory, disk full, ...); on failure
+/// no temporary file is left behind and an existing `path` is untouched.
+void write_file_atomically(const std::string& path, const std::string& content);
+
+/// Streaming variant for large output: write to stream(), then commit(). Destroying an
+/// uncommitted AtomicFile (e.g. during exception unwinding) removes the temporary file and
+/// leaves `path` untouched.
+class AtomicFile {
+ public:
+  /// Opens the temporary file `path + ".tmp." + pid + "." + counter`. Throws InputError.
+  explicit AtomicFile(const std::string& path);
+  ~AtomicFile();
+  AtomicFile(AtomicFile&& other) noexcept;
+  /// Discards this object's uncommitted temporary file, then takes over `other`'s.
+  AtomicFile& operator=(AtomicFile&& other) noexcept;
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  /// The stream writing into the temporary file. Write errors are reported by commit().
+  std::ostream& stream();
+  /// Flushes, fsyncs, closes and renames onto the destination. Throws InputError on any
+  /// failure (after removing the temporary file); std::logic_error if called twice or on a
+  /// moved-from object.
+  void commit();
+
+  const std::string& path() const;       ///< the destination
+  const std::string& temp_path() const;  ///< where the data is until commit()
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Creates `dir` and its missing parents; succeeds if it already is a directory. An empty
+/// string means the current directory (a no-op). Throws InputError naming `dir` and the reason.
+void ensure_directory(const std::string& dir);
+
+}  // namespace twip

@@ -1,0 +1,93 @@
+#pragma once
+/// @file The Plant interface every model implements (paper, reduced, full).
+///
+/// A plant integrates its own equations of motion; a simulation loop drives it:
+///   reset(y0) -> { set_voltages(u) | set_feedback(law) } -> advance_to(t) -> observe()
+/// input:  voltages [V_R, V_L] (V), held (zero-order hold) or from a continuous feedback law
+/// output: Observation (canonical state, ground position, wheel angles, diagnostics)
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "twip/models/robot_params.hpp"
+#include "twip/types.hpp"
+
+namespace twip {
+
+/// Thrown by advance_to() when integration fails (step-size underflow, projection failure,
+/// non-finite state). The message says which and at what time.
+class SimulationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Continuous-time closed loop: evaluated by the plant at every right-hand-side evaluation.
+/// The controller's own state z (dimension state_dim) is integrated together with the plant.
+struct FeedbackLaw {
+  int state_dim = 0;
+  /// (t_s, y, z) => voltages [V_R, V_L]
+  std::function<Input(double, const State&, const Eigen::VectorXd&)> voltages;
+  /// (t_s, y, z) => dz/dt; may be empty when state_dim == 0
+  std::function<Eigen::VectorXd(double, const State&, const Eigen::VectorXd&)> state_rate;
+};
+
+/// External loads and environment, held until changed; act identically on every model.
+struct ExternalLoad {
+  double force_N = 0.0;          ///< horizontal force along a1 on the chassis
+  double force_height_m = 0.0;   ///< its point: on the chassis axis, this far from the axle
+  double pitch_torque_Nm = 0.0;  ///< torque on the chassis about +a2 (reaction on nothing)
+  double ground_slope_rad = 0.0; ///< ground rises along ground +x: gravity gets -g sin(slope) x
+};
+
+/// Integrator statistics since reset().
+struct IntegratorStats {
+  long steps = 0;
+  long failed_steps = 0;
+  long rhs_evaluations = 0;
+  long projections = 0;  ///< constraint projections (full model only)
+};
+
+/// Everything a plant reports at its current time.
+struct Observation {
+  double t_s = 0.0;
+  State y = State::Zero();        ///< canonical [s, v, pitch, pitch_rate, heading, heading_rate]
+  Eigen::VectorXd z;              ///< controller state integrated with the plant (may be empty)
+  double x_m = 0.0;               ///< ground position of the axle midpoint O
+  double y_m = 0.0;
+  Input voltages = Input::Zero(); ///< voltages applied at t_s
+  double wheel_angle_R_rad = 0.0; ///< relative to the yaw frame, > 0 rolling forward
+  double wheel_angle_L_rad = 0.0;
+  double slip_speed_mps = 0.0;    ///< max contact-point speed of the wheels (0 for ODE models)
+  double constraint_error = 0.0;  ///< max |constraint residual| (0 for ODE models)
+};
+
+class Plant {
+ public:
+  virtual ~Plant() = default;
+  /// "paper", "reduced" or "full".
+  virtual std::string name() const = 0;
+  virtual const RobotParams& params() const = 0;
+
+  /// Sets time t0_s, canonical state y0 with the axle midpoint at x = y = 0, wheel angles
+  /// consistent with s and heading, and controller state z0. Clears loads and feedback,
+  /// holds zero volts.
+  virtual void reset(const State& y0, double t0_s = 0.0,
+                     const Eigen::VectorXd& z0 = Eigen::VectorXd()) = 0;
+  /// Holds u (V) from now on (zero-order hold); clears any feedback law.
+  virtual void set_voltages(const Input& u) = 0;
+  /// Uses `law` for the voltages from now on (continuous control); z keeps its value.
+  virtual void set_feedback(FeedbackLaw law) = 0;
+  /// Holds `load` from now on.
+  virtual void set_external_load(const ExternalLoad& load) = 0;
+  /// Integrates to t_s >= current time, stopping exactly there. Throws SimulationError.
+  virtual void advance_to(double t_s) = 0;
+  virtual Observation observe() const = 0;
+  /// Linearization about upright rest with zero volts, canonical coordinates.
+  virtual LinearModel linearize() const = 0;
+  virtual IntegratorStats stats() const = 0;
+};
+
+}  // namespace twip

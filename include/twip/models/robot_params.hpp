@@ -1,0 +1,58 @@
+#pragma once
+/// @file Physical parameters of the robot: a validated, immutable value type.
+#include <string>
+#include <vector>
+
+namespace twip {
+
+/// The robot's parameters, with the names of CONVENTIONS.md ("Parameter names").
+/// Field names equal the model-file keys. Construct through load_robot_params() or
+/// paper_robot_params(); validate_robot_params() is the single gate every value passes.
+struct RobotParams {
+  double chassis_mass = 1.13;             ///< M_p, kg
+  double chassis_pitch_inertia = 0.0041;  ///< I_p about the COM, about a2, kg m^2
+  double chassis_yaw_inertia = 0.00018;   ///< I_pdel about the COM, about the chassis up axis, kg m^2
+  double chassis_roll_inertia = 0.004;    ///< about the COM, about the chassis forward axis, kg m^2 (assumed)
+  double com_height = 0.07;               ///< l, axle to chassis COM, m
+  double wheel_mass = 0.03;               ///< M_w, each wheel, kg
+  double wheel_inertia = 0.000039;        ///< I_w, spin inertia of one wheel; diametral is I_w/2, kg m^2
+  double wheel_radius = 0.051;            ///< r, m
+  double wheel_track = 0.2;               ///< D, distance between the wheel centres, m
+  double motor_torque_constant = 0.006123;    ///< k_m, N m / A
+  double motor_back_emf_constant = 0.006087;  ///< k_e, V s / rad
+  double motor_resistance = 3.0;              ///< R, ohm
+  double gravity = 9.81;                      ///< g, m / s^2
+  double motor_inductance = 0.0;  ///< L, H; optional key, 0 = no armature inductance state
+};
+
+/// One entry of the parameter table: key, unit, and member pointer.
+struct ParamField {
+  const char* key;
+  const char* unit;
+  double RobotParams::*member;
+  bool required;  ///< false only for optional extensions (motor_inductance)
+};
+/// All fields in CONVENTIONS.md order (plus optional ones last).
+const std::vector<ParamField>& robot_param_fields();
+
+/// The paper's robot (Nawawi et al., Sec. III), identical to models/paper.yaml.
+RobotParams paper_robot_params();
+
+/// Throws InputError naming `source`, the key and the value for the first value that is
+/// non-finite, non-positive where a mass/length/resistance must be positive, a negative
+/// inertia or constant, or a chassis inertia violating the triangle inequality.
+void validate_robot_params(const RobotParams& params, const std::string& source);
+
+/// Reads a flat YAML mapping `key: value` (every required key exactly once, no unknown key),
+/// then validates. Throws InputError naming the file, key and value.
+RobotParams load_robot_params(const std::string& path);
+
+/// Applies "key=value" overrides (as from `--set`) in order, then validates.
+/// `source` names where they came from, e.g. "--set".
+RobotParams apply_param_overrides(RobotParams params, const std::vector<std::string>& overrides,
+                                  const std::string& source = "--set");
+
+/// Parses a finite double from text; throws InputError(source, key, text, ...) otherwise.
+double parse_number(const std::string& text, const std::string& source, const std::string& key);
+
+}  // namespace twip

@@ -1,0 +1,79 @@
+/// @file lyap(): continuous Lyapunov equation M^T P + P M = -Q through SLICOT SB03MD.
+#include <algorithm>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+
+#include "design_detail.hpp"
+#include "slicot.hpp"
+#include "twip/design/control_design.hpp"
+
+namespace twip {
+namespace {
+
+std::string sb03md_meaning(int info, int n) {
+  if (info < 0) return design_detail::illegal_argument_meaning(info);
+  if (info == n + 1) {
+    return "M and -M^T have common or very close eigenvalues (lambda_i(M) + lambda_j(M) ~ 0), "
+           "so M^T P + P M = -Q has no unique solution; a Hurwitz M never does this";
+  }
+  return "the QR algorithm failed to compute all eigenvalues of M (DGEES)";
+}
+
+}  // namespace
+
+LyapunovResult lyap(const Eigen::MatrixXd& M, const Eigen::MatrixXd& Q) {
+  using namespace design_detail;
+  const std::string function = "lyap";
+  require_square(function, "M", M);
+  const int n = static_cast<int>(M.rows());
+  require_square(function, "Q", Q, n);
+  require_symmetric(function, "Q", Q);
+  const Eigen::MatrixXd Q_symmetric = 0.5 * (Q + Q.transpose());
+
+  LyapunovResult result;
+  result.P = Eigen::MatrixXd::Zero(n, n);
+  result.eigenvalues = Eigen::VectorXd::Zero(n);
+  if (n == 0) {
+    result.positive_definite = true;  // vacuous: the empty quadratic form
+    return result;
+  }
+
+  // SB03MD with TRANA = 'N' solves A^T X + X A = scale * C; A = M and C = -Q give (3.9).
+  Eigen::MatrixXd schur_form = M;  // overwritten by the Schur form of M
+  Eigen::MatrixXd schur_vectors(n, n);
+  Eigen::MatrixXd solution = -Q_symmetric;  // C on entry, X on exit
+  double scale = 1.0, separation = 0.0, forward_error = 0.0;
+  std::vector<double> wr(static_cast<std::size_t>(n)), wi(static_cast<std::size_t>(n));
+  std::vector<int> iwork(static_cast<std::size_t>(n) * static_cast<std::size_t>(n));  // JOB='X': unused
+  // Documented minimum for JOB = 'X', FACT = 'N': max(n^2, 3n); extra room for blocked DGEES.
+  const int ldwork = std::max({1, n * n, 3 * n}) + 64 * n;
+  std::vector<double> dwork(static_cast<std::size_t>(ldwork));
+  int info = 0;
+  sb03md_("C", "X", "N", "N", &n, schur_form.data(), &n, schur_vectors.data(), &n,
+          solution.data(), &n, &scale, &separation, &forward_error, wr.data(), wi.data(),
+          iwork.data(), dwork.data(), &ldwork, &info, 1, 1, 1, 1);
+  if (info != 0) throw slicot_failure("SB03MD", info, sb03md_meaning(info, n));
+
+  // scale <= 1 only guards against overflow; undo it, and remove rounding asymmetry.
+  const Eigen::MatrixXd P = solution / scale;
+  result.P = 0.5 * (P + P.transpose());
+  const double q_norm = Q_symmetric.norm();
+  const double residual_norm =
+      (M.transpose() * result.P + result.P * M + Q_symmetric).norm();
+  result.relative_residual = q_norm > 0 ? residual_norm / q_norm : residual_norm;
+
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen_solver(result.P, Eigen::EigenvaluesOnly);
+  result.eigenvalues = eigen_solver.eigenvalues();  // ascending
+  // Positive definite beyond rounding: eigenvalues of a symmetric matrix are computed to about
+  // n * eps * ||P||_2, so anything smaller than that is indistinguishable from zero.
+  const double largest = result.eigenvalues.cwiseAbs().maxCoeff();
+  result.positive_definite =
+      largest > 0 &&
+      result.eigenvalues.minCoeff() > n * std::numeric_limits<double>::epsilon() * largest;
+  return result;
+}
+
+}  // namespace twip

@@ -1,0 +1,136 @@
+/// @file lqr(): continuous algebraic Riccati equation through SLICOT SB02OD.
+#include <algorithm>
+#include <complex>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include "design_detail.hpp"
+#include "slicot.hpp"
+#include "twip/design/control_design.hpp"
+
+namespace twip {
+namespace {
+
+std::string sb02od_meaning(int info) {
+  switch (info) {
+    case 1: return "the extended matrix pencil is singular (possibly due to rounding errors)";
+    case 2: return "the QZ algorithm failed";
+    case 3: return "reordering of the generalized eigenvalues failed";
+    case 4:
+      return "after reordering, rounding moved some complex eigenvalues out of the stable set "
+             "(or scaling did)";
+    case 5:
+      return "the stable deflating subspace does not have dimension n: the Hamiltonian pencil "
+             "has eigenvalues on the imaginary axis, i.e. (A, B) is not stabilizable or (Q, A) "
+             "has an undetectable mode on the imaginary axis";
+    case 6:
+      return "a singular matrix was met while forming X = Y2 Y1^-1 ((A, B) is probably not "
+             "stabilizable)";
+    default: return design_detail::illegal_argument_meaning(info);
+  }
+}
+
+/// Eigenvalues of a symmetric matrix, ascending, and the rounding level n * eps * max |eig|
+/// below which an eigenvalue is indistinguishable from zero.
+struct SymmetricSpectrum {
+  Eigen::VectorXd eigenvalues;
+  double rounding_level = 0.0;
+};
+
+SymmetricSpectrum spectrum_of(const Eigen::MatrixXd& symmetric) {
+  SymmetricSpectrum spectrum;
+  if (symmetric.rows() == 0) return spectrum;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(symmetric, Eigen::EigenvaluesOnly);
+  spectrum.eigenvalues = solver.eigenvalues();
+  spectrum.rounding_level = static_cast<double>(symmetric.rows()) *
+                            std::numeric_limits<double>::epsilon() *
+                            spectrum.eigenvalues.cwiseAbs().maxCoeff();
+  return spectrum;
+}
+
+}  // namespace
+
+LqrResult lqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+              const Eigen::MatrixXd& R) {
+  using namespace design_detail;
+  const std::string function = "lqr";
+  require_square(function, "A", A);
+  const int n = static_cast<int>(A.rows());
+  const int m = static_cast<int>(B.cols());
+  require(B.rows() == n, function, "B must have " + std::to_string(n) + " rows, got " + shape(B));
+  require(m >= 1, function, "B must have at least one column");
+  require(B.allFinite(), function, "B has non-finite entries");
+  require_square(function, "Q", Q, n);
+  require_square(function, "R", R, m);
+  require_symmetric(function, "Q", Q);
+  require_symmetric(function, "R", R);
+  Eigen::MatrixXd Q_work = 0.5 * (Q + Q.transpose());  // SB02OD scales it and restores it
+  Eigen::MatrixXd R_work = 0.5 * (R + R.transpose());
+  const SymmetricSpectrum q_spectrum = spectrum_of(Q_work);
+  require(n == 0 || q_spectrum.eigenvalues.minCoeff() >= -q_spectrum.rounding_level, function,
+          "Q must be positive semi-definite, smallest eigenvalue " +
+              std::to_string(n == 0 ? 0.0 : q_spectrum.eigenvalues.minCoeff()));
+  const SymmetricSpectrum r_spectrum = spectrum_of(R_work);
+  require(r_spectrum.eigenvalues.minCoeff() > r_spectrum.rounding_level, function,
+          "R must be positive definite, smallest eigenvalue " +
+              std::to_string(r_spectrum.eigenvalues.minCoeff()));
+
+  LqrResult result;
+  result.K = Eigen::MatrixXd::Zero(m, n);
+  result.P = Eigen::MatrixXd::Zero(n, n);
+  result.closed_loop_poles = Eigen::VectorXcd(n);
+  if (n == 0) return result;
+
+  // DICO='C', JOBB='B' (B and R given, R^-1 never formed), FACT='N' (Q, R not factored),
+  // UPLO='U', JOBL='Z' (no cross term L), SORT='S' (stable eigenvalues first: the stabilizing
+  // solution).
+  const int p = 0;       // number of outputs: unused with FACT = 'N'
+  const int nn = 2 * n;  // order of the reduced Hamiltonian pencil
+  const int nnm = nn + m;  // order of the extended pencil before compression
+  const int ldl = 1;
+  double cross_weight_unused = 0.0;
+  double rcond = 0.0;
+  Eigen::MatrixXd X(n, n);
+  std::vector<double> alfar(static_cast<std::size_t>(nn)), alfai(static_cast<std::size_t>(nn)),
+      beta(static_cast<std::size_t>(nn));
+  Eigen::MatrixXd S(nnm, nnm);  // LDS >= 2n+m, 2n+m columns when JOBB = 'B'
+  Eigen::MatrixXd T(nnm, nn);   // LDT >= 2n+m
+  Eigen::MatrixXd U(nn, nn);
+  const double tol = 0.0;  // default: eps, the reciprocal-condition bound of the compression
+  std::vector<int> iwork(static_cast<std::size_t>(std::max({1, m, nn})));
+  // Documented minimum for SLICOT 5.0, JOBB = 'B': max(14n + 23, 16n, 2n + m, 3m); extra room
+  // lets DGGES use blocked code.
+  const int ldwork = std::max({14 * n + 23, 16 * n, nn + m, 3 * m}) + 64 * nnm;
+  std::vector<double> dwork(static_cast<std::size_t>(ldwork));
+  std::vector<int> bwork(static_cast<std::size_t>(nn));  // Fortran LOGICAL
+  int info = 0;
+  sb02od_("C", "B", "N", "U", "Z", "S", &n, &m, &p, A.data(), &n, B.data(), &n, Q_work.data(), &n,
+          R_work.data(), &m, &cross_weight_unused, &ldl, &rcond, X.data(), &n, alfar.data(),
+          alfai.data(), beta.data(), S.data(), &nnm, T.data(), &nnm, U.data(), &nn, &tol,
+          iwork.data(), dwork.data(), &ldwork, bwork.data(), &info, 1, 1, 1, 1, 1, 1);
+  if (info != 0) throw slicot_failure("SB02OD", info, sb02od_meaning(info));
+
+  result.P = 0.5 * (X + X.transpose());
+  // K = R^-1 B^T P by a Cholesky solve (R is symmetric positive definite, checked above).
+  result.K = R_work.llt().solve(B.transpose() * result.P);
+  for (int k = 0; k < n; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    result.closed_loop_poles[k] = std::complex<double>(alfar[i], alfai[i]) / beta[i];
+  }
+  // SORT = 'S' only orders the pencil; confirm the feedback actually stabilizes.
+  const Eigen::VectorXcd achieved = eigenvalues_of(A - B * result.K);
+  if (achieved.real().maxCoeff() >= 0) {
+    throw slicot_failure("SB02OD", info,
+                         "the computed Riccati solution does not stabilize A - B K (largest "
+                         "real part " +
+                             std::to_string(achieved.real().maxCoeff()) +
+                             "); (A, B) must be stabilizable and (Q, A) detectable");
+  }
+  return result;
+}
+
+}  // namespace twip

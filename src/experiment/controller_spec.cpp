@@ -1,0 +1,128 @@
+#include "twip/experiment/controller_spec.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include "twip/controllers/pismc.hpp"
+#include "twip/controllers/state_feedback.hpp"
+#include "twip/design/control_design.hpp"
+#include "twip/errors.hpp"
+
+namespace twip {
+
+ControllerSpec::ControllerSpec() : sliding_surface(paper_sliding_surface()) {}
+
+namespace {
+
+Eigen::VectorXcd as_poles(const std::vector<double>& values, size_t count,
+                          const std::string& source, const std::string& key) {
+  std::ostringstream text;
+  for (size_t i = 0; i < values.size(); ++i) text << (i ? "," : "[") << values[i];
+  text << "]";
+  if (values.size() != count)
+    throw input_error(source, key, text.str(), "needs " + std::to_string(count) + " poles");
+  Eigen::VectorXcd poles(count);
+  for (size_t i = 0; i < count; ++i) {
+    if (!(values[i] < 0.0) || !std::isfinite(values[i]))
+      throw input_error(source, key, text.str(), "poles must be finite and negative (real)");
+    poles[i] = values[i];
+  }
+  return poles;
+}
+
+}  // namespace
+
+GainMatrix design_gain(const ControllerSpec& spec, const LinearModel& design,
+                       const std::string& source) {
+  try {
+    if (spec.type == "lqr") {
+      if (spec.lqr_q.size() != 6 || spec.lqr_r.size() != 2)
+        throw input_error(source, "lqr", spec.label, "Q needs 6 and R 2 diagonal weights");
+      Eigen::VectorXd q(6), r(2);
+      for (int i = 0; i < 6; ++i) q[i] = spec.lqr_q[i];
+      for (int i = 0; i < 2; ++i) r[i] = spec.lqr_r[i];
+      if (!(q.minCoeff() >= 0.0) || !(r.minCoeff() > 0.0) || !q.allFinite() || !r.allFinite())
+        throw input_error(source, "lqr", spec.label, "needs Q >= 0 and R > 0, finite");
+      return lqr(design.A, design.B, q.asDiagonal().toDenseMatrix(),
+                 r.asDiagonal().toDenseMatrix())
+          .K;
+    }
+    if (spec.placement == "decoupled")
+      return place_decoupled(design.A, design.B,
+                             as_poles(spec.balance_poles, 4, source, "balance_poles"),
+                             as_poles(spec.heading_poles, 2, source, "heading_poles"));
+    if (spec.placement == "slicot")
+      return place(design.A, design.B, as_poles(spec.poles, 6, source, "poles"));
+    throw input_error(source, "placement", spec.placement, "expected decoupled or slicot");
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw input_error(source, "controller", spec.label, std::string("design failed: ") + e.what());
+  }
+}
+
+std::unique_ptr<Controller> build_controller(const ControllerSpec& spec, const LinearModel& design,
+                                             const std::string& source) {
+  const ControllerOptions& o = spec.options;
+  if (!(o.saturation_V >= 0.0) || !std::isfinite(o.saturation_V))
+    throw input_error(source, "saturation", std::to_string(o.saturation_V), "must be >= 0 V");
+  if (!(o.sample_period_s >= 0.0) || !std::isfinite(o.sample_period_s))
+    throw input_error(source, "control_dt", std::to_string(o.sample_period_s),
+                      "must be >= 0 s (0 = continuous)");
+  if (!(o.boundary_layer >= 0.0) || !std::isfinite(o.boundary_layer))
+    throw input_error(source, "boundary_layer", std::to_string(o.boundary_layer), "must be >= 0");
+  if (spec.type == "none") return std::make_unique<ZeroVoltage>(o);
+  if (spec.type == "gains")
+    return std::make_unique<StateFeedback>(spec.label, read_gain_file(spec.gains_file), o);
+  if (spec.type == "pp" || spec.type == "lqr")
+    return std::make_unique<StateFeedback>(spec.label, design_gain(spec, design, source), o);
+  if (spec.type == "pismc") {
+    ControllerSpec placement = spec;
+    placement.type = "pp";
+    PismcDesign d{design.A, design.B, design_gain(placement, design, source),
+                  spec.sliding_surface, spec.eta};
+    try {
+      return std::make_unique<Pismc>(d, o);
+    } catch (const std::invalid_argument& e) {
+      throw input_error(source, "pismc", spec.label, e.what());
+    }
+  }
+  throw input_error(source, "controller", spec.type,
+                    "unknown controller; expected none, pp, pismc, lqr or gains:FILE");
+}
+
+GainMatrix read_gain_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw input_error(path, "file", path, "cannot open gain file");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const std::exception& e) {
+    throw input_error(path, "json", "", std::string("malformed JSON: ") + e.what());
+  }
+  if (!j.is_object() || !j.contains("K"))
+    throw input_error(path, "K", j.dump().substr(0, 60), "expected an object with key K");
+  const nlohmann::json& k = j["K"];
+  if (!k.is_array() || k.size() != 2)
+    throw input_error(path, "K", k.dump().substr(0, 60), "expected 2 rows of 6 numbers");
+  GainMatrix K;
+  for (int i = 0; i < 2; ++i) {
+    if (!k[i].is_array() || k[i].size() != 6)
+      throw input_error(path, "K[" + std::to_string(i) + "]", k[i].dump().substr(0, 60),
+                        "expected 6 numbers");
+    for (int c = 0; c < 6; ++c) {
+      const nlohmann::json& v = k[i][c];
+      const std::string key = "K[" + std::to_string(i) + "][" + std::to_string(c) + "]";
+      if (!v.is_number()) throw input_error(path, key, v.dump(), "not a number");
+      K(i, c) = v.get<double>();
+      if (!std::isfinite(K(i, c))) throw input_error(path, key, v.dump(), "not finite");
+    }
+  }
+  return K;
+}
+
+}  // namespace twip

@@ -1,0 +1,271 @@
+// Eigen side of the full model: twip::Plant on top of the Simbody system (robot_system.hpp),
+// translating types and errors. No Simbody header here.
+#include "twip/models/full_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "robot_system.hpp"
+#include "twip/errors.hpp"
+
+namespace twip {
+namespace {
+
+std::string number_text(double value) {
+  std::ostringstream text;
+  text.precision(17);
+  text << value;
+  return text.str();
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string text;
+  for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
+  return text;
+}
+
+full::SystemOptions checked_options(const ModelOptions& options) {
+  full::SystemOptions checked;
+  const std::vector<std::string>& names = full::integrator_names();
+  checked.integrator = options.integrator.empty() ? names.front() : options.integrator;
+  if (std::find(names.begin(), names.end(), checked.integrator) == names.end())
+    throw input_error("--integrator", "integrator", options.integrator,
+                      "unknown, expected one of " + joined(names));
+  // Simbody asserts (aborts) on some out-of-range values, so they are refused here.
+  if (!(options.accuracy > 0.0 && options.accuracy < 1.0))
+    throw input_error("--accuracy", "accuracy", number_text(options.accuracy),
+                      "must be in (0, 1)");
+  if (!(options.constraint_tolerance > 0.0 && options.constraint_tolerance < 1.0))
+    throw input_error("--constraint-tolerance", "constraint_tolerance",
+                      number_text(options.constraint_tolerance), "must be in (0, 1)");
+  if (!(options.max_step_s >= 0.0 && std::isfinite(options.max_step_s)))
+    throw input_error("--max-step", "max_step_s", number_text(options.max_step_s),
+                      "must be finite and >= 0 (0 = no bound)");
+  checked.accuracy = options.accuracy;
+  checked.constraint_tolerance = options.constraint_tolerance;
+  checked.max_step_s = options.max_step_s;
+  return checked;
+}
+
+full::Canonical to_plain(const State& y) {
+  full::Canonical plain;
+  for (int i = 0; i < 6; ++i) plain[i] = y[i];
+  return plain;
+}
+
+State from_plain(const full::Canonical& plain) {
+  State y;
+  for (int i = 0; i < 6; ++i) y[i] = plain[i];
+  return y;
+}
+
+void require_finite(const std::string& source, const std::string& key, double value) {
+  if (!std::isfinite(value)) throw input_error(source, key, number_text(value), "must be finite");
+}
+
+void require_finite_state(const std::string& source, const State& y) {
+  for (int i = 0; i < 6; ++i) require_finite(source, "y." + state_names()[i], y[i]);
+}
+
+void require_finite_input(const std::string& source, const Input& u) {
+  for (int i = 0; i < 2; ++i) require_finite(source, input_names()[i], u[i]);
+}
+
+/// Runs `action`, turning the Simbody side's plain exceptions into the project's.
+template <class F>
+auto translating_errors(const std::string& source, F&& action) {
+  try {
+    return action();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(source + ": " + e.what());
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw SimulationError(e.what());
+  }
+}
+
+/// The law with Eigen types, called from the Simbody side with plain ones. Scratch vectors
+/// avoid a heap allocation at every force evaluation.
+struct EigenFeedback {
+  FeedbackLaw law;
+  Eigen::VectorXd z;
+
+  const Eigen::VectorXd& controller_state(const std::vector<double>& plain) {
+    z.resize(static_cast<Eigen::Index>(plain.size()));
+    for (std::size_t i = 0; i < plain.size(); ++i) z[static_cast<Eigen::Index>(i)] = plain[i];
+    return z;
+  }
+};
+
+full::PlainFeedback to_plain(FeedbackLaw law) {
+  full::PlainFeedback plain;
+  plain.state_dim = law.state_dim;
+  auto shared = std::make_shared<EigenFeedback>(EigenFeedback{std::move(law), {}});
+  plain.voltages = [shared](double t, const full::Canonical& y, const std::vector<double>& z,
+                            full::Voltages& u) {
+    const Input volts = shared->law.voltages(t, from_plain(y), shared->controller_state(z));
+    u = {volts[0], volts[1]};
+  };
+  if (shared->law.state_rate)
+    plain.state_rate = [shared](double t, const full::Canonical& y,
+                                const std::vector<double>& z, std::vector<double>& zdot) {
+      const Eigen::VectorXd rate =
+          shared->law.state_rate(t, from_plain(y), shared->controller_state(z));
+      if (rate.size() != static_cast<Eigen::Index>(zdot.size()))
+        throw std::runtime_error("feedback state_rate returned " + std::to_string(rate.size()) +
+                                 " values, expected " + std::to_string(zdot.size()));
+      for (std::size_t i = 0; i < zdot.size(); ++i) zdot[i] = rate[static_cast<Eigen::Index>(i)];
+    };
+  return plain;
+}
+
+}  // namespace
+
+const std::vector<std::string>& full_model_integrators() { return full::integrator_names(); }
+
+FullModel::FullModel(const RobotParams& params, const ModelOptions& options)
+    : params_(params) {
+  const full::SystemOptions checked = checked_options(options);
+  system_ = translating_errors("full model", [&] {
+    return std::make_unique<full::RobotSystem>(params_, checked);
+  });
+}
+
+FullModel::~FullModel() = default;
+
+void FullModel::reset(const State& y0, double t0_s, const Eigen::VectorXd& z0) {
+  require_finite_state("reset", y0);
+  require_finite("reset", "t0", t0_s);
+  for (Eigen::Index i = 0; i < z0.size(); ++i)
+    require_finite("reset", "z0[" + std::to_string(i) + "]", z0[i]);
+  const std::vector<double> z(z0.data(), z0.data() + z0.size());
+  translating_errors("reset", [&] {
+    system_->reset(to_plain(y0), t0_s, z);
+    return 0;
+  });
+}
+
+void FullModel::set_voltages(const Input& u) {
+  require_finite_input("set_voltages", u);
+  system_->set_voltages({u[0], u[1]});
+}
+
+void FullModel::set_feedback(FeedbackLaw law) {
+  if (!law.voltages) throw input_error("set_feedback", "voltages", "", "must be a function");
+  if (law.state_dim < 0)
+    throw input_error("set_feedback", "state_dim", std::to_string(law.state_dim),
+                      "must be >= 0");
+  if (law.state_dim > 0 && !law.state_rate)
+    throw input_error("set_feedback", "state_rate", "",
+                      "must be a function when state_dim > 0");
+  translating_errors("set_feedback", [&] {
+    system_->set_feedback(to_plain(std::move(law)));
+    return 0;
+  });
+}
+
+void FullModel::set_external_load(const ExternalLoad& load) {
+  require_finite("set_external_load", "force_N", load.force_N);
+  require_finite("set_external_load", "force_height_m", load.force_height_m);
+  require_finite("set_external_load", "pitch_torque_Nm", load.pitch_torque_Nm);
+  require_finite("set_external_load", "ground_slope_rad", load.ground_slope_rad);
+  system_->set_load(
+      {load.force_N, load.force_height_m, load.pitch_torque_Nm, load.ground_slope_rad});
+}
+
+void FullModel::advance_to(double t_s) {
+  require_finite("advance_to", "t", t_s);
+  translating_errors("advance_to", [&] {
+    system_->advance_to(t_s);
+    return 0;
+  });
+}
+
+Observation FullModel::observe() const {
+  const full::Snapshot snap = translating_errors("observe", [&] { return system_->snapshot(); });
+  Observation out;
+  out.t_s = snap.t_s;
+  out.y = from_plain(snap.y);
+  out.z = Eigen::Map<const Eigen::VectorXd>(snap.z.data(), static_cast<Eigen::Index>(snap.z.size()));
+  out.x_m = snap.x_m;
+  out.y_m = snap.y_m;
+  out.voltages << snap.voltages[0], snap.voltages[1];
+  out.wheel_angle_R_rad = snap.wheel_angle_R_rad;
+  out.wheel_angle_L_rad = snap.wheel_angle_L_rad;
+  out.slip_speed_mps = snap.slip_speed_mps;
+  out.constraint_error = snap.constraint_error;
+  return out;
+}
+
+LinearModel FullModel::linearize() const { return linearize_about(State::Zero(), Input::Zero()); }
+
+LinearModel FullModel::linearize_about(const State& y_eq, const Input& u_eq) const {
+  require_finite_state("linearize_about", y_eq);
+  require_finite_input("linearize_about", u_eq);
+  const auto derivative = [&](const State& y, const Input& u) { return derivative_at(y, u); };
+  // Central differences: truncation error h^2 |f'''| / 6 (zero for the entries linear in
+  // velocities and volts), rounding error ~ eps |f| / h; h = 1e-5 (scaled by the value)
+  // keeps both near 1e-11 relative.
+  const auto step = [](double value) { return 1e-5 * std::max(1.0, std::abs(value)); };
+  LinearModel lin;
+  for (int j = 0; j < 6; ++j) {
+    State plus = y_eq, minus = y_eq;
+    const double h = step(y_eq[j]);
+    plus[j] += h;
+    minus[j] -= h;
+    lin.A.col(j) = (derivative(plus, u_eq) - derivative(minus, u_eq)) / (2.0 * h);
+  }
+  for (int j = 0; j < 2; ++j) {
+    Input plus = u_eq, minus = u_eq;
+    const double h = step(u_eq[j]);
+    plus[j] += h;
+    minus[j] -= h;
+    lin.B.col(j) = (derivative(y_eq, plus) - derivative(y_eq, minus)) / (2.0 * h);
+  }
+  return lin;
+}
+
+IntegratorStats FullModel::stats() const {
+  const full::Counters c = system_->counters();
+  IntegratorStats out;
+  out.steps = c.steps;
+  out.failed_steps = c.failed_steps;
+  out.rhs_evaluations = c.realizations;
+  out.projections = c.projections;
+  return out;
+}
+
+State FullModel::state_derivative() const {
+  return from_plain(translating_errors("state_derivative", [&] { return system_->derivative(); }));
+}
+
+State FullModel::derivative_at(const State& y, const Input& u) const {
+  require_finite_state("derivative_at", y);
+  require_finite_input("derivative_at", u);
+  return from_plain(translating_errors(
+      "derivative_at", [&] { return system_->derivative_at(to_plain(y), {u[0], u[1]}); }));
+}
+
+double FullModel::mechanical_energy() const {
+  return translating_errors("mechanical_energy", [&] { return system_->mechanical_energy(); });
+}
+
+double FullModel::motor_shaft_power() const {
+  return translating_errors("motor_shaft_power", [&] { return system_->motor_shaft_power(); });
+}
+
+double FullModel::motor_shaft_work() const { return system_->motor_shaft_work(); }
+
+std::array<double, 2> FullModel::wheel_centre_heights() const {
+  return translating_errors("wheel_centre_heights",
+                            [&] { return system_->wheel_centre_heights(); });
+}
+
+std::unique_ptr<Plant> make_full_model(const RobotParams& params, const ModelOptions& options) {
+  return std::make_unique<FullModel>(params, options);
+}
+
+}  // namespace twip

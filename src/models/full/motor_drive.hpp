@@ -1,0 +1,128 @@
+#pragma once
+// SimTK side only. Force elements of the full model:
+//  - MotorDrive: the voltage source (held zero-order-hold voltages, or a continuous feedback
+//    law on the canonical state) and the two DC motors acting on the wheel pins;
+//  - ChassisLoad: the external horizontal force and pitch torque of ExternalLoad.
+#include <Simbody.h>
+
+#include <string>
+#include <vector>
+
+#include "robot_bodies.hpp"
+
+namespace twip::full {
+
+/// DC motors per CONVENTIONS.md: mobility force tau_i on wheel pin i (torque on the wheel about
+/// a2, reaction on the chassis), tau_i = (k_m/R)(V_i - k_e w_i) with w_i = phi_i' - pitch' the
+/// pin rate; with armature inductance L > 0, tau_i = k_m i_i and L i_i' = V_i - R i_i - k_e w_i.
+///
+/// State it owns (in the force subsystem):
+///  - discrete variables (Stage::Dynamics): held voltages, and whether the feedback law is on;
+///  - continuous z: [shaft work W (J), (i_R, i_L if L > 0), controller z...], with
+///    W' = sum tau_i w_i. The controller z is integrated by the same integrator as the
+///    mechanics, its rate evaluated by the law at every realization; z is allocated at
+///    Stage::Model, so changing its size means re-realizing Model (RobotSystem does that).
+class MotorDrive : public SimTK::Force::Custom::Implementation {
+ public:
+  MotorDrive(const SimTK::GeneralForceSubsystem& forces, const RobotBodies& bodies,
+             const RobotParams& params);
+
+  /// Values computed with the forces, cached at Stage::Dynamics.
+  struct Cache {
+    SimTK::Vec2 voltages{0};
+    SimTK::Vec2 torques{0};      ///< on the wheels about a2, N m
+    SimTK::Vec2 shaft_rates{0};  ///< phi_i' - pitch', rad/s
+  };
+
+  // Configuration (not in the State). The law must outlive its use; null = none.
+  void set_feedback(const PlainFeedback* feedback) { feedback_ = feedback; }
+  /// Size of the controller z allocated at the next realizeModel.
+  void set_controller_dim(int dim) { controller_dim_ = dim; }
+  bool has_inductance() const { return inductance_ > 0.0; }
+  /// The last error a feedback callback caused inside a realization (Simbody's integrator
+  /// swallows it and reports only that the step failed); empty if none.
+  const std::string& last_error() const { return last_error_; }
+  void clear_last_error() const { last_error_.clear(); }
+
+  // State access.
+  void set_held_voltages(SimTK::State& state, const Voltages& u) const;
+  Voltages held_voltages(const SimTK::State& state) const;
+  void set_feedback_on(SimTK::State& state, bool on) const;
+  bool feedback_on(const SimTK::State& state) const;
+  int controller_dim(const SimTK::State& state) const;
+  std::vector<double> controller_state(const SimTK::State& state) const;
+  void set_controller_state(SimTK::State& state, const std::vector<double>& z) const;
+  double shaft_work(const SimTK::State& state) const;
+  /// Zero work; currents at their no-inductance values (V - k_e w)/R for the state's voltages
+  /// (call after q, u and the voltages are set).
+  void reset_auxiliary_states(SimTK::State& state) const;
+  /// Requires Stage::Dynamics.
+  const Cache& cache(const SimTK::State& state) const;
+
+  // Force::Custom::Implementation.
+  void realizeTopology(SimTK::State& state) const override;
+  void realizeModel(SimTK::State& state) const override;
+  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
+                 SimTK::Vector_<SimTK::Vec3>& particle_forces,
+                 SimTK::Vector& mobility_forces) const override;
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+  void realizeAcceleration(const SimTK::State& state) const override;
+
+ private:
+  SimTK::Vec2 source_voltages(const SimTK::State& state) const;
+  void fill_controller_state(const SimTK::State& state, std::vector<double>& out) const;
+  /// Runs a feedback callback, remembering its exception's message before passing it on.
+  template <class F>
+  void call_feedback(F&& callback) const {
+    try {
+      callback();
+    } catch (const std::exception& e) {
+      last_error_ = std::string("the feedback law threw: ") + e.what();
+      throw;
+    }
+  }
+  int controller_start() const { return has_inductance() ? 3 : 1; }
+
+  const SimTK::GeneralForceSubsystem& forces_;
+  const RobotBodies& bodies_;
+  double torque_per_volt_;     // k_m / R, N m / V
+  double torque_per_rate_;     // k_m k_e / R, N m s
+  double torque_constant_;     // k_m, N m / A
+  double back_emf_constant_;   // k_e, V s
+  double resistance_;          // R, ohm
+  double inductance_;          // L, H
+  const PlainFeedback* feedback_ = nullptr;
+  int controller_dim_ = 0;
+
+  // Indices into the State, fixed at realizeTopology / realizeModel.
+  mutable SimTK::DiscreteVariableIndex held_voltages_index_, feedback_on_index_;
+  mutable SimTK::CacheEntryIndex cache_index_;
+  mutable SimTK::ZIndex z_start_;
+  // Scratch for the feedback callbacks (avoids allocating at every evaluation).
+  mutable std::vector<double> z_scratch_, zdot_scratch_;
+  mutable std::string last_error_;
+};
+
+/// ExternalLoad's force F a1 at the chassis point h b3 and pitch torque T a2 on the chassis
+/// (with no reaction: it comes from outside the robot). Held in a Stage::Dynamics discrete
+/// variable. Gravity tilt for the slope is set on Force::Gravity by RobotSystem.
+class ChassisLoad : public SimTK::Force::Custom::Implementation {
+ public:
+  ChassisLoad(const SimTK::GeneralForceSubsystem& forces, const RobotBodies& bodies)
+      : forces_(forces), bodies_(bodies) {}
+  /// (force_N, force_height_m, pitch_torque_Nm).
+  void set_load(SimTK::State& state, const SimTK::Vec3& load) const;
+
+  void realizeTopology(SimTK::State& state) const override;
+  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
+                 SimTK::Vector_<SimTK::Vec3>& particle_forces,
+                 SimTK::Vector& mobility_forces) const override;
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+
+ private:
+  const SimTK::GeneralForceSubsystem& forces_;
+  const RobotBodies& bodies_;
+  mutable SimTK::DiscreteVariableIndex load_index_;
+};
+
+}  // namespace twip::full

@@ -1,0 +1,354 @@
+// SimTK side: the full model's Simbody system, its integrator and the plain interface.
+#include "robot_system.hpp"
+
+#include <Simbody.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "motor_drive.hpp"
+#include "robot_bodies.hpp"
+
+namespace twip::full {
+namespace {
+
+using SimTK::Stage;
+using SimTK::State;
+
+std::unique_ptr<SimTK::Integrator> make_integrator(const std::string& name,
+                                                   const SimTK::System& system) {
+  // Only integrators built on Simbody's AbstractIntegratorRep: with interpolation off they
+  // stop exactly at the report time, and reinitialize() after a discrete change is just a
+  // flag (the step size is kept). CPodes is left out: it steps past the report time and
+  // interpolates back, and a multistep restart at every control sample would be costly.
+  if (name == "rk-merson") return std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);
+  if (name == "rk3") return std::make_unique<SimTK::RungeKutta3Integrator>(system);
+  if (name == "rk-feldberg") return std::make_unique<SimTK::RungeKuttaFeldbergIntegrator>(system);
+  if (name == "rk2") return std::make_unique<SimTK::RungeKutta2Integrator>(system);
+  if (name == "verlet") return std::make_unique<SimTK::VerletIntegrator>(system);
+  throw std::invalid_argument("unknown integrator " + name);
+}
+
+/// Largest raw position (m, rad) or velocity (m/s) constraint residual; Stage::Velocity.
+double max_abs_constraint_error(const State& s) {
+  double worst = 0.0;
+  for (int i = 0; i < s.getQErr().size(); ++i) worst = std::max(worst, std::abs(s.getQErr()[i]));
+  for (int i = 0; i < s.getUErr().size(); ++i) worst = std::max(worst, std::abs(s.getUErr()[i]));
+  return worst;
+}
+
+std::string time_text(double t_s) {
+  std::ostringstream text;
+  text.precision(17);
+  text << t_s;
+  return text.str();
+}
+
+}  // namespace
+
+const std::vector<std::string>& integrator_names() {
+  static const std::vector<std::string> names{"rk-merson", "rk3", "rk-feldberg", "rk2",
+                                              "verlet"};
+  return names;
+}
+
+struct RobotSystem::Impl {
+  RobotParams params;
+  SystemOptions options;
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter{system};
+  SimTK::GeneralForceSubsystem forces{system};
+  RobotBodies bodies{matter, params};
+  SimTK::Force::Gravity gravity{forces, matter, -SimTK::ZAxis, params.gravity};
+  MotorDrive* motors = nullptr;  // owned by `forces`
+  ChassisLoad* load = nullptr;   // owned by `forces`
+  std::unique_ptr<SimTK::Integrator> integrator;
+  PlainFeedback feedback;        // the law MotorDrive calls while feedback is on
+  bool must_restart = false;     // a discrete input changed since the last step
+  Counters earlier;              // statistics of earlier integrator runs since reset()
+  // Scratch state for derivative_at(): copying a Simbody State (with all its cache) costs
+  // several realizations, so one copy is kept and refreshed only when the layout changes.
+  mutable State scratch;
+  mutable bool scratch_valid = false;
+  bool integrator_started = false;
+
+  Impl(const RobotParams& p, const SystemOptions& o) : params(p), options(o) {
+    motors = new MotorDrive(forces, bodies, params);
+    SimTK::Force::Custom(forces, motors);
+    load = new ChassisLoad(forces, bodies);
+    SimTK::Force::Custom(forces, load);
+    system.realizeTopology();
+    const State& defaults = system.getDefaultState();
+    system.realize(defaults, Stage::Instance);
+    bodies.cache_constraint_layout(defaults);
+    integrator = make_integrator(options.integrator, system);
+    integrator->setAccuracy(options.accuracy);
+    integrator->setConstraintTolerance(options.constraint_tolerance);
+    if (options.max_step_s > 0) integrator->setMaximumStepSize(options.max_step_s);
+    // Stop exactly at every requested time: the caller changes inputs there.
+    integrator->setAllowInterpolation(false);
+  }
+
+  const State& state() const { return integrator->getState(); }
+  State& mutable_state() { return integrator->updAdvancedState(); }
+
+  /// `base` re-realized at Model stage with a controller z of size `controller_dim`. Discrete
+  /// variables (allocated at Topology stage) keep their values; the continuous variables
+  /// q, u, z are re-allocated with default values.
+  State resized(const State& base, int controller_dim) {
+    motors->set_controller_dim(controller_dim);
+    State s = base;
+    s.invalidateAll(Stage::Model);
+    system.realizeModel(s);
+    return s;
+  }
+
+  void start_integrator(const State& initial) {
+    if (integrator_started) {  // Simbody asserts when asked before the first initialize()
+      earlier.steps += integrator->getNumStepsTaken();
+      earlier.failed_steps += integrator->getNumStepsAttempted() - integrator->getNumStepsTaken();
+      earlier.realizations += integrator->getNumRealizations();
+      earlier.projections += integrator->getNumProjections();
+    }
+    integrator->initialize(initial);
+    integrator_started = true;
+    must_restart = false;
+  }
+
+  /// Projects u onto the rolling constraints (the rolling formulas already satisfy them up to
+  /// rounding) and realizes through Acceleration.
+  void make_consistent(State& s) const {
+    system.realize(s, Stage::Velocity);
+    system.projectU(s, 1e-3 * options.constraint_tolerance);
+    system.realize(s, Stage::Acceleration);
+  }
+
+  void set_gravity_for_slope(State& s, double slope_rad) const {
+    gravity.setGravityVector(
+        s, params.gravity * SimTK::Vec3(-std::sin(slope_rad), 0, -std::cos(slope_rad)));
+  }
+
+  /// Runs `action`; Simbody's exceptions become std::runtime_error naming what failed, when,
+  /// and the underlying cause (a feedback-law error is reported first: Simbody's integrator
+  /// only says that the step could not be taken).
+  template <class F>
+  auto translating_simbody_errors(const char* what, F&& action) const {
+    motors->clear_last_error();
+    try {
+      return action();
+    } catch (const std::invalid_argument&) {
+      throw;
+    } catch (const std::exception& e) {
+      const std::string cause =
+          motors->last_error().empty() ? "" : motors->last_error() + "; Simbody: ";
+      throw std::runtime_error(std::string("full model: ") + what + " failed at t = " +
+                               time_text(state().getTime()) + " s: " + cause + e.what());
+    }
+  }
+};
+
+RobotSystem::RobotSystem(const RobotParams& params, const SystemOptions& options)
+    : impl_(std::make_unique<Impl>(params, options)) {
+  reset(Canonical{}, 0.0, {});
+}
+
+RobotSystem::~RobotSystem() = default;
+
+void RobotSystem::reset(const Canonical& y0, double t0_s, const std::vector<double>& z0) {
+  Impl& m = *impl_;
+  m.translating_simbody_errors("reset", [&] {
+    m.motors->set_feedback(nullptr);
+    m.feedback = PlainFeedback{};
+    State s = m.resized(m.system.getDefaultState(), static_cast<int>(z0.size()));
+    s.updTime() = t0_s;
+    m.bodies.set_canonical(s, y0);
+    m.motors->set_held_voltages(s, {0.0, 0.0});
+    m.motors->set_feedback_on(s, false);
+    m.motors->set_controller_state(s, z0);
+    m.load->set_load(s, SimTK::Vec3(0));
+    m.set_gravity_for_slope(s, 0.0);
+    m.make_consistent(s);
+    m.motors->reset_auxiliary_states(s);
+    m.start_integrator(s);
+    m.integrator->resetAllStatistics();  // statistics count from here
+    m.earlier = Counters{};
+    // Verify: the projected state still reads back as y0 and satisfies the constraints.
+    const State& started = m.state();
+    m.system.realize(started, Stage::Velocity);
+    const Canonical y = m.bodies.canonical(started);
+    double worst = 0.0;
+    for (int i = 0; i < 6; ++i)
+      worst = std::max(worst, std::abs(y[i] - y0[i]) / std::max(1.0, std::abs(y0[i])));
+    const double residual = max_abs_constraint_error(started);
+    if (!(worst <= 1e-9) || !(residual <= m.options.constraint_tolerance))
+      throw std::runtime_error("state not consistent with rolling (canonical mismatch " +
+                               std::to_string(worst) + ", constraint residual " +
+                               std::to_string(residual) + ")");
+    return 0;
+  });
+}
+
+void RobotSystem::set_voltages(const Voltages& u) {
+  Impl& m = *impl_;
+  State& s = m.mutable_state();
+  if (m.motors->feedback_on(s)) {
+    m.motors->set_feedback_on(s, false);
+    m.must_restart = true;
+  }
+  // Unchanged held voltages are no discontinuity: the integrator just continues.
+  if (m.motors->held_voltages(s) != u) {
+    m.motors->set_held_voltages(s, u);
+    m.must_restart = true;
+  }
+}
+
+void RobotSystem::set_feedback(PlainFeedback feedback) {
+  Impl& m = *impl_;
+  m.translating_simbody_errors("set_feedback", [&] {
+    const int dim = m.motors->controller_dim(m.state());
+    if (feedback.state_dim != dim) {
+      if (dim != 0)
+        throw std::invalid_argument("controller state z has size " + std::to_string(dim) +
+                                    ", the law's state_dim is " +
+                                    std::to_string(feedback.state_dim));
+      // Re-allocate z at Model stage, carrying the rest of the state over.
+      const State old = m.state();
+      State s = m.resized(old, feedback.state_dim);
+      s.updTime() = old.getTime();
+      s.updQ() = old.getQ();
+      s.updU() = old.getU();
+      SimTK::Vector& z = m.forces.updZ(s);  // the new controller entries start at zero
+      const SimTK::Vector& old_z = m.forces.getZ(old);
+      for (int i = 0; i < old_z.size(); ++i) z[i] = old_z[i];
+      m.make_consistent(s);
+      m.start_integrator(s);
+    }
+    m.feedback = std::move(feedback);
+    m.motors->set_feedback(&m.feedback);
+    m.motors->set_feedback_on(m.mutable_state(), true);
+    m.must_restart = true;
+    return 0;
+  });
+}
+
+void RobotSystem::set_load(const LoadValues& load) {
+  Impl& m = *impl_;
+  State& s = m.mutable_state();
+  m.load->set_load(s, SimTK::Vec3(load.force_N, load.force_height_m, load.pitch_torque_Nm));
+  m.set_gravity_for_slope(s, load.ground_slope_rad);
+  m.must_restart = true;
+}
+
+void RobotSystem::advance_to(double t_s) {
+  Impl& m = *impl_;
+  const double now = m.state().getTime();
+  if (!(t_s >= now))
+    throw std::invalid_argument("time " + time_text(t_s) + " s is before the current time " +
+                                time_text(now) + " s");
+  if (t_s == now) return;
+  m.translating_simbody_errors("integration", [&] {
+    if (m.must_restart) {
+      // The inputs changed discontinuously: restart the step (Simbody keeps the step size).
+      m.integrator->reinitialize(Stage::Dynamics, false);
+      m.must_restart = false;
+    }
+    while (m.integrator->getTime() < t_s) {
+      m.integrator->stepTo(t_s);
+      if (m.integrator->isSimulationOver())
+        throw std::runtime_error(SimTK::Integrator::getTerminationReasonString(
+            m.integrator->getTerminationReason()));
+    }
+    const SimTK::Vector& y = m.state().getY();
+    for (int i = 0; i < y.size(); ++i)
+      if (!std::isfinite(y[i])) throw std::runtime_error("non-finite state");
+    return 0;
+  });
+}
+
+Snapshot RobotSystem::snapshot() const {
+  const Impl& m = *impl_;
+  return m.translating_simbody_errors("observe", [&] {
+    const State& s = m.state();
+    m.system.realize(s, Stage::Dynamics);
+    Snapshot out;
+    out.t_s = s.getTime();
+    out.y = m.bodies.canonical(s);
+    out.z = m.motors->controller_state(s);
+    const SimTK::Vec3& origin = m.bodies.axle.getBodyOriginLocation(s);
+    out.x_m = origin[0];
+    out.y_m = origin[1];
+    const MotorDrive::Cache& motor = m.motors->cache(s);
+    out.voltages = {motor.voltages[0], motor.voltages[1]};
+    const std::array<double, 2> phi = m.bodies.wheel_angles(s);
+    out.wheel_angle_R_rad = phi[0];
+    out.wheel_angle_L_rad = phi[1];
+    out.slip_speed_mps = m.bodies.slip_speed(s);
+    out.constraint_error = max_abs_constraint_error(s);
+    return out;
+  });
+}
+
+Canonical RobotSystem::derivative() const {
+  const Impl& m = *impl_;
+  return m.translating_simbody_errors("derivative", [&] {
+    m.system.realize(m.state(), Stage::Acceleration);
+    return m.bodies.canonical_derivative(m.state());
+  });
+}
+
+Canonical RobotSystem::derivative_at(const Canonical& y, const Voltages& u) const {
+  const Impl& m = *impl_;
+  return m.translating_simbody_errors("derivative", [&] {
+    if (!m.scratch_valid || m.scratch.getNY() != m.state().getNY()) {
+      m.scratch = m.state();  // the integrator's state itself is never touched here
+      m.scratch_valid = true;
+    }
+    State& s = m.scratch;
+    s.updTime() = m.state().getTime();
+    m.bodies.set_canonical(s, y);
+    m.motors->set_held_voltages(s, u);
+    m.motors->set_feedback_on(s, false);
+    m.load->set_load(s, SimTK::Vec3(0));
+    m.set_gravity_for_slope(s, 0.0);
+    m.system.realize(s, Stage::Velocity);
+    m.motors->reset_auxiliary_states(s);  // armature currents at their resistive values
+    m.make_consistent(s);
+    return m.bodies.canonical_derivative(s);
+  });
+}
+
+double RobotSystem::mechanical_energy() const {
+  const Impl& m = *impl_;
+  m.system.realize(m.state(), Stage::Dynamics);
+  return m.system.calcEnergy(m.state());
+}
+
+double RobotSystem::motor_shaft_power() const {
+  const Impl& m = *impl_;
+  m.system.realize(m.state(), Stage::Dynamics);
+  const MotorDrive::Cache& motor = m.motors->cache(m.state());
+  return ~motor.torques * motor.shaft_rates;
+}
+
+double RobotSystem::motor_shaft_work() const { return impl_->motors->shaft_work(impl_->state()); }
+
+std::array<double, 2> RobotSystem::wheel_centre_heights() const {
+  const Impl& m = *impl_;
+  m.system.realize(m.state(), Stage::Position);
+  return {m.bodies.wheel_right.getBodyOriginLocation(m.state())[2],
+          m.bodies.wheel_left.getBodyOriginLocation(m.state())[2]};
+}
+
+Counters RobotSystem::counters() const {
+  const SimTK::Integrator& integ = *impl_->integrator;
+  Counters c = impl_->earlier;
+  c.steps += integ.getNumStepsTaken();
+  c.failed_steps += integ.getNumStepsAttempted() - integ.getNumStepsTaken();
+  c.realizations += integ.getNumRealizations();
+  c.projections += integ.getNumProjections();
+  return c;
+}
+
+}  // namespace twip::full

@@ -1,0 +1,184 @@
+#pragma once
+// A Plant over any reduced dynamics (y, u, load) => y', integrated with Boost.Odeint's
+// adaptive Dormand-Prince 5(4) stepper. One integrator serves both ODE models.
+//
+// Integrated vector: [y (6 canonical), x_m, y_m (ground position of O), z (controller)].
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include <boost/numeric/odeint.hpp>
+
+#include "twip/models/models.hpp"
+#include "twip/models/plant.hpp"
+
+namespace twip::ode {
+
+template <class Dynamics>
+class OdePlant final : public Plant {
+ public:
+  OdePlant(std::string name, Dynamics dynamics, const ModelOptions& options)
+      : name_(std::move(name)),
+        dynamics_(std::move(dynamics)),
+        options_(options),
+        stepper_(boost::numeric::odeint::make_controlled(
+            options.accuracy, options.accuracy, options.max_step_s,
+            boost::numeric::odeint::runge_kutta_dopri5<std::vector<double>>())) {
+    reset(State::Zero(), 0.0, Eigen::VectorXd());
+  }
+
+  std::string name() const override { return name_; }
+  const RobotParams& params() const override { return dynamics_.params; }
+
+  void reset(const State& y0, double t0_s, const Eigen::VectorXd& z0) override {
+    if (!y0.allFinite() || !z0.allFinite() || !std::isfinite(t0_s))
+      throw SimulationError(name_ + ": reset with a non-finite state");
+    t_ = t0_s;
+    x_.assign(8 + z0.size(), 0.0);
+    for (int i = 0; i < 6; ++i) x_[i] = y0[i];
+    for (int i = 0; i < z0.size(); ++i) x_[8 + i] = z0[i];
+    heading0_ = y0[kHeading];
+    s0_ = y0[kS];
+    feedback_ = FeedbackLaw{};
+    held_ = Input::Zero();
+    load_ = ExternalLoad{};
+    stats_ = IntegratorStats{};
+    dt_ = initial_step();
+    stepper_.reset();
+  }
+
+  void set_voltages(const Input& u) override {
+    held_ = u;
+    feedback_ = FeedbackLaw{};
+    stepper_.reset();  // the FSAL derivative is stale after an input jump
+  }
+  void set_feedback(FeedbackLaw law) override {
+    if (law.state_dim != static_cast<int>(x_.size()) - 8)
+      throw SimulationError(name_ + ": feedback law state dimension does not match reset()");
+    feedback_ = std::move(law);
+    stepper_.reset();
+  }
+  void set_external_load(const ExternalLoad& load) override {
+    load_ = load;
+    stepper_.reset();
+  }
+
+  void advance_to(double t_target) override {
+    namespace odeint = boost::numeric::odeint;
+    if (!(t_target >= t_)) {
+      std::ostringstream m;
+      m << name_ << ": advance_to(" << t_target << ") is before the current time " << t_;
+      throw SimulationError(m.str());
+    }
+    auto system = [this](const std::vector<double>& x, std::vector<double>& dxdt, double t) {
+      rhs(x, dxdt, t);
+    };
+    long failures_in_a_row = 0;
+    // A step budget per call bounds the work of a runaway (stiff or exploding) solution.
+    const long step_budget = stats_.steps + kMaxStepsPerAdvance;
+    while (t_ < t_target) {
+      if (stats_.steps > step_budget)
+        fail("more than " + std::to_string(kMaxStepsPerAdvance) + " steps in one interval");
+      const double remaining = t_target - t_;
+      // A step within 1e-12 relative of the target lands on it exactly.
+      const bool last = dt_ >= remaining * (1.0 - 1e-12);
+      double dt = last ? remaining : dt_;
+      const odeint::controlled_step_result result = stepper_.try_step(system, x_, t_, dt);
+      if (result == odeint::success) {
+        ++stats_.steps;
+        failures_in_a_row = 0;
+        if (last) t_ = t_target;  // no round-off drift at sample instants
+        // try_step proposes the next step in dt; a truncated last step must not shrink it.
+        if (!last || dt > dt_) dt_ = dt;
+        if (!state_finite()) fail("the state became non-finite");
+      } else {
+        ++stats_.failed_steps;
+        dt_ = dt;
+        if (++failures_in_a_row > 200 || dt_ < 1e-14 * std::max(1.0, std::abs(t_)))
+          fail("step size underflow (dt = " + std::to_string(dt_) + " s)");
+      }
+    }
+  }
+
+  Observation observe() const override {
+    Observation obs;
+    obs.t_s = t_;
+    obs.y = canonical(x_);
+    obs.z = controller_state(x_);
+    obs.x_m = x_[6];
+    obs.y_m = x_[7];
+    obs.voltages = voltages(t_, obs.y, obs.z);
+    const double D = dynamics_.params.wheel_track, r = dynamics_.params.wheel_radius;
+    // Wheel angles from rolling, relative to their values at reset (zero there).
+    const double ds = obs.y[kS] - s0_, dheading = obs.y[kHeading] - heading0_;
+    obs.wheel_angle_R_rad = (ds + 0.5 * D * dheading) / r;
+    obs.wheel_angle_L_rad = (ds - 0.5 * D * dheading) / r;
+    return obs;
+  }
+
+  LinearModel linearize() const override { return dynamics_.linearization(); }
+  IntegratorStats stats() const override { return stats_; }
+  const Dynamics& dynamics() const { return dynamics_; }
+
+ private:
+  static State canonical(const std::vector<double>& x) {
+    State y;
+    for (int i = 0; i < 6; ++i) y[i] = x[i];
+    return y;
+  }
+  static Eigen::VectorXd controller_state(const std::vector<double>& x) {
+    Eigen::VectorXd z(x.size() - 8);
+    for (int i = 0; i < z.size(); ++i) z[i] = x[8 + i];
+    return z;
+  }
+  Input voltages(double t, const State& y, const Eigen::VectorXd& z) const {
+    return feedback_.voltages ? feedback_.voltages(t, y, z) : held_;
+  }
+  void rhs(const std::vector<double>& x, std::vector<double>& dxdt, double t) {
+    ++stats_.rhs_evaluations;
+    const State y = canonical(x);
+    const Eigen::VectorXd z = controller_state(x);
+    const State dy = dynamics_.derivative(y, voltages(t, y, z), load_);
+    for (int i = 0; i < 6; ++i) dxdt[i] = dy[i];
+    dxdt[6] = y[kV] * std::cos(y[kHeading]);
+    dxdt[7] = y[kV] * std::sin(y[kHeading]);
+    if (z.size() > 0) {
+      const Eigen::VectorXd dz = feedback_.state_rate ? feedback_.state_rate(t, y, z)
+                                                      : Eigen::VectorXd::Zero(z.size());
+      for (int i = 0; i < z.size(); ++i) dxdt[8 + i] = dz[i];
+    }
+  }
+  bool state_finite() const {
+    for (double v : x_)
+      if (!std::isfinite(v)) return false;
+    return true;
+  }
+  [[noreturn]] void fail(const std::string& what) const {
+    std::ostringstream m;
+    m << name_ << ": integration failed at t = " << t_ << " s: " << what;
+    throw SimulationError(m.str());
+  }
+  double initial_step() const {
+    const double guess = 1e-4;
+    return options_.max_step_s > 0 ? std::min(guess, options_.max_step_s) : guess;
+  }
+
+  static constexpr long kMaxStepsPerAdvance = 200000;
+  using Stepper = decltype(boost::numeric::odeint::make_controlled(
+      1.0, 1.0, 0.0, boost::numeric::odeint::runge_kutta_dopri5<std::vector<double>>()));
+
+  std::string name_;
+  Dynamics dynamics_;
+  ModelOptions options_;
+  Stepper stepper_;
+  std::vector<double> x_;
+  double t_ = 0.0;
+  double dt_ = 1e-4;
+  double heading0_ = 0.0, s0_ = 0.0;
+  Input held_ = Input::Zero();
+  FeedbackLaw feedback_;
+  ExternalLoad load_;
+  IntegratorStats stats_;
+};
+
+}  // namespace twip::ode

@@ -1,0 +1,105 @@
+// The `reduced` model: chassis + two wheels from Newton-Euler (derivation: docs/models.md).
+//
+// Generalized coordinates (s, pitch, heading) with rolling r phi_R' = v + (D/2) heading',
+// r phi_L' = v - (D/2) heading'. Motor torque tau_i = (k_m/R)(V_i - k_e (phi_i' - pitch'))
+// acts on wheel i about +a2 and -tau_i on the chassis, so its virtual work is
+// tau_i (d phi_i - d pitch):
+//   m v' + M_p l cos(pitch) pitch'' - M_p l sin(pitch) pitch'^2 = (tau_R + tau_L) / r
+//   M_p l cos(pitch) v' + A1 pitch'' - M_p g l sin(pitch)      = -(tau_R + tau_L)
+//   J heading''                                               = D/(2r) (tau_R - tau_L)
+// with m = M_p + 2 M_w + 2 I_w/r^2, A1 = I_p + M_p l^2 and the yaw inertia about the vertical
+// through O at upright, J = I_pdel + M_w D^2/2 + I_w + I_w D^2/(2 r^2) (chassis; wheel masses at
+// +-D/2; wheel diametral inertia I_w/2 each; wheel spin, since phi_R' - phi_L' = D heading'/r).
+// Neglected, and present in the full model: the pitch-yaw coupling of a turning, tilted robot
+// (centrifugal M_p l sin(pitch) heading'^2 on s, (M_p l^2 + I_roll - I_yaw) sin cos heading'^2
+// on pitch, and J's dependence on pitch with its Coriolis terms).
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "generalized_loads.hpp"
+#include "twip/models/reduced_models.hpp"
+
+namespace twip {
+namespace {
+
+struct ReducedCoefficients {
+  double m, A1, Mpl, torque_per_volt, emf_torque_per_rate, yaw_inertia;
+  explicit ReducedCoefficients(const RobotParams& p) {
+    const double r = p.wheel_radius;
+    m = p.chassis_mass + 2.0 * p.wheel_mass + 2.0 * p.wheel_inertia / (r * r);
+    A1 = p.chassis_pitch_inertia + p.chassis_mass * p.com_height * p.com_height;
+    Mpl = p.chassis_mass * p.com_height;
+    torque_per_volt = p.motor_torque_constant / p.motor_resistance;  // k_m / R, N m / V
+    emf_torque_per_rate =
+        p.motor_torque_constant * p.motor_back_emf_constant / p.motor_resistance;  // N m s
+    const double D = p.wheel_track;
+    yaw_inertia = p.chassis_yaw_inertia + p.wheel_mass * D * D / 2.0 + p.wheel_inertia +
+                  p.wheel_inertia * D * D / (2.0 * r * r);
+  }
+};
+
+}  // namespace
+
+double ReducedDynamics::yaw_inertia() const { return ReducedCoefficients(params).yaw_inertia; }
+
+State ReducedDynamics::derivative(const State& y, const Input& u, const ExternalLoad& load) const {
+  const ReducedCoefficients c(params);
+  const RobotParams& p = params;
+  const double r = p.wheel_radius, D = p.wheel_track;
+  const double pitch = y[kPitch], pitch_rate = y[kPitchRate];
+  // Motor shaft speeds phi_i' - pitch' from rolling.
+  const double shaft_rate_R = (y[kV] + 0.5 * D * y[kHeadingRate]) / r - pitch_rate;
+  const double shaft_rate_L = (y[kV] - 0.5 * D * y[kHeadingRate]) / r - pitch_rate;
+  const double tau_R = c.torque_per_volt * u[kVR] - c.emf_torque_per_rate * shaft_rate_R;
+  const double tau_L = c.torque_per_volt * u[kVL] - c.emf_torque_per_rate * shaft_rate_L;
+  const ode::GeneralizedLoad q = ode::generalized_load(p, y, load);
+
+  Eigen::Matrix2d mass;
+  mass << c.m, c.Mpl * std::cos(pitch), c.Mpl * std::cos(pitch), c.A1;
+  Eigen::Vector2d rhs;
+  rhs << c.Mpl * std::sin(pitch) * pitch_rate * pitch_rate + (tau_R + tau_L) / r + q.forward_N,
+      c.Mpl * p.gravity * std::sin(pitch) - (tau_R + tau_L) + q.pitch_Nm;
+  const Eigen::Vector2d accel = mass.partialPivLu().solve(rhs);
+  const double heading_accel = (0.5 * D / r * (tau_R - tau_L) + q.heading_Nm) / c.yaw_inertia;
+
+  State dy;
+  dy << y[kV], accel[0], pitch_rate, accel[1], y[kHeadingRate], heading_accel;
+  return dy;
+}
+
+LinearModel ReducedDynamics::linearization() const {
+  const ReducedCoefficients c(params);
+  const double r = params.wheel_radius, D = params.wheel_track;
+  Eigen::Matrix2d mass;
+  mass << c.m, c.Mpl, c.Mpl, c.A1;
+  const Eigen::Matrix2d inverse = mass.inverse();
+  // tau_R + tau_L = (k_m/R)(V_R + V_L) - 2 (k_m k_e/R)(v/r - pitch'); right-hand sides
+  // F = ((tau_R + tau_L)/r, M_p g l pitch - (tau_R + tau_L)).
+  const double k = c.emf_torque_per_rate;
+  const Eigen::Vector2d dF_dv(-2.0 * k / (r * r), 2.0 * k / r);
+  const Eigen::Vector2d dF_dpitch(0.0, c.Mpl * params.gravity);
+  const Eigen::Vector2d dF_dpitch_rate(2.0 * k / r, -2.0 * k);
+  const Eigen::Vector2d dF_dV(c.torque_per_volt / r, -c.torque_per_volt);
+  const Eigen::Vector2d a_v = inverse * dF_dv, a_pitch = inverse * dF_dpitch,
+                        a_pitch_rate = inverse * dF_dpitch_rate, b = inverse * dF_dV;
+  LinearModel lin;
+  lin.A(kS, kV) = 1.0;
+  lin.A(kPitch, kPitchRate) = 1.0;
+  lin.A(kHeading, kHeadingRate) = 1.0;
+  lin.A(kV, kV) = a_v[0];
+  lin.A(kPitchRate, kV) = a_v[1];
+  lin.A(kV, kPitch) = a_pitch[0];
+  lin.A(kPitchRate, kPitch) = a_pitch[1];
+  lin.A(kV, kPitchRate) = a_pitch_rate[0];
+  lin.A(kPitchRate, kPitchRate) = a_pitch_rate[1];
+  lin.B(kV, kVR) = lin.B(kV, kVL) = b[0];
+  lin.B(kPitchRate, kVR) = lin.B(kPitchRate, kVL) = b[1];
+  // J heading'' = D/(2r) [(k_m/R)(V_R - V_L) - (k_m k_e/R) D heading'/r].
+  lin.A(kHeadingRate, kHeadingRate) = -0.5 * D / r * k * D / r / c.yaw_inertia;
+  lin.B(kHeadingRate, kVR) = 0.5 * D / r * c.torque_per_volt / c.yaw_inertia;
+  lin.B(kHeadingRate, kVL) = -lin.B(kHeadingRate, kVR);
+  return lin;
+}
+
+}  // namespace twip

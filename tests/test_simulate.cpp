@@ -1,0 +1,185 @@
+// The simulation loop: sampling, exactness against the linear solution, failure paths.
+#include <cmath>
+#include <cstdio>
+
+#include <Eigen/Dense>
+#include <unsupported/Eigen/MatrixFunctions>
+#include <gtest/gtest.h>
+
+#include "twip/controllers/state_feedback.hpp"
+#include "twip/errors.hpp"
+#include "twip/design/control_design.hpp"
+#include "twip/models/reduced_models.hpp"
+#include "twip/sim/metrics.hpp"
+#include "twip/sim/simulate.hpp"
+
+namespace twip {
+namespace {
+
+GainMatrix lqr_gain(const LinearModel& lin) {
+  Eigen::VectorXd q(6), r(2);
+  q << 400, 4, 100, 1, 100, 1;
+  r << 1.0 / 144, 1.0 / 144;
+  return lqr(lin.A, lin.B, q.asDiagonal().toDenseMatrix(), r.asDiagonal().toDenseMatrix()).K;
+}
+
+TEST(Simulate, SmallMotionEqualsTheLinearClosedLoopSolution) {
+  // From 1e-4 rad the neglected terms are quadratic (pitch^2, rate^2): their effect relative
+  // to the motion is O(|y|) times small coefficients, ~6e-9 measured here. 1e-6 of the peak
+  // state leaves room for the integrator (tolerance 1e-12) yet a 1e-4 relative error in any
+  // entry of A or B would exceed it.
+  ModelOptions options;
+  options.accuracy = 1e-12;
+  auto plant = make_reduced_model(RobotParams{}, options);
+  const LinearModel lin = plant->linearize();
+  const GainMatrix K = lqr_gain(lin);
+  const StateFeedback controller("lqr", K);
+  Scenario scenario;
+  scenario.initial_state[kPitch] = 1e-4;
+  scenario.initial_state[kHeadingRate] = 1e-4;
+  scenario.duration_s = 2.0;
+  scenario.output_period_s = 0.01;
+  const Trajectory traj = simulate(*plant, controller, scenario);
+  ASSERT_EQ(traj.status, RunStatus::ok);
+  const StateMatrix closed = lin.A - lin.B * K;
+  double peak = 0.0;
+  for (const Observation& o : traj.samples) peak = std::max(peak, o.y.norm());
+  double worst = 0.0;
+  for (const Observation& o : traj.samples) {
+    const State expected = (closed * o.t_s).exp() * scenario.initial_state;
+    worst = std::max(worst, (o.y - expected).norm() / peak);
+  }
+  EXPECT_LT(worst, 1e-6);
+  RecordProperty("worst_relative_difference", std::to_string(worst));
+  std::printf("nonlinear vs linear closed loop: max |y - y_lin| / max |y| = %.3g\n", worst);
+  EXPECT_GT(worst, 0.0);  // the models are different: nonlinear vs linear
+}
+
+TEST(Simulate, SampledControlHoldsTheVoltageBetweenInstants) {
+  auto plant = make_reduced_model(RobotParams{}, ModelOptions{});
+  const GainMatrix K = lqr_gain(plant->linearize());
+  ControllerOptions options;
+  options.sample_period_s = 0.01;
+  const StateFeedback controller("lqr", K, options);
+  Scenario scenario;
+  scenario.initial_state[kPitch] = 0.1;
+  scenario.duration_s = 0.2;
+  scenario.output_period_s = 0.001;
+  const Trajectory traj = simulate(*plant, controller, scenario);
+  ASSERT_EQ(traj.status, RunStatus::ok);
+  ASSERT_EQ(traj.samples.size(), 201u);
+  for (size_t i = 0; i < traj.samples.size(); ++i) {
+    const Observation& o = traj.samples[i];
+    const size_t instant = (i / 10) * 10;  // the last control instant at or before o.t_s
+    const Input expected = -K * traj.samples[instant].y;
+    EXPECT_NEAR((o.voltages - expected).norm(), 0.0, 1e-9 * (1 + expected.norm())) << o.t_s;
+  }
+}
+
+TEST(Simulate, SampledControlConvergesToContinuousAsThePeriodShrinks) {
+  // A zero-order hold perturbs the loop by O(T): the error against continuous control must
+  // shrink about tenfold per tenfold smaller T (asserted as at least fivefold).
+  auto plant = make_reduced_model(RobotParams{}, ModelOptions{});
+  const GainMatrix K = lqr_gain(plant->linearize());
+  Scenario scenario;
+  scenario.initial_state[kPitch] = 0.1;
+  scenario.duration_s = 1.0;
+  scenario.output_period_s = 0.01;
+  const Trajectory reference = simulate(*plant, StateFeedback("lqr", K), scenario);
+  double previous = INFINITY;
+  for (double period : {1e-2, 1e-3, 1e-4}) {
+    ControllerOptions options;
+    options.sample_period_s = period;
+    const Trajectory t = simulate(*plant, StateFeedback("lqr", K, options), scenario);
+    ASSERT_EQ(t.samples.size(), reference.samples.size());
+    double error = 0.0;
+    for (size_t i = 0; i < t.samples.size(); ++i)
+      error = std::max(error, std::abs(t.samples[i].y[kPitch] - reference.samples[i].y[kPitch]));
+    EXPECT_LT(error, previous / 5.0) << "period " << period;
+    previous = error;
+  }
+}
+
+TEST(Simulate, ARobotWithoutControlFallsAndTheRunSaysSo) {
+  auto plant = make_reduced_model(RobotParams{}, ModelOptions{});
+  Scenario scenario;
+  scenario.initial_state[kPitch] = 0.1;
+  scenario.stop_pitch_rad = 1.0;
+  const Trajectory traj = simulate(*plant, ZeroVoltage(), scenario);
+  EXPECT_EQ(traj.status, RunStatus::fell);
+  EXPECT_NE(traj.reason.find("fall limit"), std::string::npos);
+  EXPECT_GT(std::abs(traj.samples.back().y[kPitch]), 1.0);
+  EXPECT_LT(traj.samples.back().t_s, 2.0);  // a 7 cm pendulum falls in well under 2 s
+  EXPECT_TRUE(compute_metrics(traj).fell);
+}
+
+TEST(Simulate, AnAbsurdGainIsStoppedAsDivergedWithoutNaN) {
+  auto plant = make_reduced_model(RobotParams{}, ModelOptions{});
+  GainMatrix K = GainMatrix::Zero();
+  K(0, kPitch) = K(1, kPitch) = 1e9;  // wrong sign and absurd: a runaway
+  Scenario scenario;
+  scenario.initial_state[kPitch] = 0.1;
+  const Trajectory traj = simulate(*plant, StateFeedback("absurd", K), scenario);
+  EXPECT_NE(traj.status, RunStatus::ok);
+  for (const Observation& o : traj.samples) {
+    EXPECT_TRUE(o.y.allFinite());
+    EXPECT_TRUE(o.voltages.allFinite());
+  }
+}
+
+TEST(Simulate, AVoltageOffsetActsFromItsTimeOn) {
+  auto plant = make_reduced_model(RobotParams{}, ModelOptions{});
+  Scenario scenario;
+  scenario.duration_s = 2.0;
+  scenario.output_period_s = 0.05;
+  scenario.voltage_offset_V = Input(1.0, -1.0);
+  scenario.voltage_offset_from_s = 1.0;
+  const Trajectory traj = simulate(*plant, ZeroVoltage(), scenario);
+  ASSERT_EQ(traj.status, RunStatus::ok);
+  for (const Observation& o : traj.samples) {
+    if (o.t_s < 1.0) {
+      EXPECT_EQ(o.y[kHeading], 0.0);
+      EXPECT_EQ(o.voltages, Input::Zero());
+    } else {
+      EXPECT_EQ(o.voltages, Input(1.0, -1.0));
+      if (o.t_s > 1.0) EXPECT_GT(o.y[kHeading], 0.0);  // V_R > V_L turns left
+    }
+  }
+}
+
+TEST(Simulate, RejectsImpossibleScenarios) {
+  auto plant = make_reduced_model(RobotParams{}, ModelOptions{});
+  Scenario bad;
+  bad.duration_s = -1.0;
+  EXPECT_THROW(simulate(*plant, ZeroVoltage(), bad), InputError);
+  bad = Scenario{};
+  bad.output_period_s = 0.0;
+  EXPECT_THROW(simulate(*plant, ZeroVoltage(), bad), InputError);
+  bad = Scenario{};
+  bad.stop_pitch_rad = 4.0;
+  EXPECT_THROW(simulate(*plant, ZeroVoltage(), bad), InputError);
+}
+
+Trajectory synthetic(const std::vector<std::pair<double, double>>& t_pitch) {
+  Trajectory t;
+  for (const auto& [time, pitch] : t_pitch) {
+    Observation o;
+    o.t_s = time;
+    o.y[kPitch] = pitch;
+    t.samples.push_back(o);
+  }
+  return t;
+}
+
+TEST(Metrics, ZeroCrossingOvershootAndSettlingOnAKnownSignal) {
+  const Trajectory t = synthetic({{0, 0.5}, {1, 0.1}, {2, -0.1}, {3, -0.2}, {4, 0.005}, {5, 0.0}});
+  const RunMetrics m = compute_metrics(t);
+  ASSERT_TRUE(m.pitch_first_zero_crossing_s);
+  EXPECT_DOUBLE_EQ(*m.pitch_first_zero_crossing_s, 1.5);  // linear interpolation 0.1 -> -0.1
+  EXPECT_DOUBLE_EQ(m.pitch_overshoot_rad, 0.2);
+  EXPECT_DOUBLE_EQ(*m.pitch_settling_001rad_s, 4.0);
+  EXPECT_DOUBLE_EQ(*m.pitch_settling_2pct_s, 4.0);  // 2% of 0.5 = 0.01
+}
+
+}  // namespace
+}  // namespace twip
