@@ -522,6 +522,8 @@ std::vector<std::string> sim(std::vector<std::string> extra) {
   return args;
 }
 
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+
 class CliBadInput : public CliTest, public ::testing::WithParamInterface<BadCase> {};
 
 TEST_P(CliBadInput, ExitsTwoNamingTheProblemAndWritesNothing) {
@@ -613,6 +615,11 @@ INSTANTIATE_TEST_SUITE_P(
                 {},
                 sim({"--controller", "pp", "-o", "no_such_dir/o.csv"}),
                 {"no_such_dir/o.csv"}},
+        BadCase{"RunExperimentWithoutControllers",
+                {{"nc.yaml", "name: nc\nrobot: " + source_file("models/paper.yaml") +
+                                 "\nmodels: [reduced]\n"}},
+                {"run", "nc.yaml", "-o", "out"},
+                {"nc.yaml", "controllers"}},
         BadCase{"RunMissingExperiment", {}, {"run", "absent_experiment.yaml", "-o", "out"},
                 {"absent_experiment.yaml"}}),
     case_name);
@@ -717,6 +724,38 @@ TEST_F(CliRun, BadExperimentExitsTwoBeforeCreatingOutput) {
   EXPECT_NE(r.err.find("controllers[1].eta"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("-5"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(path("out")));
+}
+
+/// A controller whose spec is only impossible at design time (3 balance poles) or whose gain
+/// file is missing is bad input too: exit 2, and nothing of the run may be left behind.
+TEST_F(CliRun, DesignTimeSpecErrorExitsTwoWithoutPartialOutput) {
+  write("late.yaml", "name: late\n"
+                     "robot: " + source_file("models/paper.yaml") + "\n"
+                     "models: [reduced]\n"
+                     "scenario: {x0: {pitch: 0.1}, duration: 0.2}\n"
+                     "controllers:\n"
+                     "  - {name: pp, type: pp}\n"
+                     "  - {name: few, type: pp, balance_poles: [-1, -2, -3]}\n");
+  const RunResult r = run({"run", "late.yaml", "-o", "out"});
+  EXPECT_EQ(r.exit_code, 2) << describe(r);
+  EXPECT_NE(r.err.find("late.yaml"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("balance_poles"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("controllers[1].balance_poles: [-1, -2, -3]"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("out"))) << "partial output left behind";
+  EXPECT_FALSE(fs::exists(path("out/trajectories/reduced_pp.csv")));
+}
+
+TEST_F(CliRun, MissingGainFileExitsTwoWithoutPartialOutput) {
+  write("gains.yaml", "name: gains\n"
+                      "robot: " + source_file("models/paper.yaml") + "\n"
+                      "models: [reduced]\n"
+                      "scenario: {x0: {pitch: 0.1}, duration: 0.2}\n"
+                      "controllers:\n"
+                      "  - {name: g, type: gains, gains: absent_gains.json}\n");
+  const RunResult r = run({"run", "gains.yaml", "-o", "out"});
+  EXPECT_EQ(r.exit_code, 2) << describe(r);
+  EXPECT_NE(r.err.find("absent_gains.json"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("out"))) << "partial output left behind";
 }
 
 TEST_F(CliUsage, NoArgumentsPrintsUsageAndExitsTwo) {

@@ -115,10 +115,10 @@ void expect_same_spectrum(const Eigen::VectorXcd& actual, const Eigen::VectorXcd
 void expect_meaningful(double relative_tolerance, const Eigen::VectorXcd& poles) {
   double smallest_relative_gap = 1.0;
   for (Eigen::Index i = 0; i < poles.size(); ++i)
-    for (Eigen::Index j = 0; j < i; ++j)
-      smallest_relative_gap =
-          std::min(smallest_relative_gap, std::abs(poles[i] - poles[j]) /
-                                              std::max({std::abs(poles[i]), std::abs(poles[j]), 1.0}));
+    for (Eigen::Index j = 0; j < i; ++j) {
+      const double size = std::max({std::abs(poles[i]), std::abs(poles[j]), 1.0});
+      smallest_relative_gap = std::min(smallest_relative_gap, std::abs(poles[i] - poles[j]) / size);
+    }
   EXPECT_LT(relative_tolerance, 1e-3 * smallest_relative_gap) << "tolerance too loose to be a test";
 }
 

@@ -172,6 +172,8 @@ struct BadExperiment {
   std::vector<std::string> fragments;  ///< besides the file path
 };
 
+void PrintTo(const BadExperiment& c, std::ostream* os) { *os << c.name; }
+
 class ExperimentFileRejects : public ScratchDir,
                               public ::testing::WithParamInterface<BadExperiment> {};
 
@@ -195,6 +197,7 @@ INSTANTIATE_TEST_SUITE_P(
                       {"models[0]", "bogus_model", "unknown model"}},
         BadExperiment{"UnknownSecondModel", "models:", "models: [reduced, bogus_model]",
                       {"models[1]", "bogus_model"}},
+        BadExperiment{"MissingModels", "models:", "", {": models: ", "<missing>"}},
         BadExperiment{"EmptyModels", "models:", "models: []", {"models", "[]"}},
         BadExperiment{"MissingName", "name:", "", {": name: ", "<missing>"}},
         BadExperiment{"MissingControllers", "", experiment_head(),
@@ -222,6 +225,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadExperiment{"BalancePolesNotAList", "  - {name: pp",
                       "  - {name: pp, type: pp, balance_poles: -7}",
                       {"controllers[0].balance_poles", "-7", "list"}},
+        // Validated at load, not first at run time (after other runs wrote their output).
+        BadExperiment{"BalancePolesWrongCount", "  - {name: sm",
+                      "  - {name: sm, type: pismc, balance_poles: [-1, -2, -3]}",
+                      {"controllers[1].balance_poles", "-3", "4"}},
         BadExperiment{"NegativeEta", "  - {name: sm", "  - {name: sm, type: pismc, eta: -5}",
                       {"controllers[1].eta", "-5", "> 0"}},
         BadExperiment{"ControllerKeyTypo", "  - {name: pp",

@@ -142,11 +142,17 @@ double max_abs(const State& y) { return y.cwiseAbs().maxCoeff(); }
 // residual acceleration of a few 1e-16 * 1e3 = 1e-13 is rounding; 1e-12 leaves margin.
 constexpr double kEquilibriumTolerance = 1e-12;
 
+/// Largest of |v'|, |pitch''|, |heading''|.
+double acceleration_residual(const State& dy) {
+  return std::max({std::abs(dy[kV]), std::abs(dy[kPitchRate]), std::abs(dy[kHeadingRate])});
+}
+
 TEST(FullModelEquilibrium, UprightRestWithZeroVoltsIsEquilibrium) {
   FullModel model(RobotParams{}, ModelOptions{});
   model.reset(State::Zero());
   const State dy = model.state_derivative();
   EXPECT_LT(max_abs(dy), kEquilibriumTolerance) << dy.transpose();
+  std::printf("[ figures  ] upright rest: max |dy| = %.3g\n", max_abs(dy));
 }
 
 TEST(FullModelEquilibrium, UprightRollingAtBackEmfSpeedIsEquilibrium) {
@@ -158,7 +164,9 @@ TEST(FullModelEquilibrium, UprightRollingAtBackEmfSpeedIsEquilibrium) {
   model.set_voltages(Input(volts, volts));
   const State dy = model.state_derivative();
   EXPECT_NEAR(dy[kS], v, 1e-15 * v);
-  for (int i : {kV, kPitchRate, kHeadingRate}) EXPECT_LT(std::abs(dy[i]), kEquilibriumTolerance);
+  EXPECT_LT(acceleration_residual(dy), kEquilibriumTolerance);
+  std::printf("[ figures  ] rolling at %.3g m/s: max |acceleration| = %.3g\n", v,
+              acceleration_residual(dy));
   // Torque cancels to rounding of k_m V / R (~1e-17 N m) at shaft speed ~1e2 rad/s.
   EXPECT_LT(std::abs(model.motor_shaft_power()), 1e-12);
 }
@@ -171,7 +179,9 @@ TEST(FullModelEquilibrium, UprightTurningAtBackEmfSpeedsIsEquilibrium) {
   model.reset(canonical(0, v, 0, 0, -1.0, heading_rate));
   model.set_voltages(Input(scale * (v + half * heading_rate), scale * (v - half * heading_rate)));
   const State dy = model.state_derivative();
-  for (int i : {kV, kPitchRate, kHeadingRate}) EXPECT_LT(std::abs(dy[i]), kEquilibriumTolerance);
+  EXPECT_LT(acceleration_residual(dy), kEquilibriumTolerance);
+  std::printf("[ figures  ] turning at %.3g m/s, %.3g rad/s: max |acceleration| = %.3g\n", v,
+              heading_rate, acceleration_residual(dy));
   // ... and it stays there for a while: upright is unstable (rate ~14 1/s), so integration
   // errors (local 1e-12) grow by ~1e3 in 0.5 s; within that time speed, turn rate and the
   // circular path are those of the equilibrium.
@@ -338,8 +348,7 @@ TEST(FullModelSymmetry, OppositeVoltagesSpinUpToBackEmfRate) {
   // Upright spinning in place at that rate is an equilibrium ...
   model.reset(canonical(0, 0, 0, 0, 0, omega));
   model.set_voltages(Input(volts, -volts));
-  const State dy = model.state_derivative();
-  for (int i : {kV, kPitchRate, kHeadingRate}) EXPECT_LT(std::abs(dy[i]), kEquilibriumTolerance);
+  EXPECT_LT(acceleration_residual(model.state_derivative()), kEquilibriumTolerance);
   // ... which the yaw rate approaches from rest as omega (1 - exp(-t / T)), the time constant
   // T = J(0) / (k_m k_e D^2 / (2 R r^2)) of the yaw equation. That is exact while pitch stays
   // 0; upright is unstable, so a common-mode balancing feedback (equal on both wheels, hence
@@ -353,14 +362,19 @@ TEST(FullModelSymmetry, OppositeVoltagesSpinUpToBackEmfRate) {
   };
   model.reset(State::Zero());
   model.set_feedback(law);
+  double worst = 0.0;
   for (double t : {0.5, 1.0, 2.0}) {
     model.advance_to(t);
     const Observation ob = model.observe();
     // Integration error only (local 1e-12).
-    EXPECT_NEAR(ob.y[kHeadingRate], omega * (1 - std::exp(-t / time_constant)), 1e-9 * omega);
+    const double expected = omega * (1 - std::exp(-t / time_constant));
+    EXPECT_NEAR(ob.y[kHeadingRate], expected, 1e-9 * omega);
+    worst = std::max(worst, std::abs(ob.y[kHeadingRate] - expected) / omega);
     EXPECT_LT(std::abs(ob.y[kPitch]), 1e-12);  // mirror symmetry: the chassis stays upright
     EXPECT_LT(std::abs(ob.y[kV]), 1e-12);
   }
+  std::printf("[ figures  ] spin-up vs omega (1 - exp(-t/T)), omega = %.4g rad/s, T = %.4g s: "
+              "max error %.3g of omega\n", omega, time_constant, worst);
 }
 
 // ------------------------------------------------------------------------ linearization
@@ -550,6 +564,41 @@ TEST(FullModelControl, ContinuousFeedbackIntegratesControllerState) {
   model.set_voltages(Input::Zero());
   model.advance_to(4.1);
   EXPECT_EQ(model.observe().z[0], ob.z[0]);
+}
+
+TEST(FullModelControl, SetFeedbackMidRunAllocatesZeroControllerStateAndKeepsTheRest) {
+  FullModel model(RobotParams{}, ModelOptions{});
+  model.reset(canonical(0, 0.1, 0.02, 0, 0.5, 0.3));
+  ExternalLoad load;
+  load.ground_slope_rad = 0.05;
+  load.pitch_torque_Nm = 0.01;
+  model.set_external_load(load);
+  model.set_voltages(Input(0.5, 0.4));
+  model.advance_to(0.2);
+  const Observation before = model.observe();
+  const State derivative_before = model.state_derivative();
+  FeedbackLaw law;  // same voltages as held, plus a controller state z' = 1
+  law.state_dim = 1;
+  law.voltages = [](double, const State&, const Eigen::VectorXd&) -> Input {
+    return Input(0.5, 0.4);
+  };
+  law.state_rate = [](double, const State&, const Eigen::VectorXd&) {
+    return Eigen::VectorXd::Ones(1);
+  };
+  model.set_feedback(law);
+  const Observation after = model.observe();
+  EXPECT_EQ(after.t_s, before.t_s);
+  // The state is carried over; restarting the integrator projects the speeds onto the rolling
+  // constraints, which moves them by the residual they had (<= constraint_tolerance 1e-10).
+  EXPECT_LT(max_abs(after.y - before.y), 10 * std::max(before.constraint_error, 1e-15));
+  ASSERT_EQ(after.z.size(), 1);
+  EXPECT_EQ(after.z[0], 0.0);
+  // Same voltages and the load (slope, torque) still applied: same accelerations, up to the
+  // effect of that projection (accelerations change ~1e2 1/s times the speed change).
+  EXPECT_LT(max_abs(model.state_derivative() - derivative_before),
+            1e3 * std::max(before.constraint_error, 1e-15));
+  model.advance_to(0.5);
+  EXPECT_NEAR(model.observe().z[0], 0.3, 1e-12);  // z' = 1 integrated exactly
 }
 
 TEST(FullModelControl, ArmatureInductanceApproachesResistiveModel) {

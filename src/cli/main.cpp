@@ -27,6 +27,7 @@ constexpr const char* kUsage = R"(usage:
                 [--voltage-offset R=V,L=V,from=T] [--duration T] [--stop-pitch RAD]
                 [--control-dt DT] [--sample-dt DT] [--saturation V] [--boundary-layer PHI]
                 [--accuracy TOL] [--integrator NAME] -o OUT.csv
+                (pismc without --boundary-layer defaults to --control-dt 0.001)
   twip run EXPERIMENT.yaml [-o DIR]
 models: paper, reduced, full. Units: SI, radians. Exit: 0 ok, 2 bad input,
 3 the run did not finish ok (fell or diverged; its data is still written), 1 internal error.
@@ -95,6 +96,13 @@ std::map<std::string, double> parse_assignments(const std::string& text, const s
   return values;
 }
 
+/// A flag's number, refused unless finite and >= 0, naming the flag and the text as written.
+double non_negative(const Args& a, const std::string& flag, double fallback) {
+  const double v = a.number(flag, fallback);
+  if (!(v >= 0.0)) throw input_error("command line", flag, a.get(flag), "must be >= 0");
+  return v;
+}
+
 RobotParams robot_from(const Args& a) {
   const RobotParams base = a.has("--params") ? load_robot_params(a.get("--params"))
                                              : paper_robot_params();
@@ -150,7 +158,7 @@ int simulate_command(int argc, char** argv) {
   scenario.duration_s = a.number("--duration", scenario.duration_s);
   scenario.stop_pitch_rad = a.number("--stop-pitch", scenario.stop_pitch_rad);
   scenario.output_period_s = a.number("--sample-dt", scenario.output_period_s);
-  validate_scenario(scenario, "command line");
+  validate_scenario(scenario, "command line", "--");
 
   ControllerSpec spec;
   const std::string controller = a.get("--controller", "none");
@@ -162,9 +170,12 @@ int simulate_command(int argc, char** argv) {
   }
   spec.label = controller;
   spec.design_model = a.get("--design-model", model);
-  spec.options.sample_period_s = a.number("--control-dt", 0.0);
-  spec.options.saturation_V = a.number("--saturation", 0.0);
-  spec.options.boundary_layer = a.number("--boundary-layer", 0.0);
+  // PISMC's sgn switching makes a continuous loop's right-hand side discontinuous: unless a
+  // boundary layer smooths it, it runs as a 1 kHz digital controller by default.
+  const bool smooth = a.has("--boundary-layer") || spec.type != "pismc";
+  spec.options.sample_period_s = non_negative(a, "--control-dt", smooth ? 0.0 : 0.001);
+  spec.options.saturation_V = non_negative(a, "--saturation", 0.0);
+  spec.options.boundary_layer = non_negative(a, "--boundary-layer", 0.0);
   if (spec.type != "none" && spec.type != "gains" && spec.type != "pp" && spec.type != "lqr" &&
       spec.type != "pismc")
     throw input_error("--controller", "controller", controller,
@@ -174,7 +185,7 @@ int simulate_command(int argc, char** argv) {
   const LinearModel design = spec.design_model == model
                                  ? plant->linearize()
                                  : make_plant(spec.design_model, robot, options, "--design-model")->linearize();
-  const auto ctrl = build_controller(spec, design, "--controller");
+  const auto ctrl = build_controller(spec, design, "command line");
   const Trajectory traj = simulate(*plant, *ctrl, scenario, "command line");
   write_trajectory_csv(traj, a.get("-o"));
   const RunMetrics m = compute_metrics(traj);

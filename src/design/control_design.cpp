@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
@@ -16,6 +18,18 @@ namespace design_detail {
 
 void require(bool condition, const std::string& function, const std::string& problem) {
   if (!condition) throw std::invalid_argument(function + ": " + problem);
+}
+
+std::string number(double value) {
+  std::ostringstream text;
+  text << std::setprecision(6) << value;
+  return text.str();
+}
+
+std::string complex_number(std::complex<double> value) {
+  if (value.imag() == 0.0) return number(value.real());
+  return number(value.real()) + (value.imag() > 0 ? " + " : " - ") +
+         number(std::abs(value.imag())) + "i";
 }
 
 std::string shape(const Eigen::MatrixXd& matrix) {
@@ -39,8 +53,8 @@ void require_symmetric(const std::string& function, const std::string& name,
   const double scale = matrix.cwiseAbs().maxCoeff();
   const double asymmetry = (matrix - matrix.transpose()).cwiseAbs().maxCoeff();
   require(asymmetry <= kSymmetryTolerance * scale, function,
-          name + " must be symmetric: max |X_ij - X_ji| = " + std::to_string(asymmetry) +
-              " exceeds 1e-10 * max |X_ij| = " + std::to_string(kSymmetryTolerance * scale));
+          name + " must be symmetric: max |X_ij - X_ji| = " + number(asymmetry) +
+              " exceeds 1e-10 * max |X_ij| = " + number(kSymmetryTolerance * scale));
 }
 
 namespace {
@@ -101,9 +115,8 @@ std::vector<std::complex<double>> conjugate_ordered(const std::string& function,
   if (bad >= 0) {
     const std::complex<double> p = poles[bad];
     require(false, function,
-            "pole " + std::to_string(bad) + " = " + std::to_string(p.real()) + " + " +
-                std::to_string(p.imag()) +
-                "i is not finite or has no complex-conjugate partner (a real gain can only "
+            "pole " + std::to_string(bad) + " = " + complex_number(p) +
+                " is not finite or has no complex-conjugate partner (a real gain can only "
                 "place conjugate-closed pole sets; tolerance 1e-10 * max(1, |p|))");
   }
   return ordered;

@@ -26,7 +26,7 @@ bool is_balance_state(Eigen::Index i) { return i < kBalanceStates; }
 
 std::string entry(const char* matrix, Eigen::Index row, Eigen::Index col, double value) {
   return std::string(matrix) + "(" + std::to_string(row) + "," + std::to_string(col) +
-         ") = " + std::to_string(value);
+         ") = " + design_detail::number(value);
 }
 
 /// Throws std::invalid_argument naming the first entry of A or B that breaks the
@@ -44,7 +44,7 @@ void require_decoupled_structure(const Eigen::MatrixXd& A, const Eigen::MatrixXd
           function + ": A is not block diagonal: " + entry("A", i, j, A(i, j)) + " couples " +
           names[static_cast<std::size_t>(j)] + " into d" + names[static_cast<std::size_t>(i)] +
           "/dt across the balance (0-3) / heading (4-5) blocks; it must be <= 1e-9 * max|A| = " +
-          std::to_string(a_tolerance));
+          design_detail::number(a_tolerance));
     }
   }
   const double b_tolerance = kStructureTolerance * B.cwiseAbs().maxCoeff();
@@ -58,8 +58,8 @@ void require_decoupled_structure(const Eigen::MatrixXd& A, const Eigen::MatrixXd
         entry("B", i, kVL, B(i, kVL)) + ": " + (balance ? "balance" : "heading") + " row " +
         names[static_cast<std::size_t>(i)] + " must have " +
         (balance ? "equal" : "opposite") + " V_R and V_L columns (mismatch " +
-        std::to_string(std::abs(mismatch)) + " > 1e-9 * max|B| = " +
-        std::to_string(b_tolerance) + ")");
+        design_detail::number(std::abs(mismatch)) + " > 1e-9 * max|B| = " +
+        design_detail::number(b_tolerance) + ")");
   }
 }
 

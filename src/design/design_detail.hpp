@@ -21,6 +21,12 @@ inline constexpr double kSymmetryTolerance = 1e-10;
 /// Throws std::invalid_argument("<function>: <problem>") unless `condition` holds.
 void require(bool condition, const std::string& function, const std::string& problem);
 
+/// A double for messages, 6 significant digits ("2.46e-07", not to_string's "0.000000").
+std::string number(double value);
+
+/// A complex number for messages: "-1 + 2i", or "-1" when real.
+std::string complex_number(std::complex<double> value);
+
 /// "r x c", for messages.
 std::string shape(const Eigen::MatrixXd& matrix);
 

@@ -47,7 +47,8 @@ LyapunovResult lyap(const Eigen::MatrixXd& M, const Eigen::MatrixXd& Q) {
   Eigen::MatrixXd solution = -Q_symmetric;  // C on entry, X on exit
   double scale = 1.0, separation = 0.0, forward_error = 0.0;
   std::vector<double> wr(static_cast<std::size_t>(n)), wi(static_cast<std::size_t>(n));
-  std::vector<int> iwork(static_cast<std::size_t>(n) * static_cast<std::size_t>(n));  // JOB='X': unused
+  // IWORK (n^2) is not referenced for JOB = 'X'; allocated anyway to honour the interface.
+  std::vector<int> iwork(static_cast<std::size_t>(n) * static_cast<std::size_t>(n));
   // Documented minimum for JOB = 'X', FACT = 'N': max(n^2, 3n); extra room for blocked DGEES.
   const int ldwork = std::max({1, n * n, 3 * n}) + 64 * n;
   std::vector<double> dwork(static_cast<std::size_t>(ldwork));

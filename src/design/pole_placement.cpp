@@ -39,11 +39,7 @@ std::string describe(const Eigen::VectorXcd& values) {
   std::string text;
   for (Eigen::Index i = 0; i < values.size(); ++i) {
     if (i > 0) text += ", ";
-    text += std::to_string(values[i].real());
-    if (values[i].imag() != 0.0) {
-      text += (values[i].imag() > 0 ? " + " : " - ") + std::to_string(std::abs(values[i].imag())) +
-              "i";
-    }
+    text += design_detail::complex_number(values[i]);
   }
   return text;
 }

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <complex>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -73,11 +74,11 @@ LqrResult lqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::M
   const SymmetricSpectrum q_spectrum = spectrum_of(Q_work);
   require(n == 0 || q_spectrum.eigenvalues.minCoeff() >= -q_spectrum.rounding_level, function,
           "Q must be positive semi-definite, smallest eigenvalue " +
-              std::to_string(n == 0 ? 0.0 : q_spectrum.eigenvalues.minCoeff()));
+              number(n == 0 ? 0.0 : q_spectrum.eigenvalues.minCoeff()));
   const SymmetricSpectrum r_spectrum = spectrum_of(R_work);
   require(r_spectrum.eigenvalues.minCoeff() > r_spectrum.rounding_level, function,
           "R must be positive definite, smallest eigenvalue " +
-              std::to_string(r_spectrum.eigenvalues.minCoeff()));
+              number(r_spectrum.eigenvalues.minCoeff()));
 
   LqrResult result;
   result.K = Eigen::MatrixXd::Zero(m, n);
@@ -124,11 +125,10 @@ LqrResult lqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::M
   // SORT = 'S' only orders the pencil; confirm the feedback actually stabilizes.
   const Eigen::VectorXcd achieved = eigenvalues_of(A - B * result.K);
   if (achieved.real().maxCoeff() >= 0) {
-    throw slicot_failure("SB02OD", info,
-                         "the computed Riccati solution does not stabilize A - B K (largest "
-                         "real part " +
-                             std::to_string(achieved.real().maxCoeff()) +
-                             "); (A, B) must be stabilizable and (Q, A) detectable");
+    throw std::runtime_error(
+        function + ": the Riccati solution returned by SB02OD does not stabilize A - B K "
+        "(largest real part " + number(achieved.real().maxCoeff()) +
+        "); (A, B) must be stabilizable and (Q, A) detectable");
   }
   return result;
 }

@@ -18,6 +18,17 @@ ControllerSpec::ControllerSpec() : sliding_surface(paper_sliding_surface()) {}
 
 namespace {
 
+std::string key_of(const ControllerSpec& spec, const std::string& key) {
+  return spec.key_path.empty() ? key : spec.key_path + "." + key;
+}
+
+std::string text(double v) {
+  std::ostringstream o;
+  o.precision(17);
+  o << v;
+  return o.str();
+}
+
 Eigen::VectorXcd as_poles(const std::vector<double>& values, size_t count,
                           const std::string& source, const std::string& key) {
   std::ostringstream text;
@@ -41,27 +52,29 @@ GainMatrix design_gain(const ControllerSpec& spec, const LinearModel& design,
   try {
     if (spec.type == "lqr") {
       if (spec.lqr_q.size() != 6 || spec.lqr_r.size() != 2)
-        throw input_error(source, "lqr", spec.label, "Q needs 6 and R 2 diagonal weights");
+        throw input_error(source, key_of(spec, "Q"), spec.label, "Q needs 6 and R 2 diagonal weights");
       Eigen::VectorXd q(6), r(2);
       for (int i = 0; i < 6; ++i) q[i] = spec.lqr_q[i];
       for (int i = 0; i < 2; ++i) r[i] = spec.lqr_r[i];
       if (!(q.minCoeff() >= 0.0) || !(r.minCoeff() > 0.0) || !q.allFinite() || !r.allFinite())
-        throw input_error(source, "lqr", spec.label, "needs Q >= 0 and R > 0, finite");
+        throw input_error(source, key_of(spec, "Q"), spec.label, "needs Q >= 0 and R > 0, finite");
       return lqr(design.A, design.B, q.asDiagonal().toDenseMatrix(),
                  r.asDiagonal().toDenseMatrix())
           .K;
     }
     if (spec.placement == "decoupled")
       return place_decoupled(design.A, design.B,
-                             as_poles(spec.balance_poles, 4, source, "balance_poles"),
-                             as_poles(spec.heading_poles, 2, source, "heading_poles"));
+                             as_poles(spec.balance_poles, 4, source, key_of(spec, "balance_poles")),
+                             as_poles(spec.heading_poles, 2, source, key_of(spec, "heading_poles")));
     if (spec.placement == "slicot")
-      return place(design.A, design.B, as_poles(spec.poles, 6, source, "poles"));
-    throw input_error(source, "placement", spec.placement, "expected decoupled or slicot");
+      return place(design.A, design.B, as_poles(spec.poles, 6, source, key_of(spec, "poles")));
+    throw input_error(source, key_of(spec, "placement"), spec.placement,
+                      "expected decoupled or slicot");
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
-    throw input_error(source, "controller", spec.label, std::string("design failed: ") + e.what());
+    throw input_error(source, key_of(spec, "type"), spec.type,
+                      "design of " + spec.label + " failed: " + e.what());
   }
 }
 
@@ -69,12 +82,13 @@ std::unique_ptr<Controller> build_controller(const ControllerSpec& spec, const L
                                              const std::string& source) {
   const ControllerOptions& o = spec.options;
   if (!(o.saturation_V >= 0.0) || !std::isfinite(o.saturation_V))
-    throw input_error(source, "saturation", std::to_string(o.saturation_V), "must be >= 0 V");
+    throw input_error(source, key_of(spec, "saturation"), text(o.saturation_V), "must be >= 0 V");
   if (!(o.sample_period_s >= 0.0) || !std::isfinite(o.sample_period_s))
-    throw input_error(source, "control_dt", std::to_string(o.sample_period_s),
+    throw input_error(source, key_of(spec, "control_dt"), text(o.sample_period_s),
                       "must be >= 0 s (0 = continuous)");
   if (!(o.boundary_layer >= 0.0) || !std::isfinite(o.boundary_layer))
-    throw input_error(source, "boundary_layer", std::to_string(o.boundary_layer), "must be >= 0");
+    throw input_error(source, key_of(spec, "boundary_layer"), text(o.boundary_layer),
+                      "must be >= 0");
   if (spec.type == "none") return std::make_unique<ZeroVoltage>(o);
   if (spec.type == "gains")
     return std::make_unique<StateFeedback>(spec.label, read_gain_file(spec.gains_file), o);
@@ -88,10 +102,10 @@ std::unique_ptr<Controller> build_controller(const ControllerSpec& spec, const L
     try {
       return std::make_unique<Pismc>(d, o);
     } catch (const std::invalid_argument& e) {
-      throw input_error(source, "pismc", spec.label, e.what());
+      throw input_error(source, key_of(spec, "C"), spec.label, e.what());
     }
   }
-  throw input_error(source, "controller", spec.type,
+  throw input_error(source, key_of(spec, "type"), spec.type,
                     "unknown controller; expected none, pp, pismc, lqr or gains:FILE");
 }
 

@@ -34,7 +34,7 @@ Scenario read_scenario(const Field& f) {
     s.voltage_offset_V = Input(o.number_or("R", 0.0), o.number_or("L", 0.0));
     s.voltage_offset_from_s = o.number_or("from", 0.0);
   }
-  validate_scenario(s, f.file);
+  validate_scenario(s, f.file, f.path + ".");
   return s;
 }
 
@@ -67,16 +67,27 @@ ControllerSpec read_controller(const Field& f, const std::vector<std::string>& m
   c.placement = f.string_or("placement", c.placement);
   if (c.placement != "decoupled" && c.placement != "slicot")
     f.child("placement").fail("expected decoupled or slicot");
-  if (f.has("balance_poles")) c.balance_poles = f.child("balance_poles").numbers();
-  if (f.has("heading_poles")) c.heading_poles = f.child("heading_poles").numbers();
-  if (f.has("poles")) c.poles = f.child("poles").numbers();
-  if (f.has("Q")) c.lqr_q = f.child("Q").numbers();
-  if (f.has("R")) c.lqr_r = f.child("R").numbers();
+  auto read_list = [&f](const std::string& key, size_t count, std::vector<double>& out) {
+    if (!f.has(key)) return;
+    out = f.child(key).numbers();
+    if (out.size() != count) f.child(key).fail("needs " + std::to_string(count) + " numbers");
+  };
+  read_list("balance_poles", 4, c.balance_poles);
+  read_list("heading_poles", 2, c.heading_poles);
+  read_list("poles", 6, c.poles);
+  read_list("Q", 6, c.lqr_q);
+  read_list("R", 2, c.lqr_r);
+  c.key_path = f.path;
   c.eta = f.number_or("eta", c.eta);
   if (f.has("C")) c.sliding_surface = read_matrix_2x6(f.child("C"));
   if (c.type == "gains") {
     const std::string gains = f.child("gains").string();
     c.gains_file = (std::filesystem::path(f.file).parent_path() / gains).string();
+    try {
+      read_gain_file(c.gains_file);
+    } catch (const InputError& error) {
+      f.child("gains").fail(std::string("cannot use the gain file: ") + error.what());
+    }
   }
   c.options.sample_period_s = f.number_or("control_dt", 0.0);
   c.options.saturation_V = f.number_or("saturation", 0.0);
@@ -107,7 +118,11 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
   e.name = root.child("name").string();
   const std::string robot = root.child("robot").string();
   const std::string robot_path = (std::filesystem::path(path).parent_path() / robot).string();
-  e.robot = load_robot_params(robot_path);
+  try {
+    e.robot = load_robot_params(robot_path);
+  } catch (const InputError& error) {
+    root.child("robot").fail(std::string("cannot use the robot file: ") + error.what());
+  }
   std::vector<std::string> sets;
   if (root.has("set")) {
     const Field s = root.child("set");

@@ -62,7 +62,6 @@ std::vector<std::string> make_figures(const std::string& out_dir, std::ostream& 
 }  // namespace
 
 int run_experiment(const Experiment& e, const std::string& out_dir, std::ostream& log) {
-  ensure_directory(out_dir + "/trajectories");
   report::Results results;
   results.experiment = &e;
 
@@ -78,34 +77,48 @@ int run_experiment(const Experiment& e, const std::string& out_dir, std::ostream
     return it->second;
   };
 
-  int failures = 0;
+  // (experiment) => (plants, controllers): everything that can be refused is built before
+  // any output exists, so a bad spec leaves no partial results behind.
+  struct Job {
+    std::string model;
+    const ControllerSpec* spec;
+    std::unique_ptr<Controller> controller;
+  };
+  std::map<std::string, std::unique_ptr<Plant>> plants;
+  std::vector<Job> jobs;
   for (const std::string& model : e.models) {
-    auto plant = make_plant(model, e.robot, e.model_options, e.source);
+    plants[model] = make_plant(model, e.robot, e.model_options, e.source);
     const LinearModel& run_lin = linearization(model);
     for (const ControllerSpec& spec : e.controllers) {
       const std::string design_model = spec.design_model.empty() ? model : spec.design_model;
-      const auto controller =
-          build_controller(spec, linearization(design_model), e.source + ": controllers." + spec.label);
+      auto controller = build_controller(spec, linearization(design_model), e.source);
       const GainMatrix K = feedback_part(*controller);
       results.designs.push_back({model, spec.label, design_model, K,
                                  Eigen::MatrixXd(run_lin.A - run_lin.B * K).eigenvalues()});
-      log << "twip: " << model << " / " << spec.label << " ... " << std::flush;
-      const Trajectory traj = simulate(*plant, *controller, e.scenario, e.source);
-      report::RunRecord r{model, spec.label, to_string(traj.status), traj.reason,
-                          compute_metrics(traj), "trajectories/" + model + "_" + spec.label + ".csv",
-                          traj.stats};
-      write_trajectory_csv(traj, out_dir + "/" + r.trajectory_csv);
-      log << r.status << (r.reason.empty() ? "" : " (" + r.reason + ")") << "\n";
-      if (traj.status != RunStatus::ok) ++failures;
-      results.runs.push_back(r);
+      jobs.push_back({model, &spec, std::move(controller)});
     }
+  }
+
+  // (plants, controllers, scenario) => trajectories
+  ensure_directory(out_dir + "/trajectories");
+  int failures = 0;
+  for (const Job& job : jobs) {
+    log << "twip: " << job.model << " / " << job.spec->label << " ... " << std::flush;
+    const Trajectory traj = simulate(*plants[job.model], *job.controller, e.scenario, e.source);
+    report::RunRecord r{job.model, job.spec->label, to_string(traj.status), traj.reason,
+                        compute_metrics(traj),
+                        "trajectories/" + job.model + "_" + job.spec->label + ".csv", traj.stats};
+    write_trajectory_csv(traj, out_dir + "/" + r.trajectory_csv);
+    log << r.status << (r.reason.empty() ? "" : " (" + r.reason + ")") << "\n";
+    if (traj.status != RunStatus::ok) ++failures;
+    results.runs.push_back(r);
   }
 
   if (e.pole_split_study) {
     Eigen::VectorXcd six(6);
     for (int i = 0; i < 6; ++i) six[i] = e.split_poles[i];
     for (const std::string& model : e.models) {
-      auto plant = make_plant(model, e.robot, e.model_options, e.source);
+      Plant& plant = *plants[model];
       for (const auto& [balance, heading] : pole_splits(six)) {
         ControllerSpec spec;
         spec.balance_poles.clear();
@@ -113,7 +126,7 @@ int run_experiment(const Experiment& e, const std::string& out_dir, std::ostream
         for (int i = 0; i < balance.size(); ++i) spec.balance_poles.push_back(balance[i].real());
         for (int i = 0; i < heading.size(); ++i) spec.heading_poles.push_back(heading[i].real());
         const auto controller = build_controller(spec, linearization(model), e.source);
-        const Trajectory traj = simulate(*plant, *controller, e.scenario, e.source);
+        const Trajectory traj = simulate(plant, *controller, e.scenario, e.source);
         results.splits.push_back({model, spec.balance_poles, spec.heading_poles,
                                   to_string(traj.status), compute_metrics(traj)});
         log << "twip: split " << model << " heading {" << join_poles(spec.heading_poles)

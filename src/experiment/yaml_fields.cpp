@@ -48,9 +48,11 @@ void Field::fail(const std::string& problem) const {
 }
 
 void Field::require_map() const {
+  if (!node.IsDefined()) fail("required mapping is missing");
   if (!node.IsMap()) fail("expected a mapping of keys");
 }
 void Field::require_sequence() const {
+  if (!node.IsDefined()) fail("required list is missing");
   if (!node.IsSequence()) fail("expected a list");
 }
 

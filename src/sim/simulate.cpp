@@ -17,27 +17,35 @@ const char* to_string(RunStatus status) {
   return "unknown";
 }
 
-void validate_scenario(const Scenario& s, const std::string& source) {
+void validate_scenario(const Scenario& s, const std::string& source,
+                       const std::string& key_prefix) {
   auto text = [](double v) {
     std::ostringstream o;
+    o.precision(17);
     o << v;
     return o.str();
   };
+  auto input_error = [&](const std::string& field, const std::string& value,
+                         const std::string& problem) {
+    std::string key = field;
+    if (key_prefix == "--") std::replace(key.begin(), key.end(), '_', '-');
+    return twip::input_error(source, key_prefix + key, value, problem);
+  };
   if (!s.initial_state.allFinite())
-    throw input_error(source, "x0", "non-finite", "every initial state must be finite");
+    throw input_error("x0", "non-finite", "every initial state must be finite");
   if (!(s.duration_s > 0.0 && std::isfinite(s.duration_s)))
-    throw input_error(source, "duration", text(s.duration_s), "must be > 0 s and finite");
+    throw input_error("duration", text(s.duration_s), "must be > 0 s and finite");
   if (!(s.output_period_s > 0.0 && std::isfinite(s.output_period_s)))
-    throw input_error(source, "sample_dt", text(s.output_period_s), "must be > 0 s");
+    throw input_error("sample_dt", text(s.output_period_s), "must be > 0 s");
   if (s.duration_s / s.output_period_s > 1e7)
-    throw input_error(source, "sample_dt", text(s.output_period_s),
+    throw input_error("sample_dt", text(s.output_period_s),
                       "more than 1e7 output samples; choose a larger output period");
   if (!(s.stop_pitch_rad > 0.0 && s.stop_pitch_rad < M_PI))
-    throw input_error(source, "stop_pitch", text(s.stop_pitch_rad), "must be in (0, pi) rad");
+    throw input_error("stop_pitch", text(s.stop_pitch_rad), "must be in (0, pi) rad");
   if (!(s.divergence_rate_limit > 0.0))
-    throw input_error(source, "divergence_rate_limit", text(s.divergence_rate_limit), "must be > 0");
+    throw input_error("divergence_rate_limit", text(s.divergence_rate_limit), "must be > 0");
   if (!s.voltage_offset_V.allFinite() || !std::isfinite(s.voltage_offset_from_s))
-    throw input_error(source, "voltage_offset", "non-finite", "must be finite");
+    throw input_error("voltage_offset", "non-finite", "must be finite");
 }
 
 namespace {

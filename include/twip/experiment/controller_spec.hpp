@@ -35,6 +35,8 @@ struct ControllerSpec {
   /// "gains": JSON file {"K": [[6 numbers], [6 numbers]]}.
   std::string gains_file;
   ControllerOptions options;
+  /// Where the spec came from, prefixed to keys in messages ("controllers[1]"); may be empty.
+  std::string key_path;
 
   ControllerSpec();
 };

@@ -1,24 +1,37 @@
 #pragma once
 /// @file The `full` plant: the robot as a Simbody multibody system with exact rolling.
 ///
-/// Bodies: a massless axle (yaw) frame on a Planar mobilizer at height r (x, y, heading),
-/// the chassis on a pitch pin, each wheel on a pin from the chassis (its coordinate is the
-/// motor angle phi_i - pitch). Rolling without slip: three Constraint::NoSlip1D whose contact
-/// point and direction are fixed in the axle frame, so they follow the moving contact exactly
-/// (longitudinal at each wheel's contact point, one lateral below the axle midpoint).
-/// DC motors per CONVENTIONS.md act on the wheel pins; optional armature inductance.
+/// Bodies: a massless axle (yaw) frame on a Planar mobilizer at height r (x, y, heading), the
+/// chassis on a pitch pin, each wheel on a pin from the chassis (its coordinate is the motor
+/// angle phi_i - pitch, so a mobility force there is motor torque plus reaction). Rolling
+/// without slip: three nonholonomic equations (longitudinal at each wheel's contact point,
+/// one lateral) in a Constraint::Custom; they equal three Constraint::NoSlip1D with the axle
+/// frame as case body, which were validated too but need ~1.5x the instructions per run. DC
+/// motors per CONVENTIONS.md on the wheel pins; optional armature inductance
+/// (params.motor_inductance > 0: the currents become states; stiff for small L/R).
+/// The contact slip and wheel heights reported are computed from the bodies' kinematics,
+/// independently of the constraint equations.
 ///
 /// ModelOptions, as used here:
-///  - accuracy: relative local error tolerance of the Simbody integrator (default 1e-8);
-///  - constraint_tolerance: velocity-constraint projection tolerance (default 1e-10); the
-///    contact slip stays about a tenth of it (m/s);
+///  - accuracy: relative local error tolerance of the Simbody integrator (default 1e-8).
+///    Simbody weighs errors of small quantities absolutely (unit scales), so it is also the
+///    absolute error per step for motions much smaller than 1 (m, rad);
+///  - constraint_tolerance: velocity-constraint projection tolerance (default 1e-10, in m/s
+///    for the contact slip): the rolling equations are enforced at acceleration level and the
+///    slip that integration errors leave is projected away once it exceeds this (measured:
+///    <= 1.7e-10 m/s at the defaults in a violent open-loop run, ~1e-14 at 1e-12/1e-12);
 ///  - max_step_s: step-size bound (0 = none);
-///  - integrator: one of full_model_integrators(); "" means "rk-merson" (Simbody's
-///    Runge-Kutta-Merson, 4th order with a 5th-order error estimate: the fastest here at the
-///    default tolerances, see bench/bench_full_model.cpp).
-/// Simulation state beyond the canonical y: heading and the ground position x, y of O, the wheel
-/// angles, and auxiliary integrals (motor shaft work, armature currents, controller state z).
+///  - integrator: one of full_model_integrators(); "" means "rk-merson" (Runge-Kutta-Merson,
+///    4th order, 5 evaluations per step): the best choice whenever steps may be long
+///    (continuous control, open loop). For zero-order-hold control at 1 kHz, where every step
+///    ends at a sample anyway, "rk3" is about twice as fast with ~1e-8 error over 10 s
+///    (bench/bench_full_model.cpp).
+/// advance_to() stops exactly at the requested time (no interpolation), and a change of
+/// voltages, feedback or load restarts the integrator there (cheap: Simbody keeps the step
+/// size). Continuous feedback is evaluated at every force evaluation; its controller state z
+/// is a Simbody continuous state integrated with the mechanics.
 ///
+/// Not thread-safe: const methods update Simbody's caches.
 /// No Simbody header is included here (pimpl): Simbody and Eigen live in separate
 /// translation units (src/models/full/).
 #include <array>

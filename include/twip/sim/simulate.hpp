@@ -48,6 +48,9 @@ struct Trajectory {
 Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& scenario,
                     const std::string& source = "scenario");
 
-void validate_scenario(const Scenario& scenario, const std::string& source);
+/// Throws InputError(source, key_prefix + field, value, problem). With key_prefix "--" the
+/// fields are named as flags (--sample-dt), else as file keys (scenario.sample_dt).
+void validate_scenario(const Scenario& scenario, const std::string& source,
+                       const std::string& key_prefix = "");
 
 }  // namespace twip

@@ -208,27 +208,29 @@ void RobotSystem::set_feedback(PlainFeedback feedback) {
   Impl& m = *impl_;
   m.translating_simbody_errors("set_feedback", [&] {
     const int dim = m.motors->controller_dim(m.state());
-    if (feedback.state_dim != dim) {
-      if (dim != 0)
-        throw std::invalid_argument("controller state z has size " + std::to_string(dim) +
-                                    ", the law's state_dim is " +
-                                    std::to_string(feedback.state_dim));
-      // Re-allocate z at Model stage, carrying the rest of the state over.
-      const State old = m.state();
-      State s = m.resized(old, feedback.state_dim);
-      s.updTime() = old.getTime();
-      s.updQ() = old.getQ();
-      s.updU() = old.getU();
-      SimTK::Vector& z = m.forces.updZ(s);  // the new controller entries start at zero
-      const SimTK::Vector& old_z = m.forces.getZ(old);
-      for (int i = 0; i < old_z.size(); ++i) z[i] = old_z[i];
-      m.make_consistent(s);
-      m.start_integrator(s);
-    }
+    if (feedback.state_dim != dim && dim != 0)
+      throw std::invalid_argument("controller state z has size " + std::to_string(dim) +
+                                  ", the law's state_dim is " +
+                                  std::to_string(feedback.state_dim));
     m.feedback = std::move(feedback);
     m.motors->set_feedback(&m.feedback);
-    m.motors->set_feedback_on(m.mutable_state(), true);
-    m.must_restart = true;
+    if (m.feedback.state_dim == dim) {
+      m.motors->set_feedback_on(m.mutable_state(), true);
+      m.must_restart = true;
+      return 0;
+    }
+    // z was empty: re-allocate it at Model stage (zeros), carrying the rest of the state over.
+    const State old = m.state();
+    State s = m.resized(old, m.feedback.state_dim);
+    s.updTime() = old.getTime();
+    s.updQ() = old.getQ();
+    s.updU() = old.getU();
+    SimTK::Vector& z = m.forces.updZ(s);
+    const SimTK::Vector& old_z = m.forces.getZ(old);
+    for (int i = 0; i < old_z.size(); ++i) z[i] = old_z[i];
+    m.motors->set_feedback_on(s, true);
+    m.system.realize(s, Stage::Acceleration);  // no projection: the state was consistent
+    m.start_integrator(s);
     return 0;
   });
 }

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <Eigen/Dense>
+
 namespace twip::ode {
 
 GeneralizedLoad generalized_load(const RobotParams& p, const State& y, const ExternalLoad& load) {
@@ -30,6 +32,30 @@ GeneralizedLoad generalized_load(const RobotParams& p, const State& y, const Ext
     q.heading_Nm += p.chassis_mass * p.com_height * std::sin(pitch) * along_a2;
   }
   return q;
+}
+
+LinearModel assemble_linearization(const PlanarJacobian& planar, double yaw_damping,
+                                   double yaw_gain) {
+  const Eigen::Matrix2d inverse = planar.mass.inverse();
+  const Eigen::Vector2d a_v = inverse * planar.dF_dv, a_pitch = inverse * planar.dF_dpitch,
+                        a_pitch_rate = inverse * planar.dF_dpitch_rate,
+                        b = inverse * planar.dF_dV;
+  LinearModel lin;
+  lin.A(kS, kV) = 1.0;
+  lin.A(kPitch, kPitchRate) = 1.0;
+  lin.A(kHeading, kHeadingRate) = 1.0;
+  lin.A(kV, kV) = a_v[0];
+  lin.A(kPitchRate, kV) = a_v[1];
+  lin.A(kV, kPitch) = a_pitch[0];
+  lin.A(kPitchRate, kPitch) = a_pitch[1];
+  lin.A(kV, kPitchRate) = a_pitch_rate[0];
+  lin.A(kPitchRate, kPitchRate) = a_pitch_rate[1];
+  lin.B(kV, kVR) = lin.B(kV, kVL) = b[0];
+  lin.B(kPitchRate, kVR) = lin.B(kPitchRate, kVL) = b[1];
+  lin.A(kHeadingRate, kHeadingRate) = yaw_damping;
+  lin.B(kHeadingRate, kVR) = yaw_gain;
+  lin.B(kHeadingRate, kVL) = -yaw_gain;
+  return lin;
 }
 
 }  // namespace twip::ode

@@ -1,6 +1,9 @@
 #pragma once
-// Generalized forces of an ExternalLoad on the reduced coordinates (s, pitch, heading),
-// shared by the ODE models so that a disturbance acts on each in the same physical way.
+// Pieces shared by the ODE models: generalized forces of an ExternalLoad on (s, pitch,
+// heading), so a disturbance acts on each in the same physical way, and the assembly of an
+// upright linearization from its planar Jacobian.
+#include <Eigen/Core>
+
 #include "twip/models/plant.hpp"
 
 namespace twip::ode {
@@ -14,5 +17,17 @@ struct GeneralizedLoad {
 };
 
 GeneralizedLoad generalized_load(const RobotParams& p, const State& y, const ExternalLoad& load);
+
+/// Jacobian columns of the planar right-hand sides F = (F_s, F_pitch) of
+/// mass * (s'', pitch'') = F, at upright rest.
+struct PlanarJacobian {
+  Eigen::Matrix2d mass;
+  Eigen::Vector2d dF_dv, dF_dpitch, dF_dpitch_rate, dF_dV;  ///< dF_dV: per motor volt
+};
+
+/// Linearization with the planar part from `planar` and the heading pair
+/// heading'' = yaw_damping heading' + yaw_gain (V_R - V_L).
+LinearModel assemble_linearization(const PlanarJacobian& planar, double yaw_damping,
+                                   double yaw_gain);
 
 }  // namespace twip::ode

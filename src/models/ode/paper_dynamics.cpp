@@ -80,27 +80,13 @@ LinearModel PaperDynamics::linearization() const {
   // In (s, pitch): [[B3, Mpl], [Mpl, A1]] [s'', pitch''] = [F_s, F_pitch] with
   //   F_s     = -damping_forward v + drive_forward (V_R + V_L)
   //   F_pitch =  Mp g l pitch - damping_pitch v + drive_pitch (V_R + V_L)
-  Eigen::Matrix2d mass;
-  mass << c.B3, c.Mpl, c.Mpl, c.A1;
-  const Eigen::Matrix2d inverse = mass.inverse();
-  // Columns: d(F_s, F_pitch)/d(v, pitch, V_each).
-  const Eigen::Vector2d dF_dv(-c.damping_forward, -c.damping_pitch);
-  const Eigen::Vector2d dF_dpitch(0.0, c.Mpl * params.gravity);
-  const Eigen::Vector2d dF_dV(c.drive_forward, c.drive_pitch);
-  LinearModel lin;
-  lin.A(kS, kV) = 1.0;
-  lin.A(kPitch, kPitchRate) = 1.0;
-  lin.A(kHeading, kHeadingRate) = 1.0;
-  const Eigen::Vector2d a_v = inverse * dF_dv, a_pitch = inverse * dF_dpitch, b = inverse * dF_dV;
-  lin.A(kV, kV) = a_v[0];
-  lin.A(kPitchRate, kV) = a_v[1];
-  lin.A(kV, kPitch) = a_pitch[0];
-  lin.A(kPitchRate, kPitch) = a_pitch[1];
-  lin.B(kV, kVR) = lin.B(kV, kVL) = b[0];
-  lin.B(kPitchRate, kVR) = lin.B(kPitchRate, kVL) = b[1];
-  lin.B(kHeadingRate, kVR) = c.heading_gain;
-  lin.B(kHeadingRate, kVL) = -c.heading_gain;
-  return lin;
+  ode::PlanarJacobian planar;
+  planar.mass << c.B3, c.Mpl, c.Mpl, c.A1;
+  planar.dF_dv = {-c.damping_forward, -c.damping_pitch};
+  planar.dF_dpitch = {0.0, c.Mpl * params.gravity};
+  planar.dF_dpitch_rate = {0.0, 0.0};  // the paper's back-EMF ignores the pitch rate
+  planar.dF_dV = {c.drive_forward, c.drive_pitch};
+  return ode::assemble_linearization(planar, 0.0, c.heading_gain);  // (2.5): no yaw damping
 }
 
 }  // namespace twip

@@ -71,35 +71,18 @@ State ReducedDynamics::derivative(const State& y, const Input& u, const External
 LinearModel ReducedDynamics::linearization() const {
   const ReducedCoefficients c(params);
   const double r = params.wheel_radius, D = params.wheel_track;
-  Eigen::Matrix2d mass;
-  mass << c.m, c.Mpl, c.Mpl, c.A1;
-  const Eigen::Matrix2d inverse = mass.inverse();
   // tau_R + tau_L = (k_m/R)(V_R + V_L) - 2 (k_m k_e/R)(v/r - pitch'); right-hand sides
   // F = ((tau_R + tau_L)/r, M_p g l pitch - (tau_R + tau_L)).
   const double k = c.emf_torque_per_rate;
-  const Eigen::Vector2d dF_dv(-2.0 * k / (r * r), 2.0 * k / r);
-  const Eigen::Vector2d dF_dpitch(0.0, c.Mpl * params.gravity);
-  const Eigen::Vector2d dF_dpitch_rate(2.0 * k / r, -2.0 * k);
-  const Eigen::Vector2d dF_dV(c.torque_per_volt / r, -c.torque_per_volt);
-  const Eigen::Vector2d a_v = inverse * dF_dv, a_pitch = inverse * dF_dpitch,
-                        a_pitch_rate = inverse * dF_dpitch_rate, b = inverse * dF_dV;
-  LinearModel lin;
-  lin.A(kS, kV) = 1.0;
-  lin.A(kPitch, kPitchRate) = 1.0;
-  lin.A(kHeading, kHeadingRate) = 1.0;
-  lin.A(kV, kV) = a_v[0];
-  lin.A(kPitchRate, kV) = a_v[1];
-  lin.A(kV, kPitch) = a_pitch[0];
-  lin.A(kPitchRate, kPitch) = a_pitch[1];
-  lin.A(kV, kPitchRate) = a_pitch_rate[0];
-  lin.A(kPitchRate, kPitchRate) = a_pitch_rate[1];
-  lin.B(kV, kVR) = lin.B(kV, kVL) = b[0];
-  lin.B(kPitchRate, kVR) = lin.B(kPitchRate, kVL) = b[1];
+  ode::PlanarJacobian planar;
+  planar.mass << c.m, c.Mpl, c.Mpl, c.A1;
+  planar.dF_dv = {-2.0 * k / (r * r), 2.0 * k / r};
+  planar.dF_dpitch = {0.0, c.Mpl * params.gravity};
+  planar.dF_dpitch_rate = {2.0 * k / r, -2.0 * k};
+  planar.dF_dV = {c.torque_per_volt / r, -c.torque_per_volt};
   // J heading'' = D/(2r) [(k_m/R)(V_R - V_L) - (k_m k_e/R) D heading'/r].
-  lin.A(kHeadingRate, kHeadingRate) = -0.5 * D / r * k * D / r / c.yaw_inertia;
-  lin.B(kHeadingRate, kVR) = 0.5 * D / r * c.torque_per_volt / c.yaw_inertia;
-  lin.B(kHeadingRate, kVL) = -lin.B(kHeadingRate, kVR);
-  return lin;
+  return ode::assemble_linearization(planar, -0.5 * D / r * k * D / r / c.yaw_inertia,
+                                     0.5 * D / r * c.torque_per_volt / c.yaw_inertia);
 }
 
 }  // namespace twip
