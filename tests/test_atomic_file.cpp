@@ -1,5 +1,7 @@
 // Atomic output: whole files or nothing, no temp files left behind.
 #include <gtest/gtest.h>
+
+#include "test_support.hpp"
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -24,6 +26,9 @@ using twip::AtomicFile;
 using twip::InputError;
 
 namespace {
+
+using twip::testing::expect_input_error;
+using twip::testing::source_file;
 
 std::string read_all(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -59,20 +64,6 @@ class AtomicFileTest : public ::testing::Test {
   fs::path dir_;
 };
 
-/// Expects InputError with every fragment in the message; prints the message.
-template <typename Action>
-void expect_input_error(Action action, std::initializer_list<std::string> fragments) {
-  try {
-    action();
-    ADD_FAILURE() << "no InputError thrown";
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    std::cout << "[  message ] " << message << "\n";
-    for (const std::string& fragment : fragments)
-      EXPECT_NE(message.find(fragment), std::string::npos)
-          << "lacks \"" << fragment << "\": " << message;
-  }
-}
 
 std::string big_content() {
   std::ostringstream out;

@@ -1,6 +1,8 @@
 // Experiment files (twip::load_experiment) and gain files (twip::read_gain_file): the shipped
 // paper experiment, and every rejection naming the file, the key path and the value.
 #include <gtest/gtest.h>
+
+#include "test_support.hpp"
 #include <stdlib.h>
 
 #include <cerrno>
@@ -23,27 +25,10 @@ using twip::InputError;
 
 namespace {
 
-std::string source_file(const std::string& relative) {
-  return std::string(TWIP_SOURCE_DIR) + "/" + relative;
-}
+using twip::testing::expect_input_error;
+using twip::testing::source_file;
 
-/// Expects InputError whose message holds every fragment; prints the message so the log
-/// doubles as a catalogue of what users see.
-void expect_input_error(const std::function<void()>& action,
-                        const std::vector<std::string>& fragments) {
-  try {
-    action();
-    ADD_FAILURE() << "no InputError thrown";
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    std::cout << "[  message ] " << message << "\n";
-    for (const std::string& fragment : fragments)
-      EXPECT_NE(message.find(fragment), std::string::npos)
-          << "message lacks \"" << fragment << "\": " << message;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected InputError, got another exception: " << e.what();
-  }
-}
+
 
 class ScratchDir : public ::testing::Test {
  protected:

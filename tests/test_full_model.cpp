@@ -653,6 +653,8 @@ TEST(FullModelInputs, BadOptionsThrowInputError) {
   options = ModelOptions{};
   options.constraint_tolerance = -1.0;
   EXPECT_THROW(FullModel(RobotParams{}, options), InputError);
+  options.constraint_tolerance = 1e-16;  // below rounding: Simbody would never finish a step
+  EXPECT_THROW(FullModel(RobotParams{}, options), InputError);
   options = ModelOptions{};
   options.max_step_s = std::nan("");
   EXPECT_THROW(FullModel(RobotParams{}, options), InputError);

@@ -1,5 +1,7 @@
 // Robot parameter files: the paper file, every rejection rule, and --set overrides.
 #include <gtest/gtest.h>
+
+#include "test_support.hpp"
 #include <unistd.h>
 
 #include <cmath>
@@ -21,6 +23,9 @@ using twip::InputError;
 using twip::RobotParams;
 
 namespace {
+
+using twip::testing::expect_input_error;
+using twip::testing::source_file;
 
 // The CONVENTIONS.md "Parameter names" table, typed in independently of the library.
 const std::vector<std::pair<std::string, std::string>>& table() {
@@ -44,21 +49,6 @@ const std::vector<std::pair<std::string, std::string>>& table() {
 
 std::string paper_file() { return std::string(TWIP_SOURCE_DIR) + "/models/paper.yaml"; }
 
-/// Runs `action`, expects InputError, checks every fragment is in the message, and prints the
-/// message so a test log doubles as a catalogue of what users see.
-void expect_input_error(const std::function<void()>& action,
-                        std::initializer_list<std::string> fragments) {
-  try {
-    action();
-    ADD_FAILURE() << "no InputError thrown";
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    std::cout << "[  message ] " << message << "\n";
-    for (const std::string& fragment : fragments)
-      EXPECT_NE(message.find(fragment), std::string::npos)
-          << "message lacks \"" << fragment << "\": " << message;
-  }
-}
 
 void expect_same_params(const RobotParams& a, const RobotParams& b) {
   for (const twip::ParamField& f : twip::robot_param_fields())

@@ -51,6 +51,9 @@ int observability_rank(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C, doubl
 /// @throws std::invalid_argument on wrong sizes, a non-real pole without its conjugate, or an
 ///         (A, B) pair that SB01BD finds uncontrollable (some eigenvalue cannot be moved).
 /// @throws std::runtime_error if SB01BD fails numerically (Schur form / reordering).
+/// SB01BD's IWARN (steps with ||F_i|| > 100 ||A|| / ||B||, a large-gain warning) is not
+/// reported: fast poles legitimately need large gains. For m > 1 the closed loop can be very
+/// non-normal (eigenvalue condition numbers ~4e6 on the robot), so check ||K|| before use.
 Eigen::MatrixXd place(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                       const Eigen::VectorXcd& poles);
 
@@ -115,7 +118,11 @@ LqrResult lqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::M
 /// B_head(:,V_L))/2. The voltage gain is K = T [K_bal 0; 0 K_head] with
 /// T = [1/2 1/2; 1/2 -1/2] (u = T w), i.e.
 ///   row V_R = [ K_bal/2,  K_head/2 ],   row V_L = [ K_bal/2, -K_head/2 ].
-/// Unlike a MIMO place() on the full model, the gain never couples balance and heading.
+/// Why not place() on the full model: SB01BD assigns each pole to the nearest open-loop mode,
+/// so the split is not the user's choice. On the robot model with the paper's poles
+/// [-1 -9 -50 -80 -100 -150] it puts -1, -9 on the heading pair and the fast four on balance,
+/// ||K|| ~ 1.7e7 V per unit state; the split heading = {-100, -150} gives ||K|| ~ 1.7e4.
+/// pole_splits() lists every choice.
 ///
 /// @param[in] A             State matrix (dim 6 x 6), block diagonal (0-3 | 4-5).
 /// @param[in] B             Input matrix (dim 6 x 2) with the sum/difference structure.

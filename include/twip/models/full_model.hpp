@@ -55,7 +55,8 @@ const std::vector<std::string>& full_model_integrators();
 /// linearization about any equilibrium.
 class FullModel final : public Plant {
  public:
-  /// Throws InputError (source "--integrator", "--accuracy", ...) for bad options.
+  /// Throws InputError (source "--integrator", "--accuracy", ...) for bad options: unknown
+  /// integrator, accuracy or constraint_tolerance outside [1e-14, 1), max_step_s < 0.
   /// `params` must already have passed validate_robot_params.
   FullModel(const RobotParams& params, const ModelOptions& options);
   ~FullModel() override;

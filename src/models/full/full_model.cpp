@@ -26,6 +26,8 @@ std::string joined(const std::vector<std::string>& names) {
   return text;
 }
 
+constexpr double kFinestTolerance = 1e-14;
+
 full::SystemOptions checked_options(const ModelOptions& options) {
   full::SystemOptions checked;
   const std::vector<std::string>& names = full::integrator_names();
@@ -33,13 +35,15 @@ full::SystemOptions checked_options(const ModelOptions& options) {
   if (std::find(names.begin(), names.end(), checked.integrator) == names.end())
     throw input_error("--integrator", "integrator", options.integrator,
                       "unknown, expected one of " + joined(names));
-  // Simbody asserts (aborts) on some out-of-range values, so they are refused here.
-  if (!(options.accuracy > 0.0 && options.accuracy < 1.0))
+  // Simbody asserts (aborts) on some out-of-range values, so they are refused here. Below
+  // ~1e-14 the tolerances ask for less than the rounding of the state itself, and Simbody
+  // then shrinks steps or re-projects without end (1e-16 hangs).
+  if (!(options.accuracy >= kFinestTolerance && options.accuracy < 1.0))
     throw input_error("--accuracy", "accuracy", number_text(options.accuracy),
-                      "must be in (0, 1)");
-  if (!(options.constraint_tolerance > 0.0 && options.constraint_tolerance < 1.0))
+                      "must be in [1e-14, 1)");
+  if (!(options.constraint_tolerance >= kFinestTolerance && options.constraint_tolerance < 1.0))
     throw input_error("--constraint-tolerance", "constraint_tolerance",
-                      number_text(options.constraint_tolerance), "must be in (0, 1)");
+                      number_text(options.constraint_tolerance), "must be in [1e-14, 1)");
   if (!(options.max_step_s >= 0.0 && std::isfinite(options.max_step_s)))
     throw input_error("--max-step", "max_step_s", number_text(options.max_step_s),
                       "must be finite and >= 0 (0 = no bound)");

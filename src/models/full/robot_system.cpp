@@ -118,10 +118,10 @@ struct RobotSystem::Impl {
   }
 
   /// Projects u onto the rolling constraints (the rolling formulas already satisfy them up to
-  /// rounding) and realizes through Acceleration.
+  /// rounding, so this only cleans rounding) and realizes through Acceleration.
   void make_consistent(State& s) const {
     system.realize(s, Stage::Velocity);
-    system.projectU(s, 1e-3 * options.constraint_tolerance);
+    system.projectU(s, options.constraint_tolerance);
     system.realize(s, Stage::Acceleration);
   }
 
