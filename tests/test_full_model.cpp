@@ -434,7 +434,10 @@ TEST(FullModelLinearization, AboutSteadyRollingMatchesKaneJacobian) {
     kane.B.col(j) = (kane_derivative(p, y_eq, plus) - kane_derivative(p, y_eq, minus)) /
                     (2e-5 * volts);
   }
-  EXPECT_LT(linearization_difference(full, kane), 1e-6);
+  const double difference = linearization_difference(full, kane);
+  EXPECT_LT(difference, 1e-6);
+  std::printf("[ figures  ] linearization about rolling at %.3g m/s vs Kane Jacobian: %.3g\n", v,
+              difference);
   // Rolling couples pitch and yaw only through tilt: upright, rolling straight has the
   // upright-rest structure plus the (v, pitch) dependence of the pitch-rate terms.
   EXPECT_NEAR(full.A(kS, kV), 1.0, 1e-9);
@@ -655,6 +658,9 @@ TEST(FullModelInputs, BadOptionsThrowInputError) {
   EXPECT_THROW(FullModel(RobotParams{}, options), InputError);
   options.constraint_tolerance = 1e-16;  // below rounding: Simbody would never finish a step
   EXPECT_THROW(FullModel(RobotParams{}, options), InputError);
+  RobotParams no_spin_inertia;
+  no_spin_inertia.wheel_inertia = 0.0;  // singular tree mass matrix for Simbody
+  EXPECT_THROW(FullModel(no_spin_inertia, ModelOptions{}), InputError);
   options = ModelOptions{};
   options.max_step_s = std::nan("");
   EXPECT_THROW(FullModel(RobotParams{}, options), InputError);

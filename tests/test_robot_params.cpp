@@ -285,7 +285,8 @@ INSTANTIATE_TEST_SUITE_P(
                       OutOfRange{"chassis_pitch_inertia", "-0.0041", "must be >= 0 (kg m^2)"},
                       OutOfRange{"chassis_yaw_inertia", "-1e-5", "must be >= 0 (kg m^2)"},
                       OutOfRange{"chassis_roll_inertia", "-0.004", "must be >= 0 (kg m^2)"},
-                      OutOfRange{"wheel_inertia", "-0.000039", "must be >= 0 (kg m^2)"},
+                      OutOfRange{"wheel_inertia", "-0.000039", "must be > 0 (kg m^2)"},
+                      OutOfRange{"wheel_inertia", "0", "must be > 0 (kg m^2)"},
                       OutOfRange{"motor_torque_constant", "-0.006", "must be >= 0 (N m/A)"},
                       OutOfRange{"motor_back_emf_constant", "-0.006", "must be >= 0 (V s/rad)"},
                       OutOfRange{"gravity", "-9.81", "must be >= 0 (m/s^2)"}));
@@ -298,7 +299,7 @@ TEST_F(RobotParamsFiles, NegativeInductanceRejected) {
 
 TEST_F(RobotParamsFiles, ZeroAllowedWhereOnlyNegativeIsWrong) {
   for (const char* key :
-       {"wheel_inertia", "motor_torque_constant", "motor_back_emf_constant", "gravity"}) {
+       {"motor_torque_constant", "motor_back_emf_constant", "gravity"}) {
     EXPECT_NO_THROW(twip::load_robot_params(write("zero.yaml", paper_text(key, "0")))) << key;
   }
   // A point-mass chassis: all three principal inertias zero satisfy the triangle inequality.

@@ -30,7 +30,8 @@ constexpr const char* kUsage = R"(usage:
                 (pismc without --boundary-layer defaults to --control-dt 0.001)
   twip run EXPERIMENT.yaml [-o DIR]
 models: paper, reduced, full. Units: SI, radians. Exit: 0 ok, 2 bad input,
-3 the run did not finish ok (fell or diverged; its data is still written), 1 internal error.
+3 (simulate) the run did not finish ok: fell or diverged, its data is still written;
+run records such runs in its report and exits 0. 1 internal error.
 )";
 
 /// Flags as (name, values); a flag may repeat (--set).
@@ -202,7 +203,10 @@ int run_command(int argc, char** argv) {
                       "expected exactly one experiment file");
   const Experiment e = load_experiment(a.positional[0], a.all("--set"));
   const std::string out = a.get("-o", "results/" + e.name);
-  return run_experiment(e, out, std::cerr) == 0 ? 0 : 3;
+  // Runs that fell or diverged are results of the study (recorded in the report), not a
+  // failure of the command.
+  run_experiment(e, out, std::cerr);
+  return 0;
 }
 
 }  // namespace

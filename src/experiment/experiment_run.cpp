@@ -108,6 +108,10 @@ int run_experiment(const Experiment& e, const std::string& out_dir, std::ostream
     report::RunRecord r{job.model, job.spec->label, to_string(traj.status), traj.reason,
                         compute_metrics(traj),
                         "trajectories/" + job.model + "_" + job.spec->label + ".csv", traj.stats};
+    for (const Observation& o : traj.samples) {
+      r.pitch_rad.push_back(o.y[kPitch]);
+      r.s_m.push_back(o.y[kS]);
+    }
     write_trajectory_csv(traj, out_dir + "/" + r.trajectory_csv);
     log << r.status << (r.reason.empty() ? "" : " (" + r.reason + ")") << "\n";
     if (traj.status != RunStatus::ok) ++failures;

@@ -177,6 +177,37 @@ std::string generic_report_markdown(const Results& r) {
   return o.str();
 }
 
+std::string model_agreement_section(const Results& r) {
+  std::ostringstream o;
+  o << "## Model agreement\n\nMax |difference| of each model's trajectory against `full`, "
+       "same controller, over the samples both have (runs that stopped early compare up to "
+       "their stop).\n\n| controller | model | max abs pitch diff (rad) | max abs s diff (m) |\n"
+       "|---|---|---|---|\n";
+  bool any = false;
+  for (const auto& run : r.runs) {
+    if (run.model == "full") continue;
+    const RunRecord* full = find_run(r, "full", run.controller);
+    if (!full) continue;
+    double dp = 0.0, ds = 0.0;
+    const size_t n = std::min(run.pitch_rad.size(), full->pitch_rad.size());
+    for (size_t i = 0; i < n; ++i) {
+      dp = std::max(dp, std::abs(run.pitch_rad[i] - full->pitch_rad[i]));
+      ds = std::max(ds, std::abs(run.s_m[i] - full->s_m[i]));
+    }
+    o << "| " << run.controller << " | " << run.model << " (" << run.status << ") | " << num(dp)
+      << " | " << num(ds) << " |\n";
+    any = true;
+  }
+  if (!any) return "";
+  o << "\nWithout turning, `reduced` and `full` are the same physics (the pitch-yaw coupling "
+       "that `full` adds needs a heading rate), so under smooth feedback they agree to "
+       "integrator accuracy, an end-to-end check of two independent formulations. Under sgn "
+       "switching (PISMC) integrator-level differences change which sample the switch happens "
+       "at, so the agreement is only as good as the chattering amplitude. `paper` differs by "
+       "its motor reaction sign (docs/models.md).\n\n";
+  return o.str();
+}
+
 std::string paper_report_markdown(const Results& r) {
   const Experiment& e = *r.experiment;
   std::ostringstream o;
@@ -204,10 +235,11 @@ std::string paper_report_markdown(const Results& r) {
   for (const auto& run : r.runs)
     o << "- " << run.model << " / " << run.controller << ": peak |V| = "
       << num(run.metrics.peak_abs_voltage_V, 4) << " V"
-      << (run.metrics.peak_abs_voltage_V > 12.0
-              ? " — " + num(run.metrics.peak_abs_voltage_V / 12.0, 3) +
-                    "x a 12 V supply: not realizable; the recovery relies on unbounded voltage"
-              : " — within a 12 V supply")
+      << (run.metrics.peak_abs_voltage_V <= 12.0
+              ? " — within a 12 V supply"
+              : " — " + num(run.metrics.peak_abs_voltage_V / 12.0, 3) + "x a 12 V supply: " +
+                    (run.status == "ok" ? "not realizable; the recovery relies on unbounded voltage"
+                                        : "and even so the run " + run.status))
       << "\n";
   o << "\n";
   if (!r.splits.empty()) {
@@ -226,7 +258,8 @@ std::string paper_report_markdown(const Results& r) {
     }
     o << "\n";
   }
-  o << metrics_table(r) << gains_section(r) << linearizations_section(r) << figures_section(r);
+  o << model_agreement_section(r) << metrics_table(r) << gains_section(r)
+    << linearizations_section(r) << figures_section(r);
   return o.str();
 }
 

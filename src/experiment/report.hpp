@@ -16,6 +16,7 @@ struct RunRecord {
   RunMetrics metrics;
   std::string trajectory_csv;  ///< relative to the output folder; empty if none
   IntegratorStats stats;
+  std::vector<double> pitch_rad, s_m;  ///< at the output samples, for model comparisons
 };
 
 struct SplitRecord {

@@ -41,7 +41,9 @@ const std::vector<FieldSpec>& field_specs() {
       {{"chassis_roll_inertia", "kg m^2", &P::chassis_roll_inertia, true}, Bound::non_negative},
       {{"com_height", "m", &P::com_height, true}, Bound::positive},
       {{"wheel_mass", "kg", &P::wheel_mass, true}, Bound::positive},
-      {{"wheel_inertia", "kg m^2", &P::wheel_inertia, true}, Bound::non_negative},
+      // A wheel is a disc: its spin inertia is positive (0 makes the wheel pin massless and
+      // the full model's mass matrix singular).
+      {{"wheel_inertia", "kg m^2", &P::wheel_inertia, true}, Bound::positive},
       {{"wheel_radius", "m", &P::wheel_radius, true}, Bound::positive},
       {{"wheel_track", "m", &P::wheel_track, true}, Bound::positive},
       {{"motor_torque_constant", "N m/A", &P::motor_torque_constant, true}, Bound::non_negative},

@@ -57,7 +57,8 @@ class FullModel final : public Plant {
  public:
   /// Throws InputError (source "--integrator", "--accuracy", ...) for bad options: unknown
   /// integrator, accuracy or constraint_tolerance outside [1e-14, 1), max_step_s < 0.
-  /// `params` must already have passed validate_robot_params.
+  /// `params` must already have passed validate_robot_params; the full model also needs
+  /// wheel_inertia > 0 (InputError otherwise).
   FullModel(const RobotParams& params, const ModelOptions& options);
   ~FullModel() override;
   FullModel(const FullModel&) = delete;

@@ -16,7 +16,8 @@ struct ModelOptions {
   double constraint_tolerance = 1e-10;
   /// Upper bound on the step size, s; 0 = none.
   double max_step_s = 0.0;
-  /// Full model only: "rk-merson" (default), "rk3", "rk4"... see full_model.hpp.
+  /// Full model only: "rk-merson" (default; "" means it), "rk3", "rk-feldberg", "rk2",
+  /// "verlet" (full_model_integrators()).
   std::string integrator = "";
 };
 

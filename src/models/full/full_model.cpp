@@ -133,6 +133,11 @@ const std::vector<std::string>& full_model_integrators() { return full::integrat
 FullModel::FullModel(const RobotParams& params, const ModelOptions& options)
     : params_(params) {
   const full::SystemOptions checked = checked_options(options);
+  // Simbody's O(n) solver needs a nonsingular mass matrix in the tree coordinates: a wheel
+  // pin without spin inertia has none (the reduced models accept it).
+  if (!(params.wheel_inertia > 0.0))
+    throw input_error("full model", "wheel_inertia", number_text(params.wheel_inertia),
+                      "must be > 0 for the full model (a wheel needs spin inertia)");
   system_ = translating_errors("full model", [&] {
     return std::make_unique<full::RobotSystem>(params_, checked);
   });

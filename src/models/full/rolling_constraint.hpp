@@ -20,9 +20,10 @@ namespace twip::full {
 /// These are the equations three Constraint::NoSlip1D give when their contact points and
 /// directions are fixed in the axle frame (as case body; a Ground-fixed point would not follow
 /// the robot, and a lateral NoSlip1D on a wheel doubles the centripetal term, Simbody issue
-/// #135). Both were validated (Kane's equations to 2e-14, energy); this one is used because it
-/// needs no body kinematics and reads its speeds through indices cached once (set_layout),
-/// which makes a realization markedly cheaper (see bench/bench_full_model.cpp).
+/// #135). Both were validated against Kane's equations (NoSlip1D 2e-14, this 2e-13 relative)
+/// and energy conservation (5e-13 over 5 s); this one is used because it needs no body
+/// kinematics and reads its speeds through indices cached once (set_layout): a 1 kHz
+/// closed-loop run takes 1.5x fewer instructions (callgrind).
 class RollingConstraint : public SimTK::Constraint::Custom::Implementation {
  public:
   RollingConstraint(SimTK::SimbodyMatterSubsystem& matter, const SimTK::MobilizedBody& axle,
