@@ -183,6 +183,22 @@ Eigen::MatrixXd matrix_from_json(const json& j) {
 /// A scratch directory per test (the CLI's working directory), removed afterwards.
 class CliTest : public ::testing::Test {
  protected:
+  /// An experiment of one reduced-model run with `controllers` (YAML list items) must be refused
+  /// with exit 2, a message holding every fragment, and nothing written under out/.
+  void expect_refused_experiment(const std::string& controllers,
+                                 const std::vector<std::string>& fragments) {
+    write("refused.yaml", "name: refused\n"
+                          "robot: " + source_file("models/paper.yaml") + "\n"
+                          "models: [reduced]\n"
+                          "scenario: {x0: {pitch: 0.1}, duration: 0.2}\n"
+                          "controllers:\n" + controllers);
+    const RunResult r = run({"run", "refused.yaml", "-o", "out"});
+    EXPECT_EQ(r.exit_code, 2) << describe(r);
+    for (const std::string& fragment : fragments)
+      EXPECT_NE(r.err.find(fragment), std::string::npos) << "lacks " << fragment << ": " << r.err;
+    EXPECT_FALSE(fs::exists(path("out"))) << "partial output left behind";
+  }
+
   void SetUp() override {
     std::string pattern = (fs::temp_directory_path() / "twip_cli_XXXXXX").string();
     ASSERT_NE(::mkdtemp(pattern.data()), nullptr) << std::strerror(errno);
@@ -711,51 +727,21 @@ TEST_F(CliRun, SmallExperimentWritesEveryOutput) {
 }
 
 TEST_F(CliRun, BadExperimentExitsTwoBeforeCreatingOutput) {
-  write("bad.yaml", "name: bad\n"
-                    "robot: " + source_file("models/paper.yaml") + "\n"
-                    "models: [reduced]\n"
-                    "scenario: {duration: 1}\n"
-                    "controllers:\n"
-                    "  - {name: pp, type: pp}\n"
-                    "  - {name: sm, type: pismc, eta: -5}\n");
-  const RunResult r = run({"run", "bad.yaml", "-o", "out"});
-  EXPECT_EQ(r.exit_code, 2) << describe(r);
-  EXPECT_NE(r.err.find("bad.yaml"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("controllers[1].eta"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("-5"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(path("out")));
+  expect_refused_experiment("  - {name: pp, type: pp}\n  - {name: sm, type: pismc, eta: -5}\n",
+                            {"refused.yaml", "controllers[1].eta", "-5"});
 }
 
 /// A controller whose spec is only impossible at design time (3 balance poles) or whose gain
 /// file is missing is bad input too: exit 2, and nothing of the run may be left behind.
 TEST_F(CliRun, DesignTimeSpecErrorExitsTwoWithoutPartialOutput) {
-  write("late.yaml", "name: late\n"
-                     "robot: " + source_file("models/paper.yaml") + "\n"
-                     "models: [reduced]\n"
-                     "scenario: {x0: {pitch: 0.1}, duration: 0.2}\n"
-                     "controllers:\n"
-                     "  - {name: pp, type: pp}\n"
-                     "  - {name: few, type: pp, balance_poles: [-1, -2, -3]}\n");
-  const RunResult r = run({"run", "late.yaml", "-o", "out"});
-  EXPECT_EQ(r.exit_code, 2) << describe(r);
-  EXPECT_NE(r.err.find("late.yaml"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("balance_poles"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("controllers[1].balance_poles: [-1, -2, -3]"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(path("out"))) << "partial output left behind";
-  EXPECT_FALSE(fs::exists(path("out/trajectories/reduced_pp.csv")));
+  expect_refused_experiment(
+      "  - {name: pp, type: pp}\n  - {name: few, type: pp, balance_poles: [-1, -2, -3]}\n",
+      {"refused.yaml", "controllers[1].balance_poles: [-1, -2, -3]"});
 }
 
 TEST_F(CliRun, MissingGainFileExitsTwoWithoutPartialOutput) {
-  write("gains.yaml", "name: gains\n"
-                      "robot: " + source_file("models/paper.yaml") + "\n"
-                      "models: [reduced]\n"
-                      "scenario: {x0: {pitch: 0.1}, duration: 0.2}\n"
-                      "controllers:\n"
-                      "  - {name: g, type: gains, gains: absent_gains.json}\n");
-  const RunResult r = run({"run", "gains.yaml", "-o", "out"});
-  EXPECT_EQ(r.exit_code, 2) << describe(r);
-  EXPECT_NE(r.err.find("absent_gains.json"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(path("out"))) << "partial output left behind";
+  expect_refused_experiment("  - {name: g, type: gains, gains: absent_gains.json}\n",
+                            {"refused.yaml", "controllers[0].gains", "absent_gains.json"});
 }
 
 TEST_F(CliUsage, NoArgumentsPrintsUsageAndExitsTwo) {

@@ -48,6 +48,17 @@ void require_square(const std::string& function, const std::string& name,
   require(matrix.allFinite(), function, name + " has non-finite entries");
 }
 
+std::pair<int, int> require_state_input_pair(const std::string& function, const Eigen::MatrixXd& A,
+                                             const Eigen::MatrixXd& B) {
+  require_square(function, "A", A);
+  const int n = static_cast<int>(A.rows());
+  const int m = static_cast<int>(B.cols());
+  require(B.rows() == n, function, "B must have " + std::to_string(n) + " rows, got " + shape(B));
+  require(m >= 1, function, "B must have at least one column");
+  require(B.allFinite(), function, "B has non-finite entries");
+  return {n, m};
+}
+
 void require_symmetric(const std::string& function, const std::string& name,
                        const Eigen::MatrixXd& matrix) {
   const double scale = matrix.cwiseAbs().maxCoeff();

@@ -4,6 +4,7 @@
 #include <complex>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -33,6 +34,10 @@ std::string shape(const Eigen::MatrixXd& matrix);
 /// Throws unless `matrix` is square with `rows` rows (rows < 0: any size).
 void require_square(const std::string& function, const std::string& name,
                     const Eigen::MatrixXd& matrix, Eigen::Index rows = -1);
+
+/// Throws unless A is a finite n x n and B a finite n x m matrix with m >= 1; returns (n, m).
+std::pair<int, int> require_state_input_pair(const std::string& function, const Eigen::MatrixXd& A,
+                                             const Eigen::MatrixXd& B);
 
 /// Throws unless `matrix` is symmetric to kSymmetryTolerance.
 void require_symmetric(const std::string& function, const std::string& name,

@@ -50,12 +50,7 @@ Eigen::MatrixXd place(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                       const Eigen::VectorXcd& poles) {
   using namespace design_detail;
   const std::string function = "place";
-  require_square(function, "A", A);
-  const int n = static_cast<int>(A.rows());
-  const int m = static_cast<int>(B.cols());
-  require(B.rows() == n, function, "B must have " + std::to_string(n) + " rows, got " + shape(B));
-  require(m >= 1, function, "B must have at least one column");
-  require(B.allFinite(), function, "B has non-finite entries");
+  const auto [n, m] = require_state_input_pair(function, A, B);
   require(poles.size() == n, function,
           "need " + std::to_string(n) + " poles (one per state), got " +
               std::to_string(poles.size()));

@@ -59,12 +59,7 @@ LqrResult lqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::M
               const Eigen::MatrixXd& R) {
   using namespace design_detail;
   const std::string function = "lqr";
-  require_square(function, "A", A);
-  const int n = static_cast<int>(A.rows());
-  const int m = static_cast<int>(B.cols());
-  require(B.rows() == n, function, "B must have " + std::to_string(n) + " rows, got " + shape(B));
-  require(m >= 1, function, "B must have at least one column");
-  require(B.allFinite(), function, "B has non-finite entries");
+  const auto [n, m] = require_state_input_pair(function, A, B);
   require_square(function, "Q", Q, n);
   require_square(function, "R", R, m);
   require_symmetric(function, "Q", Q);
