@@ -48,6 +48,7 @@ endif()
 file(GLOB TWIP_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(twip ${TWIP_CLI_SOURCES})
 target_link_libraries(twip PRIVATE twip_lib nlohmann_json::nlohmann_json)
+target_compile_definitions(twip PRIVATE TWIP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_options(twip PRIVATE -Wall -Wextra)
 
 # ---------------------------------------------------------------- tests
