@@ -28,92 +28,19 @@
 #include "twip/models/reduced_models.hpp"
 #include "twip/models/robot_params.hpp"
 #include "twip/types.hpp"
+#include "test_support.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
 
+using twip::testing::describe;
+using twip::testing::run_cli;
+using twip::testing::RunResult;
+using twip::testing::source_file;
+
 const std::string kCanonicalHeader = "t,s,v,pitch,pitch_rate,heading,heading_rate,x,y,V_R,V_L";
-
-std::string source_file(const std::string& relative) {
-  return std::string(TWIP_SOURCE_DIR) + "/" + relative;
-}
-
-struct RunResult {
-  int exit_code = -1;  ///< -1 when killed by a signal
-  int signal = 0;
-  std::string out;
-  std::string err;
-};
-
-/// fork + exec of the CLI in `cwd`, capturing stdout and stderr through pipes (poll, so a
-/// chatty child cannot deadlock on a full pipe). A 120 s alarm kills a hung child.
-RunResult run_cli(const std::vector<std::string>& args, const fs::path& cwd) {
-  int out_pipe[2], err_pipe[2];
-  if (::pipe(out_pipe) != 0 || ::pipe(err_pipe) != 0) {
-    ADD_FAILURE() << "pipe: " << std::strerror(errno);
-    return {};
-  }
-  std::vector<std::string> argv_text{TWIP_CLI};
-  argv_text.insert(argv_text.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : argv_text) argv.push_back(a.data());
-  argv.push_back(nullptr);
-
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::dup2(out_pipe[1], STDOUT_FILENO);
-    ::dup2(err_pipe[1], STDERR_FILENO);
-    ::close(out_pipe[0]);
-    ::close(out_pipe[1]);
-    ::close(err_pipe[0]);
-    ::close(err_pipe[1]);
-    if (::chdir(cwd.c_str()) != 0) ::_exit(126);
-    ::alarm(120);  // survives exec: a hung CLI dies of SIGALRM instead of hanging the suite
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  ::close(out_pipe[1]);
-  ::close(err_pipe[1]);
-  RunResult r;
-  pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
-  std::string* sinks[2] = {&r.out, &r.err};
-  int open_count = 2;
-  char buf[65536];
-  while (open_count > 0) {
-    if (::poll(fds, 2, -1) < 0) {
-      if (errno == EINTR) continue;
-      break;
-    }
-    for (int i = 0; i < 2; ++i) {
-      if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
-      const ssize_t n = ::read(fds[i].fd, buf, sizeof buf);
-      if (n > 0) {
-        sinks[i]->append(buf, static_cast<size_t>(n));
-      } else if (n == 0 || errno != EINTR) {
-        ::close(fds[i].fd);
-        fds[i].fd = -1;
-        --open_count;
-      }
-    }
-  }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
-  EXPECT_NE(r.exit_code, 127) << "could not exec " << TWIP_CLI;
-  return r;
-}
-
-std::string describe(const RunResult& r) {
-  std::ostringstream o;
-  o << "exit " << r.exit_code << " signal " << r.signal << "\n--- stderr:\n"
-    << r.err << "\n--- stdout (first 500 chars):\n"
-    << r.out.substr(0, 500);
-  return o.str();
-}
 
 /// A CSV as written by the CLI: header names and numeric rows.
 struct Csv {
@@ -181,7 +108,7 @@ Eigen::MatrixXd matrix_from_json(const json& j) {
 }
 
 /// A scratch directory per test (the CLI's working directory), removed afterwards.
-class CliTest : public ::testing::Test {
+class CliTest : public twip::testing::ScratchDirTest {
  protected:
   /// An experiment of one reduced-model run with `controllers` (YAML list items) must be refused
   /// with exit 2, a message holding every fragment, and nothing written under out/.
@@ -199,31 +126,8 @@ class CliTest : public ::testing::Test {
     EXPECT_FALSE(fs::exists(path("out"))) << "partial output left behind";
   }
 
-  void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "twip_cli_XXXXXX").string();
-    ASSERT_NE(::mkdtemp(pattern.data()), nullptr) << std::strerror(errno);
-    dir_ = pattern;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-
   RunResult run(const std::vector<std::string>& args) { return run_cli(args, dir_); }
 
-  fs::path path(const std::string& name) const { return dir_ / name; }
-
-  void write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
-  }
-
-  /// Every entry under the scratch directory, relative, recursively.
-  std::set<std::string> listing() const {
-    std::set<std::string> names;
-    for (const auto& e : fs::recursive_directory_iterator(dir_))
-      names.insert(fs::relative(e.path(), dir_).string());
-    return names;
-  }
 
   json linearize(const std::vector<std::string>& extra) {
     std::vector<std::string> args{"linearize"};
@@ -239,7 +143,6 @@ class CliTest : public ::testing::Test {
     }
   }
 
-  fs::path dir_;
 };
 
 twip::LinearModel reduced_linearization(const twip::RobotParams& p = twip::paper_robot_params()) {

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "commands.hpp"
 #include "twip/errors.hpp"
 #include "twip/experiment/controller_spec.hpp"
 #include "twip/experiment/experiment.hpp"
@@ -29,6 +30,8 @@ constexpr const char* kUsage = R"(usage:
                 [--accuracy TOL] [--integrator NAME] -o OUT.csv
                 (pismc without --boundary-layer defaults to --control-dt 0.001)
   twip run EXPERIMENT.yaml [-o DIR]
+  twip animate TRAJ.csv [TRAJ2.csv --labels A,B] [--params FILE] [--fps N] [--speed X]
+               [--max-frames N] -o OUT.gif
 models: paper, reduced, full. Units: SI, radians. Exit: 0 ok, 2 bad input,
 3 (simulate) the run did not finish ok: fell or diverged, its data is still written;
 run records such runs in its report and exits 0. 1 internal error.
@@ -223,6 +226,7 @@ int main(int argc, char** argv) {
     if (command == "linearize") return linearize_command(argc, argv);
     if (command == "simulate") return simulate_command(argc, argv);
     if (command == "run") return run_command(argc, argv);
+    if (command == "animate") return animate_command(argc, argv);
     throw input_error("command line", "command", command, "unknown command (twip --help)");
   } catch (const InputError& e) {
     std::cerr << "twip: error: " << e.what() << "\n";

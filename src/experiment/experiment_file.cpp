@@ -1,6 +1,7 @@
 // Parsing and validation of experiment files (format: twip/experiment/experiment.hpp).
 #include <algorithm>
 #include <filesystem>
+#include <map>
 #include <set>
 
 #include "twip/errors.hpp"
@@ -20,10 +21,51 @@ State read_state(const Field& f) {
   return y;
 }
 
+Disturbance read_disturbance(const Field& f) {
+  f.require_map();
+  using Kind = Disturbance::Kind;
+  static const std::map<std::string, Kind> kinds{{"force_pulse", Kind::force_pulse},
+                                                 {"impulse", Kind::impulse},
+                                                 {"torque_step", Kind::torque_step},
+                                                 {"torque_pulse", Kind::torque_pulse}};
+  const Field type = f.child("type");
+  const auto kind = kinds.find(type.string());
+  if (kind == kinds.end())
+    type.fail("unknown disturbance; expected force_pulse, impulse, torque_step or torque_pulse");
+  Disturbance d;
+  d.kind = kind->second;
+  d.t_s = f.child("t").number();
+  switch (d.kind) {
+    case Kind::force_pulse:
+      f.only_keys({"type", "t", "duration", "force", "height"});
+      d.duration_s = f.child("duration").number();
+      d.force_N = f.child("force").number();
+      d.height_m = f.number_or("height", 0.0);
+      break;
+    case Kind::impulse:
+      f.only_keys({"type", "t", "impulse", "height", "width"});
+      d.impulse_Ns = f.child("impulse").number();
+      d.height_m = f.number_or("height", 0.0);
+      d.duration_s = f.number_or("width", 1e-3);
+      break;
+    case Kind::torque_step:
+      f.only_keys({"type", "t", "torque"});
+      d.torque_Nm = f.child("torque").number();
+      break;
+    case Kind::torque_pulse:
+      f.only_keys({"type", "t", "duration", "torque"});
+      d.duration_s = f.child("duration").number();
+      d.torque_Nm = f.child("torque").number();
+      break;
+  }
+  return d;
+}
+
 Scenario read_scenario(const Field& f) {
   Scenario s;
   if (!f.node.IsDefined()) return s;
-  f.only_keys({"x0", "duration", "sample_dt", "stop_pitch", "voltage_offset"});
+  f.only_keys({"x0", "duration", "sample_dt", "stop_pitch", "voltage_offset", "slope",
+               "disturbances"});
   if (f.has("x0")) s.initial_state = read_state(f.child("x0"));
   s.duration_s = f.number_or("duration", s.duration_s);
   s.output_period_s = f.number_or("sample_dt", s.output_period_s);
@@ -33,6 +75,13 @@ Scenario read_scenario(const Field& f) {
     o.only_keys({"R", "L", "from"});
     s.voltage_offset_V = Input(o.number_or("R", 0.0), o.number_or("L", 0.0));
     s.voltage_offset_from_s = o.number_or("from", 0.0);
+  }
+  s.ground_slope_rad = f.number_or("slope", 0.0);
+  if (f.has("disturbances")) {
+    const Field list = f.child("disturbances");
+    list.require_sequence();
+    for (size_t i = 0; i < list.node.size(); ++i)
+      s.disturbances.push_back(read_disturbance(list.item(i)));
   }
   validate_scenario(s, f.file, f.path + ".");
   return s;

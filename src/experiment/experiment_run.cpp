@@ -107,7 +107,8 @@ int run_experiment(const Experiment& e, const std::string& out_dir, std::ostream
     const Trajectory traj = simulate(*plants[job.model], *job.controller, e.scenario, e.source);
     report::RunRecord r{job.model, job.spec->label, to_string(traj.status), traj.reason,
                         compute_metrics(traj),
-                        "trajectories/" + job.model + "_" + job.spec->label + ".csv", traj.stats};
+                        "trajectories/" + job.model + "_" + job.spec->label + ".csv", traj.stats,
+                        {}, {}};
     for (const Observation& o : traj.samples) {
       r.pitch_rad.push_back(o.y[kPitch]);
       r.s_m.push_back(o.y[kS]);

@@ -17,6 +17,48 @@ const char* to_string(RunStatus status) {
   return "unknown";
 }
 
+const char* to_string(Disturbance::Kind kind) {
+  switch (kind) {
+    case Disturbance::Kind::force_pulse: return "force_pulse";
+    case Disturbance::Kind::impulse: return "impulse";
+    case Disturbance::Kind::torque_step: return "torque_step";
+    case Disturbance::Kind::torque_pulse: return "torque_pulse";
+  }
+  return "unknown";
+}
+
+double end_time(const Disturbance& d) {
+  return d.kind == Disturbance::Kind::torque_step ? INFINITY : d.t_s + d.duration_s;
+}
+
+namespace {
+
+bool carries_force(const Disturbance& d) {
+  return d.kind == Disturbance::Kind::force_pulse || d.kind == Disturbance::Kind::impulse;
+}
+
+double force_of(const Disturbance& d) {
+  return d.kind == Disturbance::Kind::impulse ? d.impulse_Ns / d.duration_s : d.force_N;
+}
+
+}  // namespace
+
+ExternalLoad load_at(const std::vector<Disturbance>& disturbances, double t,
+                     double ground_slope_rad) {
+  ExternalLoad load;
+  load.ground_slope_rad = ground_slope_rad;
+  for (const Disturbance& d : disturbances) {
+    if (!(d.t_s <= t && t < end_time(d))) continue;
+    if (carries_force(d)) {
+      load.force_N += force_of(d);
+      load.force_height_m = d.height_m;  // validation: overlapping forces share one height
+    } else {
+      load.pitch_torque_Nm += d.torque_Nm;
+    }
+  }
+  return load;
+}
+
 void validate_scenario(const Scenario& s, const std::string& source,
                        const std::string& key_prefix) {
   auto text = [](double v) {
@@ -46,6 +88,36 @@ void validate_scenario(const Scenario& s, const std::string& source,
     throw input_error("divergence_rate_limit", text(s.divergence_rate_limit), "must be > 0");
   if (!s.voltage_offset_V.allFinite() || !std::isfinite(s.voltage_offset_from_s))
     throw input_error("voltage_offset", "non-finite", "must be finite");
+  if (!(std::abs(s.ground_slope_rad) < M_PI / 2))
+    throw input_error("slope", text(s.ground_slope_rad), "must be finite with |slope| < pi/2 rad");
+  using Kind = Disturbance::Kind;
+  for (size_t i = 0; i < s.disturbances.size(); ++i) {
+    const Disturbance& d = s.disturbances[i];
+    const std::string name = "disturbances[" + std::to_string(i) + "].";
+    if (d.kind != Kind::force_pulse && d.kind != Kind::impulse && d.kind != Kind::torque_step &&
+        d.kind != Kind::torque_pulse)
+      throw input_error(name + "type", std::to_string(static_cast<int>(d.kind)),
+                        "unknown disturbance kind");
+    const std::string width = d.kind == Kind::impulse ? "width" : "duration";
+    const std::pair<const char*, double> fields[] = {
+        {"t", d.t_s},           {width.c_str(), d.duration_s}, {"force", d.force_N},
+        {"impulse", d.impulse_Ns}, {"height", d.height_m},     {"torque", d.torque_Nm}};
+    for (const auto& [field, value] : fields)
+      if (!std::isfinite(value)) throw input_error(name + field, text(value), "must be finite");
+    if (!(d.t_s >= 0.0)) throw input_error(name + "t", text(d.t_s), "must be >= 0 s");
+    if (d.kind != Kind::torque_step && !(d.duration_s > 0.0))
+      throw input_error(name + width, text(d.duration_s), "must be > 0 s");
+    if (!carries_force(d)) continue;
+    for (size_t j = 0; j < i; ++j) {
+      const Disturbance& e = s.disturbances[j];
+      if (carries_force(e) && e.height_m != d.height_m && d.t_s < end_time(e) &&
+          e.t_s < end_time(d))
+        throw input_error(name + "height", text(d.height_m),
+                          "overlaps in time with the force of disturbances[" + std::to_string(j) +
+                              "] at another height (" + text(e.height_m) +
+                              " m); overlapping forces must share one height");
+    }
+  }
 }
 
 namespace {
@@ -79,6 +151,17 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
   Eigen::VectorXd z = Eigen::VectorXd::Zero(nz);  // controller state, sampled mode
   Clock output{scenario.output_period_s}, control{control_period};
   bool offset_pending = scenario.voltage_offset_from_s > 0.0 && scenario.voltage_offset_from_s < T;
+  // Disturbance breakpoints in (0, T), ascending: integration stops exactly at each one.
+  std::vector<double> breakpoints;
+  for (const Disturbance& d : scenario.disturbances)
+    for (const double b : {d.t_s, end_time(d)})
+      if (b > 0.0 && b < T) breakpoints.push_back(b);
+  std::sort(breakpoints.begin(), breakpoints.end());
+  breakpoints.erase(std::unique(breakpoints.begin(), breakpoints.end()), breakpoints.end());
+  size_t next_breakpoint = 0;
+  auto apply_load = [&](double t) {
+    plant.set_external_load(load_at(scenario.disturbances, t, scenario.ground_slope_rad));
+  };
 
   auto control_update = [&](double t, const State& y) {
     const Input u = controller.voltages(t, y, z, offset(t));
@@ -109,13 +192,27 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
         };
       plant.set_feedback(std::move(law));
     }
+    apply_load(0.0);  // reset() cleared the loads
     record();
     double t = 0.0;
     while (t < T) {
       double t_next = std::min({output.time(), control.time(), T});
       if (offset_pending) t_next = std::min(t_next, scenario.voltage_offset_from_s);
+      if (next_breakpoint < breakpoints.size())
+        t_next = std::min(t_next, breakpoints[next_breakpoint]);
       plant.advance_to(t_next);
       t = t_next;
+      // A breakpoint within the clocks' round-off tolerance of t counts as reached (no
+      // 1e-17 s steps); the load is evaluated at the breakpoint itself, so exactly the
+      // disturbances that start there are on and those that end there are off.
+      if (next_breakpoint < breakpoints.size() &&
+          breakpoints[next_breakpoint] <= t + 1e-12 * (1 + t)) {
+        double reached = t;
+        while (next_breakpoint < breakpoints.size() &&
+               breakpoints[next_breakpoint] <= t + 1e-12 * (1 + t))
+          reached = std::max(reached, breakpoints[next_breakpoint++]);
+        apply_load(reached);  // before any state check or control update at t
+      }
       const Observation now = plant.observe();
       if (!now.y.allFinite()) throw SimulationError("the state became non-finite");
       const double fastest = std::max({std::abs(now.y[kV]), std::abs(now.y[kPitchRate]),

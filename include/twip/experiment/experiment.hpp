@@ -8,7 +8,14 @@
 ///   models: [paper, reduced, full] # required
 ///   model_options: {accuracy: 1e-8, constraint_tolerance: 1e-10, max_step: 0}
 ///   scenario: {x0: {pitch: 0.5236}, duration: 10, sample_dt: 0.001, stop_pitch: 1.2,
-///              voltage_offset: {R: 0, L: 0, from: 0}}
+///              voltage_offset: {R: 0, L: 0, from: 0}, slope: 0,   # rad, ground rises along +x
+///              disturbances: [                # Disturbance (twip/sim/simulate.hpp); t, s
+///                {type: impulse, t: 1.0, impulse: 0.5, height: 0.1, width: 0.001},  # N s, m, s
+///                {type: force_pulse, t: 2, duration: 0.1, force: 3, height: 0.1},   # N, m
+///                {type: torque_step, t: 3, torque: 0.05},                            # N m
+///                {type: torque_pulse, t: 4, duration: 0.1, torque: 0.2}]}
+///              (type, t and the magnitude are required, duration for pulses; height
+///              defaults to 0, width to 0.001; keys of another type are refused)
 ///   controllers:                   # required, one or more
 ///     - {name: pp, type: pp, placement: decoupled, balance_poles: [-1, -9, -50, -80],
 ///        heading_poles: [-100, -150], design_model: reduced, control_dt: 0,

@@ -4,6 +4,7 @@
 /// Pipeline per interval (data flow):
 ///   (plant state) => observe => (t, y)                       measurement
 ///   (t, y, z)     => controller.voltages + offset, saturate  => u   (ZOH or inside the RHS)
+///   (t, scenario) => sum of the active disturbances + slope    => load (changes at breakpoints)
 ///   (u, load)     => plant.advance_to(next event)            => plant state
 #include <string>
 #include <vector>
@@ -12,6 +13,34 @@
 #include "twip/models/plant.hpp"
 
 namespace twip {
+
+/// A scheduled external load on the chassis (plant.hpp ExternalLoad), active on [t_s, end):
+///  - force_pulse:  constant horizontal force force_N along a1 at height_m (on the chassis
+///                  axis, from the axle) during [t_s, t_s + duration_s).
+///  - impulse:      horizontal impulse impulse_Ns at height_m, applied as the rectangular force
+///                  pulse impulse_Ns / duration_s during [t_s, t_s + duration_s); duration_s is
+///                  the pulse width (file key `width`, default 1 ms, > 0). The same physics on
+///                  every model; it tends to the ideal impulse as the width shrinks (error O(w)).
+///  - torque_step:  pitch torque torque_Nm on the chassis about +a2 from t_s on (duration unused).
+///  - torque_pulse: pitch torque torque_Nm during [t_s, t_s + duration_s).
+/// Overlapping disturbances add: torques sum; forces sum only at the same height (forces at
+/// different heights may not overlap in time: validate_scenario refuses them, since one
+/// ExternalLoad carries one force point). Fields unused by a kind are ignored but must be finite.
+struct Disturbance {
+  enum class Kind { force_pulse, impulse, torque_step, torque_pulse } kind = Kind::force_pulse;
+  double t_s = 0.0;          ///< start, s (>= 0)
+  double duration_s = 1e-3;  ///< pulse length / impulse width, s (> 0 for all but torque_step)
+  double force_N = 0.0;      ///< force_pulse
+  double impulse_Ns = 0.0;   ///< impulse
+  double height_m = 0.0;     ///< force_pulse, impulse
+  double torque_Nm = 0.0;    ///< torque_step, torque_pulse
+};
+const char* to_string(Disturbance::Kind kind);
+/// End of the active interval: t_s + duration_s, or +infinity for torque_step.
+double end_time(const Disturbance& d);
+/// The load of the active disturbances at t (t_s <= t < end) on a ground slope, summed.
+ExternalLoad load_at(const std::vector<Disturbance>& disturbances, double t,
+                     double ground_slope_rad = 0.0);
 
 struct Scenario {
   State initial_state = State::Zero();
@@ -26,6 +55,10 @@ struct Scenario {
   /// Added to the controller's command from voltage_offset_from_s on, volts [V_R, V_L].
   Input voltage_offset_V = Input::Zero();
   double voltage_offset_from_s = 0.0;
+  /// Constant ground slope, rad (|slope| < pi/2; ExternalLoad::ground_slope_rad), set at t = 0.
+  double ground_slope_rad = 0.0;
+  /// Scheduled loads; the loop stops integration exactly at every start and end instant.
+  std::vector<Disturbance> disturbances;
 };
 
 enum class RunStatus { ok, fell, diverged };
@@ -49,7 +82,9 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
                     const std::string& source = "scenario");
 
 /// Throws InputError(source, key_prefix + field, value, problem). With key_prefix "--" the
-/// fields are named as flags (--sample-dt), else as file keys (scenario.sample_dt).
+/// fields are named as flags (--sample-dt), else as file keys (scenario.sample_dt); the slope
+/// is `slope`, a disturbance field `disturbances[i].t|duration|width|force|impulse|height|torque`
+/// (`width` is the duration of an impulse).
 void validate_scenario(const Scenario& scenario, const std::string& source,
                        const std::string& key_prefix = "");
 

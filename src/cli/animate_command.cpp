@@ -1,0 +1,140 @@
+// `twip animate`: validates the command line and runs src/io/animate.py, which checks the
+// trajectory files, draws the robot and writes the GIF (temporary name + rename, so a failed
+// run never leaves a partial GIF). The script's exit status is forwarded (2 stays 2).
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "twip/errors.hpp"
+#include "twip/models/robot_params.hpp"
+
+#ifndef TWIP_SOURCE_DIR
+#define TWIP_SOURCE_DIR "/work/main"
+#endif
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kMaxFrames = 5000;
+constexpr const char* kPython = "/usr/bin/python3";
+
+void require_readable_file(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw twip::InputError(path + ": " + what + ": no such file");
+  if (fs::is_directory(path, ec)) throw twip::InputError(path + ": " + what + ": is a directory");
+}
+
+double positive(const std::string& text, const std::string& flag) {
+  const double v = twip::parse_number(text, "command line", flag);
+  if (!(std::isfinite(v) && v > 0.0))
+    throw twip::input_error("command line", flag, text, "must be > 0");
+  return v;
+}
+
+}  // namespace
+
+int animate_command(int argc, char** argv) {
+  using twip::input_error;
+  std::vector<std::string> inputs;
+  std::string out, params, labels, fps = "25", speed = "1", max_frames = "400";
+  bool has_labels = false;
+  for (int i = 2; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind("-", 0) != 0 || arg == "-") {
+      inputs.push_back(arg);
+      continue;
+    }
+    std::string* target = nullptr;
+    if (arg == "-o") target = &out;
+    else if (arg == "--params") target = &params;
+    else if (arg == "--fps") target = &fps;
+    else if (arg == "--speed") target = &speed;
+    else if (arg == "--max-frames") target = &max_frames;
+    else if (arg == "--labels") target = &labels, has_labels = true;
+    else throw input_error("command line", arg, arg, "unknown option (twip --help)");
+    if (i + 1 >= argc) throw input_error("command line", arg, "", "needs a value");
+    *target = argv[++i];
+  }
+  if (inputs.empty() || inputs.size() > 2)
+    throw input_error("command line", "trajectories", std::to_string(inputs.size()) + " given",
+                      "give one or two trajectory CSV files");
+  if (out.empty()) throw input_error("command line", "-o", "", "the output GIF is required");
+  if (fs::path(out).extension() != ".gif")
+    throw input_error("command line", "-o", out, "the output must end in .gif");
+  positive(fps, "--fps");
+  positive(speed, "--speed");
+  const double frames = twip::parse_number(max_frames, "command line", "--max-frames");
+  if (!(frames >= 2 && frames <= kMaxFrames && std::floor(frames) == frames))
+    throw input_error("command line", "--max-frames", max_frames,
+                      "must be an integer from 2 to " + std::to_string(kMaxFrames));
+  if (has_labels) {
+    size_t count = 1;
+    for (char c : labels) count += c == ',';
+    if (count != inputs.size())
+      throw input_error("command line", "--labels", labels,
+                        "need " + std::to_string(inputs.size()) +
+                            " comma-separated label(s), one per trajectory");
+  }
+  for (const std::string& in : inputs) require_readable_file(in, "trajectory");
+  if (!params.empty()) require_readable_file(params, "--params");
+  std::error_code ec;
+  const fs::path out_dir = fs::absolute(out, ec).parent_path();
+  if (!fs::is_directory(out_dir, ec))
+    throw twip::InputError(out + ": output directory " + out_dir.string() + " does not exist");
+
+  if (fs::is_directory(out, ec))
+    throw twip::InputError(out + ": output: is a directory");
+  const std::string script = std::string(TWIP_SOURCE_DIR) + "/src/io/animate.py";
+  if (!fs::exists(script, ec))
+    throw std::runtime_error("animation script " + script + " not found");
+
+  std::vector<std::string> args{kPython, script, "-o", out, "--fps", fps, "--speed", speed,
+                                "--max-frames", std::to_string(static_cast<int>(frames))};
+  if (!params.empty()) args.insert(args.end(), {"--params", params});
+  if (has_labels) args.insert(args.end(), {"--labels", labels});
+  args.push_back("--");
+  args.insert(args.end(), inputs.begin(), inputs.end());
+  std::vector<char*> cargs;
+  for (std::string& a : args) cargs.push_back(a.data());
+  cargs.push_back(nullptr);
+
+  std::cout.flush();
+  std::cerr.flush();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    ::execv(kPython, cargs.data());
+    std::fprintf(stderr, "twip: internal error: cannot run %s: %s\n", kPython, std::strerror(errno));
+    ::_exit(127);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+  }
+  if (WIFSIGNALED(status)) {
+    std::cerr << "twip: internal error: the animation script died of signal " << WTERMSIG(status)
+              << "\n";
+    return 1;
+  }
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+  if (code == 2) return 2;  // bad input: the script has printed the message
+  if (code != 0) {
+    std::cerr << "twip: internal error: the animation script failed (exit " << code << ")\n";
+    return 1;
+  }
+  if (!fs::is_regular_file(out, ec)) {
+    std::cerr << "twip: internal error: the animation script did not write " << out << "\n";
+    return 1;
+  }
+  return 0;
+}
