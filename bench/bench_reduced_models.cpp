@@ -2,8 +2,7 @@
 // Run: build/twip_bench --benchmark_filter=Reduced|Paper
 #include <benchmark/benchmark.h>
 
-#include "twip/controllers/state_feedback.hpp"
-#include "twip/design/control_design.hpp"
+#include "twip/experiment/controller_spec.hpp"
 #include "twip/models/reduced_models.hpp"
 #include "twip/sim/simulate.hpp"
 
@@ -30,20 +29,17 @@ BENCHMARK(BM_PaperRhs);
 void BM_ReducedClosedLoop10s(benchmark::State& state) {
   auto plant = make_reduced_model(RobotParams{}, ModelOptions{});
   const LinearModel lin = plant->linearize();
-  Eigen::VectorXd q(6), r(2);
-  q << 400, 4, 100, 1, 100, 1;
-  r << 1.0 / 144, 1.0 / 144;
-  ControllerOptions options;
-  options.sample_period_s = state.range(0) * 1e-6;
-  const StateFeedback lqr_controller("lqr", lqr(lin.A, lin.B, q.asDiagonal().toDenseMatrix(),
-                                                r.asDiagonal().toDenseMatrix()).K, options);
+  ControllerSpec spec;  // the project's default LQR (Bryson weights)
+  spec.type = "lqr";
+  spec.options.sample_period_s = state.range(0) * 1e-6;
+  const auto lqr_controller = build_controller(spec, lin, "bench");
   Scenario scenario;
   scenario.initial_state[kPitch] = 0.1;
   scenario.duration_s = 10.0;
   scenario.output_period_s = 0.01;
   long steps = 0;
   for (auto _ : state) {
-    const Trajectory t = simulate(*plant, lqr_controller, scenario);
+    const Trajectory t = simulate(*plant, *lqr_controller, scenario);
     steps = t.stats.steps;
     if (t.status != RunStatus::ok) state.SkipWithError("run did not finish ok");
   }

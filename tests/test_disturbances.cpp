@@ -30,12 +30,7 @@ namespace fs = std::filesystem;
 using testing::expect_input_error;
 using testing::source_file;
 
-GainMatrix lqr_gain(const LinearModel& lin) {
-  Eigen::VectorXd q(6), r(2);
-  q << 400, 4, 100, 1, 100, 1;
-  r << 1.0 / 144, 1.0 / 144;
-  return lqr(lin.A, lin.B, q.asDiagonal().toDenseMatrix(), r.asDiagonal().toDenseMatrix()).K;
-}
+GainMatrix lqr_gain(const LinearModel& lin) { return testing::default_lqr_gain(lin); }
 
 /// Planar mass matrix about upright, rows/columns (s, pitch) (docs/models.md).
 Eigen::Matrix2d upright_mass(const RobotParams& p) {

@@ -6,6 +6,8 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include "twip/controllers/state_feedback.hpp"
 #include "twip/errors.hpp"
 #include "twip/design/control_design.hpp"
@@ -16,12 +18,7 @@
 namespace twip {
 namespace {
 
-GainMatrix lqr_gain(const LinearModel& lin) {
-  Eigen::VectorXd q(6), r(2);
-  q << 400, 4, 100, 1, 100, 1;
-  r << 1.0 / 144, 1.0 / 144;
-  return lqr(lin.A, lin.B, q.asDiagonal().toDenseMatrix(), r.asDiagonal().toDenseMatrix()).K;
-}
+GainMatrix lqr_gain(const LinearModel& lin) { return testing::default_lqr_gain(lin); }
 
 TEST(Simulate, SmallMotionEqualsTheLinearClosedLoopSolution) {
   // From 1e-4 rad the neglected terms are quadratic (pitch^2, rate^2): their effect relative

@@ -20,6 +20,7 @@
 #include <gtest/gtest.h>
 
 #include "twip/errors.hpp"
+#include "twip/experiment/controller_spec.hpp"
 
 namespace twip::testing {
 
@@ -44,6 +45,13 @@ inline void expect_input_error(const std::function<void()>& action,
   } catch (const std::exception& e) {
     ADD_FAILURE() << "expected InputError, got another exception: " << e.what();
   }
+}
+
+/// The project's default LQR (Bryson weights of ControllerSpec) designed on `lin`.
+inline GainMatrix default_lqr_gain(const LinearModel& lin) {
+  ControllerSpec spec;
+  spec.type = "lqr";
+  return design_gain(spec, lin, "test");
 }
 
 /// A fresh temporary directory `dir_` for each test, removed with everything in it afterwards.

@@ -99,7 +99,7 @@ Eigen::Matrix<double, 2, 6> read_matrix_2x6(const Field& f) {
   return m;
 }
 
-ControllerSpec read_controller(const Field& f, const std::vector<std::string>& models) {
+ControllerSpec read_controller(const Field& f) {
   f.only_keys({"name", "type", "design_model", "placement", "balance_poles", "heading_poles",
                "poles", "Q", "R", "eta", "C", "gains", "control_dt", "saturation",
                "boundary_layer", "reference"});
@@ -112,7 +112,6 @@ ControllerSpec read_controller(const Field& f, const std::vector<std::string>& m
   if (!c.design_model.empty() &&
       std::find(model_names().begin(), model_names().end(), c.design_model) == model_names().end())
     f.child("design_model").fail("unknown model; expected paper, reduced or full");
-  (void)models;
   c.placement = f.string_or("placement", c.placement);
   if (c.placement != "decoupled" && c.placement != "slicot")
     f.child("placement").fail("expected decoupled or slicot");
@@ -205,7 +204,7 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
   controllers.require_sequence();
   if (controllers.node.size() == 0) controllers.fail("needs at least one controller");
   for (size_t i = 0; i < controllers.node.size(); ++i) {
-    e.controllers.push_back(read_controller(controllers.item(i), e.models));
+    e.controllers.push_back(read_controller(controllers.item(i)));
     for (size_t j = 0; j < i; ++j)
       if (e.controllers[j].label == e.controllers[i].label)
         controllers.item(i).child("name").fail("duplicate controller name");
