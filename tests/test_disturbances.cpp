@@ -32,6 +32,22 @@ using testing::source_file;
 
 GainMatrix lqr_gain(const LinearModel& lin) { return testing::default_lqr_gain(lin); }
 
+/// The reduced model at integrator accuracy 1e-12 with the default LQR designed on it.
+struct TightLqrLoop {
+  explicit TightLqrLoop(const RobotParams& p)
+      : plant(make_plant("reduced", p, tight_options())),
+        lin(plant->linearize()),
+        K(lqr_gain(lin)) {}
+  static ModelOptions tight_options() {
+    ModelOptions options;
+    options.accuracy = 1e-12;
+    return options;
+  }
+  std::unique_ptr<Plant> plant;
+  LinearModel lin;
+  GainMatrix K;
+};
+
 /// Planar mass matrix about upright, rows/columns (s, pitch) (docs/models.md).
 Eigen::Matrix2d upright_mass(const RobotParams& p) {
   const double m = p.chassis_mass + 2 * p.wheel_mass + 2 * p.wheel_inertia / (p.wheel_radius * p.wheel_radius);
@@ -129,12 +145,11 @@ TEST(DisturbanceTorque, StepSettlesAtTheLinearClosedLoopEquilibrium) {
   // its column in the canonical rates is b_tau = M^-1 [0, 1] in the (v', pitch'') rows. The
   // steady state solves (A - B K) y + b_tau tau = 0; the nonlinear one differs by O(pitch^2)
   // relative (sin vs pitch): pitch^2 / 6 = 2.8e-7 for tau = 1 mN m, which is what is measured.
-  RobotParams p;
-  ModelOptions options;
-  options.accuracy = 1e-12;
-  auto plant = make_plant("reduced", p, options);
-  const LinearModel lin = plant->linearize();
-  const GainMatrix K = lqr_gain(lin);
+  const RobotParams p;
+  TightLqrLoop loop(p);
+  Plant& plant = *loop.plant;
+  const LinearModel& lin = loop.lin;
+  const GainMatrix& K = loop.K;
   const double tau = 1e-3;
   const Eigen::Vector2d column = upright_mass(p).inverse() * Eigen::Vector2d(0, 1);
   State b_tau = State::Zero();
@@ -159,7 +174,7 @@ TEST(DisturbanceTorque, StepSettlesAtTheLinearClosedLoopEquilibrium) {
   scenario.duration_s = 0.1 + 25.0 / slowest;  // transient e^-25 ~ 1e-11
   scenario.output_period_s = 0.1;
   scenario.disturbances = {step};
-  const Trajectory traj = simulate(*plant, StateFeedback("lqr", K), scenario);
+  const Trajectory traj = simulate(plant, StateFeedback("lqr", K), scenario);
   ASSERT_EQ(traj.status, RunStatus::ok) << traj.reason;
   const State& y = traj.samples.back().y;
   const double error = (y - expected).norm() / expected.norm();
@@ -173,19 +188,18 @@ TEST(DisturbanceSlope, SettlesAtTheExactStaticBalanceOnTheSlope) {
   // r (M_p + 2 M_w) g sin(a) and the chassis at sin(pitch - a) = r (M_p + 2 M_w) sin(a) /
   // (M_p l) (ReducedModel.StaticEquilibriumOnASlope): exact nonlinear statics, so the final
   // state meets it up to the decayed transient and the integrator (accuracy 1e-12).
-  RobotParams p;
-  ModelOptions options;
-  options.accuracy = 1e-12;
-  auto plant = make_plant("reduced", p, options);
-  const LinearModel lin = plant->linearize();
-  const GainMatrix K = lqr_gain(lin);
+  const RobotParams p;
+  TightLqrLoop loop(p);
+  Plant& plant = *loop.plant;
+  const LinearModel& lin = loop.lin;
+  const GainMatrix& K = loop.K;
   const double slowest = (lin.A - lin.B * K).eigenvalues().real().cwiseAbs().minCoeff();
   const double a = 0.05;
   Scenario scenario;
   scenario.ground_slope_rad = a;
   scenario.duration_s = 25.0 / slowest;
   scenario.output_period_s = 0.1;
-  const Trajectory traj = simulate(*plant, StateFeedback("lqr", K), scenario);
+  const Trajectory traj = simulate(plant, StateFeedback("lqr", K), scenario);
   ASSERT_EQ(traj.status, RunStatus::ok) << traj.reason;
   const Observation& end = traj.samples.back();
   const double wheels = p.wheel_radius * (p.chassis_mass + 2 * p.wheel_mass) * p.gravity * std::sin(a);

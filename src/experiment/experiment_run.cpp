@@ -65,13 +65,20 @@ int run_experiment(const Experiment& e, const std::string& out_dir, std::ostream
   report::Results results;
   results.experiment = &e;
 
-  // Design models: every model any controller is designed on, plus every run model.
+  // One plant per model, built on first use: run models and design-only models alike.
+  std::map<std::string, std::unique_ptr<Plant>> plants;
+  auto plant_for = [&](const std::string& model) -> Plant& {
+    auto& plant = plants[model];
+    if (!plant) plant = make_plant(model, e.robot, e.model_options, e.source);
+    return *plant;
+  };
+  // Linearizations of every run model and every design model, each computed once.
   std::map<std::string, LinearModel> linear;
   auto linearization = [&](const std::string& model) -> const LinearModel& {
     auto it = linear.find(model);
     if (it == linear.end()) {
       log << "twip: linearizing " << model << "\n";
-      it = linear.emplace(model, make_plant(model, e.robot, e.model_options)->linearize()).first;
+      it = linear.emplace(model, plant_for(model).linearize()).first;
       results.linearizations.emplace_back(model, it->second);
     }
     return it->second;
@@ -84,10 +91,8 @@ int run_experiment(const Experiment& e, const std::string& out_dir, std::ostream
     const ControllerSpec* spec;
     std::unique_ptr<Controller> controller;
   };
-  std::map<std::string, std::unique_ptr<Plant>> plants;
   std::vector<Job> jobs;
   for (const std::string& model : e.models) {
-    plants[model] = make_plant(model, e.robot, e.model_options, e.source);
     const LinearModel& run_lin = linearization(model);
     for (const ControllerSpec& spec : e.controllers) {
       const std::string design_model = spec.design_model.empty() ? model : spec.design_model;
@@ -104,7 +109,7 @@ int run_experiment(const Experiment& e, const std::string& out_dir, std::ostream
   int failures = 0;
   for (const Job& job : jobs) {
     log << "twip: " << job.model << " / " << job.spec->label << " ... " << std::flush;
-    const Trajectory traj = simulate(*plants[job.model], *job.controller, e.scenario, e.source);
+    const Trajectory traj = simulate(plant_for(job.model), *job.controller, e.scenario, e.source);
     report::RunRecord r{job.model, job.spec->label, to_string(traj.status), traj.reason,
                         compute_metrics(traj),
                         "trajectories/" + job.model + "_" + job.spec->label + ".csv", traj.stats,
@@ -123,7 +128,7 @@ int run_experiment(const Experiment& e, const std::string& out_dir, std::ostream
     Eigen::VectorXcd six(6);
     for (int i = 0; i < 6; ++i) six[i] = e.split_poles[i];
     for (const std::string& model : e.models) {
-      Plant& plant = *plants[model];
+      Plant& plant = plant_for(model);
       for (const auto& [balance, heading] : pole_splits(six)) {
         ControllerSpec spec;
         spec.balance_poles.clear();

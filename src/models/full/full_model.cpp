@@ -133,11 +133,9 @@ const std::vector<std::string>& full_model_integrators() { return full::integrat
 FullModel::FullModel(const RobotParams& params, const ModelOptions& options)
     : params_(params) {
   const full::SystemOptions checked = checked_options(options);
-  // Simbody's O(n) solver needs a nonsingular mass matrix in the tree coordinates: a wheel
-  // pin without spin inertia has none (the reduced models accept it).
-  if (!(params.wheel_inertia > 0.0))
-    throw input_error("full model", "wheel_inertia", number_text(params.wheel_inertia),
-                      "must be > 0 for the full model (a wheel needs spin inertia)");
+  // Simbody asserts abort rather than throw: every value passes the shared validator first
+  // (it requires wheel_inertia > 0, without which the wheel pins' mass matrix is singular).
+  validate_robot_params(params, "full model");
   system_ = translating_errors("full model", [&] {
     return std::make_unique<full::RobotSystem>(params_, checked);
   });
