@@ -29,7 +29,8 @@ add_library(twip::twip ALIAS twip_lib)
 target_include_directories(twip_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(twip_lib PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(twip_lib PRIVATE
-  TWIP_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/src/io/plot_trajectories.py")
+  TWIP_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/src/io/plot_results.py"
+  TWIP_ANIMATE_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/src/io/animate.py")
 target_link_libraries(twip_lib
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE ${Simbody_LIBRARIES} yaml-cpp Boost::boost
@@ -73,4 +74,7 @@ if(benchmark_FOUND)
   file(GLOB TWIP_BENCH CONFIGURE_DEPENDS bench/*.cpp)
   add_executable(twip_bench ${TWIP_BENCH})
   target_link_libraries(twip_bench PRIVATE twip_lib benchmark::benchmark)
+  target_compile_definitions(twip_bench PRIVATE
+    TWIP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" TWIP_CLI="$<TARGET_FILE:twip>")
+  add_dependencies(twip_bench twip)
 endif()

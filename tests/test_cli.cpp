@@ -29,6 +29,7 @@
 #include "twip/models/robot_params.hpp"
 #include "twip/types.hpp"
 #include "test_support.hpp"
+#include "twip/io/table.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -592,25 +593,22 @@ TEST_F(CliRun, SmallExperimentWritesEveryOutput) {
   EXPECT_FALSE(markdown.empty());
   EXPECT_NE(markdown.find("lqr"), std::string::npos);
 
-  std::ifstream metrics_in(path("out/metrics.json"));
-  const json metrics = json::parse(metrics_in);
-  EXPECT_EQ(metrics.at("experiment"), "small");
-  const json& runs = metrics.at("runs");
-  ASSERT_TRUE(runs.is_array());
-  ASSERT_EQ(runs.size(), 2u);
+  const twip::Table runs = twip::read_csv_file(path("out/runs.csv"));
+  ASSERT_EQ(runs.rows.size(), 2u);
   std::set<std::string> controllers;
-  for (const json& run : runs) {
-    EXPECT_EQ(run.at("status"), "ok") << run.dump();
-    EXPECT_EQ(run.at("model"), "reduced");
-    controllers.insert(run.at("controller").get<std::string>());
-    const std::string csv_name = run.at("trajectory").get<std::string>();
+  for (size_t r = 0; r < runs.rows.size(); ++r) {
+    EXPECT_EQ(runs.cell(r, "status"), "ok");
+    EXPECT_EQ(runs.cell(r, "model"), "reduced");
+    EXPECT_EQ(runs.cell(r, "run"), std::to_string(r));
+    controllers.insert(runs.cell(r, "controller"));
+    const std::string csv_name = runs.cell(r, "trajectory");
     ASSERT_TRUE(fs::exists(path("out/" + csv_name))) << csv_name;
     const Csv csv = read_csv(path("out/" + csv_name));
     EXPECT_EQ(csv.header.substr(0, kCanonicalHeader.size()), kCanonicalHeader);
     EXPECT_EQ(csv.at(0, "pitch"), 0.1);
     EXPECT_EQ(csv.rows.back()[csv.col("t")], 1.0);
-    EXPECT_EQ(run.at("metrics").at("final_time_s"), 1.0);
-    EXPECT_EQ(run.at("metrics").at("fell"), false);
+    EXPECT_EQ(runs.number(r, "final_time_s"), 1.0);
+    EXPECT_EQ(runs.cell(r, "recovered"), "1");
   }
   EXPECT_EQ(controllers, (std::set<std::string>{"pp", "lqr"}));
   EXPECT_TRUE(fs::exists(path("out/trajectories/reduced_pp.csv")));
@@ -620,8 +618,10 @@ TEST_F(CliRun, SmallExperimentWritesEveryOutput) {
   const json lin = json::parse(lin_in);
   const twip::LinearModel ref = reduced_linearization();
   // Tolerance: full-precision JSON round trip.
-  EXPECT_TRUE(matrices_near(matrix_from_json(lin.at("reduced").at("A")), ref.A, 1e-15, 0.0));
-  const Eigen::MatrixXd K = matrix_from_json(lin.at("gains").at("reduced").at("lqr").at("K"));
+  EXPECT_TRUE(matrices_near(matrix_from_json(lin.at("models").at("reduced").at("A")), ref.A, 1e-15, 0.0));
+  const json& design = lin.at("designs").at(1);  // designs in (controller, model) order
+  EXPECT_EQ(design.at("controller"), "lqr");
+  const Eigen::MatrixXd K = matrix_from_json(design.at("K"));
   EXPECT_EQ(K.rows(), 2);
   EXPECT_EQ(K.cols(), 6);
   // No temporary files anywhere in the output.

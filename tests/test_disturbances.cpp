@@ -381,8 +381,8 @@ TEST_F(DisturbanceFile, ReadsTheSlopeAndEveryKind) {
       "    - {type: torque_step, t: 3, torque: 0.05}\n"
       "    - {type: torque_pulse, t: 4, duration: 0.25, torque: -0.2}\n"
       "    - {type: impulse, t: 4.5, impulse: 0.1}\n"));
-  EXPECT_EQ(e.scenario.ground_slope_rad, 0.03);
-  const std::vector<Disturbance>& d = e.scenario.disturbances;
+  EXPECT_EQ(e.scenarios.front().scenario.ground_slope_rad, 0.03);
+  const std::vector<Disturbance>& d = e.scenarios.front().scenario.disturbances;
   ASSERT_EQ(d.size(), 5u);
   using Kind = Disturbance::Kind;
   EXPECT_EQ(d[0].kind, Kind::impulse);

@@ -53,12 +53,12 @@ TEST(ExperimentFilePaper, LoadsTheShippedPaperExperiment) {
     EXPECT_EQ(e.robot.*(f.member), paper.*(f.member)) << f.key;
 
   // Exact: strtod of the same literal; it is 30 deg to the last bit.
-  EXPECT_EQ(e.scenario.initial_state[2], 0.5235987755982988);
-  EXPECT_EQ(e.scenario.initial_state[2], M_PI / 6);
-  for (int i : {0, 1, 3, 4, 5}) EXPECT_EQ(e.scenario.initial_state[i], 0.0) << i;
-  EXPECT_EQ(e.scenario.duration_s, 10.0);
-  EXPECT_EQ(e.scenario.output_period_s, 0.001);
-  EXPECT_EQ(e.scenario.stop_pitch_rad, 1.2);
+  EXPECT_EQ(e.scenarios.front().scenario.initial_state[2], 0.5235987755982988);
+  EXPECT_EQ(e.scenarios.front().scenario.initial_state[2], M_PI / 6);
+  for (int i : {0, 1, 3, 4, 5}) EXPECT_EQ(e.scenarios.front().scenario.initial_state[i], 0.0) << i;
+  EXPECT_EQ(e.scenarios.front().scenario.duration_s, 10.0);
+  EXPECT_EQ(e.scenarios.front().scenario.output_period_s, 0.001);
+  EXPECT_EQ(e.scenarios.front().scenario.stop_pitch_rad, 1.2);
 
   ASSERT_EQ(e.controllers.size(), 3u);
   const twip::ControllerSpec& pp = e.controllers[0];
@@ -133,7 +133,7 @@ TEST_F(ExperimentFile, SmallValidFileLoads) {
   const twip::Experiment e = twip::load_experiment(path);
   EXPECT_EQ(e.name, "small_exp");
   EXPECT_EQ(e.models, std::vector<std::string>{"reduced"});
-  EXPECT_EQ(e.scenario.duration_s, 1.0);
+  EXPECT_EQ(e.scenarios.front().scenario.duration_s, 1.0);
   ASSERT_EQ(e.controllers.size(), 2u);
   EXPECT_EQ(e.controllers[1].type, "pismc");
   EXPECT_EQ(e.controllers[1].label, "sm");

@@ -1,4 +1,5 @@
 // twip command line: linearize, simulate, run. Usage: twip --help.
+#include <cmath>
 #include <cstring>
 #include <iostream>
 #include <map>
@@ -29,7 +30,12 @@ constexpr const char* kUsage = R"(usage:
                 [--control-dt DT] [--sample-dt DT] [--saturation V] [--boundary-layer PHI]
                 [--accuracy TOL] [--integrator NAME] -o OUT.csv
                 (pismc without --boundary-layer defaults to --control-dt 0.001)
-  twip run EXPERIMENT.yaml [-o DIR]
+  twip run EXPERIMENT.yaml [-o DIR] [--set k=v ...] [--jobs N] [--shard I/N] [--run INDEX]
+           [--dump] [--quiet] [--no-report]
+           (--jobs: threads, default all cores, same results for any N; --shard: only shard
+            I of N, for job arrays; --run: only that run's group, trajectories saved;
+            --dump: print the resolved experiment as JSON and exit)
+  twip merge -o OUT SHARD_DIR...   (shard folders of one experiment => one run's folder)
   twip animate TRAJ.csv [TRAJ2.csv --labels A,B] [--params FILE] [--fps N] [--speed X]
                [--max-frames N] -o OUT.gif
 models: paper, reduced, full. Units: SI, radians. Exit: 0 ok, 2 bad input,
@@ -199,16 +205,60 @@ int simulate_command(int argc, char** argv) {
   return traj.status == RunStatus::ok ? 0 : 3;
 }
 
+/// A whole number flag in [min, max], naming the flag and the text as written.
+long whole_number(const Args& a, const std::string& flag, long fallback, long min, long max) {
+  if (!a.has(flag)) return fallback;
+  const double v = a.number(flag, 0.0);
+  if (v != std::floor(v) || v < min || v > max)
+    throw input_error("command line", flag, a.get(flag),
+                      "expected a whole number from " + std::to_string(min) + " to " +
+                          std::to_string(max));
+  return static_cast<long>(v);
+}
+
 int run_command(int argc, char** argv) {
-  const Args a = parse_args(argc, argv, {"-o", "--set"}, {});
+  const Args a = parse_args(argc, argv, {"-o", "--set", "--jobs", "--shard", "--run"},
+                            {"--dump", "--quiet", "--no-report"});
   if (a.positional.size() != 1)
     throw input_error("command line", "run", std::to_string(a.positional.size()) + " files",
                       "expected exactly one experiment file");
+  RunOptions options;
+  options.jobs = static_cast<int>(whole_number(a, "--jobs", 0, 1, 1024));
+  options.only_run = whole_number(a, "--run", -1, 0, 1L << 40);
+  options.progress = !a.has("--quiet");
+  options.write_report = !a.has("--no-report");
+  if (a.has("--shard")) {
+    const std::string text = a.get("--shard");
+    const auto slash = text.find('/');
+    const auto digits = [](const std::string& s) {
+      return !s.empty() && s.size() < 7 && s.find_first_not_of("0123456789") == std::string::npos;
+    };
+    if (slash == std::string::npos || !digits(text.substr(0, slash)) || !digits(text.substr(slash + 1)))
+      throw input_error("command line", "--shard", text, "expected I/N, e.g. 2/8");
+    options.shard_index = std::stoi(text.substr(0, slash));
+    options.shard_count = std::stoi(text.substr(slash + 1));
+    if (options.shard_count < 1 || options.shard_index < 1 || options.shard_index > options.shard_count)
+      throw input_error("command line", "--shard", text, "expected I/N with 1 <= I <= N");
+    if (options.only_run >= 0)
+      throw input_error("command line", "--shard", text, "--run and --shard exclude each other");
+  }
   const Experiment e = load_experiment(a.positional[0], a.all("--set"));
+  if (a.has("--dump")) {
+    std::cout << dump_experiment(e);
+    return 0;
+  }
   const std::string out = a.get("-o", "results/" + e.name);
   // Runs that fell or diverged are results of the study (recorded in the report), not a
   // failure of the command.
-  run_experiment(e, out, std::cerr);
+  run_experiment(e, out, std::cerr, options);
+  return 0;
+}
+
+int merge_command(int argc, char** argv) {
+  const Args a = parse_args(argc, argv, {"-o"}, {});
+  if (!a.has("-o")) throw input_error("command line", "-o", "", "required: the merged folder");
+  if (a.positional.empty()) throw input_error("command line", "DIR", "", "give the shard folders");
+  merge_shards(a.positional, a.get("-o"), std::cerr);
   return 0;
 }
 
@@ -226,6 +276,7 @@ int main(int argc, char** argv) {
     if (command == "linearize") return linearize_command(argc, argv);
     if (command == "simulate") return simulate_command(argc, argv);
     if (command == "run") return run_command(argc, argv);
+    if (command == "merge") return merge_command(argc, argv);
     if (command == "animate") return animate_command(argc, argv);
     throw input_error("command line", "command", command, "unknown command (twip --help)");
   } catch (const InputError& e) {

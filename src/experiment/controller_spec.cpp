@@ -49,6 +49,8 @@ Eigen::VectorXcd as_poles(const std::vector<double>& values, size_t count,
 
 GainMatrix design_gain(const ControllerSpec& spec, const LinearModel& design,
                        const std::string& source) {
+  if (spec.type == "none") return GainMatrix::Zero();
+  if (spec.type == "gains") return read_gain_file(spec.gains_file);
   try {
     if (spec.type == "lqr") {
       if (spec.lqr_q.size() != 6 || spec.lqr_r.size() != 2)
@@ -80,6 +82,11 @@ GainMatrix design_gain(const ControllerSpec& spec, const LinearModel& design,
 
 std::unique_ptr<Controller> build_controller(const ControllerSpec& spec, const LinearModel& design,
                                              const std::string& source) {
+  validate_controller_options(spec, source);
+  return build_controller_with_gain(spec, design_gain(spec, design, source), design, source);
+}
+
+void validate_controller_options(const ControllerSpec& spec, const std::string& source) {
   const ControllerOptions& o = spec.options;
   if (!(o.saturation_V >= 0.0) || !std::isfinite(o.saturation_V))
     throw input_error(source, key_of(spec, "saturation"), text(o.saturation_V), "must be >= 0 V");
@@ -89,16 +96,19 @@ std::unique_ptr<Controller> build_controller(const ControllerSpec& spec, const L
   if (!(o.boundary_layer >= 0.0) || !std::isfinite(o.boundary_layer))
     throw input_error(source, key_of(spec, "boundary_layer"), text(o.boundary_layer),
                       "must be >= 0");
+}
+
+std::unique_ptr<Controller> build_controller_with_gain(const ControllerSpec& spec,
+                                                       const GainMatrix& K,
+                                                       const LinearModel& design,
+                                                       const std::string& source) {
+  validate_controller_options(spec, source);
+  const ControllerOptions& o = spec.options;
   if (spec.type == "none") return std::make_unique<ZeroVoltage>(o);
-  if (spec.type == "gains")
-    return std::make_unique<StateFeedback>(spec.label, read_gain_file(spec.gains_file), o);
-  if (spec.type == "pp" || spec.type == "lqr")
-    return std::make_unique<StateFeedback>(spec.label, design_gain(spec, design, source), o);
+  if (spec.type == "gains" || spec.type == "pp" || spec.type == "lqr")
+    return std::make_unique<StateFeedback>(spec.label, K, o);
   if (spec.type == "pismc") {
-    ControllerSpec placement = spec;
-    placement.type = "pp";
-    PismcDesign d{design.A, design.B, design_gain(placement, design, source),
-                  spec.sliding_surface, spec.eta};
+    PismcDesign d{design.A, design.B, K, spec.sliding_surface, spec.eta};
     try {
       return std::make_unique<Pismc>(d, o);
     } catch (const std::invalid_argument& e) {

@@ -1,11 +1,14 @@
 // Parsing and validation of experiment files (format: twip/experiment/experiment.hpp).
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <set>
 
 #include "twip/errors.hpp"
+#include "twip/io/table.hpp"
 #include "twip/experiment/experiment.hpp"
+#include "twip/experiment/run_plan.hpp"
 #include "yaml_fields.hpp"
 
 namespace twip {
@@ -61,11 +64,49 @@ Disturbance read_disturbance(const Field& f) {
   return d;
 }
 
-Scenario read_scenario(const Field& f) {
-  Scenario s;
-  if (!f.node.IsDefined()) return s;
-  f.only_keys({"x0", "duration", "sample_dt", "stop_pitch", "voltage_offset", "slope",
-               "disturbances"});
+Reference read_reference(const Field& f) {
+  f.require_sequence();
+  if (f.node.size() == 0) f.fail("needs at least one point");
+  Reference ref;
+  for (size_t i = 0; i < f.node.size(); ++i) {
+    const Field p = f.item(i);
+    p.only_keys({"t", "s", "v", "heading", "heading_rate"});
+    ReferencePoint r;
+    r.t_s = p.number_or("t", 0.0);
+    r.s_m = p.number_or("s", 0.0);
+    r.v_mps = p.number_or("v", 0.0);
+    r.heading_rad = p.number_or("heading", 0.0);
+    r.heading_rate_radps = p.number_or("heading_rate", 0.0);
+    if (!(r.t_s >= 0.0)) p.child("t").fail("must be >= 0 s");
+    if (i > 0 && !(r.t_s > ref.points.back().t_s))
+      p.child("t").fail("reference times must increase");
+    ref.points.push_back(r);
+  }
+  return ref;
+}
+
+Measurement read_measurement(const Field& f) {
+  f.only_keys({"noise", "delay"});
+  Measurement m;
+  if (f.has("noise")) {
+    const Field n = f.child("noise");
+    n.only_keys(std::set<std::string>(state_names().begin(), state_names().end()));
+    for (int i = 0; i < 6; ++i) m.noise_std[i] = n.number_or(state_names()[i], 0.0);
+  }
+  m.delay_s = f.number_or("delay", 0.0);
+  return m;
+}
+
+NamedScenario read_scenario(const Field& f, const std::string& default_name) {
+  NamedScenario named;
+  named.name = default_name;
+  Scenario& s = named.scenario;
+  if (!f.node.IsDefined()) return named;
+  f.only_keys({"name", "x0", "duration", "sample_dt", "stop_pitch", "voltage_offset", "slope",
+               "disturbances", "reference", "measurement"});
+  named.name = f.string_or("name", default_name);
+  if (named.name.empty() || named.name.find_first_of("/\\ ,\"") != std::string::npos)
+    f.child("name").fail("needs a name without spaces, commas, quotes or slashes");
   if (f.has("x0")) s.initial_state = read_state(f.child("x0"));
   s.duration_s = f.number_or("duration", s.duration_s);
   s.output_period_s = f.number_or("sample_dt", s.output_period_s);
@@ -83,8 +124,10 @@ Scenario read_scenario(const Field& f) {
     for (size_t i = 0; i < list.node.size(); ++i)
       s.disturbances.push_back(read_disturbance(list.item(i)));
   }
+  if (f.has("reference")) named.reference = read_reference(f.child("reference"));
+  if (f.has("measurement")) s.measurement = read_measurement(f.child("measurement"));
   validate_scenario(s, f.file, f.path + ".");
-  return s;
+  return named;
 }
 
 Eigen::Matrix<double, 2, 6> read_matrix_2x6(const Field& f) {
@@ -155,15 +198,156 @@ ControllerSpec read_controller(const Field& f) {
   return c;
 }
 
+/// The values of a sweep axis: exactly one of values, scale (times the nominal) or range+count.
+std::vector<double> read_axis_values(const Field& f, const Experiment& e, const std::string& param) {
+  const int forms = f.has("values") + f.has("scale") + f.has("range");
+  if (forms != 1) f.fail("needs exactly one of values, scale or range (with count)");
+  std::vector<double> values;
+  if (f.has("values")) values = f.child("values").numbers();
+  if (f.has("scale")) {
+    const double nominal = parameter_value(param, e, f.path + ".param");
+    for (double k : f.child("scale").numbers()) values.push_back(k * nominal);
+  }
+  if (f.has("range")) {
+    const std::vector<double> r = f.child("range").numbers();
+    if (r.size() != 2) f.child("range").fail("needs [low, high]");
+    const long n = f.child("count").integer(2, 1000000);
+    for (long k = 0; k < n; ++k) values.push_back(r[0] + (r[1] - r[0]) * k / (n - 1));
+  } else if (f.has("count")) {
+    f.child("count").fail("count belongs to range");
+  }
+  const std::string key = f.path + "." + (f.has("values") ? "values" : f.has("scale") ? "scale" : "range");
+  if (values.empty()) f.child(key.substr(f.path.size() + 1)).fail("needs at least one value");
+  return values;
+}
+
+/// Refuses a value that makes the nominal setup impossible, naming the key and the value.
+void check_parameter_value(const Experiment& e, const std::string& param, double value,
+                           const Field& where) {
+  for (const NamedScenario& named : e.scenarios) {
+    RobotParams robot = e.robot;
+    Payload payload = e.payload;
+    Scenario scenario = named.scenario;
+    ControllerSpec controller = e.controllers.front();
+    try {
+      apply_parameter(param, value, robot, payload, scenario, controller.options, e.source,
+                      where.path);
+      if (payload.mass_kg < 0)
+        throw InputError("payload.mass must be >= 0 kg");
+      validate_robot_params(with_payload(robot, payload), "robot");
+      validate_scenario(scenario, "scenario " + named.name);
+      validate_controller_options(controller, "controller");
+    } catch (const InputError& error) {
+      throw input_error(e.source, where.path, format_number(value),
+                        std::string("impossible value for ") + param + ": " + error.what());
+    }
+  }
+}
+
+std::vector<SweepAxis> read_sweeps(const Field& f, const Experiment& e) {
+  f.require_sequence();
+  std::vector<SweepAxis> axes;
+  for (size_t i = 0; i < f.node.size(); ++i) {
+    const Field a = f.item(i);
+    a.only_keys({"param", "values", "scale", "range", "count"});
+    SweepAxis axis;
+    axis.key_path = a.path;
+    axis.param = a.child("param").string();
+    parameter_value(axis.param, e, a.path + ".param");  // known name?
+    for (const SweepAxis& other : axes)
+      if (other.param == axis.param) a.child("param").fail("swept twice");
+    axis.values = read_axis_values(a, e, axis.param);
+    const std::string form = a.has("values") ? "values" : a.has("scale") ? "scale" : "range";
+    for (double v : axis.values) check_parameter_value(e, axis.param, v, a.child(form));
+    axes.push_back(axis);
+  }
+  return axes;
+}
+
+Bisection read_bisection(const Field& f, const Experiment& e) {
+  f.only_keys({"param", "low", "high", "tolerance", "max_iterations", "scenarios"});
+  Bisection b;
+  b.param = f.child("param").string();
+  if (b.param.rfind("scenario.", 0) != 0 && b.param.rfind("controller.", 0) != 0)
+    f.child("param").fail("bisection searches a scenario.* or controller.* parameter (sweep the robot)");
+  b.low = f.child("low").number();
+  b.high = f.child("high").number();
+  if (!(b.high > b.low)) f.child("high").fail("must be > low");
+  b.relative_tolerance = f.number_or("tolerance", b.relative_tolerance);
+  if (!(b.relative_tolerance > 0 && b.relative_tolerance < 1))
+    f.child("tolerance").fail("must be in (0, 1): relative width of the final bracket");
+  if (f.has("max_iterations")) b.max_iterations = static_cast<int>(f.child("max_iterations").integer(1, 200));
+  if (f.has("scenarios")) {
+    const Field list = f.child("scenarios");
+    list.require_sequence();
+    for (size_t i = 0; i < list.node.size(); ++i) {
+      const std::string name = list.item(i).string();
+      if (std::none_of(e.scenarios.begin(), e.scenarios.end(),
+                       [&](const NamedScenario& s) { return s.name == name; }))
+        list.item(i).fail("no scenario of that name");
+      b.scenarios.push_back(name);
+    }
+  }
+  Experiment only = e;  // the bracket ends must be possible in every bisected scenario
+  if (!b.scenarios.empty())
+    only.scenarios.erase(std::remove_if(only.scenarios.begin(), only.scenarios.end(),
+                                        [&](const NamedScenario& s) {
+                                          return std::find(b.scenarios.begin(), b.scenarios.end(),
+                                                           s.name) == b.scenarios.end();
+                                        }),
+                         only.scenarios.end());
+  parameter_value(b.param, only, f.path + ".param");
+  check_parameter_value(only, b.param, b.low, f.child("low"));
+  check_parameter_value(only, b.param, b.high, f.child("high"));
+  return b;
+}
+
+std::vector<Animation> read_animations(const Field& f, const Experiment& e) {
+  f.require_sequence();
+  std::vector<Animation> out;
+  for (size_t i = 0; i < f.node.size(); ++i) {
+    const Field a = f.item(i);
+    a.only_keys({"scenario", "controller", "models", "file"});
+    Animation anim;
+    anim.scenario = a.string_or("scenario", e.scenarios.front().name);
+    if (std::none_of(e.scenarios.begin(), e.scenarios.end(),
+                     [&](const NamedScenario& s) { return s.name == anim.scenario; }))
+      a.child("scenario").fail("no scenario of that name");
+    anim.controller = a.child("controller").string();
+    if (std::none_of(e.controllers.begin(), e.controllers.end(),
+                     [&](const ControllerSpec& c) { return c.label == anim.controller; }))
+      a.child("controller").fail("no controller of that name");
+    const Field models = a.child("models");
+    models.require_sequence();
+    if (models.node.size() < 1 || models.node.size() > 2) models.fail("needs one or two models");
+    for (size_t m = 0; m < models.node.size(); ++m) {
+      const std::string name = models.item(m).string();
+      if (std::find(e.models.begin(), e.models.end(), name) == e.models.end())
+        models.item(m).fail("not one of the experiment's models");
+      anim.models.push_back(name);
+    }
+    anim.file = a.child("file").string();
+    if (anim.file.size() < 5 || anim.file.substr(anim.file.size() - 4) != ".gif" ||
+        anim.file.find('/') != std::string::npos)
+      a.child("file").fail("expected a file name ending in .gif (written in the output folder)");
+    out.push_back(anim);
+  }
+  return out;
+}
+
 }  // namespace
 
 Experiment load_experiment(const std::string& path, const std::vector<std::string>& overrides) {
   const Field root = yaml_fields::load_file(path);
-  root.only_keys({"name", "description", "robot", "set", "models", "model_options", "scenario",
-                  "controllers", "pole_split_study", "split_poles", "report"});
+  root.only_keys({"name", "description", "notes", "robot", "set", "payload", "models",
+                  "model_options", "scenario", "scenarios", "controllers", "sweeps", "sampling",
+                  "seed", "bisection", "trajectories", "animations", "pole_split_study",
+                  "split_poles", "report"});
   Experiment e;
   e.source = path;
   e.name = root.child("name").string();
+  e.description = root.string_or("description", "");
+  e.notes = root.string_or("notes", "");
   const std::string robot = root.child("robot").string();
   const std::string robot_path = (std::filesystem::path(path).parent_path() / robot).string();
   try {
@@ -175,10 +359,20 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
   if (root.has("set")) {
     const Field s = root.child("set");
     s.require_map();
-    for (const auto& kv : s.node) sets.push_back(kv.first.as<std::string>() + "=" + kv.second.as<std::string>());
+    for (const auto& kv : s.node) {
+      if (!kv.second.IsScalar()) s.child(kv.first.as<std::string>()).fail("expected a number");
+      sets.push_back(kv.first.as<std::string>() + "=" + kv.second.as<std::string>());
+    }
     e.robot = apply_param_overrides(e.robot, sets, path + ": set");
   }
   e.robot = apply_param_overrides(e.robot, overrides, "--set");
+  if (root.has("payload")) {
+    const Field p = root.child("payload");
+    p.only_keys({"mass", "height"});
+    e.payload.mass_kg = p.number_or("mass", 0.0);
+    e.payload.height_m = p.number_or("height", 0.0);
+    if (!(e.payload.mass_kg >= 0)) p.child("mass").fail("must be >= 0 kg");
+  }
 
   const Field models = root.child("models");
   models.require_sequence();
@@ -187,6 +381,8 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
     const std::string m = models.item(i).string();
     if (std::find(model_names().begin(), model_names().end(), m) == model_names().end())
       models.item(i).fail("unknown model; expected paper, reduced or full");
+    if (std::find(e.models.begin(), e.models.end(), m) != e.models.end())
+      models.item(i).fail("listed twice");
     e.models.push_back(m);
   }
   if (root.has("model_options")) {
@@ -199,23 +395,73 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
     e.model_options.integrator = o.string_or("integrator", e.model_options.integrator);
     validate_model_options(e.model_options, path + ": model_options");
   }
-  e.scenario = read_scenario(root.child("scenario"));
+  if (root.has("scenario") && root.has("scenarios"))
+    root.child("scenarios").fail("give either scenario or scenarios, not both");
+  if (root.has("scenarios")) {
+    const Field list = root.child("scenarios");
+    list.require_sequence();
+    if (list.node.size() == 0) list.fail("needs at least one scenario");
+    for (size_t i = 0; i < list.node.size(); ++i) {
+      const Field item = list.item(i);
+      item.require_map();
+      if (!item.has("name")) item.child("name").fail("every scenario of a list needs a name");
+      e.scenarios.push_back(read_scenario(item, ""));
+      for (size_t j = 0; j < i; ++j)
+        if (e.scenarios[j].name == e.scenarios[i].name) item.child("name").fail("duplicate scenario name");
+    }
+  } else {
+    e.scenarios.push_back(read_scenario(root.child("scenario"), "default"));
+  }
   const Field controllers = root.child("controllers");
   controllers.require_sequence();
   if (controllers.node.size() == 0) controllers.fail("needs at least one controller");
   for (size_t i = 0; i < controllers.node.size(); ++i) {
     e.controllers.push_back(read_controller(controllers.item(i)));
+    const std::string& label = e.controllers[i].label;
+    if (label.find_first_of("/\\ ,\"") != std::string::npos)
+      controllers.item(i).child("name").fail("needs a name without spaces, commas, quotes or slashes");
     for (size_t j = 0; j < i; ++j)
-      if (e.controllers[j].label == e.controllers[i].label)
+      if (e.controllers[j].label == label)
         controllers.item(i).child("name").fail("duplicate controller name");
+  }
+  if (root.has("seed")) e.seed = static_cast<std::uint64_t>(root.child("seed").integer(0, 1L << 53));
+  if (root.has("sweeps")) e.sweeps = read_sweeps(root.child("sweeps"), e);
+  if (root.has("sampling")) {
+    const Field s = root.child("sampling");
+    s.only_keys({"mode", "count"});
+    const std::string mode = s.child("mode").string();
+    if (mode != "grid" && mode != "random") s.child("mode").fail("expected grid or random");
+    e.random_sampling = mode == "random";
+    if (e.random_sampling) e.random_count = s.child("count").integer(1, 10000000);
+    else if (s.has("count")) s.child("count").fail("count belongs to mode: random");
+    if (e.random_sampling && e.sweeps.empty()) s.fail("random sampling needs sweeps to draw from");
+  }
+  const RunPlan plan(e);
+  if (static_cast<double>(plan.point_count()) * e.scenarios.size() * e.controllers.size() *
+          e.models.size() > 1e7)
+    (root.has("sampling") ? root.child("sampling") : root.child("sweeps"))
+        .fail("more than 1e7 runs; split the study into several files");
+  if (root.has("bisection")) e.bisection = read_bisection(root.child("bisection"), e);
+  e.save_trajectories = e.sweeps.empty();
+  if (root.has("trajectories")) {
+    const std::string t = root.child("trajectories").string();
+    if (t != "all" && t != "none") root.child("trajectories").fail("expected all or none");
+    e.save_trajectories = t == "all";
+  }
+  if (root.has("animations")) {
+    e.animations = read_animations(root.child("animations"), e);
+    if (!e.save_trajectories && !e.animations.empty())
+      root.child("animations").fail("animations need trajectories: all");
   }
   if (root.has("pole_split_study")) e.pole_split_study = root.child("pole_split_study").boolean();
   if (root.has("split_poles")) {
     e.split_poles = root.child("split_poles").numbers();
     if (e.split_poles.size() != 6) root.child("split_poles").fail("needs 6 poles");
   }
-  e.report = root.string_or("report", "");
-  if (!e.report.empty() && e.report != "paper") root.child("report").fail("expected paper");
+  e.report = root.string_or("report", "study");
+  if (e.report != "paper" && e.report != "study") root.child("report").fail("expected paper or study");
+  if (e.report == "paper" && (e.scenarios.size() != 1 || !e.sweeps.empty()))
+    root.child("report").fail("the paper report needs one scenario and no sweeps");
   return e;
 }
 

@@ -1,174 +1,280 @@
-// Runs an experiment: (model, controller) pairs => trajectories, metrics, figures, report.
-#include <cstdlib>
-#include <filesystem>
+// Runs an experiment (data flow):
+//   (experiment)                 => designs: nominal linearizations, gains     [main thread]
+//   (designs, plan, shard)       => rows of runs.csv, bisection.csv            [worker threads]
+//   (pole_split_study)           => pole_splits.csv                            [main thread]
+//   (output folder)              => figures, animations, report.md             (report.hpp)
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
 #include <map>
-#include <sstream>
+#include <mutex>
+#include <thread>
 
 #include <Eigen/Eigenvalues>
+#include <nlohmann/json.hpp>
 
 #include "report.hpp"
-#include "twip/controllers/pismc.hpp"
-#include "twip/controllers/state_feedback.hpp"
+#include "run_worker.hpp"
 #include "twip/design/control_design.hpp"
 #include "twip/errors.hpp"
 #include "twip/experiment/experiment.hpp"
 #include "twip/io/atomic_file.hpp"
 #include "twip/io/results.hpp"
+#include "twip/io/table.hpp"
+#include "twip/sim/metrics.hpp"
 
 namespace twip {
 namespace {
 
-GainMatrix feedback_part(const Controller& c) {
-  if (auto* sf = dynamic_cast<const StateFeedback*>(&c)) return sf->gain();
-  if (auto* sm = dynamic_cast<const Pismc*>(&c)) return sm->design().K;
-  return GainMatrix::Zero();
-}
+using Clock = std::chrono::steady_clock;
+using Rows = std::vector<std::vector<std::string>>;
 
-nlohmann::json run_json(const report::RunRecord& r) {
-  return {{"model", r.model},
-          {"controller", r.controller},
-          {"status", r.status},
-          {"reason", r.reason},
-          {"trajectory", r.trajectory_csv},
-          {"metrics", to_json(r.metrics)},
-          {"integrator", {{"steps", r.stats.steps},
-                          {"failed_steps", r.stats.failed_steps},
-                          {"rhs_evaluations", r.stats.rhs_evaluations},
-                          {"projections", r.stats.projections}}}};
-}
-
-std::string join_poles(const std::vector<double>& p) {
-  std::ostringstream o;
-  for (size_t i = 0; i < p.size(); ++i) o << (i ? " " : "") << p[i];
-  return o.str();
-}
-
-/// Runs the plotting script; figures are optional output, so failure is a warning.
-std::vector<std::string> make_figures(const std::string& out_dir, std::ostream& log) {
-  const std::string command = std::string("/usr/bin/python3 '") + TWIP_PLOT_SCRIPT + "' '" +
-                              out_dir + "' > '" + out_dir + "/figures.log' 2>&1";
-  if (std::system(command.c_str()) != 0) {
-    log << "twip: warning: plotting failed, see " << out_dir << "/figures.log\n";
-    return {};
+/// "runs 120/1000 (12%), 3 not ok, 4.1 s, ETA 30 s" at most every two seconds, and at the end.
+class Progress {
+ public:
+  Progress(std::ostream& log, std::string what, long total, bool enabled)
+      : log_(log), what_(std::move(what)), total_(total), enabled_(enabled) {}
+  void add(long done_units, long failures) {
+    done_ += done_units;
+    failures_ += failures;
+    const auto now = Clock::now();
+    if (!enabled_ || (done_ < total_ && now - last_ < std::chrono::seconds(2))) return;
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    char line[160];
+    std::snprintf(line, sizeof line, "twip: %s %ld/%ld (%.0f%%), %ld not ok, %.1f s", what_.c_str(),
+                  done_, total_, 100.0 * done_ / std::max(1L, total_), failures_, elapsed);
+    log_ << line;
+    if (done_ < total_ && done_ > 0)
+      log_ << ", ETA " << static_cast<long>(elapsed / done_ * (total_ - done_) + 0.5) << " s";
+    log_ << "\n" << std::flush;
   }
-  std::vector<std::string> figures;
-  for (const auto& entry : std::filesystem::directory_iterator(out_dir + "/figures"))
-    if (entry.path().extension() == ".png")
-      figures.push_back("figures/" + entry.path().filename().string());
-  std::sort(figures.begin(), figures.end());
-  return figures;
+  long failures() const { return failures_; }
+
+ private:
+  std::ostream& log_;
+  std::string what_;
+  long total_, done_ = 0, failures_ = 0;
+  bool enabled_;
+  Clock::time_point start_ = Clock::now(), last_ = Clock::now();
+};
+
+/// Runs units 0..count-1 on `jobs` threads and hands their rows to `sink` in unit order, so
+/// the output is the same for any number of threads. Workers stay at most `window` units
+/// ahead of the sink: memory is bounded whatever the number of units.
+void run_units(const RunContext& context, long count, int jobs,
+               const std::function<Rows(Worker&, long)>& unit,
+               const std::function<void(const Rows&)>& sink) {
+  const long window = 32L * jobs;
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::map<long, Rows> done;
+  long next = 0, written = 0;
+  auto work = [&]() {
+    Worker worker(context);
+    for (;;) {
+      long k;
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        changed.wait(lock, [&] { return next >= count || next < written + window; });
+        if (next >= count) return;
+        k = next++;
+      }
+      Rows rows = unit(worker, k);
+      std::lock_guard<std::mutex> lock(mutex);
+      done.emplace(k, std::move(rows));
+      changed.notify_all();
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int i = 0; i < jobs; ++i) threads.emplace_back(work);
+  std::exception_ptr failure;
+  while (written < count) {
+    Rows rows;
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      changed.wait(lock, [&] { return done.count(written) > 0; });
+      rows = std::move(done[written]);
+      done.erase(written);
+    }
+    try {
+      if (!failure) sink(rows);
+    } catch (...) {
+      failure = std::current_exception();  // keep draining so the workers can finish
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    ++written;
+    changed.notify_all();
+  }
+  for (auto& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+nlohmann::json poles_json(const Eigen::VectorXcd& poles) {
+  nlohmann::json j = nlohmann::json::array();
+  for (int i = 0; i < poles.size(); ++i) j.push_back({poles[i].real(), poles[i].imag()});
+  return j;
+}
+
+std::string join(const std::vector<double>& values) {
+  std::string s;
+  for (size_t i = 0; i < values.size(); ++i) s += (i ? " " : "") + format_number(values[i]);
+  return s;
+}
+
+/// pp with every 4 + 2 split of the six split poles, on every model (nominal robot).
+Table pole_split_table(const Experiment& e, const RunContext& context, std::ostream& log) {
+  Table t;
+  t.header = {"model", "heading_poles", "balance_poles", "status", "reason"};
+  for (const MetricColumn& m : metric_columns()) t.header.push_back(m.name);
+  Eigen::VectorXcd six(6);
+  for (int i = 0; i < 6; ++i) six[i] = e.split_poles[i];
+  for (const std::string& model : e.models) {
+    const auto plant = make_plant(model, e.robot, e.model_options, e.source);
+    for (const auto& [balance, heading] : pole_splits(six)) {
+      ControllerSpec spec;
+      spec.balance_poles.clear();
+      spec.heading_poles.clear();
+      for (int i = 0; i < balance.size(); ++i) spec.balance_poles.push_back(balance[i].real());
+      for (int i = 0; i < heading.size(); ++i) spec.heading_poles.push_back(heading[i].real());
+      const auto controller =
+          build_controller(spec, context.nominal_linearizations.at(model), e.source);
+      const Trajectory traj = simulate(*plant, *controller, e.scenarios.front().scenario, e.source);
+      const RunMetrics m = compute_metrics(traj);
+      std::vector<std::string> row{model, join(spec.heading_poles), join(spec.balance_poles),
+                                   to_string(traj.status), traj.reason};
+      for (const MetricColumn& c : metric_columns())
+        row.push_back(c.value ? format_number(m.*c.value) : format_number(m.*c.maybe));
+      t.rows.push_back(row);
+      log << "twip: split " << model << " heading {" << row[1] << "}: " << row[3] << "\n";
+    }
+  }
+  return t;
 }
 
 }  // namespace
 
-int run_experiment(const Experiment& e, const std::string& out_dir, std::ostream& log) {
-  report::Results results;
-  results.experiment = &e;
+int run_experiment(const Experiment& e, const std::string& out_dir, std::ostream& log,
+                   const RunOptions& options) {
+  if (options.shard_count < 1 || options.shard_index < 1 ||
+      options.shard_index > options.shard_count)
+    throw input_error("command line", "--shard",
+                      std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count),
+                      "expected I/N with 1 <= I <= N");
+  const RunPlan plan(e);
+  if (options.only_run >= plan.run_count())
+    throw input_error("command line", "--run", std::to_string(options.only_run),
+                      "the experiment has runs 0.." + std::to_string(plan.run_count() - 1));
+  const int jobs = options.jobs > 0 ? options.jobs
+                                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
-  // One plant per model, built on first use: run models and design-only models alike.
-  std::map<std::string, std::unique_ptr<Plant>> plants;
-  auto plant_for = [&](const std::string& model) -> Plant& {
-    auto& plant = plants[model];
-    if (!plant) plant = make_plant(model, e.robot, e.model_options, e.source);
-    return *plant;
-  };
-  // Linearizations of every run model and every design model, each computed once.
-  std::map<std::string, LinearModel> linear;
+  // (experiment) => designs. Everything that can be refused happens before any output exists.
+  RunContext context;
+  context.experiment = &e;
+  context.plan = &plan;
+  context.out_dir = out_dir;
+  context.save_trajectories = e.save_trajectories || options.only_run >= 0;
+  context.compare_with_full =
+      e.models.size() > 1 && std::find(e.models.begin(), e.models.end(), "full") != e.models.end();
+  nlohmann::json lin;
   auto linearization = [&](const std::string& model) -> const LinearModel& {
-    auto it = linear.find(model);
-    if (it == linear.end()) {
+    auto it = context.nominal_linearizations.find(model);
+    if (it == context.nominal_linearizations.end()) {
       log << "twip: linearizing " << model << "\n";
-      it = linear.emplace(model, plant_for(model).linearize()).first;
-      results.linearizations.emplace_back(model, it->second);
+      const auto plant = make_plant(model, e.robot, e.model_options, e.source);
+      it = context.nominal_linearizations.emplace(model, plant->linearize()).first;
+      lin["models"][model] = to_json(it->second);
     }
     return it->second;
   };
-
-  // (experiment) => (plants, controllers): everything that can be refused is built before
-  // any output exists, so a bad spec leaves no partial results behind.
-  struct Job {
-    std::string model;
-    const ControllerSpec* spec;
-    std::unique_ptr<Controller> controller;
-  };
-  std::vector<Job> jobs;
-  for (const std::string& model : e.models) {
-    const LinearModel& run_lin = linearization(model);
-    for (const ControllerSpec& spec : e.controllers) {
-      const std::string design_model = spec.design_model.empty() ? model : spec.design_model;
-      auto controller = build_controller(spec, linearization(design_model), e.source);
-      const GainMatrix K = feedback_part(*controller);
-      results.designs.push_back({model, spec.label, design_model, K,
-                                 Eigen::MatrixXd(run_lin.A - run_lin.B * K).eigenvalues()});
-      jobs.push_back({model, &spec, std::move(controller)});
-    }
-  }
-
-  // (plants, controllers, scenario) => trajectories
-  ensure_directory(out_dir + "/trajectories");
-  int failures = 0;
-  for (const Job& job : jobs) {
-    log << "twip: " << job.model << " / " << job.spec->label << " ... " << std::flush;
-    const Trajectory traj = simulate(plant_for(job.model), *job.controller, e.scenario, e.source);
-    report::RunRecord r{job.model, job.spec->label, to_string(traj.status), traj.reason,
-                        compute_metrics(traj),
-                        "trajectories/" + job.model + "_" + job.spec->label + ".csv", traj.stats,
-                        {}, {}};
-    for (const Observation& o : traj.samples) {
-      r.pitch_rad.push_back(o.y[kPitch]);
-      r.s_m.push_back(o.y[kS]);
-    }
-    write_trajectory_csv(traj, out_dir + "/" + r.trajectory_csv);
-    log << r.status << (r.reason.empty() ? "" : " (" + r.reason + ")") << "\n";
-    if (traj.status != RunStatus::ok) ++failures;
-    results.runs.push_back(r);
-  }
-
-  if (e.pole_split_study) {
-    Eigen::VectorXcd six(6);
-    for (int i = 0; i < 6; ++i) six[i] = e.split_poles[i];
+  for (const std::string& model : e.models) linearization(model);
+  for (const ControllerSpec& spec : e.controllers) {
+    std::vector<DesignedController> per_model;
     for (const std::string& model : e.models) {
-      Plant& plant = plant_for(model);
-      for (const auto& [balance, heading] : pole_splits(six)) {
-        ControllerSpec spec;
-        spec.balance_poles.clear();
-        spec.heading_poles.clear();
-        for (int i = 0; i < balance.size(); ++i) spec.balance_poles.push_back(balance[i].real());
-        for (int i = 0; i < heading.size(); ++i) spec.heading_poles.push_back(heading[i].real());
-        const auto controller = build_controller(spec, linearization(model), e.source);
-        const Trajectory traj = simulate(plant, *controller, e.scenario, e.source);
-        results.splits.push_back({model, spec.balance_poles, spec.heading_poles,
-                                  to_string(traj.status), compute_metrics(traj)});
-        log << "twip: split " << model << " heading {" << join_poles(spec.heading_poles)
-            << "}: " << to_string(traj.status) << "\n";
-      }
+      DesignedController d;
+      d.design_model = spec.design_model.empty() ? model : spec.design_model;
+      d.design = linearization(d.design_model);
+      d.K = design_gain(spec, d.design, e.source);
+      build_controller_with_gain(spec, d.K, d.design, e.source);  // refuses a singular C B now
+      const LinearModel& run = linearization(model);
+      lin["designs"].push_back(
+          {{"model", model}, {"controller", spec.label}, {"design_model", d.design_model},
+           {"K", to_json(Eigen::MatrixXd(d.K))},
+           {"closed_loop_poles", poles_json(Eigen::MatrixXd(run.A - run.B * d.K).eigenvalues())}});
+      per_model.push_back(d);
     }
+    context.designed.push_back(per_model);
   }
 
-  nlohmann::json metrics = {{"experiment", e.name}, {"source", e.source}};
-  for (const auto& r : results.runs) metrics["runs"].push_back(run_json(r));
-  for (const auto& s : results.splits)
-    metrics["pole_splits"].push_back({{"model", s.model},
-                                      {"balance_poles", s.balance_poles},
-                                      {"heading_poles", s.heading_poles},
-                                      {"status", s.status},
-                                      {"metrics", to_json(s.metrics)}});
-  write_file_atomically(out_dir + "/metrics.json", metrics.dump(2) + "\n");
-
-  nlohmann::json lin;
-  for (const auto& [model, l] : results.linearizations) lin[model] = to_json(l);
-  for (const auto& d : results.designs)
-    lin["gains"][d.model][d.controller] = {{"design_model", d.design_model},
-                                           {"K", to_json(Eigen::MatrixXd(d.K))}};
+  ensure_directory(out_dir);
+  if (context.save_trajectories) ensure_directory(out_dir + "/trajectories");
+  write_file_atomically(out_dir + "/experiment.json", dump_experiment(e));
   write_file_atomically(out_dir + "/linearizations.json", lin.dump(2) + "\n");
 
-  results.figures = make_figures(out_dir, log);
-  const std::string markdown = e.report == "paper" ? report::paper_report_markdown(results)
-                                                   : report::generic_report_markdown(results);
-  write_file_atomically(out_dir + "/report.md", markdown);
-  log << "twip: wrote " << out_dir << "/report.md (" << results.runs.size() << " runs, "
-      << failures << " not ok)\n";
-  return failures;
+  // The groups of this shard: I-1, I-1+N, ... (or the one group of --run).
+  const long first = options.only_run >= 0 ? options.only_run / plan.models() : options.shard_index - 1;
+  const long stride = options.only_run >= 0 ? plan.group_count() : options.shard_count;
+  const long groups = first < plan.group_count() ? (plan.group_count() - 1 - first) / stride + 1 : 0;
+  auto group_of = [&](long k) { return plan.group(first + k * stride); };
+  log << "twip: " << e.name << ": " << groups * plan.models() << " runs"
+      << (options.shard_count > 1 ? " (shard " + std::to_string(options.shard_index) + "/" +
+                                        std::to_string(options.shard_count) + ")"
+                                  : std::string())
+      << " on " << jobs << " thread" << (jobs > 1 ? "s" : "") << "\n";
+
+  // (designs, plan) => runs.csv, streamed in run order.
+  Progress progress(log, "runs", groups * plan.models(), options.progress);
+  {
+    const std::vector<std::string> header = runs_header(context);
+    const size_t status = std::find(header.begin(), header.end(), "status") - header.begin();
+    AtomicFile runs_csv(out_dir + "/runs.csv");
+    runs_csv.stream() << csv_line(header) << "\n";
+    run_units(
+        context, groups, jobs, [&](Worker& w, long k) { return w.run_group(group_of(k)); },
+        [&](const Rows& rows) {
+          long failures = 0;
+          for (const auto& row : rows) {
+            runs_csv.stream() << csv_line(row) << "\n";
+            failures += row[status] != "ok";
+          }
+          progress.add(static_cast<long>(rows.size()), failures);
+        });
+    runs_csv.commit();
+  }
+
+  if (e.bisection && options.only_run < 0) {
+    const Bisection& b = *e.bisection;
+    auto bisected = [&](const RunGroup& g) {
+      return b.scenarios.empty() || std::find(b.scenarios.begin(), b.scenarios.end(),
+                                              e.scenarios[g.scenario].name) != b.scenarios.end();
+    };
+    long units = 0;
+    for (long k = 0; k < groups; ++k) units += bisected(group_of(k)) ? plan.models() : 0;
+    Progress bisect_progress(log, "bisections", units, options.progress);
+    AtomicFile table(out_dir + "/bisection.csv");
+    table.stream() << csv_line(bisection_header(context)) << "\n";
+    run_units(
+        context, groups * plan.models(), jobs,
+        [&](Worker& w, long k) -> Rows {
+          const RunGroup g = group_of(k / plan.models());
+          if (!bisected(g)) return {};
+          return {w.bisect(g, static_cast<int>(k % plan.models()))};
+        },
+        [&](const Rows& rows) {
+          for (const auto& row : rows) table.stream() << csv_line(row) << "\n";
+          if (!rows.empty()) bisect_progress.add(1, rows.front()[rows.front().size() - 2] == "error");
+        });
+    table.commit();
+  }
+
+  if (e.pole_split_study && options.shard_index == 1 && options.only_run < 0)
+    write_file_atomically(out_dir + "/pole_splits.csv", to_csv(pole_split_table(e, context, log)));
+
+  if (options.shard_count == 1 && options.only_run < 0 && options.write_report)
+    report::write_report(out_dir, log);
+  else log << "twip: wrote the tables of this share under " << out_dir
+           << " (twip merge makes the report)\n";
+  return static_cast<int>(std::min<long>(progress.failures(), 1 << 30));
 }
 
 }  // namespace twip

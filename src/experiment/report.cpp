@@ -1,265 +1,194 @@
-// Markdown reports. Every number printed comes from the run records; verdicts state the rule.
+// Report plumbing: read an output folder, draw its figures and animations, write report.md.
 #include "report.hpp"
 
-#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
+
+#include "twip/errors.hpp"
+#include "twip/io/atomic_file.hpp"
+#include "twip/types.hpp"
 
 namespace twip::report {
 namespace {
 
-std::string num(double v, int digits = 3) {
+namespace fs = std::filesystem;
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw input_error(path, "file", path, "cannot open");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    throw input_error(path, "json", "", std::string("malformed JSON: ") + e.what());
+  }
+}
+
+std::string quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+/// Runs a script; its output goes to `log_file`. Plots are optional output: failure warns.
+bool run_script(const std::string& command, const std::string& log_file, std::ostream& log) {
+  if (std::system((command + " > " + quoted(log_file) + " 2>&1").c_str()) == 0) return true;
+  log << "twip: warning: " << command.substr(0, 60) << "... failed, see " << log_file << "\n";
+  return false;
+}
+
+std::vector<std::string> list_files(const std::string& dir, const std::string& extension,
+                                    const std::string& prefix) {
+  std::vector<std::string> files;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return files;
+  for (const auto& entry : fs::directory_iterator(dir))
+    if (entry.path().extension() == extension)
+      files.push_back(prefix + entry.path().filename().string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+/// The experiment's animations from the trajectories of the first sweep point.
+std::vector<std::string> make_animations(const Inputs& in, const std::string& out_dir,
+                                         std::ostream& log) {
+  std::vector<std::string> written;
+  for (const auto& a : in.experiment["animations"]) {
+    std::vector<std::string> files, labels;
+    for (const auto& model : a["models"])
+      for (size_t r = 0; r < in.runs.rows.size(); ++r)
+        if (in.runs.cell(r, "point") == "0" && in.runs.cell(r, "model") == model &&
+            in.runs.cell(r, "controller") == a["controller"] &&
+            in.runs.cell(r, "scenario") == a["scenario"] && !in.runs.cell(r, "trajectory").empty()) {
+          files.push_back(out_dir + "/" + in.runs.cell(r, "trajectory"));
+          labels.push_back(model.get<std::string>());
+        }
+    const std::string file = a["file"].get<std::string>();
+    if (files.empty()) {
+      log << "twip: warning: no trajectory for animation " << file << "\n";
+      continue;
+    }
+    std::string command = std::string("/usr/bin/python3 ") + quoted(TWIP_ANIMATE_SCRIPT) +
+                          " -o " + quoted(out_dir + "/" + file) + " --max-frames 300 --labels ";
+    for (size_t i = 0; i < labels.size(); ++i) command += (i ? "," : "") + labels[i];
+    command += " --";
+    for (const auto& f : files) command += " " + quoted(f);
+    log << "twip: animating " << file << "\n";
+    if (run_script(command, out_dir + "/animations.log", log)) written.push_back(file);
+  }
+  return written;
+}
+
+}  // namespace
+
+std::string num(double v, int digits) {
   char b[64];
   std::snprintf(b, sizeof b, "%.*g", digits, v);
   return b;
 }
-std::string opt(const std::optional<double>& v, int digits = 3) {
+std::string opt(const std::optional<double>& v, int digits) {
   return v ? num(*v, digits) : "never";
 }
 
-std::string matrix_table(const Eigen::MatrixXd& m, const std::vector<std::string>& cols) {
+RunMetrics metrics_of(const Table& t, size_t r) {
+  RunMetrics m;
+  for (const MetricColumn& c : metric_columns()) {
+    const auto v = t.number(r, c.name);
+    if (c.value) m.*c.value = v.value_or(0.0);
+    else m.*c.maybe = v;
+  }
+  const std::string& status = t.cell(r, "status");
+  m.fell = status == "fell";
+  m.diverged = status == "diverged";
+  return m;
+}
+
+Inputs read_inputs(const std::string& out_dir) {
+  Inputs in;
+  in.experiment = read_json(out_dir + "/experiment.json");
+  in.linearizations = read_json(out_dir + "/linearizations.json");
+  in.runs = read_csv_file(out_dir + "/runs.csv");
+  std::error_code ec;
+  if (fs::exists(out_dir + "/bisection.csv", ec)) in.bisection = read_csv_file(out_dir + "/bisection.csv");
+  if (fs::exists(out_dir + "/pole_splits.csv", ec)) in.splits = read_csv_file(out_dir + "/pole_splits.csv");
+  return in;
+}
+
+void write_report(const std::string& out_dir, std::ostream& log) {
+  Inputs in = read_inputs(out_dir);
+  ensure_directory(out_dir + "/figures");
+  run_script(std::string("/usr/bin/python3 ") + quoted(TWIP_PLOT_SCRIPT) + " " + quoted(out_dir),
+             out_dir + "/figures.log", log);
+  in.figures = list_files(out_dir + "/figures", ".png", "figures/");
+  in.animations = make_animations(in, out_dir, log);
+  const std::string markdown = in.experiment["report"] == "paper" ? paper_report_markdown(in)
+                                                                  : study_report_markdown(in);
+  write_file_atomically(out_dir + "/report.md", markdown);
+  log << "twip: wrote " << out_dir << "/report.md (" << in.runs.rows.size() << " runs)\n";
+}
+
+std::string linearizations_section(const Inputs& in) {
   std::ostringstream o;
-  o << "| |";
-  for (const auto& c : cols) o << " " << c << " |";
-  o << "\n|---|";
-  for (size_t i = 0; i < cols.size(); ++i) o << "---|";
-  o << "\n";
-  for (int i = 0; i < m.rows(); ++i) {
-    o << "| " << state_names()[i] << " |";
-    for (int j = 0; j < m.cols(); ++j) o << " " << num(m(i, j), 5) << " |";
+  o << "## Linearizations at upright rest (nominal robot)\n\nx' = A x + B u, x = [s, v, pitch, "
+       "pitch_rate, heading, heading_rate], u = [V_R, V_L] (CONVENTIONS).\n\n";
+  auto table = [&o](const nlohmann::json& m, const std::vector<std::string>& cols) {
+    o << "| |";
+    for (const auto& c : cols) o << " " << c << " |";
+    o << "\n|---|";
+    for (size_t i = 0; i < cols.size(); ++i) o << "---|";
+    o << "\n";
+    for (size_t i = 0; i < m.size(); ++i) {
+      o << "| " << state_names()[i] << " |";
+      for (const auto& v : m[i]) o << " " << num(v.get<double>(), 5) << " |";
+      o << "\n";
+    }
+  };
+  for (const auto& [model, lin] : in.linearizations["models"].items()) {
+    o << "### " << model << "\n\nA:\n\n";
+    table(lin["A"], {state_names().begin(), state_names().end()});
+    o << "\nB:\n\n";
+    table(lin["B"], {input_names().begin(), input_names().end()});
     o << "\n";
   }
   return o.str();
 }
 
-std::vector<std::string> names(const std::array<std::string, 6>& a) { return {a.begin(), a.end()}; }
-std::vector<std::string> names(const std::array<std::string, 2>& a) { return {a.begin(), a.end()}; }
-
-std::string linearizations_section(const Results& r) {
-  std::ostringstream o;
-  o << "## Linearizations at upright rest\n\nx' = A x + B u, x = [s, v, pitch, pitch_rate, "
-       "heading, heading_rate], u = [V_R, V_L] (CONVENTIONS).\n\n";
-  for (const auto& [model, lin] : r.linearizations) {
-    o << "### " << model << "\n\nA:\n\n" << matrix_table(lin.A, names(state_names()))
-      << "\nB:\n\n" << matrix_table(lin.B, names(input_names())) << "\n";
-  }
-  return o.str();
-}
-
-std::string gains_section(const Results& r) {
+std::string gains_section(const Inputs& in) {
   std::ostringstream o;
   o << "## Gains and closed-loop poles\n\nK (u = -K y; rows V_R, V_L) of each controller as run "
-       "on each model; poles are eig(A - B K) of the run model's linearization.\n\n";
-  for (const auto& d : r.designs) {
-    if (d.K.isZero()) continue;
-    o << "**" << d.controller << " on " << d.model << "** (designed on " << d.design_model
-      << "):\n\n```\n";
+       "on each model; poles are eig(A - B K) of the run model's linearization (nominal "
+       "robot).\n\n";
+  for (const auto& d : in.linearizations["designs"]) {
+    bool zero = true;
+    for (const auto& row : d["K"])
+      for (const auto& v : row) zero = zero && v.get<double>() == 0.0;
+    if (zero) continue;
+    o << "**" << d["controller"].get<std::string>() << " on " << d["model"].get<std::string>()
+      << "** (designed on " << d["design_model"].get<std::string>() << "):\n\n```\n";
     for (int i = 0; i < 2; ++i) {
       o << (i ? "V_L:" : "V_R:");
-      for (int j = 0; j < 6; ++j) o << " " << num(d.K(i, j), 6);
+      for (const auto& v : d["K"][i]) o << " " << num(v.get<double>(), 6);
       o << "\n";
     }
     o << "poles:";
-    for (int i = 0; i < d.closed_loop_poles.size(); ++i) {
-      const auto p = d.closed_loop_poles[i];
-      o << " " << num(p.real(), 4);
-      if (std::abs(p.imag()) > 1e-9) o << (p.imag() > 0 ? "+" : "") << num(p.imag(), 4) << "i";
+    for (const auto& p : d["closed_loop_poles"]) {
+      const double re = p[0], im = p[1];
+      o << " " << num(re, 4);
+      if (std::abs(im) > 1e-9) o << (im > 0 ? "+" : "") << num(im, 4) << "i";
     }
     o << "\n```\n\n";
   }
   return o.str();
 }
 
-std::string metrics_table(const Results& r) {
-  std::ostringstream o;
-  o << "## Metrics\n\n| model | controller | status | tilt zero crossing (s) | tilt overshoot "
-       "(rad) | settle ±0.01 rad (s) | settle 2% (s) | peak abs s (m) | s within 1 cm (s) | s "
-       "within 1 mm (s) | peak abs V (V) | chattering (V) | steps |\n"
-       "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& run : r.runs) {
-    const RunMetrics& m = run.metrics;
-    o << "| " << run.model << " | " << run.controller << " | " << run.status << " | "
-      << opt(m.pitch_first_zero_crossing_s) << " | " << num(m.pitch_overshoot_rad) << " | "
-      << opt(m.pitch_settling_001rad_s) << " | " << opt(m.pitch_settling_2pct_s) << " | "
-      << num(m.peak_abs_s_m) << " | " << opt(m.s_settling_1cm_s) << " | "
-      << opt(m.s_settling_1mm_s) << " | " << num(m.peak_abs_voltage_V, 4) << " | "
-      << num(m.chattering_amplitude_V) << " | " << run.stats.steps << " |\n";
-  }
-  bool any_reason = false;
-  for (const auto& run : r.runs)
-    if (!run.reason.empty()) {
-      if (!any_reason) o << "\nRuns that stopped early:\n\n";
-      any_reason = true;
-      o << "- " << run.model << " / " << run.controller << ": " << run.reason << "\n";
-    }
-  return o.str() + "\n";
-}
-
-std::string figures_section(const Results& r) {
+std::string figures_section(const Inputs& in) {
   std::ostringstream o;
   o << "## Figures\n\n";
-  if (r.figures.empty()) o << "No figures (plotting failed; see figures.log).\n\n";
-  for (const auto& f : r.figures) o << "![" << f << "](" << f << ")\n\n";
-  return o.str();
-}
-
-const RunRecord* find_run(const Results& r, const std::string& model, const std::string& ctrl) {
-  for (const auto& run : r.runs)
-    if (run.model == model && run.controller == ctrl) return &run;
-  return nullptr;
-}
-
-struct Claim {
-  std::string text;
-  std::string controller;
-  // (run) => (measured text, reproduced?, reason)
-  std::function<std::tuple<std::string, bool, std::string>(const RunRecord&)> check;
-};
-
-std::vector<Claim> paper_claims() {
-  std::vector<Claim> c;
-  c.push_back({"tilt crosses zero within 5 s (pole placement)", "pp", [](const RunRecord& r) {
-                 const auto& t = r.metrics.pitch_first_zero_crossing_s;
-                 const bool ok = t && *t <= 5.0;
-                 return std::make_tuple(opt(t) + " s", ok,
-                                        ok ? std::string("crossing at or before 5 s")
-                                           : std::string("no crossing within 5 s"));
-               }});
-  c.push_back({"tilt crosses zero in about 2 s (PISMC)", "pismc", [](const RunRecord& r) {
-                 const auto& t = r.metrics.pitch_first_zero_crossing_s;
-                 const bool ok = t && *t >= 1.0 && *t <= 3.0;
-                 return std::make_tuple(opt(t) + " s", ok,
-                                        std::string("rule: 'about 2 s' read as 1-3 s; ") +
-                                            (t && *t < 1.0 ? "the paper's poles (to -150 1/s) "
-                                                             "right the robot far faster"
-                                                           : ""));
-               }});
-  c.push_back({"PISMC tilt overshoot under 0.12 rad", "pismc", [](const RunRecord& r) {
-                 const double v = r.metrics.pitch_overshoot_rad;
-                 const bool ok = v < 0.12 && r.status == "ok";
-                 return std::make_tuple(num(v) + " rad", ok, std::string("rule: overshoot < 0.12 rad"));
-               }});
-  c.push_back({"pole-placement tilt overshoot about 0.3 rad", "pp", [](const RunRecord& r) {
-                 const double v = r.metrics.pitch_overshoot_rad;
-                 const bool ok = std::abs(v - 0.3) <= 0.05 && r.status == "ok";
-                 return std::make_tuple(num(v) + " rad", ok, std::string("rule: 0.25-0.35 rad"));
-               }});
-  for (const char* ctrl : {"pp", "pismc"})
-    c.push_back({std::string("position needs more than 8 s to return (") + ctrl + ")", ctrl,
-                 [](const RunRecord& r) {
-                   const auto& t = r.metrics.s_settling_1cm_s;
-                   const bool ok = r.status == "ok" && (!t || *t > 8.0);
-                   return std::make_tuple("within 1 cm at " + opt(t) + " s, 1 mm at " +
-                                              opt(r.metrics.s_settling_1mm_s) + " s",
-                                          ok, r.status != "ok"
-                                                  ? "the run " + r.status + ": nothing returns"
-                                                  : std::string("rule: ok, and s not within 1 cm "
-                                                                "before 8 s"));
-                 }});
-  for (const char* ctrl : {"pp", "pismc"})
-    c.push_back({std::string("upright balancing succeeds (") + ctrl + ")", ctrl,
-                 [](const RunRecord& r) {
-                   const bool ok = r.status == "ok" && r.metrics.pitch_settling_001rad_s;
-                   return std::make_tuple(r.status + ", |pitch| <= 0.01 rad from " +
-                                              opt(r.metrics.pitch_settling_001rad_s) + " s",
-                                          ok, r.reason.empty() ? std::string("rule: ok and settled")
-                                                               : r.reason);
-                 }});
-  return c;
-}
-
-}  // namespace
-
-std::string generic_report_markdown(const Results& r) {
-  std::ostringstream o;
-  o << "# " << r.experiment->name << "\n\nExperiment file: `" << r.experiment->source << "`\n\n"
-    << metrics_table(r) << gains_section(r) << linearizations_section(r) << figures_section(r);
-  return o.str();
-}
-
-std::string model_agreement_section(const Results& r) {
-  std::ostringstream o;
-  o << "## Model agreement\n\nMax |difference| of each model's trajectory against `full`, "
-       "same controller, over the samples both have (runs that stopped early compare up to "
-       "their stop).\n\n| controller | model | max abs pitch diff (rad) | max abs s diff (m) |\n"
-       "|---|---|---|---|\n";
-  bool any = false;
-  for (const auto& run : r.runs) {
-    if (run.model == "full") continue;
-    const RunRecord* full = find_run(r, "full", run.controller);
-    if (!full) continue;
-    double dp = 0.0, ds = 0.0;
-    const size_t n = std::min(run.pitch_rad.size(), full->pitch_rad.size());
-    for (size_t i = 0; i < n; ++i) {
-      dp = std::max(dp, std::abs(run.pitch_rad[i] - full->pitch_rad[i]));
-      ds = std::max(ds, std::abs(run.s_m[i] - full->s_m[i]));
-    }
-    o << "| " << run.controller << " | " << run.model << " (" << run.status << ") | " << num(dp)
-      << " | " << num(ds) << " |\n";
-    any = true;
-  }
-  if (!any) return "";
-  o << "\nWithout turning, `reduced` and `full` are the same physics (the pitch-yaw coupling "
-       "that `full` adds needs a heading rate), so under smooth feedback they agree to "
-       "integrator accuracy, an end-to-end check of two independent formulations. Under sgn "
-       "switching (PISMC) integrator-level differences change which sample the switch happens "
-       "at, so the agreement is only as good as the chattering amplitude. `paper` differs by "
-       "its motor reaction sign (docs/models.md).\n\n";
-  return o.str();
-}
-
-std::string paper_report_markdown(const Results& r) {
-  const Experiment& e = *r.experiment;
-  std::ostringstream o;
-  o << "# Paper reproduction: Nawawi et al., PISMC for a two-wheeled inverted pendulum\n\n"
-    << "Experiment file: `" << e.source << "`. Initial tilt " << num(e.scenario.initial_state[kPitch], 6)
-    << " rad, all else zero, " << num(e.scenario.duration_s) << " s. Models: ";
-  for (const auto& m : e.models) o << "`" << m << "` ";
-  o << "(docs/models.md). Controllers: ";
-  for (const auto& c : e.controllers)
-    o << "`" << c.label << "` (" << c.type
-      << (c.options.sample_period_s > 0 ? ", sampled every " + num(c.options.sample_period_s) + " s"
-                                        : ", continuous")
-      << ") ";
-  o << "\n\n## The paper's claims beside the measured figures\n\n"
-       "| claim | model | measured | verdict | rule / reason |\n|---|---|---|---|---|\n";
-  for (const Claim& claim : paper_claims())
-    for (const std::string& model : e.models) {
-      const RunRecord* run = find_run(r, model, claim.controller);
-      if (!run) continue;
-      const auto [measured, ok, why] = claim.check(*run);
-      o << "| " << claim.text << " | " << model << " | " << measured << " | "
-        << (ok ? "reproduced" : "**not reproduced**") << " | " << why << " |\n";
-    }
-  o << "\n### Peak voltage against a 12 V supply\n\n";
-  for (const auto& run : r.runs)
-    o << "- " << run.model << " / " << run.controller << ": peak |V| = "
-      << num(run.metrics.peak_abs_voltage_V, 4) << " V"
-      << (run.metrics.peak_abs_voltage_V <= 12.0
-              ? " — within a 12 V supply"
-              : " — " + num(run.metrics.peak_abs_voltage_V / 12.0, 3) + "x a 12 V supply: " +
-                    (run.status == "ok" ? "not realizable; the recovery relies on unbounded voltage"
-                                        : "and even so the run " + run.status))
-      << "\n";
-  o << "\n";
-  if (!r.splits.empty()) {
-    o << "## Which pole splits recover from the initial tilt\n\nPole placement with the "
-         "paper's six poles, decoupled on sum/difference voltages: two poles to the heading "
-         "pair, four to the balance quartet (s, v, pitch, pitch_rate). Same scenario.\n\n"
-         "| model | heading poles | balance poles | status | peak abs V (V) | tilt overshoot (rad) |\n"
-         "|---|---|---|---|---|---|\n";
-    for (const auto& s : r.splits) {
-      std::ostringstream h, b;
-      for (double p : s.heading_poles) h << p << " ";
-      for (double p : s.balance_poles) b << p << " ";
-      o << "| " << s.model << " | " << h.str() << "| " << b.str() << "| " << s.status << " | "
-        << num(s.metrics.peak_abs_voltage_V, 4) << " | " << num(s.metrics.pitch_overshoot_rad)
-        << " |\n";
-    }
-    o << "\n";
-  }
-  o << model_agreement_section(r) << metrics_table(r) << gains_section(r)
-    << linearizations_section(r) << figures_section(r);
+  if (in.figures.empty()) o << "No figures (plotting failed or nothing to plot; see figures.log).\n\n";
+  for (const auto& f : in.figures) o << "![" << f << "](" << f << ")\n\n";
+  for (const auto& a : in.animations) o << "Animation: [" << a << "](" << a << ")\n\n";
   return o.str();
 }
 

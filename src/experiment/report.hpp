@@ -1,51 +1,45 @@
 #pragma once
-// Experiment results handed from the runner to the report writers.
+// Reports are made from the files of an output folder only (experiment.json, runs.csv,
+// bisection.csv, pole_splits.csv, linearizations.json), so one run and a merge of its shards
+// write the same report.
+#include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
 
-#include "twip/experiment/experiment.hpp"
+#include <nlohmann/json.hpp>
+
+#include "twip/io/table.hpp"
 #include "twip/sim/metrics.hpp"
 
 namespace twip::report {
 
-struct RunRecord {
-  std::string model;
-  std::string controller;
-  std::string status;  ///< ok, fell, diverged, error
-  std::string reason;
-  RunMetrics metrics;
-  std::string trajectory_csv;  ///< relative to the output folder; empty if none
-  IntegratorStats stats;
-  std::vector<double> pitch_rad, s_m;  ///< at the output samples, for model comparisons
+struct Inputs {
+  nlohmann::json experiment;      ///< experiment.json (dump_experiment)
+  nlohmann::json linearizations;  ///< linearizations.json: models, designs
+  Table runs;
+  std::optional<Table> bisection, splits;
+  std::vector<std::string> figures;     ///< PNG files, relative to the folder
+  std::vector<std::string> animations;  ///< GIF files written, relative to the folder
 };
 
-struct SplitRecord {
-  std::string model;
-  std::vector<double> balance_poles, heading_poles;
-  std::string status;
-  RunMetrics metrics;
-};
+/// Reads the tables and JSON files of an output folder. Throws InputError naming the file.
+Inputs read_inputs(const std::string& out_dir);
 
-struct DesignRecord {
-  std::string model;       ///< the model run on
-  std::string controller;
-  std::string design_model;
-  GainMatrix K;            ///< state-feedback part (the pismc K); zero for none
-  Eigen::VectorXcd closed_loop_poles;  ///< eig(A_run - B_run K) on the run model's linearization
-};
+/// The metrics of row r of a runs or pole-split table.
+RunMetrics metrics_of(const Table& table, size_t r);
 
-struct Results {
-  const Experiment* experiment = nullptr;
-  std::vector<std::pair<std::string, LinearModel>> linearizations;
-  std::vector<DesignRecord> designs;
-  std::vector<RunRecord> runs;
-  std::vector<SplitRecord> splits;
-  std::vector<std::string> figures;  ///< PNG files written, relative to the output folder
-};
+/// Figures (plot script), animations, then report.md (paper or study report), atomically.
+void write_report(const std::string& out_dir, std::ostream& log);
 
-/// The paper-reproduction report: each claim of Nawawi et al. beside the measured figure.
-std::string paper_report_markdown(const Results& results);
-/// A generic report: linearizations, gains and the metrics table.
-std::string generic_report_markdown(const Results& results);
+std::string paper_report_markdown(const Inputs& inputs);
+std::string study_report_markdown(const Inputs& inputs);
+
+/// Shared pieces.
+std::string num(double v, int digits = 3);
+std::string opt(const std::optional<double>& v, int digits = 3);
+std::string linearizations_section(const Inputs& inputs);
+std::string gains_section(const Inputs& inputs);
+std::string figures_section(const Inputs& inputs);
 
 }  // namespace twip::report

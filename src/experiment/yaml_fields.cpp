@@ -1,6 +1,7 @@
 #include "yaml_fields.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 
 #include "twip/errors.hpp"
@@ -93,6 +94,12 @@ bool Field::boolean() const {
   if (s == "true") return true;
   if (s == "false") return false;
   fail("expected true or false");
+}
+long Field::integer(long min, long max) const {
+  const double v = number();
+  if (v != std::floor(v) || v < static_cast<double>(min) || v > static_cast<double>(max))
+    fail("expected a whole number in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+  return static_cast<long>(v);
 }
 std::vector<double> Field::numbers() const {
   require_sequence();

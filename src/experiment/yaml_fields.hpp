@@ -30,6 +30,7 @@ struct Field {
   std::string string() const;
   std::string string_or(const std::string& key, const std::string& fallback) const;
   bool boolean() const;
+  long integer(long min, long max) const;  ///< a whole number in [min, max]
   std::vector<double> numbers() const;  ///< a sequence of numbers
 };
 

@@ -49,23 +49,11 @@ nlohmann::json to_json(const LinearModel& model) {
 }
 
 nlohmann::json to_json(const RunMetrics& m) {
-  auto opt = [](const std::optional<double>& v) -> nlohmann::json {
-    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-  };
-  return {{"pitch_first_zero_crossing_s", opt(m.pitch_first_zero_crossing_s)},
-          {"pitch_overshoot_rad", m.pitch_overshoot_rad},
-          {"pitch_settling_0.01rad_s", opt(m.pitch_settling_001rad_s)},
-          {"pitch_settling_2pct_s", opt(m.pitch_settling_2pct_s)},
-          {"peak_abs_s_m", m.peak_abs_s_m},
-          {"s_within_1cm_s", opt(m.s_settling_1cm_s)},
-          {"s_within_1mm_s", opt(m.s_settling_1mm_s)},
-          {"peak_abs_voltage_V", m.peak_abs_voltage_V},
-          {"chattering_amplitude_V", m.chattering_amplitude_V},
-          {"max_slip_mps", m.max_slip_mps},
-          {"max_constraint_error", m.max_constraint_error},
-          {"fell", m.fell},
-          {"diverged", m.diverged},
-          {"final_time_s", m.final_time_s}};
+  nlohmann::json j = {{"fell", m.fell}, {"diverged", m.diverged}};
+  for (const MetricColumn& c : metric_columns())
+    j[c.name] = c.value ? nlohmann::json(m.*c.value)
+                        : (m.*c.maybe ? nlohmann::json(*(m.*c.maybe)) : nlohmann::json(nullptr));
+  return j;
 }
 
 }  // namespace twip

@@ -18,7 +18,32 @@ std::optional<double> settling_time(const std::vector<Observation>& samples,
 
 }  // namespace
 
-RunMetrics compute_metrics(const Trajectory& trajectory) {
+const std::vector<MetricColumn>& metric_columns() {
+  using M = RunMetrics;
+  static const std::vector<MetricColumn> columns{
+      {"pitch_first_zero_crossing_s", nullptr, &M::pitch_first_zero_crossing_s},
+      {"pitch_overshoot_rad", &M::pitch_overshoot_rad, nullptr},
+      {"pitch_settling_0.01rad_s", nullptr, &M::pitch_settling_001rad_s},
+      {"pitch_settling_2pct_s", nullptr, &M::pitch_settling_2pct_s},
+      {"max_abs_pitch_rad", &M::max_abs_pitch_rad, nullptr},
+      {"peak_abs_s_m", &M::peak_abs_s_m, nullptr},
+      {"s_within_1cm_s", nullptr, &M::s_settling_1cm_s},
+      {"s_within_1mm_s", nullptr, &M::s_settling_1mm_s},
+      {"final_s_error_m", &M::final_s_error_m, nullptr},
+      {"final_heading_error_rad", &M::final_heading_error_rad, nullptr},
+      {"rms_heading_rate_error_radps", &M::rms_heading_rate_error_radps, nullptr},
+      {"mean_pitch_last_s_rad", &M::mean_pitch_last_s_rad, nullptr},
+      {"mean_v_last_s_mps", &M::mean_v_last_s_mps, nullptr},
+      {"peak_abs_voltage_V", &M::peak_abs_voltage_V, nullptr},
+      {"rms_voltage_V", &M::rms_voltage_V, nullptr},
+      {"chattering_amplitude_V", &M::chattering_amplitude_V, nullptr},
+      {"max_slip_mps", &M::max_slip_mps, nullptr},
+      {"max_constraint_error", &M::max_constraint_error, nullptr},
+      {"final_time_s", &M::final_time_s, nullptr}};
+  return columns;
+}
+
+RunMetrics compute_metrics(const Trajectory& trajectory, const Reference& reference) {
   RunMetrics m;
   const auto& samples = trajectory.samples;
   m.fell = trajectory.status == RunStatus::fell;
@@ -44,10 +69,26 @@ RunMetrics compute_metrics(const Trajectory& trajectory) {
   const double band = 0.02 * std::abs(pitch0);
   m.pitch_settling_2pct_s = settling_time(
       samples, [band](const Observation& o) { return std::abs(o.y[kPitch]) <= band; });
+  auto s_error = [&reference](const Observation& o) {
+    return std::abs(o.y[kS] - reference.at(o.t_s)[kS]);
+  };
   m.s_settling_1cm_s =
-      settling_time(samples, [](const Observation& o) { return std::abs(o.y[kS]) <= 0.01; });
+      settling_time(samples, [&](const Observation& o) { return s_error(o) <= 0.01; });
   m.s_settling_1mm_s =
-      settling_time(samples, [](const Observation& o) { return std::abs(o.y[kS]) <= 0.001; });
+      settling_time(samples, [&](const Observation& o) { return s_error(o) <= 0.001; });
+  const Observation& last = samples.back();
+  const State last_ref = reference.at(last.t_s);
+  m.final_s_error_m = last.y[kS] - last_ref[kS];
+  m.final_heading_error_rad = last.y[kHeading] - last_ref[kHeading];
+  double rate_sq = 0.0, voltage_sq = 0.0;
+  for (const Observation& o : samples) {
+    m.max_abs_pitch_rad = std::max(m.max_abs_pitch_rad, std::abs(o.y[kPitch]));
+    const double e = o.y[kHeadingRate] - reference.at(o.t_s)[kHeadingRate];
+    rate_sq += e * e;
+    voltage_sq += o.voltages.squaredNorm() / 2.0;
+  }
+  m.rms_heading_rate_error_radps = std::sqrt(rate_sq / samples.size());
+  m.rms_voltage_V = std::sqrt(voltage_sq / samples.size());
 
   for (const Observation& o : samples) {
     m.peak_abs_s_m = std::max(m.peak_abs_s_m, std::abs(o.y[kS]));
@@ -61,7 +102,12 @@ RunMetrics compute_metrics(const Trajectory& trajectory) {
   int count = 0;
   for (const Observation& o : samples)
     if (o.t_s >= window_start) mean += o.voltages, ++count;
+  double pitch_sum = 0.0, v_sum = 0.0;
+  for (const Observation& o : samples)
+    if (o.t_s >= window_start) pitch_sum += o.y[kPitch], v_sum += o.y[kV];
   if (count > 0) {
+    m.mean_pitch_last_s_rad = pitch_sum / count;
+    m.mean_v_last_s_mps = v_sum / count;
     mean /= count;
     for (const Observation& o : samples)
       if (o.t_s >= window_start)

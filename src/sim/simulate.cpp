@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <sstream>
 
 #include "twip/errors.hpp"
+#include "twip/sim/noise.hpp"
 
 namespace twip {
 
@@ -25,6 +27,10 @@ const char* to_string(Disturbance::Kind kind) {
     case Disturbance::Kind::torque_pulse: return "torque_pulse";
   }
   return "unknown";
+}
+
+bool Measurement::active() const {
+  return (noise_std.array() != 0.0).any() || delay_s != 0.0;
 }
 
 double end_time(const Disturbance& d) {
@@ -118,9 +124,19 @@ void validate_scenario(const Scenario& s, const std::string& source,
                               " m); overlapping forces must share one height");
     }
   }
+  const Measurement& m = s.measurement;
+  for (int i = 0; i < m.noise_std.size(); ++i)
+    if (!(m.noise_std[i] >= 0.0 && std::isfinite(m.noise_std[i])))
+      throw input_error("noise." + state_names()[i], text(m.noise_std[i]),
+                        "must be >= 0 and finite (a standard deviation in the state's unit)");
+  if (!(m.delay_s >= 0.0 && std::isfinite(m.delay_s)))
+    throw input_error("delay", text(m.delay_s), "must be >= 0 s and finite");
 }
 
 namespace {
+
+/// Round-off tolerance of event instants near t: events this close count as simultaneous.
+double tolerance(double t) { return 1e-12 * (1 + std::abs(t)); }
 
 /// Event grid on integer multiples, so sample instants never drift by round-off.
 struct Clock {
@@ -130,6 +146,45 @@ struct Clock {
   bool due(double t) const { return period > 0 && std::abs(t - time()) <= 1e-12 * (1 + t); }
 };
 
+/// Measurement instants k T - delay serving control instants k T (k >= 1) inside the run:
+/// exact, but snapped onto the control grid when within round-off of it (delay a multiple of
+/// T), so the two coincide bit for bit instead of being 1e-17 s apart.
+struct MeasurementClock {
+  double period = 0.0, delay = 0.0, end = 0.0;
+  long next = 0;  ///< control index k of the next measurement; 0 = none (time() = INFINITY)
+  double at(long k) const {
+    if (k < 1 || k * period > end + tolerance(end)) return INFINITY;  // none, or past the end
+    const double m = k * period - delay;
+    const double grid = std::round(m / period) * period;  // == Clock::time() of that index
+    return std::abs(m - grid) <= tolerance(m) ? grid : m;
+  }
+  double time() const { return at(next); }
+  /// First k with a measurement instant in (0, end]; none (time() = INFINITY) when delay >= end.
+  void start() {
+    if (!(delay < end)) return;  // next = 0: none
+    next = std::max(1L, static_cast<long>(std::floor(delay / period)));
+    while (!(at(next) > 0.0)) ++next;
+    while (next > 1 && at(next - 1) > 0.0) --next;
+  }
+};
+
+/// "delay 0.0025 s, noise.pitch 0.001, ..." : the nonzero fields, for messages.
+std::string describe(const Measurement& m) {
+  std::ostringstream o;
+  o.precision(17);
+  const char* sep = "";
+  if (m.delay_s != 0.0) {
+    o << "delay " << m.delay_s << " s";
+    sep = ", ";
+  }
+  for (int i = 0; i < m.noise_std.size(); ++i)
+    if (m.noise_std[i] != 0.0) {
+      o << sep << "noise." << state_names()[i] << " " << m.noise_std[i];
+      sep = ", ";
+    }
+  return o.str();
+}
+
 }  // namespace
 
 Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& scenario,
@@ -138,6 +193,11 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
   const double T = scenario.duration_s;
   const double control_period = controller.options().sample_period_s;
   const bool sampled = control_period > 0.0;
+  const Measurement& sensor = scenario.measurement;
+  const bool measuring = sensor.active();
+  if (measuring && !sampled)
+    throw twip::input_error(source, "measurement", describe(sensor),
+                            "noise and delay need a sampled controller (control_dt > 0)");
   const int nz = controller.state_dim();
   auto offset = [&](double t) -> Input {
     return t >= scenario.voltage_offset_from_s ? scenario.voltage_offset_V : Input::Zero();
@@ -163,6 +223,34 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
     plant.set_external_load(load_at(scenario.disturbances, t, scenario.ground_slope_rad));
   };
 
+  // Measurement model (measuring only): measurements taken, oldest first; the front is the one
+  // the controller holds. Measurement j (time order, j = 0 at t = 0) of state i gets noise
+  // noise_std_i * standard_normal(seed, j, i).
+  struct Measured {
+    double t;
+    State y;
+  };
+  std::deque<Measured> measurements;
+  std::uint64_t measurement_count = 0;
+  MeasurementClock measurement_clock{control_period, sensor.delay_s, T};
+  if (measuring) measurement_clock.start();
+  auto measure = [&](double t, const State& y_true) {
+    State y = y_true;
+    for (int i = 0; i < y.size(); ++i)
+      if (sensor.noise_std[i] != 0.0)
+        y[i] += sensor.noise_std[i] * standard_normal(sensor.seed, measurement_count, i);
+    ++measurement_count;
+    measurements.push_back({t, y});
+  };
+  // What the controller deciding at t sees: the latest measurement taken at or before
+  // t - delay (the one of t = 0 while t < delay). Older ones are dropped.
+  auto measured = [&](double t) -> State {
+    const double seen = t - sensor.delay_s;
+    while (measurements.size() > 1 && measurements[1].t <= seen + tolerance(t))
+      measurements.pop_front();
+    return measurements.front().y;
+  };
+
   auto control_update = [&](double t, const State& y) {
     const Input u = controller.voltages(t, y, z, offset(t));
     if (nz > 0) z += control_period * controller.rate(t, y, z);  // digital integrator
@@ -178,7 +266,12 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
   try {
     if (sampled) {
       plant.reset(scenario.initial_state, 0.0, Eigen::VectorXd());
-      control_update(0.0, scenario.initial_state);
+      if (measuring) {
+        measure(0.0, scenario.initial_state);
+        control_update(0.0, measured(0.0));
+      } else {
+        control_update(0.0, scenario.initial_state);
+      }
     } else {
       plant.reset(scenario.initial_state, 0.0, Eigen::VectorXd::Zero(nz));
       FeedbackLaw law;
@@ -200,6 +293,7 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
       if (offset_pending) t_next = std::min(t_next, scenario.voltage_offset_from_s);
       if (next_breakpoint < breakpoints.size())
         t_next = std::min(t_next, breakpoints[next_breakpoint]);
+      if (measuring) t_next = std::min(t_next, measurement_clock.time());
       plant.advance_to(t_next);
       t = t_next;
       // A breakpoint within the clocks' round-off tolerance of t counts as reached (no
@@ -223,14 +317,21 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
           << " > " << scenario.divergence_rate_limit << ")";
         throw SimulationError(m.str());
       }
+      // A measurement due now is taken (and queued) before any control decision at t: with
+      // zero delay the control instant at t uses it at once.
+      if (measuring && measurement_clock.time() <= t + tolerance(t)) {
+        measure(measurement_clock.time(), now.y);
+        ++measurement_clock.next;
+      }
       if (offset_pending && t >= scenario.voltage_offset_from_s) {
         offset_pending = false;
-        if (sampled) control_update(t, now.y);  // the offset steps in at once
+        // the offset steps in at once, on the measurement the controller holds
+        if (sampled) control_update(t, measuring ? measured(t) : now.y);
       }
       const bool control_due = control.due(t);
       if (control_due) {
         ++control.next;
-        control_update(t, now.y);
+        control_update(t, measuring ? measured(t) : now.y);
       }
       const bool output_due = output.due(t) || t >= T;
       if (output.due(t)) ++output.next;

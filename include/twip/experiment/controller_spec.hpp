@@ -46,7 +46,18 @@ struct ControllerSpec {
 std::unique_ptr<Controller> build_controller(const ControllerSpec& spec, const LinearModel& design,
                                              const std::string& source);
 
-/// The state-feedback gain a spec designs (pp, lqr, and the K inside pismc).
+/// The same controller from a gain designed earlier (design_gain): no control design runs, so
+/// it is cheap and safe to call from worker threads. `design` is still needed by pismc (C B).
+std::unique_ptr<Controller> build_controller_with_gain(const ControllerSpec& spec,
+                                                       const GainMatrix& K,
+                                                       const LinearModel& design,
+                                                       const std::string& source);
+
+/// Throws InputError naming `source` and the key for a negative or non-finite option.
+void validate_controller_options(const ControllerSpec& spec, const std::string& source);
+
+/// The state-feedback gain a spec designs (pp, lqr, the K inside pismc, the gain file's K;
+/// zero for none). Runs SLICOT: call from one thread at a time.
 GainMatrix design_gain(const ControllerSpec& spec, const LinearModel& design,
                        const std::string& source);
 

@@ -1,7 +1,9 @@
 #pragma once
 /// @file Scalar metrics of a trajectory (the paper reproduction's table).
 #include <optional>
+#include <vector>
 
+#include "twip/controllers/controller.hpp"
 #include "twip/sim/simulate.hpp"
 
 namespace twip {
@@ -13,8 +15,16 @@ struct RunMetrics {
   std::optional<double> pitch_settling_001rad_s;  ///< from then on |pitch| <= 0.01 rad
   std::optional<double> pitch_settling_2pct_s;    ///< from then on |pitch| <= 2% of |pitch(0)|
   double peak_abs_s_m = 0.0;
-  std::optional<double> s_settling_1cm_s;  ///< from then on |s - s_final_ref| <= 1 cm (ref 0)
+  std::optional<double> s_settling_1cm_s;  ///< from then on |s - s_ref(t)| <= 1 cm
   std::optional<double> s_settling_1mm_s;
+  double max_abs_pitch_rad = 0.0;     ///< peak tilt over the run
+  double final_s_error_m = 0.0;       ///< s - s_ref at the last sample
+  double final_heading_error_rad = 0.0;  ///< heading - heading_ref at the last sample
+  double rms_heading_rate_error_radps = 0.0;  ///< over the run, against the reference rate
+  /// Means over the last second: the steady state under a constant load (tilt offset, drift).
+  double mean_pitch_last_s_rad = 0.0;
+  double mean_v_last_s_mps = 0.0;
+  double rms_voltage_V = 0.0;         ///< over both motors and the run
   double peak_abs_voltage_V = 0.0;
   /// Voltage oscillation about its mean over the last second: max |V - mean| (both motors).
   double chattering_amplitude_V = 0.0;
@@ -25,6 +35,16 @@ struct RunMetrics {
   double final_time_s = 0.0;
 };
 
-RunMetrics compute_metrics(const Trajectory& trajectory);
+/// A metric as a table column: exactly one of the two member pointers is set.
+struct MetricColumn {
+  const char* name;  ///< column name with its unit, e.g. pitch_overshoot_rad
+  double RunMetrics::*value;
+  std::optional<double> RunMetrics::*maybe;  ///< empty cell = never
+};
+/// Every metric except the fell/diverged flags (the run status says those), in table order.
+const std::vector<MetricColumn>& metric_columns();
+
+/// Position and heading errors are against `reference` (empty = rest at the origin).
+RunMetrics compute_metrics(const Trajectory& trajectory, const Reference& reference = {});
 
 }  // namespace twip

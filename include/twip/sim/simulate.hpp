@@ -2,10 +2,16 @@
 /// @file The one simulation loop: any plant, any controller, one scenario => a Trajectory.
 ///
 /// Pipeline per interval (data flow):
-///   (plant state) => observe => (t, y)                       measurement
-///   (t, y, z)     => controller.voltages + offset, saturate  => u   (ZOH or inside the RHS)
+///   (plant state) => observe => (t, y)                       true state: trajectory, checks
+///   (t, y)        => + noise(seed, j), queue                 => y_m   at measurement instants
+///                    t_k - delay (sampled control with an active Scenario::measurement only)
+///   (t, y or y_m(t - delay), z) => controller.voltages + offset, saturate => u
+///                                                            (ZOH or inside the RHS)
 ///   (t, scenario) => sum of the active disturbances + slope    => load (changes at breakpoints)
 ///   (u, load)     => plant.advance_to(next event)            => plant state
+/// Events, each an exact integration stop: output and control instants, measurement instants,
+/// disturbance breakpoints, the voltage-offset start, the end.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -42,6 +48,27 @@ double end_time(const Disturbance& d);
 ExternalLoad load_at(const std::vector<Disturbance>& disturbances, double t,
                      double ground_slope_rad = 0.0);
 
+/// What a sampled controller measures (realism studies). The trajectory keeps the true state.
+/// With measurement active, control instant t_k = k T (T = the controller's sample period) uses
+/// the measurement taken at t_k - delay_s (exactly, not rounded to the grid: the loop stops
+/// there) or, while t_k < delay_s, the one taken at t = 0; only measurements a control instant
+/// of the run (t_k <= duration) uses are taken. Measurement j (j = 0 at t = 0, then 1, 2, ...
+/// in time order) of state i is y_i + noise_std_i * standard_normal(seed, j, i)
+/// (twip/sim/noise.hpp). The controller's digital integrator sees the same measurement, and so
+/// does the re-evaluation when a voltage offset steps in between control instants.
+struct Measurement {
+  /// Standard deviation of zero-mean Gaussian noise added to each measured state, in the
+  /// state's units [m, m/s, rad, rad/s, rad, rad/s]; >= 0, finite.
+  State noise_std = State::Zero();
+  /// The controller deciding at t sees the (noisy) state measured at t - delay_s (>= 0, finite);
+  /// before t = delay_s it sees the measurement taken at t = 0.
+  double delay_s = 0.0;
+  /// Seed of the noise stream: the same seed gives the same noise on every platform.
+  std::uint64_t seed = 0;
+  /// Any noise or delay. Inactive, the loop is exactly the one without a measurement model.
+  bool active() const;
+};
+
 struct Scenario {
   State initial_state = State::Zero();
   double duration_s = 10.0;
@@ -59,6 +86,8 @@ struct Scenario {
   double ground_slope_rad = 0.0;
   /// Scheduled loads; the loop stops integration exactly at every start and end instant.
   std::vector<Disturbance> disturbances;
+  /// Sensor noise and delay seen by a sampled controller; inactive by default.
+  Measurement measurement;
 };
 
 enum class RunStatus { ok, fell, diverged };
@@ -77,6 +106,8 @@ struct Trajectory {
 /// Controller sampling (options().sample_period_s > 0) holds u between instants k*T and
 /// integrates the controller state with z += T z'; otherwise the plant evaluates the law
 /// inside its right-hand side and integrates z with its own state.
+/// An active scenario.measurement with a continuous controller is refused: InputError
+/// `source: measurement: <nonzero fields>: noise and delay need a sampled controller ...`.
 /// Never throws for a failing run: status and reason say what happened.
 Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& scenario,
                     const std::string& source = "scenario");
@@ -84,7 +115,8 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
 /// Throws InputError(source, key_prefix + field, value, problem). With key_prefix "--" the
 /// fields are named as flags (--sample-dt), else as file keys (scenario.sample_dt); the slope
 /// is `slope`, a disturbance field `disturbances[i].t|duration|width|force|impulse|height|torque`
-/// (`width` is the duration of an impulse).
+/// (`width` is the duration of an impulse), the measurement `delay` and `noise.<state name>`
+/// (`noise.pitch`; as a flag `--noise.pitch-rate`).
 void validate_scenario(const Scenario& scenario, const std::string& source,
                        const std::string& key_prefix = "");
 

@@ -1,0 +1,73 @@
+#pragma once
+// The runs of an experiment, enumerated without storing them: run index => what to simulate.
+//
+// Runs are ordered (sweep point, scenario, controller, model), the model fastest. The runs of
+// one (point, scenario, controller) form a group: they are simulated together so every model
+// sees the same noise and can be compared with `full`. Shards and workers take whole groups.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "twip/experiment/experiment.hpp"
+
+namespace twip {
+
+/// Everything one run needs besides its model name and controller gain.
+struct RunSetup {
+  RobotParams robot;  ///< nominal robot with the point's robot and payload values applied
+  Scenario scenario;
+  ControllerSpec controller;  ///< options with the point's controller values and reference
+};
+
+struct RunGroup {
+  long index = 0;
+  long point = 0;
+  int scenario = 0;
+  int controller = 0;
+  std::uint64_t seed = 0;  ///< sensor-noise seed shared by the group's models
+};
+
+class RunPlan {
+ public:
+  explicit RunPlan(const Experiment& experiment);
+
+  long point_count() const { return point_count_; }
+  long group_count() const;
+  long run_count() const { return group_count() * models(); }
+  int models() const { return static_cast<int>(experiment_->models.size()); }
+  long run_index(const RunGroup& group, int model) const { return group.index * models() + model; }
+
+  RunGroup group(long index) const;
+  /// The sweep values of a point, one per axis (grid: first axis slowest; random: seeded draws).
+  std::vector<double> point_values(long point) const;
+  /// Applies the point's values. Throws InputError when they make the robot or scenario
+  /// impossible (the run is then recorded as an error).
+  RunSetup setup(const RunGroup& group) const;
+
+ private:
+  const Experiment* experiment_;
+  long point_count_ = 1;
+};
+
+/// Sets parameter `name` (experiment.hpp "Parameter names") to `value` in the setup; the
+/// payload is applied to the robot by the caller. Throws InputError(source, key, ...) for an
+/// unknown name or an index out of range.
+void apply_parameter(const std::string& name, double value, RobotParams& robot, Payload& payload,
+                     Scenario& scenario, ControllerOptions& options, const std::string& source,
+                     const std::string& key);
+
+/// The nominal value of a parameter (what a `scale` axis multiplies).
+double parameter_value(const std::string& name, const Experiment& experiment,
+                       const std::string& key);
+
+/// The robot with a point-mass payload on the chassis axis: chassis mass, COM height and the
+/// pitch and roll inertias about the new COM (parallel-axis theorem); yaw inertia unchanged
+/// (the mass is on the yaw axis).
+RobotParams with_payload(const RobotParams& robot, const Payload& payload);
+
+/// Deterministic 64-bit mixing (splitmix64 finalizer) and a uniform draw in [0, 1) from
+/// (seed, counter): the same on every platform.
+std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t counter);
+double uniform01(std::uint64_t seed, std::uint64_t counter);
+
+}  // namespace twip

@@ -1,0 +1,40 @@
+#pragma once
+/// @file A CSV table of text cells: the run tables (runs.csv, bisection.csv, pole_splits.csv).
+///
+/// RFC 4180 quoting: a cell with a comma, quote or newline is quoted, quotes doubled. Numbers
+/// are written in the shortest form that reads back to the same double, so a table written,
+/// read and written again is byte-identical (what `twip merge` relies on).
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace twip {
+
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+
+  /// Index of a column; -1 if absent.
+  int column(const std::string& name) const;
+  /// Cell text of row r in column `name`; "" if the column is absent.
+  const std::string& cell(size_t r, const std::string& name) const;
+  /// The cell as a number; nullopt for an empty cell or absent column.
+  std::optional<double> number(size_t r, const std::string& name) const;
+};
+
+/// Shortest round-trip text of v ("nan"/"inf"/"-inf" for non-finite values).
+std::string format_number(double v);
+/// "" for nullopt, else format_number.
+std::string format_number(const std::optional<double>& v);
+
+/// One CSV line (no newline) with the needed quoting.
+std::string csv_line(const std::vector<std::string>& cells);
+/// The whole table as CSV text, header first, "\n" line ends.
+std::string to_csv(const Table& table);
+/// Parses CSV text. Throws InputError naming `source` and the line for ragged rows or an
+/// unterminated quote.
+Table parse_csv(const std::string& text, const std::string& source);
+/// Reads and parses a file. Throws InputError naming the path.
+Table read_csv_file(const std::string& path);
+
+}  // namespace twip

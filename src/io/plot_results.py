@@ -1,0 +1,271 @@
+#!/usr/bin/python3
+"""Figures for an experiment folder (run by `twip run` and `twip merge`; Debian python3-matplotlib).
+
+Reads OUT/experiment.json, OUT/runs.csv (and bisection.csv, trajectories/*.csv); writes PNGs
+under OUT/figures/, each to a temporary name then renamed, so none is ever half-written:
+  paper report: <controller>_<heading|tilt|position>.png, every model overlaid (Figs. 4-9)
+  study report: <scenario>_<controller>.png time histories (first sweep point), models overlaid;
+                map_<scenario>_<controller>.png recovery maps over the first two sweep axes;
+                scatter_<controller>.png for random sampling; bisection_<scenario>.png;
+                mismatch.png (max tilt difference against full).
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.colors import ListedColormap  # noqa: E402
+
+
+def read_table(path):
+    if not os.path.exists(path):
+        return []
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def read_trajectory(path):
+    rows = read_table(path)
+    return {k: [float(r[k]) for r in rows] for k in rows[0].keys()} if rows else None
+
+
+def number(text):
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return None
+
+
+def save(fig, out, name):
+    path = os.path.join(out, "figures", name)
+    tmp = path + ".tmp.png"
+    fig.savefig(tmp, dpi=100)
+    plt.close(fig)
+    os.replace(tmp, path)
+
+
+def unique(values):
+    seen = []
+    for v in values:
+        if v not in seen:
+            seen.append(v)
+    return seen
+
+
+def paper_figures(out, runs):
+    quantities = [("heading", "heading", "heading δ (rad)"), ("tilt", "pitch", "tilt θ (rad)"),
+                  ("position", "s", "position s (m)")]
+    for ctrl in unique(r["controller"] for r in runs):
+        data = [(r["model"], r["status"], read_trajectory(os.path.join(out, r["trajectory"])))
+                for r in runs if r["controller"] == ctrl and r["trajectory"]]
+        for tag, column, label in quantities:
+            # Whole run on the left, the first 0.6 s (the recovery) on the right. Runs that
+            # fell or diverged are dashed; the y-range follows the runs that finished.
+            fig, axes = plt.subplots(1, 2, figsize=(10, 3.6), gridspec_kw={"width_ratios": [2, 1]})
+            finished = [d[column] for _, status, d in data if d and status == "ok"]
+            for ax, zoom in zip(axes, (False, True)):
+                for model, status, d in data:
+                    if d:
+                        ax.plot(d["t"], d[column], "-" if status == "ok" else "--",
+                                label=model + ("" if status == "ok" else f" ({status})"))
+                if finished:
+                    lo, hi = min(min(v) for v in finished), max(max(v) for v in finished)
+                    pad = 0.1 * (hi - lo) if hi > lo else 0.05
+                    ax.set_ylim(lo - pad, hi + pad)
+                if zoom:
+                    ax.set_xlim(0, 0.6)
+                    ax.set_title("first 0.6 s")
+                else:
+                    ax.set_title(f"{ctrl}: {label.split(' (')[0]}")
+                    ax.set_ylabel(label)
+                    ax.legend()
+                ax.set_xlabel("time (s)")
+                ax.grid(True, alpha=0.3)
+            fig.tight_layout()
+            save(fig, out, f"{ctrl}_{tag}.png")
+
+
+def time_histories(out, runs):
+    panels = [("pitch", "pitch (rad)"), ("s", "s (m)"), ("v", "v (m/s)"),
+              ("heading", "heading (rad)"), ("heading_rate", "heading rate (rad/s)"),
+              ("V_R", "V_R (V)")]
+    groups = unique((r["scenario"], r["controller"]) for r in runs
+                    if r["point"] == "0" and r["trajectory"])
+    for scenario, ctrl in groups:
+        data = [(r["model"], r["status"], read_trajectory(os.path.join(out, r["trajectory"])))
+                for r in runs if r["point"] == "0" and r["scenario"] == scenario
+                and r["controller"] == ctrl and r["trajectory"]]
+        fig, axes = plt.subplots(2, 3, figsize=(13, 6))
+        for ax, (column, label) in zip(axes.flat, panels):
+            # Runs that stopped early are dashed; the y-range follows the runs that finished.
+            finished = [d[column] for _, status, d in data if d and status == "ok"]
+            for model, status, d in data:
+                if d:
+                    ax.plot(d["t"], d[column], "-" if status == "ok" else "--",
+                            label=model + ("" if status == "ok" else f" ({status})"))
+            if finished:
+                lo, hi = min(min(v) for v in finished), max(max(v) for v in finished)
+                pad = 0.1 * (hi - lo) if hi > lo else 0.05 * max(1e-9, abs(hi))
+                ax.set_ylim(lo - pad, hi + pad)
+            ax.set_xlabel("time (s)")
+            ax.set_ylabel(label)
+            ax.grid(True, alpha=0.3)
+        axes.flat[0].legend(fontsize=8)
+        fig.suptitle(f"{scenario}: {ctrl}")
+        fig.tight_layout()
+        save(fig, out, f"{scenario}_{ctrl}.png")
+
+
+def recovery_maps(out, runs, experiment):
+    """Per scenario and controller: a panel per (third-axis value, model) over the first two
+    sweep axes; colour = tilt overshoot where the run recovered, grey where it did not. With
+    more than three axes a cell holds several runs and shows the fraction recovered."""
+    sweeps = experiment["sweeps"]
+    a0 = sweeps[0]["param"]
+    a1 = sweeps[1]["param"] if len(sweeps) > 1 else None
+    a2 = sweeps[2]["param"] if len(sweeps) > 2 else None
+    many = len(sweeps) > 3
+    models = experiment["models"]
+    for scenario in unique(r["scenario"] for r in runs):
+        for ctrl in unique(r["controller"] for r in runs):
+            sel = [r for r in runs if r["scenario"] == scenario and r["controller"] == ctrl]
+            x0 = sorted(unique(float(r[a0]) for r in sel))
+            x1 = sorted(unique(float(r[a1]) for r in sel)) if a1 else [0.0]
+            x2 = sorted(unique(float(r[a2]) for r in sel)) if a2 else [None]
+            fig, axes = plt.subplots(len(x2), len(models), figsize=(4.2 * len(models), 3.4 * len(x2)),
+                                     squeeze=False)
+            for row, z in enumerate(x2):
+                for ax, model in zip(axes[row], models):
+                    cells = {}
+                    for r in sel:
+                        if r["model"] == model and (a2 is None or float(r[a2]) == z):
+                            key = (x1.index(float(r[a1])) if a1 else 0, x0.index(float(r[a0])))
+                            cells.setdefault(key, []).append(r)
+                    grid = [[math.nan] * len(x0) for _ in x1]
+                    fail = [[0.0] * len(x0) for _ in x1]
+                    for (j, i), rs in cells.items():
+                        ok = [r for r in rs if r["recovered"] == "1"]
+                        if many:
+                            grid[j][i] = len(ok) / len(rs)
+                        elif ok:
+                            grid[j][i] = number(ok[0]["pitch_overshoot_rad"]) or 0.0
+                        else:
+                            fail[j][i] = 1.0
+                    ax.imshow(fail, origin="lower", aspect="auto",
+                              cmap=ListedColormap(["white", "0.35"]), vmin=0, vmax=1)
+                    im = ax.imshow(grid, origin="lower", aspect="auto", cmap="viridis")
+                    ax.set_xticks(range(len(x0)))
+                    ax.set_xticklabels([f"{v:.3g}" for v in x0], rotation=45, fontsize=7)
+                    ax.set_yticks(range(len(x1)))
+                    ax.set_yticklabels([f"{v:.3g}" for v in x1] if a1 else [""], fontsize=7)
+                    ax.set_xlabel(a0, fontsize=8)
+                    if a1:
+                        ax.set_ylabel(a1, fontsize=8)
+                    title = model + (f", {a2} = {z:.3g}" if a2 else "")
+                    ax.set_title(title + " (grey: not recovered)", fontsize=8)
+                    fig.colorbar(im, ax=ax,
+                                 label="fraction recovered" if many else "tilt overshoot (rad)")
+            fig.suptitle(f"recovery map: {ctrl}, {scenario}")
+            fig.tight_layout()
+            save(fig, out, f"map_{scenario}_{ctrl}.png")
+
+
+def scatter_maps(out, runs, experiment):
+    sweeps = experiment["sweeps"]
+    a0 = sweeps[0]["param"]
+    a1 = sweeps[1]["param"] if len(sweeps) > 1 else None
+    for ctrl in unique(r["controller"] for r in runs):
+        models = experiment["models"]
+        fig, axes = plt.subplots(1, len(models), figsize=(4.2 * len(models), 3.6), squeeze=False)
+        for ax, model in zip(axes[0], models):
+            sel = [r for r in runs if r["controller"] == ctrl and r["model"] == model]
+            for ok, colour, label in (("1", "tab:green", "recovered"), ("0", "tab:red", "not")):
+                pts = [r for r in sel if r["recovered"] == ok]
+                ax.scatter([float(r[a0]) for r in pts],
+                           [float(r[a1]) if a1 else 0.0 for r in pts], s=6, c=colour, label=label)
+            ax.set_xlabel(a0)
+            ax.set_ylabel(a1 or "")
+            ax.set_title(model, fontsize=9)
+            ax.legend(fontsize=7)
+        fig.suptitle(f"random sampling: {ctrl}")
+        fig.tight_layout()
+        save(fig, out, f"scatter_{ctrl}.png")
+
+
+def bisection_figures(out, rows, experiment):
+    param = experiment["bisection"]["param"]
+    for scenario in unique(r["scenario"] for r in rows):
+        sel = [r for r in rows if r["scenario"] == scenario and r["point"] == "0"]
+        labels = [f"{r['controller']}\n{r['model']}" for r in sel]
+        values = [number(r["largest_recovered"]) or 0.0 for r in sel]
+        fig, ax = plt.subplots(figsize=(max(5, 0.9 * len(sel)), 3.6))
+        ax.bar(range(len(sel)), values, color="tab:blue")
+        ax.set_xticks(range(len(sel)))
+        ax.set_xticklabels(labels, fontsize=8)
+        ax.set_ylabel(f"largest recovered\n{param}")
+        ax.set_title(f"{scenario}: bisection")
+        ax.grid(True, axis="y", alpha=0.3)
+        fig.tight_layout()
+        save(fig, out, f"bisection_{scenario}.png")
+
+
+def mismatch_figure(out, runs):
+    """One panel per model compared with full; a bar per (scenario, controller) where both
+    runs finished ok (a failed run's difference measures the failure, not the model)."""
+    sel = [r for r in runs if r.get("max_diff_vs_full_pitch") and r["point"] == "0"]
+    if not sel:
+        return
+    full_ok = {(r["group"]): r["status"] == "ok" for r in runs if r["model"] == "full"}
+    scenarios = unique(r["scenario"] for r in sel)
+    controllers = unique(r["controller"] for r in sel)
+    models = unique(r["model"] for r in sel)
+    fig, axes = plt.subplots(len(models), 1, figsize=(max(7, 1.0 * len(scenarios)), 3.2 * len(models)),
+                             squeeze=False)
+    width = 0.8 / max(1, len(controllers))
+    for ax, model in zip(axes[:, 0], models):
+        for k, ctrl in enumerate(controllers):
+            vals = []
+            for s in scenarios:
+                v = [number(r["max_diff_vs_full_pitch"]) for r in sel
+                     if r["scenario"] == s and r["controller"] == ctrl and r["model"] == model
+                     and r["status"] == "ok" and full_ok.get(r["group"], False)]
+                vals.append(max(v[0], 1e-16) if v and v[0] is not None else math.nan)
+            ax.bar([i + k * width for i in range(len(scenarios))], vals, width, label=ctrl)
+        ax.set_yscale("log")
+        ax.set_xticks([i + 0.4 - width / 2 for i in range(len(scenarios))])
+        ax.set_xticklabels(scenarios, rotation=20, fontsize=8)
+        ax.set_ylabel("max |pitch - pitch_full| (rad)")
+        ax.set_title(f"{model} against full (bars only where both runs finished ok)", fontsize=9)
+        ax.legend(fontsize=7, ncol=3)
+        ax.grid(True, axis="y", alpha=0.3)
+    fig.tight_layout()
+    save(fig, out, "mismatch.png")
+
+
+def main(out):
+    with open(os.path.join(out, "experiment.json")) as f:
+        experiment = json.load(f)
+    runs = read_table(os.path.join(out, "runs.csv"))
+    os.makedirs(os.path.join(out, "figures"), exist_ok=True)
+    if experiment["report"] == "paper":
+        paper_figures(out, runs)
+        return
+    time_histories(out, runs)
+    if experiment["sweeps"]:
+        if experiment["sampling"]["mode"] == "random":
+            scatter_maps(out, runs, experiment)
+        else:
+            recovery_maps(out, runs, experiment)
+    bisection = read_table(os.path.join(out, "bisection.csv"))
+    if bisection:
+        bisection_figures(out, bisection, experiment)
+    mismatch_figure(out, runs)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])

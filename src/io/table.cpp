@@ -1,0 +1,120 @@
+#include "twip/io/table.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "twip/errors.hpp"
+
+namespace twip {
+
+int Table::column(const std::string& name) const {
+  for (size_t i = 0; i < header.size(); ++i)
+    if (header[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+const std::string& Table::cell(size_t r, const std::string& name) const {
+  static const std::string empty;
+  const int c = column(name);
+  return c < 0 ? empty : rows.at(r).at(static_cast<size_t>(c));
+}
+
+std::optional<double> Table::number(size_t r, const std::string& name) const {
+  const std::string& text = cell(r, name);
+  if (text.empty()) return std::nullopt;
+  if (text == "nan") return NAN;
+  if (text == "inf") return INFINITY;
+  if (text == "-inf") return -INFINITY;
+  double v = 0.0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (error != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return v;
+}
+
+std::string format_number(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, result.ptr);
+}
+
+std::string format_number(const std::optional<double>& v) {
+  return v ? format_number(*v) : std::string();
+}
+
+std::string csv_line(const std::vector<std::string>& cells) {
+  std::string line;
+  for (size_t i = 0; i < cells.size(); ++i) {
+    if (i) line += ',';
+    const std::string& c = cells[i];
+    if (c.find_first_of(",\"\n\r") == std::string::npos) {
+      line += c;
+      continue;
+    }
+    line += '"';
+    for (char ch : c) {
+      if (ch == '"') line += '"';
+      line += ch;
+    }
+    line += '"';
+  }
+  return line;
+}
+
+std::string to_csv(const Table& table) {
+  std::string out = csv_line(table.header) + "\n";
+  for (const auto& row : table.rows) out += csv_line(row) + "\n";
+  return out;
+}
+
+Table parse_csv(const std::string& text, const std::string& source) {
+  std::vector<std::vector<std::string>> records;
+  std::vector<std::string> record;
+  std::string cell;
+  bool quoted = false, any = false;
+  long line = 1;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char ch = text[i];
+    if (quoted) {
+      if (ch == '"' && i + 1 < text.size() && text[i + 1] == '"') cell += '"', ++i;
+      else if (ch == '"') quoted = false;
+      else cell += ch, line += ch == '\n';
+      continue;
+    }
+    if (ch == '"') quoted = true, any = true;
+    else if (ch == ',') record.push_back(cell), cell.clear(), any = true;
+    else if (ch == '\r') continue;
+    else if (ch == '\n') {
+      record.push_back(cell);
+      records.push_back(record);
+      record.clear(), cell.clear(), any = false, ++line;
+    } else cell += ch, any = true;
+  }
+  if (quoted)
+    throw input_error(source, "line " + std::to_string(line), "\"", "unterminated quoted cell");
+  if (any || !record.empty()) record.push_back(cell), records.push_back(record);
+  Table t;
+  if (records.empty()) throw input_error(source, "header", "", "empty table");
+  t.header = records.front();
+  for (size_t r = 1; r < records.size(); ++r) {
+    if (records[r].size() != t.header.size())
+      throw input_error(source, "line " + std::to_string(r + 1),
+                        std::to_string(records[r].size()) + " cells",
+                        "expected " + std::to_string(t.header.size()) + " like the header");
+    t.rows.push_back(std::move(records[r]));
+  }
+  return t;
+}
+
+Table read_csv_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw input_error(path, "file", path, "cannot open the table");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_csv(text.str(), path);
+}
+
+}  // namespace twip
