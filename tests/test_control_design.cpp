@@ -18,6 +18,8 @@
 #include <Eigen/Dense>
 
 #include "twip/design/control_design.hpp"
+#include "twip/experiment/controller_spec.hpp"
+#include "twip/models/reduced_models.hpp"
 
 namespace {
 
@@ -593,3 +595,52 @@ TEST(DesignPoleSplits, BadInputsThrow) {
 }
 
 }  // namespace
+
+// ------------------------------------------------------------- zero-order-hold discretization
+
+TEST(DesignDiscretize, DoubleIntegratorIsExact) {
+  // x'' = u: Phi = [[1, T], [0, 1]], Gamma = [T^2/2, T] exactly (the exponential series of a
+  // nilpotent matrix ends after two terms); Pade scaling-and-squaring gets it to ~10 eps.
+  Eigen::MatrixXd A(2, 2), B(2, 1);
+  A << 0, 1, 0, 0;
+  B << 0, 1;
+  const double T = 0.02;
+  const twip::Discretization d = twip::discretize_zoh(A, B, T);
+  Eigen::MatrixXd Phi(2, 2), Gamma(2, 1);
+  Phi << 1, T, 0, 1;
+  Gamma << T * T / 2, T;
+  EXPECT_LT((d.Phi - Phi).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LT((d.Gamma - Gamma).cwiseAbs().maxCoeff(), 1e-16);
+}
+
+TEST(DesignDiscretize, ScalarSystemMatchesTheClosedForm) {
+  // x' = a x + b u: Phi = e^{aT}, Gamma = (e^{aT} - 1) b / a. Relative 1e-14.
+  for (const double a : {13.1, -4.0}) {
+    Eigen::MatrixXd A(1, 1), B(1, 1);
+    A << a;
+    B << 2.5;
+    const double T = 0.01;
+    const twip::Discretization d = twip::discretize_zoh(A, B, T);
+    EXPECT_NEAR(d.Phi(0, 0), std::exp(a * T), 1e-14 * std::exp(a * T));
+    EXPECT_NEAR(d.Gamma(0, 0), (std::exp(a * T) - 1) * 2.5 / a, 1e-14);
+  }
+}
+
+TEST(DesignDiscretize, ClosedLoopRateTendsToTheContinuousOneAsTheHoldShrinks) {
+  // The ZOH loop's rate log|eig(Phi - Gamma K)| / T -> max Re eig(A - B K) as T -> 0, with an
+  // O(T) error; and the paper's pole-placement gain (poles down to -150 1/s) loses stability
+  // on the reduced model once the hold is long against its fast poles.
+  const twip::LinearModel lin = twip::ReducedDynamics{twip::paper_robot_params()}.linearization();
+  twip::ControllerSpec spec;  // default: the paper's poles, decoupled
+  const twip::GainMatrix K = twip::design_gain(spec, lin, "test");
+  const double continuous = twip::closed_loop_rate(lin.A, lin.B, K, 0.0);
+  EXPECT_NEAR(continuous, -1.0, 1e-9);  // the slowest requested pole
+  double previous_error = INFINITY;
+  for (const double T : {1e-3, 1e-4, 1e-5}) {
+    const double error = std::abs(twip::closed_loop_rate(lin.A, lin.B, K, T) - continuous);
+    EXPECT_LT(error, previous_error);
+    previous_error = error;
+  }
+  EXPECT_LT(previous_error, 1e-3);
+  EXPECT_GT(twip::closed_loop_rate(lin.A, lin.B, K, 0.02), 0.0) << "20 ms hold: unstable";
+}

@@ -556,14 +556,14 @@ TEST(MeasurementValidation, BadNoiseAndDelayNameTheFieldAndTheValue) {
                      {"scenario", "delay", "-0.001", ">= 0"});
   const Scenario nan_delay = with([](Measurement& m) { m.delay_s = NAN; });
   expect_input_error([&] { validate_scenario(nan_delay, "exp.yaml", "scenario."); },
-                     {"exp.yaml", "scenario.delay", "nan", "finite"});
+                     {"exp.yaml", "scenario.measurement.delay", "nan", "finite"});
   const Scenario negative_noise = with([](Measurement& m) { m.noise_std[kPitch] = -1e-3; });
   expect_input_error([&] { simulate(*loop.plant, loop.sampled(), negative_noise); },
                      {"scenario", "noise.pitch", "-0.001", ">= 0"});
   const Scenario infinite_noise =
       with([](Measurement& m) { m.noise_std[kHeadingRate] = INFINITY; });
   expect_input_error([&] { validate_scenario(infinite_noise, "command line", "--"); },
-                     {"command line", "--noise.heading-rate", "inf", "finite"});
+                     {"command line", "--measurement.noise.heading-rate", "inf", "finite"});
   // the field check comes before the sampled-controller check
   expect_input_error(
       [&] { simulate(*loop.plant, StateFeedback("lqr", loop.K), negative_noise); },

@@ -9,6 +9,7 @@
 #include "test_support.hpp"
 
 #include "twip/controllers/state_feedback.hpp"
+#include "twip/experiment/controller_spec.hpp"
 #include "twip/errors.hpp"
 #include "twip/design/control_design.hpp"
 #include "twip/models/reduced_models.hpp"
@@ -141,6 +142,39 @@ TEST(Simulate, AVoltageOffsetActsFromItsTimeOn) {
       EXPECT_EQ(o.voltages, Input(1.0, -1.0));
       if (o.t_s > 1.0) EXPECT_GT(o.y[kHeading], 0.0);  // V_R > V_L turns left
     }
+  }
+}
+
+TEST(Simulate, AZeroOffsetStepChangesNothingForASampledControllerWithState) {
+  // A voltage offset of 0 V that "steps in" at a control instant or between two must leave a
+  // sampled PISMC run bit-identical: the step-in may re-issue the held command but must not
+  // advance the digital integrator z (it did once, integrating twice at that instant).
+  auto plant = make_reduced_model(RobotParams{}, ModelOptions{});
+  const LinearModel lin = ReducedDynamics{RobotParams{}}.linearization();
+  ControllerSpec spec;
+  spec.type = "pismc";
+  spec.options.sample_period_s = 0.001;
+  const auto pismc = build_controller(spec, lin, "test");
+  Scenario scenario;
+  scenario.duration_s = 0.2;
+  scenario.initial_state[kPitch] = 0.1;
+  const Trajectory plain = simulate(*plant, *pismc, scenario);
+  // At a control instant the run is bit-identical.
+  scenario.voltage_offset_from_s = 0.05;  // offset stays 0 V
+  const Trajectory at_instant = simulate(*plant, *pismc, scenario);
+  ASSERT_EQ(at_instant.samples.size(), plain.samples.size());
+  for (size_t k = 0; k < plain.samples.size(); ++k) {
+    ASSERT_EQ(at_instant.samples[k].y, plain.samples[k].y) << "sample " << k;
+    ASSERT_EQ(at_instant.samples[k].z, plain.samples[k].z) << "sample " << k;
+  }
+  // Between two instants the extra integration stop changes the adaptive steps, so the runs
+  // agree to the integrator's accuracy (1e-8) only; an extra z step would be O(T z') ~ 1e-3.
+  scenario.voltage_offset_from_s = 0.0505;
+  const Trajectory between = simulate(*plant, *pismc, scenario);
+  ASSERT_EQ(between.samples.size(), plain.samples.size());
+  for (size_t k = 0; k < plain.samples.size(); ++k) {
+    EXPECT_LT((between.samples[k].y - plain.samples[k].y).cwiseAbs().maxCoeff(), 1e-6) << k;
+    EXPECT_LT((between.samples[k].z - plain.samples[k].z).cwiseAbs().maxCoeff(), 1e-6) << k;
   }
 }
 

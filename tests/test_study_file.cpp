@@ -170,7 +170,7 @@ TEST_F(StudyFile, BadStudyFilesNameTheKeyPathAndValue) {
   refused("scenarios:\n  - {duration: 1}\n", {"scenarios[0].name", "needs a name"});
   refused("scenario: {duration: 1}\nscenarios: [{name: a}]\n", {"scenarios", "either"});
   refused("scenario: {reference: [{t: 1}, {t: 0.5}]}\n", {"scenario.reference[1].t", "increase"});
-  refused("scenario: {measurement: {delay: -0.1}}\n", {"scenario.delay", "-0.1"});
+  refused("scenario: {measurement: {delay: -0.1}}\n", {"scenario.measurement.delay", "-0.1"});
   refused("scenario: {measurement: {noise: {tilt: 0.1}}}\n", {"scenario.measurement.noise.tilt", "unknown key"});
   refused("scenario: {disturbances: [{type: impulse, t: 1, impulse: 1}]}\n"
           "bisection: {param: \"scenario.disturbances[0].impulse\", low: 2, high: 1}\n",

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <unsupported/Eigen/MatrixFunctions>
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
@@ -196,6 +197,24 @@ int observability_rank(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C, doubl
           "C must have " + std::to_string(A.rows()) + " columns, got " + shape(C));
   // Duality: (C, A) observable <=> (A^T, C^T) controllable, and the matrices are transposes.
   return controllability_rank(A.transpose(), C.transpose(), tol);
+}
+
+Discretization discretize_zoh(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double T) {
+  const Eigen::Index n = A.rows(), m = B.cols();
+  if (A.cols() != n || B.rows() != n) throw std::invalid_argument("discretize_zoh: A must be n x n, B n x m");
+  if (!(T > 0) || !std::isfinite(T)) throw std::invalid_argument("discretize_zoh: T must be > 0");
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + m, n + m);
+  M.topLeftCorner(n, n) = A * T;
+  M.topRightCorner(n, m) = B * T;
+  const Eigen::MatrixXd E = M.exp();
+  return {E.topLeftCorner(n, n), E.topRightCorner(n, m)};
+}
+
+double closed_loop_rate(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                        const Eigen::MatrixXd& K, double T) {
+  if (T <= 0) return Eigen::MatrixXd(A - B * K).eigenvalues().real().maxCoeff();
+  const Discretization d = discretize_zoh(A, B, T);
+  return std::log(Eigen::MatrixXd(d.Phi - d.Gamma * K).eigenvalues().cwiseAbs().maxCoeff()) / T;
 }
 
 }  // namespace twip

@@ -57,9 +57,9 @@ double* parameter_slot(const std::string& name, RobotParams& robot, Payload& pay
   if (key.empty()) return nullptr;
   if (const std::string s = after("scenario.x0."); !s.empty())
     return state_index(s) >= 0 ? &scenario.initial_state[state_index(s)] : nullptr;
-  if (const std::string s = after("scenario.noise."); !s.empty())
+  if (const std::string s = after("scenario.measurement.noise."); !s.empty())
     return state_index(s) >= 0 ? &scenario.measurement.noise_std[state_index(s)] : nullptr;
-  if (key == "delay") return &scenario.measurement.delay_s;
+  if (key == "measurement.delay") return &scenario.measurement.delay_s;
   if (key == "duration") return &scenario.duration_s;
   if (key == "slope") return &scenario.ground_slope_rad;
   if (key == "voltage_offset.R") return &scenario.voltage_offset_V[kVR];
@@ -83,7 +83,7 @@ double* parameter_slot(const std::string& name, RobotParams& robot, Payload& pay
 
 const char* kParameterHelp =
     "unknown parameter; expected robot.<model-file key>, payload.mass|height, "
-    "scenario.x0|noise.<state>, scenario.duration|slope|delay|voltage_offset.R|L, "
+    "scenario.x0.<state>, scenario.measurement.noise.<state>, scenario.measurement.delay, scenario.duration|slope|voltage_offset.R|L, "
     "scenario.disturbances[i].<field of that disturbance>, or "
     "controller.control_dt|saturation|boundary_layer";
 

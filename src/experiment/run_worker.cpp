@@ -4,6 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "twip/design/control_design.hpp"
 #include "twip/errors.hpp"
 #include "twip/io/results.hpp"
 #include "twip/io/table.hpp"
@@ -120,9 +121,8 @@ RunOutcome simulate_one(const RunContext& c, Plant& plant, const RunSetup& setup
                                                        designed.design, "run controller");
     const LinearModel run_lin =
         nominal_robot ? c.nominal_linearizations.at(model) : plant.linearize();
-    const Eigen::VectorXcd poles =
-        Eigen::MatrixXd(run_lin.A - run_lin.B * designed.K).eigenvalues();
-    out.closed_loop_max_real = poles.real().maxCoeff();
+    out.closed_loop_max_real =
+        closed_loop_rate(run_lin.A, run_lin.B, designed.K, setup.controller.options.sample_period_s);
     out.trajectory = simulate(plant, *controller, setup.scenario, "run scenario");
     out.status = to_string(out.trajectory.status);
     out.reason = one_line(out.trajectory.reason);

@@ -33,8 +33,11 @@ std::string outcome_section(const Inputs& in, const std::vector<std::string>& co
   const Table& t = in.runs;
   std::ostringstream o;
   o << "## Outcomes\n\nA run *recovered* when it finished ok with |pitch| inside 0.01 rad for "
-       "good by its end. *Linearly stable* counts runs whose closed loop eig(A_run - B_run K), "
-       "on the run model linearized for the run's robot, has every real part < 0.\n\n"
+       "good by its end. *Linearly stable* counts runs whose linear closed loop, on the run "
+       "model linearized for the run's robot, decays: every real part of eig(A - B K) < 0 for "
+       "continuous control, every |eig(Phi - Gamma K)| < 1 of the exact zero-order-hold "
+       "discretization for a sampled controller (column closed_loop_max_real_1ps: the slowest "
+       "rate, log|eig| / T when sampled). Saturation, noise and delay are not in it.\n\n"
        "| controller | model | runs | recovered | ok | fell | diverged | error | linearly stable |\n"
        "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : controllers)

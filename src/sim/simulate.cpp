@@ -127,10 +127,10 @@ void validate_scenario(const Scenario& s, const std::string& source,
   const Measurement& m = s.measurement;
   for (int i = 0; i < m.noise_std.size(); ++i)
     if (!(m.noise_std[i] >= 0.0 && std::isfinite(m.noise_std[i])))
-      throw input_error("noise." + state_names()[i], text(m.noise_std[i]),
+      throw input_error("measurement.noise." + state_names()[i], text(m.noise_std[i]),
                         "must be >= 0 and finite (a standard deviation in the state's unit)");
   if (!(m.delay_s >= 0.0 && std::isfinite(m.delay_s)))
-    throw input_error("delay", text(m.delay_s), "must be >= 0 s and finite");
+    throw input_error("measurement.delay", text(m.delay_s), "must be >= 0 s and finite");
 }
 
 namespace {
@@ -251,7 +251,13 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
     return measurements.front().y;
   };
 
+  double held_t = 0.0;
+  State held_y = scenario.initial_state;  // the measurement of the last control instant
+  Eigen::VectorXd held_z = z;              // the controller state that command used
   auto control_update = [&](double t, const State& y) {
+    held_t = t;
+    held_y = y;
+    held_z = z;
     const Input u = controller.voltages(t, y, z, offset(t));
     if (nz > 0) z += control_period * controller.rate(t, y, z);  // digital integrator
     plant.set_voltages(u);
@@ -323,12 +329,15 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
         measure(measurement_clock.time(), now.y);
         ++measurement_clock.next;
       }
+      const bool control_due = control.due(t);
       if (offset_pending && t >= scenario.voltage_offset_from_s) {
         offset_pending = false;
-        // the offset steps in at once, on the measurement the controller holds
-        if (sampled) control_update(t, measuring ? measured(t) : now.y);
+        // The offset is added to the held command at once (between control instants the
+        // controller's output and state are held: no extra integrator step). At a control
+        // instant the update below applies it.
+        if (sampled && !control_due)
+          plant.set_voltages(controller.voltages(held_t, held_y, held_z, offset(t)));
       }
-      const bool control_due = control.due(t);
       if (control_due) {
         ++control.next;
         control_update(t, measuring ? measured(t) : now.y);

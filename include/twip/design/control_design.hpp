@@ -147,4 +147,19 @@ Eigen::MatrixXd place_decoupled(const Eigen::MatrixXd& A, const Eigen::MatrixXd&
 std::vector<std::pair<Eigen::VectorXcd, Eigen::VectorXcd>> pole_splits(
     const Eigen::VectorXcd& six_poles);
 
+/// Exact zero-order-hold discretization of x' = A x + B u over a period T:
+/// x[k+1] = Phi x[k] + Gamma u[k], with [[Phi, Gamma], [0, I]] = exp([[A, B], [0, 0]] T).
+struct Discretization {
+  Eigen::MatrixXd Phi;    ///< n x n
+  Eigen::MatrixXd Gamma;  ///< n x m
+};
+/// @param[in] A (n x n), B (n x m), T > 0 (s). @throws std::invalid_argument on bad sizes/T.
+Discretization discretize_zoh(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double T);
+
+/// The slowest closed-loop rate (1/s) of u = -K x: max Re eig(A - B K) for continuous control
+/// (T = 0), max log|eig(Phi - Gamma K)| / T for a zero-order hold of period T > 0. Negative
+/// means the linear loop decays. @param[in] A (n x n), B (n x m), K (m x n), T >= 0 (s).
+double closed_loop_rate(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                        const Eigen::MatrixXd& K, double T);
+
 }  // namespace twip

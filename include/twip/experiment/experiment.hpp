@@ -52,7 +52,7 @@
 ///   robot.<model-file key>       payload.mass, payload.height
 ///   scenario.x0.<state>          scenario.duration  scenario.slope
 ///   scenario.voltage_offset.R|L  scenario.disturbances[i].t|duration|width|force|impulse|height|torque
-///   scenario.noise.<state>       scenario.delay
+///   scenario.measurement.noise.<state>   scenario.measurement.delay
 ///   controller.control_dt|saturation|boundary_layer   (every controller)
 #include <cstdint>
 #include <optional>
