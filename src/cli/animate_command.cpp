@@ -90,7 +90,8 @@ int animate_command(int argc, char** argv) {
   std::error_code ec;
   const fs::path out_dir = fs::absolute(out, ec).parent_path();
   if (!fs::is_directory(out_dir, ec))
-    throw twip::InputError(out + ": output directory " + out_dir.string() + " does not exist");
+    throw twip::InputError(out + ": output directory " + out_dir.string() +
+                           (fs::exists(out_dir, ec) ? " is not a directory" : " does not exist"));
 
   if (fs::is_directory(out, ec))
     throw twip::InputError(out + ": output: is a directory");

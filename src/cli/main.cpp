@@ -1,5 +1,9 @@
 // twip command line: linearize, simulate, run. Usage: twip --help.
+#include <signal.h>
+
+#include <atomic>
 #include <cmath>
+#include <csignal>
 #include <cstring>
 #include <iostream>
 #include <map>
@@ -31,10 +35,12 @@ constexpr const char* kUsage = R"(usage:
                 [--accuracy TOL] [--integrator NAME] -o OUT.csv
                 (pismc without --boundary-layer defaults to --control-dt 0.001)
   twip run EXPERIMENT.yaml [-o DIR] [--set k=v ...] [--jobs N] [--shard I/N] [--run INDEX]
-           [--dump] [--quiet] [--no-report]
+           [--dump] [--quiet] [--no-report] [--resume]
            (--jobs: threads, default all cores, same results for any N; --shard: only shard
             I of N, for job arrays; --run: only that run's group, trajectories saved;
-            --dump: print the resolved experiment as JSON and exit)
+            --dump: print the resolved experiment as JSON and exit; SIGINT/SIGTERM stop
+            within a second keeping every finished run, exit 130/143, and --resume
+            then runs only the missing ones)
   twip merge -o OUT SHARD_DIR...   (shard folders of one experiment => one run's folder)
   twip animate TRAJ.csv [TRAJ2.csv --labels A,B] [--params FILE] [--fps N] [--speed X]
                [--max-frames N] -o OUT.gif
@@ -216,9 +222,19 @@ long whole_number(const Args& a, const std::string& flag, long fallback, long mi
   return static_cast<long>(v);
 }
 
+/// Set by SIGINT/SIGTERM during `run`: the one process-wide flag a signal handler may touch
+/// (lock-free atomics are async-signal-safe). The runner polls it through RunOptions::stop.
+std::atomic<bool> g_stop{false};
+volatile std::sig_atomic_t g_signal = 0;
+
+extern "C" void on_stop_signal(int signal) {
+  g_signal = signal;
+  g_stop.store(true);
+}
+
 int run_command(int argc, char** argv) {
   const Args a = parse_args(argc, argv, {"-o", "--set", "--jobs", "--shard", "--run"},
-                            {"--dump", "--quiet", "--no-report"});
+                            {"--dump", "--quiet", "--no-report", "--resume"});
   if (a.positional.size() != 1)
     throw input_error("command line", "run", std::to_string(a.positional.size()) + " files",
                       "expected exactly one experiment file");
@@ -227,6 +243,7 @@ int run_command(int argc, char** argv) {
   options.only_run = whole_number(a, "--run", -1, 0, 1L << 40);
   options.progress = !a.has("--quiet");
   options.write_report = !a.has("--no-report");
+  options.resume = a.has("--resume");
   if (a.has("--shard")) {
     const std::string text = a.get("--shard");
     const auto slash = text.find('/');
@@ -248,9 +265,20 @@ int run_command(int argc, char** argv) {
     return 0;
   }
   const std::string out = a.get("-o", "results/" + e.name);
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  ::sigaction(SIGINT, &action, nullptr);
+  ::sigaction(SIGTERM, &action, nullptr);
+  options.stop = &g_stop;
   // Runs that fell or diverged are results of the study (recorded in the report), not a
-  // failure of the command.
-  run_experiment(e, out, std::cerr, options);
+  // failure of the command. An interruption keeps the finished runs: exit 128 + signal.
+  try {
+    run_experiment(e, out, std::cerr, options);
+  } catch (const Interrupted& stop) {
+    std::cerr << "twip: " << stop.what() << "\n";
+    return 128 + (g_signal ? static_cast<int>(g_signal) : SIGINT);
+  }
   return 0;
 }
 

@@ -1,8 +1,15 @@
 #include "twip/experiment/controller_spec.hpp"
 
+#include <sys/stat.h>
+
+#include <cerrno>
 #include <cmath>
-#include <fstream>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <set>
 #include <sstream>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
@@ -58,8 +65,14 @@ GainMatrix design_gain(const ControllerSpec& spec, const LinearModel& design,
       Eigen::VectorXd q(6), r(2);
       for (int i = 0; i < 6; ++i) q[i] = spec.lqr_q[i];
       for (int i = 0; i < 2; ++i) r[i] = spec.lqr_r[i];
-      if (!(q.minCoeff() >= 0.0) || !(r.minCoeff() > 0.0) || !q.allFinite() || !r.allFinite())
-        throw input_error(source, key_of(spec, "Q"), spec.label, "needs Q >= 0 and R > 0, finite");
+      for (int i = 0; i < 6; ++i)
+        if (!(q[i] >= 0.0) || !std::isfinite(q[i]))
+          throw input_error(source, key_of(spec, "Q[" + std::to_string(i) + "]"), text(q[i]),
+                            "LQR state weights must be finite and >= 0");
+      for (int i = 0; i < 2; ++i)
+        if (!(r[i] > 0.0) || !std::isfinite(r[i]))
+          throw input_error(source, key_of(spec, "R[" + std::to_string(i) + "]"), text(r[i]),
+                            "LQR input weights must be finite and > 0");
       return lqr(design.A, design.B, q.asDiagonal().toDenseMatrix(),
                  r.asDiagonal().toDenseMatrix())
           .K;
@@ -119,17 +132,74 @@ std::unique_ptr<Controller> build_controller_with_gain(const ControllerSpec& spe
                     "unknown controller; expected none, pp, pismc, lqr or gains:FILE");
 }
 
+namespace {
+
+/// A gain file is one line of JSON; a bigger file is the wrong file (or /dev/zero), refused
+/// while reading.
+constexpr std::size_t kMaxGainFileBytes = 1 << 16;
+
+std::string read_gain_text(const std::string& path) {
+  if (path.empty()) throw input_error("<empty>", "file", "", "the gain file path is empty");
+  struct stat info {};
+  if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode))
+    throw input_error(path, "file", path, "is a directory, not a gain file");
+  errno = 0;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
+                                                       &std::fclose);
+  if (!file)
+    throw input_error(path, "file", path, std::string("cannot open gain file: ") + std::strerror(errno));
+  std::string content;
+  char buf[8192];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, file.get())) > 0) {
+    content.append(buf, n);
+    if (content.size() > kMaxGainFileBytes)
+      throw input_error(path, "file", path,
+                        "larger than " + std::to_string(kMaxGainFileBytes) +
+                            " bytes; a gain file is {\"K\": [[6 numbers], [6 numbers]]}");
+  }
+  if (std::ferror(file.get()))
+    throw input_error(path, "file", path, std::string("cannot read: ") + std::strerror(errno));
+  return content;
+}
+
+}  // namespace
+
 GainMatrix read_gain_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw input_error(path, "file", path, "cannot open gain file");
+  const std::string content = read_gain_text(path);
+  // The parser callback sees every key: a key given twice in one object would otherwise be
+  // resolved silently (the last one wins).
+  std::vector<std::set<std::string>> open_objects;
+  std::string duplicate;
+  const nlohmann::json::parser_callback_t check_keys =
+      [&](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+        using Event = nlohmann::json::parse_event_t;
+        if (event == Event::object_start) open_objects.emplace_back();
+        if (event == Event::object_end && !open_objects.empty()) open_objects.pop_back();
+        if (event == Event::key && !open_objects.empty() &&
+            !open_objects.back().insert(parsed.get<std::string>()).second && duplicate.empty())
+          duplicate = parsed.get<std::string>();
+        return true;
+      };
   nlohmann::json j;
   try {
-    in >> j;
+    j = nlohmann::json::parse(content, check_keys);  // whole text: trailing garbage is an error
   } catch (const std::exception& e) {
-    throw input_error(path, "json", "", std::string("malformed JSON: ") + e.what());
+    std::string start = content.substr(0, content.find('\n'));
+    if (start.size() > 40) start = start.substr(0, 37) + "...";
+    for (char& c : start)
+      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
+    throw input_error(path, "json", content.empty() ? "<empty file>" : start,
+                      std::string("malformed JSON: ") + e.what());
   }
+  if (!duplicate.empty())
+    throw input_error(path, duplicate, "<given twice>", "duplicated key; give each key once");
   if (!j.is_object() || !j.contains("K"))
     throw input_error(path, "K", j.dump().substr(0, 60), "expected an object with key K");
+  for (const auto& item : j.items())
+    if (item.key() != "K")
+      throw input_error(path, item.key(), item.value().dump().substr(0, 60),
+                        "unknown key; a gain file holds only K");
   const nlohmann::json& k = j["K"];
   if (!k.is_array() || k.size() != 2)
     throw input_error(path, "K", k.dump().substr(0, 60), "expected 2 rows of 6 numbers");

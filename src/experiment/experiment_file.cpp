@@ -168,6 +168,10 @@ ControllerSpec read_controller(const Field& f) {
   read_list("poles", 6, c.poles);
   read_list("Q", 6, c.lqr_q);
   read_list("R", 2, c.lqr_r);
+  for (size_t i = 0; f.has("Q") && i < c.lqr_q.size(); ++i)
+    if (!(c.lqr_q[i] >= 0)) f.child("Q").item(i).fail("LQR state weights must be >= 0");
+  for (size_t i = 0; f.has("R") && i < c.lqr_r.size(); ++i)
+    if (!(c.lqr_r[i] > 0)) f.child("R").item(i).fail("LQR input weights must be > 0");
   c.key_path = f.path;
   c.eta = f.number_or("eta", c.eta);
   if (f.has("C")) c.sliding_surface = read_matrix_2x6(f.child("C"));
@@ -225,21 +229,26 @@ std::vector<double> read_axis_values(const Field& f, const Experiment& e, const 
 void check_parameter_value(const Experiment& e, const std::string& param, double value,
                            const Field& where) {
   for (const NamedScenario& named : e.scenarios) {
-    RobotParams robot = e.robot;
-    Payload payload = e.payload;
-    Scenario scenario = named.scenario;
-    ControllerSpec controller = e.controllers.front();
-    try {
-      apply_parameter(param, value, robot, payload, scenario, controller.options, e.source,
-                      where.path);
-      if (payload.mass_kg < 0)
-        throw InputError("payload.mass must be >= 0 kg");
-      validate_robot_params(with_payload(robot, payload), "robot");
-      validate_scenario(scenario, "scenario " + named.name);
-      validate_controller_options(controller, "controller");
-    } catch (const InputError& error) {
-      throw input_error(e.source, where.path, format_number(value),
-                        std::string("impossible value for ") + param + ": " + error.what());
+    for (const ControllerSpec& nominal : e.controllers) {
+      RobotParams robot = e.robot;
+      Payload payload = e.payload;
+      Scenario scenario = named.scenario;
+      ControllerSpec controller = nominal;
+      try {
+        apply_parameter(param, value, robot, payload, scenario, controller.options, e.source,
+                        where.path);
+        if (payload.mass_kg < 0)
+          throw InputError("payload.mass must be >= 0 kg");
+        validate_robot_params(with_payload(robot, payload), "robot");
+        validate_scenario(scenario, "scenario " + named.name);
+        validate_controller_options(controller, "controller");
+        if (scenario.measurement.active() && !(controller.options.sample_period_s > 0))
+          throw InputError("scenario " + named.name + " with controller " + controller.label +
+                           ": sensor noise and delay need a sampled controller (control_dt > 0)");
+      } catch (const InputError& error) {
+        throw input_error(e.source, where.path, format_number(value),
+                          std::string("impossible value for ") + param + ": " + error.what());
+      }
     }
   }
 }
@@ -360,8 +369,12 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
     const Field s = root.child("set");
     s.require_map();
     for (const auto& kv : s.node) {
-      if (!kv.second.IsScalar()) s.child(kv.first.as<std::string>()).fail("expected a number");
-      sets.push_back(kv.first.as<std::string>() + "=" + kv.second.as<std::string>());
+      // load_file has refused non-scalar keys already.
+      const std::string key = kv.first.Scalar();
+      if (!kv.second.IsScalar()) s.child(key).fail("expected a number");
+      if (kv.second.Tag() != "?")
+        s.child(key).fail("expected a plain number (quoted or tagged values are strings)");
+      sets.push_back(key + "=" + kv.second.Scalar());
     }
     e.robot = apply_param_overrides(e.robot, sets, path + ": set");
   }
@@ -372,6 +385,11 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
     e.payload.mass_kg = p.number_or("mass", 0.0);
     e.payload.height_m = p.number_or("height", 0.0);
     if (!(e.payload.mass_kg >= 0)) p.child("mass").fail("must be >= 0 kg");
+    try {
+      validate_robot_params(with_payload(e.robot, e.payload), "robot with the payload");
+    } catch (const InputError& error) {
+      p.fail(std::string("impossible payload: ") + error.what());
+    }
   }
 
   const Field models = root.child("models");
@@ -426,6 +444,20 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
   }
   if (root.has("seed")) e.seed = static_cast<std::uint64_t>(root.child("seed").integer(0, 1L << 53));
   if (root.has("sweeps")) e.sweeps = read_sweeps(root.child("sweeps"), e);
+  // Sensor noise and delay need a sampled controller: refuse the pairing now instead of
+  // recording each of its runs as an error (a control_dt sweep is checked value by value).
+  const bool dt_swept = std::any_of(e.sweeps.begin(), e.sweeps.end(), [](const SweepAxis& a) {
+    return a.param == "controller.control_dt";
+  });
+  for (size_t i = 0; i < e.scenarios.size() && !dt_swept; ++i) {
+    if (!e.scenarios[i].scenario.measurement.active()) continue;
+    for (size_t j = 0; j < e.controllers.size(); ++j)
+      if (!(e.controllers[j].options.sample_period_s > 0))
+        (root.has("scenarios") ? root.child("scenarios").item(i) : root.child("scenario"))
+            .child("measurement")
+            .fail("sensor noise and delay need a sampled controller (control_dt > 0); " +
+                  e.controllers[j].key_path + " (" + e.controllers[j].label + ") is continuous");
+  }
   if (root.has("sampling")) {
     const Field s = root.child("sampling");
     s.only_keys({"mode", "count"});

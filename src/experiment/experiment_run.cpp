@@ -4,6 +4,9 @@
 //   (pole_split_study)           => pole_splits.csv                            [main thread]
 //   (output folder)              => figures, animations, report.md             (report.hpp)
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <chrono>
 #include <condition_variable>
 #include <map>
@@ -61,53 +64,112 @@ class Progress {
 
 /// Runs units 0..count-1 on `jobs` threads and hands their rows to `sink` in unit order, so
 /// the output is the same for any number of threads. Workers stay at most `window` units
-/// ahead of the sink: memory is bounded whatever the number of units.
-void run_units(const RunContext& context, long count, int jobs,
+/// ahead of the sink: memory is bounded whatever the number of units. When the context's
+/// stop flag is set, no unit starts and running ones end (Interrupted); the units finished so
+/// far still reach the sink, in order. Returns false when interrupted.
+bool run_units(const RunContext& context, long count, int jobs,
                const std::function<Rows(Worker&, long)>& unit,
                const std::function<void(const Rows&)>& sink) {
   const long window = 32L * jobs;
+  auto stopped = [&] { return context.stop && context.stop->load(); };
   std::mutex mutex;
   std::condition_variable changed;
   std::map<long, Rows> done;
   long next = 0, written = 0;
+  int running = jobs;
   auto work = [&]() {
     Worker worker(context);
     for (;;) {
       long k;
       {
         std::unique_lock<std::mutex> lock(mutex);
-        changed.wait(lock, [&] { return next >= count || next < written + window; });
-        if (next >= count) return;
+        changed.wait(lock, [&] { return next >= count || next < written + window || stopped(); });
+        if (next >= count || stopped()) break;
         k = next++;
       }
-      Rows rows = unit(worker, k);
+      Rows rows;
+      try {
+        rows = unit(worker, k);
+      } catch (const Interrupted&) {
+        break;
+      }
       std::lock_guard<std::mutex> lock(mutex);
       done.emplace(k, std::move(rows));
       changed.notify_all();
     }
+    std::lock_guard<std::mutex> lock(mutex);
+    --running;
+    changed.notify_all();
   };
   std::vector<std::thread> threads;
   for (int i = 0; i < jobs; ++i) threads.emplace_back(work);
   std::exception_ptr failure;
-  while (written < count) {
-    Rows rows;
-    {
-      std::unique_lock<std::mutex> lock(mutex);
-      changed.wait(lock, [&] { return done.count(written) > 0; });
-      rows = std::move(done[written]);
-      done.erase(written);
-    }
+  auto deliver = [&](const Rows& rows) {
     try {
       if (!failure) sink(rows);
     } catch (...) {
       failure = std::current_exception();  // keep draining so the workers can finish
     }
+  };
+  while (written < count) {
+    Rows rows;
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      changed.wait(lock, [&] { return done.count(written) > 0 || running == 0; });
+      if (!done.count(written)) break;  // interrupted: this unit never finished
+      rows = std::move(done[written]);
+      done.erase(written);
+    }
+    deliver(rows);
     std::lock_guard<std::mutex> lock(mutex);
     ++written;
     changed.notify_all();
   }
   for (auto& t : threads) t.join();
+  const bool complete = written == count;
+  for (const auto& [k, rows] : done) deliver(rows);  // finished after the gap, still in order
   if (failure) std::rethrow_exception(failure);
+  return complete;
+}
+
+/// Rows of an earlier (interrupted) run of the same experiment, for --resume.
+struct Previous {
+  std::map<long, Rows> groups;  ///< complete groups of runs.csv
+  std::map<std::pair<long, std::string>, std::vector<std::string>> bisections;  ///< (group, model)
+  bool splits = false;
+};
+
+Previous read_previous(const std::string& out_dir, const std::string& experiment_json,
+                       const RunContext& context) {
+  Previous p;
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(out_dir + "/experiment.json", ec)) return p;
+  std::ifstream in(out_dir + "/experiment.json", std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (text.str() != experiment_json)
+    throw input_error(out_dir + "/experiment.json", "--resume", out_dir,
+                      "the folder holds another experiment (or other --set values); run "
+                      "without --resume to replace it");
+  if (fs::exists(out_dir + "/runs.csv", ec)) {
+    const Table t = read_csv_file(out_dir + "/runs.csv");
+    if (t.header != runs_header(context))
+      throw input_error(out_dir + "/runs.csv", "header", "", "not the columns of this experiment");
+    for (const auto& row : t.rows) p.groups[std::stol(row[t.column("group")])].push_back(row);
+    for (auto it = p.groups.begin(); it != p.groups.end();)
+      it = static_cast<int>(it->second.size()) == context.plan->models() ? std::next(it)
+                                                                         : p.groups.erase(it);
+  }
+  if (fs::exists(out_dir + "/bisection.csv", ec)) {
+    const Table t = read_csv_file(out_dir + "/bisection.csv");
+    if (t.header != bisection_header(context))
+      throw input_error(out_dir + "/bisection.csv", "header", "", "not the columns of this experiment");
+    for (const auto& row : t.rows)
+      p.bisections[{std::stol(row[t.column("group")]), row[t.column("model")]}] = row;
+  }
+  p.splits = fs::exists(out_dir + "/pole_splits.csv", ec);
+  return p;
 }
 
 nlohmann::json poles_json(const Eigen::VectorXcd& poles) {
@@ -139,7 +201,8 @@ Table pole_split_table(const Experiment& e, const RunContext& context, std::ostr
       for (int i = 0; i < heading.size(); ++i) spec.heading_poles.push_back(heading[i].real());
       const auto controller =
           build_controller(spec, context.nominal_linearizations.at(model), e.source);
-      const Trajectory traj = simulate(*plant, *controller, e.scenarios.front().scenario, e.source);
+      const Trajectory traj =
+          simulate(*plant, *controller, e.scenarios.front().scenario, e.source, context.stop);
       const RunMetrics m = compute_metrics(traj);
       std::vector<std::string> row{model, join(spec.heading_poles), join(spec.balance_poles),
                                    to_string(traj.status), traj.reason};
@@ -206,9 +269,24 @@ int run_experiment(const Experiment& e, const std::string& out_dir, std::ostream
     context.designed.push_back(per_model);
   }
 
+  context.stop = options.stop;
+  const std::string experiment_json = dump_experiment(e);
+  const Previous previous =
+      options.resume ? read_previous(out_dir, experiment_json, context) : Previous{};
   ensure_directory(out_dir);
   if (context.save_trajectories) ensure_directory(out_dir + "/trajectories");
-  write_file_atomically(out_dir + "/experiment.json", dump_experiment(e));
+  write_file_atomically(out_dir + "/experiment.json", experiment_json);
+  const std::string interrupted_marker = out_dir + "/interrupted.json";
+  // (phase, done, total) => interrupted.json, then Interrupted for the caller: the tables
+  // written so far are complete rows; --resume runs only the missing ones.
+  auto interrupted = [&](const std::string& phase, long done_runs, long total_runs) {
+    write_file_atomically(interrupted_marker,
+                          nlohmann::json({{"phase", phase}, {"runs_done", done_runs},
+                                          {"runs_total", total_runs}}).dump(2) + "\n");
+    throw Interrupted("interrupted during the " + phase + ": " + std::to_string(done_runs) +
+                      " of " + std::to_string(total_runs) + " runs are kept in " + out_dir +
+                      "; rerun with --resume to finish");
+  };
   write_file_atomically(out_dir + "/linearizations.json", lin.dump(2) + "\n");
 
   // The groups of this shard: I-1, I-1+N, ... (or the one group of --run).
@@ -229,17 +307,25 @@ int run_experiment(const Experiment& e, const std::string& out_dir, std::ostream
     const size_t status = std::find(header.begin(), header.end(), "status") - header.begin();
     AtomicFile runs_csv(out_dir + "/runs.csv");
     runs_csv.stream() << csv_line(header) << "\n";
-    run_units(
-        context, groups, jobs, [&](Worker& w, long k) { return w.run_group(group_of(k)); },
+    long written = 0;
+    const bool complete = run_units(
+        context, groups, jobs,
+        [&](Worker& w, long k) {
+          const RunGroup g = group_of(k);
+          const auto kept = previous.groups.find(g.index);
+          return kept != previous.groups.end() ? kept->second : w.run_group(g);
+        },
         [&](const Rows& rows) {
           long failures = 0;
           for (const auto& row : rows) {
             runs_csv.stream() << csv_line(row) << "\n";
             failures += row[status] != "ok";
           }
+          written += static_cast<long>(rows.size());
           progress.add(static_cast<long>(rows.size()), failures);
         });
     runs_csv.commit();
+    if (!complete) interrupted("runs", written, groups * plan.models());
   }
 
   if (e.bisection && options.only_run < 0) {
@@ -253,22 +339,36 @@ int run_experiment(const Experiment& e, const std::string& out_dir, std::ostream
     Progress bisect_progress(log, "bisections", units, options.progress);
     AtomicFile table(out_dir + "/bisection.csv");
     table.stream() << csv_line(bisection_header(context)) << "\n";
-    run_units(
+    long written = 0;
+    const bool complete = run_units(
         context, groups * plan.models(), jobs,
         [&](Worker& w, long k) -> Rows {
           const RunGroup g = group_of(k / plan.models());
           if (!bisected(g)) return {};
-          return {w.bisect(g, static_cast<int>(k % plan.models()))};
+          const int model = static_cast<int>(k % plan.models());
+          const auto kept = previous.bisections.find({g.index, e.models[model]});
+          if (kept != previous.bisections.end()) return {kept->second};
+          return {w.bisect(g, model)};
         },
         [&](const Rows& rows) {
           for (const auto& row : rows) table.stream() << csv_line(row) << "\n";
+          written += static_cast<long>(rows.size());
           if (!rows.empty()) bisect_progress.add(1, rows.front()[rows.front().size() - 2] == "error");
         });
     table.commit();
+    if (!complete) interrupted("bisections", written, units);
   }
 
-  if (e.pole_split_study && options.shard_index == 1 && options.only_run < 0)
-    write_file_atomically(out_dir + "/pole_splits.csv", to_csv(pole_split_table(e, context, log)));
+  if (e.pole_split_study && options.shard_index == 1 && options.only_run < 0 &&
+      !(options.resume && previous.splits)) {
+    try {
+      write_file_atomically(out_dir + "/pole_splits.csv", to_csv(pole_split_table(e, context, log)));
+    } catch (const Interrupted&) {
+      interrupted("pole splits", 0, 6 * static_cast<long>(e.models.size()));
+    }
+  }
+  std::error_code no_marker;
+  std::filesystem::remove(interrupted_marker, no_marker);
 
   if (options.shard_count == 1 && options.only_run < 0 && options.write_report)
     report::write_report(out_dir, log);

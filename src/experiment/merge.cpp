@@ -26,14 +26,14 @@ std::string read_text(const std::string& path) {
   return s.str();
 }
 
-long to_long(const std::string& text, const std::string& where) {
+long to_long(const std::string& text, const std::string& source, const std::string& column) {
   try {
     size_t end = 0;
     const long v = std::stol(text, &end);
     if (end == text.size()) return v;
   } catch (const std::exception&) {
   }
-  throw input_error(where, "cell", text, "expected a whole number");
+  throw input_error(source, column, text, "expected a whole number");
 }
 
 /// Appends `part`'s rows to `all`, refusing another header.
@@ -53,6 +53,7 @@ void merge_shards(const std::vector<std::string>& dirs, const std::string& out_d
   const std::string experiment = read_text(dirs.front() + "/experiment.json");
   const std::string linearizations = read_text(dirs.front() + "/linearizations.json");
   Table runs, bisection;
+  std::vector<std::string> row_dirs;  // the shard folder of each row of `runs`
   std::string splits;
   bool any_bisection = false;
   std::vector<std::pair<fs::path, fs::path>> trajectories;  // (from, relative name)
@@ -64,6 +65,7 @@ void merge_shards(const std::vector<std::string>& dirs, const std::string& out_d
       throw input_error(dir + "/linearizations.json", "designs", dir,
                         "different designs than " + dirs.front());
     append(runs, read_csv_file(dir + "/runs.csv"), dir + "/runs.csv");
+    row_dirs.resize(runs.rows.size(), dir);
     std::error_code ec;
     if (fs::exists(dir + "/bisection.csv", ec)) {
       append(bisection, read_csv_file(dir + "/bisection.csv"), dir + "/bisection.csv");
@@ -74,18 +76,30 @@ void merge_shards(const std::vector<std::string>& dirs, const std::string& out_d
       for (const auto& f : fs::directory_iterator(dir + "/trajectories"))
         trajectories.emplace_back(f.path(), fs::path("trajectories") / f.path().filename());
   }
-  const nlohmann::json e = nlohmann::json::parse(experiment);
-  const long expected = e["counts"]["runs"].get<long>();
+  // The shards agree on experiment.json; it must still be the file twip run wrote.
+  nlohmann::json e;
+  long expected = 0;
+  const std::string experiment_path = dirs.front() + "/experiment.json";
+  try {
+    e = nlohmann::json::parse(experiment);
+    expected = e.at("counts").at("runs").get<long>();
+    e.at("models").get<std::vector<std::string>>();
+  } catch (const std::exception& error) {
+    throw input_error(experiment_path, "counts.runs", "",
+                      std::string("not an experiment.json written by twip run: ") + error.what());
+  }
   const int run_column = runs.column("run");
   if (run_column < 0) throw input_error(dirs.front() + "/runs.csv", "run", "", "no run column");
   std::vector<std::pair<long, size_t>> order;
   for (size_t r = 0; r < runs.rows.size(); ++r)
-    order.emplace_back(to_long(runs.rows[r][run_column], "runs.csv"), r);
+    order.emplace_back(to_long(runs.rows[r][run_column], row_dirs[r] + "/runs.csv", "run"), r);
   std::sort(order.begin(), order.end());
   for (size_t i = 0; i < order.size(); ++i) {
     if (i > 0 && order[i].first == order[i - 1].first)
-      throw input_error("runs.csv", "run", std::to_string(order[i].first),
-                        "appears in two shards: merge each shard once");
+      throw input_error(row_dirs[order[i].second] + "/runs.csv", "run",
+                        std::to_string(order[i].first),
+                        "also in " + row_dirs[order[i - 1].second] +
+                            "/runs.csv: merge each shard once");
   }
   if (static_cast<long>(order.size()) != expected) {
     long missing = 0;
@@ -112,10 +126,13 @@ void merge_shards(const std::vector<std::string>& dirs, const std::string& out_d
   if (any_bisection) {
     // Unsharded order: group, then the experiment's model order.
     std::vector<std::string> models = e["models"].get<std::vector<std::string>>();
+    const int group_column = bisection.column("group"), model_column = bisection.column("model");
+    if (group_column < 0 || model_column < 0)
+      throw input_error(dirs.front() + "/bisection.csv", "header", csv_line(bisection.header),
+                        "needs the group and model columns");
     auto key = [&](const std::vector<std::string>& row) {
-      const long g = to_long(row[bisection.column("group")], "bisection.csv");
-      const long m = std::find(models.begin(), models.end(), row[bisection.column("model")]) -
-                     models.begin();
+      const long g = to_long(row[group_column], "bisection.csv", "group");
+      const long m = std::find(models.begin(), models.end(), row[model_column]) - models.begin();
       return std::make_pair(g, m);
     };
     std::stable_sort(bisection.rows.begin(), bisection.rows.end(),

@@ -123,10 +123,12 @@ RunOutcome simulate_one(const RunContext& c, Plant& plant, const RunSetup& setup
         nominal_robot ? c.nominal_linearizations.at(model) : plant.linearize();
     out.closed_loop_max_real =
         closed_loop_rate(run_lin.A, run_lin.B, designed.K, setup.controller.options.sample_period_s);
-    out.trajectory = simulate(plant, *controller, setup.scenario, "run scenario");
+    out.trajectory = simulate(plant, *controller, setup.scenario, "run scenario", c.stop);
     out.status = to_string(out.trajectory.status);
     out.reason = one_line(out.trajectory.reason);
     out.metrics = compute_metrics(out.trajectory, setup.controller.options.reference);
+  } catch (const Interrupted&) {
+    throw;
   } catch (const std::exception& error) {
     out.status = "error";
     out.reason = one_line(error.what());
@@ -159,6 +161,8 @@ std::vector<std::vector<std::string>> Worker::run_group(const RunGroup& g) {
       std::unique_ptr<Plant> scratch;
       Plant& p = plant(e.models[m], setup.robot, scratch);
       outcomes[m] = simulate_one(c, p, setup, c.designed[g.controller][m], e.models[m], nominal);
+    } catch (const Interrupted&) {
+      throw;
     } catch (const std::exception& error) {
       outcomes[m].status = "error";
       outcomes[m].reason = one_line(error.what());
@@ -261,6 +265,8 @@ std::vector<std::string> Worker::bisect(const RunGroup& g, int m) {
       largest = format_number(lo);
       smallest = format_number(hi);
     }
+  } catch (const Interrupted&) {
+    throw;
   } catch (const std::exception& error) {
     outcome = "error";
     failure = error.what();

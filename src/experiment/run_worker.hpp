@@ -1,6 +1,7 @@
 #pragma once
 // Executes the runs of one group (or one bisection) => table rows. One Worker per thread: it
 // owns its plants; the shared RunContext is read-only once built.
+#include <atomic>
 #include <map>
 #include <memory>
 #include <string>
@@ -27,6 +28,7 @@ struct RunContext {
   std::string out_dir;
   bool save_trajectories = false;
   bool compare_with_full = false;  ///< full and at least one other model: diff columns
+  const std::atomic<bool>* stop = nullptr;  ///< set on SIGINT/SIGTERM: runs throw Interrupted
 };
 
 /// runs.csv columns for this experiment.
@@ -43,9 +45,10 @@ bool recovered(const std::string& status, const RunMetrics& metrics);
 class Worker {
  public:
   explicit Worker(const RunContext& context) : context_(context) {}
-  /// One row per model, in model order. Never throws: failures are rows with status error.
+  /// One row per model, in model order. Failures are rows with status error; throws only
+  /// Interrupted (the group is then incomplete and not recorded).
   std::vector<std::vector<std::string>> run_group(const RunGroup& group);
-  /// One bisection row for (group, model). Never throws.
+  /// One bisection row for (group, model). Throws only Interrupted.
   std::vector<std::string> bisect(const RunGroup& group, int model);
 
  private:

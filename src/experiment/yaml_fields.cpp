@@ -1,8 +1,14 @@
 #include "yaml_fields.hpp"
 
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
-#include <fstream>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <memory>
 
 #include "twip/errors.hpp"
 #include "twip/models/robot_params.hpp"
@@ -25,6 +31,78 @@ size_t edit_distance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
+/// A key or value as shown in a message: one line, at most 80 characters.
+std::string shorten(std::string text) {
+  std::replace(text.begin(), text.end(), '\n', ' ');
+  return text.size() > 80 ? text.substr(0, 77) + "..." : text;
+}
+
+std::string key_text(const YAML::Node& key) {
+  if (key.IsScalar()) return shorten(key.Scalar());
+  YAML::Emitter out;
+  out << YAML::Flow << key;
+  return shorten(out.c_str());
+}
+
+/// An experiment is a page of YAML; a bigger file is the wrong file (or /dev/zero), refused
+/// while reading, before it costs time or memory.
+constexpr std::size_t kMaxFileBytes = 1 << 20;
+
+std::string read_text_file(const std::string& path) {
+  struct stat info {};
+  if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode))
+    throw input_error(path, "file", path, "is a directory, not an experiment file");
+  errno = 0;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
+                                                       &std::fclose);
+  if (!file) throw input_error(path, "file", path, std::string("cannot open file: ") + std::strerror(errno));
+  std::string text;
+  char buf[8192];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, file.get())) > 0) {
+    text.append(buf, n);
+    if (text.size() > kMaxFileBytes)
+      throw input_error(path, "file", path,
+                        "larger than " + std::to_string(kMaxFileBytes) +
+                            " bytes; an experiment file is a page of YAML (sweep long lists "
+                            "with range: and count:)");
+  }
+  if (std::ferror(file.get()))
+    throw input_error(path, "file", path, std::string("cannot read: ") + std::strerror(errno));
+  return text;
+}
+
+/// Refuses keys that are not plain names and keys given twice in one mapping (yaml-cpp keeps
+/// both and node[key] silently returns the first), anywhere in the document. `budget` bounds
+/// the nodes visited: aliases (*a) can make a small file expand exponentially.
+void check_keys(const YAML::Node& node, const std::string& path, const std::string& file,
+                long& budget) {
+  if (--budget < 0)
+    throw input_error(file, path.empty() ? "<top level>" : path, "aliases",
+                      "the document expands to more than 1000000 nodes (aliases of aliases?)");
+  if (node.IsSequence()) {
+    for (size_t i = 0; i < node.size(); ++i)
+      check_keys(node[i], path + "[" + std::to_string(i) + "]", file, budget);
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, int> lines;
+  for (const auto& entry : node) {
+    const std::string key = key_text(entry.first);
+    const std::string where = path.empty() ? key : path + "." + key;
+    const int line = entry.first.Mark().line + 1;
+    if (!entry.first.IsScalar())
+      throw input_error(file, where, "line " + std::to_string(line),
+                        "a key must be a plain name, not a list or mapping");
+    const auto [it, fresh] = lines.emplace(entry.first.Scalar(), line);
+    if (!fresh)
+      throw input_error(file, where, Field{entry.second, where, file}.text(),
+                        "duplicated key (lines " + std::to_string(it->second) + " and " +
+                            std::to_string(line) + ")");
+    check_keys(entry.second, where, file, budget);
+  }
+}
+
 }  // namespace
 
 Field Field::child(const std::string& key) const {
@@ -37,11 +115,10 @@ bool Field::has(const std::string& key) const { return node.IsMap() && node[key]
 
 std::string Field::text() const {
   if (!node.IsDefined()) return "<missing>";
-  if (node.IsScalar()) return node.Scalar();
+  if (node.IsScalar()) return shorten(node.Tag() == "!" ? "\"" + node.Scalar() + "\"" : node.Scalar());
   YAML::Emitter out;
   out << YAML::Flow << node;
-  std::string s = out.c_str();
-  return s.size() > 80 ? s.substr(0, 77) + "..." : s;
+  return shorten(out.c_str());
 }
 
 void Field::fail(const std::string& problem) const {
@@ -60,8 +137,8 @@ void Field::require_sequence() const {
 void Field::only_keys(const std::set<std::string>& allowed) const {
   require_map();
   for (const auto& entry : node) {
-    const std::string key = entry.first.as<std::string>();
-    if (allowed.count(key)) continue;
+    const std::string key = key_text(entry.first);
+    if (entry.first.IsScalar() && allowed.count(entry.first.Scalar())) continue;
     std::string best;
     size_t best_distance = 1000;
     for (const std::string& a : allowed)
@@ -76,6 +153,8 @@ void Field::only_keys(const std::set<std::string>& allowed) const {
 double Field::number() const {
   if (!node.IsDefined()) fail("required number is missing");
   if (!node.IsScalar()) fail("expected a number");
+  // Tag "!" marks a quoted scalar: YAML says that is a string (as in model files).
+  if (node.Tag() != "?") fail("expected a plain number (quoted or tagged values are strings)");
   return parse_number(node.Scalar(), file, path);
 }
 double Field::number_or(const std::string& key, double fallback) const {
@@ -109,15 +188,17 @@ std::vector<double> Field::numbers() const {
 }
 
 Field load_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw input_error(path, "file", path, "cannot open file");
+  const std::string text = read_text_file(path);
+  YAML::Node root;
   try {
-    YAML::Node root = YAML::Load(in);
-    if (!root.IsDefined() || root.IsNull()) throw input_error(path, "file", path, "file is empty");
-    return Field{root, "", path};
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw input_error(path, "yaml", "line " + std::to_string(e.mark.line + 1), e.msg);
   }
+  if (!root.IsDefined() || root.IsNull()) throw input_error(path, "file", path, "file is empty");
+  long budget = 1000000;
+  check_keys(root, "", path, budget);
+  return Field{root, "", path};
 }
 
 }  // namespace twip::yaml_fields

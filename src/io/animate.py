@@ -28,32 +28,70 @@ REQUIRED = ["t", "s", "v", "pitch", "pitch_rate", "heading", "heading_rate", "x"
             "V_R", "V_L"]
 PAPER = {"wheel_radius": 0.051, "com_height": 0.07, "wheel_track": 0.2}
 MAX_FRAMES_LIMIT = 5000
+# A trajectory row is a few hundred characters: a longer line is not a trajectory CSV (binary
+# data, /dev/zero), refused as soon as it is read instead of filling memory.
+MAX_LINE_CHARS = 1 << 16
+# A model file is a dozen lines.
+MAX_PARAMS_CHARS = 1 << 20
 
 
 class InputError(Exception):
     pass
 
 
+def shown(part):
+    """A message part on one line, at most 120 characters (a huge cell must not flood stderr)."""
+    text = str(part).replace("\n", " ").replace("\r", " ")
+    return text if len(text) <= 120 else text[:117] + "..."
+
+
 def fail(*parts):
-    raise InputError(": ".join(str(p) for p in parts))
+    raise InputError(": ".join(shown(p) for p in parts))
+
+
+def text_lines(path, max_total=None):
+    """(line number, line without its end) of a text file, read incrementally; undecodable
+    bytes become U+FFFD (and then fail as "not a number"), a line longer than MAX_LINE_CHARS
+    or a file longer than max_total characters is refused while reading."""
+    try:
+        f = open(path, encoding="utf-8", errors="replace")
+    except OSError as e:
+        fail(path, "cannot read: " + (e.strerror or str(e)))
+    total = 0
+    with f:
+        number = 0
+        while True:
+            try:
+                line = f.readline(MAX_LINE_CHARS + 1)
+            except OSError as e:
+                fail(path, "cannot read: " + (e.strerror or str(e)))
+            if not line:
+                return
+            number += 1
+            total += len(line)
+            if len(line) > MAX_LINE_CHARS:
+                fail(path, "row %d" % number, "line longer than %d characters" % MAX_LINE_CHARS,
+                     "not a text file of the expected kind")
+            if max_total is not None and total > max_total:
+                fail(path, "file longer than %d characters" % max_total, "not a model file")
+            yield number, line.rstrip("\r\n")
 
 
 # ------------------------------------------------------------------ input
 def read_params(path):
     """wheel_radius, com_height, wheel_track from a flat `key: value  # comment` YAML file."""
-    try:
-        with open(path, encoding="utf-8") as f:
-            lines = f.read().splitlines()
-    except OSError as e:
-        fail(path, "cannot read: " + (e.strerror or str(e)))
-    found = {}
-    for number, line in enumerate(lines, start=1):
+    found, lines_of = {}, {}
+    for number, line in text_lines(path, MAX_PARAMS_CHARS):
         text = line.split("#", 1)[0].rstrip()
         if not text.strip() or text[0].isspace() or ":" not in text:
             continue
         key, value = (p.strip() for p in text.split(":", 1))
         if key not in PAPER:
             continue
+        if key in lines_of:
+            fail(path, "line %d" % number, key, value or "<empty>",
+                 "duplicated key (first on line %d)" % lines_of[key])
+        lines_of[key] = number
         try:
             x = float(value)
         except ValueError:
@@ -69,43 +107,51 @@ def read_params(path):
 
 def read_trajectory(path):
     """Columns as lists of floats, checked: header, numbers, finite, >= 2 rows, t increasing."""
-    try:
-        with open(path, encoding="utf-8", errors="replace") as f:
-            lines = f.read().splitlines()
-    except OSError as e:
-        fail(path, "cannot read: " + (e.strerror or str(e)))
-    if not any(line.strip() for line in lines):
+    lines = text_lines(path)
+    _, header_line = next(lines, (1, ""))
+    if not header_line.strip() and not any(line.strip() for _, line in lines):
         fail(path, "empty file")
-    header = [c.strip() for c in lines[0].split(",")]
+    header = [c.strip() for c in header_line.split(",")]
     missing = [c for c in REQUIRED if c not in header]
     if missing:
-        fail(path, "row 1", "header", lines[0].strip() or "<empty>",
+        fail(path, "row 1", "header", header_line.strip() or "<empty>",
              "missing required column(s) " + ", ".join(missing))
     duplicates = sorted({c for c in header if header.count(c) > 1})
     if duplicates:
-        fail(path, "row 1", "header", lines[0].strip(), "duplicate column(s) " + ", ".join(duplicates))
-    columns = {c: [] for c in header}
+        fail(path, "row 1", "header", header_line.strip(),
+             "duplicate column(s) " + ", ".join(duplicates))
+    width, t_column = len(header), header.index("t")
+    rows = []
     previous_t = None
-    for number, line in enumerate(lines[1:], start=2):
+    isfinite = math.isfinite
+    for number, line in lines:
         if not line.strip():
             continue  # a trailing blank line
-        cells = [c.strip() for c in line.split(",")]
-        if len(cells) != len(header):
+        cells = line.split(",")
+        if len(cells) != width:
             fail(path, "row %d" % number, "%d cells" % len(cells), line.strip(),
-                 "expected %d cells as in the header" % len(header))
-        for name, cell in zip(header, cells):
-            try:
-                value = float(cell)
-            except ValueError:
-                fail(path, "row %d" % number, "column " + name, cell or "<empty>", "not a number")
-            if not math.isfinite(value):
-                fail(path, "row %d" % number, "column " + name, cell, "not finite (NaN or inf)")
-            columns[name].append(value)
-        t = columns["t"][-1]
+                 "expected %d cells as in the header" % width)
+        try:
+            values = [float(c) for c in cells]  # float() ignores surrounding blanks
+            bad = not all(map(isfinite, values))
+        except ValueError:
+            bad = True
+        if bad:  # the slow path only to name the first bad cell
+            for name, cell in zip(header, (c.strip() for c in cells)):
+                try:
+                    value = float(cell)
+                except ValueError:
+                    fail(path, "row %d" % number, "column " + name, cell or "<empty>", "not a number")
+                if not isfinite(value):
+                    fail(path, "row %d" % number, "column " + name, cell, "not finite (NaN or inf)")
+        t = values[t_column]
         if previous_t is not None and not t > previous_t:
-            fail(path, "row %d" % number, "column t", cells[header.index("t")],
+            fail(path, "row %d" % number, "column t", cells[t_column].strip(),
                  "t must increase (previous row has t = %s)" % repr(previous_t))
         previous_t = t
+        rows.append(values)
+    columns = {name: list(column) for name, column in zip(header, zip(*rows))} if rows else \
+        {name: [] for name in header}
     n = len(columns["t"])
     if n < 2:
         fail(path, "%d data row%s" % (n, "" if n == 1 else "s"), "need at least 2")
@@ -236,7 +282,19 @@ class Robot:
         self.ax_top.add_patch(self.arrow)
 
 
-def render(trajs, labels, geom, out, fps, speed, max_frames):
+def reserve_output(out):
+    """Creates the temporary file the GIF is written to (next to `out`, renamed at the end), so
+    an unwritable destination is refused before any input is read or any frame drawn."""
+    directory = os.path.dirname(os.path.abspath(out))
+    tmp = os.path.join(directory, ".%s.tmp-%d.gif" % (os.path.basename(out), os.getpid()))
+    try:
+        os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+    except OSError as e:
+        fail(out, "cannot write in " + directory + ": " + (e.strerror or str(e)))
+    return tmp
+
+
+def render(trajs, labels, geom, out, tmp, fps, speed, max_frames):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -260,8 +318,6 @@ def render(trajs, labels, geom, out, fps, speed, max_frames):
     axes[0][1].set_title("top view", fontsize=9)
     fig.tight_layout()
 
-    directory = os.path.dirname(os.path.abspath(out))
-    tmp = os.path.join(directory, ".%s.tmp-%d.gif" % (os.path.basename(out), os.getpid()))
     try:
         writer = PillowWriter(fps=writer_fps)
         with writer.saving(fig, tmp, dpi=80):
@@ -308,12 +364,23 @@ def main(argv):
                      "need %d label(s), one per trajectory" % len(a.trajectories))
         else:
             labels = [os.path.basename(t) for t in a.trajectories]
-        geom = read_params(a.params) if a.params else dict(PAPER)
-        trajs = [read_trajectory(path) for path in a.trajectories]
+        if os.path.isdir(a.out):
+            fail(a.out, "output: is a directory")
+        tmp = reserve_output(a.out)
     except InputError as e:
         print("twip: error: %s" % e, file=sys.stderr)
         return 2
-    frames = render(trajs, labels, geom, a.out, a.fps, a.speed, a.max_frames)
+    try:
+        try:
+            geom = read_params(a.params) if a.params else dict(PAPER)
+            trajs = [read_trajectory(path) for path in a.trajectories]
+        except InputError as e:
+            print("twip: error: %s" % e, file=sys.stderr)
+            return 2
+        frames = render(trajs, labels, geom, a.out, tmp, a.fps, a.speed, a.max_frames)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
     print("wrote %s (%d frames)" % (a.out, frames))
     return 0
 

@@ -70,6 +70,14 @@ std::string format_number(double value) {
   return std::string(buf, result.ptr);
 }
 
+/// A value or key as shown in a message: at most 80 characters, so a pasted megabyte does not
+/// flood the terminal (the length says how much was cut).
+std::string shorten(const std::string& text) {
+  constexpr std::size_t kShown = 80;
+  if (text.size() <= kShown) return text;
+  return text.substr(0, kShown - 3) + "... (" + std::to_string(text.size()) + " characters)";
+}
+
 std::string lowercase(std::string text) {
   for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return text;
@@ -152,9 +160,34 @@ bool is_plain_decimal(const std::string& text) {
 
 /// " (no unit: kg is implied)" when `text` looks like a number followed by a unit word
 /// ("12kg", "1.2 kg"), since users then mean well but the file's units are fixed.
+/// Length of the longest prefix of `text` that is_plain_decimal accepts (0 if none), in one
+/// pass: trying every prefix would be quadratic in the length of a (possibly huge) value.
+std::size_t plain_decimal_prefix(const std::string& text) {
+  const auto digit = [&](std::size_t k) {
+    return k < text.size() && std::isdigit(static_cast<unsigned char>(text[k]));
+  };
+  std::size_t i = 0;
+  if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
+  std::size_t mantissa = 0;
+  while (digit(i)) ++i, ++mantissa;
+  if (i < text.size() && text[i] == '.') {
+    std::size_t j = i + 1, fraction = 0;
+    while (digit(j)) ++j, ++fraction;
+    if (mantissa + fraction > 0) i = j, mantissa += fraction;
+  }
+  if (mantissa == 0) return 0;
+  if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
+    std::size_t j = i + 1;
+    if (j < text.size() && (text[j] == '+' || text[j] == '-')) ++j;
+    const std::size_t first = j;
+    while (digit(j)) ++j;
+    if (j > first) i = j;
+  }
+  return i;
+}
+
 std::string unit_hint(const std::string& text, const std::string& key) {
-  std::size_t prefix = text.size();
-  while (prefix > 0 && !is_plain_decimal(text.substr(0, prefix))) --prefix;
+  const std::size_t prefix = plain_decimal_prefix(text);
   std::size_t rest = prefix;
   while (rest < text.size() && text[rest] == ' ') ++rest;
   if (prefix == 0 || rest == text.size()) return "";
@@ -172,7 +205,7 @@ std::string unit_hint(const std::string& text, const std::string& key) {
 void check_field(const FieldSpec& spec, double value, const std::string& source,
                  const std::string* text = nullptr) {
   const std::string key = spec.field.key;
-  const std::string shown = text != nullptr ? *text : format_number(value);
+  const std::string shown = text != nullptr ? shorten(*text) : format_number(value);
   const std::string unit = std::string(" (") + spec.field.unit + ")";
   if (!std::isfinite(value)) throw input_error(source, key, shown, "must be finite");
   if (spec.bound == Bound::positive && !(value > 0))
@@ -207,6 +240,10 @@ void check_inertia_triangle(const RobotParams& p, const std::string& source) {
 
 // ------------------------------------------------------------------ YAML file reading
 
+/// A model file is a dozen lines; anything beyond this is the wrong file (or /dev/zero), and is
+/// refused while reading, before it costs time or memory.
+constexpr std::size_t kMaxModelFileBytes = 1 << 20;
+
 /// Reads the whole file; fopen/fread keep errno meaningful for the message (ifstream does not
 /// promise that). A directory opens on Linux but fails to read with EISDIR.
 std::string read_text_file(const std::string& path) {
@@ -217,7 +254,12 @@ std::string read_text_file(const std::string& path) {
   std::string text;
   char buf[8192];
   std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, file.get())) > 0) text.append(buf, n);
+  while ((n = std::fread(buf, 1, sizeof buf, file.get())) > 0) {
+    text.append(buf, n);
+    if (text.size() > kMaxModelFileBytes)
+      throw InputError(path + ": file is larger than " + std::to_string(kMaxModelFileBytes) +
+                       " bytes; a model file is a few `key: value` lines");
+  }
   if (std::ferror(file.get())) throw InputError(path + ": cannot read: " + std::strerror(errno));
   return text;
 }
@@ -250,15 +292,15 @@ std::string describe_node(const YAML::Node& node) {
   if (node.IsScalar()) {
     const std::string& tag = node.Tag();
     const std::string core = "tag:yaml.org,2002:";
-    if (tag == "?") return node.Scalar();
-    if (tag == "!") return "\"" + node.Scalar() + "\"";
+    if (tag == "?") return shorten(node.Scalar());
+    if (tag == "!") return "\"" + shorten(node.Scalar()) + "\"";
     const std::string shown_tag =
         tag.compare(0, core.size(), core) == 0 ? "!!" + tag.substr(core.size()) : tag;
-    return shown_tag + " " + node.Scalar();
+    return shown_tag + " " + shorten(node.Scalar());
   }
   YAML::Emitter out;
   out << YAML::Flow << node;
-  return out.c_str();
+  return shorten(out.c_str());
 }
 
 double parse_value_node(const YAML::Node& node, const std::string& path, const std::string& key) {
@@ -274,7 +316,7 @@ double parse_value_node(const YAML::Node& node, const std::string& path, const s
 }
 
 std::string key_text(const YAML::Node& key) {
-  return key.IsScalar() ? key.Scalar() : describe_node(key);
+  return key.IsScalar() ? shorten(key.Scalar()) : describe_node(key);
 }
 
 // ------------------------------------------------------------------ --set overrides
@@ -327,19 +369,20 @@ void validate_robot_params(const RobotParams& params, const std::string& source)
 
 double parse_number(const std::string& text, const std::string& source, const std::string& key) {
   if (names_non_finite(text)) throw input_error(source, key, text, "must be finite");
-  const std::string hint = unit_hint(text, key);
   if (!is_plain_decimal(text))
-    throw input_error(source, key, text, "must be a plain decimal number" + hint);
+    throw input_error(source, key, shorten(text),
+                      "must be a plain decimal number" + unit_hint(text, key));
   errno = 0;
   char* end = nullptr;
   const double value = std::strtod(text.c_str(), &end);
   // The grammar check already passed, so a short parse can only mean a non-"C" locale.
   if (end != text.c_str() + text.size())
-    throw input_error(source, key, text, "must be a plain decimal number" + hint);
+    throw input_error(source, key, shorten(text),
+                      "must be a plain decimal number" + unit_hint(text, key));
   // Overflow gives ERANGE with +-HUGE_VAL; underflow gives ERANGE with a tiny finite value,
   // which is accepted (it is the nearest double).
   if (errno == ERANGE && std::isinf(value))
-    throw input_error(source, key, text, "must be finite (outside the range of double)");
+    throw input_error(source, key, shorten(text), "must be finite (outside the range of double)");
   return value;
 }
 

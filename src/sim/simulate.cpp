@@ -188,7 +188,7 @@ std::string describe(const Measurement& m) {
 }  // namespace
 
 Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& scenario,
-                    const std::string& source) {
+                    const std::string& source, const std::atomic<bool>* cancel) {
   validate_scenario(scenario, source);
   const double T = scenario.duration_s;
   const double control_period = controller.options().sample_period_s;
@@ -295,6 +295,8 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
     record();
     double t = 0.0;
     while (t < T) {
+      if (cancel && cancel->load(std::memory_order_relaxed))
+        throw Interrupted("interrupted at t = " + std::to_string(t) + " s");
       double t_next = std::min({output.time(), control.time(), T});
       if (offset_pending) t_next = std::min(t_next, scenario.voltage_offset_from_s);
       if (next_breakpoint < breakpoints.size())

@@ -54,6 +54,7 @@
 ///   scenario.voltage_offset.R|L  scenario.disturbances[i].t|duration|width|force|impulse|height|torque
 ///   scenario.measurement.noise.<state>   scenario.measurement.delay
 ///   controller.control_dt|saturation|boundary_layer   (every controller)
+#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <ostream>
@@ -138,6 +139,12 @@ struct RunOptions {
   long only_run = -1;       ///< >= 0: only this run's group, with its trajectories saved
   bool progress = true;     ///< progress line on the log stream
   bool write_report = true; ///< figures and report.md (off: the tables only, e.g. benchmarks)
+  /// Keep the complete rows of an earlier, interrupted run of the same experiment in out_dir
+  /// and run only the missing ones (the result is byte-identical to an uninterrupted run).
+  bool resume = false;
+  /// Polled by every run: once true (SIGINT/SIGTERM), running runs end, the complete rows are
+  /// written, interrupted.json says what is missing, and run_experiment throws Interrupted.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 /// Runs the experiment and writes under out_dir (each file atomically): runs.csv,

@@ -12,6 +12,8 @@
 /// Events, each an exact integration stop: output and control instants, measurement instants,
 /// disturbance breakpoints, the voltage-offset start, the end.
 #include <cstdint>
+#include <atomic>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -91,6 +93,13 @@ struct Scenario {
 };
 
 enum class RunStatus { ok, fell, diverged };
+
+/// Thrown by simulate() when its cancel flag is set (SIGINT/SIGTERM during a study): the run
+/// is incomplete and must not be recorded as a result.
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 const char* to_string(RunStatus status);
 
 struct Trajectory {
@@ -109,8 +118,10 @@ struct Trajectory {
 /// An active scenario.measurement with a continuous controller is refused: InputError
 /// `source: measurement: <nonzero fields>: noise and delay need a sampled controller ...`.
 /// Never throws for a failing run: status and reason say what happened.
+/// `cancel`, when given, is polled at every event; once it is true simulate() throws Interrupted.
 Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& scenario,
-                    const std::string& source = "scenario");
+                    const std::string& source = "scenario",
+                    const std::atomic<bool>* cancel = nullptr);
 
 /// Throws InputError(source, key_prefix + field, value, problem). With key_prefix "--" the
 /// fields are named as flags (--sample-dt), else as file keys (scenario.sample_dt); the slope
