@@ -125,11 +125,11 @@ RobotParams robot_from(const Args& a) {
   return apply_param_overrides(base, a.all("--set"), "--set");
 }
 
-ModelOptions model_options_from(const Args& a) {
+ModelOptions model_options_from(const Args& a, const std::string& model) {
   ModelOptions o;
   o.accuracy = a.number("--accuracy", o.accuracy);
   o.integrator = a.get("--integrator", o.integrator);
-  validate_model_options(o, "command line");
+  validate_model_options(o, "command line", model);
   return o;
 }
 
@@ -142,7 +142,8 @@ int linearize_command(int argc, char** argv) {
   const Args a = parse_args(argc, argv, {"--model", "--params", "--set", "--accuracy", "--integrator"},
                             {"--json"});
   if (!a.positional.empty()) throw input_error("command line", "argument", a.positional[0], "unexpected");
-  auto plant = make_plant(require_model(a), robot_from(a), model_options_from(a));
+  const std::string model = require_model(a);
+  auto plant = make_plant(model, robot_from(a), model_options_from(a, model), "command line");
   std::cout << to_json(plant->linearize()).dump(a.has("--json") ? -1 : 2) << "\n";
   return 0;
 }
@@ -158,7 +159,7 @@ int simulate_command(int argc, char** argv) {
   if (!a.has("-o")) throw input_error("command line", "-o", "", "required: the output CSV path");
   const std::string model = require_model(a);
   const RobotParams robot = robot_from(a);
-  const ModelOptions options = model_options_from(a);
+  const ModelOptions options = model_options_from(a, model);
 
   Scenario scenario;
   if (a.has("--x0")) {
@@ -197,7 +198,7 @@ int simulate_command(int argc, char** argv) {
     throw input_error("--controller", "controller", controller,
                       "unknown controller; expected none, pp, pismc, lqr or gains:FILE");
 
-  auto plant = make_plant(model, robot, options);
+  auto plant = make_plant(model, robot, options, "command line");
   const LinearModel design = spec.design_model == model
                                  ? plant->linearize()
                                  : make_plant(spec.design_model, robot, options, "--design-model")->linearize();

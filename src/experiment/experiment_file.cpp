@@ -102,8 +102,8 @@ NamedScenario read_scenario(const Field& f, const std::string& default_name) {
   named.name = default_name;
   Scenario& s = named.scenario;
   if (!f.node.IsDefined()) return named;
-  f.only_keys({"name", "x0", "duration", "sample_dt", "stop_pitch", "voltage_offset", "slope",
-               "disturbances", "reference", "measurement"});
+  f.only_keys({"name", "x0", "duration", "sample_dt", "stop_pitch", "max_saturated",
+               "voltage_offset", "slope", "disturbances", "reference", "measurement"});
   named.name = f.string_or("name", default_name);
   if (named.name.empty() || named.name.find_first_of("/\\ ,\"") != std::string::npos)
     f.child("name").fail("needs a name without spaces, commas, quotes or slashes");
@@ -111,6 +111,7 @@ NamedScenario read_scenario(const Field& f, const std::string& default_name) {
   s.duration_s = f.number_or("duration", s.duration_s);
   s.output_period_s = f.number_or("sample_dt", s.output_period_s);
   s.stop_pitch_rad = f.number_or("stop_pitch", s.stop_pitch_rad);
+  s.max_saturated_s = f.number_or("max_saturated", s.max_saturated_s);
   if (f.has("voltage_offset")) {
     const Field o = f.child("voltage_offset");
     o.only_keys({"R", "L", "from"});
@@ -253,7 +254,7 @@ void check_parameter_value(const Experiment& e, const std::string& param, double
   }
 }
 
-std::vector<SweepAxis> read_sweeps(const Field& f, const Experiment& e) {
+std::vector<SweepAxis> read_sweeps(const Field& f, const Experiment& e, bool random_sampling) {
   f.require_sequence();
   std::vector<SweepAxis> axes;
   for (size_t i = 0; i < f.node.size(); ++i) {
@@ -266,9 +267,17 @@ std::vector<SweepAxis> read_sweeps(const Field& f, const Experiment& e) {
     for (const SweepAxis& other : axes)
       if (other.param == axis.param) a.child("param").fail("swept twice");
     axis.values = read_axis_values(a, e, axis.param);
-    const std::string form = a.has("values") ? "values" : a.has("scale") ? "scale" : "range";
-    for (double v : axis.values) check_parameter_value(e, axis.param, v, a.child(form));
     axes.push_back(axis);
+  }
+  // An oversized grid is refused before each of its values is checked (a million checks take
+  // seconds); load_experiment repeats the check once sampling is known.
+  double runs = static_cast<double>(e.scenarios.size() * e.controllers.size() * e.models.size());
+  for (const SweepAxis& axis : axes) runs *= static_cast<double>(axis.values.size());
+  if (!random_sampling && runs > 1e7) f.fail("more than 1e7 runs; split the study into several files");
+  for (size_t i = 0; i < axes.size(); ++i) {
+    const Field a = f.item(i);
+    const std::string form = a.has("values") ? "values" : a.has("scale") ? "scale" : "range";
+    for (double v : axes[i].values) check_parameter_value(e, axes[i].param, v, a.child(form));
   }
   return axes;
 }
@@ -411,7 +420,8 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
         o.number_or("constraint_tolerance", e.model_options.constraint_tolerance);
     e.model_options.max_step_s = o.number_or("max_step", e.model_options.max_step_s);
     e.model_options.integrator = o.string_or("integrator", e.model_options.integrator);
-    validate_model_options(e.model_options, path + ": model_options");
+    for (const std::string& model : e.models)
+      validate_model_options(e.model_options, path + ": model_options", model);
   }
   if (root.has("scenario") && root.has("scenarios"))
     root.child("scenarios").fail("give either scenario or scenarios, not both");
@@ -443,7 +453,12 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
         controllers.item(i).child("name").fail("duplicate controller name");
   }
   if (root.has("seed")) e.seed = static_cast<std::uint64_t>(root.child("seed").integer(0, 1L << 53));
-  if (root.has("sweeps")) e.sweeps = read_sweeps(root.child("sweeps"), e);
+  if (root.has("sweeps")) {
+    const bool random = root.has("sampling") && root.child("sampling").has("mode") &&
+                        root.child("sampling").child("mode").node.IsScalar() &&
+                        root.child("sampling").child("mode").node.Scalar() == "random";
+    e.sweeps = read_sweeps(root.child("sweeps"), e, random);
+  }
   // Sensor noise and delay need a sampled controller: refuse the pairing now instead of
   // recording each of its runs as an error (a control_dt sweep is checked value by value).
   const bool dt_swept = std::any_of(e.sweeps.begin(), e.sweeps.end(), [](const SweepAxis& a) {

@@ -36,6 +36,7 @@ json scenario_json(const NamedScenario& n) {
             {"duration", s.duration_s},
             {"sample_dt", s.output_period_s},
             {"stop_pitch", s.stop_pitch_rad},
+            {"max_saturated", s.max_saturated_s},
             {"voltage_offset",
              {{"R", s.voltage_offset_V[kVR]}, {"L", s.voltage_offset_V[kVL]},
               {"from", s.voltage_offset_from_s}}},

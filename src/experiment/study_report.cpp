@@ -32,14 +32,17 @@ std::string outcome_section(const Inputs& in, const std::vector<std::string>& co
                             const std::vector<std::string>& models) {
   const Table& t = in.runs;
   std::ostringstream o;
-  o << "## Outcomes\n\nA run *recovered* when it finished ok with |pitch| inside 0.01 rad for "
+  o << "## Outcomes\n\nStatus: ok (ran to the end), fell (|pitch| passed stop_pitch), diverged "
+       "(integration failed or the state left the physical range; the reason says which), "
+       "saturated (the command stayed at the supply limit for max_saturated s), error (the "
+       "run could not be set up). A run *recovered* when it finished ok with |pitch| inside 0.01 rad for "
        "good by its end. *Linearly stable* counts runs whose linear closed loop, on the run "
        "model linearized for the run's robot, decays: every real part of eig(A - B K) < 0 for "
        "continuous control, every |eig(Phi - Gamma K)| < 1 of the exact zero-order-hold "
        "discretization for a sampled controller (column closed_loop_max_real_1ps: the slowest "
        "rate, log|eig| / T when sampled). Saturation, noise and delay are not in it.\n\n"
-       "| controller | model | runs | recovered | ok | fell | diverged | error | linearly stable |\n"
-       "|---|---|---|---|---|---|---|---|---|\n";
+       "| controller | model | runs | recovered | ok | fell | diverged | saturated | error | "
+       "linearly stable |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : controllers)
     for (const auto& m : models) {
       const auto rows = rows_where(t, {{"controller", c}, {"model", m}});
@@ -53,7 +56,7 @@ std::string outcome_section(const Inputs& in, const std::vector<std::string>& co
       }
       o << "| " << c << " | " << m << " | " << rows.size() << " | " << count["recovered"] << " | "
         << count["ok"] << " | " << count["fell"] << " | " << count["diverged"] << " | "
-        << count["error"] << " | " << stable << " |\n";
+        << count["saturated"] << " | " << count["error"] << " | " << stable << " |\n";
     }
   return o.str() + "\n";
 }

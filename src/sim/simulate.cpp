@@ -15,6 +15,7 @@ const char* to_string(RunStatus status) {
     case RunStatus::ok: return "ok";
     case RunStatus::fell: return "fell";
     case RunStatus::diverged: return "diverged";
+    case RunStatus::saturated: return "saturated";
   }
   return "unknown";
 }
@@ -90,6 +91,8 @@ void validate_scenario(const Scenario& s, const std::string& source,
                       "more than 1e7 output samples; choose a larger output period");
   if (!(s.stop_pitch_rad > 0.0 && s.stop_pitch_rad < M_PI))
     throw input_error("stop_pitch", text(s.stop_pitch_rad), "must be in (0, pi) rad");
+  if (!(s.max_saturated_s >= 0.0 && std::isfinite(s.max_saturated_s)))
+    throw input_error("max_saturated", text(s.max_saturated_s), "must be >= 0 s (0 = never stop)");
   if (!(s.divergence_rate_limit > 0.0))
     throw input_error("divergence_rate_limit", text(s.divergence_rate_limit), "must be > 0");
   if (!s.voltage_offset_V.allFinite() || !std::isfinite(s.voltage_offset_from_s))
@@ -294,6 +297,8 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
     apply_load(0.0);  // reset() cleared the loads
     record();
     double t = 0.0;
+    const double saturation = controller.options().saturation_V;
+    double saturated_since = -1.0;  // start of the current stretch at the limit; < 0: none
     while (t < T) {
       if (cancel && cancel->load(std::memory_order_relaxed))
         throw Interrupted("interrupted at t = " + std::to_string(t) + " s");
@@ -354,6 +359,26 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
         traj.status = RunStatus::fell;
         traj.reason = m.str();
         break;
+      }
+      // Permanent saturation: the command pinned at the supply limit (either motor) at every
+      // event for max_saturated_s. Checked on the voltages the plant holds now.
+      if (saturation > 0.0 && scenario.max_saturated_s > 0.0) {
+        const double peak = plant.observe().voltages.cwiseAbs().maxCoeff();
+        if (peak >= saturation * (1.0 - 1e-12)) {
+          if (saturated_since < 0.0) saturated_since = t;
+          if (t - saturated_since >= scenario.max_saturated_s) {
+            record();
+            std::ostringstream m;
+            m << "the command stayed at the " << saturation << " V supply limit from t = "
+              << saturated_since << " s to t = " << t << " s (max_saturated "
+              << scenario.max_saturated_s << " s)";
+            traj.status = RunStatus::saturated;
+            traj.reason = m.str();
+            break;
+          }
+        } else {
+          saturated_since = -1.0;
+        }
       }
       if (output_due) {
         const Observation obs = record();

@@ -24,6 +24,7 @@
 ///       duration: 10               # s
 ///       sample_dt: 0.001           # output sample period, s
 ///       stop_pitch: 1.2            # rad: beyond this the robot fell
+///       max_saturated: 1           # s at the supply limit => status saturated (0: never)
 ///       voltage_offset: {R: 0, L: 0, from: 0}   # V added to the command from t = from
 ///       slope: 0                   # rad, ground rises along +x
 ///       reference: [{t: 0, s: 0, v: 0, heading: 0, heading_rate: 0}, ...]

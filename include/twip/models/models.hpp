@@ -21,8 +21,10 @@ struct ModelOptions {
   std::string integrator = "";
 };
 
-/// Throws InputError naming `source` and the field when an option is out of range.
-void validate_model_options(const ModelOptions& options, const std::string& source = "model options");
+/// Throws InputError naming `source` and the field when an option is out of range; with
+/// model "full" also the full model's limits (tolerances >= 1e-14, a known integrator).
+void validate_model_options(const ModelOptions& options, const std::string& source = "model options",
+                            const std::string& model = "");
 
 /// "paper", "reduced", "full".
 const std::vector<std::string>& model_names();

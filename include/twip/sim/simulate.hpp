@@ -81,6 +81,9 @@ struct Scenario {
   /// The run diverged when |v| or any angular rate exceeds this (m/s, rad/s): far beyond any
   /// real robot, it stops runaway integrations that would otherwise grind on tiny steps.
   double divergence_rate_limit = 1e3;
+  /// With a saturating controller: stop as `saturated` once the command has stayed at the
+  /// limit this long, s (0 = never stop for saturation).
+  double max_saturated_s = 1.0;
   /// Added to the controller's command from voltage_offset_from_s on, volts [V_R, V_L].
   Input voltage_offset_V = Input::Zero();
   double voltage_offset_from_s = 0.0;
@@ -92,7 +95,11 @@ struct Scenario {
   Measurement measurement;
 };
 
-enum class RunStatus { ok, fell, diverged };
+/// ok: ran to the end. fell: |pitch| passed stop_pitch_rad. diverged: the integration failed
+/// (step-size underflow, step budget, constraint projection) or the state left the physical
+/// range or became non-finite. saturated: the command sat at the supply limit for
+/// max_saturated_s without a break (the controller has lost authority).
+enum class RunStatus { ok, fell, diverged, saturated };
 
 /// Thrown by simulate() when its cancel flag is set (SIGINT/SIGTERM during a study): the run
 /// is incomplete and must not be recorded as a result.
