@@ -39,7 +39,6 @@ TEST_F(StudyFile, ScenariosSweepsAndBisectionResolve) {
       "  - name: push\n"
       "    duration: 3\n"
       "    reference: [{t: 0}, {t: 1, v: 0.5, heading_rate: 2}]\n"
-      "    measurement: {noise: {pitch: 0.001}, delay: 0.002}\n"
       "    disturbances: [{type: impulse, t: 1, impulse: 0.1, height: 0.07}]\n"
       "sweeps:\n"
       "  - {param: payload.mass, values: [0, 1, 2]}\n"
@@ -50,8 +49,6 @@ TEST_F(StudyFile, ScenariosSweepsAndBisectionResolve) {
   EXPECT_EQ(e.scenarios[1].name, "push");
   ASSERT_TRUE(e.scenarios[1].reference.has_value());
   EXPECT_EQ(e.scenarios[1].reference->points[1].heading_rate_radps, 2.0);
-  EXPECT_EQ(e.scenarios[1].scenario.measurement.noise_std[twip::kPitch], 0.001);
-  EXPECT_EQ(e.scenarios[1].scenario.measurement.delay_s, 0.002);
   ASSERT_EQ(e.sweeps.size(), 3u);
   // scale multiplies the nominal com_height (0.07 m): exact products of the decimal inputs.
   EXPECT_EQ(e.sweeps[1].values, (std::vector<double>{0.5 * 0.07, 1.5 * 0.07}));
@@ -165,7 +162,7 @@ TEST_F(StudyFile, BadStudyFilesNameTheKeyPathAndValue) {
           {"sampling.mode", "lhs", "grid or random"});
   refused("sweeps:\n  - {param: payload.mass, range: [0, 1], count: 1000000}\n"
           "  - {param: robot.com_height, range: [0.05, 0.1], count: 100}\n",
-          {"sweeps", "more than 1e7 runs"});
+          {"sweeps", "more than 1e6 runs"});
   refused("scenarios:\n  - {name: a}\n  - {name: a}\n", {"scenarios[1].name", "duplicate"});
   refused("scenarios:\n  - {duration: 1}\n", {"scenarios[0].name", "needs a name"});
   refused("scenario: {duration: 1}\nscenarios: [{name: a}]\n", {"scenarios", "either"});

@@ -86,9 +86,12 @@ void validate_scenario(const Scenario& s, const std::string& source,
     throw input_error("duration", text(s.duration_s), "must be > 0 s and finite");
   if (!(s.output_period_s > 0.0 && std::isfinite(s.output_period_s)))
     throw input_error("sample_dt", text(s.output_period_s), "must be > 0 s");
-  if (s.duration_s / s.output_period_s > 1e7)
+  // A run keeps its samples in memory (~150 B each; a group keeps one run per model for the
+  // comparison with full): 1e6 samples per run bound that to ~150 MB.
+  if (s.duration_s / s.output_period_s > 1e6)
     throw input_error("sample_dt", text(s.output_period_s),
-                      "more than 1e7 output samples; choose a larger output period");
+                      "more than 1e6 output samples per run (the limit: ~150 MB in memory); "
+                      "choose a larger sample_dt or a shorter duration");
   if (!(s.stop_pitch_rad > 0.0 && s.stop_pitch_rad < M_PI))
     throw input_error("stop_pitch", text(s.stop_pitch_rad), "must be in (0, pi) rad");
   if (!(s.max_saturated_s >= 0.0 && std::isfinite(s.max_saturated_s)))
