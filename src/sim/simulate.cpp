@@ -301,7 +301,9 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
     record();
     double t = 0.0;
     const double saturation = controller.options().saturation_V;
-    double saturated_since = -1.0;  // start of the current stretch at the limit; < 0: none
+    // Per motor: the limit it sits at (+1, -1, 0 = none) and since when.
+    int pinned_side[2] = {0, 0};
+    double pinned_since[2] = {-1.0, -1.0};
     while (t < T) {
       if (cancel && cancel->load(std::memory_order_relaxed))
         throw Interrupted("interrupted at t = " + std::to_string(t) + " s");
@@ -363,25 +365,30 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
         traj.reason = m.str();
         break;
       }
-      // Permanent saturation: the command pinned at the supply limit (either motor) at every
-      // event for max_saturated_s. Checked on the voltages the plant holds now.
+      // Permanent saturation: a motor's command pinned at the same supply limit (same sign)
+      // at every event for max_saturated_s. Switching between +limit and -limit (sliding-
+      // mode chattering at the rails) still controls, so it resets the stretch.
       if (saturation > 0.0 && scenario.max_saturated_s > 0.0) {
-        const double peak = plant.observe().voltages.cwiseAbs().maxCoeff();
-        if (peak >= saturation * (1.0 - 1e-12)) {
-          if (saturated_since < 0.0) saturated_since = t;
-          if (t - saturated_since >= scenario.max_saturated_s) {
+        const Input u = plant.observe().voltages;
+        bool still_pinned = false;
+        for (int i = 0; i < 2; ++i) {
+          const int side = u[i] >= saturation * (1.0 - 1e-12) ? 1 : u[i] <= -saturation * (1.0 - 1e-12) ? -1 : 0;
+          if (side == 0 || side != pinned_side[i]) pinned_since[i] = side == 0 ? -1.0 : t;
+          pinned_side[i] = side;
+          if (side != 0 && t - pinned_since[i] >= scenario.max_saturated_s) {
             record();
             std::ostringstream m;
-            m << "the command stayed at the " << saturation << " V supply limit from t = "
-              << saturated_since << " s to t = " << t << " s (max_saturated "
+            m << "the " << input_names()[i] << " command stayed at the "
+              << (side > 0 ? "+" : "-") << saturation << " V supply limit from t = "
+              << pinned_since[i] << " s to t = " << t << " s (max_saturated "
               << scenario.max_saturated_s << " s)";
             traj.status = RunStatus::saturated;
             traj.reason = m.str();
+            still_pinned = true;
             break;
           }
-        } else {
-          saturated_since = -1.0;
         }
+        if (still_pinned) break;
       }
       if (output_due) {
         const Observation obs = record();

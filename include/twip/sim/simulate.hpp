@@ -97,8 +97,8 @@ struct Scenario {
 
 /// ok: ran to the end. fell: |pitch| passed stop_pitch_rad. diverged: the integration failed
 /// (step-size underflow, step budget, constraint projection) or the state left the physical
-/// range or became non-finite. saturated: the command sat at the supply limit for
-/// max_saturated_s without a break (the controller has lost authority).
+/// range or became non-finite. saturated: a motor's command sat at the same supply limit
+/// (same sign) for max_saturated_s without a break (the controller has lost authority).
 enum class RunStatus { ok, fell, diverged, saturated };
 
 /// Thrown by simulate() when its cancel flag is set (SIGINT/SIGTERM during a study): the run
