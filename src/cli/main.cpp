@@ -17,6 +17,7 @@
 #include "twip/errors.hpp"
 #include "twip/experiment/controller_spec.hpp"
 #include "twip/experiment/experiment.hpp"
+#include "twip/io/atomic_file.hpp"
 #include "twip/io/results.hpp"
 #include "twip/models/models.hpp"
 #include "twip/sim/metrics.hpp"
@@ -129,7 +130,24 @@ ModelOptions model_options_from(const Args& a, const std::string& model) {
   ModelOptions o;
   o.accuracy = a.number("--accuracy", o.accuracy);
   o.integrator = a.get("--integrator", o.integrator);
-  validate_model_options(o, "command line", model);
+  // Each option is checked under its flag's name (the model's limits included), so the
+  // message names --accuracy or --integrator rather than the option field.
+  ModelOptions single;
+  single.accuracy = o.accuracy;
+  try {
+    validate_model_options(single, "command line", model);
+  } catch (const InputError&) {
+    throw input_error("command line", "--accuracy", a.get("--accuracy"),
+                      model == "full" ? "must be in [1e-14, 1) for the full model" : "must be in (0, 1)");
+  }
+  single = ModelOptions{};
+  single.integrator = o.integrator;
+  try {
+    validate_model_options(single, "command line", model);
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    throw input_error("command line", "--integrator", o.integrator, what.substr(what.rfind(": ") + 2));
+  }
   return o;
 }
 
@@ -143,7 +161,7 @@ int linearize_command(int argc, char** argv) {
                             {"--json"});
   if (!a.positional.empty()) throw input_error("command line", "argument", a.positional[0], "unexpected");
   const std::string model = require_model(a);
-  auto plant = make_plant(model, robot_from(a), model_options_from(a, model), "command line");
+  auto plant = make_plant(model, robot_from(a), model_options_from(a, model));
   std::cout << to_json(plant->linearize()).dump(a.has("--json") ? -1 : 2) << "\n";
   return 0;
 }
@@ -198,7 +216,10 @@ int simulate_command(int argc, char** argv) {
     throw input_error("--controller", "controller", controller,
                       "unknown controller; expected none, pp, pismc, lqr or gains:FILE");
 
-  auto plant = make_plant(model, robot, options, "command line");
+  {
+    AtomicFile probe(a.get("-o"));  // an unwritable -o fails now, not after the simulation
+  }
+  auto plant = make_plant(model, robot, options);
   const LinearModel design = spec.design_model == model
                                  ? plant->linearize()
                                  : make_plant(spec.design_model, robot, options, "--design-model")->linearize();

@@ -125,7 +125,12 @@ std::unique_ptr<Controller> build_controller_with_gain(const ControllerSpec& spe
     try {
       return std::make_unique<Pismc>(d, o);
     } catch (const std::invalid_argument& e) {
-      throw input_error(source, key_of(spec, "C"), spec.label, e.what());
+      std::string c;
+      for (int i = 0; i < 2; ++i)
+        for (int j = 0; j < 6; ++j)
+          c += (j == 0 ? (i == 0 ? "[[" : "], [") : ", ") + text(spec.sliding_surface(i, j));
+      throw input_error(source, key_of(spec, "C"), c + "]]",
+                        std::string(e.what()) + " (controller " + spec.label + ")");
     }
   }
   throw input_error(source, key_of(spec, "type"), spec.type,

@@ -16,6 +16,13 @@ namespace {
 
 using yaml_fields::Field;
 
+/// Runs are streamed to runs.csv in bounded memory, but the report and twip merge read the
+/// table whole (~1 KB per run in memory): the limit keeps that under about a gigabyte.
+constexpr double kMaxRuns = 1e6;
+constexpr const char* kTooManyRuns =
+    "more than 1e6 runs (the limit: the report reads runs.csv whole, ~1 KB per run); split the "
+    "study into several files";
+
 State read_state(const Field& f) {
   std::set<std::string> keys(state_names().begin(), state_names().end());
   f.only_keys(keys);
@@ -273,7 +280,7 @@ std::vector<SweepAxis> read_sweeps(const Field& f, const Experiment& e, bool ran
   // seconds); load_experiment repeats the check once sampling is known.
   double runs = static_cast<double>(e.scenarios.size() * e.controllers.size() * e.models.size());
   for (const SweepAxis& axis : axes) runs *= static_cast<double>(axis.values.size());
-  if (!random_sampling && runs > 1e7) f.fail("more than 1e7 runs; split the study into several files");
+  if (!random_sampling && runs > kMaxRuns) f.fail(kTooManyRuns);
   for (size_t i = 0; i < axes.size(); ++i) {
     const Field a = f.item(i);
     const std::string form = a.has("values") ? "values" : a.has("scale") ? "scale" : "range";
@@ -485,9 +492,8 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
   }
   const RunPlan plan(e);
   if (static_cast<double>(plan.point_count()) * e.scenarios.size() * e.controllers.size() *
-          e.models.size() > 1e7)
-    (root.has("sampling") ? root.child("sampling") : root.child("sweeps"))
-        .fail("more than 1e7 runs; split the study into several files");
+          e.models.size() > kMaxRuns)
+    (root.has("sampling") ? root.child("sampling") : root.child("sweeps")).fail(kTooManyRuns);
   if (root.has("bisection")) e.bisection = read_bisection(root.child("bisection"), e);
   e.save_trajectories = e.sweeps.empty();
   if (root.has("trajectories")) {

@@ -98,8 +98,8 @@ void merge_shards(const std::vector<std::string>& dirs, const std::string& out_d
     if (i > 0 && order[i].first == order[i - 1].first)
       throw input_error(row_dirs[order[i].second] + "/runs.csv", "run",
                         std::to_string(order[i].first),
-                        "also in " + row_dirs[order[i - 1].second] +
-                            "/runs.csv: merge each shard once");
+                        "appears in two shards (also in " + row_dirs[order[i - 1].second] +
+                            "/runs.csv): merge each shard once");
   }
   if (static_cast<long>(order.size()) != expected) {
     long missing = 0;

@@ -33,8 +33,10 @@ size_t edit_distance(const std::string& a, const std::string& b) {
 
 /// A key or value as shown in a message: one line, at most 80 characters.
 std::string shorten(std::string text) {
-  std::replace(text.begin(), text.end(), '\n', ' ');
-  return text.size() > 80 ? text.substr(0, 77) + "..." : text;
+  if (text.size() > 80) text = text.substr(0, 77) + "...";
+  for (char& c : text)  // binary garbage must not reach the terminal raw
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = c == '\n' ? ' ' : '?';
+  return text;
 }
 
 std::string key_text(const YAML::Node& key) {
@@ -193,7 +195,7 @@ Field load_file(const std::string& path) {
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw input_error(path, "yaml", "line " + std::to_string(e.mark.line + 1), e.msg);
+    throw input_error(path, "yaml", "line " + std::to_string(e.mark.line + 1), shorten(e.msg));
   }
   if (!root.IsDefined() || root.IsNull()) throw input_error(path, "file", path, "file is empty");
   long budget = 1000000;

@@ -40,9 +40,10 @@ class InputError(Exception):
 
 
 def shown(part):
-    """A message part on one line, at most 120 characters (a huge cell must not flood stderr)."""
-    text = str(part).replace("\n", " ").replace("\r", " ")
-    return text if len(text) <= 120 else text[:117] + "..."
+    """A message part on one printable line of at most 300 characters (a huge cell must not
+    flood stderr, binary garbage must not reach the terminal raw)."""
+    text = "".join(c if c.isprintable() else "?" for c in str(part)[:301])
+    return text if len(text) <= 300 else text[:297] + "..."
 
 
 def fail(*parts):

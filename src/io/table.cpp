@@ -75,7 +75,7 @@ Table parse_csv(const std::string& text, const std::string& source) {
   std::vector<std::string> record;
   std::string cell;
   bool quoted = false, any = false;
-  long line = 1;
+  long line = 1, quote_line = 1;  // quote_line: where the open quoted cell began
   for (size_t i = 0; i < text.size(); ++i) {
     const char ch = text[i];
     if (quoted) {
@@ -84,7 +84,7 @@ Table parse_csv(const std::string& text, const std::string& source) {
       else cell += ch, line += ch == '\n';
       continue;
     }
-    if (ch == '"') quoted = true, any = true;
+    if (ch == '"') quoted = true, any = true, quote_line = line;
     else if (ch == ',') record.push_back(cell), cell.clear(), any = true;
     else if (ch == '\r') continue;
     else if (ch == '\n') {
@@ -94,7 +94,8 @@ Table parse_csv(const std::string& text, const std::string& source) {
     } else cell += ch, any = true;
   }
   if (quoted)
-    throw input_error(source, "line " + std::to_string(line), "\"", "unterminated quoted cell");
+    throw input_error(source, "line " + std::to_string(quote_line), "\"",
+                      "unterminated quoted cell (opened on this line, still open at the end)");
   if (any || !record.empty()) record.push_back(cell), records.push_back(record);
   Table t;
   if (records.empty()) throw input_error(source, "header", "", "empty table");

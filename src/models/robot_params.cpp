@@ -74,8 +74,12 @@ std::string format_number(double value) {
 /// flood the terminal (the length says how much was cut).
 std::string shorten(const std::string& text) {
   constexpr std::size_t kShown = 80;
-  if (text.size() <= kShown) return text;
-  return text.substr(0, kShown - 3) + "... (" + std::to_string(text.size()) + " characters)";
+  std::string shown = text.size() <= kShown ? text
+                                            : text.substr(0, kShown - 3) + "... (" +
+                                                  std::to_string(text.size()) + " characters)";
+  for (char& c : shown)  // binary garbage must not reach the terminal raw
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return shown;
 }
 
 std::string lowercase(std::string text) {
@@ -270,7 +274,7 @@ YAML::Node parse_single_mapping(const std::string& text, const std::string& path
     docs = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     throw InputError(path + ": malformed YAML at line " + std::to_string(e.mark.line + 1) +
-                     ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
+                     ", column " + std::to_string(e.mark.column + 1) + ": " + shorten(e.msg));
   }
   const std::string expected =
       "; expected one mapping of `key: value` lines, e.g. `chassis_mass: 1.13`";
@@ -282,7 +286,7 @@ YAML::Node parse_single_mapping(const std::string& text, const std::string& path
   if (root.IsMap()) return root;
   if (root.IsSequence()) throw InputError(path + ": top level is a list" + expected);
   if (root.IsScalar())
-    throw InputError(path + ": top level is the scalar '" + root.Scalar() + "'" + expected);
+    throw InputError(path + ": top level is the scalar '" + shorten(root.Scalar()) + "'" + expected);
   throw InputError(path + ": top level is empty" + expected);
 }
 

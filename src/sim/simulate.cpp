@@ -1,6 +1,7 @@
 #include "twip/sim/simulate.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <deque>
 #include <sstream>
@@ -68,11 +69,10 @@ ExternalLoad load_at(const std::vector<Disturbance>& disturbances, double t,
 
 void validate_scenario(const Scenario& s, const std::string& source,
                        const std::string& key_prefix) {
-  auto text = [](double v) {
-    std::ostringstream o;
-    o.precision(17);
-    o << v;
-    return o.str();
+  auto text = [](double v) {  // shortest text that reads back to v
+    char buffer[64];
+    const auto end = std::to_chars(buffer, buffer + sizeof buffer, v).ptr;
+    return std::string(buffer, end);
   };
   auto input_error = [&](const std::string& field, const std::string& value,
                          const std::string& problem) {

@@ -1,0 +1,9 @@
+# fps is not an animation key
+name: corpus
+robot: robot.yaml
+models: [reduced]
+controllers:
+  - {name: lqr, type: lqr}
+scenarios:
+  - {name: tilt, x0: {pitch: 0.1}, duration: 0.5, sample_dt: 0.01}
+animations: [{controller: lqr, models: [reduced], file: a.gif, fps: 10}]

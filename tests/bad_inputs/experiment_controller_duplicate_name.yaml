@@ -1,0 +1,9 @@
+# two controllers named x
+name: corpus
+robot: robot.yaml
+models: [reduced]
+controllers:
+  - {name: x, type: lqr}
+  - {name: x, type: pp}
+scenarios:
+  - {name: tilt, x0: {pitch: 0.1}, duration: 0.5, sample_dt: 0.01}

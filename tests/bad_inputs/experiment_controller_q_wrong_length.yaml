@@ -1,0 +1,8 @@
+# 3 weights
+name: corpus
+robot: robot.yaml
+models: [reduced]
+controllers:
+  - {name: x, type: lqr, Q: [1, 2, 3]}
+scenarios:
+  - {name: tilt, x0: {pitch: 0.1}, duration: 0.5, sample_dt: 0.01}

@@ -1,0 +1,8 @@
+# a zero sliding surface
+name: corpus
+robot: robot.yaml
+models: [reduced]
+controllers:
+  - {name: x, type: pismc, C: [[0,0,0,0,0,0],[0,0,0,0,0,0]]}
+scenarios:
+  - {name: tilt, x0: {pitch: 0.1}, duration: 0.5, sample_dt: 0.01}

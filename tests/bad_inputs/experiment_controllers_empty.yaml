@@ -1,0 +1,7 @@
+# no controller
+name: corpus
+robot: robot.yaml
+models: [reduced]
+controllers: []
+scenarios:
+  - {name: tilt, x0: {pitch: 0.1}, duration: 0.5, sample_dt: 0.01}

@@ -1,0 +1,8 @@
+# a gain file that does not exist
+name: corpus
+robot: robot.yaml
+models: [reduced]
+controllers:
+  - {name: x, type: gains, gains: nope.json}
+scenarios:
+  - {name: tilt, x0: {pitch: 0.1}, duration: 0.5, sample_dt: 0.01}

@@ -1,0 +1,8 @@
+# negative noise
+name: corpus
+robot: robot.yaml
+models: [reduced]
+controllers:
+  - {name: lqr, type: lqr}
+scenarios:
+  - {name: tilt, measurement: {noise: {pitch: -1}}}

@@ -1,0 +1,9 @@
+# a list as a key
+name: corpus
+robot: robot.yaml
+models: [reduced]
+controllers:
+  - {name: lqr, type: lqr}
+scenarios:
+  - {name: tilt, x0: {pitch: 0.1}, duration: 0.5, sample_dt: 0.01}
+[a, b]: 1

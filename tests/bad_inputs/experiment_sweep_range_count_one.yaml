@@ -1,0 +1,10 @@
+# a range of one point
+name: corpus
+robot: robot.yaml
+models: [reduced]
+controllers:
+  - {name: lqr, type: lqr}
+scenarios:
+  - {name: tilt, x0: {pitch: 0.1}, duration: 0.5, sample_dt: 0.01}
+sweeps:
+  - {param: scenario.x0.pitch, range: [0.1, 0.5], count: 1}

@@ -1,0 +1,10 @@
+# a negative scale of com_height
+name: corpus
+robot: robot.yaml
+models: [reduced]
+controllers:
+  - {name: lqr, type: lqr}
+scenarios:
+  - {name: tilt, x0: {pitch: 0.1}, duration: 0.5, sample_dt: 0.01}
+sweeps:
+  - {param: robot.com_height, scale: [1, -1]}
