@@ -10,6 +10,35 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# ---------------------------------------------------------------- hardening options
+# TWIP_SANITIZE: OFF, or a -fsanitize= list such as "address,undefined". Applies to every
+# C/C++ target (library, CLI, tests, bench, fuzz targets) at compile and link time; any UB
+# report aborts (-fno-sanitize-recover). Prebuilt Debian libraries (Simbody, yaml-cpp,
+# SLICOT, ...) stay uninstrumented. See README "Hardening".
+set(TWIP_SANITIZE "OFF" CACHE STRING "OFF, or sanitizers to build with, e.g. address,undefined")
+# TWIP_FUZZ: libFuzzer targets under fuzz/ (needs clang; see tools/fuzz.sh).
+option(TWIP_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+if(TWIP_SANITIZE AND NOT TWIP_SANITIZE STREQUAL "OFF")
+  set(_twip_san_flags -fsanitize=${TWIP_SANITIZE} -fno-omit-frame-pointer)
+  if(TWIP_SANITIZE MATCHES "undefined")
+    list(APPEND _twip_san_flags -fno-sanitize-recover=undefined)
+  endif()
+  add_compile_options("$<$<COMPILE_LANGUAGE:C,CXX>:${_twip_san_flags}>")
+  add_link_options("-fsanitize=${TWIP_SANITIZE}")
+  message(STATUS "twip: sanitizers ${TWIP_SANITIZE}")
+endif()
+if(TWIP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TWIP_FUZZ needs clang's libFuzzer: configure with "
+                        "-DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 (tools/fuzz.sh)")
+  endif()
+  if(NOT TWIP_SANITIZE OR TWIP_SANITIZE STREQUAL "OFF")
+    message(WARNING "TWIP_FUZZ without TWIP_SANITIZE finds crashes only; use address,undefined")
+  endif()
+  # Coverage instrumentation for everything we compile; the targets link libFuzzer's main.
+  add_compile_options("$<$<COMPILE_LANGUAGE:C,CXX>:-fsanitize=fuzzer-no-link>")
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Simbody REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -73,4 +102,14 @@ if(benchmark_FOUND)
   file(GLOB TWIP_BENCH CONFIGURE_DEPENDS bench/*.cpp)
   add_executable(twip_bench ${TWIP_BENCH})
   target_link_libraries(twip_bench PRIVATE twip_lib benchmark::benchmark)
+endif()
+
+# ---------------------------------------------------------------- fuzz targets
+if(TWIP_FUZZ)
+  foreach(target fuzz_robot_params fuzz_experiment_file fuzz_gain_file)
+    add_executable(${target} fuzz/${target}.cpp)
+    target_link_libraries(${target} PRIVATE twip_lib)
+    target_compile_definitions(${target} PRIVATE TWIP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+  endforeach()
 endif()
