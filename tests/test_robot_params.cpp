@@ -143,6 +143,32 @@ TEST_F(RobotParamsFiles, DirectoryIsNotAFile) {
   expect_input_error([&] { twip::load_robot_params(path); }, {path, "Is a directory"});
 }
 
+TEST_F(RobotParamsFiles, LongNonNumericValueIsRefusedInLinearTime) {
+  // The unit hint once re-parsed every prefix of the value: quadratic, minutes for this
+  // 1,000,000-character value (a hang under fuzzing). Now one pass.
+  const std::string path = write("long.yaml", "chassis_mass: " + std::string(1000000, 'a') + "\n");
+  expect_input_error([&] { twip::load_robot_params(path); },
+                     {path, "chassis_mass", "must be a plain decimal number"});
+  const std::string digits = write("digits.yaml", "chassis_mass: " + std::string(500000, '1') +
+                                                      std::string(500000, 'x') + "\n");
+  expect_input_error([&] { twip::load_robot_params(digits); },
+                     {digits, "chassis_mass", "must be a plain decimal number"});
+}
+
+TEST_F(RobotParamsFiles, HugeFileIsRefusedWithoutReadingItAll) {
+  // /dev/zero as a robot file would otherwise be read until memory runs out.
+  expect_input_error([] { twip::load_robot_params("/dev/zero"); },
+                     {"/dev/zero", "larger than 1 MiB"});
+  const std::string path = write("big.yaml", std::string(std::size_t{1} << 21, '#'));
+  expect_input_error([&] { twip::load_robot_params(path); }, {path, "larger than 1 MiB"});
+}
+
+TEST_F(RobotParamsFiles, PathWithNulIsRefused) {
+  const std::string path = write("paper.yaml", paper_text());
+  expect_input_error([&] { twip::load_robot_params(path + std::string(1, '\0') + ".txt"); },
+                     {path, "NUL character"});
+}
+
 TEST_F(RobotParamsFiles, MalformedYamlGivesLineAndColumn) {
   const std::string path = write("bad.yaml", "chassis_mass: 1.13\nwheel_mass: [0.03\n");
   expect_input_error([&] { twip::load_robot_params(path); }, {path, "malformed YAML", "line 3"});

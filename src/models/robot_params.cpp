@@ -126,9 +126,10 @@ bool names_non_finite(const std::string& text) {
   return t == "nan" || t == ".nan" || t == "inf" || t == ".inf" || t == "infinity";
 }
 
-/// Plain decimal: [+-] (digits [. digits] | . digits) [(e|E) [+-] digits]. strtod alone would
-/// also take hex ("0x10"), leading blanks and "infinity"; this keeps the file format boring.
-bool is_plain_decimal(const std::string& text) {
+/// Length of the longest prefix of `text` that is a plain decimal:
+/// [+-] (digits [. digits] | . digits) [(e|E) [+-] digits]; 0 when there is none. One pass:
+/// the grammar is greedy (a longer mantissa or a complete exponent only extends a match).
+std::size_t plain_decimal_prefix(const std::string& text) {
   std::size_t i = 0;
   const auto digits = [&] {
     const std::size_t start = i;
@@ -141,20 +142,28 @@ bool is_plain_decimal(const std::string& text) {
     ++i;
     mantissa += digits();
   }
-  if (mantissa == 0) return false;
+  if (mantissa == 0) return 0;
+  const std::size_t end_of_mantissa = i;
   if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
     ++i;
     if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
-    if (digits() == 0) return false;
+    if (digits() == 0) return end_of_mantissa;
   }
-  return i == text.size();
+  return i;
+}
+
+/// Plain decimal (see plain_decimal_prefix). strtod alone would also take hex ("0x10"),
+/// leading blanks and "infinity"; this keeps the file format boring.
+bool is_plain_decimal(const std::string& text) {
+  return !text.empty() && plain_decimal_prefix(text) == text.size();
 }
 
 /// " (no unit: kg is implied)" when `text` looks like a number followed by a unit word
 /// ("12kg", "1.2 kg"), since users then mean well but the file's units are fixed.
 std::string unit_hint(const std::string& text, const std::string& key) {
-  std::size_t prefix = text.size();
-  while (prefix > 0 && !is_plain_decimal(text.substr(0, prefix))) --prefix;
+  // Linear in the length: a long non-numeric value (fuzzing, a pasted blob) must not cost
+  // one re-parse per prefix.
+  const std::size_t prefix = plain_decimal_prefix(text);
   std::size_t rest = prefix;
   while (rest < text.size() && text[rest] == ' ') ++rest;
   if (prefix == 0 || rest == text.size()) return "";
@@ -207,9 +216,16 @@ void check_inertia_triangle(const RobotParams& p, const std::string& source) {
 
 // ------------------------------------------------------------------ YAML file reading
 
+/// A robot file is a dozen short lines; anything this large is the wrong file (or a device
+/// such as /dev/zero that would otherwise be read until memory runs out).
+constexpr std::size_t kMaxRobotFileBytes = std::size_t{1} << 20;
+
 /// Reads the whole file; fopen/fread keep errno meaningful for the message (ifstream does not
 /// promise that). A directory opens on Linux but fails to read with EISDIR.
 std::string read_text_file(const std::string& path) {
+  // A path from an experiment file may hold a NUL; fopen would open the part before it.
+  if (const std::size_t nul = path.find('\0'); nul != std::string::npos)
+    throw InputError(path.substr(0, nul) + "\\0...: cannot open: the path holds a NUL character");
   errno = 0;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
                                                        &std::fclose);
@@ -217,7 +233,12 @@ std::string read_text_file(const std::string& path) {
   std::string text;
   char buf[8192];
   std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, file.get())) > 0) text.append(buf, n);
+  while ((n = std::fread(buf, 1, sizeof buf, file.get())) > 0) {
+    text.append(buf, n);
+    if (text.size() > kMaxRobotFileBytes)
+      throw InputError(path + ": larger than " + std::to_string(kMaxRobotFileBytes >> 20) +
+                       " MiB; a robot file is a short mapping of `key: value` lines");
+  }
   if (std::ferror(file.get())) throw InputError(path + ": cannot read: " + std::strerror(errno));
   return text;
 }
