@@ -45,6 +45,23 @@ Eigen::VectorXcd as_poles(const std::vector<double>& values, size_t count,
   return poles;
 }
 
+/// At most 60 characters of `v` for a message. json::dump() recurses once per nesting level,
+/// so dumping a deeply nested file (`[[[[...`, some 10^5 levels) overflows the stack; this
+/// shows two levels and elides deeper ones as [...] / {...}.
+std::string excerpt(const nlohmann::json& v, int depth = 0) {
+  constexpr std::size_t kMax = 60;
+  if (!v.is_structured()) return v.dump().substr(0, kMax);
+  if (depth >= 2) return v.is_array() ? "[...]" : "{...}";
+  std::string s = v.is_array() ? "[" : "{";
+  for (auto it = v.begin(); it != v.end() && s.size() < kMax; ++it) {
+    if (it != v.begin()) s += ",";
+    if (v.is_object()) s += nlohmann::json(it.key()).dump() + ":";
+    s += excerpt(*it, depth + 1);
+  }
+  s += v.is_array() ? "]" : "}";
+  return s.substr(0, kMax);
+}
+
 }  // namespace
 
 GainMatrix design_gain(const ControllerSpec& spec, const LinearModel& design,
@@ -119,21 +136,21 @@ GainMatrix read_gain_file(const std::string& path) {
     throw input_error(path, "json", "", std::string("malformed JSON: ") + e.what());
   }
   if (!j.is_object() || !j.contains("K"))
-    throw input_error(path, "K", j.dump().substr(0, 60), "expected an object with key K");
+    throw input_error(path, "K", excerpt(j), "expected an object with key K");
   const nlohmann::json& k = j["K"];
   if (!k.is_array() || k.size() != 2)
-    throw input_error(path, "K", k.dump().substr(0, 60), "expected 2 rows of 6 numbers");
+    throw input_error(path, "K", excerpt(k), "expected 2 rows of 6 numbers");
   GainMatrix K;
   for (int i = 0; i < 2; ++i) {
     if (!k[i].is_array() || k[i].size() != 6)
-      throw input_error(path, "K[" + std::to_string(i) + "]", k[i].dump().substr(0, 60),
+      throw input_error(path, "K[" + std::to_string(i) + "]", excerpt(k[i]),
                         "expected 6 numbers");
     for (int c = 0; c < 6; ++c) {
       const nlohmann::json& v = k[i][c];
       const std::string key = "K[" + std::to_string(i) + "][" + std::to_string(c) + "]";
-      if (!v.is_number()) throw input_error(path, key, v.dump(), "not a number");
+      if (!v.is_number()) throw input_error(path, key, excerpt(v), "not a number");
       K(i, c) = v.get<double>();
-      if (!std::isfinite(K(i, c))) throw input_error(path, key, v.dump(), "not finite");
+      if (!std::isfinite(K(i, c))) throw input_error(path, key, excerpt(v), "not finite");
     }
   }
   return K;

@@ -175,7 +175,14 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
   if (root.has("set")) {
     const Field s = root.child("set");
     s.require_map();
-    for (const auto& kv : s.node) sets.push_back(kv.first.as<std::string>() + "=" + kv.second.as<std::string>());
+    for (const auto& kv : s.node) {
+      // as<std::string>() would throw YAML::BadConversion for a list or mapping.
+      if (!kv.first.IsScalar())
+        Field{kv.first, s.path, s.file}.fail("expected parameter names as keys");
+      const Field value{kv.second, s.path + "." + kv.first.Scalar(), s.file};
+      if (!kv.second.IsScalar()) value.fail("expected a number");
+      sets.push_back(kv.first.Scalar() + "=" + kv.second.Scalar());
+    }
     e.robot = apply_param_overrides(e.robot, sets, path + ": set");
   }
   e.robot = apply_param_overrides(e.robot, overrides, "--set");

@@ -59,7 +59,10 @@ void Field::require_sequence() const {
 void Field::only_keys(const std::set<std::string>& allowed) const {
   require_map();
   for (const auto& entry : node) {
-    const std::string key = entry.first.as<std::string>();
+    // as<std::string>() would throw YAML::BadConversion for a list or mapping as key.
+    if (!entry.first.IsScalar())
+      Field{entry.first, path, file}.fail("expected a plain name as key, not a list or mapping");
+    const std::string key = entry.first.Scalar();
     if (allowed.count(key)) continue;
     std::string best;
     size_t best_distance = 1000;
