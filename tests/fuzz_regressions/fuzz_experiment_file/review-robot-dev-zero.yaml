@@ -1,0 +1,4 @@
+name: x
+robot: /dev/zero
+models: [paper]
+controllers: [{type: lqr}]
