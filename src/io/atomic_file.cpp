@@ -27,7 +27,7 @@ std::string reason(int error) { return error != 0 ? std::strerror(error) : "unkn
 /// (needed for fsync) and does not promise a meaningful errno; this keeps the first error.
 class FdStreamBuf : public std::streambuf {
  public:
-  FdStreamBuf() : buffer_(64 * 1024) { setp(buffer_.data(), buffer_.data() + buffer_.size()); }
+  FdStreamBuf() : buffer_(std::size_t{64} * 1024) { setp(buffer_.data(), buffer_.data() + buffer_.size()); }
   FdStreamBuf(const FdStreamBuf&) = delete;
   FdStreamBuf& operator=(const FdStreamBuf&) = delete;
 

@@ -18,7 +18,7 @@ struct ModelOptions {
   double max_step_s = 0.0;
   /// Full model only: "rk-merson" (default; "" means it), "rk3", "rk-feldberg", "rk2",
   /// "verlet" (full_model_integrators()).
-  std::string integrator = "";
+  std::string integrator;
 };
 
 /// Throws InputError naming `source` and the field when an option is out of range.

@@ -51,7 +51,7 @@ class MotorDrive : public SimTK::Force::Custom::Implementation {
   bool feedback_on(const SimTK::State& state) const;
   int controller_dim(const SimTK::State& state) const;
   std::vector<double> controller_state(const SimTK::State& state) const;
-  void set_controller_state(SimTK::State& state, const std::vector<double>& z) const;
+  void set_controller_state(SimTK::State& state, const std::vector<double>& values) const;
   double shaft_work(const SimTK::State& state) const;
   /// Zero work; currents at their no-inductance values (V - k_e w)/R for the state's voltages
   /// (call after q, u and the voltages are set).

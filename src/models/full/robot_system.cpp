@@ -75,10 +75,12 @@ struct RobotSystem::Impl {
   bool integrator_started = false;
 
   Impl(const RobotParams& p, const SystemOptions& o) : params(p), options(o) {
+    // A Force::Custom handle adopts its implementation into the subsystem, which owns it
+    // from then on; the temporary handle itself is not needed.
     motors = new MotorDrive(forces, bodies, params);
-    SimTK::Force::Custom(forces, motors);
+    SimTK::Force::Custom(forces, motors);  // NOLINT(bugprone-unused-raii): adopts, see above
     load = new ChassisLoad(forces, bodies);
-    SimTK::Force::Custom(forces, load);
+    SimTK::Force::Custom(forces, load);  // NOLINT(bugprone-unused-raii): adopts, see above
     system.realizeTopology();
     const State& defaults = system.getDefaultState();
     system.realize(defaults, Stage::Instance);
