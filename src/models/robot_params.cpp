@@ -1,6 +1,7 @@
 /// @file Robot parameter files: parsing, overrides and the single validation gate.
 #include "twip/models/robot_params.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -243,21 +245,59 @@ std::string read_text_file(const std::string& path) {
   return text;
 }
 
-YAML::Node parse_single_mapping(const std::string& text, const std::string& path) {
-  std::vector<YAML::Node> docs;
-  try {
-    docs = YAML::LoadAll(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(path + ": malformed YAML at line " + std::to_string(e.mark.line + 1) +
-                     ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
+/// Counts the documents of a YAML stream through the parser's events only. yaml-cpp 0.7's
+/// LoadAll never returns on a ',' where a document should start (the file ",", or "- 1\n,"):
+/// its parser yields an empty document without consuming the token, forever, allocating a node
+/// each time (found by fuzzing). Here a document that starts where the previous one started is
+/// reported as `stuck_at`.
+class DocumentCounter final : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (count > 0 && mark.pos == last_start.pos) stuck = true;
+    last_start = mark;
+    ++count;
   }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& /*mark*/, YAML::anchor_t /*anchor*/) override {}
+  void OnAlias(const YAML::Mark& /*mark*/, YAML::anchor_t /*anchor*/) override {}
+  void OnScalar(const YAML::Mark& /*mark*/, const std::string& /*tag*/, YAML::anchor_t /*anchor*/,
+                const std::string& /*value*/) override {}
+  void OnSequenceStart(const YAML::Mark& /*mark*/, const std::string& /*tag*/,
+                       YAML::anchor_t /*anchor*/, YAML::EmitterStyle::value /*style*/) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& /*mark*/, const std::string& /*tag*/,
+                  YAML::anchor_t /*anchor*/, YAML::EmitterStyle::value /*style*/) override {}
+  void OnMapEnd() override {}
+
+  std::size_t count = 0;
+  bool stuck = false;
+  YAML::Mark last_start = YAML::Mark::null_mark();
+};
+
+std::string malformed(const std::string& path, const YAML::Mark& mark, const std::string& why) {
+  return path + ": malformed YAML at line " + std::to_string(mark.line + 1) + ", column " +
+         std::to_string(mark.column + 1) + ": " + why;
+}
+
+YAML::Node parse_single_mapping(const std::string& text, const std::string& path) {
   const std::string expected =
       "; expected one mapping of `key: value` lines, e.g. `chassis_mass: 1.13`";
-  if (docs.empty()) throw InputError(path + ": file is empty" + expected);
-  if (docs.size() > 1)
-    throw InputError(path + ": file holds " + std::to_string(docs.size()) + " YAML documents" +
-                     expected);
-  const YAML::Node& root = docs.front();
+  YAML::Node root;
+  try {
+    std::istringstream stream(text);
+    YAML::Parser parser(stream);
+    DocumentCounter counter;
+    while (parser.HandleNextDocument(counter)) {
+      if (counter.stuck) throw InputError(malformed(path, counter.last_start, "unexpected ','"));
+    }
+    if (counter.count == 0) throw InputError(path + ": file is empty" + expected);
+    if (counter.count > 1)
+      throw InputError(path + ": file holds " + std::to_string(counter.count) +
+                       " YAML documents" + expected);
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(malformed(path, e.mark, e.msg));
+  }
   if (root.IsMap()) return root;
   if (root.IsSequence()) throw InputError(path + ": top level is a list" + expected);
   if (root.IsScalar())
