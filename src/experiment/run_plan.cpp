@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "twip/errors.hpp"
+#include "twip/sim/noise.hpp"
 
 namespace twip {
 namespace {
@@ -90,10 +91,8 @@ const char* kParameterHelp =
 }  // namespace
 
 std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t counter) {
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (counter + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
+  using noise_detail::splitmix64;  // the noise generator's bijective mixer
+  return splitmix64(splitmix64(seed) ^ counter);
 }
 
 double uniform01(std::uint64_t seed, std::uint64_t counter) {

@@ -65,8 +65,8 @@ double parameter_value(const std::string& name, const Experiment& experiment,
 /// (the mass is on the yaw axis).
 RobotParams with_payload(const RobotParams& robot, const Payload& payload);
 
-/// Deterministic 64-bit mixing (splitmix64 finalizer) and a uniform draw in [0, 1) from
-/// (seed, counter): the same on every platform.
+/// Deterministic 64-bit mixing (noise_detail::splitmix64 of twip/sim/noise.hpp) and a uniform
+/// draw in [0, 1) from (seed, counter): the same on every platform.
 std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t counter);
 double uniform01(std::uint64_t seed, std::uint64_t counter);
 
