@@ -94,7 +94,14 @@ if(BUILD_TESTING)
     TWIP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     TWIP_CLI="$<TARGET_FILE:twip>")
   add_dependencies(twip_tests twip)
-  gtest_discover_tests(twip_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # Sanitized code runs several times slower (the CLI study tests spawn it): a longer limit
+  # there, so a timeout means a hang rather than instrumentation cost.
+  if(TWIP_SANITIZE)
+    set(TWIP_TEST_TIMEOUT 1500)
+  else()
+    set(TWIP_TEST_TIMEOUT 300)
+  endif()
+  gtest_discover_tests(twip_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${TWIP_TEST_TIMEOUT})
 endif()
 
 # ---------------------------------------------------------------- benchmark

@@ -89,7 +89,8 @@ struct RunResult {
 };
 
 /// fork + exec of the CLI in `cwd`, capturing stdout and stderr through pipes (poll, so a
-/// chatty child cannot deadlock on a full pipe). A 120 s alarm kills a hung child.
+/// chatty child cannot deadlock on a full pipe). A 600 s alarm kills a hung child
+/// (long enough for the sanitizer build, where the CLI runs several times slower).
 inline RunResult run_cli(const std::vector<std::string>& args, const std::filesystem::path& cwd) {
   int out_pipe[2], err_pipe[2];
   if (::pipe(out_pipe) != 0 || ::pipe(err_pipe) != 0) {
@@ -111,7 +112,7 @@ inline RunResult run_cli(const std::vector<std::string>& args, const std::filesy
     ::close(err_pipe[0]);
     ::close(err_pipe[1]);
     if (::chdir(cwd.c_str()) != 0) ::_exit(126);
-    ::alarm(120);  // survives exec: a hung CLI dies of SIGALRM instead of hanging the suite
+    ::alarm(600);  // survives exec: a hung CLI dies of SIGALRM instead of hanging the suite
     ::execv(argv[0], argv.data());
     ::_exit(127);
   }
