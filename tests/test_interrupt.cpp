@@ -46,7 +46,8 @@ class Interrupt : public twip::testing::ScratchDirTest {
                            "  - {param: scenario.x0.pitch, values: " + values + "]}\n");
   }
 
-  /// Starts `twip run long.yaml -o OUT ...`, sends `signal` after `delay`, and returns
+  /// Starts `twip run long.yaml -o OUT ...` (extra[0..1] = "-o", OUT), sends `signal` `delay`
+  /// after the runs started, and returns
   /// (exit status, seconds from the signal to the exit).
   std::pair<int, double> run_and_signal(const std::vector<std::string>& extra, int signal,
                                         std::chrono::milliseconds delay) {
@@ -63,6 +64,11 @@ class Interrupt : public twip::testing::ScratchDirTest {
       ::execv(argv[0], argv.data());
       ::_exit(127);
     }
+    // Wait until the study is running (experiment.json is written just before the first run;
+    // a sanitizer build starts slowly), then let it run for `delay`.
+    const fs::path started = dir_ / extra.at(1) / "experiment.json";
+    for (int i = 0; i < 6000 && !fs::exists(started); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
     std::this_thread::sleep_for(delay);
     const auto sent = std::chrono::steady_clock::now();
     ::kill(pid, signal);

@@ -50,7 +50,7 @@ int animate_command(int argc, char** argv) {
   bool has_labels = false;
   for (int i = 2; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg.rfind("-", 0) != 0 || arg == "-") {
+    if (arg.rfind('-', 0) != 0 || arg == "-") {
       inputs.push_back(arg);
       continue;
     }
@@ -103,9 +103,10 @@ int animate_command(int argc, char** argv) {
                                 "--max-frames", std::to_string(static_cast<int>(frames))};
   if (!params.empty()) args.insert(args.end(), {"--params", params});
   if (has_labels) args.insert(args.end(), {"--labels", labels});
-  args.push_back("--");
+  args.emplace_back("--");
   args.insert(args.end(), inputs.begin(), inputs.end());
   std::vector<char*> cargs;
+  cargs.reserve(args.size() + 1);
   for (std::string& a : args) cargs.push_back(a.data());
   cargs.push_back(nullptr);
 

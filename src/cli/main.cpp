@@ -1,6 +1,4 @@
 // twip command line: linearize, simulate, run. Usage: twip --help.
-#include <signal.h>
-
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -76,7 +74,7 @@ Args parse_args(int argc, char** argv, const std::vector<std::string>& valued,
   Args a;
   for (int i = 2; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg.rfind("-", 0) != 0 || arg == "-") {
+    if (arg.rfind('-', 0) != 0 || arg == "-") {
       a.positional.push_back(arg);
       continue;
     }
@@ -255,6 +253,12 @@ extern "C" void on_stop_signal(int signal) {
 }
 
 int run_command(int argc, char** argv) {
+  // Handlers first: a signal during loading or design also ends the run cleanly.
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  ::sigaction(SIGINT, &action, nullptr);
+  ::sigaction(SIGTERM, &action, nullptr);
   const Args a = parse_args(argc, argv, {"-o", "--set", "--jobs", "--shard", "--run"},
                             {"--dump", "--quiet", "--no-report", "--resume"});
   if (a.positional.size() != 1)
@@ -287,11 +291,6 @@ int run_command(int argc, char** argv) {
     return 0;
   }
   const std::string out = a.get("-o", "results/" + e.name);
-  struct sigaction action {};
-  action.sa_handler = on_stop_signal;
-  sigemptyset(&action.sa_mask);
-  ::sigaction(SIGINT, &action, nullptr);
-  ::sigaction(SIGTERM, &action, nullptr);
   options.stop = &g_stop;
   // Runs that fell or diverged are results of the study (recorded in the report), not a
   // failure of the command. An interruption keeps the finished runs: exit 128 + signal.

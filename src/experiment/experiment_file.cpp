@@ -473,12 +473,12 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
   });
   for (size_t i = 0; i < e.scenarios.size() && !dt_swept; ++i) {
     if (!e.scenarios[i].scenario.measurement.active()) continue;
-    for (size_t j = 0; j < e.controllers.size(); ++j)
-      if (!(e.controllers[j].options.sample_period_s > 0))
+    for (const ControllerSpec& c : e.controllers)
+      if (!(c.options.sample_period_s > 0))
         (root.has("scenarios") ? root.child("scenarios").item(i) : root.child("scenario"))
             .child("measurement")
             .fail("sensor noise and delay need a sampled controller (control_dt > 0); " +
-                  e.controllers[j].key_path + " (" + e.controllers[j].label + ") is continuous");
+                  c.key_path + " (" + c.label + ") is continuous");
   }
   if (root.has("sampling")) {
     const Field s = root.child("sampling");

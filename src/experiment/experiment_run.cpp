@@ -4,6 +4,7 @@
 //   (pole_split_study)           => pole_splits.csv                            [main thread]
 //   (output folder)              => figures, animations, report.md             (report.hpp)
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -49,7 +50,7 @@ class Progress {
                   done_, total_, 100.0 * done_ / std::max(1L, total_), failures_, elapsed);
     log_ << line;
     if (done_ < total_ && done_ > 0)
-      log_ << ", ETA " << static_cast<long>(elapsed / done_ * (total_ - done_) + 0.5) << " s";
+      log_ << ", ETA " << std::lround(elapsed / done_ * (total_ - done_)) << " s";
     log_ << "\n" << std::flush;
   }
   long failures() const { return failures_; }
@@ -102,6 +103,7 @@ bool run_units(const RunContext& context, long count, int jobs,
     changed.notify_all();
   };
   std::vector<std::thread> threads;
+  threads.reserve(jobs);
   for (int i = 0; i < jobs; ++i) threads.emplace_back(work);
   std::exception_ptr failure;
   auto deliver = [&](const Rows& rows) {
@@ -188,7 +190,7 @@ std::string join(const std::vector<double>& values) {
 Table pole_split_table(const Experiment& e, const RunContext& context, std::ostream& log) {
   Table t;
   t.header = {"model", "heading_poles", "balance_poles", "status", "reason"};
-  for (const MetricColumn& m : metric_columns()) t.header.push_back(m.name);
+  for (const MetricColumn& m : metric_columns()) t.header.emplace_back(m.name);
   Eigen::VectorXcd six(6);
   for (int i = 0; i < 6; ++i) six[i] = e.split_poles[i];
   for (const std::string& model : e.models) {

@@ -70,8 +70,11 @@ std::vector<std::string> make_animations(const Inputs& in, const std::string& ou
       log << "twip: warning: no trajectory for animation " << file << "\n";
       continue;
     }
-    std::string command = std::string("/usr/bin/python3 ") + quoted(TWIP_ANIMATE_SCRIPT) +
-                          " -o " + quoted(out_dir + "/" + file) + " --max-frames 300 --labels ";
+    std::string command = "/usr/bin/python3 ";
+    command += quoted(TWIP_ANIMATE_SCRIPT);
+    command += " -o ";
+    command += quoted(out_dir + "/" + file);
+    command += " --max-frames 300 --labels ";
     for (size_t i = 0; i < labels.size(); ++i) command += (i ? "," : "") + labels[i];
     command += " --";
     for (const auto& f : files) command += " " + quoted(f);

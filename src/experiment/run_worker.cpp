@@ -71,7 +71,7 @@ bool recovered(const std::string& status, const RunMetrics& m) {
 std::vector<std::string> runs_header(const RunContext& c) {
   std::vector<std::string> h = identity_header(c);
   h.insert(h.end(), {"status", "reason", "recovered", "closed_loop_max_real_1ps"});
-  for (const MetricColumn& m : metric_columns()) h.push_back(m.name);
+  for (const MetricColumn& m : metric_columns()) h.emplace_back(m.name);
   if (c.compare_with_full) {
     for (const std::string& s : state_names()) h.push_back("rms_diff_vs_full_" + s);
     for (const std::string& s : state_names()) h.push_back("max_diff_vs_full_" + s);

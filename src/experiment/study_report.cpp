@@ -1,6 +1,7 @@
 // The study report: outcomes, model mismatch, recovery maps, bisections, with the numbers.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -124,7 +125,14 @@ std::string mismatch_section(const Inputs& in, const std::vector<std::string>& s
         o << "| " << s << " | " << c << " | " << m << " | " << both << "/" << points;
         for (double x : v) o << " | " << num(x);
         o << " |\n";
-        if (both == points && v[1] > worst.value) worst = {v[1], m + " / " + c + " / " + s};
+        if (both == points && v[1] > worst.value) {
+          worst.value = v[1];
+          worst.where = m;
+          worst.where += " / ";
+          worst.where += c;
+          worst.where += " / ";
+          worst.where += s;
+        }
       }
   if (worst.value >= 0)
     o << "\nLargest tilt mismatch where every run finished ok: " << num(worst.value) << " rad (" << worst.where << ").\n";
@@ -228,7 +236,7 @@ std::string pairing_section(const Inputs& in) {
        "model | largest real part (1/s) | smallest real part (1/s) | linearly stable |\n"
        "|---|---|---|---|---|---|\n";
   for (const auto& d : in.linearizations["designs"]) {
-    double hi = -INFINITY, lo = INFINITY;
+    double hi = -std::numeric_limits<double>::infinity(), lo = std::numeric_limits<double>::infinity();
     for (const auto& p : d["closed_loop_poles"]) hi = std::max(hi, p[0].get<double>()), lo = std::min(lo, p[0].get<double>());
     o << "| " << d["controller"].get<std::string>() << " | " << d["design_model"].get<std::string>()
       << " | " << d["model"].get<std::string>() << " | " << num(hi, 4) << " | " << num(lo, 4)

@@ -91,7 +91,8 @@ void check_keys(const YAML::Node& node, const std::string& path, const std::stri
   std::map<std::string, int> lines;
   for (const auto& entry : node) {
     const std::string key = key_text(entry.first);
-    const std::string where = path.empty() ? key : path + "." + key;
+    std::string where = path.empty() ? std::string() : path + ".";
+    where += key;
     const int line = entry.first.Mark().line + 1;
     if (!entry.first.IsScalar())
       throw input_error(file, where, "line " + std::to_string(line),
