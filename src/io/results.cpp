@@ -48,12 +48,4 @@ nlohmann::json to_json(const LinearModel& model) {
   return j;
 }
 
-nlohmann::json to_json(const RunMetrics& m) {
-  nlohmann::json j = {{"fell", m.fell}, {"diverged", m.diverged}};
-  for (const MetricColumn& c : metric_columns())
-    j[c.name] = c.value ? nlohmann::json(m.*c.value)
-                        : (m.*c.maybe ? nlohmann::json(*(m.*c.maybe)) : nlohmann::json(nullptr));
-  return j;
-}
-
 }  // namespace twip

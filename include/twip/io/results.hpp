@@ -16,7 +16,6 @@ std::string trajectory_csv_header();
 /// Writes the CSV atomically (temporary file, then rename). Throws InputError naming the path.
 void write_trajectory_csv(const Trajectory& trajectory, const std::string& path);
 
-nlohmann::json to_json(const RunMetrics& metrics);
 nlohmann::json to_json(const LinearModel& model);  ///< {"states","inputs","A","B"}
 nlohmann::json to_json(const Eigen::MatrixXd& matrix);  ///< rows of numbers
 
