@@ -22,17 +22,13 @@
 #include <vector>
 
 namespace fs = std::filesystem;
+using twip::testing::slurp;
 
 namespace {
 
 using twip::testing::describe;
 using twip::testing::run_cli;
 using twip::testing::RunResult;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 /// Number of images in a GIF, by walking its block structure; -1 if the file is malformed.
 int gif_frame_count(const std::string& g) {

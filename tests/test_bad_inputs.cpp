@@ -31,6 +31,7 @@
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
+using twip::testing::slurp;
 
 namespace {
 
@@ -81,11 +82,6 @@ void garbage_file(const fs::path& path) {
   }
   bytes[0] = '\x89';  // not a YAML/JSON/CSV opener, whatever the generator gives
   std::ofstream(path, std::ios::binary) << bytes;
-}
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 /// A folder shaped like `twip run`'s output, with the given files (what merge reads).

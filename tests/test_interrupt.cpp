@@ -21,15 +21,9 @@
 namespace {
 
 namespace fs = std::filesystem;
+using twip::testing::slurp;
 using twip::testing::describe;
 using twip::testing::source_file;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 class Interrupt : public twip::testing::ScratchDirTest {
  protected:

@@ -17,16 +17,10 @@
 namespace {
 
 namespace fs = std::filesystem;
+using twip::testing::slurp;
 using twip::testing::describe;
 using twip::testing::RunResult;
 using twip::testing::source_file;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// Two models (so the diff-against-full columns exist), a payload sweep, two scenarios with a
 /// seeded noisy sensor, a bisection: every code path of the table writers, small and short.

@@ -47,6 +47,12 @@ inline void expect_input_error(const std::function<void()>& action,
   }
 }
 
+/// The whole content of a file, byte for byte ("" if it cannot be read).
+inline std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 /// The project's default LQR (Bryson weights of ControllerSpec) designed on `lin`.
 inline GainMatrix default_lqr_gain(const LinearModel& lin) {
   ControllerSpec spec;

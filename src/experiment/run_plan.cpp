@@ -4,17 +4,11 @@
 #include <sstream>
 
 #include "twip/errors.hpp"
+#include "twip/io/table.hpp"
 #include "twip/sim/noise.hpp"
 
 namespace twip {
 namespace {
-
-std::string text(double v) {
-  std::ostringstream o;
-  o.precision(17);
-  o << v;
-  return o.str();
-}
 
 int state_index(const std::string& name) {
   for (int i = 0; i < 6; ++i)
@@ -104,7 +98,7 @@ void apply_parameter(const std::string& name, double value, RobotParams& robot, 
                      const std::string& key) {
   double* slot = parameter_slot(name, robot, payload, scenario, options);
   if (!slot) throw input_error(source, key, name, kParameterHelp);
-  if (!std::isfinite(value)) throw input_error(source, key, text(value), "must be finite");
+  if (!std::isfinite(value)) throw input_error(source, key, format_number(value), "must be finite");
   *slot = value;
 }
 
