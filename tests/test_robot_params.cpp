@@ -240,6 +240,8 @@ struct BadValue {
   const char* shown;  // as the message must show it
   const char* problem;
 };
+// Readable test names in ctest and gtest output (not a byte dump of the struct).
+void PrintTo(const BadValue& bad, std::ostream* os) { *os << "chassis_mass: " << bad.text; }
 
 class RobotParamsBadValue : public RobotParamsFiles,
                             public ::testing::WithParamInterface<BadValue> {};
@@ -285,6 +287,7 @@ struct OutOfRange {
   const char* text;  // the message must quote it as written
   const char* problem;
 };
+void PrintTo(const OutOfRange& bad, std::ostream* os) { *os << bad.key << ": " << bad.text; }
 
 class RobotParamsRange : public RobotParamsFiles,
                          public ::testing::WithParamInterface<OutOfRange> {};

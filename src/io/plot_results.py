@@ -57,6 +57,20 @@ def unique(values):
     return seen
 
 
+def plot_models(ax, data, column):
+    """One line per (model, status, trajectory) in data. Runs that stopped early are dashed and
+    the y-range follows the runs that finished, so a fallen run does not flatten the others."""
+    finished = [d[column] for _, status, d in data if d and status == "ok"]
+    for model, status, d in data:
+        if d:
+            ax.plot(d["t"], d[column], "-" if status == "ok" else "--",
+                    label=model + ("" if status == "ok" else f" ({status})"))
+    if finished:
+        lo, hi = min(min(v) for v in finished), max(max(v) for v in finished)
+        pad = 0.1 * (hi - lo) if hi > lo else 0.05 * max(1.0, abs(hi))  # flat: centred
+        ax.set_ylim(lo - pad, hi + pad)
+
+
 def paper_figures(out, runs):
     quantities = [("heading", "heading", "heading δ (rad)"), ("tilt", "pitch", "tilt θ (rad)"),
                   ("position", "s", "position s (m)")]
@@ -64,19 +78,10 @@ def paper_figures(out, runs):
         data = [(r["model"], r["status"], read_trajectory(os.path.join(out, r["trajectory"])))
                 for r in runs if r["controller"] == ctrl and r["trajectory"]]
         for tag, column, label in quantities:
-            # Whole run on the left, the first 0.6 s (the recovery) on the right. Runs that
-            # fell or diverged are dashed; the y-range follows the runs that finished.
+            # Whole run on the left, the first 0.6 s (the recovery) on the right.
             fig, axes = plt.subplots(1, 2, figsize=(10, 3.6), gridspec_kw={"width_ratios": [2, 1]})
-            finished = [d[column] for _, status, d in data if d and status == "ok"]
             for ax, zoom in zip(axes, (False, True)):
-                for model, status, d in data:
-                    if d:
-                        ax.plot(d["t"], d[column], "-" if status == "ok" else "--",
-                                label=model + ("" if status == "ok" else f" ({status})"))
-                if finished:
-                    lo, hi = min(min(v) for v in finished), max(max(v) for v in finished)
-                    pad = 0.1 * (hi - lo) if hi > lo else 0.05
-                    ax.set_ylim(lo - pad, hi + pad)
+                plot_models(ax, data, column)
                 if zoom:
                     ax.set_xlim(0, 0.6)
                     ax.set_title("first 0.6 s")
@@ -102,16 +107,7 @@ def time_histories(out, runs):
                 and r["controller"] == ctrl and r["trajectory"]]
         fig, axes = plt.subplots(2, 3, figsize=(13, 6))
         for ax, (column, label) in zip(axes.flat, panels):
-            # Runs that stopped early are dashed; the y-range follows the runs that finished.
-            finished = [d[column] for _, status, d in data if d and status == "ok"]
-            for model, status, d in data:
-                if d:
-                    ax.plot(d["t"], d[column], "-" if status == "ok" else "--",
-                            label=model + ("" if status == "ok" else f" ({status})"))
-            if finished:
-                lo, hi = min(min(v) for v in finished), max(max(v) for v in finished)
-                pad = 0.1 * (hi - lo) if hi > lo else 0.05 * max(1e-9, abs(hi))
-                ax.set_ylim(lo - pad, hi + pad)
+            plot_models(ax, data, column)
             ax.set_xlabel("time (s)")
             ax.set_ylabel(label)
             ax.grid(True, alpha=0.3)

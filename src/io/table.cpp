@@ -33,14 +33,6 @@ std::optional<double> Table::number(size_t r, const std::string& name) const {
   return v;
 }
 
-std::string format_number(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, result.ptr);
-}
-
 std::string format_number(const std::optional<double>& v) {
   return v ? format_number(*v) : std::string();
 }

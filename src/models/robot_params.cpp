@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "twip/errors.hpp"
+#include "twip/format.hpp"
 
 namespace twip {
 namespace {
@@ -62,14 +63,6 @@ const FieldSpec* find_spec(const std::string& key) {
   for (const FieldSpec& spec : field_specs())
     if (key == spec.field.key) return &spec;
   return nullptr;
-}
-
-/// Shortest text that reads back as the same double, so messages show "0.0041", not
-/// "0.0041000000000000003".
-std::string format_number(double value) {
-  char buf[64];
-  const auto result = std::to_chars(buf, buf + sizeof buf, value);
-  return std::string(buf, result.ptr);
 }
 
 /// A value or key as shown in a message: at most 80 characters, so a pasted megabyte does not

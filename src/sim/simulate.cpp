@@ -1,12 +1,12 @@
 #include "twip/sim/simulate.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <deque>
 #include <sstream>
 
 #include "twip/errors.hpp"
+#include "twip/format.hpp"
 #include "twip/sim/noise.hpp"
 
 namespace twip {
@@ -69,11 +69,7 @@ ExternalLoad load_at(const std::vector<Disturbance>& disturbances, double t,
 
 void validate_scenario(const Scenario& s, const std::string& source,
                        const std::string& key_prefix) {
-  auto text = [](double v) {  // shortest text that reads back to v
-    char buffer[64];
-    const auto end = std::to_chars(buffer, buffer + sizeof buffer, v).ptr;
-    return std::string(buffer, end);
-  };
+  const auto text = [](double v) { return format_number(v); };
   auto input_error = [&](const std::string& field, const std::string& value,
                          const std::string& problem) {
     std::string key = field;
@@ -176,19 +172,12 @@ struct MeasurementClock {
 
 /// "delay 0.0025 s, noise.pitch 0.001, ..." : the nonzero fields, for messages.
 std::string describe(const Measurement& m) {
-  std::ostringstream o;
-  o.precision(17);
-  const char* sep = "";
-  if (m.delay_s != 0.0) {
-    o << "delay " << m.delay_s << " s";
-    sep = ", ";
-  }
+  std::string text;
+  const auto add = [&text](const std::string& field) { text += (text.empty() ? "" : ", ") + field; };
+  if (m.delay_s != 0.0) add("delay " + format_number(m.delay_s) + " s");
   for (int i = 0; i < m.noise_std.size(); ++i)
-    if (m.noise_std[i] != 0.0) {
-      o << sep << "noise." << state_names()[i] << " " << m.noise_std[i];
-      sep = ", ";
-    }
-  return o.str();
+    if (m.noise_std[i] != 0.0) add("noise." + state_names()[i] + " " + format_number(m.noise_std[i]));
+  return text;
 }
 
 }  // namespace

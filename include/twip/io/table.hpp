@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "twip/format.hpp"
+
 namespace twip {
 
 struct Table {
@@ -22,9 +24,7 @@ struct Table {
   std::optional<double> number(size_t r, const std::string& name) const;
 };
 
-/// Shortest round-trip text of v ("nan"/"inf"/"-inf" for non-finite values).
-std::string format_number(double v);
-/// "" for nullopt, else format_number.
+/// "" for nullopt, else format_number (twip/format.hpp).
 std::string format_number(const std::optional<double>& v);
 
 /// One CSV line (no newline) with the needed quoting.

@@ -4,21 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 #include "robot_system.hpp"
 #include "twip/errors.hpp"
+#include "twip/format.hpp"
 
 namespace twip {
 namespace {
-
-std::string number_text(double value) {
-  std::ostringstream text;
-  text.precision(17);
-  text << value;
-  return text.str();
-}
 
 std::string joined(const std::vector<std::string>& names) {
   std::string text;
@@ -39,13 +32,13 @@ full::SystemOptions checked_options(const ModelOptions& options) {
   // ~1e-14 the tolerances ask for less than the rounding of the state itself, and Simbody
   // then shrinks steps or re-projects without end (1e-16 hangs).
   if (!(options.accuracy >= kFinestTolerance && options.accuracy < 1.0))
-    throw input_error("--accuracy", "accuracy", number_text(options.accuracy),
+    throw input_error("--accuracy", "accuracy", format_number(options.accuracy),
                       "must be in [1e-14, 1)");
   if (!(options.constraint_tolerance >= kFinestTolerance && options.constraint_tolerance < 1.0))
     throw input_error("--constraint-tolerance", "constraint_tolerance",
-                      number_text(options.constraint_tolerance), "must be in [1e-14, 1)");
+                      format_number(options.constraint_tolerance), "must be in [1e-14, 1)");
   if (!(options.max_step_s >= 0.0 && std::isfinite(options.max_step_s)))
-    throw input_error("--max-step", "max_step_s", number_text(options.max_step_s),
+    throw input_error("--max-step", "max_step_s", format_number(options.max_step_s),
                       "must be finite and >= 0 (0 = no bound)");
   checked.accuracy = options.accuracy;
   checked.constraint_tolerance = options.constraint_tolerance;
@@ -66,7 +59,7 @@ State from_plain(const full::Canonical& plain) {
 }
 
 void require_finite(const std::string& source, const std::string& key, double value) {
-  if (!std::isfinite(value)) throw input_error(source, key, number_text(value), "must be finite");
+  if (!std::isfinite(value)) throw input_error(source, key, format_number(value), "must be finite");
 }
 
 void require_finite_state(const std::string& source, const State& y) {

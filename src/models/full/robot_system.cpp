@@ -5,11 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 #include "motor_drive.hpp"
 #include "robot_bodies.hpp"
+#include "twip/format.hpp"
 
 namespace twip::full {
 namespace {
@@ -37,13 +37,6 @@ double max_abs_constraint_error(const State& s) {
   for (int i = 0; i < s.getQErr().size(); ++i) worst = std::max(worst, std::abs(s.getQErr()[i]));
   for (int i = 0; i < s.getUErr().size(); ++i) worst = std::max(worst, std::abs(s.getUErr()[i]));
   return worst;
-}
-
-std::string time_text(double t_s) {
-  std::ostringstream text;
-  text.precision(17);
-  text << t_s;
-  return text.str();
 }
 
 }  // namespace
@@ -146,7 +139,7 @@ struct RobotSystem::Impl {
       const std::string cause =
           motors->last_error().empty() ? "" : motors->last_error() + "; Simbody: ";
       throw std::runtime_error(std::string("full model: ") + what + " failed at t = " +
-                               time_text(state().getTime()) + " s: " + cause + e.what());
+                               format_number(state().getTime()) + " s: " + cause + e.what());
     }
   }
 };
@@ -249,8 +242,8 @@ void RobotSystem::advance_to(double t_s) {
   Impl& m = *impl_;
   const double now = m.state().getTime();
   if (!(t_s >= now))
-    throw std::invalid_argument("time " + time_text(t_s) + " s is before the current time " +
-                                time_text(now) + " s");
+    throw std::invalid_argument("time " + format_number(t_s) + " s is before the current time " +
+                                format_number(now) + " s");
   if (t_s == now) return;
   m.translating_simbody_errors("integration", [&] {
     if (m.must_restart) {
