@@ -73,7 +73,7 @@ std::vector<std::string> make_animations(const Inputs& in, const std::string& ou
     std::string command = "/usr/bin/python3 ";
     command += quoted(TWIP_ANIMATE_SCRIPT);
     command += " -o ";
-    command += quoted(out_dir + "/" + file);
+    command += quoted((fs::path(out_dir) / file).string());
     command += " --max-frames 300 --labels ";
     for (size_t i = 0; i < labels.size(); ++i) command += (i ? "," : "") + labels[i];
     command += " --";
