@@ -14,7 +14,9 @@
 
 namespace twip::report {
 
-struct Inputs {
+// exception-escape reports the implicit move constructor, noexcept because every member's is:
+// its analysis reaches throwing code inside nlohmann::json's own noexcept move (third party).
+struct Inputs {  // NOLINT(bugprone-exception-escape)
   nlohmann::json experiment;      ///< experiment.json (dump_experiment)
   nlohmann::json linearizations;  ///< linearizations.json: models, designs
   Table runs;
