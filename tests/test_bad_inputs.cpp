@@ -187,7 +187,7 @@ std::vector<Case> model_cases() {
   };
   c.push_back(cli("model_binary_garbage", with("garbage.bin"), {"garbage.bin", "malformed YAML"},
                   [](const fs::path& d) { garbage_file(d / "garbage.bin"); }));
-  c.push_back(cli("model_path_is_directory", with("adir"), {"adir", "Is a directory"}));
+  c.push_back(cli("model_path_is_directory", with("adir"), {"adir", "is a directory, not a model file"}));
   c.push_back(cli("model_nonexistent", with("nope.yaml"), {"nope.yaml", "No such file"}));
   c.push_back(cli("model_dev_zero", with("/dev/zero"), {"/dev/zero", "larger than 1048576 bytes"}));
   c.push_back(cli("model_huge_50mb", with("huge.yaml"), {"huge.yaml", "larger than 1048576 bytes"},
@@ -221,7 +221,7 @@ std::vector<Case> experiment_cases() {
       experiment("experiment_nonscalar_key", {"[a, b]", "line 9", "plain name"}),
       experiment("experiment_alias_bomb", {"bomb", "aliases", "more than 1000000 nodes"}),
       // robot
-      experiment("experiment_robot_is_directory", {"robot", "adir", "Is a directory"}),
+      experiment("experiment_robot_is_directory", {"robot", "adir", "is a directory, not a model file"}),
       experiment("experiment_robot_missing", {"robot", "nope.yaml", "No such file"}),
       experiment("experiment_robot_invalid",
                  {"robot", "model_negative_radius.yaml", "wheel_radius", "-0.051", "> 0"},
@@ -584,7 +584,7 @@ std::vector<Case> flag_cases() {
       cli("simulate_unknown_design_model", simulate({"--design-model", "simulink", "-o", "out.csv"}),
           {"--design-model", "simulink", "unknown model"}),
       cli("simulate_params_directory", simulate({"--params", "adir", "-o", "out.csv"}),
-          {"adir", "Is a directory"}),
+          {"adir", "is a directory, not a model file"}),
       cli("simulate_missing_output", simulate({}), {"-o", "required"}),
       cli("simulate_output_under_regular_file", simulate({"-o", "file.txt/out.csv"}),
           {"file.txt/out.csv", "Not a directory"}),

@@ -140,7 +140,7 @@ TEST_F(RobotParamsFiles, MissingFileNamesPathAndReason) {
 
 TEST_F(RobotParamsFiles, DirectoryIsNotAFile) {
   const std::string path = dir_.string();
-  expect_input_error([&] { twip::load_robot_params(path); }, {path, "Is a directory"});
+  expect_input_error([&] { twip::load_robot_params(path); }, {path, "is a directory, not a model file"});
 }
 
 TEST_F(RobotParamsFiles, LongNonNumericValueIsRefusedInLinearTime) {

@@ -1,11 +1,6 @@
 #include "twip/experiment/controller_spec.hpp"
 
-#include <sys/stat.h>
-
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -18,6 +13,7 @@
 #include "twip/controllers/state_feedback.hpp"
 #include "twip/design/control_design.hpp"
 #include "twip/errors.hpp"
+#include "twip/input_file.hpp"
 
 namespace twip {
 
@@ -154,41 +150,12 @@ std::unique_ptr<Controller> build_controller_with_gain(const ControllerSpec& spe
                     "unknown controller; expected none, pp, pismc, lqr or gains:FILE");
 }
 
-namespace {
-
-/// A gain file is one line of JSON; a bigger file is the wrong file (or /dev/zero), refused
-/// while reading.
-constexpr std::size_t kMaxGainFileBytes = 1 << 16;
-
-std::string read_gain_text(const std::string& path) {
-  if (path.empty()) throw input_error("<empty>", "file", "", "the gain file path is empty");
-  struct stat info {};
-  if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode))
-    throw input_error(path, "file", path, "is a directory, not a gain file");
-  errno = 0;
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
-                                                       &std::fclose);
-  if (!file)
-    throw input_error(path, "file", path, std::string("cannot open gain file: ") + std::strerror(errno));
-  std::string content;
-  char buf[8192];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, file.get())) > 0) {
-    content.append(buf, n);
-    if (content.size() > kMaxGainFileBytes)
-      throw input_error(path, "file", path,
-                        "larger than " + std::to_string(kMaxGainFileBytes) +
-                            " bytes; a gain file is {\"K\": [[6 numbers], [6 numbers]]}");
-  }
-  if (std::ferror(file.get()))
-    throw input_error(path, "file", path, std::string("cannot read: ") + std::strerror(errno));
-  return content;
-}
-
-}  // namespace
+/// A gain file is one line of JSON; a bigger file is the wrong file (or /dev/zero).
+constexpr InputFileKind kGainFile{"gain file", std::size_t{1} << 16,
+                                  "a gain file is {\"K\": [[6 numbers], [6 numbers]]}"};
 
 GainMatrix read_gain_file(const std::string& path) {
-  const std::string content = read_gain_text(path);
+  const std::string content = read_input_file(path, kGainFile);
   // The parser callback sees every key: a key given twice in one object would otherwise be
   // resolved silently (the last one wins).
   std::vector<std::set<std::string>> open_objects;

@@ -1,16 +1,11 @@
 #include "yaml_fields.hpp"
 
-#include <sys/stat.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
 #include <map>
-#include <memory>
 
 #include "twip/errors.hpp"
+#include "twip/input_file.hpp"
 #include "twip/models/robot_params.hpp"
 
 namespace twip::yaml_fields {
@@ -46,33 +41,10 @@ std::string key_text(const YAML::Node& key) {
   return shorten(out.c_str());
 }
 
-/// An experiment is a page of YAML; a bigger file is the wrong file (or /dev/zero), refused
-/// while reading, before it costs time or memory.
-constexpr std::size_t kMaxFileBytes = 1 << 20;
-
-std::string read_text_file(const std::string& path) {
-  struct stat info {};
-  if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode))
-    throw input_error(path, "file", path, "is a directory, not an experiment file");
-  errno = 0;
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
-                                                       &std::fclose);
-  if (!file) throw input_error(path, "file", path, std::string("cannot open file: ") + std::strerror(errno));
-  std::string text;
-  char buf[8192];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, file.get())) > 0) {
-    text.append(buf, n);
-    if (text.size() > kMaxFileBytes)
-      throw input_error(path, "file", path,
-                        "larger than " + std::to_string(kMaxFileBytes) +
-                            " bytes; an experiment file is a page of YAML (sweep long lists "
-                            "with range: and count:)");
-  }
-  if (std::ferror(file.get()))
-    throw input_error(path, "file", path, std::string("cannot read: ") + std::strerror(errno));
-  return text;
-}
+/// An experiment is a page of YAML; a bigger file is the wrong file (or /dev/zero).
+constexpr InputFileKind kExperimentFile{
+    "experiment file", std::size_t{1} << 20,
+    "an experiment file is a page of YAML (sweep long lists with range: and count:)"};
 
 /// Refuses keys that are not plain names and keys given twice in one mapping (yaml-cpp keeps
 /// both and node[key] silently returns the first), anywhere in the document. `budget` bounds
@@ -191,7 +163,7 @@ std::vector<double> Field::numbers() const {
 }
 
 Field load_file(const std::string& path) {
-  const std::string text = read_text_file(path);
+  const std::string text = read_input_file(path, kExperimentFile);
   YAML::Node root;
   try {
     root = YAML::Load(text);

@@ -9,7 +9,6 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
@@ -19,6 +18,7 @@
 
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
+#include "twip/input_file.hpp"
 
 namespace twip {
 namespace {
@@ -239,32 +239,9 @@ void check_inertia_triangle(const RobotParams& p, const std::string& source) {
 
 // ------------------------------------------------------------------ YAML file reading
 
-/// A model file is a dozen lines; anything beyond this is the wrong file (or /dev/zero), and is
-/// refused while reading, before it costs time or memory.
-constexpr std::size_t kMaxModelFileBytes = 1 << 20;
-
-/// Reads the whole file; fopen/fread keep errno meaningful for the message (ifstream does not
-/// promise that). A directory opens on Linux but fails to read with EISDIR.
-std::string read_text_file(const std::string& path) {
-  // A path from an experiment file may hold a NUL; fopen would open the part before it.
-  if (const std::size_t nul = path.find('\0'); nul != std::string::npos)
-    throw InputError(path.substr(0, nul) + "\\0...: cannot open: the path holds a NUL character");
-  errno = 0;
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
-                                                       &std::fclose);
-  if (!file) throw InputError(path + ": cannot open: " + std::strerror(errno));
-  std::string text;
-  char buf[8192];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, file.get())) > 0) {
-    text.append(buf, n);
-    if (text.size() > kMaxModelFileBytes)
-      throw InputError(path + ": file is larger than " + std::to_string(kMaxModelFileBytes) +
-                       " bytes; a model file is a few `key: value` lines");
-  }
-  if (std::ferror(file.get())) throw InputError(path + ": cannot read: " + std::strerror(errno));
-  return text;
-}
+/// A model file is a dozen lines; anything beyond this is the wrong file (or /dev/zero).
+constexpr InputFileKind kModelFile{"model file", std::size_t{1} << 20,
+                                   "a model file is a few `key: value` lines"};
 
 /// Counts the documents of a YAML stream through the parser's events only. yaml-cpp 0.7's
 /// LoadAll never returns on a ',' where a document should start (the file ",", or "- 1\n,"):
@@ -427,7 +404,7 @@ double parse_number(const std::string& text, const std::string& source, const st
 }
 
 RobotParams load_robot_params(const std::string& path) {
-  const YAML::Node root = parse_single_mapping(read_text_file(path), path);
+  const YAML::Node root = parse_single_mapping(read_input_file(path, kModelFile), path);
   const std::vector<FieldSpec>& specs = field_specs();
   std::vector<int> seen_on_line(specs.size(), 0);  // 1-based; 0 = not seen
   RobotParams params;                              // optional keys keep their defaults
