@@ -23,14 +23,24 @@ else
 fi
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-# One log per file; keep only diagnostics (clang-tidy's "N warnings generated" chatter and
-# "Suppressed ..." summaries are dropped).
+if [ ${#files[@]} -eq 0 ]; then
+  echo "clang-tidy: no files to check" >&2
+  exit 1
+fi
+# One log and one exit status per file; keep only diagnostics (clang-tidy's "N warnings
+# generated" chatter and "Suppressed ..." summaries are dropped). A non-zero status without a
+# diagnostic (a crash, an OOM kill) fails too, with the whole log shown.
 printf '%s\n' "${files[@]}" | xargs -P "$jobs" -I{} sh -c \
-  '"$1" -p "$2" --quiet "$3" >"$4/$(echo "$3" | tr / _).log" 2>&1 || true' _ "$tidy" "$build" {} "$out"
+  'log="$4/$(echo "$3" | tr / _)"; "$1" -p "$2" --quiet "$3" >"$log.log" 2>&1; echo $? >"$log.rc"' \
+  _ "$tidy" "$build" {} "$out"
 status=0
 for f in "$out"/*.log; do
   if grep -qE '(warning|error):' "$f"; then
     grep -vE '^[0-9]+ warnings? (and [0-9]+ errors? )?generated\.$|^Suppressed [0-9]+ warnings|^Use -header-filter|^Error while processing' "$f"
+    status=1
+  elif [ "$(cat "${f%.log}.rc")" != 0 ]; then
+    echo "clang-tidy exited with status $(cat "${f%.log}.rc") on ${f##*/}:"
+    cat "$f"
     status=1
   fi
 done
