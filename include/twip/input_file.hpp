@@ -53,4 +53,10 @@ inline std::string read_input_file(const std::string& path, const InputFileKind&
   return text;
 }
 
+/// A file of a twip output folder (runs.csv, experiment.json, a trajectory), read back by the
+/// report, `twip merge` and --resume: bounded only against the wrong file (or /dev/zero).
+inline constexpr InputFileKind kOutputFile{
+    "twip output file", std::size_t{1} << 31,
+    "a study has at most 1e6 runs of about 1 KB in runs.csv, a run at most 1e6 samples"};
+
 }  // namespace twip

@@ -506,7 +506,14 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
     if (!e.save_trajectories && !e.animations.empty())
       root.child("animations").fail("animations need trajectories: all");
   }
-  if (root.has("pole_split_study")) e.pole_split_study = root.child("pole_split_study").boolean();
+  if (root.has("pole_split_study")) {
+    e.pole_split_study = root.child("pole_split_study").boolean();
+    // Checked here, not after every run: the split study simulates continuous pp.
+    if (e.pole_split_study && e.scenarios.front().scenario.measurement.active())
+      root.child("pole_split_study")
+          .fail("the split study runs continuous pp on the first scenario, whose measurement "
+                "(noise, delay) needs a sampled controller");
+  }
   if (root.has("split_poles")) {
     e.split_poles = root.child("split_poles").numbers();
     if (e.split_poles.size() != 6) root.child("split_poles").fail("needs 6 poles");

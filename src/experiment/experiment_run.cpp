@@ -6,8 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <chrono>
 #include <condition_variable>
 #include <map>
@@ -21,6 +19,7 @@
 #include "run_worker.hpp"
 #include "twip/design/control_design.hpp"
 #include "twip/errors.hpp"
+#include "twip/input_file.hpp"
 #include "twip/experiment/experiment.hpp"
 #include "twip/io/atomic_file.hpp"
 #include "twip/io/results.hpp"
@@ -67,7 +66,10 @@ class Progress {
 /// the output is the same for any number of threads. Workers stay at most `window` units
 /// ahead of the sink: memory is bounded whatever the number of units. When the context's
 /// stop flag is set, no unit starts and running ones end (Interrupted); the units finished so
-/// far still reach the sink, in order. Returns false when interrupted.
+/// far still reach the sink, in order. Returns false when interrupted. An exception from a
+/// unit other than Interrupted (a trajectory file that cannot be written, bad_alloc) or from
+/// the sink stops every worker and is rethrown here once they have joined: an exception must
+/// never leave a std::thread (std::terminate: no message, temporary files left behind).
 bool run_units(const RunContext& context, long count, int jobs,
                const std::function<Rows(Worker&, long)>& unit,
                const std::function<void(const Rows&)>& sink) {
@@ -78,25 +80,33 @@ bool run_units(const RunContext& context, long count, int jobs,
   std::map<long, Rows> done;
   long next = 0, written = 0;
   int running = jobs;
+  std::exception_ptr failure;  // the first one, from a worker or the sink; guarded by mutex
+  auto fail = [&](std::exception_ptr e) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!failure) failure = std::move(e);
+    changed.notify_all();
+  };
   auto work = [&]() {
-    Worker worker(context);
-    for (;;) {
-      long k;
-      {
-        std::unique_lock<std::mutex> lock(mutex);
-        changed.wait(lock, [&] { return next >= count || next < written + window || stopped(); });
-        if (next >= count || stopped()) break;
-        k = next++;
+    try {
+      Worker worker(context);
+      for (;;) {
+        long k;
+        {
+          std::unique_lock<std::mutex> lock(mutex);
+          changed.wait(lock, [&] {
+            return next >= count || next < written + window || stopped() || failure;
+          });
+          if (next >= count || stopped() || failure) break;
+          k = next++;
+        }
+        Rows rows = unit(worker, k);
+        std::lock_guard<std::mutex> lock(mutex);
+        done.emplace(k, std::move(rows));
+        changed.notify_all();
       }
-      Rows rows;
-      try {
-        rows = unit(worker, k);
-      } catch (const Interrupted&) {
-        break;
-      }
-      std::lock_guard<std::mutex> lock(mutex);
-      done.emplace(k, std::move(rows));
-      changed.notify_all();
+    } catch (const Interrupted&) {
+    } catch (...) {
+      fail(std::current_exception());
     }
     std::lock_guard<std::mutex> lock(mutex);
     --running;
@@ -105,20 +115,19 @@ bool run_units(const RunContext& context, long count, int jobs,
   std::vector<std::thread> threads;
   threads.reserve(jobs);
   for (int i = 0; i < jobs; ++i) threads.emplace_back(work);
-  std::exception_ptr failure;
   auto deliver = [&](const Rows& rows) {
     try {
-      if (!failure) sink(rows);
+      sink(rows);
     } catch (...) {
-      failure = std::current_exception();  // keep draining so the workers can finish
+      fail(std::current_exception());
     }
   };
   while (written < count) {
     Rows rows;
     {
       std::unique_lock<std::mutex> lock(mutex);
-      changed.wait(lock, [&] { return done.count(written) > 0 || running == 0; });
-      if (!done.count(written)) break;  // interrupted: this unit never finished
+      changed.wait(lock, [&] { return done.count(written) > 0 || running == 0 || failure; });
+      if (failure || !done.count(written)) break;  // failed, or interrupted before this unit
       rows = std::move(done[written]);
       done.erase(written);
     }
@@ -128,6 +137,7 @@ bool run_units(const RunContext& context, long count, int jobs,
     changed.notify_all();
   }
   for (auto& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
   const bool complete = written == count;
   for (const auto& [k, rows] : done) deliver(rows);  // finished after the gap, still in order
   if (failure) std::rethrow_exception(failure);
@@ -147,10 +157,7 @@ Previous read_previous(const std::string& out_dir, const std::string& experiment
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::exists(out_dir + "/experiment.json", ec)) return p;
-  std::ifstream in(out_dir + "/experiment.json", std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (text.str() != experiment_json)
+  if (read_input_file(out_dir + "/experiment.json", kOutputFile) != experiment_json)
     throw input_error(out_dir + "/experiment.json", "--resume", out_dir,
                       "the folder holds another experiment (or other --set values); run "
                       "without --resume to replace it");

@@ -1,14 +1,12 @@
 // twip merge: shard folders => one folder, identical to an unsharded run's.
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
-#include <map>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "report.hpp"
 #include "twip/errors.hpp"
+#include "twip/input_file.hpp"
 #include "twip/experiment/experiment.hpp"
 #include "twip/io/atomic_file.hpp"
 #include "twip/io/table.hpp"
@@ -19,11 +17,10 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw input_error(path, "file", path, "missing: not the output folder of twip run");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec))
+    throw input_error(path, "file", path, "missing: not the output folder of twip run");
+  return read_input_file(path, kOutputFile);
 }
 
 long to_long(const std::string& text, const std::string& source, const std::string& column) {

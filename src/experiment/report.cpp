@@ -4,10 +4,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "twip/errors.hpp"
+#include "twip/input_file.hpp"
 #include "twip/io/atomic_file.hpp"
 #include "twip/types.hpp"
 
@@ -17,10 +17,9 @@ namespace {
 namespace fs = std::filesystem;
 
 nlohmann::json read_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw input_error(path, "file", path, "cannot open");
+  const std::string text = read_input_file(path, kOutputFile);
   try {
-    return nlohmann::json::parse(in);
+    return nlohmann::json::parse(text);
   } catch (const std::exception& e) {
     throw input_error(path, "json", "", std::string("malformed JSON: ") + e.what());
   }

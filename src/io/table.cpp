@@ -2,10 +2,9 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "twip/errors.hpp"
+#include "twip/input_file.hpp"
 
 namespace twip {
 
@@ -102,12 +101,6 @@ Table parse_csv(const std::string& text, const std::string& source) {
   return t;
 }
 
-Table read_csv_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw input_error(path, "file", path, "cannot open the table");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_csv(text.str(), path);
-}
+Table read_csv_file(const std::string& path) { return parse_csv(read_input_file(path, kOutputFile), path); }
 
 }  // namespace twip
