@@ -19,15 +19,30 @@ std::vector<std::string> names_of(const json& list, const char* key = nullptr) {
   return out;
 }
 
-std::vector<size_t> rows_where(const Table& t, const std::map<std::string, std::string>& match) {
-  std::vector<size_t> rows;
-  for (size_t r = 0; r < t.rows.size(); ++r) {
-    bool ok = true;
-    for (const auto& [column, value] : match) ok = ok && t.cell(r, column) == value;
-    if (ok) rows.push_back(r);
+/// The rows of a table grouped by the values of some columns, in one pass: a section looks
+/// each table cell's rows up instead of scanning the whole table per cell (R runs: O(R log R),
+/// not O(R^2) for a map with one cell per sweep point).
+class RowGroups {
+ public:
+  RowGroups(const Table& t, const std::vector<std::string>& columns) {
+    std::vector<int> index;
+    for (const std::string& c : columns) index.push_back(t.column(c));
+    for (size_t r = 0; r < t.rows.size(); ++r) {
+      std::vector<std::string> key;
+      for (const int i : index) key.push_back(i < 0 ? std::string() : t.rows[r][static_cast<size_t>(i)]);
+      groups_[key].push_back(r);
+    }
   }
-  return rows;
-}
+  /// Rows (in table order) whose columns hold `values`; empty when none does.
+  const std::vector<size_t>& operator()(const std::vector<std::string>& values) const {
+    static const std::vector<size_t> none;
+    const auto it = groups_.find(values);
+    return it == groups_.end() ? none : it->second;
+  }
+
+ private:
+  std::map<std::vector<std::string>, std::vector<size_t>> groups_;
+};
 
 std::string outcome_section(const Inputs& in, const std::vector<std::string>& controllers,
                             const std::vector<std::string>& models) {
@@ -44,9 +59,10 @@ std::string outcome_section(const Inputs& in, const std::vector<std::string>& co
        "rate, log|eig| / T when sampled). Saturation, noise and delay are not in it.\n\n"
        "| controller | model | runs | recovered | ok | fell | diverged | saturated | error | "
        "linearly stable |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  const RowGroups by_pairing(t, {"controller", "model"});
   for (const auto& c : controllers)
     for (const auto& m : models) {
-      const auto rows = rows_where(t, {{"controller", c}, {"model", m}});
+      const auto& rows = by_pairing({c, m});
       std::map<std::string, long> count;
       long stable = 0;
       for (size_t r : rows) {
@@ -66,12 +82,13 @@ std::string scenario_metrics_section(const Inputs& in, const std::vector<std::st
   const Table& t = in.runs;
   std::ostringstream o;
   o << "## Metrics per scenario (first sweep point)\n\n";
+  const RowGroups by_scenario_point(t, {"scenario", "point"});
   for (const auto& s : scenarios) {
     o << "### " << s << "\n\n| controller | design | model | status | max abs pitch (rad) | "
          "overshoot (rad) | settle ±0.01 rad (s) | final s error (m) | final heading error "
          "(rad) | rms heading-rate error (rad/s) | mean pitch last 1 s (rad) | mean v last 1 s "
          "(m/s) | peak abs V | rms V |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-    for (size_t r : rows_where(t, {{"scenario", s}, {"point", "0"}})) {
+    for (size_t r : by_scenario_point({s, "0"})) {
       const RunMetrics m = metrics_of(t, r);
       o << "| " << t.cell(r, "controller") << " | " << t.cell(r, "design_model") << " | "
         << t.cell(r, "model") << " | " << t.cell(r, "status") << " | " << num(m.max_abs_pitch_rad)
@@ -105,6 +122,7 @@ std::string mismatch_section(const Inputs& in, const std::vector<std::string>& s
     double value = -1;
     std::string where;
   } worst;
+  const RowGroups by_run(t, {"scenario", "controller", "model"});
   for (const auto& s : scenarios)
     for (const auto& c : controllers)
       for (const auto& m : names_of(in.experiment["models"])) {
@@ -115,7 +133,7 @@ std::string mismatch_section(const Inputs& in, const std::vector<std::string>& s
                                "max_diff_vs_full_heading", "max_diff_vs_full_heading_rate"};
         bool any = false;
         long both = 0, points = 0;
-        for (size_t r : rows_where(t, {{"scenario", s}, {"controller", c}, {"model", m}})) {
+        for (size_t r : by_run({s, c, m})) {
           ++points;
           both += t.cell(r, "status") == "ok" && full_ok[t.cell(r, "group")];
           for (int i = 0; i < 6; ++i)
@@ -154,14 +172,17 @@ std::string recovery_maps_section(const Inputs& in, const std::vector<std::strin
   }
   const std::string a0 = sweeps[0]["param"];
   const std::string a1 = sweeps.size() > 1 ? sweeps[1]["param"].get<std::string>() : "";
+  // Axis values in order of first appearance (the grid order); the sets only speed that up.
   std::vector<std::string> v0, v1{""};
+  std::set<std::string> seen0, seen1;
   for (size_t r = 0; r < t.rows.size(); ++r) {
-    if (std::find(v0.begin(), v0.end(), t.cell(r, a0)) == v0.end()) v0.push_back(t.cell(r, a0));
-    if (!a1.empty() && std::find(v1.begin(), v1.end(), t.cell(r, a1)) == v1.end()) {
+    if (seen0.insert(t.cell(r, a0)).second) v0.push_back(t.cell(r, a0));
+    if (!a1.empty() && seen1.insert(t.cell(r, a1)).second) {
       if (v1.size() == 1 && v1[0].empty()) v1.clear();
       v1.push_back(t.cell(r, a1));
     }
   }
+  const RowGroups by_cell(t, {"scenario", "controller", "model", a0, a1});
   o << "## Recovery maps\n\nRows: `" << a0 << "`" << (a1.empty() ? "" : "; columns: `" + a1 + "`")
     << ". A cell is `ok overshoot rad / settling s` when the run recovered, else its status"
     << (sweeps.size() > 2 ? "; with more than two axes, the fraction recovered over the others"
@@ -179,10 +200,7 @@ std::string recovery_maps_section(const Inputs& in, const std::vector<std::strin
         for (const auto& x0 : v0) {
           o << "| " << x0 << " |";
           for (const auto& x1 : v1) {
-            std::map<std::string, std::string> match{
-                {"scenario", s}, {"controller", c}, {"model", m}, {a0, x0}};
-            if (!a1.empty()) match[a1] = x1;
-            const auto rows = rows_where(t, match);
+            const auto& rows = by_cell({s, c, m, x0, x1});
             if (rows.size() == 1) {
               const size_t r = rows[0];
               const RunMetrics mt = metrics_of(t, r);
