@@ -269,10 +269,15 @@ int run_experiment(const Experiment& e, const std::string& out_dir, std::ostream
       d.K = design_gain(spec, d.design, e.source);
       build_controller_with_gain(spec, d.K, d.design, e.source);  // refuses a singular C B now
       const LinearModel& run = linearization(model);
+      // The verdict uses the same rate as runs.csv's closed_loop_max_real_1ps (exact ZOH for a
+      // sampled controller), so the report's tables cannot disagree; the poles are continuous.
+      const double period_s = spec.options.sample_period_s;
       lin["designs"].push_back(
           {{"model", model}, {"controller", spec.label}, {"design_model", d.design_model},
            {"K", to_json(Eigen::MatrixXd(d.K))},
-           {"closed_loop_poles", poles_json(Eigen::MatrixXd(run.A - run.B * d.K).eigenvalues())}});
+           {"closed_loop_poles", poles_json(Eigen::MatrixXd(run.A - run.B * d.K).eigenvalues())},
+           {"control_dt_s", period_s},
+           {"closed_loop_max_real_1ps", closed_loop_rate(run.A, run.B, d.K, period_s)}});
       per_model.push_back(d);
     }
     context.designed.push_back(per_model);

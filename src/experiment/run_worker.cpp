@@ -111,18 +111,15 @@ Plant& Worker::plant(const std::string& model, const RobotParams& robot,
 
 namespace {
 
-/// (setup, plant, designed controller) => outcome; exceptions become status error.
+/// (setup, plant, designed controller) => outcome (status, trajectory, metrics); exceptions
+/// become status error. The linear closed-loop rate is run_group's: bisection attempts do not
+/// need it.
 RunOutcome simulate_one(const RunContext& c, Plant& plant, const RunSetup& setup,
-                        const DesignedController& designed, const std::string& model,
-                        bool nominal_robot) {
+                        const DesignedController& designed) {
   RunOutcome out;
   try {
     const auto controller = build_controller_with_gain(setup.controller, designed.K,
                                                        designed.design, "run controller");
-    const LinearModel run_lin =
-        nominal_robot ? c.nominal_linearizations.at(model) : plant.linearize();
-    out.closed_loop_max_real =
-        closed_loop_rate(run_lin.A, run_lin.B, designed.K, setup.controller.options.sample_period_s);
     out.trajectory = simulate(plant, *controller, setup.scenario, "run scenario", c.stop);
     out.status = to_string(out.trajectory.status);
     out.reason = one_line(out.trajectory.reason);
@@ -160,7 +157,13 @@ std::vector<std::vector<std::string>> Worker::run_group(const RunGroup& g) {
     try {
       std::unique_ptr<Plant> scratch;
       Plant& p = plant(e.models[m], setup.robot, scratch);
-      outcomes[m] = simulate_one(c, p, setup, c.designed[g.controller][m], e.models[m], nominal);
+      const DesignedController& designed = c.designed[g.controller][m];
+      // Before the simulation: the run model linearized for the run's robot.
+      const LinearModel run_lin = nominal ? c.nominal_linearizations.at(e.models[m]) : p.linearize();
+      const double rate = closed_loop_rate(run_lin.A, run_lin.B, designed.K,
+                                           setup.controller.options.sample_period_s);
+      outcomes[m] = simulate_one(c, p, setup, designed);
+      outcomes[m].closed_loop_max_real = rate;
     } catch (const Interrupted&) {
       throw;
     } catch (const std::exception& error) {
@@ -226,7 +229,6 @@ std::vector<std::string> Worker::bisect(const RunGroup& g, int m) {
   int iterations = 0;
   try {
     const RunSetup base = c.plan->setup(g);
-    const bool nominal = same_robot(base.robot, e.robot);
     std::unique_ptr<Plant> scratch;
     Plant& p = plant(e.models[m], base.robot, scratch);
     // (value) => recovered?, with the reason of a failure
@@ -236,7 +238,7 @@ std::vector<std::string> Worker::bisect(const RunGroup& g, int m) {
       apply_parameter(b.param, value, s.robot, unused, s.scenario, s.controller.options,
                       e.source, "bisection.param");
       ++iterations;
-      const RunOutcome o = simulate_one(c, p, s, c.designed[g.controller][m], e.models[m], nominal);
+      const RunOutcome o = simulate_one(c, p, s, c.designed[g.controller][m]);
       why = o.status == "ok" ? "ok but not settled within 0.01 rad" : o.status + ": " + o.reason;
       return recovered(o.status, o.metrics);
     };

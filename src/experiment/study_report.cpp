@@ -246,19 +246,31 @@ std::string bisection_section(const Inputs& in) {
   return o.str() + "\n";
 }
 
+/// "yes", "**no**" or "**no** (sampled)" from a design of linearizations.json; "–" when the
+/// rate is not a number (JSON writes a non-finite one as null).
+std::string stability_verdict(const json& design) {
+  const json& rate = design["closed_loop_max_real_1ps"];
+  if (!rate.is_number()) return "–";
+  if (rate.get<double>() < 0) return "yes";
+  return design["control_dt_s"].get<double>() > 0 ? "**no** (sampled)" : "**no**";
+}
+
 std::string pairing_section(const Inputs& in) {
   std::ostringstream o;
   o << "## Closed-loop poles of each pairing (nominal robot)\n\nEach controller's gain, "
        "designed on its design model, closed around each run model's linearization: the "
-       "slowest pole (largest real part) and the fastest.\n\n| controller | design model | run "
-       "model | largest real part (1/s) | smallest real part (1/s) | linearly stable |\n"
-       "|---|---|---|---|---|---|\n";
+       "slowest pole (largest real part) and the fastest of the continuous loop. *Linearly "
+       "stable* is the outcome table's verdict: for a sampled controller the exact "
+       "zero-order-hold loop at its control_dt, which the continuous poles can hide.\n\n"
+       "| controller | design model | run model | largest real part (1/s) | smallest real part "
+       "(1/s) | linearly stable |\n|---|---|---|---|---|---|\n";
   for (const auto& d : in.linearizations["designs"]) {
     double hi = -std::numeric_limits<double>::infinity(), lo = std::numeric_limits<double>::infinity();
     for (const auto& p : d["closed_loop_poles"]) hi = std::max(hi, p[0].get<double>()), lo = std::min(lo, p[0].get<double>());
     o << "| " << d["controller"].get<std::string>() << " | " << d["design_model"].get<std::string>()
       << " | " << d["model"].get<std::string>() << " | " << num(hi, 4) << " | " << num(lo, 4)
-      << " | " << (hi < 0 ? "yes" : "**no**") << " |\n";
+      << " | "
+      << stability_verdict(d) << " |\n";
   }
   return o.str() + "\n";
 }
