@@ -3,7 +3,6 @@
 #include <cmath>
 #include <memory>
 #include <set>
-#include <sstream>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -13,6 +12,7 @@
 #include "twip/controllers/state_feedback.hpp"
 #include "twip/design/control_design.hpp"
 #include "twip/errors.hpp"
+#include "twip/format.hpp"
 #include "twip/input_file.hpp"
 
 namespace twip {
@@ -25,24 +25,17 @@ std::string key_of(const ControllerSpec& spec, const std::string& key) {
   return spec.key_path.empty() ? key : spec.key_path + "." + key;
 }
 
-std::string text(double v) {
-  std::ostringstream o;
-  o.precision(17);
-  o << v;
-  return o.str();
-}
-
 Eigen::VectorXcd as_poles(const std::vector<double>& values, size_t count,
                           const std::string& source, const std::string& key) {
-  std::ostringstream text;
-  for (size_t i = 0; i < values.size(); ++i) text << (i ? "," : "[") << values[i];
-  text << "]";
+  std::string text = "[";
+  for (size_t i = 0; i < values.size(); ++i) text += (i ? "," : "") + format_number(values[i]);
+  text += "]";
   if (values.size() != count)
-    throw input_error(source, key, text.str(), "needs " + std::to_string(count) + " poles");
+    throw input_error(source, key, text, "needs " + std::to_string(count) + " poles");
   Eigen::VectorXcd poles(count);
   for (size_t i = 0; i < count; ++i) {
     if (!(values[i] < 0.0) || !std::isfinite(values[i]))
-      throw input_error(source, key, text.str(), "poles must be finite and negative (real)");
+      throw input_error(source, key, text, "poles must be finite and negative (real)");
     poles[i] = values[i];
   }
   return poles;
@@ -80,11 +73,11 @@ GainMatrix design_gain(const ControllerSpec& spec, const LinearModel& design,
       for (int i = 0; i < 2; ++i) r[i] = spec.lqr_r[i];
       for (int i = 0; i < 6; ++i)
         if (!(q[i] >= 0.0) || !std::isfinite(q[i]))
-          throw input_error(source, key_of(spec, "Q[" + std::to_string(i) + "]"), text(q[i]),
+          throw input_error(source, key_of(spec, "Q[" + std::to_string(i) + "]"), format_number(q[i]),
                             "LQR state weights must be finite and >= 0");
       for (int i = 0; i < 2; ++i)
         if (!(r[i] > 0.0) || !std::isfinite(r[i]))
-          throw input_error(source, key_of(spec, "R[" + std::to_string(i) + "]"), text(r[i]),
+          throw input_error(source, key_of(spec, "R[" + std::to_string(i) + "]"), format_number(r[i]),
                             "LQR input weights must be finite and > 0");
       return lqr(design.A, design.B, q.asDiagonal().toDenseMatrix(),
                  r.asDiagonal().toDenseMatrix())
@@ -108,19 +101,18 @@ GainMatrix design_gain(const ControllerSpec& spec, const LinearModel& design,
 
 std::unique_ptr<Controller> build_controller(const ControllerSpec& spec, const LinearModel& design,
                                              const std::string& source) {
-  validate_controller_options(spec, source);
   return build_controller_with_gain(spec, design_gain(spec, design, source), design, source);
 }
 
 void validate_controller_options(const ControllerSpec& spec, const std::string& source) {
   const ControllerOptions& o = spec.options;
   if (!(o.saturation_V >= 0.0) || !std::isfinite(o.saturation_V))
-    throw input_error(source, key_of(spec, "saturation"), text(o.saturation_V), "must be >= 0 V");
+    throw input_error(source, key_of(spec, "saturation"), format_number(o.saturation_V), "must be >= 0 V");
   if (!(o.sample_period_s >= 0.0) || !std::isfinite(o.sample_period_s))
-    throw input_error(source, key_of(spec, "control_dt"), text(o.sample_period_s),
+    throw input_error(source, key_of(spec, "control_dt"), format_number(o.sample_period_s),
                       "must be >= 0 s (0 = continuous)");
   if (!(o.boundary_layer >= 0.0) || !std::isfinite(o.boundary_layer))
-    throw input_error(source, key_of(spec, "boundary_layer"), text(o.boundary_layer),
+    throw input_error(source, key_of(spec, "boundary_layer"), format_number(o.boundary_layer),
                       "must be >= 0");
 }
 
@@ -141,7 +133,7 @@ std::unique_ptr<Controller> build_controller_with_gain(const ControllerSpec& spe
       std::string c;
       for (int i = 0; i < 2; ++i)
         for (int j = 0; j < 6; ++j)
-          c += (j == 0 ? (i == 0 ? "[[" : "], [") : ", ") + text(spec.sliding_surface(i, j));
+          c += (j == 0 ? (i == 0 ? "[[" : "], [") : ", ") + format_number(spec.sliding_surface(i, j));
       throw input_error(source, key_of(spec, "C"), c + "]]",
                         std::string(e.what()) + " (controller " + spec.label + ")");
     }

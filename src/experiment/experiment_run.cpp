@@ -262,11 +262,15 @@ int run_experiment(const Experiment& e, const std::string& out_dir, std::ostream
   for (const std::string& model : e.models) linearization(model);
   for (const ControllerSpec& spec : e.controllers) {
     std::vector<DesignedController> per_model;
+    std::map<std::string, GainMatrix> gain_by_design_model;  // one design (or gain file read) each
     for (const std::string& model : e.models) {
       DesignedController d;
       d.design_model = spec.design_model.empty() ? model : spec.design_model;
       d.design = linearization(d.design_model);
-      d.K = design_gain(spec, d.design, e.source);
+      auto known = gain_by_design_model.find(d.design_model);
+      if (known == gain_by_design_model.end())
+        known = gain_by_design_model.emplace(d.design_model, design_gain(spec, d.design, e.source)).first;
+      d.K = known->second;
       build_controller_with_gain(spec, d.K, d.design, e.source);  // refuses a singular C B now
       const LinearModel& run = linearization(model);
       // The verdict uses the same rate as runs.csv's closed_loop_max_real_1ps (exact ZOH for a
