@@ -1,6 +1,5 @@
 // Parsing and validation of experiment files (format: twip/experiment/experiment.hpp).
 #include <algorithm>
-#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <set>

@@ -1,7 +1,6 @@
 #include "twip/experiment/run_plan.hpp"
 
 #include <cmath>
-#include <sstream>
 
 #include "twip/errors.hpp"
 #include "twip/io/table.hpp"

@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include <Eigen/Eigenvalues>
 
 #include "twip/design/control_design.hpp"
 #include "twip/errors.hpp"

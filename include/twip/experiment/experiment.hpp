@@ -91,7 +91,7 @@ struct SweepAxis {
 struct Bisection {
   std::string param;
   double low = 0.0, high = 1.0;
-  double relative_tolerance = 0.01;  ///< stop when (fail - ok) <= tolerance * ok
+  double relative_tolerance = 0.01;  ///< stop when (fail - ok) <= tolerance * |fail| (ok may be 0)
   int max_iterations = 40;
   std::vector<std::string> scenarios;  ///< empty = every scenario
 };
