@@ -165,7 +165,8 @@ Previous read_previous(const std::string& out_dir, const std::string& experiment
     const Table t = read_csv_file(out_dir + "/runs.csv");
     if (t.header != runs_header(context))
       throw input_error(out_dir + "/runs.csv", "header", "", "not the columns of this experiment");
-    for (const auto& row : t.rows) p.groups[std::stol(row[t.column("group")])].push_back(row);
+    for (const auto& row : t.rows)
+      p.groups[whole_number_cell(row[t.column("group")], out_dir + "/runs.csv", "group")].push_back(row);
     for (auto it = p.groups.begin(); it != p.groups.end();)
       it = static_cast<int>(it->second.size()) == context.plan->models() ? std::next(it)
                                                                          : p.groups.erase(it);
@@ -175,7 +176,8 @@ Previous read_previous(const std::string& out_dir, const std::string& experiment
     if (t.header != bisection_header(context))
       throw input_error(out_dir + "/bisection.csv", "header", "", "not the columns of this experiment");
     for (const auto& row : t.rows)
-      p.bisections[{std::stol(row[t.column("group")]), row[t.column("model")]}] = row;
+      p.bisections[{whole_number_cell(row[t.column("group")], out_dir + "/bisection.csv", "group"),
+                    row[t.column("model")]}] = row;
   }
   p.splits = fs::exists(out_dir + "/pole_splits.csv", ec);
   return p;

@@ -23,16 +23,6 @@ std::string read_text(const std::string& path) {
   return read_input_file(path, kOutputFile);
 }
 
-long to_long(const std::string& text, const std::string& source, const std::string& column) {
-  try {
-    size_t end = 0;
-    const long v = std::stol(text, &end);
-    if (end == text.size()) return v;
-  } catch (const std::exception&) {
-  }
-  throw input_error(source, column, text, "expected a whole number");
-}
-
 /// Appends `part`'s rows to `all`, refusing another header.
 void append(Table& all, const Table& part, const std::string& path) {
   if (all.header.empty()) all.header = part.header;
@@ -89,7 +79,7 @@ void merge_shards(const std::vector<std::string>& dirs, const std::string& out_d
   if (run_column < 0) throw input_error(dirs.front() + "/runs.csv", "run", "", "no run column");
   std::vector<std::pair<long, size_t>> order;
   for (size_t r = 0; r < runs.rows.size(); ++r)
-    order.emplace_back(to_long(runs.rows[r][run_column], row_dirs[r] + "/runs.csv", "run"), r);
+    order.emplace_back(whole_number_cell(runs.rows[r][run_column], row_dirs[r] + "/runs.csv", "run"), r);
   std::sort(order.begin(), order.end());
   for (size_t i = 0; i < order.size(); ++i) {
     if (i > 0 && order[i].first == order[i - 1].first)
@@ -128,7 +118,7 @@ void merge_shards(const std::vector<std::string>& dirs, const std::string& out_d
       throw input_error(dirs.front() + "/bisection.csv", "header", csv_line(bisection.header),
                         "needs the group and model columns");
     auto key = [&](const std::vector<std::string>& row) {
-      const long g = to_long(row[group_column], "bisection.csv", "group");
+      const long g = whole_number_cell(row[group_column], "bisection.csv", "group");
       const long m = std::find(models.begin(), models.end(), row[model_column]) - models.begin();
       return std::make_pair(g, m);
     };

@@ -36,6 +36,14 @@ std::string format_number(const std::optional<double>& v) {
   return v ? format_number(*v) : std::string();
 }
 
+long whole_number_cell(const std::string& text, const std::string& source, const std::string& column) {
+  long v = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || error != std::errc() || end != text.data() + text.size())
+    throw input_error(source, column, text, "expected a whole number");
+  return v;
+}
+
 std::string csv_line(const std::vector<std::string>& cells) {
   std::string line;
   for (size_t i = 0; i < cells.size(); ++i) {

@@ -27,6 +27,10 @@ struct Table {
 /// "" for nullopt, else format_number (twip/format.hpp).
 std::string format_number(const std::optional<double>& v);
 
+/// A cell holding a whole number (run, group): InputError "source: column: text: expected a
+/// whole number" otherwise (a damaged output folder given to merge or --resume).
+long whole_number_cell(const std::string& text, const std::string& source, const std::string& column);
+
 /// One CSV line (no newline) with the needed quoting.
 std::string csv_line(const std::vector<std::string>& cells);
 /// The whole table as CSV text, header first, "\n" line ends.
