@@ -646,7 +646,9 @@ TEST(FullModelInputs, BadOptionsThrowInputError) {
     FullModel model(RobotParams{}, options);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("--integrator"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("full model: integrator: euler-forward: unknown"),
+              std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("euler-forward"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("rk-merson"), std::string::npos) << e.what();
   }

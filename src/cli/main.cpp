@@ -1,4 +1,5 @@
 // twip command line: linearize, simulate, run. Usage: twip --help.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -124,28 +125,13 @@ RobotParams robot_from(const Args& a) {
   return apply_param_overrides(base, a.all("--set"), "--set");
 }
 
-ModelOptions model_options_from(const Args& a, const std::string& model) {
+/// --accuracy and --integrator, checked for each model that will be built (the plant and the
+/// design model), naming the flag.
+ModelOptions model_options_from(const Args& a, const std::vector<std::string>& models) {
   ModelOptions o;
   o.accuracy = a.number("--accuracy", o.accuracy);
   o.integrator = a.get("--integrator", o.integrator);
-  // Each option is checked under its flag's name (the model's limits included), so the
-  // message names --accuracy or --integrator rather than the option field.
-  ModelOptions single;
-  single.accuracy = o.accuracy;
-  try {
-    validate_model_options(single, "command line", model);
-  } catch (const InputError&) {
-    throw input_error("command line", "--accuracy", a.get("--accuracy"),
-                      model == "full" ? "must be in [1e-14, 1) for the full model" : "must be in (0, 1)");
-  }
-  single = ModelOptions{};
-  single.integrator = o.integrator;
-  try {
-    validate_model_options(single, "command line", model);
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    throw input_error("command line", "--integrator", o.integrator, what.substr(what.rfind(": ") + 2));
-  }
+  for (const std::string& model : models) validate_model_options(o, "command line", model, "--");
   return o;
 }
 
@@ -159,7 +145,7 @@ int linearize_command(int argc, char** argv) {
                             {"--json"});
   if (!a.positional.empty()) throw input_error("command line", "argument", a.positional[0], "unexpected");
   const std::string model = require_model(a);
-  auto plant = make_plant(model, robot_from(a), model_options_from(a, model));
+  auto plant = make_plant(model, robot_from(a), model_options_from(a, {model}));
   std::cout << to_json(plant->linearize()).dump(a.has("--json") ? -1 : 2) << "\n";
   return 0;
 }
@@ -175,7 +161,7 @@ int simulate_command(int argc, char** argv) {
   if (!a.has("-o")) throw input_error("command line", "-o", "", "required: the output CSV path");
   const std::string model = require_model(a);
   const RobotParams robot = robot_from(a);
-  const ModelOptions options = model_options_from(a, model);
+  const ModelOptions options = model_options_from(a, {model, a.get("--design-model", model)});
 
   Scenario scenario;
   if (a.has("--x0")) {

@@ -55,8 +55,9 @@ const std::vector<std::string>& full_model_integrators();
 /// linearization about any equilibrium.
 class FullModel final : public Plant {
  public:
-  /// Throws InputError (source "--integrator", "--accuracy", ...) for bad options: unknown
-  /// integrator, accuracy or constraint_tolerance outside [1e-14, 1), max_step_s < 0.
+  /// Throws InputError (validate_model_options with source "full model" and model "full") for
+  /// bad options: unknown integrator, accuracy or constraint_tolerance outside [1e-14, 1),
+  /// max_step_s < 0 or not finite.
   /// `params` must already have passed validate_robot_params; the full model also needs
   /// wheel_inertia > 0 (InputError otherwise).
   FullModel(const RobotParams& params, const ModelOptions& options);

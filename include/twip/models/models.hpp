@@ -21,16 +21,20 @@ struct ModelOptions {
   std::string integrator;
 };
 
-/// Throws InputError naming `source` and the field when an option is out of range; with
-/// model "full" also the full model's limits (tolerances >= 1e-14, a known integrator).
+/// Throws InputError(source, key_prefix + field, value, problem) when an option is out of
+/// range; with model "full" also the full model's limits (tolerances >= 1e-14, a known
+/// integrator), which live only here. Fields: accuracy, constraint_tolerance, max_step,
+/// integrator; with key_prefix "--" they are named as flags (--accuracy,
+/// --constraint-tolerance, --max-step, --integrator). Every model's factory calls this.
 void validate_model_options(const ModelOptions& options, const std::string& source = "model options",
-                            const std::string& model = "");
+                            const std::string& model = "", const std::string& key_prefix = "");
 
 /// "paper", "reduced", "full".
 const std::vector<std::string>& model_names();
 
-/// Builds the named plant. Throws InputError naming `source` and the name when unknown,
-/// or when an option is out of range.
+/// Builds the named plant. Throws InputError naming `source` and the name when unknown, or
+/// (from the model's factory, source "model options" / "full model") when an option is out
+/// of range.
 std::unique_ptr<Plant> make_plant(const std::string& name, const RobotParams& params,
                                   const ModelOptions& options = {},
                                   const std::string& source = "--model");

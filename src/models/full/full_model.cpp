@@ -13,33 +13,13 @@
 namespace twip {
 namespace {
 
-std::string joined(const std::vector<std::string>& names) {
-  std::string text;
-  for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
-  return text;
-}
-
-constexpr double kFinestTolerance = 1e-14;
-
+/// The options as the Simbody side takes them, after validate_model_options (which holds the
+/// full model's limits: a known integrator, tolerances in [1e-14, 1)).
 full::SystemOptions checked_options(const ModelOptions& options) {
+  validate_model_options(options, "full model", "full");
   full::SystemOptions checked;
-  const std::vector<std::string>& names = full::integrator_names();
-  checked.integrator = options.integrator.empty() ? names.front() : options.integrator;
-  if (std::find(names.begin(), names.end(), checked.integrator) == names.end())
-    throw input_error("--integrator", "integrator", options.integrator,
-                      "unknown, expected one of " + joined(names));
-  // Simbody asserts (aborts) on some out-of-range values, so they are refused here. Below
-  // ~1e-14 the tolerances ask for less than the rounding of the state itself, and Simbody
-  // then shrinks steps or re-projects without end (1e-16 hangs).
-  if (!(options.accuracy >= kFinestTolerance && options.accuracy < 1.0))
-    throw input_error("--accuracy", "accuracy", format_number(options.accuracy),
-                      "must be in [1e-14, 1)");
-  if (!(options.constraint_tolerance >= kFinestTolerance && options.constraint_tolerance < 1.0))
-    throw input_error("--constraint-tolerance", "constraint_tolerance",
-                      format_number(options.constraint_tolerance), "must be in [1e-14, 1)");
-  if (!(options.max_step_s >= 0.0 && std::isfinite(options.max_step_s)))
-    throw input_error("--max-step", "max_step_s", format_number(options.max_step_s),
-                      "must be finite and >= 0 (0 = no bound)");
+  checked.integrator =
+      options.integrator.empty() ? full::integrator_names().front() : options.integrator;
   checked.accuracy = options.accuracy;
   checked.constraint_tolerance = options.constraint_tolerance;
   checked.max_step_s = options.max_step_s;
