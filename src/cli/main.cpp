@@ -239,9 +239,12 @@ extern "C" void on_stop_signal(int signal) {
 }
 
 int run_command(int argc, char** argv) {
-  // Handlers first: a signal during loading or design also ends the run cleanly.
+  // Handlers first: a signal during loading or design also ends the run cleanly. One-shot
+  // (SA_RESETHAND): if that clean stop is slow, the same signal again (a second Ctrl-C) kills
+  // with the default action.
   struct sigaction action {};
   action.sa_handler = on_stop_signal;
+  action.sa_flags = SA_RESETHAND;
   sigemptyset(&action.sa_mask);
   ::sigaction(SIGINT, &action, nullptr);
   ::sigaction(SIGTERM, &action, nullptr);
