@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "twip/errors.hpp"
+#include "twip/format.hpp"
 #include "twip/models/robot_params.hpp"
 
 namespace fs = std::filesystem;
@@ -129,6 +130,14 @@ TEST(RobotParamsPaper, FieldTableFollowsConventionsOrder) {
 
 TEST(RobotParamsPaper, PaperParamsAreValid) {
   EXPECT_NO_THROW(twip::validate_robot_params(twip::paper_robot_params(), "paper"));
+}
+
+TEST(MessageText, ShortenKeepsEightyCharactersAndSaysHowLongTheTextWas) {
+  EXPECT_EQ(twip::shorten_for_message("0.25 kg"), "0.25 kg");
+  EXPECT_EQ(twip::shorten_for_message(std::string(80, 'x')), std::string(80, 'x'));
+  EXPECT_EQ(twip::shorten_for_message(std::string(81, 'x')),
+            std::string(77, 'x') + "... (81 characters)");
+  EXPECT_EQ(twip::shorten_for_message(std::string("a\nb\x01\x7f")), "a?b??");
 }
 
 // ------------------------------------------------------------------ file-level errors

@@ -1,6 +1,7 @@
 #pragma once
 /// @file The one text form of a number in twip's messages and tables.
 #include <charconv>
+#include <cstddef>
 #include <string>
 
 namespace twip {
@@ -13,6 +14,20 @@ inline std::string format_number(double value) {
   char buffer[64];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
   return std::string(buffer, result.ptr);
+}
+
+/// A key or value as shown in a message: at most 80 characters, so a pasted megabyte does not
+/// flood the terminal (a longer text keeps 77 and says how long it was: "... (500005
+/// characters)"), and control characters (binary garbage, newlines) become '?' so the message
+/// stays one line and nothing reaches the terminal raw.
+inline std::string shorten_for_message(const std::string& text) {
+  constexpr std::size_t kShown = 80;
+  std::string shown = text.size() <= kShown ? text
+                                            : text.substr(0, kShown - 3) + "... (" +
+                                                  std::to_string(text.size()) + " characters)";
+  for (char& c : shown)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return shown;
 }
 
 }  // namespace twip

@@ -7,11 +7,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -63,18 +61,6 @@ const FieldSpec* find_spec(const std::string& key) {
   for (const FieldSpec& spec : field_specs())
     if (key == spec.field.key) return &spec;
   return nullptr;
-}
-
-/// A value or key as shown in a message: at most 80 characters, so a pasted megabyte does not
-/// flood the terminal (the length says how much was cut).
-std::string shorten(const std::string& text) {
-  constexpr std::size_t kShown = 80;
-  std::string shown = text.size() <= kShown ? text
-                                            : text.substr(0, kShown - 3) + "... (" +
-                                                  std::to_string(text.size()) + " characters)";
-  for (char& c : shown)  // binary garbage must not reach the terminal raw
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
-  return shown;
 }
 
 std::string lowercase(std::string text) {
@@ -133,34 +119,9 @@ bool names_non_finite(const std::string& text) {
   return t == "nan" || t == ".nan" || t == "inf" || t == ".inf" || t == "infinity";
 }
 
-/// Plain decimal: [+-] (digits [. digits] | . digits) [(e|E) [+-] digits]. strtod alone would
-/// also take hex ("0x10"), leading blanks and "infinity"; this keeps the file format boring.
-bool is_plain_decimal(const std::string& text) {
-  std::size_t i = 0;
-  const auto digits = [&] {
-    const std::size_t start = i;
-    while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i;
-    return i - start;
-  };
-  if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
-  std::size_t mantissa = digits();
-  if (i < text.size() && text[i] == '.') {
-    ++i;
-    mantissa += digits();
-  }
-  if (mantissa == 0) return false;
-  if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
-    ++i;
-    if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
-    if (digits() == 0) return false;
-  }
-  return i == text.size();
-}
-
-/// " (no unit: kg is implied)" when `text` looks like a number followed by a unit word
-/// ("12kg", "1.2 kg"), since users then mean well but the file's units are fixed.
-/// Length of the longest prefix of `text` that is_plain_decimal accepts (0 if none), in one
-/// pass: trying every prefix would be quadratic in the length of a (possibly huge) value.
+/// Length of the longest prefix of `text` that is a plain decimal (0 if none), in one pass:
+/// trying every prefix would be quadratic in the length of a (possibly huge) value.
+/// Plain decimal: [+-] (digits [. digits] | . digits) [(e|E) [+-] digits].
 std::size_t plain_decimal_prefix(const std::string& text) {
   const auto digit = [&](std::size_t k) {
     return k < text.size() && std::isdigit(static_cast<unsigned char>(text[k]));
@@ -185,6 +146,15 @@ std::size_t plain_decimal_prefix(const std::string& text) {
   return i;
 }
 
+/// The whole text is a plain decimal. strtod alone would also take hex ("0x10"), leading
+/// blanks and "infinity"; this keeps the file format boring.
+bool is_plain_decimal(const std::string& text) {
+  const std::size_t n = plain_decimal_prefix(text);
+  return n > 0 && n == text.size();
+}
+
+/// " (no unit: kg is implied)" when `text` looks like a number followed by a unit word
+/// ("12kg", "1.2 kg"), since users then mean well but the file's units are fixed.
 std::string unit_hint(const std::string& text, const std::string& key) {
   const std::size_t prefix = plain_decimal_prefix(text);
   std::size_t rest = prefix;
@@ -204,7 +174,7 @@ std::string unit_hint(const std::string& text, const std::string& key) {
 void check_field(const FieldSpec& spec, double value, const std::string& source,
                  const std::string* text = nullptr) {
   const std::string key = spec.field.key;
-  const std::string shown = text != nullptr ? shorten(*text) : format_number(value);
+  const std::string shown = text != nullptr ? shorten_for_message(*text) : format_number(value);
   const std::string unit = std::string(" (") + spec.field.unit + ")";
   if (!std::isfinite(value)) throw input_error(source, key, shown, "must be finite");
   if (spec.bound == Bound::positive && !(value > 0))
@@ -299,7 +269,7 @@ YAML::Node parse_single_mapping(const std::string& text, const std::string& path
   if (root.IsMap()) return root;
   if (root.IsSequence()) throw InputError(path + ": top level is a list" + expected);
   if (root.IsScalar())
-    throw InputError(path + ": top level is the scalar '" + shorten(root.Scalar()) + "'" + expected);
+    throw InputError(path + ": top level is the scalar '" + shorten_for_message(root.Scalar()) + "'" + expected);
   throw InputError(path + ": top level is empty" + expected);
 }
 
@@ -309,15 +279,15 @@ std::string describe_node(const YAML::Node& node) {
   if (node.IsScalar()) {
     const std::string& tag = node.Tag();
     const std::string core = "tag:yaml.org,2002:";
-    if (tag == "?") return shorten(node.Scalar());
-    if (tag == "!") return "\"" + shorten(node.Scalar()) + "\"";
+    if (tag == "?") return shorten_for_message(node.Scalar());
+    if (tag == "!") return "\"" + shorten_for_message(node.Scalar()) + "\"";
     const std::string shown_tag =
         tag.compare(0, core.size(), core) == 0 ? "!!" + tag.substr(core.size()) : tag;
-    return shown_tag + " " + shorten(node.Scalar());
+    return shown_tag + " " + shorten_for_message(node.Scalar());
   }
   YAML::Emitter out;
   out << YAML::Flow << node;
-  return shorten(out.c_str());
+  return shorten_for_message(out.c_str());
 }
 
 double parse_value_node(const YAML::Node& node, const std::string& path, const std::string& key) {
@@ -333,7 +303,7 @@ double parse_value_node(const YAML::Node& node, const std::string& path, const s
 }
 
 std::string key_text(const YAML::Node& key) {
-  return key.IsScalar() ? shorten(key.Scalar()) : describe_node(key);
+  return key.IsScalar() ? shorten_for_message(key.Scalar()) : describe_node(key);
 }
 
 // ------------------------------------------------------------------ --set overrides
@@ -387,19 +357,19 @@ void validate_robot_params(const RobotParams& params, const std::string& source)
 double parse_number(const std::string& text, const std::string& source, const std::string& key) {
   if (names_non_finite(text)) throw input_error(source, key, text, "must be finite");
   if (!is_plain_decimal(text))
-    throw input_error(source, key, shorten(text),
+    throw input_error(source, key, shorten_for_message(text),
                       "must be a plain decimal number" + unit_hint(text, key));
   errno = 0;
   char* end = nullptr;
   const double value = std::strtod(text.c_str(), &end);
   // The grammar check already passed, so a short parse can only mean a non-"C" locale.
   if (end != text.c_str() + text.size())
-    throw input_error(source, key, shorten(text),
+    throw input_error(source, key, shorten_for_message(text),
                       "must be a plain decimal number" + unit_hint(text, key));
   // Overflow gives ERANGE with +-HUGE_VAL; underflow gives ERANGE with a tiny finite value,
   // which is accepted (it is the nearest double).
   if (errno == ERANGE && std::isinf(value))
-    throw input_error(source, key, shorten(text), "must be finite (outside the range of double)");
+    throw input_error(source, key, shorten_for_message(text), "must be finite (outside the range of double)");
   return value;
 }
 
