@@ -20,6 +20,11 @@
 #ifndef TWIP_SOURCE_DIR
 #define TWIP_SOURCE_DIR "/work/main"
 #endif
+// The library gets TWIP_ANIMATE_SCRIPT from CMake (report.cpp); the CLI target falls back to
+// the same path under the source tree.
+#ifndef TWIP_ANIMATE_SCRIPT
+#define TWIP_ANIMATE_SCRIPT TWIP_SOURCE_DIR "/src/io/animate.py"
+#endif
 
 namespace fs = std::filesystem;
 
@@ -88,6 +93,7 @@ int animate_command(int argc, char** argv) {
   for (const std::string& in : inputs) require_readable_file(in, "trajectory");
   if (!params.empty()) require_readable_file(params, "--params");
   std::error_code ec;
+  // The one check of the output path (animate.py relies on it and only reserves its file).
   const fs::path out_dir = fs::absolute(out, ec).parent_path();
   if (!fs::is_directory(out_dir, ec))
     throw twip::InputError(out + ": output directory " + out_dir.string() +
@@ -95,7 +101,7 @@ int animate_command(int argc, char** argv) {
 
   if (fs::is_directory(out, ec))
     throw twip::InputError(out + ": output: is a directory");
-  const std::string script = std::string(TWIP_SOURCE_DIR) + "/src/io/animate.py";
+  const std::string script = TWIP_ANIMATE_SCRIPT;
   if (!fs::exists(script, ec))
     throw std::runtime_error("animation script " + script + " not found");
 

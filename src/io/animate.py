@@ -355,9 +355,6 @@ def main(argv):
                  "must be an integer from 2 to %d" % MAX_FRAMES_LIMIT)
         if not a.out.lower().endswith(".gif"):
             fail("command line", "-o", a.out, "the output must end in .gif")
-        directory = os.path.dirname(os.path.abspath(a.out))
-        if not os.path.isdir(directory):
-            fail(a.out, "output directory " + directory + " does not exist")
         if a.labels is not None:
             labels = a.labels.split(",")
             if len(labels) != len(a.trajectories):
@@ -365,8 +362,9 @@ def main(argv):
                      "need %d label(s), one per trajectory" % len(a.trajectories))
         else:
             labels = [os.path.basename(t) for t in a.trajectories]
-        if os.path.isdir(a.out):
-            fail(a.out, "output: is a directory")
+        # The output's directory (exists, is a directory) and the output itself (not a
+        # directory) are checked by `twip animate` (src/cli/animate_command.cpp) before this
+        # runs; reserve_output refuses any destination it cannot write in.
         tmp = reserve_output(a.out)
     except InputError as e:
         print("twip: error: %s" % e, file=sys.stderr)
