@@ -53,6 +53,19 @@ inline std::string slurp(const std::filesystem::path& path) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
+/// slurp() of a file the test expects to exist: a missing file (or a directory) fails the
+/// test and yields a text naming the path, so two missing files never compare equal the way
+/// "" == "" would.
+inline std::string slurp_existing(const std::filesystem::path& path) {
+  std::error_code ec;
+  std::ifstream in(path, std::ios::binary);
+  if (!std::filesystem::is_regular_file(path, ec) || !in) {
+    ADD_FAILURE() << "expected file missing or unreadable: " << path.string();
+    return "<no file " + path.string() + ">";
+  }
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 /// The project's default LQR (Bryson weights of ControllerSpec) designed on `lin`.
 inline GainMatrix default_lqr_gain(const LinearModel& lin) {
   ControllerSpec spec;
@@ -73,8 +86,10 @@ class ScratchDirTest : public ::testing::Test {
     std::filesystem::remove_all(dir_, ec);
   }
   std::filesystem::path path(const std::string& name) const { return dir_ / name; }
+  /// Writes `text` byte for byte (embedded NULs included) as `name` in the scratch directory.
   void write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
+    std::ofstream(dir_ / name, std::ios::binary)
+        .write(text.data(), static_cast<std::streamsize>(text.size()));
   }
   /// Every entry under the scratch directory, relative, recursively.
   std::set<std::string> listing() const {
@@ -94,14 +109,41 @@ struct RunResult {
   std::string err;
 };
 
-/// fork + exec of the CLI in `cwd`, capturing stdout and stderr through pipes (poll, so a
-/// chatty child cannot deadlock on a full pipe). A 600 s alarm kills a hung child
-/// (long enough for the sanitizer build, where the CLI runs several times slower).
-inline RunResult run_cli(const std::vector<std::string>& args, const std::filesystem::path& cwd) {
+/// Seconds a CLI child may live before its alarm (which survives exec) kills it, so a hung
+/// CLI ends with its captured stderr instead of hanging the suite. It must stay below the
+/// ctest TIMEOUT of the test, or the timeout hits first and the child's stderr is lost:
+/// CMake passes that timeout as TWIP_TEST_TIMEOUT (seconds) when it defines it; otherwise
+/// the historical 600 s (long enough for the sanitizer build, where the CLI runs several
+/// times slower).
+#ifdef TWIP_TEST_TIMEOUT
+inline constexpr unsigned kCliAlarmSeconds = (TWIP_TEST_TIMEOUT) * 4u / 5u;
+#else
+inline constexpr unsigned kCliAlarmSeconds = 600;
+#endif
+
+/// A CLI child started by spawn_cli: its pid, the read ends of its stdout and stderr pipes
+/// (-1 once closed) and what has been read from them so far.
+struct CliChild {
+  pid_t pid = -1;
+  int out_fd = -1;
+  int err_fd = -1;
+  RunResult result;
+};
+
+/// fork + exec of the CLI in `cwd` with stdout and stderr on pipes; read them with
+/// pump_cli / finish_cli.
+inline CliChild spawn_cli(const std::vector<std::string>& args, const std::filesystem::path& cwd) {
+  CliChild c;
   int out_pipe[2], err_pipe[2];
-  if (::pipe(out_pipe) != 0 || ::pipe(err_pipe) != 0) {
+  if (::pipe(out_pipe) != 0) {
     ADD_FAILURE() << "pipe: " << std::strerror(errno);
-    return {};
+    return c;
+  }
+  if (::pipe(err_pipe) != 0) {
+    ADD_FAILURE() << "pipe: " << std::strerror(errno);
+    ::close(out_pipe[0]);
+    ::close(out_pipe[1]);
+    return c;
   }
   std::vector<std::string> argv_text{TWIP_CLI};
   argv_text.insert(argv_text.end(), args.begin(), args.end());
@@ -118,41 +160,76 @@ inline RunResult run_cli(const std::vector<std::string>& args, const std::filesy
     ::close(err_pipe[0]);
     ::close(err_pipe[1]);
     if (::chdir(cwd.c_str()) != 0) ::_exit(126);
-    ::alarm(600);  // survives exec: a hung CLI dies of SIGALRM instead of hanging the suite
+    ::alarm(kCliAlarmSeconds);  // survives exec: a hung CLI dies of SIGALRM
     ::execv(argv[0], argv.data());
     ::_exit(127);
   }
   ::close(out_pipe[1]);
   ::close(err_pipe[1]);
-  RunResult r;
-  pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
-  std::string* sinks[2] = {&r.out, &r.err};
-  int open_count = 2;
-  char buf[65536];
-  while (open_count > 0) {
-    if (::poll(fds, 2, -1) < 0) {
-      if (errno == EINTR) continue;
-      break;
-    }
-    for (int i = 0; i < 2; ++i) {
-      if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
-      const ssize_t n = ::read(fds[i].fd, buf, sizeof buf);
-      if (n > 0) {
-        sinks[i]->append(buf, static_cast<size_t>(n));
-      } else if (n == 0 || errno != EINTR) {
-        ::close(fds[i].fd);
-        fds[i].fd = -1;
-        --open_count;
+  if (pid < 0) {
+    ADD_FAILURE() << "fork: " << std::strerror(errno);
+    ::close(out_pipe[0]);
+    ::close(err_pipe[0]);
+    return c;
+  }
+  c.pid = pid;
+  c.out_fd = out_pipe[0];
+  c.err_fd = err_pipe[0];
+  return c;
+}
+
+/// Reads what the child has written to its pipes, waiting at most `timeout_ms` (-1: until
+/// something arrives). Returns false once both pipes are closed (the child has exited or
+/// closed them), true while it may still write.
+inline bool pump_cli(CliChild& c, int timeout_ms) {
+  if (c.out_fd < 0 && c.err_fd < 0) return false;
+  pollfd fds[2] = {{c.out_fd, POLLIN, 0}, {c.err_fd, POLLIN, 0}};  // poll skips fd -1
+  int* owners[2] = {&c.out_fd, &c.err_fd};
+  std::string* sinks[2] = {&c.result.out, &c.result.err};
+  if (::poll(fds, 2, timeout_ms) < 0) {
+    if (errno == EINTR) return true;
+    ADD_FAILURE() << "poll: " << std::strerror(errno);
+    for (int* fd : owners)
+      if (*fd >= 0) {
+        ::close(*fd);
+        *fd = -1;
       }
+    return false;
+  }
+  char buf[65536];
+  for (int i = 0; i < 2; ++i) {
+    if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+    const ssize_t n = ::read(fds[i].fd, buf, sizeof buf);
+    if (n > 0) {
+      sinks[i]->append(buf, static_cast<size_t>(n));
+    } else if (n == 0 || errno != EINTR) {
+      ::close(fds[i].fd);
+      *owners[i] = -1;
     }
   }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  return c.out_fd >= 0 || c.err_fd >= 0;
+}
+
+/// Reads the child's output to the end (poll, so a chatty child cannot deadlock on a full
+/// pipe), reaps it and returns its exit status and output.
+inline RunResult finish_cli(CliChild& c) {
+  while (pump_cli(c, -1)) {
   }
-  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
-  EXPECT_NE(r.exit_code, 127) << "could not exec " << TWIP_CLI;
-  return r;
+  if (c.pid < 0) return c.result;
+  int status = 0;
+  while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  c.pid = -1;
+  if (WIFEXITED(status)) c.result.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) c.result.signal = WTERMSIG(status);
+  EXPECT_NE(c.result.exit_code, 127) << "could not exec " << TWIP_CLI;
+  return c.result;
+}
+
+/// fork + exec of the CLI in `cwd`, capturing stdout and stderr, until it exits.
+inline RunResult run_cli(const std::vector<std::string>& args, const std::filesystem::path& cwd) {
+  CliChild c = spawn_cli(args, cwd);
+  return finish_cli(c);
 }
 
 inline std::string describe(const RunResult& r) {
