@@ -529,10 +529,9 @@ std::vector<Case> flag_cases() {
       cli("cli_no_command", {}, {}),  // prints the usage, exit 2 (checked specially below)
       cli("cli_unknown_command", {"simulat"}, {"command", "simulat", "unknown command"}),
       // linearize
-      // Known defect (src/cli/main.cpp, see the corpus report): the message names the key
-      // "model" instead of the flag --model; the fragment checks what is reported today.
+      // The message names the flag the user typed (--model), not only the key "model".
       cli("linearize_unknown_model", {"linearize", "--model", "simulink"},
-          {"model", "simulink", "unknown model"}),
+          {"--model", "simulink", "unknown model"}),
       cli("linearize_missing_model", {"linearize", "--json"}, {"--model", "required"}),
       cli("linearize_unknown_flag", linearize({"--frobnicate"}), {"--frobnicate", "unknown option"}),
       cli("linearize_flag_without_value", linearize({"--params"}), {"--params", "needs a value"}),
@@ -547,9 +546,9 @@ std::vector<Case> flag_cases() {
       cli("linearize_set_triangle", linearize({"--set", "chassis_roll_inertia=1"}),
           {"--set", "chassis_roll_inertia", "1", "triangle inequality"}),
       cli("linearize_accuracy_negative", linearize({"--accuracy", "-1"}),
-          {"accuracy", "-1", "(0, 1)"}),
+          {"--accuracy", "-1", "(0, 1)"}),
       cli("linearize_unknown_integrator", {"linearize", "--model", "full", "--integrator", "euler"},
-          {"integrator", "euler", "unknown"}),  // same defect: "integrator", not --integrator
+          {"--integrator", "euler", "unknown"}),  // names the flag, not only the key
       cli("linearize_extra_argument", linearize({"extra"}), {"argument", "extra", "unexpected"}),
       // simulate
       cli("simulate_negative_duration", simulate({"--duration", "-1", "-o", "out.csv"}),
@@ -708,9 +707,8 @@ TEST_P(Corpus, Rejected) {
 
   EXPECT_EQ(r.signal, 0) << describe(r);
   EXPECT_EQ(r.exit_code, c.exit_code) << describe(r);
-  // Bounded time: the slowest case (50 MB of CSV) needs well under a second on a quiet
-  // machine; the margin is for loaded CI runners.
-  EXPECT_LT(seconds, 20.0) << "twip took " << seconds << " s to refuse the input";
+  // The time to refuse is printed above, not asserted: speed belongs in the benchmarks; a
+  // hang is caught by the child's alarm and the ctest timeout.
 
   if (c.args.empty()) {  // bare `twip`: the usage text on stdout, exit 2
     EXPECT_NE(r.out.find("usage:"), std::string::npos) << describe(r);
