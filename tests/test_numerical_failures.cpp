@@ -1,8 +1,9 @@
 // Numerical failure paths: each run built to fail in one way is stopped and recorded with its
 // status and reason; the experiment goes on with the others, and no NaN reaches the results.
 #include <cmath>
-#include <fstream>
+#include <cstdlib>
 #include <sstream>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -58,19 +59,26 @@ TEST_F(NumericalFailure, EveryFailureIsRecordedAndTheStudyGoesOn) {
     }
   }
   // No NaN or inf in any numeric cell: failed runs report what they measured before failing.
+  // Every cell that reads as a number in full (strtod also reads "nan", "-nan", "inf",
+  // "-inf", "infinity") must be finite; text cells (names, status, paths) do not read as one.
+  size_t numeric_cells = 0;
   for (size_t r = 0; r < t.rows.size(); ++r)
     for (size_t c = 0; c < t.header.size(); ++c) {
-      if (t.header[c] == "reason") continue;
-      EXPECT_NE(t.rows[r][c], "nan") << t.header[c] << " row " << r;
-      EXPECT_NE(t.rows[r][c].find("inf"), 0u) << t.header[c] << " row " << r;
+      const std::string& cell = t.rows[r][c];
+      if (t.header[c] == "reason" || cell.empty()) continue;
+      char* end = nullptr;
+      const double value = std::strtod(cell.c_str(), &end);
+      if (end != cell.c_str() + cell.size()) continue;
+      ++numeric_cells;
+      EXPECT_TRUE(std::isfinite(value)) << t.header[c] << " row " << r << ": " << cell;
     }
-  std::ifstream report(path("out/report.md"));
-  std::stringstream text;
-  text << report.rdbuf();
+  // At least run, group, point and seed of each of the 12 rows are numbers.
+  EXPECT_GE(numeric_cells, 12u * 4) << "the numeric columns were not found";
+  const std::string text = twip::testing::slurp_existing(path("out/report.md"));
   // The outcome table counts them: absurd on reduced = 2 runs, 0 recovered, 2 diverged.
-  EXPECT_NE(text.str().find("| absurd | reduced | 2 | 0 | 0 | 0 | 2 | 0 | 0 |"), std::string::npos)
-      << text.str().substr(0, 3000);
-  EXPECT_NE(text.str().find("| starved | full | 2 | 0 | 0 | 1 | 0 | 1 | 0 |"), std::string::npos);
+  EXPECT_NE(text.find("| absurd | reduced | 2 | 0 | 0 | 0 | 2 | 0 | 0 |"), std::string::npos)
+      << text.substr(0, 3000);
+  EXPECT_NE(text.find("| starved | full | 2 | 0 | 0 | 1 | 0 | 1 | 0 |"), std::string::npos);
 }
 
 TEST_F(NumericalFailure, AnAbsurdToleranceUnderflowsTheStepAndIsRecorded) {
