@@ -18,6 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using twip::testing::slurp;
+using twip::testing::slurp_existing;
 using twip::testing::describe;
 using twip::testing::RunResult;
 using twip::testing::source_file;
@@ -64,7 +65,7 @@ TEST_F(StudyCli, JobsDoNotChangeAnyResultByte) {
   run_ok({"run", "small.yaml", "-o", "three", "--jobs", "3"});
   for (const char* file : {"runs.csv", "bisection.csv", "report.md", "experiment.json",
                            "linearizations.json", "trajectories/push_full_pp_p1.csv"})
-    EXPECT_EQ(slurp(path("one") / file), slurp(path("three") / file)) << file;
+    EXPECT_EQ(slurp_existing(path("one") / file), slurp_existing(path("three") / file)) << file;
   const twip::Table runs = twip::read_csv_file(path("one/runs.csv"));
   EXPECT_EQ(runs.rows.size(), 2u * 2 * 2 * 2);  // points x scenarios x controllers x models
   EXPECT_GE(runs.column("max_diff_vs_full_pitch"), 0);
@@ -81,7 +82,7 @@ TEST_F(StudyCli, ShardsMergeToTheUnshardedBytes) {
   run_ok({"merge", "-o", "merged", "shard3", "shard1", "shard2"});  // any order
   for (const char* file : {"runs.csv", "bisection.csv", "report.md", "experiment.json",
                            "trajectories/tilt_reduced_lqr_p0.csv"})
-    EXPECT_EQ(slurp(path("whole") / file), slurp(path("merged") / file)) << file;
+    EXPECT_EQ(slurp_existing(path("whole") / file), slurp_existing(path("merged") / file)) << file;
 
   // A missing shard, a shard given twice, another experiment: refused, naming what is wrong.
   RunResult r = run({"merge", "-o", "bad1", "shard1", "shard2"});
@@ -125,10 +126,20 @@ TEST_F(StudyCli, SeedChangesTheNoiseAndOnlyTheNoisyRuns) {
   run_ok({"run", "small.yaml", "-o", "b", "--jobs", "2", "--no-report"});
   const twip::Table a = twip::read_csv_file(path("a/runs.csv"));
   const twip::Table b = twip::read_csv_file(path("b/runs.csv"));
+  // Otherwise the comparison below would pass on no rows or absent columns ("" == "").
+  ASSERT_EQ(a.rows.size(), 2u * 2 * 2 * 2);  // points x scenarios x controllers x models
+  ASSERT_EQ(b.rows.size(), a.rows.size());
+  ASSERT_GE(a.column("scenario"), 0);
+  ASSERT_GE(a.column("rms_voltage_V"), 0);
+  ASSERT_GE(b.column("rms_voltage_V"), 0);
+  size_t noisy_rows = 0;
   for (size_t r = 0; r < a.rows.size(); ++r) {
     const bool noisy = a.cell(r, "scenario") == "push";
+    noisy_rows += noisy;
+    EXPECT_FALSE(a.cell(r, "rms_voltage_V").empty()) << "row " << r;
     EXPECT_EQ(a.cell(r, "rms_voltage_V") == b.cell(r, "rms_voltage_V"), !noisy) << "row " << r;
   }
+  EXPECT_EQ(noisy_rows, a.rows.size() / 2) << "half the runs are in the noisy push scenario";
 }
 
 TEST_F(StudyCli, ImpossibleSweepPointsAreRecordedAsErrorsNotDropped) {
