@@ -6,9 +6,7 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <functional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -22,16 +20,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using twip::testing::slurp_existing;
 using twip::testing::source_file;
 
-std::string read_bytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-/// The files of a source-tree folder, sorted; none when it does not exist.
+/// The files of a source-tree folder, sorted; none when it does not exist (the caller
+/// asserts there are some, or the replay would check nothing and pass).
 std::vector<fs::path> files_in(const std::string& relative) {
   std::vector<fs::path> files;
   const fs::path dir = source_file(relative);
@@ -50,7 +43,7 @@ class FuzzRegression : public twip::testing::ScratchDirTest {
   /// Writes `input` as `name` in the scratch directory, runs `load` on its path.
   Outcome replay(const std::string& name, const std::string& input,
                  const std::function<void(const std::string&)>& load, std::string& message) {
-    write_bytes(name, input);
+    write(name, input);
     try {
       load(path(name).string());
       return Outcome::loaded;
@@ -66,27 +59,26 @@ class FuzzRegression : public twip::testing::ScratchDirTest {
     }
   }
 
-  void write_bytes(const std::string& name, const std::string& bytes) const {
-    std::ofstream(path(name), std::ios::binary).write(bytes.data(),
-                                                      static_cast<std::streamsize>(bytes.size()));
-  }
-
   /// Replays every regression input of `target` (each must give InputError) and every seed
   /// (InputError or a successful load).
   void replay_target(const std::string& target, const std::string& name,
                      const std::function<void(const std::string&)>& load) {
-    for (const fs::path& file : files_in("tests/fuzz_regressions/" + target)) {
+    const std::vector<fs::path> regressions = files_in("tests/fuzz_regressions/" + target);
+    const std::vector<fs::path> seeds = files_in("fuzz/seeds/" + target);
+    ASSERT_FALSE(regressions.empty()) << "no inputs in tests/fuzz_regressions/" << target;
+    ASSERT_FALSE(seeds.empty()) << "no inputs in fuzz/seeds/" << target;
+    for (const fs::path& file : regressions) {
       SCOPED_TRACE(file.string());
       std::string message;
-      const Outcome outcome = replay(name, read_bytes(file), load, message);
+      const Outcome outcome = replay(name, slurp_existing(file), load, message);
       EXPECT_EQ(outcome, Outcome::input_error) << message;
       std::cout << "[  refused ] " << file.filename().string() << ": " << message.substr(0, 200)
                 << "\n";
     }
-    for (const fs::path& file : files_in("fuzz/seeds/" + target)) {
+    for (const fs::path& file : seeds) {
       SCOPED_TRACE(file.string());
       std::string message;
-      EXPECT_NE(replay(name, read_bytes(file), load, message), Outcome::other_exception)
+      EXPECT_NE(replay(name, slurp_existing(file), load, message), Outcome::other_exception)
           << message;
     }
   }
@@ -104,8 +96,8 @@ TEST_F(FuzzRegression, GainFile) {
 
 TEST_F(FuzzRegression, ExperimentFile) {
   // The fuzz target's directory: paper.yaml and gains.json beside the experiment.
-  write_bytes("paper.yaml", read_bytes(source_file("models/paper.yaml")));
-  write_bytes("gains.json", R"({"K": [[-1, -2, -30, -3, 4, 0.5], [-1, -2, -30, -3, -4, -0.5]]})");
+  write("paper.yaml", slurp_existing(source_file("models/paper.yaml")));
+  write("gains.json", R"({"K": [[-1, -2, -30, -3, 4, 0.5], [-1, -2, -30, -3, -4, -0.5]]})");
   replay_target("fuzz_experiment_file", "experiment.yaml",
                 [](const std::string& p) { (void)twip::load_experiment(p); });
 }
