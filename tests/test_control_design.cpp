@@ -600,7 +600,12 @@ TEST(DesignPoleSplits, BadInputsThrow) {
 
 TEST(DesignDiscretize, DoubleIntegratorIsExact) {
   // x'' = u: Phi = [[1, T], [0, 1]], Gamma = [T^2/2, T] exactly (the exponential series of a
-  // nilpotent matrix ends after two terms); Pade scaling-and-squaring gets it to ~10 eps.
+  // nilpotent matrix ends after two terms). The augmented matrix M = [[A T, B T], [0, 0]] has
+  // 1-norm T = 0.02, so Eigen's exp() takes the degree-5 Pade approximant without squaring;
+  // M^2 has one entry and M^3 = 0, so the approximant is exact up to rounding: the diagonal
+  // comes out exactly 1 and the T entries within a few ulp(0.02) = 3.5e-18 each (measured:
+  // 1 ulp). So the bound 1e-15 (4.5 eps of the unit entries) is above the true error, with
+  // room for a few roundings more in another Eigen version.
   Eigen::MatrixXd A(2, 2), B(2, 1);
   A << 0, 1, 0, 0;
   B << 0, 1;
