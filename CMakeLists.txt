@@ -78,7 +78,7 @@ endif()
 file(GLOB TWIP_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(twip ${TWIP_CLI_SOURCES})
 target_link_libraries(twip PRIVATE twip_lib nlohmann_json::nlohmann_json)
-target_compile_definitions(twip PRIVATE TWIP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(twip PRIVATE TWIP_ANIMATE_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/src/io/animate.py")
 target_compile_options(twip PRIVATE -Wall -Wextra)
 
 # ---------------------------------------------------------------- tests
@@ -101,6 +101,9 @@ if(BUILD_TESTING)
   else()
     set(TWIP_TEST_TIMEOUT 300)
   endif()
+  # The tests' CLI subprocesses get an alarm below this limit, so a hung child is killed with
+  # its output shown rather than the whole test timing out silently.
+  target_compile_definitions(twip_tests PRIVATE TWIP_TEST_TIMEOUT=${TWIP_TEST_TIMEOUT})
   gtest_discover_tests(twip_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${TWIP_TEST_TIMEOUT})
 endif()
 

@@ -17,14 +17,7 @@
 #include "twip/errors.hpp"
 #include "twip/models/robot_params.hpp"
 
-#ifndef TWIP_SOURCE_DIR
-#define TWIP_SOURCE_DIR "/work/main"
-#endif
-// The library gets TWIP_ANIMATE_SCRIPT from CMake (report.cpp); the CLI target falls back to
-// the same path under the source tree.
-#ifndef TWIP_ANIMATE_SCRIPT
-#define TWIP_ANIMATE_SCRIPT TWIP_SOURCE_DIR "/src/io/animate.py"
-#endif
+// TWIP_ANIMATE_SCRIPT: the script's path in the source tree, from CMake (as for report.cpp).
 
 namespace fs = std::filesystem;
 

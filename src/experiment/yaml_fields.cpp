@@ -5,6 +5,7 @@
 #include <map>
 
 #include "twip/errors.hpp"
+#include "twip/format.hpp"
 #include "twip/input_file.hpp"
 #include "twip/models/robot_params.hpp"
 
@@ -26,19 +27,11 @@ size_t edit_distance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
-/// A key or value as shown in a message: one line, at most 80 characters.
-std::string shorten(std::string text) {
-  if (text.size() > 80) text = text.substr(0, 77) + "...";
-  for (char& c : text)  // binary garbage must not reach the terminal raw
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = c == '\n' ? ' ' : '?';
-  return text;
-}
-
 std::string key_text(const YAML::Node& key) {
-  if (key.IsScalar()) return shorten(key.Scalar());
+  if (key.IsScalar()) return shorten_for_message(key.Scalar());
   YAML::Emitter out;
   out << YAML::Flow << key;
-  return shorten(out.c_str());
+  return shorten_for_message(out.c_str());
 }
 
 /// An experiment is a page of YAML; a bigger file is the wrong file (or /dev/zero).
@@ -90,10 +83,10 @@ bool Field::has(const std::string& key) const { return node.IsMap() && node[key]
 
 std::string Field::text() const {
   if (!node.IsDefined()) return "<missing>";
-  if (node.IsScalar()) return shorten(node.Tag() == "!" ? "\"" + node.Scalar() + "\"" : node.Scalar());
+  if (node.IsScalar()) return shorten_for_message(node.Tag() == "!" ? "\"" + node.Scalar() + "\"" : node.Scalar());
   YAML::Emitter out;
   out << YAML::Flow << node;
-  return shorten(out.c_str());
+  return shorten_for_message(out.c_str());
 }
 
 void Field::fail(const std::string& problem) const {
@@ -168,7 +161,7 @@ Field load_file(const std::string& path) {
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw input_error(path, "yaml", "line " + std::to_string(e.mark.line + 1), shorten(e.msg));
+    throw input_error(path, "yaml", "line " + std::to_string(e.mark.line + 1), shorten_for_message(e.msg));
   }
   if (!root.IsDefined() || root.IsNull()) throw input_error(path, "file", path, "file is empty");
   long budget = 1000000;
