@@ -1,6 +1,7 @@
 // The simulation loop: sampling, exactness against the linear solution, failure paths.
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 
 #include <Eigen/Dense>
 #include <unsupported/Eigen/MatrixFunctions>
@@ -210,6 +211,123 @@ TEST(Metrics, ZeroCrossingOvershootAndSettlingOnAKnownSignal) {
   EXPECT_DOUBLE_EQ(m.pitch_overshoot_rad, 0.2);
   EXPECT_DOUBLE_EQ(*m.pitch_settling_001rad_s, 4.0);
   EXPECT_DOUBLE_EQ(*m.pitch_settling_2pct_s, 4.0);  // 2% of 0.5 = 0.01
+}
+
+/// Zero volts until `from_s`, then NaN: a controller whose output breaks mid-run.
+class NanFrom final : public Controller {
+ public:
+  NanFrom(double from_s, ControllerOptions options) : Controller(std::move(options)), from_(from_s) {}
+  std::string name() const override { return "nan_from"; }
+  Input law(double t, const State&, const Eigen::VectorXd&) const override {
+    return t >= from_ ? Input::Constant(NAN) : Input::Zero();
+  }
+
+ private:
+  double from_;
+};
+
+TEST(Simulate, ANonFiniteCommandEndsTheRunBeforeAnySampleStoresIt) {
+  // The first NaN command (control instant t = 0.05) is refused at the sample that would
+  // record it: the trajectory (and so the CSV and rms_voltage_V) ends at the last finite one.
+  auto plant = make_reduced_model(RobotParams{}, ModelOptions{});
+  ControllerOptions options;
+  options.sample_period_s = 0.01;
+  Scenario scenario;
+  scenario.duration_s = 0.2;
+  scenario.output_period_s = 0.01;
+  const Trajectory traj = simulate(*plant, NanFrom(0.045, options), scenario);
+  EXPECT_EQ(traj.status, RunStatus::diverged);
+  EXPECT_EQ(traj.reason, "the voltages became non-finite");
+  ASSERT_EQ(traj.samples.size(), 5u);  // t = 0 ... 0.04
+  for (const Observation& o : traj.samples) EXPECT_TRUE(o.voltages.allFinite()) << o.t_s;
+  EXPECT_TRUE(std::isfinite(compute_metrics(traj).rms_voltage_V));
+  // A NaN from the start stores nothing at all.
+  const Trajectory at_once = simulate(*plant, NanFrom(0.0, options), scenario);
+  EXPECT_EQ(at_once.status, RunStatus::diverged);
+  EXPECT_EQ(at_once.reason, "the voltages became non-finite");
+  EXPECT_TRUE(at_once.samples.empty());
+}
+
+TEST(Simulate, PermanentSaturationStopsSampledAndContinuousRunsAlike) {
+  // A 0.05 V supply cannot catch a 5 deg tilt: the commands sit at the limit from the first
+  // event on (a control instant, sampled: the held command; an output instant, continuous:
+  // the law's output), and the run stops max_saturated_s later.
+  auto plant = make_reduced_model(RobotParams{}, ModelOptions{});
+  const GainMatrix K = lqr_gain(plant->linearize());
+  Scenario scenario;
+  scenario.initial_state[kPitch] = 0.0873;
+  scenario.duration_s = 1.0;
+  scenario.max_saturated_s = 0.1;
+  const struct {
+    double period, first, stop;
+  } cases[] = {{0.001, 0.001, 0.101}, {0.0, 0.01, 0.11}};
+  for (const auto& c : cases) {
+    ControllerOptions options;
+    options.saturation_V = 0.05;
+    options.sample_period_s = c.period;
+    const Trajectory traj = simulate(*plant, StateFeedback("lqr", K, options), scenario);
+    ASSERT_EQ(traj.status, RunStatus::saturated) << c.period << ": " << traj.reason;
+    std::ostringstream reason;
+    reason << "the V_R command stayed at the +0.05 V supply limit from t = " << c.first
+           << " s to t = " << c.stop << " s (max_saturated 0.1 s)";
+    EXPECT_EQ(traj.reason, reason.str()) << c.period;
+    EXPECT_DOUBLE_EQ(traj.samples.back().t_s, c.stop) << c.period;
+  }
+}
+
+TEST(Metrics, OnePassGivesTheValuesOfSeparatePasses) {
+  // A moving reference and varied samples: every metric equals a plain re-computation, pass
+  // by pass as the definitions read (sums in sample order, so bit for bit).
+  Reference reference;
+  reference.points = {{0.0, 0.0, 0.1, 0.0, 0.2}, {0.3, 0.03, 0.1, 0.06, 0.2}, {0.6, 0.05, 0.0, 0.1, 0.0}};
+  Trajectory traj;
+  for (int k = 0; k <= 150; ++k) {
+    Observation o;
+    o.t_s = 0.01 * k;
+    o.y << 0.04 * std::sin(3.0 * o.t_s) + 0.001 * k, 0.1 * std::cos(o.t_s), 0.3 * std::exp(-o.t_s),
+        std::sin(7.0 * o.t_s), 0.1 * o.t_s, 0.2 + 0.05 * std::cos(5.0 * o.t_s);
+    o.voltages << 3.0 * std::sin(11.0 * o.t_s), -2.0 * std::cos(13.0 * o.t_s);
+    o.slip_speed_mps = 1e-4 * std::abs(std::sin(o.t_s));
+    o.constraint_error = 1e-9 * k;
+    traj.samples.push_back(o);
+  }
+  const RunMetrics m = compute_metrics(traj, reference);
+  double max_pitch = 0.0, rate_sq = 0.0, voltage_sq = 0.0, peak_s = 0.0, peak_v = 0.0;
+  for (const Observation& o : traj.samples) {
+    max_pitch = std::max(max_pitch, std::abs(o.y[kPitch]));
+    const double e = o.y[kHeadingRate] - reference.at(o.t_s)[kHeadingRate];
+    rate_sq += e * e;
+    voltage_sq += o.voltages.squaredNorm() / 2.0;
+    peak_s = std::max(peak_s, std::abs(o.y[kS]));
+    peak_v = std::max(peak_v, o.voltages.cwiseAbs().maxCoeff());
+  }
+  EXPECT_EQ(m.max_abs_pitch_rad, max_pitch);
+  EXPECT_EQ(m.rms_heading_rate_error_radps, std::sqrt(rate_sq / traj.samples.size()));
+  EXPECT_EQ(m.rms_voltage_V, std::sqrt(voltage_sq / traj.samples.size()));
+  EXPECT_EQ(m.peak_abs_s_m, peak_s);
+  EXPECT_EQ(m.peak_abs_voltage_V, peak_v);
+  EXPECT_EQ(m.max_slip_mps, 1e-4 * std::abs(std::sin(1.5)));
+  EXPECT_EQ(m.max_constraint_error, 1e-9 * 150);
+  const Observation& last = traj.samples.back();
+  EXPECT_EQ(m.final_s_error_m, last.y[kS] - reference.at(last.t_s)[kS]);
+  EXPECT_EQ(m.final_heading_error_rad, last.y[kHeading] - reference.at(last.t_s)[kHeading]);
+  double pitch_sum = 0.0, v_sum = 0.0;
+  int count = 0;
+  for (const Observation& o : traj.samples)
+    if (o.t_s >= last.t_s - 1.0) pitch_sum += o.y[kPitch], v_sum += o.y[kV], ++count;
+  EXPECT_EQ(count, 101);
+  EXPECT_EQ(m.mean_pitch_last_s_rad, pitch_sum / count);
+  EXPECT_EQ(m.mean_v_last_s_mps, v_sum / count);
+  // s settling: the last sample from which |s - s_ref| stays within the band.
+  for (const double band : {0.01, 0.001}) {
+    std::optional<double> expected;
+    for (size_t i = traj.samples.size(); i-- > 0;) {
+      const Observation& o = traj.samples[i];
+      if (!(std::abs(o.y[kS] - reference.at(o.t_s)[kS]) <= band)) break;
+      expected = o.t_s;
+    }
+    EXPECT_EQ(band == 0.01 ? m.s_settling_1cm_s : m.s_settling_1mm_s, expected) << band;
+  }
 }
 
 }  // namespace

@@ -145,7 +145,7 @@ struct Clock {
   double period;
   long next = 1;
   double time() const { return period > 0 ? next * period : INFINITY; }
-  bool due(double t) const { return period > 0 && std::abs(t - time()) <= 1e-12 * (1 + t); }
+  bool due(double t) const { return period > 0 && std::abs(t - time()) <= tolerance(t); }
 };
 
 /// Measurement instants k T - delay serving control instants k T (k >= 1) inside the run:
@@ -249,19 +249,26 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
   double held_t = 0.0;
   State held_y = scenario.initial_state;  // the measurement of the last control instant
   Eigen::VectorXd held_z = z;              // the controller state that command used
+  Input commanded = Input::Zero();         // sampled mode: the command the plant holds
+  auto command = [&](const Input& u) {
+    commanded = u;
+    plant.set_voltages(u);
+  };
   auto control_update = [&](double t, const State& y) {
     held_t = t;
     held_y = y;
     held_z = z;
     const Input u = controller.voltages(t, y, z, offset(t));
     if (nz > 0) z += control_period * controller.rate(t, y, z);  // digital integrator
-    plant.set_voltages(u);
+    command(u);
   };
+  // Every stored sample has finite voltages: a non-finite command ends the run as diverged
+  // before it can reach the trajectory or the metrics.
   auto record = [&]() {
     Observation obs = plant.observe();
+    if (!obs.voltages.allFinite()) throw SimulationError("the voltages became non-finite");
     if (sampled) obs.z = z;
     traj.samples.push_back(obs);
-    return obs;
   };
 
   try {
@@ -307,10 +314,10 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
       // 1e-17 s steps); the load is evaluated at the breakpoint itself, so exactly the
       // disturbances that start there are on and those that end there are off.
       if (next_breakpoint < breakpoints.size() &&
-          breakpoints[next_breakpoint] <= t + 1e-12 * (1 + t)) {
+          breakpoints[next_breakpoint] <= t + tolerance(t)) {
         double reached = t;
         while (next_breakpoint < breakpoints.size() &&
-               breakpoints[next_breakpoint] <= t + 1e-12 * (1 + t))
+               breakpoints[next_breakpoint] <= t + tolerance(t))
           reached = std::max(reached, breakpoints[next_breakpoint++]);
         apply_load(reached);  // before any state check or control update at t
       }
@@ -337,7 +344,7 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
         // controller's output and state are held: no extra integrator step). At a control
         // instant the update below applies it.
         if (sampled && !control_due)
-          plant.set_voltages(controller.voltages(held_t, held_y, held_z, offset(t)));
+          command(controller.voltages(held_t, held_y, held_z, offset(t)));
       }
       if (control_due) {
         ++control.next;
@@ -357,32 +364,32 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
       // Permanent saturation: a motor's command pinned at the same supply limit (same sign)
       // at every event for max_saturated_s. Switching between +limit and -limit (sliding-
       // mode chattering at the rails) still controls, so it resets the stretch.
+      // The command in force now: sampled, the one held (set above or at an earlier event);
+      // continuous, the law's output in `now` (nothing has changed the plant since).
       if (saturation > 0.0 && scenario.max_saturated_s > 0.0) {
-        const Input u = plant.observe().voltages;
-        bool still_pinned = false;
+        const Input& u = sampled ? commanded : now.voltages;
+        const double rail = saturation * (1.0 - 1e-12);
+        int stuck = -1;  // the first motor pinned for max_saturated_s, if any
         for (int i = 0; i < 2; ++i) {
-          const int side = u[i] >= saturation * (1.0 - 1e-12) ? 1 : u[i] <= -saturation * (1.0 - 1e-12) ? -1 : 0;
-          if (side == 0 || side != pinned_side[i]) pinned_since[i] = side == 0 ? -1.0 : t;
-          pinned_side[i] = side;
-          if (side != 0 && t - pinned_since[i] >= scenario.max_saturated_s) {
-            record();
-            std::ostringstream m;
-            m << "the " << input_names()[i] << " command stayed at the "
-              << (side > 0 ? "+" : "-") << saturation << " V supply limit from t = "
-              << pinned_since[i] << " s to t = " << t << " s (max_saturated "
-              << scenario.max_saturated_s << " s)";
-            traj.status = RunStatus::saturated;
-            traj.reason = m.str();
-            still_pinned = true;
-            break;
-          }
+          int side = 0;
+          if (u[i] >= rail) side = 1;
+          else if (u[i] <= -rail) side = -1;
+          if (side != pinned_side[i]) pinned_side[i] = side, pinned_since[i] = t;
+          if (stuck < 0 && side != 0 && t - pinned_since[i] >= scenario.max_saturated_s) stuck = i;
         }
-        if (still_pinned) break;
+        if (stuck >= 0) {
+          record();
+          std::ostringstream m;
+          m << "the " << input_names()[stuck] << " command stayed at the "
+            << (pinned_side[stuck] > 0 ? "+" : "-") << saturation << " V supply limit from t = "
+            << pinned_since[stuck] << " s to t = " << t << " s (max_saturated "
+            << scenario.max_saturated_s << " s)";
+          traj.status = RunStatus::saturated;
+          traj.reason = m.str();
+          break;
+        }
       }
-      if (output_due) {
-        const Observation obs = record();
-        if (!obs.voltages.allFinite()) throw SimulationError("the voltages became non-finite");
-      }
+      if (output_due) record();
     }
   } catch (const SimulationError& e) {
     traj.status = RunStatus::diverged;
