@@ -3,16 +3,17 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <vector>
 
 namespace twip {
 namespace {
 
-/// Time after which `inside` holds for every later sample; empty if it fails at the end.
+/// Time after which `inside(i)` holds for every later sample i; empty if it fails at the end.
 std::optional<double> settling_time(const std::vector<Observation>& samples,
-                                    const std::function<bool(const Observation&)>& inside) {
-  if (samples.empty() || !inside(samples.back())) return std::nullopt;
+                                    const std::function<bool(size_t)>& inside) {
+  if (samples.empty() || !inside(samples.size() - 1)) return std::nullopt;
   for (size_t i = samples.size(); i-- > 0;)
-    if (!inside(samples[i])) return i + 1 < samples.size() ? samples[i + 1].t_s : samples[i].t_s;
+    if (!inside(i)) return i + 1 < samples.size() ? samples[i + 1].t_s : samples[i].t_s;
   return samples.front().t_s;
 }
 
@@ -64,47 +65,50 @@ RunMetrics compute_metrics(const Trajectory& trajectory, const Reference& refere
       break;
     }
   }
-  m.pitch_settling_001rad_s =
-      settling_time(samples, [](const Observation& o) { return std::abs(o.y[kPitch]) <= 0.01; });
+  m.pitch_settling_001rad_s = settling_time(
+      samples, [&samples](size_t i) { return std::abs(samples[i].y[kPitch]) <= 0.01; });
   const double band = 0.02 * std::abs(pitch0);
   m.pitch_settling_2pct_s = settling_time(
-      samples, [band](const Observation& o) { return std::abs(o.y[kPitch]) <= band; });
-  auto s_error = [&reference](const Observation& o) {
-    return std::abs(o.y[kS] - reference.at(o.t_s)[kS]);
-  };
-  m.s_settling_1cm_s =
-      settling_time(samples, [&](const Observation& o) { return s_error(o) <= 0.01; });
-  m.s_settling_1mm_s =
-      settling_time(samples, [&](const Observation& o) { return s_error(o) <= 0.001; });
-  const Observation& last = samples.back();
-  const State last_ref = reference.at(last.t_s);
-  m.final_s_error_m = last.y[kS] - last_ref[kS];
-  m.final_heading_error_rad = last.y[kHeading] - last_ref[kHeading];
+      samples, [&samples, band](size_t i) { return std::abs(samples[i].y[kPitch]) <= band; });
+
+  // One pass over the run; the reference is evaluated once per sample (a binary search).
+  // Every sum keeps its sample order, so the values are those of separate passes.
+  std::vector<double> s_error(samples.size());  // |s - s_ref(t)| per sample
+  State ref = State::Zero();  // the reference at the sample in hand; after the loop, the last
   double rate_sq = 0.0, voltage_sq = 0.0;
-  for (const Observation& o : samples) {
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const Observation& o = samples[i];
+    ref = reference.at(o.t_s);
+    s_error[i] = std::abs(o.y[kS] - ref[kS]);
     m.max_abs_pitch_rad = std::max(m.max_abs_pitch_rad, std::abs(o.y[kPitch]));
-    const double e = o.y[kHeadingRate] - reference.at(o.t_s)[kHeadingRate];
+    const double e = o.y[kHeadingRate] - ref[kHeadingRate];
     rate_sq += e * e;
     voltage_sq += o.voltages.squaredNorm() / 2.0;
-  }
-  m.rms_heading_rate_error_radps = std::sqrt(rate_sq / samples.size());
-  m.rms_voltage_V = std::sqrt(voltage_sq / samples.size());
-
-  for (const Observation& o : samples) {
     m.peak_abs_s_m = std::max(m.peak_abs_s_m, std::abs(o.y[kS]));
     m.peak_abs_voltage_V = std::max(m.peak_abs_voltage_V, o.voltages.cwiseAbs().maxCoeff());
     m.max_slip_mps = std::max(m.max_slip_mps, o.slip_speed_mps);
     m.max_constraint_error = std::max(m.max_constraint_error, o.constraint_error);
   }
+  m.rms_heading_rate_error_radps = std::sqrt(rate_sq / samples.size());
+  m.rms_voltage_V = std::sqrt(voltage_sq / samples.size());
+  m.s_settling_1cm_s = settling_time(samples, [&s_error](size_t i) { return s_error[i] <= 0.01; });
+  m.s_settling_1mm_s = settling_time(samples, [&s_error](size_t i) { return s_error[i] <= 0.001; });
+  const Observation& last = samples.back();
+  m.final_s_error_m = last.y[kS] - ref[kS];
+  m.final_heading_error_rad = last.y[kHeading] - ref[kHeading];
+
   // Chattering: oscillation of the command about its mean over the last second.
   const double window_start = m.final_time_s - 1.0;
   Input mean = Input::Zero();
   int count = 0;
-  for (const Observation& o : samples)
-    if (o.t_s >= window_start) mean += o.voltages, ++count;
   double pitch_sum = 0.0, v_sum = 0.0;
-  for (const Observation& o : samples)
-    if (o.t_s >= window_start) pitch_sum += o.y[kPitch], v_sum += o.y[kV];
+  for (const Observation& o : samples) {
+    if (!(o.t_s >= window_start)) continue;  // as the separate loops tested it
+    mean += o.voltages;
+    pitch_sum += o.y[kPitch];
+    v_sum += o.y[kV];
+    ++count;
+  }
   if (count > 0) {
     m.mean_pitch_last_s_rad = pitch_sum / count;
     m.mean_v_last_s_mps = v_sum / count;
