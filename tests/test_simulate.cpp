@@ -13,6 +13,7 @@
 #include "twip/experiment/controller_spec.hpp"
 #include "twip/errors.hpp"
 #include "twip/design/control_design.hpp"
+#include "twip/models/models.hpp"
 #include "twip/models/reduced_models.hpp"
 #include "twip/sim/metrics.hpp"
 #include "twip/sim/simulate.hpp"
@@ -227,25 +228,37 @@ class NanFrom final : public Controller {
 };
 
 TEST(Simulate, ANonFiniteCommandEndsTheRunBeforeAnySampleStoresIt) {
-  // The first NaN command (control instant t = 0.05) is refused at the sample that would
-  // record it: the trajectory (and so the CSV and rms_voltage_V) ends at the last finite one.
-  auto plant = make_reduced_model(RobotParams{}, ModelOptions{});
+  // Sampled: the first NaN command (control instant t = 0.05) is refused before the plant
+  // holds it, on the reduced and the full model alike (the full model's set_voltages would
+  // otherwise refuse it as bad input, status error): the trajectory (and so the CSV and
+  // rms_voltage_V) ends at the last finite sample.
   ControllerOptions options;
   options.sample_period_s = 0.01;
   Scenario scenario;
   scenario.duration_s = 0.2;
   scenario.output_period_s = 0.01;
-  const Trajectory traj = simulate(*plant, NanFrom(0.045, options), scenario);
-  EXPECT_EQ(traj.status, RunStatus::diverged);
-  EXPECT_EQ(traj.reason, "the voltages became non-finite");
-  ASSERT_EQ(traj.samples.size(), 5u);  // t = 0 ... 0.04
-  for (const Observation& o : traj.samples) EXPECT_TRUE(o.voltages.allFinite()) << o.t_s;
-  EXPECT_TRUE(std::isfinite(compute_metrics(traj).rms_voltage_V));
-  // A NaN from the start stores nothing at all.
-  const Trajectory at_once = simulate(*plant, NanFrom(0.0, options), scenario);
-  EXPECT_EQ(at_once.status, RunStatus::diverged);
-  EXPECT_EQ(at_once.reason, "the voltages became non-finite");
-  EXPECT_TRUE(at_once.samples.empty());
+  for (const std::string model : {"reduced", "full"}) {
+    SCOPED_TRACE(model);
+    auto plant = twip::make_plant(model, RobotParams{}, ModelOptions{}, "test");
+    const Trajectory traj = simulate(*plant, NanFrom(0.045, options), scenario);
+    EXPECT_EQ(traj.status, RunStatus::diverged);
+    EXPECT_EQ(traj.reason, "the controller returned non-finite voltages");
+    ASSERT_EQ(traj.samples.size(), 5u);  // t = 0 ... 0.04
+    for (const Observation& o : traj.samples) EXPECT_TRUE(o.voltages.allFinite()) << o.t_s;
+    EXPECT_TRUE(std::isfinite(compute_metrics(traj).rms_voltage_V));
+    // A NaN from the start stores nothing at all.
+    const Trajectory at_once = simulate(*plant, NanFrom(0.0, options), scenario);
+    EXPECT_EQ(at_once.status, RunStatus::diverged);
+    EXPECT_EQ(at_once.reason, "the controller returned non-finite voltages");
+    EXPECT_TRUE(at_once.samples.empty());
+  }
+  // Continuous: the law is evaluated inside the plant; the sample that would store a NaN
+  // voltage ends the run instead.
+  auto plant = make_reduced_model(RobotParams{}, ModelOptions{});
+  const Trajectory continuous = simulate(*plant, NanFrom(0.045, ControllerOptions{}), scenario);
+  EXPECT_EQ(continuous.status, RunStatus::diverged);
+  for (const Observation& o : continuous.samples) EXPECT_TRUE(o.voltages.allFinite()) << o.t_s;
+  EXPECT_LE(continuous.samples.size(), 5u) << "no sample at or after the first NaN";
 }
 
 TEST(Simulate, PermanentSaturationStopsSampledAndContinuousRunsAlike) {

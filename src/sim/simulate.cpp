@@ -251,6 +251,8 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
   Eigen::VectorXd held_z = z;              // the controller state that command used
   Input commanded = Input::Zero();         // sampled mode: the command the plant holds
   auto command = [&](const Input& u) {
+    // Checked here for every plant alike (the full model would refuse it as bad input).
+    if (!u.allFinite()) throw SimulationError("the controller returned non-finite voltages");
     commanded = u;
     plant.set_voltages(u);
   };
