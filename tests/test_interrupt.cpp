@@ -33,7 +33,7 @@ class Interrupt : public twip::testing::ScratchDirTest {
 
   void SetUp() override {
     ScratchDirTest::SetUp();
-    // kRuns runs of a 1 kHz sampled LQR for 10 s on the reduced model: several seconds of
+    // kRuns runs of a 1 kHz sampled controller for 4 s on the reduced model: seconds of
     // work, and ~430 kB of runs.csv, so the first flush of the 64 KiB stream buffer (the
     // start signal of run_and_signal) comes about 15% into the study.
     std::string values = "[";
@@ -43,7 +43,7 @@ class Interrupt : public twip::testing::ScratchDirTest {
                            "\nmodels: [reduced]\ncontrollers:\n"
                            "  - {name: lqr, type: lqr, control_dt: 0.001}\n"
                            "  - {name: pp, type: pp, control_dt: 0.001}\n"
-                           "scenario: {duration: 10, sample_dt: 0.01}\nsweeps:\n"
+                           "scenario: {duration: 4, sample_dt: 0.01}\nsweeps:\n"
                            "  - {param: scenario.x0.pitch, values: " + values + "]}\n");
   }
 

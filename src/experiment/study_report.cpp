@@ -26,9 +26,11 @@ class RowGroups {
  public:
   RowGroups(const Table& t, const std::vector<std::string>& columns) {
     std::vector<int> index;
+    index.reserve(columns.size());
     for (const std::string& c : columns) index.push_back(t.column(c));
     for (size_t r = 0; r < t.rows.size(); ++r) {
       std::vector<std::string> key;
+      key.reserve(index.size());
       for (const int i : index) key.push_back(i < 0 ? std::string() : t.rows[r][static_cast<size_t>(i)]);
       groups_[key].push_back(r);
     }
