@@ -459,12 +459,19 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
         controllers.item(i).child("name").fail("duplicate controller name");
   }
   if (root.has("seed")) e.seed = static_cast<std::uint64_t>(root.child("seed").integer(0, 1L << 53));
-  if (root.has("sweeps")) {
-    const bool random = root.has("sampling") && root.child("sampling").has("mode") &&
-                        root.child("sampling").child("mode").node.IsScalar() &&
-                        root.child("sampling").child("mode").node.Scalar() == "random";
-    e.sweeps = read_sweeps(root.child("sweeps"), e, random);
+  // Sampling first: read_sweeps refuses an oversized grid before checking its values.
+  if (root.has("sampling")) {
+    const Field s = root.child("sampling");
+    s.only_keys({"mode", "count"});
+    const std::string mode = s.child("mode").string();
+    if (mode != "grid" && mode != "random") s.child("mode").fail("expected grid or random");
+    e.random_sampling = mode == "random";
+    if (e.random_sampling) e.random_count = s.child("count").integer(1, 10000000);
+    else if (s.has("count")) s.child("count").fail("count belongs to mode: random");
   }
+  if (root.has("sweeps")) e.sweeps = read_sweeps(root.child("sweeps"), e, e.random_sampling);
+  if (e.random_sampling && e.sweeps.empty())
+    root.child("sampling").fail("random sampling needs sweeps to draw from");
   // Sensor noise and delay need a sampled controller: refuse the pairing now instead of
   // recording each of its runs as an error (a control_dt sweep is checked value by value).
   const bool dt_swept = std::any_of(e.sweeps.begin(), e.sweeps.end(), [](const SweepAxis& a) {
@@ -478,16 +485,6 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
             .child("measurement")
             .fail("sensor noise and delay need a sampled controller (control_dt > 0); " +
                   c.key_path + " (" + c.label + ") is continuous");
-  }
-  if (root.has("sampling")) {
-    const Field s = root.child("sampling");
-    s.only_keys({"mode", "count"});
-    const std::string mode = s.child("mode").string();
-    if (mode != "grid" && mode != "random") s.child("mode").fail("expected grid or random");
-    e.random_sampling = mode == "random";
-    if (e.random_sampling) e.random_count = s.child("count").integer(1, 10000000);
-    else if (s.has("count")) s.child("count").fail("count belongs to mode: random");
-    if (e.random_sampling && e.sweeps.empty()) s.fail("random sampling needs sweeps to draw from");
   }
   const RunPlan plan(e);
   if (static_cast<double>(plan.point_count()) * e.scenarios.size() * e.controllers.size() *
