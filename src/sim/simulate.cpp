@@ -69,7 +69,6 @@ ExternalLoad load_at(const std::vector<Disturbance>& disturbances, double t,
 
 void validate_scenario(const Scenario& s, const std::string& source,
                        const std::string& key_prefix) {
-  const auto text = [](double v) { return format_number(v); };
   auto input_error = [&](const std::string& field, const std::string& value,
                          const std::string& problem) {
     std::string key = field;
@@ -79,25 +78,25 @@ void validate_scenario(const Scenario& s, const std::string& source,
   if (!s.initial_state.allFinite())
     throw input_error("x0", "non-finite", "every initial state must be finite");
   if (!(s.duration_s > 0.0 && std::isfinite(s.duration_s)))
-    throw input_error("duration", text(s.duration_s), "must be > 0 s and finite");
+    throw input_error("duration", format_number(s.duration_s), "must be > 0 s and finite");
   if (!(s.output_period_s > 0.0 && std::isfinite(s.output_period_s)))
-    throw input_error("sample_dt", text(s.output_period_s), "must be > 0 s");
+    throw input_error("sample_dt", format_number(s.output_period_s), "must be > 0 s");
   // A run keeps its samples in memory (~150 B each; a group keeps one run per model for the
   // comparison with full): 1e6 samples per run bound that to ~150 MB.
   if (s.duration_s / s.output_period_s > 1e6)
-    throw input_error("sample_dt", text(s.output_period_s),
+    throw input_error("sample_dt", format_number(s.output_period_s),
                       "more than 1e6 output samples per run (the limit: ~150 MB in memory); "
                       "choose a larger sample_dt or a shorter duration");
   if (!(s.stop_pitch_rad > 0.0 && s.stop_pitch_rad < M_PI))
-    throw input_error("stop_pitch", text(s.stop_pitch_rad), "must be in (0, pi) rad");
+    throw input_error("stop_pitch", format_number(s.stop_pitch_rad), "must be in (0, pi) rad");
   if (!(s.max_saturated_s >= 0.0 && std::isfinite(s.max_saturated_s)))
-    throw input_error("max_saturated", text(s.max_saturated_s), "must be >= 0 s (0 = never stop)");
+    throw input_error("max_saturated", format_number(s.max_saturated_s), "must be >= 0 s (0 = never stop)");
   if (!(s.divergence_rate_limit > 0.0))
-    throw input_error("divergence_rate_limit", text(s.divergence_rate_limit), "must be > 0");
+    throw input_error("divergence_rate_limit", format_number(s.divergence_rate_limit), "must be > 0");
   if (!s.voltage_offset_V.allFinite() || !std::isfinite(s.voltage_offset_from_s))
     throw input_error("voltage_offset", "non-finite", "must be finite");
   if (!(std::abs(s.ground_slope_rad) < M_PI / 2))
-    throw input_error("slope", text(s.ground_slope_rad), "must be finite with |slope| < pi/2 rad");
+    throw input_error("slope", format_number(s.ground_slope_rad), "must be finite with |slope| < pi/2 rad");
   using Kind = Disturbance::Kind;
   for (size_t i = 0; i < s.disturbances.size(); ++i) {
     const Disturbance& d = s.disturbances[i];
@@ -111,28 +110,28 @@ void validate_scenario(const Scenario& s, const std::string& source,
         {"t", d.t_s},           {width.c_str(), d.duration_s}, {"force", d.force_N},
         {"impulse", d.impulse_Ns}, {"height", d.height_m},     {"torque", d.torque_Nm}};
     for (const auto& [field, value] : fields)
-      if (!std::isfinite(value)) throw input_error(name + field, text(value), "must be finite");
-    if (!(d.t_s >= 0.0)) throw input_error(name + "t", text(d.t_s), "must be >= 0 s");
+      if (!std::isfinite(value)) throw input_error(name + field, format_number(value), "must be finite");
+    if (!(d.t_s >= 0.0)) throw input_error(name + "t", format_number(d.t_s), "must be >= 0 s");
     if (d.kind != Kind::torque_step && !(d.duration_s > 0.0))
-      throw input_error(name + width, text(d.duration_s), "must be > 0 s");
+      throw input_error(name + width, format_number(d.duration_s), "must be > 0 s");
     if (!carries_force(d)) continue;
     for (size_t j = 0; j < i; ++j) {
       const Disturbance& e = s.disturbances[j];
       if (carries_force(e) && e.height_m != d.height_m && d.t_s < end_time(e) &&
           e.t_s < end_time(d))
-        throw input_error(name + "height", text(d.height_m),
+        throw input_error(name + "height", format_number(d.height_m),
                           "overlaps in time with the force of disturbances[" + std::to_string(j) +
-                              "] at another height (" + text(e.height_m) +
+                              "] at another height (" + format_number(e.height_m) +
                               " m); overlapping forces must share one height");
     }
   }
   const Measurement& m = s.measurement;
   for (int i = 0; i < m.noise_std.size(); ++i)
     if (!(m.noise_std[i] >= 0.0 && std::isfinite(m.noise_std[i])))
-      throw input_error("measurement.noise." + state_names()[i], text(m.noise_std[i]),
+      throw input_error("measurement.noise." + state_names()[i], format_number(m.noise_std[i]),
                         "must be >= 0 and finite (a standard deviation in the state's unit)");
   if (!(m.delay_s >= 0.0 && std::isfinite(m.delay_s)))
-    throw input_error("measurement.delay", text(m.delay_s), "must be >= 0 s and finite");
+    throw input_error("measurement.delay", format_number(m.delay_s), "must be >= 0 s and finite");
 }
 
 namespace {
