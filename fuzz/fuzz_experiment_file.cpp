@@ -9,7 +9,6 @@
 #include <sstream>
 
 #include "fuzz_support.hpp"
-#include "twip/errors.hpp"
 #include "twip/experiment/experiment.hpp"
 
 namespace {
@@ -35,11 +34,6 @@ extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static const std::string path = twip::fuzz::write_file("experiment.yaml", "");
-  twip::fuzz::write_file("experiment.yaml", twip::fuzz::as_text(data, size));
-  try {
-    (void)twip::load_experiment(path);
-  } catch (const twip::InputError&) {
-  }
-  return 0;
+  return twip::fuzz::load_input("experiment.yaml", data, size,
+                                [](const std::string& path) { (void)twip::load_experiment(path); });
 }

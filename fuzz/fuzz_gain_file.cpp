@@ -4,15 +4,9 @@
 #include <cstdint>
 
 #include "fuzz_support.hpp"
-#include "twip/errors.hpp"
 #include "twip/experiment/controller_spec.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static const std::string path = twip::fuzz::write_file("gains.json", "");
-  twip::fuzz::write_file("gains.json", twip::fuzz::as_text(data, size));
-  try {
-    (void)twip::read_gain_file(path);
-  } catch (const twip::InputError&) {
-  }
-  return 0;
+  return twip::fuzz::load_input("gains.json", data, size,
+                                [](const std::string& path) { (void)twip::read_gain_file(path); });
 }

@@ -4,15 +4,9 @@
 #include <cstdint>
 
 #include "fuzz_support.hpp"
-#include "twip/errors.hpp"
 #include "twip/models/robot_params.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static const std::string path = twip::fuzz::write_file("robot.yaml", "");
-  twip::fuzz::write_file("robot.yaml", twip::fuzz::as_text(data, size));
-  try {
-    (void)twip::load_robot_params(path);
-  } catch (const twip::InputError&) {
-  }
-  return 0;
+  return twip::fuzz::load_input("robot.yaml", data, size,
+                                [](const std::string& path) { (void)twip::load_robot_params(path); });
 }

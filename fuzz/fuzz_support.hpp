@@ -9,6 +9,8 @@
 #include <fstream>
 #include <string>
 
+#include "twip/errors.hpp"
+
 namespace twip::fuzz {
 
 /// The scratch directory of this process (mkdtemp under $TMPDIR or /tmp), removed at exit.
@@ -43,6 +45,18 @@ inline std::string write_file(const std::string& name, const std::string& text) 
 
 inline std::string as_text(const uint8_t* data, size_t size) {
   return std::string(reinterpret_cast<const char*>(data), size);
+}
+
+/// One fuzz input: written to scratch_dir()/name and handed to `load(path)`. InputError is the
+/// expected outcome for bad input; any other exception escapes (uncaught: abort), a finding.
+template <typename Load>
+int load_input(const std::string& name, const uint8_t* data, size_t size, const Load& load) {
+  const std::string path = write_file(name, as_text(data, size));
+  try {
+    load(path);
+  } catch (const InputError&) {
+  }
+  return 0;
 }
 
 }  // namespace twip::fuzz
