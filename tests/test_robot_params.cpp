@@ -28,7 +28,7 @@ namespace {
 using twip::testing::expect_input_error;
 using twip::testing::source_file;
 
-// The CONVENTIONS.md "Parameter names" table, typed in independently of the library.
+// The docs/conventions.md "Parameter names" table, typed in independently of the library.
 const std::vector<std::pair<std::string, std::string>>& table() {
   static const std::vector<std::pair<std::string, std::string>> rows = {
       {"chassis_mass", "1.13"},

@@ -1,5 +1,5 @@
 #pragma once
-/// @file Canonical state, input and linear-model types (../shared/CONVENTIONS.md).
+/// @file Canonical state, input and linear-model types (docs/conventions.md).
 #include <Eigen/Core>
 
 #include <array>

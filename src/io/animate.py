@@ -9,7 +9,7 @@ Each trajectory gets one row: left a side view (ground, wheels of radius r with 
 the wheel angle, chassis rod from the axle (s, r) to the COM (s + l sin pitch, r + l cos pitch);
 pitch > 0 leans toward +s), right a top view (path x(t), y(t) so far, the axle of length D
 perpendicular to the heading, an arrow along the heading; heading > 0 counter-clockwise).
-Conventions: /work/shared/CONVENTIONS.md.
+Conventions: docs/conventions.md.
 
 The side view is seen from the robot's right (screen out of the page = -a2): wheel and chassis
 rotations about +a2 appear clockwise, so rolling forward (toward +s, to the right) turns the

@@ -1,6 +1,6 @@
 # a misspelt key
 # The robot of Nawawi et al., Sec. III (values and symbols as printed there).
-# Keys, units and order follow the "Parameter names" table of CONVENTIONS.md.
+# Keys, units and order follow the "Parameter names" table of docs/conventions.md.
 # chassis_roll_inertia is NOT in the paper: it is an assumption, chosen just inside the
 # triangle inequality of the chassis principal inertias (roll <= pitch + yaw).
 # All values are SI; write plain numbers (no units, no quotes).

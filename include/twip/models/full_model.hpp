@@ -7,7 +7,7 @@
 /// without slip: three nonholonomic equations (longitudinal at each wheel's contact point,
 /// one lateral) in a Constraint::Custom; they equal three Constraint::NoSlip1D with the axle
 /// frame as case body, which were validated too but need ~1.5x the instructions per run. DC
-/// motors per CONVENTIONS.md on the wheel pins; optional armature inductance
+/// motors per docs/conventions.md on the wheel pins; optional armature inductance
 /// (params.motor_inductance > 0: the currents become states; stiff for small L/R).
 /// The contact slip and wheel heights reported are computed from the bodies' kinematics,
 /// independently of the constraint equations.

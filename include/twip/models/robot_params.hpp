@@ -5,7 +5,7 @@
 
 namespace twip {
 
-/// The robot's parameters, with the names of CONVENTIONS.md ("Parameter names").
+/// The robot's parameters, with the names of docs/conventions.md ("Parameter names").
 /// Field names equal the model-file keys. Construct through load_robot_params() or
 /// paper_robot_params(); validate_robot_params() is the single gate every value passes.
 struct RobotParams {
@@ -32,7 +32,7 @@ struct ParamField {
   double RobotParams::*member;
   bool required;  ///< false only for optional extensions (motor_inductance)
 };
-/// All fields in CONVENTIONS.md order (plus optional ones last).
+/// All fields in docs/conventions.md order (plus optional ones last).
 const std::vector<ParamField>& robot_param_fields();
 
 /// The paper's robot (Nawawi et al., Sec. III), identical to models/paper.yaml.

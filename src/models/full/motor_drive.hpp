@@ -12,7 +12,7 @@
 
 namespace twip::full {
 
-/// DC motors per CONVENTIONS.md: mobility force tau_i on wheel pin i (torque on the wheel about
+/// DC motors per docs/conventions.md: mobility force tau_i on wheel pin i (torque on the wheel about
 /// a2, reaction on the chassis), tau_i = (k_m/R)(V_i - k_e w_i) with w_i = phi_i' - pitch' the
 /// pin rate; with armature inductance L > 0, tau_i = k_m i_i and L i_i' = V_i - R i_i - k_e w_i.
 ///

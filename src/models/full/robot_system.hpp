@@ -13,7 +13,7 @@
 
 namespace twip::full {
 
-/// Canonical [s, v, pitch, pitch_rate, heading, heading_rate] (CONVENTIONS.md).
+/// Canonical [s, v, pitch, pitch_rate, heading, heading_rate] (docs/conventions.md).
 using Canonical = std::array<double, 6>;
 /// [V_R, V_L], V.
 using Voltages = std::array<double, 2>;
