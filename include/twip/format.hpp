@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cstddef>
 #include <string>
+#include <vector>
 
 namespace twip {
 
@@ -28,6 +29,16 @@ inline std::string shorten_for_message(const std::string& text) {
   for (char& c : shown)
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
   return shown;
+}
+
+/// The choices of a name for messages: "paper, reduced or full" ("a" for one, "" for none).
+/// Every list of known names (models, controller kinds, disturbances) is spelled through this,
+/// from the registry that holds the names, never typed into a message.
+inline std::string one_of(const std::vector<std::string>& names) {
+  std::string text;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    text += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  return text;
 }
 
 }  // namespace twip

@@ -14,6 +14,7 @@
 
 #include "commands.hpp"
 #include "twip/errors.hpp"
+#include "twip/format.hpp"
 #include "twip/experiment/controller_spec.hpp"
 #include "twip/experiment/experiment.hpp"
 #include "twip/io/atomic_file.hpp"
@@ -136,7 +137,7 @@ ModelOptions model_options_from(const Args& a, const std::vector<std::string>& m
 }
 
 std::string require_model(const Args& a) {
-  if (!a.has("--model")) throw input_error("command line", "--model", "", "required (paper, reduced, full)");
+  if (!a.has("--model")) throw input_error("command line", "--model", "", "required (" + one_of(model_names()) + ")");
   return a.get("--model");
 }
 

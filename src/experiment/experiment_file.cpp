@@ -161,7 +161,7 @@ ControllerSpec read_controller(const Field& f) {
   c.design_model = f.string_or("design_model", "");
   if (!c.design_model.empty() &&
       std::find(model_names().begin(), model_names().end(), c.design_model) == model_names().end())
-    f.child("design_model").fail("unknown model; expected paper, reduced or full");
+    f.child("design_model").fail("unknown model; expected " + one_of(model_names()));
   c.placement = f.string_or("placement", c.placement);
   if (c.placement != "decoupled" && c.placement != "slicot")
     f.child("placement").fail("expected decoupled or slicot");
@@ -413,7 +413,7 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
   for (size_t i = 0; i < models.node.size(); ++i) {
     const std::string m = models.item(i).string();
     if (std::find(model_names().begin(), model_names().end(), m) == model_names().end())
-      models.item(i).fail("unknown model; expected paper, reduced or full");
+      models.item(i).fail("unknown model; expected " + one_of(model_names()));
     if (std::find(e.models.begin(), e.models.end(), m) != e.models.end())
       models.item(i).fail("listed twice");
     e.models.push_back(m);

@@ -52,7 +52,7 @@ std::unique_ptr<Plant> make_plant(const std::string& name, const RobotParams& pa
   if (name == "paper") return make_paper_model(params, options);
   if (name == "reduced") return make_reduced_model(params, options);
   if (name == "full") return make_full_model(params, options);
-  throw input_error(source, "model", name, "unknown model; expected paper, reduced or full");
+  throw input_error(source, "model", name, "unknown model; expected " + one_of(model_names()));
 }
 
 }  // namespace twip
