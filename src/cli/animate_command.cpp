@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "args.hpp"
 #include "commands.hpp"
 #include "twip/errors.hpp"
 #include "twip/models/robot_params.hpp"
@@ -39,43 +40,37 @@ double positive(const std::string& text, const std::string& flag) {
   return v;
 }
 
-}  // namespace
-
-int animate_command(int argc, char** argv) {
-  using twip::input_error;
+/// The validated flags of one `twip animate` call.
+struct AnimateRequest {
   std::vector<std::string> inputs;
-  std::string out, params, labels, fps = "25", speed = "1", max_frames = "400";
+  std::string out, params, labels, fps, speed;
   bool has_labels = false;
-  for (int i = 2; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg.rfind('-', 0) != 0 || arg == "-") {
-      inputs.push_back(arg);
-      continue;
-    }
-    std::string* target = nullptr;
-    if (arg == "-o") target = &out;
-    else if (arg == "--params") target = &params;
-    else if (arg == "--fps") target = &fps;
-    else if (arg == "--speed") target = &speed;
-    else if (arg == "--max-frames") target = &max_frames;
-    else if (arg == "--labels") target = &labels, has_labels = true;
-    else throw input_error("command line", arg, arg, "unknown option (twip --help)");
-    if (i + 1 >= argc) throw input_error("command line", arg, "", "needs a value");
-    *target = argv[++i];
-  }
+  int max_frames = 400;
+};
+
+/// Checks every flag and path before the script runs (animate.py only reserves its file).
+AnimateRequest read_request(int argc, char** argv) {
+  using twip::input_error;
+  const twip::cli::Args a = twip::cli::parse_args(
+      argc, argv, {"-o", "--params", "--fps", "--speed", "--max-frames", "--labels"}, {});
+  AnimateRequest r{a.positional, a.get("-o"), a.get("--params"), a.get("--labels"),
+                   a.get("--fps", "25"), a.get("--speed", "1"), a.has("--labels")};
+  const std::vector<std::string>& inputs = r.inputs;
+  const std::string &out = r.out, &params = r.params, &labels = r.labels;
+  const std::string max_frames = a.get("--max-frames", "400");
   if (inputs.empty() || inputs.size() > 2)
     throw input_error("command line", "trajectories", std::to_string(inputs.size()) + " given",
                       "give one or two trajectory CSV files");
   if (out.empty()) throw input_error("command line", "-o", "", "the output GIF is required");
   if (fs::path(out).extension() != ".gif")
     throw input_error("command line", "-o", out, "the output must end in .gif");
-  positive(fps, "--fps");
-  positive(speed, "--speed");
+  positive(r.fps, "--fps");
+  positive(r.speed, "--speed");
   const double frames = twip::parse_number(max_frames, "command line", "--max-frames");
   if (!(frames >= 2 && frames <= kMaxFrames && std::floor(frames) == frames))
     throw input_error("command line", "--max-frames", max_frames,
                       "must be an integer from 2 to " + std::to_string(kMaxFrames));
-  if (has_labels) {
+  if (r.has_labels) {
     size_t count = 1;
     for (char c : labels) count += c == ',';
     if (count != inputs.size())
@@ -94,16 +89,23 @@ int animate_command(int argc, char** argv) {
 
   if (fs::is_directory(out, ec))
     throw twip::InputError(out + ": output: is a directory");
+  r.max_frames = static_cast<int>(frames);
+  return r;
+}
+
+/// Runs the animation script on the request and forwards its verdict: 2 (bad input, the script
+/// printed the message), 1 (internal error), 0 (the GIF exists).
+int run_script(const AnimateRequest& r) {
+  std::error_code ec;
   const std::string script = TWIP_ANIMATE_SCRIPT;
   if (!fs::exists(script, ec))
     throw std::runtime_error("animation script " + script + " not found");
-
-  std::vector<std::string> args{kPython, script, "-o", out, "--fps", fps, "--speed", speed,
-                                "--max-frames", std::to_string(static_cast<int>(frames))};
-  if (!params.empty()) args.insert(args.end(), {"--params", params});
-  if (has_labels) args.insert(args.end(), {"--labels", labels});
+  std::vector<std::string> args{kPython, script, "-o", r.out, "--fps", r.fps, "--speed", r.speed,
+                                "--max-frames", std::to_string(r.max_frames)};
+  if (!r.params.empty()) args.insert(args.end(), {"--params", r.params});
+  if (r.has_labels) args.insert(args.end(), {"--labels", r.labels});
   args.emplace_back("--");
-  args.insert(args.end(), inputs.begin(), inputs.end());
+  args.insert(args.end(), r.inputs.begin(), r.inputs.end());
   std::vector<char*> cargs;
   cargs.reserve(args.size() + 1);
   for (std::string& a : args) cargs.push_back(a.data());
@@ -133,9 +135,17 @@ int animate_command(int argc, char** argv) {
     std::cerr << "twip: internal error: the animation script failed (exit " << code << ")\n";
     return 1;
   }
-  if (!fs::is_regular_file(out, ec)) {
-    std::cerr << "twip: internal error: the animation script did not write " << out << "\n";
+  if (!fs::is_regular_file(r.out, ec)) {
+    std::cerr << "twip: internal error: the animation script did not write " << r.out << "\n";
     return 1;
   }
   return 0;
 }
+
+}  // namespace
+
+namespace twip::cli {
+
+int animate_command(int argc, char** argv) { return run_script(read_request(argc, argv)); }
+
+}  // namespace twip::cli

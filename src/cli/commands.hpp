@@ -1,7 +1,18 @@
 #pragma once
-/// @file Sub-commands of the `twip` CLI implemented outside main.cpp.
+/// @file The sub-commands of the `twip` CLI, one file each (main.cpp dispatches).
+///
+/// Each takes main's argc/argv (argv[1] is the sub-command word) and returns the exit status:
+/// 0 ok, 3 (simulate) the run did not finish ok, 128 + signal (run) interrupted; bad input
+/// throws twip::InputError (main prints it, exit 2).
 
-/// `twip animate TRAJ.csv [TRAJ2.csv] -o OUT.gif ...` (src/cli/animate_command.cpp).
-/// argv[1] is "animate". Returns the exit status: 0 ok, 2 bad input, 1 internal error;
-/// throws twip::InputError for bad command-line input.
+namespace twip::cli {
+
+int linearize_command(int argc, char** argv);  ///< linearize_command.cpp
+int simulate_command(int argc, char** argv);   ///< simulate_command.cpp
+int run_command(int argc, char** argv);        ///< run_command.cpp
+int merge_command(int argc, char** argv);      ///< run_command.cpp
+/// `twip animate TRAJ.csv [TRAJ2.csv] -o OUT.gif ...` (animate_command.cpp): 2 when the
+/// script refused its input (it printed the message), 1 an internal error.
 int animate_command(int argc, char** argv);
+
+}  // namespace twip::cli

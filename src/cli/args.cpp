@@ -1,0 +1,92 @@
+#include "args.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <sstream>
+
+#include "twip/errors.hpp"
+#include "twip/format.hpp"
+#include "twip/models/robot_params.hpp"
+
+namespace twip::cli {
+
+std::string Args::get(const std::string& flag, const std::string& fallback) const {
+  auto range = flags.equal_range(flag);
+  if (range.first == range.second) return fallback;
+  return std::prev(range.second)->second;
+}
+
+std::vector<std::string> Args::all(const std::string& flag) const {
+  std::vector<std::string> values;
+  for (auto [it, end] = flags.equal_range(flag); it != end; ++it) values.push_back(it->second);
+  return values;
+}
+
+double Args::number(const std::string& flag, double fallback) const {
+  return has(flag) ? parse_number(get(flag), flag, flag.substr(2)) : fallback;
+}
+
+Args parse_args(int argc, char** argv, const std::vector<std::string>& valued,
+                const std::vector<std::string>& switches) {
+  Args a;
+  for (int i = 2; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind('-', 0) != 0 || arg == "-") {
+      a.positional.push_back(arg);
+      continue;
+    }
+    if (std::find(switches.begin(), switches.end(), arg) != switches.end()) {
+      a.flags.emplace(arg, "true");
+      continue;
+    }
+    if (std::find(valued.begin(), valued.end(), arg) == valued.end())
+      throw input_error("command line", arg, arg, "unknown option (twip --help)");
+    if (i + 1 >= argc) throw input_error("command line", arg, "", "needs a value");
+    a.flags.emplace(arg, argv[++i]);
+  }
+  return a;
+}
+
+void require_no_positional(const Args& args) {
+  if (!args.positional.empty())
+    throw input_error("command line", "argument", args.positional[0], "unexpected");
+}
+
+std::map<std::string, double> parse_assignments(const std::string& text, const std::string& flag,
+                                                const std::vector<std::string>& allowed) {
+  std::map<std::string, double> values;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos)
+      throw input_error(flag, item, text, "expected key=value pairs separated by commas");
+    const std::string key = item.substr(0, eq);
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      std::string list;
+      for (const auto& name : allowed) list += (list.empty() ? "" : ", ") + name;
+      throw input_error(flag, key, item, "unknown key; expected one of " + list);
+    }
+    values[key] = parse_number(item.substr(eq + 1), flag, key);
+  }
+  return values;
+}
+
+double non_negative(const Args& args, const std::string& flag, double fallback) {
+  const double v = args.number(flag, fallback);
+  if (!(v >= 0.0)) throw input_error("command line", flag, args.get(flag), "must be >= 0");
+  return v;
+}
+
+long whole_number(const Args& args, const std::string& flag, long fallback, long min, long max) {
+  if (!args.has(flag)) return fallback;
+  const double v = args.number(flag, 0.0);
+  if (v != std::floor(v) || v < min || v > max)
+    throw input_error("command line", flag, args.get(flag),
+                      "expected a whole number from " + std::to_string(min) + " to " +
+                          std::to_string(max));
+  return static_cast<long>(v);
+}
+
+}  // namespace twip::cli

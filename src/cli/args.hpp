@@ -1,0 +1,42 @@
+#pragma once
+// Command-line flags of the twip sub-commands, parsed in one place: every message names the
+// flag and the text as written ("command line: --jobs: 0: expected a whole number ...").
+#include <map>
+#include <string>
+#include <vector>
+
+namespace twip::cli {
+
+/// Flags as (name, values) after the sub-command word (argv[1]); a flag may repeat (--set).
+struct Args {
+  std::vector<std::string> positional;
+  std::multimap<std::string, std::string> flags;
+
+  bool has(const std::string& flag) const { return flags.count(flag) > 0; }
+  /// The last value given for `flag` (a repeated flag: the last one wins), else `fallback`.
+  std::string get(const std::string& flag, const std::string& fallback = "") const;
+  /// Every value of a repeatable flag, in command-line order.
+  std::vector<std::string> all(const std::string& flag) const;
+  /// The flag's value as a finite plain decimal, else `fallback` when absent.
+  double number(const std::string& flag, double fallback) const;
+};
+
+/// Parses argv[2..]. `valued` flags take the next argument, `switches` none; anything else
+/// starting with '-' (except "-" itself) is refused as an unknown option.
+Args parse_args(int argc, char** argv, const std::vector<std::string>& valued,
+                const std::vector<std::string>& switches);
+
+/// Refuses positional arguments for commands that take none.
+void require_no_positional(const Args& args);
+
+/// "k=v,k=v" => map, keys checked against `allowed`; the flag names the messages.
+std::map<std::string, double> parse_assignments(const std::string& text, const std::string& flag,
+                                                const std::vector<std::string>& allowed);
+
+/// A flag's number, refused unless finite and >= 0.
+double non_negative(const Args& args, const std::string& flag, double fallback);
+
+/// A whole number flag in [min, max].
+long whole_number(const Args& args, const std::string& flag, long fallback, long min, long max);
+
+}  // namespace twip::cli
