@@ -49,6 +49,12 @@ void read_shard(const Args& a, RunOptions& options) {
     throw input_error("command line", "--shard", text, "--run and --shard exclude each other");
 }
 
+/// An empty -o would put the folder's files at "/experiment.json", "/runs.csv", ...
+void require_output_folder(const std::string& out) {
+  if (out.empty())
+    throw input_error("command line", "-o", "", "the output folder must not be empty");
+}
+
 RunOptions run_options_from(const Args& a) {
   RunOptions options;
   options.jobs = static_cast<int>(whole_number(a, "--jobs", 0, 1, 1024));
@@ -77,6 +83,7 @@ int run_command(int argc, char** argv) {
     return 0;
   }
   const std::string out = a.get("-o", "results/" + e.name);
+  require_output_folder(out);
   // Runs that fell or diverged are results of the study (recorded in the report), not a
   // failure of the command. An interruption keeps the finished runs: exit 128 + signal.
   try {
@@ -91,6 +98,7 @@ int run_command(int argc, char** argv) {
 int merge_command(int argc, char** argv) {
   const Args a = parse_args(argc, argv, {"-o"}, {});
   if (!a.has("-o")) throw input_error("command line", "-o", "", "required: the merged folder");
+  require_output_folder(a.get("-o"));
   if (a.positional.empty()) throw input_error("command line", "DIR", "", "give the shard folders");
   merge_shards(a.positional, a.get("-o"), std::cerr);
   return 0;

@@ -83,13 +83,36 @@ int create_temp_file(const std::string& path, std::string& temp_path) {
   throw InputError(path + ": cannot create temporary file " + temp_path + ": " + reason(errno));
 }
 
-/// Refuses a destination that is an existing directory before any data is streamed;
-/// rename() would only fail at the very end.
-void check_destination(const std::string& path) {
+const char* file_kind(mode_t mode) {
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+/// The file the data is written to: `path` itself, or for a symlink the regular file it
+/// points to (written through: the link stays, its target is replaced atomically, and the
+/// temporary file lives beside the target so the rename stays on one file system). Refused
+/// before any data is streamed (rename() would only fail at the very end, or silently put a
+/// regular file where a device node, FIFO or socket was): an empty path, a directory, any
+/// file that is not a regular one, a symlink whose target is missing.
+std::string resolve_destination(const std::string& path) {
   if (path.empty()) throw InputError("<empty>: cannot write: the output path is empty");
   struct stat info {};
-  if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode))
-    throw InputError(path + ": cannot write: " + reason(EISDIR));
+  if (::lstat(path.c_str(), &info) != 0) return path;  // a new file (or a missing directory)
+  std::string target = path;
+  if (S_ISLNK(info.st_mode)) {
+    std::error_code ec;
+    target = std::filesystem::canonical(path, ec).string();
+    if (ec || ::stat(target.c_str(), &info) != 0)
+      throw InputError(path + ": cannot write: a symlink whose target does not exist");
+  }
+  if (S_ISDIR(info.st_mode)) throw InputError(path + ": cannot write: " + reason(EISDIR));
+  if (!S_ISREG(info.st_mode))
+    throw InputError(path + ": cannot write: " + (target == path ? "" : "its target " + target + " is ") +
+                     file_kind(info.st_mode) + "; twip writes only regular files");
+  return target;
 }
 
 }  // namespace
@@ -97,9 +120,9 @@ void check_destination(const std::string& path) {
 struct AtomicFile::Impl {
   enum class State { open, committed, failed };
 
-  explicit Impl(const std::string& destination) : path(destination), stream(&buf) {
-    check_destination(path);
-    fd = create_temp_file(path, temp_path);
+  explicit Impl(const std::string& destination)
+      : path(destination), target(resolve_destination(destination)), stream(&buf) {
+    fd = create_temp_file(target, temp_path);
     buf.attach(fd);
   }
   Impl(const Impl&) = delete;
@@ -130,12 +153,13 @@ struct AtomicFile::Impl {
     const int fd_to_close = fd;
     fd = -1;
     if (::close(fd_to_close) != 0) fail("cannot close " + temp_path, errno);
-    if (std::rename(temp_path.c_str(), path.c_str()) != 0)
+    if (std::rename(temp_path.c_str(), target.c_str()) != 0)
       fail("cannot rename " + temp_path + " onto it", errno);
     state = State::committed;
   }
 
-  std::string path;
+  std::string path;       ///< as given (messages)
+  std::string target;     ///< what is replaced: path, or the regular file a symlink names
   std::string temp_path;
   int fd = -1;
   FdStreamBuf buf;

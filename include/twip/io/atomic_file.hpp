@@ -3,9 +3,12 @@
 ///
 /// Output goes to a temporary file in the destination's directory (so the final rename never
 /// crosses a file system), is flushed and fsync'ed, then renamed over the destination. A crash
-/// or exception at any point leaves at most the old file, never a truncated one. Note: the
-/// rename replaces a symlink at `path` itself (not its target), and the new file gets the
-/// default mode (0666 & ~umask), not the mode of the file it replaces.
+/// or exception at any point leaves at most the old file, never a truncated one.
+/// Only regular files are written: a symlink is written through (its target, a regular file,
+/// is replaced and the link kept); a directory, device node, FIFO or socket at `path` (or as
+/// a symlink's target) and a dangling symlink are refused before anything is written, so
+/// `-o /dev/null` can never replace the system's /dev/null. The new file gets the default mode
+/// (0666 & ~umask), not the mode of the file it replaces.
 #include <memory>
 #include <ostream>
 #include <string>
@@ -22,7 +25,8 @@ void write_file_atomically(const std::string& path, const std::string& content);
 /// leaves `path` untouched.
 class AtomicFile {
  public:
-  /// Opens the temporary file `path + ".tmp." + pid + "." + counter`. Throws InputError.
+  /// Opens the temporary file `target + ".tmp." + pid + "." + counter` (target: `path`, or the
+  /// file a symlink at `path` names). Throws InputError.
   explicit AtomicFile(const std::string& path);
   ~AtomicFile();
   AtomicFile(AtomicFile&& other) noexcept;
