@@ -27,6 +27,8 @@ void validate_model_options(const ModelOptions& o, const std::string& source,
     throw fail("max_step", format_number(o.max_step_s), "must be >= 0 s (0 = unlimited)");
   if (!(o.constraint_tolerance > 0.0 && o.constraint_tolerance < 1.0))
     throw fail("constraint_tolerance", format_number(o.constraint_tolerance), "must be in (0, 1)");
+  if (!(o.max_steps_per_run >= 1))
+    throw fail("max_steps_per_run", std::to_string(o.max_steps_per_run), "must be >= 1");
   if (model != "full") return;
   // The full model's limits, here only (FullModel's constructor calls this). Simbody asserts
   // (aborts) on some out-of-range values, and below ~1e-14 its tolerances ask for less than

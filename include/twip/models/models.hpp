@@ -19,6 +19,9 @@ struct ModelOptions {
   /// Full model only: "rk-merson" (default; "" means it), "rk3", "rk-feldberg", "rk2",
   /// "verlet" (full_model_integrators()).
   std::string integrator;
+  /// Work budget: a run fails (SimulationError, status diverged) once it has attempted more
+  /// integration steps than this since reset() (plant.hpp kMaxIntegrationStepsPerRun); >= 1.
+  long max_steps_per_run = kMaxIntegrationStepsPerRun;
 };
 
 /// Throws InputError(source, key_prefix + field, value, problem) when an option is out of

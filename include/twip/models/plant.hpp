@@ -42,6 +42,13 @@ struct ExternalLoad {
   double ground_slope_rad = 0.0; ///< ground rises along ground +x: gravity gets -g sin(slope) x
 };
 
+/// The default work budget of one run (ModelOptions::max_steps_per_run), independent of the
+/// wall clock: advance_to() throws SimulationError once the integration steps attempted since
+/// reset() (accepted and rejected) reach it. The shipped studies take at most ~10,000 steps per run (1 kHz control
+/// restarts the step at every sample); a solution that needs this many is stiff or running
+/// away, and an explicit integrator would grind on for minutes to hours (issue 11).
+inline constexpr long kMaxIntegrationStepsPerRun = 2'000'000;
+
 /// Integrator statistics since reset().
 struct IntegratorStats {
   long steps = 0;

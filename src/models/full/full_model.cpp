@@ -23,7 +23,24 @@ full::SystemOptions checked_options(const ModelOptions& options) {
   checked.accuracy = options.accuracy;
   checked.constraint_tolerance = options.constraint_tolerance;
   checked.max_step_s = options.max_step_s;
+  checked.max_steps_per_run = options.max_steps_per_run;
   return checked;
+}
+
+/// With inductance the currents are states with time constant L/R. Below kFastestElectrical_s
+/// an explicit integrator needs over a million steps per simulated second (L = 1e-7 H took
+/// 12.5 s of CPU per 10 ms simulated; 1e-15 H never finished), while the mechanics (closed-loop
+/// poles up to ~150 1/s) cannot tell such a motor from L = 0, the quasi-static limit the
+/// model takes exactly. So such an L is refused, naming both ways out.
+void check_electrical_time_constant(const RobotParams& p) {
+  constexpr double kFastestElectrical_s = 1e-6;
+  const double L = p.motor_inductance, tau_s = L / p.motor_resistance;
+  if (L > 0.0 && tau_s < kFastestElectrical_s)
+    throw input_error("full model", "motor_inductance", format_number(L),
+                      "the electrical time constant L/R = " + format_number(tau_s) +
+                          " s is below " + format_number(kFastestElectrical_s) +
+                          " s, too stiff to integrate; use 0 (no inductance: the limit L/R -> 0) "
+                          "or at least " + format_number(kFastestElectrical_s * p.motor_resistance) + " H");
 }
 
 full::Canonical to_plain(const State& y) {
@@ -109,6 +126,7 @@ FullModel::FullModel(const RobotParams& params, const ModelOptions& options)
   // Simbody asserts abort rather than throw: every value passes the shared validator first
   // (it requires wheel_inertia > 0, without which the wheel pins' mass matrix is singular).
   validate_robot_params(params, "full model");
+  check_electrical_time_constant(params);
   system_ = translating_errors("full model", [&] {
     return std::make_unique<full::RobotSystem>(params_, checked);
   });

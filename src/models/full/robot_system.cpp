@@ -84,6 +84,16 @@ struct RobotSystem::Impl {
     if (options.max_step_s > 0) integrator->setMaximumStepSize(options.max_step_s);
     // Stop exactly at every requested time: the caller changes inputs there.
     integrator->setAllowInterpolation(false);
+    // stepTo() returns after this many internal steps, so advance_to() can check the work
+    // budget; the next stepTo() continues the same step sequence.
+    integrator->setInternalStepLimit(kStepsBetweenChecks);
+  }
+
+  static constexpr int kStepsBetweenChecks = 1000;
+
+  /// Steps attempted (accepted and rejected) since reset().
+  long attempted_steps() const {
+    return earlier.steps + earlier.failed_steps + integrator->getNumStepsAttempted();
   }
 
   const State& state() const { return integrator->getState(); }
@@ -256,6 +266,10 @@ void RobotSystem::advance_to(double t_s) {
       if (m.integrator->isSimulationOver())
         throw std::runtime_error(SimTK::Integrator::getTerminationReasonString(
             m.integrator->getTerminationReason()));
+      if (m.attempted_steps() >= m.options.max_steps_per_run)
+        throw std::runtime_error("the run's work budget of " +
+                                 std::to_string(m.options.max_steps_per_run) +
+                                 " integration steps is used up (a stiff or runaway solution)");
     }
     const SimTK::Vector& y = m.state().getY();
     for (int i = 0; i < y.size(); ++i)

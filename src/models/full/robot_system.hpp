@@ -23,6 +23,9 @@ struct SystemOptions {
   double accuracy = 1e-8;
   double constraint_tolerance = 1e-10;
   double max_step_s = 0.0;  ///< 0 = unbounded
+  /// advance_to() fails once the steps attempted since reset() exceed this (Plant's work
+  /// budget, kMaxIntegrationStepsPerRun).
+  long max_steps_per_run = 2'000'000;
 };
 
 /// Names of the Simbody integrators the system can use, default first.

@@ -79,6 +79,7 @@ class OdePlant final : public Plant {
     while (t_ < t_target) {
       if (stats_.steps > step_budget)
         fail("more than " + std::to_string(kMaxStepsPerAdvance) + " steps in one interval");
+      if (stats_.steps + stats_.failed_steps >= options_.max_steps_per_run) fail(work_budget_used_up());
       const double remaining = t_target - t_;
       // A step within 1e-12 relative of the target lands on it exactly.
       const bool last = dt_ >= remaining * (1.0 - 1e-12);
@@ -152,6 +153,10 @@ class OdePlant final : public Plant {
     for (double v : x_)
       if (!std::isfinite(v)) return false;
     return true;
+  }
+  std::string work_budget_used_up() const {
+    return "the run's work budget of " + std::to_string(options_.max_steps_per_run) +
+           " integration steps is used up (a stiff or runaway solution)";
   }
   [[noreturn]] void fail(const std::string& what) const {
     std::ostringstream m;

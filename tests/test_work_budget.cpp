@@ -1,0 +1,73 @@
+// The work budget of a run (issue 11): integration ends with a clear reason after a bounded
+// number of steps, whatever the wall clock; options that cannot finish are refused up front.
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+#include "twip/errors.hpp"
+#include "twip/format.hpp"
+#include "twip/models/models.hpp"
+
+namespace {
+
+using twip::testing::describe;
+using twip::testing::expect_input_error;
+using twip::testing::run_cli;
+
+/// A plant whose steps are capped at 1 ms by max_step, so reaching t needs >= t / 1 ms steps:
+/// a budget of 500 steps must stop it between 0.5 s and 0.6 s (the budget is checked per step
+/// on the ODE plants, per 1000 internal steps at most on the full model's Simbody integrator).
+void expect_budget_stops(const std::string& model, double latest_stop_s) {
+  twip::ModelOptions options;
+  options.max_step_s = 1e-3;
+  options.max_steps_per_run = 500;
+  auto plant = twip::make_plant(model, twip::paper_robot_params(), options);
+  twip::State y0 = twip::State::Zero();
+  plant->reset(y0);
+  try {
+    for (int k = 1; k <= 100; ++k) plant->advance_to(0.1 * k);
+    FAIL() << model << ": 10 s at 1 ms steps passed a 500-step budget";
+  } catch (const twip::SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("work budget of 500 integration steps is used up"),
+              std::string::npos)
+        << e.what();
+  }
+  const twip::IntegratorStats s = plant->stats();
+  EXPECT_GE(s.steps + s.failed_steps, 500) << model;
+  EXPECT_LE(plant->observe().t_s, latest_stop_s) << model;
+}
+
+TEST(WorkBudget, EveryModelStopsOnceItsStepBudgetIsUsedUp) {
+  expect_budget_stops("paper", 0.6);
+  expect_budget_stops("reduced", 0.6);
+  // The full model checks every <= 1000 internal steps: at most 1.5 s of 1 ms steps.
+  expect_budget_stops("full", 1.6);
+}
+
+TEST(WorkBudget, ABudgetBelowOneStepIsRefused) {
+  twip::ModelOptions options;
+  options.max_steps_per_run = 0;
+  expect_input_error([&] { twip::make_plant("reduced", twip::paper_robot_params(), options); },
+                     {"max_steps_per_run", "0", "must be >= 1"});
+}
+
+TEST(WorkBudget, AFullModelTooStiffToIntegrateIsRefusedNamingTheLimit) {
+  twip::RobotParams p = twip::paper_robot_params();
+  p.motor_inductance = 1e-15;  // L/R = 3.3e-16 s: this hung for minutes before
+  expect_input_error([&] { twip::make_plant("full", p, {}); },
+                     {"motor_inductance: 1e-15", "L/R = " + twip::format_number(1e-15 / 3.0) + " s is below 1e-06 s",
+                      "use 0", "at least 3e-06 H"});
+  p.motor_inductance = 1e-5;  // L/R = 3.3e-6 s: integrable (0.2 s of CPU per 10 ms)
+  EXPECT_NO_THROW(twip::make_plant("full", p, {}));
+}
+
+TEST(WorkBudget, TheCliRefusesATinyInductanceAtOnceWithExitTwo) {
+  const auto r = run_cli({"simulate", "--model", "full", "--set", "motor_inductance=1e-15", "--x0",
+                          "pitch=0.1", "--controller", "lqr", "--duration", "0.001", "-o",
+                          "/tmp/twip_work_budget_never.csv"},
+                         std::filesystem::temp_directory_path());
+  EXPECT_EQ(r.exit_code, 2) << describe(r);
+  EXPECT_NE(r.err.find("motor_inductance: 1e-15"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists("/tmp/twip_work_budget_never.csv"));
+}
+
+}  // namespace
