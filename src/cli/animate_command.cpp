@@ -16,6 +16,7 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "twip/errors.hpp"
+#include "twip/format.hpp"
 #include "twip/models/robot_params.hpp"
 
 // TWIP_ANIMATE_SCRIPT: the script's path in the source tree, from CMake (as for report.cpp).
@@ -36,7 +37,7 @@ void require_readable_file(const std::string& path, const std::string& what) {
 double positive(const std::string& text, const std::string& flag) {
   const double v = twip::parse_number(text, "command line", flag);
   if (!(std::isfinite(v) && v > 0.0))
-    throw twip::input_error("command line", flag, text, "must be > 0");
+    throw twip::input_error("command line", flag, twip::shorten_for_message(text), "must be > 0");
   return v;
 }
 
@@ -63,18 +64,18 @@ AnimateRequest read_request(int argc, char** argv) {
                       "give one or two trajectory CSV files");
   if (out.empty()) throw input_error("command line", "-o", "", "the output GIF is required");
   if (fs::path(out).extension() != ".gif")
-    throw input_error("command line", "-o", out, "the output must end in .gif");
+    throw input_error("command line", "-o", twip::shorten_for_message(out), "the output must end in .gif");
   positive(r.fps, "--fps");
   positive(r.speed, "--speed");
   const double frames = twip::parse_number(max_frames, "command line", "--max-frames");
   if (!(frames >= 2 && frames <= kMaxFrames && std::floor(frames) == frames))
-    throw input_error("command line", "--max-frames", max_frames,
+    throw input_error("command line", "--max-frames", twip::shorten_for_message(max_frames),
                       "must be an integer from 2 to " + std::to_string(kMaxFrames));
   if (r.has_labels) {
     size_t count = 1;
     for (char c : labels) count += c == ',';
     if (count != inputs.size())
-      throw input_error("command line", "--labels", labels,
+      throw input_error("command line", "--labels", twip::shorten_for_message(labels),
                         "need " + std::to_string(inputs.size()) +
                             " comma-separated label(s), one per trajectory");
   }

@@ -41,7 +41,8 @@ Args parse_args(int argc, char** argv, const std::vector<std::string>& valued,
       continue;
     }
     if (std::find(valued.begin(), valued.end(), arg) == valued.end())
-      throw input_error("command line", arg, arg, "unknown option (twip --help)");
+      throw input_error("command line", shorten_for_message(arg), shorten_for_message(arg),
+                        "unknown option (twip --help)");
     if (i + 1 >= argc) throw input_error("command line", arg, "", "needs a value");
     a.flags.emplace(arg, argv[++i]);
   }
@@ -50,7 +51,8 @@ Args parse_args(int argc, char** argv, const std::vector<std::string>& valued,
 
 void require_no_positional(const Args& args) {
   if (!args.positional.empty())
-    throw input_error("command line", "argument", args.positional[0], "unexpected");
+    throw input_error("command line", "argument", shorten_for_message(args.positional[0]),
+                      "unexpected");
 }
 
 std::map<std::string, double> parse_assignments(const std::string& text, const std::string& flag,
@@ -61,12 +63,14 @@ std::map<std::string, double> parse_assignments(const std::string& text, const s
   while (std::getline(in, item, ',')) {
     const auto eq = item.find('=');
     if (eq == std::string::npos)
-      throw input_error(flag, item, text, "expected key=value pairs separated by commas");
+      throw input_error(flag, shorten_for_message(item), shorten_for_message(text),
+                        "expected key=value pairs separated by commas");
     const std::string key = item.substr(0, eq);
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
       std::string list;
       for (const auto& name : allowed) list += (list.empty() ? "" : ", ") + name;
-      throw input_error(flag, key, item, "unknown key; expected one of " + list);
+      throw input_error(flag, shorten_for_message(key), shorten_for_message(item),
+                        "unknown key; expected one of " + list);
     }
     values[key] = parse_number(item.substr(eq + 1), flag, key);
   }
@@ -75,7 +79,8 @@ std::map<std::string, double> parse_assignments(const std::string& text, const s
 
 double non_negative(const Args& args, const std::string& flag, double fallback) {
   const double v = args.number(flag, fallback);
-  if (!(v >= 0.0)) throw input_error("command line", flag, args.get(flag), "must be >= 0");
+  if (!(v >= 0.0))
+    throw input_error("command line", flag, shorten_for_message(args.get(flag)), "must be >= 0");
   return v;
 }
 
@@ -83,7 +88,7 @@ long whole_number(const Args& args, const std::string& flag, long fallback, long
   if (!args.has(flag)) return fallback;
   const double v = args.number(flag, 0.0);
   if (v != std::floor(v) || v < min || v > max)
-    throw input_error("command line", flag, args.get(flag),
+    throw input_error("command line", flag, shorten_for_message(args.get(flag)),
                       "expected a whole number from " + std::to_string(min) + " to " +
                           std::to_string(max));
   return static_cast<long>(v);

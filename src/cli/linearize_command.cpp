@@ -1,11 +1,35 @@
 // `twip linearize`: A, B of a model at upright rest as JSON.
+#include <cmath>
 #include <iostream>
 
 #include "commands.hpp"
 #include "model_flags.hpp"
+#include "twip/errors.hpp"
+#include "twip/format.hpp"
 #include "twip/io/results.hpp"
 
 namespace twip::cli {
+namespace {
+
+/// A linearization with a non-finite entry is no result (JSON would print it as null):
+/// refused like simulate refuses the same robot, naming the first such entry.
+void require_finite(const LinearModel& lin, const std::string& model) {
+  const auto check = [&](const Eigen::MatrixXd& m, const char* name,
+                         const std::array<std::string, 2>* columns) {
+    for (int i = 0; i < m.rows(); ++i)
+      for (int j = 0; j < m.cols(); ++j)
+        if (!std::isfinite(m(i, j)))
+          throw input_error("command line", std::string(name) + "[" + state_names()[i] + "][" +
+                                                (columns ? (*columns)[j] : state_names()[j]) + "]",
+                            format_number(m(i, j)),
+                            "the " + model + " linearization is not finite for this robot: the "
+                            "parameters (--params, --set) are beyond what double arithmetic holds");
+  };
+  check(lin.A, "A", nullptr);
+  check(lin.B, "B", &input_names());
+}
+
+}  // namespace
 
 int linearize_command(int argc, char** argv) {
   const Args a = parse_args(argc, argv, {"--model", "--params", "--set", "--accuracy", "--integrator"},
@@ -13,7 +37,9 @@ int linearize_command(int argc, char** argv) {
   require_no_positional(a);
   const std::string model = require_model(a);
   auto plant = make_plant(model, robot_from(a), model_options_from(a, {model}));
-  std::cout << to_json(plant->linearize()).dump(a.has("--json") ? -1 : 2) << "\n";
+  const LinearModel lin = plant->linearize();
+  require_finite(lin, model);
+  std::cout << to_json(lin).dump(a.has("--json") ? -1 : 2) << "\n";
   return 0;
 }
 

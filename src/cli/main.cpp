@@ -50,7 +50,8 @@ int main(int argc, char** argv) {
     if (command == "run") return run_command(argc, argv);
     if (command == "merge") return merge_command(argc, argv);
     if (command == "animate") return animate_command(argc, argv);
-    throw input_error("command line", "command", command, "unknown command (twip --help)");
+    throw input_error("command line", "command", shorten_for_message(command),
+                      "unknown command (twip --help)");
   } catch (const InputError& e) {
     std::cerr << "twip: error: " << e.what() << "\n";
     return 2;

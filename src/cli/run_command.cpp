@@ -6,6 +6,7 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "twip/errors.hpp"
+#include "twip/format.hpp"
 #include "twip/experiment/experiment.hpp"
 
 namespace twip::cli {
@@ -40,13 +41,13 @@ void read_shard(const Args& a, RunOptions& options) {
     return !s.empty() && s.size() < 7 && s.find_first_not_of("0123456789") == std::string::npos;
   };
   if (slash == std::string::npos || !digits(text.substr(0, slash)) || !digits(text.substr(slash + 1)))
-    throw input_error("command line", "--shard", text, "expected I/N, e.g. 2/8");
+    throw input_error("command line", "--shard", shorten_for_message(text), "expected I/N, e.g. 2/8");
   options.shard_index = std::stoi(text.substr(0, slash));
   options.shard_count = std::stoi(text.substr(slash + 1));
   if (options.shard_count < 1 || options.shard_index < 1 || options.shard_index > options.shard_count)
-    throw input_error("command line", "--shard", text, "expected I/N with 1 <= I <= N");
+    throw input_error("command line", "--shard", shorten_for_message(text), "expected I/N with 1 <= I <= N");
   if (options.only_run >= 0)
-    throw input_error("command line", "--shard", text, "--run and --shard exclude each other");
+    throw input_error("command line", "--shard", shorten_for_message(text), "--run and --shard exclude each other");
 }
 
 /// An empty -o would put the folder's files at "/experiment.json", "/runs.csv", ...

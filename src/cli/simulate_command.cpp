@@ -5,6 +5,7 @@
 #include "commands.hpp"
 #include "model_flags.hpp"
 #include "twip/errors.hpp"
+#include "twip/format.hpp"
 #include "twip/experiment/controller_spec.hpp"
 #include "twip/io/atomic_file.hpp"
 #include "twip/io/results.hpp"
@@ -54,7 +55,7 @@ ControllerSpec controller_from(const Args& a, const std::string& model) {
   spec.options.boundary_layer = non_negative(a, "--boundary-layer", 0.0);
   if (spec.type != "none" && spec.type != "gains" && spec.type != "pp" && spec.type != "lqr" &&
       spec.type != "pismc")
-    throw input_error("--controller", "controller", controller,
+    throw input_error("--controller", "controller", shorten_for_message(controller),
                       "unknown controller; expected none, pp, pismc, lqr or gains:FILE");
   return spec;
 }
