@@ -8,6 +8,7 @@
 #include "twip/errors.hpp"
 #include "twip/input_file.hpp"
 #include "twip/experiment/experiment.hpp"
+#include "twip/experiment/run_record.hpp"
 #include "twip/io/atomic_file.hpp"
 #include "twip/io/table.hpp"
 
@@ -23,71 +24,89 @@ std::string read_text(const std::string& path) {
   return read_input_file(path, kOutputFile);
 }
 
-/// Appends `part`'s rows to `all`, refusing another header.
-void append(Table& all, const Table& part, const std::string& path) {
-  if (all.header.empty()) all.header = part.header;
-  if (part.header != all.header)
-    throw input_error(path, "header", part.header.empty() ? "" : part.header.front(),
-                      "columns differ from the first shard's");
-  all.rows.insert(all.rows.end(), part.rows.begin(), part.rows.end());
+/// A table gathered from the shards, with where each row came from (for messages).
+struct GatheredTable {
+  Table table;
+  std::vector<std::string> sources;  ///< the shard file of each row
+  std::vector<size_t> rows;          ///< the row's index in that file
+
+  /// Appends a shard's rows, refusing another header.
+  void append(const Table& part, const std::string& path) {
+    if (table.header.empty()) table.header = part.header;
+    if (part.header != table.header)
+      throw input_error(path, "header", part.header.empty() ? "" : part.header.front(),
+                        "columns differ from the first shard's");
+    table.rows.insert(table.rows.end(), part.rows.begin(), part.rows.end());
+    for (size_t r = 0; r < part.rows.size(); ++r) sources.push_back(path), rows.push_back(r);
+  }
+
+  /// Row i as a record, validated (the message names the shard file and its row).
+  template <class Record>
+  Record record(const Columns<Record>& columns, size_t i) const {
+    return read_record(columns, table.rows[i], sources[i], rows[i]);
+  }
+};
+
+/// Everything merge reads from the shard folders.
+struct Shards {
+  std::string experiment, linearizations, splits;
+  GatheredTable runs, bisection;
+  bool any_bisection = false;
+  std::vector<std::pair<fs::path, fs::path>> trajectories;  ///< (from, relative name)
+};
+
+void read_shard(const std::string& dir, const std::string& first, Shards& s) {
+  if (read_text(dir + "/experiment.json") != s.experiment)
+    throw input_error(dir + "/experiment.json", "experiment", dir,
+                      "a different experiment (or other options) than " + first);
+  if (read_text(dir + "/linearizations.json") != s.linearizations)
+    throw input_error(dir + "/linearizations.json", "designs", dir, "different designs than " + first);
+  s.runs.append(read_csv_file(dir + "/runs.csv"), dir + "/runs.csv");
+  std::error_code ec;
+  if (fs::exists(dir + "/bisection.csv", ec)) {
+    s.bisection.append(read_csv_file(dir + "/bisection.csv"), dir + "/bisection.csv");
+    s.any_bisection = true;
+  }
+  if (fs::exists(dir + "/pole_splits.csv", ec)) s.splits = read_text(dir + "/pole_splits.csv");
+  if (fs::is_directory(dir + "/trajectories", ec))
+    for (const auto& f : fs::directory_iterator(dir + "/trajectories"))
+      s.trajectories.emplace_back(f.path(), fs::path("trajectories") / f.path().filename());
 }
 
-}  // namespace
+Shards read_shards(const std::vector<std::string>& dirs) {
+  Shards s;
+  s.experiment = read_text(dirs.front() + "/experiment.json");
+  s.linearizations = read_text(dirs.front() + "/linearizations.json");
+  for (const std::string& dir : dirs) read_shard(dir, dirs.front(), s);
+  return s;
+}
 
-void merge_shards(const std::vector<std::string>& dirs, const std::string& out_dir,
-                  std::ostream& log) {
-  if (dirs.empty()) throw input_error("command line", "DIR", "", "give the shard folders to merge");
-  const std::string experiment = read_text(dirs.front() + "/experiment.json");
-  const std::string linearizations = read_text(dirs.front() + "/linearizations.json");
-  Table runs, bisection;
-  std::vector<std::string> row_dirs;  // the shard folder of each row of `runs`
-  std::string splits;
-  bool any_bisection = false;
-  std::vector<std::pair<fs::path, fs::path>> trajectories;  // (from, relative name)
-  for (const std::string& dir : dirs) {
-    if (read_text(dir + "/experiment.json") != experiment)
-      throw input_error(dir + "/experiment.json", "experiment", dir,
-                        "a different experiment (or other options) than " + dirs.front());
-    if (read_text(dir + "/linearizations.json") != linearizations)
-      throw input_error(dir + "/linearizations.json", "designs", dir,
-                        "different designs than " + dirs.front());
-    append(runs, read_csv_file(dir + "/runs.csv"), dir + "/runs.csv");
-    row_dirs.resize(runs.rows.size(), dir);
-    std::error_code ec;
-    if (fs::exists(dir + "/bisection.csv", ec)) {
-      append(bisection, read_csv_file(dir + "/bisection.csv"), dir + "/bisection.csv");
-      any_bisection = true;
-    }
-    if (fs::exists(dir + "/pole_splits.csv", ec)) splits = read_text(dir + "/pole_splits.csv");
-    if (fs::is_directory(dir + "/trajectories", ec))
-      for (const auto& f : fs::directory_iterator(dir + "/trajectories"))
-        trajectories.emplace_back(f.path(), fs::path("trajectories") / f.path().filename());
-  }
-  // The shards agree on experiment.json; it must still be the file twip run wrote.
-  nlohmann::json e;
-  long expected = 0;
-  const std::string experiment_path = dirs.front() + "/experiment.json";
+/// The shards agree on experiment.json; it must still be the file twip run wrote.
+nlohmann::json parse_experiment(const std::string& text, const std::string& path) {
   try {
-    e = nlohmann::json::parse(experiment);
-    expected = e.at("counts").at("runs").get<long>();
+    nlohmann::json e = nlohmann::json::parse(text);
+    e.at("counts").at("runs").get<long>();
     e.at("models").get<std::vector<std::string>>();
+    return e;
   } catch (const std::exception& error) {
-    throw input_error(experiment_path, "counts.runs", "",
+    throw input_error(path, "counts.runs", "",
                       std::string("not an experiment.json written by twip run: ") + error.what());
   }
-  const int run_column = runs.column("run");
-  if (run_column < 0) throw input_error(dirs.front() + "/runs.csv", "run", "", "no run column");
+}
+
+/// The rows of `runs` in run order; every run 0..expected-1 exactly once.
+std::vector<size_t> run_order(const GatheredTable& runs, long expected, const std::string& first) {
+  const int run_column = runs.table.column("run");
+  if (run_column < 0) throw input_error(first + "/runs.csv", "run", "", "no run column");
   std::vector<std::pair<long, size_t>> order;
-  for (size_t r = 0; r < runs.rows.size(); ++r)
-    order.emplace_back(whole_number_cell(runs.rows[r][run_column], row_dirs[r] + "/runs.csv", "run"), r);
+  for (size_t r = 0; r < runs.table.rows.size(); ++r)
+    order.emplace_back(whole_number_cell(runs.table.rows[r][run_column], runs.sources[r], "run"), r);
   std::sort(order.begin(), order.end());
-  for (size_t i = 0; i < order.size(); ++i) {
-    if (i > 0 && order[i].first == order[i - 1].first)
-      throw input_error(row_dirs[order[i].second] + "/runs.csv", "run",
-                        std::to_string(order[i].first),
-                        "appears in two shards (also in " + row_dirs[order[i - 1].second] +
-                            "/runs.csv): merge each shard once");
-  }
+  for (size_t i = 1; i < order.size(); ++i)
+    if (order[i].first == order[i - 1].first)
+      throw input_error(runs.sources[order[i].second], "run", std::to_string(order[i].first),
+                        "appears in two shards (also in " + runs.sources[order[i - 1].second] +
+                            "): merge each shard once");
   if (static_cast<long>(order.size()) != expected) {
     long missing = 0;
     for (size_t i = 0; i < order.size() && order[i].first == missing; ++i) ++missing;
@@ -95,39 +114,64 @@ void merge_shards(const std::vector<std::string>& dirs, const std::string& out_d
                       "missing: the folders hold " + std::to_string(order.size()) + " of " +
                           std::to_string(expected) + " runs (is a shard missing?)");
   }
-  Table merged;
-  merged.header = runs.header;
-  for (const auto& [index, r] : order) merged.rows.push_back(std::move(runs.rows[r]));
+  std::vector<size_t> rows;
+  for (const auto& [run, r] : order) rows.push_back(r);
+  return rows;
+}
 
-  ensure_directory(out_dir);
-  write_file_atomically(out_dir + "/experiment.json", experiment);
-  write_file_atomically(out_dir + "/linearizations.json", linearizations);
-  if (!trajectories.empty()) ensure_directory(out_dir + "/trajectories");
-  for (const auto& [from, name] : trajectories) {
+/// runs.csv in run order, every row read (validated) as a record and written back.
+std::string merged_runs(const GatheredTable& runs, const std::vector<size_t>& order) {
+  const Columns<RunRecord> columns =
+      run_columns(run_layout_of(runs.table.header, runs.sources.empty() ? "runs.csv" : runs.sources.front()));
+  std::vector<RunRecord> records;
+  for (size_t r : order) records.push_back(runs.record(columns, r));
+  return records_csv(columns, records);
+}
+
+/// bisection.csv in unsharded order: group, then the experiment's model order.
+std::string merged_bisections(const GatheredTable& bisection, const std::vector<std::string>& models) {
+  const Columns<BisectionRecord> columns = bisection_columns(
+      bisection_layout_of(bisection.table.header, bisection.sources.empty() ? "bisection.csv" : bisection.sources.front()));
+  std::vector<BisectionRecord> records;
+  for (size_t r = 0; r < bisection.table.rows.size(); ++r) records.push_back(bisection.record(columns, r));
+  auto key = [&](const BisectionRecord& b) {
+    return std::make_pair(b.group, std::find(models.begin(), models.end(), b.model) - models.begin());
+  };
+  std::stable_sort(records.begin(), records.end(),
+                   [&](const auto& a, const auto& b) { return key(a) < key(b); });
+  return records_csv(columns, records);
+}
+
+void copy_trajectories(const Shards& s, const std::string& out_dir) {
+  if (!s.trajectories.empty()) ensure_directory(out_dir + "/trajectories");
+  for (const auto& [from, name] : s.trajectories) {
     const fs::path to = fs::path(out_dir) / name;
     std::error_code same;
     if (fs::equivalent(from.parent_path(), to.parent_path(), same)) continue;
     write_file_atomically(to.string(), read_text(from.string()));
   }
-  write_file_atomically(out_dir + "/runs.csv", to_csv(merged));
-  if (any_bisection) {
-    // Unsharded order: group, then the experiment's model order.
-    std::vector<std::string> models = e["models"].get<std::vector<std::string>>();
-    const int group_column = bisection.column("group"), model_column = bisection.column("model");
-    if (group_column < 0 || model_column < 0)
-      throw input_error(dirs.front() + "/bisection.csv", "header", csv_line(bisection.header),
-                        "needs the group and model columns");
-    auto key = [&](const std::vector<std::string>& row) {
-      const long g = whole_number_cell(row[group_column], "bisection.csv", "group");
-      const long m = std::find(models.begin(), models.end(), row[model_column]) - models.begin();
-      return std::make_pair(g, m);
-    };
-    std::stable_sort(bisection.rows.begin(), bisection.rows.end(),
-                     [&](const auto& a, const auto& b) { return key(a) < key(b); });
-    write_file_atomically(out_dir + "/bisection.csv", to_csv(bisection));
-  }
-  if (!splits.empty()) write_file_atomically(out_dir + "/pole_splits.csv", splits);
-  log << "twip: merged " << dirs.size() << " shard(s), " << merged.rows.size() << " runs\n";
+}
+
+}  // namespace
+
+void merge_shards(const std::vector<std::string>& dirs, const std::string& out_dir,
+                  std::ostream& log) {
+  if (dirs.empty()) throw input_error("command line", "DIR", "", "give the shard folders to merge");
+  const Shards s = read_shards(dirs);
+  const nlohmann::json e = parse_experiment(s.experiment, dirs.front() + "/experiment.json");
+  const std::vector<size_t> order = run_order(s.runs, e["counts"]["runs"].get<long>(), dirs.front());
+  ensure_directory(out_dir);
+  // Read (and so validated) before anything is written: a damaged row leaves no merged table.
+  const std::string runs = merged_runs(s.runs, order);
+  const std::string bisection =
+      s.any_bisection ? merged_bisections(s.bisection, e["models"].get<std::vector<std::string>>()) : "";
+  write_file_atomically(out_dir + "/experiment.json", s.experiment);
+  write_file_atomically(out_dir + "/linearizations.json", s.linearizations);
+  copy_trajectories(s, out_dir);
+  write_file_atomically(out_dir + "/runs.csv", runs);
+  if (s.any_bisection) write_file_atomically(out_dir + "/bisection.csv", bisection);
+  if (!s.splits.empty()) write_file_atomically(out_dir + "/pole_splits.csv", s.splits);
+  log << "twip: merged " << dirs.size() << " shard(s), " << order.size() << " runs\n";
   report::write_report(out_dir, log);
 }
 

@@ -5,6 +5,7 @@
 #include <tuple>
 
 #include "report.hpp"
+#include "twip/types.hpp"
 
 namespace twip::report {
 namespace {
@@ -16,11 +17,11 @@ struct Run {
   std::string steps;
 };
 
-std::vector<Run> runs_of(const Table& t) {
+std::vector<Run> runs_of(const std::vector<RunRecord>& records) {
   std::vector<Run> runs;
-  for (size_t r = 0; r < t.rows.size(); ++r)
-    runs.push_back({t.cell(r, "model"), t.cell(r, "controller"), t.cell(r, "status"),
-                    t.cell(r, "reason"), metrics_of(t, r), t.cell(r, "steps")});
+  for (const RunRecord& r : records)
+    runs.push_back({r.model, r.controller, to_string(r.status), r.reason, shown_metrics(r),
+                    std::to_string(r.steps)});
   return runs;
 }
 
@@ -115,18 +116,16 @@ std::string metrics_table(const std::vector<Run>& runs) {
 }
 
 std::string model_agreement_section(const Inputs& in) {
-  const Table& t = in.runs;
-  if (t.column("max_diff_vs_full_pitch") < 0) return "";
+  if (!in.layout.diffs_vs_full) return "";
   std::ostringstream o;
   o << "## Model agreement\n\nMax |difference| of each model's trajectory against `full`, "
        "same controller, over the samples both have (runs that stopped early compare up to "
        "their stop).\n\n| controller | model | max abs pitch diff (rad) | max abs s diff (m) |\n"
        "|---|---|---|---|\n";
-  for (size_t r = 0; r < t.rows.size(); ++r) {
-    if (t.cell(r, "model") == "full" || t.cell(r, "max_diff_vs_full_pitch").empty()) continue;
-    o << "| " << t.cell(r, "controller") << " | " << t.cell(r, "model") << " ("
-      << t.cell(r, "status") << ") | " << num(*t.number(r, "max_diff_vs_full_pitch")) << " | "
-      << num(*t.number(r, "max_diff_vs_full_s")) << " |\n";
+  for (const RunRecord& r : in.runs) {
+    if (r.model == "full" || !r.max_diff_vs_full) continue;
+    o << "| " << r.controller << " | " << r.model << " (" << to_string(r.status) << ") | "
+      << num((*r.max_diff_vs_full)[kPitch]) << " | " << num((*r.max_diff_vs_full)[kS]) << " |\n";
   }
   o << "\nWithout turning, `reduced` and `full` are the same physics (the pitch-yaw coupling "
        "that `full` adds needs a heading rate), so under smooth feedback they agree to "
@@ -137,19 +136,17 @@ std::string model_agreement_section(const Inputs& in) {
   return o.str();
 }
 
-std::string splits_section(const Table& t) {
+std::string splits_section(const std::vector<PoleSplitRecord>& splits) {
   std::ostringstream o;
   o << "## Which pole splits recover from the initial tilt\n\nPole placement with the "
        "paper's six poles, decoupled on sum/difference voltages: two poles to the heading "
        "pair, four to the balance quartet (s, v, pitch, pitch_rate). Same scenario.\n\n"
        "| model | heading poles | balance poles | status | peak abs V (V) | tilt overshoot (rad) |\n"
        "|---|---|---|---|---|---|\n";
-  for (size_t r = 0; r < t.rows.size(); ++r) {
-    const RunMetrics m = metrics_of(t, r);
-    o << "| " << t.cell(r, "model") << " | " << t.cell(r, "heading_poles") << " | "
-      << t.cell(r, "balance_poles") << " | " << t.cell(r, "status") << " | "
-      << num(m.peak_abs_voltage_V, 4) << " | " << num(m.pitch_overshoot_rad) << " |\n";
-  }
+  for (const PoleSplitRecord& r : splits)
+    o << "| " << r.model << " | " << space_separated(r.heading_poles) << " | "
+      << space_separated(r.balance_poles) << " | " << to_string(r.status) << " | "
+      << num(r.metrics.peak_abs_voltage_V, 4) << " | " << num(r.metrics.pitch_overshoot_rad) << " |\n";
   return o.str() + "\n";
 }
 

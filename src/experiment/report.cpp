@@ -57,11 +57,10 @@ std::vector<std::string> make_animations(const Inputs& in, const std::string& ou
   for (const auto& a : in.experiment["animations"]) {
     std::vector<std::string> files, labels;
     for (const auto& model : a["models"])
-      for (size_t r = 0; r < in.runs.rows.size(); ++r)
-        if (in.runs.cell(r, "point") == "0" && in.runs.cell(r, "model") == model &&
-            in.runs.cell(r, "controller") == a["controller"] &&
-            in.runs.cell(r, "scenario") == a["scenario"] && !in.runs.cell(r, "trajectory").empty()) {
-          files.push_back(out_dir + "/" + in.runs.cell(r, "trajectory"));
+      for (const RunRecord& r : in.runs)
+        if (r.point == 0 && r.model == model && r.controller == a["controller"] &&
+            r.scenario == a["scenario"] && !r.trajectory.empty()) {
+          files.push_back(out_dir + "/" + r.trajectory);
           labels.push_back(model.get<std::string>());
         }
     const std::string file = a["file"].get<std::string>();
@@ -94,27 +93,17 @@ std::string opt(const std::optional<double>& v, int digits) {
   return v ? num(*v, digits) : "never";
 }
 
-RunMetrics metrics_of(const Table& t, size_t r) {
-  RunMetrics m;
-  for (const MetricColumn& c : metric_columns()) {
-    const auto v = t.number(r, c.name);
-    if (c.value) m.*c.value = v.value_or(0.0);
-    else m.*c.maybe = v;
-  }
-  const std::string& status = t.cell(r, "status");
-  m.fell = status == "fell";
-  m.diverged = status == "diverged";
-  return m;
-}
+RunMetrics shown_metrics(const RunRecord& run) { return run.metrics.value_or(RunMetrics{}); }
 
 Inputs read_inputs(const std::string& out_dir) {
   Inputs in;
   in.experiment = read_json(out_dir + "/experiment.json");
   in.linearizations = read_json(out_dir + "/linearizations.json");
-  in.runs = read_csv_file(out_dir + "/runs.csv");
+  in.runs = read_run_records(out_dir + "/runs.csv", &in.layout);
   std::error_code ec;
-  if (fs::exists(out_dir + "/bisection.csv", ec)) in.bisection = read_csv_file(out_dir + "/bisection.csv");
-  if (fs::exists(out_dir + "/pole_splits.csv", ec)) in.splits = read_csv_file(out_dir + "/pole_splits.csv");
+  if (fs::exists(out_dir + "/bisection.csv", ec)) in.bisection = read_bisection_records(out_dir + "/bisection.csv");
+  if (fs::exists(out_dir + "/pole_splits.csv", ec))
+    in.splits = read_pole_split_records(out_dir + "/pole_splits.csv");
   return in;
 }
 
@@ -128,7 +117,7 @@ void write_report(const std::string& out_dir, std::ostream& log) {
   const std::string markdown = in.experiment["report"] == "paper" ? paper_report_markdown(in)
                                                                   : study_report_markdown(in);
   write_file_atomically(out_dir + "/report.md", markdown);
-  log << "twip: wrote " << out_dir << "/report.md (" << in.runs.rows.size() << " runs)\n";
+  log << "twip: wrote " << out_dir << "/report.md (" << in.runs.size() << " runs)\n";
 }
 
 std::string linearizations_section(const Inputs& in) {

@@ -9,8 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "twip/io/table.hpp"
-#include "twip/sim/metrics.hpp"
+#include "twip/experiment/run_record.hpp"
 
 namespace twip::report {
 
@@ -19,23 +18,33 @@ namespace twip::report {
 struct Inputs {  // NOLINT(bugprone-exception-escape)
   nlohmann::json experiment;      ///< experiment.json (dump_experiment)
   nlohmann::json linearizations;  ///< linearizations.json: models, designs
-  Table runs;
-  std::optional<Table> bisection, splits;
+  RecordLayout layout;  ///< runs.csv's sweep and diff columns
+  std::vector<RunRecord> runs;
+  std::optional<std::vector<BisectionRecord>> bisection;
+  std::optional<std::vector<PoleSplitRecord>> splits;
   std::vector<std::string> figures;     ///< PNG files, relative to the folder
   std::vector<std::string> animations;  ///< GIF files written, relative to the folder
 };
 
-/// Reads the tables and JSON files of an output folder. Throws InputError naming the file.
+/// Reads the tables (as records) and JSON files of an output folder. Throws InputError naming
+/// the file (and the row and column of a bad cell).
 Inputs read_inputs(const std::string& out_dir);
 
-/// The metrics of row r of a runs or pole-split table.
-RunMetrics metrics_of(const Table& table, size_t r);
+/// The metrics a report shows for a run: an error run's are zero and "never".
+RunMetrics shown_metrics(const RunRecord& run);
 
 /// Figures (plot script), animations, then report.md (paper or study report), atomically.
 void write_report(const std::string& out_dir, std::ostream& log);
 
 std::string paper_report_markdown(const Inputs& inputs);
 std::string study_report_markdown(const Inputs& inputs);
+
+/// Study report sections, from the records alone. Outcomes: per (controller, model) the runs,
+/// recovered, each status and the linearly stable ones; failures: the runs not ok, the first
+/// 25 listed ("" when every run is ok).
+std::string outcome_section(const Inputs& inputs, const std::vector<std::string>& controllers,
+                            const std::vector<std::string>& models);
+std::string failures_section(const Inputs& inputs);
 
 /// Shared pieces.
 std::string num(double v, int digits = 3);

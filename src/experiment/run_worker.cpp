@@ -1,12 +1,12 @@
 #include "run_worker.hpp"
 
+#include <algorithm>
 #include <cmath>
-
+#include <functional>
 
 #include "twip/design/control_design.hpp"
 #include "twip/errors.hpp"
 #include "twip/io/results.hpp"
-#include "twip/io/table.hpp"
 #include "twip/sim/metrics.hpp"
 
 namespace twip {
@@ -18,33 +18,20 @@ bool same_robot(const RobotParams& a, const RobotParams& b) {
   return true;
 }
 
-/// The columns every row starts with: identity of the run and its sweep values.
-std::vector<std::string> identity_header(const RunContext& c) {
-  std::vector<std::string> h{"run", "group", "point", "seed", "model", "controller",
-                             "design_model", "scenario"};
-  for (const SweepAxis& a : c.experiment->sweeps) h.push_back(a.param);
-  return h;
-}
-
-std::vector<std::string> identity_cells(const RunContext& c, const RunGroup& g, int model) {
+/// The identity and sweep values of (group, model), shared by run and bisection records.
+template <class Record>
+Record identity_of(const RunContext& c, const RunGroup& g, int model) {
   const Experiment& e = *c.experiment;
-  std::vector<std::string> cells{std::to_string(c.plan->run_index(g, model)),
-                                 std::to_string(g.index),
-                                 std::to_string(g.point),
-                                 std::to_string(g.seed),
-                                 e.models[model],
-                                 e.controllers[g.controller].label,
-                                 c.designed[g.controller][model].design_model,
-                                 e.scenarios[g.scenario].name};
-  for (double v : c.plan->point_values(g.point)) cells.push_back(format_number(v));
-  return cells;
-}
-
-std::vector<std::string> metric_cells(const RunMetrics& m) {
-  std::vector<std::string> cells;
-  for (const MetricColumn& c : metric_columns())
-    cells.push_back(c.value ? format_number(m.*c.value) : format_number(m.*c.maybe));
-  return cells;
+  Record r;
+  r.group = g.index;
+  r.point = g.point;
+  r.seed = g.seed;
+  r.model = e.models[model];
+  r.controller = e.controllers[g.controller].label;
+  r.design_model = c.designed[g.controller][model].design_model;
+  r.scenario = e.scenarios[g.scenario].name;
+  r.sweep_values = c.plan->point_values(g.point);
+  return r;
 }
 
 /// A single-line reason (CSV cells may hold newlines, but reports read better without).
@@ -54,37 +41,24 @@ std::string one_line(std::string s) {
   return s;
 }
 
-struct RunOutcome {
-  std::string status, reason;
-  Trajectory trajectory;
-  RunMetrics metrics;
-  double closed_loop_max_real = NAN;
-};
+RunOutcome error_outcome(const std::string& reason) {
+  RunOutcome out;
+  out.status = RecordStatus::error;
+  out.reason = one_line(reason);
+  return out;
+}
 
 }  // namespace
 
-bool recovered(const std::string& status, const RunMetrics& m) {
-  return status == "ok" && m.pitch_settling_001rad_s.has_value();
+bool recovered(RecordStatus status, const RunMetrics& m) {
+  return status == RecordStatus::ok && m.pitch_settling_001rad_s.has_value();
 }
 
-std::vector<std::string> runs_header(const RunContext& c) {
-  std::vector<std::string> h = identity_header(c);
-  h.insert(h.end(), {"status", "reason", "recovered", "closed_loop_max_real_1ps"});
-  for (const MetricColumn& m : metric_columns()) h.emplace_back(m.name);
-  if (c.compare_with_full) {
-    for (const std::string& s : state_names()) h.push_back("rms_diff_vs_full_" + s);
-    for (const std::string& s : state_names()) h.push_back("max_diff_vs_full_" + s);
-  }
-  h.insert(h.end(), {"steps", "failed_steps", "rhs_evaluations", "trajectory"});
-  return h;
-}
-
-std::vector<std::string> bisection_header(const RunContext& c) {
-  std::vector<std::string> h = identity_header(c);
-  h.erase(h.begin());  // bisections are not runs of the grid
-  h.insert(h.end(), {"param", "largest_recovered", "smallest_failed", "iterations", "outcome",
-                     "failure_at_smallest_failed"});
-  return h;
+RecordLayout record_layout(const RunContext& c) {
+  RecordLayout layout;
+  for (const SweepAxis& a : c.experiment->sweeps) layout.sweep_params.push_back(a.param);
+  layout.diffs_vs_full = c.compare_with_full;
+  return layout;
 }
 
 std::string trajectory_path(const RunContext& c, const RunGroup& g, int model) {
@@ -94,6 +68,51 @@ std::string trajectory_path(const RunContext& c, const RunGroup& g, int model) {
   name += e.models[model] + "_" + e.controllers[g.controller].label;
   if (c.plan->point_count() > 1) name += "_p" + std::to_string(g.point);
   return name + ".csv";
+}
+
+std::optional<std::pair<std::array<double, 6>, std::array<double, 6>>> diffs_against(
+    const Trajectory& a, const Trajectory& b) {
+  const size_t count = std::min(a.samples.size(), b.samples.size());
+  if (count == 0) return std::nullopt;
+  State sum_sq = State::Zero(), peak = State::Zero();
+  for (size_t k = 0; k < count; ++k) {
+    const State d = (a.samples[k].y - b.samples[k].y).cwiseAbs();
+    sum_sq += d.cwiseProduct(d);
+    peak = peak.cwiseMax(d);
+  }
+  std::pair<std::array<double, 6>, std::array<double, 6>> rms_max;
+  for (int i = 0; i < 6; ++i) {
+    rms_max.first[i] = std::sqrt(sum_sq[i] / count);
+    rms_max.second[i] = peak[i];
+  }
+  return rms_max;
+}
+
+RunRecord run_record(const RunContext& c, const RunGroup& g, int m, const RunOutcome& o,
+                     const RunOutcome* full) {
+  RunRecord r = identity_of<RunRecord>(c, g, m);
+  r.run = c.plan->run_index(g, m);
+  r.status = o.status;
+  r.reason = o.reason;
+  r.recovered = recovered(o.status, o.metrics);
+  if (o.status != RecordStatus::error) {
+    r.closed_loop_max_real_1ps = o.closed_loop_max_real;
+    r.metrics = o.metrics;
+  }
+  if (full)
+    if (const auto d = diffs_against(o.trajectory, full->trajectory)) {
+      r.rms_diff_vs_full = d->first;
+      r.max_diff_vs_full = d->second;
+    }
+  const IntegratorStats& s = o.trajectory.stats;
+  r.steps = s.steps;
+  r.failed_steps = s.failed_steps;
+  r.rhs_evaluations = s.rhs_evaluations;
+  if (c.save_trajectories && o.status != RecordStatus::error && !o.trajectory.samples.empty()) {
+    r.trajectory = trajectory_path(c, g, m);
+    write_trajectory_csv(o.trajectory, c.out_dir + "/" + r.trajectory);
+  }
+  return r;
 }
 
 Plant& Worker::plant(const std::string& model, const RobotParams& robot,
@@ -120,160 +139,130 @@ RunOutcome simulate_one(const RunContext& c, Plant& plant, const RunSetup& setup
     const auto controller = build_controller_with_gain(setup.controller, designed.K,
                                                        designed.design, "run controller");
     out.trajectory = simulate(plant, *controller, setup.scenario, "run scenario", c.stop);
-    out.status = to_string(out.trajectory.status);
+    out.status = record_status(out.trajectory.status);
     out.reason = one_line(out.trajectory.reason);
     out.metrics = compute_metrics(out.trajectory, setup.controller.options.reference);
   } catch (const Interrupted&) {
     throw;
   } catch (const std::exception& error) {
-    out.status = "error";
-    out.reason = one_line(error.what());
+    out = error_outcome(error.what());
   }
   return out;
 }
 
-}  // namespace
-
-std::vector<std::vector<std::string>> Worker::run_group(const RunGroup& g) {
-  const RunContext& c = context_;
-  const Experiment& e = *c.experiment;
-  const int n = c.plan->models();
-  std::vector<RunOutcome> outcomes(n);
-  RunSetup setup;
-  std::string setup_error;
-  try {
-    setup = c.plan->setup(g);
-  } catch (const std::exception& error) {
-    setup_error = one_line(error.what());
+/// Bisection on [low, high] for the largest recovered value; `attempt(value, why)` runs one
+/// simulation (counting it in record.iterations) and says whether it recovered, else why not.
+/// The bracket is recorded only once the search ends (an exception leaves it empty).
+void bisection_search(const Bisection& b, const std::function<bool(double, std::string&)>& attempt,
+                      BisectionRecord& record) {
+  double lo = b.low, hi = b.high;
+  std::string why;
+  if (!attempt(lo, why)) {
+    record.outcome = BisectionOutcome::fails_at_low;
+    record.smallest_failed = lo;
+    record.failure_at_smallest_failed = why;
+    return;
   }
-  const bool nominal = setup_error.empty() && same_robot(setup.robot, e.robot);
-  for (int m = 0; m < n; ++m) {
-    if (!setup_error.empty()) {
-      outcomes[m].status = "error";
-      outcomes[m].reason = setup_error;
-      continue;
-    }
-    try {
-      std::unique_ptr<Plant> scratch;
-      Plant& p = plant(e.models[m], setup.robot, scratch);
-      const DesignedController& designed = c.designed[g.controller][m];
-      // Before the simulation: the run model linearized for the run's robot.
-      const LinearModel run_lin = nominal ? c.nominal_linearizations.at(e.models[m]) : p.linearize();
-      const double rate = closed_loop_rate(run_lin.A, run_lin.B, designed.K,
-                                           setup.controller.options.sample_period_s);
-      outcomes[m] = simulate_one(c, p, setup, designed);
-      outcomes[m].closed_loop_max_real = rate;
-    } catch (const Interrupted&) {
-      throw;
-    } catch (const std::exception& error) {
-      outcomes[m].status = "error";
-      outcomes[m].reason = one_line(error.what());
-    }
+  if (attempt(hi, why)) {
+    record.outcome = BisectionOutcome::recovers_at_high;
+    record.largest_recovered = hi;
+    return;
   }
-
-  const auto full_it = std::find(e.models.begin(), e.models.end(), "full");
-  const int full = c.compare_with_full ? static_cast<int>(full_it - e.models.begin()) : -1;
-  std::vector<std::vector<std::string>> rows;
-  for (int m = 0; m < n; ++m) {
-    const RunOutcome& o = outcomes[m];
-    std::vector<std::string> row = identity_cells(c, g, m);
-    row.insert(row.end(), {o.status, o.reason, recovered(o.status, o.metrics) ? "1" : "0",
-                           format_number(o.closed_loop_max_real)});
-    if (o.status == "error") row.back().clear();
-    const std::vector<std::string> metrics = metric_cells(o.metrics);
-    for (const std::string& cell : metrics) row.push_back(o.status == "error" ? "" : cell);
-    if (c.compare_with_full) {
-      // Differences against full over the samples both runs have (same output grid).
-      std::vector<std::string> rms(6), max(6);
-      const auto& a = o.trajectory.samples;
-      const auto& b = outcomes[full].trajectory.samples;
-      const size_t count = std::min(a.size(), b.size());
-      if (m != full && count > 0) {
-        State sum_sq = State::Zero(), peak = State::Zero();
-        for (size_t k = 0; k < count; ++k) {
-          const State d = (a[k].y - b[k].y).cwiseAbs();
-          sum_sq += d.cwiseProduct(d);
-          peak = peak.cwiseMax(d);
-        }
-        for (int i = 0; i < 6; ++i) {
-          rms[i] = format_number(std::sqrt(sum_sq[i] / count));
-          max[i] = format_number(peak[i]);
-        }
-      }
-      row.insert(row.end(), rms.begin(), rms.end());
-      row.insert(row.end(), max.begin(), max.end());
+  record.failure_at_smallest_failed = why;
+  record.outcome = BisectionOutcome::max_iterations;
+  while (record.iterations < b.max_iterations + 2) {
+    if (hi - lo <= b.relative_tolerance * std::abs(hi)) {
+      record.outcome = BisectionOutcome::converged;
+      break;
     }
-    const IntegratorStats& s = o.trajectory.stats;
-    row.insert(row.end(), {std::to_string(s.steps), std::to_string(s.failed_steps),
-                           std::to_string(s.rhs_evaluations)});
-    std::string file;
-    if (c.save_trajectories && o.status != "error" && !o.trajectory.samples.empty()) {
-      file = trajectory_path(c, g, m);
-      write_trajectory_csv(o.trajectory, c.out_dir + "/" + file);
-    }
-    row.push_back(file);
-    rows.push_back(std::move(row));
+    const double mid = 0.5 * (lo + hi);
+    std::string mid_why;
+    if (attempt(mid, mid_why)) lo = mid;
+    else hi = mid, record.failure_at_smallest_failed = mid_why;
   }
-  return rows;
+  record.largest_recovered = lo;
+  record.smallest_failed = hi;
 }
 
-std::vector<std::string> Worker::bisect(const RunGroup& g, int m) {
+}  // namespace
+
+RunOutcome Worker::simulate_model(const RunGroup& g, const RunSetup& setup, bool nominal, int m) {
+  const RunContext& c = context_;
+  const Experiment& e = *c.experiment;
+  try {
+    std::unique_ptr<Plant> scratch;
+    Plant& p = plant(e.models[m], setup.robot, scratch);
+    const DesignedController& designed = c.designed[g.controller][m];
+    // Before the simulation: the run model linearized for the run's robot.
+    const LinearModel run_lin = nominal ? c.nominal_linearizations.at(e.models[m]) : p.linearize();
+    const double rate = closed_loop_rate(run_lin.A, run_lin.B, designed.K,
+                                         setup.controller.options.sample_period_s);
+    RunOutcome out = simulate_one(c, p, setup, designed);
+    out.closed_loop_max_real = rate;
+    return out;
+  } catch (const Interrupted&) {
+    throw;
+  } catch (const std::exception& error) {
+    return error_outcome(error.what());
+  }
+}
+
+std::vector<RunOutcome> Worker::simulate_group(const RunGroup& g) {
+  const int n = context_.plan->models();
+  RunSetup setup;
+  try {
+    setup = context_.plan->setup(g);
+  } catch (const std::exception& error) {
+    return std::vector<RunOutcome>(n, error_outcome(error.what()));
+  }
+  const bool nominal = same_robot(setup.robot, context_.experiment->robot);
+  std::vector<RunOutcome> outcomes;
+  for (int m = 0; m < n; ++m) outcomes.push_back(simulate_model(g, setup, nominal, m));
+  return outcomes;
+}
+
+std::vector<RunRecord> Worker::run_group(const RunGroup& g) {
+  const std::vector<RunOutcome> outcomes = simulate_group(g);
+  const std::vector<std::string>& models = context_.experiment->models;
+  const long full = std::find(models.begin(), models.end(), "full") - models.begin();
+  std::vector<RunRecord> records;
+  for (int m = 0; m < static_cast<int>(outcomes.size()); ++m) {
+    const bool compare = context_.compare_with_full && m != full;
+    records.push_back(run_record(context_, g, m, outcomes[m], compare ? &outcomes[full] : nullptr));
+  }
+  return records;
+}
+
+BisectionRecord Worker::bisect(const RunGroup& g, int m) {
   const RunContext& c = context_;
   const Experiment& e = *c.experiment;
   const Bisection& b = *e.bisection;
-  std::vector<std::string> row = identity_cells(c, g, m);
-  row.erase(row.begin());
-  row.push_back(b.param);
-  std::string largest, smallest, outcome, failure;
-  int iterations = 0;
+  BisectionRecord record = identity_of<BisectionRecord>(c, g, m);
+  record.param = b.param;
   try {
     const RunSetup base = c.plan->setup(g);
     std::unique_ptr<Plant> scratch;
     Plant& p = plant(e.models[m], base.robot, scratch);
-    // (value) => recovered?, with the reason of a failure
     auto attempt = [&](double value, std::string& why) {
       RunSetup s = base;
       Payload unused;
       apply_parameter(b.param, value, s.robot, unused, s.scenario, s.controller.options,
                       e.source, "bisection.param");
-      ++iterations;
+      ++record.iterations;
       const RunOutcome o = simulate_one(c, p, s, c.designed[g.controller][m]);
-      why = o.status == "ok" ? "ok but not settled within 0.01 rad" : o.status + ": " + o.reason;
+      why = o.status == RecordStatus::ok ? "ok but not settled within 0.01 rad"
+                                         : std::string(to_string(o.status)) + ": " + o.reason;
       return recovered(o.status, o.metrics);
     };
-    double lo = b.low, hi = b.high;
-    std::string why;
-    if (!attempt(lo, why)) {
-      outcome = "fails_at_low";
-      smallest = format_number(lo);
-      failure = why;
-    } else if (attempt(hi, why)) {
-      outcome = "recovers_at_high";
-      largest = format_number(hi);
-    } else {
-      failure = why;
-      outcome = "max_iterations";
-      while (iterations < b.max_iterations + 2) {
-        if (hi - lo <= b.relative_tolerance * std::abs(hi)) {
-          outcome = "converged";
-          break;
-        }
-        const double mid = 0.5 * (lo + hi);
-        std::string mid_why;
-        if (attempt(mid, mid_why)) lo = mid;
-        else hi = mid, failure = mid_why;
-      }
-      largest = format_number(lo);
-      smallest = format_number(hi);
-    }
+    bisection_search(b, attempt, record);
   } catch (const Interrupted&) {
     throw;
   } catch (const std::exception& error) {
-    outcome = "error";
-    failure = error.what();
+    record.outcome = BisectionOutcome::error;
+    record.failure_at_smallest_failed = error.what();
   }
-  row.insert(row.end(), {largest, smallest, std::to_string(iterations), outcome, one_line(failure)});
-  return row;
+  record.failure_at_smallest_failed = one_line(record.failure_at_smallest_failed);
+  return record;
 }
 
 }  // namespace twip

@@ -1,13 +1,16 @@
 #pragma once
-// Executes the runs of one group (or one bisection) => table rows. One Worker per thread: it
+// Executes the runs of one group (or one bisection) => typed records. One Worker per thread: it
 // owns its plants; the shared RunContext is read-only once built.
+#include <array>
 #include <atomic>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "twip/experiment/run_plan.hpp"
+#include "twip/experiment/run_record.hpp"
 #include "twip/models/plant.hpp"
 #include "twip/sim/metrics.hpp"
 
@@ -31,30 +34,53 @@ struct RunContext {
   const std::atomic<bool>* stop = nullptr;  ///< set on SIGINT/SIGTERM: runs throw Interrupted
 };
 
-/// runs.csv columns for this experiment.
-std::vector<std::string> runs_header(const RunContext& context);
-/// bisection.csv columns.
-std::vector<std::string> bisection_header(const RunContext& context);
+/// The sweep and diff columns of this experiment's runs.csv and bisection.csv.
+RecordLayout record_layout(const RunContext& context);
 /// The trajectory file of a run, relative to the output folder.
 std::string trajectory_path(const RunContext& context, const RunGroup& group, int model);
 
 /// The recovery criterion of bisections and recovery maps: the run finished ok and the tilt
 /// ended inside +-0.01 rad for good.
-bool recovered(const std::string& status, const RunMetrics& metrics);
+bool recovered(RecordStatus status, const RunMetrics& metrics);
+
+/// RMS and max |a - b| per state over the samples both trajectories have (same output
+/// grid); nullopt without a common sample.
+std::optional<std::pair<std::array<double, 6>, std::array<double, 6>>> diffs_against(
+    const Trajectory& a, const Trajectory& b);
+
+/// A simulated run before it becomes a record.
+struct RunOutcome {
+  RecordStatus status = RecordStatus::ok;
+  std::string reason;  ///< one line
+  Trajectory trajectory;
+  RunMetrics metrics;
+  std::optional<double> closed_loop_max_real;  ///< 1/s; set once the linear loop is known
+};
+
+/// The runs.csv record of model `model` of group `group` from its outcome and, when the
+/// experiment compares with full, the outcome of full (nullptr for full itself).
+RunRecord run_record(const RunContext& context, const RunGroup& group, int model,
+                     const RunOutcome& outcome, const RunOutcome* full);
 
 class Worker {
  public:
   explicit Worker(const RunContext& context) : context_(context) {}
-  /// One row per model, in model order. Failures are rows with status error; throws only
-  /// Interrupted (the group is then incomplete and not recorded).
-  std::vector<std::vector<std::string>> run_group(const RunGroup& group);
-  /// One bisection row for (group, model). Throws only Interrupted.
-  std::vector<std::string> bisect(const RunGroup& group, int model);
+  /// One record per model, in model order; saves the trajectories when the context asks.
+  /// Failures are records with status error; throws only Interrupted (the group is then
+  /// incomplete and not recorded) or a trajectory write failure.
+  std::vector<RunRecord> run_group(const RunGroup& group);
+  /// The bisection record of (group, model). Throws only Interrupted.
+  BisectionRecord bisect(const RunGroup& group, int model);
 
  private:
   /// The plant for `model` with `robot`: a cached one for the nominal robot, else a new one.
   Plant& plant(const std::string& model, const RobotParams& robot,
                std::unique_ptr<Plant>& scratch);
+
+  /// The simulations of a group, one outcome per model.
+  std::vector<RunOutcome> simulate_group(const RunGroup& group);
+  /// One model's run of a group whose setup succeeded.
+  RunOutcome simulate_model(const RunGroup& group, const RunSetup& setup, bool nominal, int model);
 
   const RunContext& context_;
   std::map<std::string, std::unique_ptr<Plant>> nominal_plants_;

@@ -14,12 +14,27 @@ import json
 import math
 import os
 import sys
+import types
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.colors import ListedColormap  # noqa: E402
+
+
+def load_columns():
+    """The column names of runs.csv, bisection.csv and pole_splits.csv as attributes
+    (COL.status == "status"), from run_columns.json beside this script: the description the
+    C++ column tables are checked against, so a renamed column fails here, not silently."""
+    with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "run_columns.json")) as f:
+        d = json.load(f)
+    names = [n for table in ("runs", "bisection") for part in d[table].values() for n in part]
+    names += d["pole_splits"]
+    return types.SimpleNamespace(**{n: n for n in names if n.isidentifier()})
+
+
+COL = load_columns()
 
 
 def read_table(path):
@@ -74,9 +89,9 @@ def plot_models(ax, data, column):
 def paper_figures(out, runs):
     quantities = [("heading", "heading", "heading δ (rad)"), ("tilt", "pitch", "tilt θ (rad)"),
                   ("position", "s", "position s (m)")]
-    for ctrl in unique(r["controller"] for r in runs):
-        data = [(r["model"], r["status"], read_trajectory(os.path.join(out, r["trajectory"])))
-                for r in runs if r["controller"] == ctrl and r["trajectory"]]
+    for ctrl in unique(r[COL.controller] for r in runs):
+        data = [(r[COL.model], r[COL.status], read_trajectory(os.path.join(out, r[COL.trajectory])))
+                for r in runs if r[COL.controller] == ctrl and r[COL.trajectory]]
         for tag, column, label in quantities:
             # Whole run on the left, the first 0.6 s (the recovery) on the right.
             fig, axes = plt.subplots(1, 2, figsize=(10, 3.6), gridspec_kw={"width_ratios": [2, 1]})
@@ -99,12 +114,12 @@ def time_histories(out, runs):
     panels = [("pitch", "pitch (rad)"), ("s", "s (m)"), ("v", "v (m/s)"),
               ("heading", "heading (rad)"), ("heading_rate", "heading rate (rad/s)"),
               ("V_R", "V_R (V)")]
-    groups = unique((r["scenario"], r["controller"]) for r in runs
-                    if r["point"] == "0" and r["trajectory"])
+    groups = unique((r[COL.scenario], r[COL.controller]) for r in runs
+                    if r[COL.point] == "0" and r[COL.trajectory])
     for scenario, ctrl in groups:
-        data = [(r["model"], r["status"], read_trajectory(os.path.join(out, r["trajectory"])))
-                for r in runs if r["point"] == "0" and r["scenario"] == scenario
-                and r["controller"] == ctrl and r["trajectory"]]
+        data = [(r[COL.model], r[COL.status], read_trajectory(os.path.join(out, r[COL.trajectory])))
+                for r in runs if r[COL.point] == "0" and r[COL.scenario] == scenario
+                and r[COL.controller] == ctrl and r[COL.trajectory]]
         fig, axes = plt.subplots(2, 3, figsize=(13, 6))
         for ax, (column, label) in zip(axes.flat, panels):
             plot_models(ax, data, column)
@@ -127,9 +142,9 @@ def recovery_maps(out, runs, experiment):
     a2 = sweeps[2]["param"] if len(sweeps) > 2 else None
     many = len(sweeps) > 3
     models = experiment["models"]
-    for scenario in unique(r["scenario"] for r in runs):
-        for ctrl in unique(r["controller"] for r in runs):
-            sel = [r for r in runs if r["scenario"] == scenario and r["controller"] == ctrl]
+    for scenario in unique(r[COL.scenario] for r in runs):
+        for ctrl in unique(r[COL.controller] for r in runs):
+            sel = [r for r in runs if r[COL.scenario] == scenario and r[COL.controller] == ctrl]
             x0 = sorted(unique(float(r[a0]) for r in sel))
             x1 = sorted(unique(float(r[a1]) for r in sel)) if a1 else [0.0]
             x2 = sorted(unique(float(r[a2]) for r in sel)) if a2 else [None]
@@ -139,17 +154,17 @@ def recovery_maps(out, runs, experiment):
                 for ax, model in zip(axes[row], models):
                     cells = {}
                     for r in sel:
-                        if r["model"] == model and (a2 is None or float(r[a2]) == z):
+                        if r[COL.model] == model and (a2 is None or float(r[a2]) == z):
                             key = (x1.index(float(r[a1])) if a1 else 0, x0.index(float(r[a0])))
                             cells.setdefault(key, []).append(r)
                     grid = [[math.nan] * len(x0) for _ in x1]
                     fail = [[0.0] * len(x0) for _ in x1]
                     for (j, i), rs in cells.items():
-                        ok = [r for r in rs if r["recovered"] == "1"]
+                        ok = [r for r in rs if r[COL.recovered] == "1"]
                         if many:
                             grid[j][i] = len(ok) / len(rs)
                         elif ok:
-                            grid[j][i] = number(ok[0]["pitch_overshoot_rad"]) or 0.0
+                            grid[j][i] = number(ok[0][COL.pitch_overshoot_rad]) or 0.0
                         else:
                             fail[j][i] = 1.0
                     ax.imshow(fail, origin="lower", aspect="auto",
@@ -175,13 +190,13 @@ def scatter_maps(out, runs, experiment):
     sweeps = experiment["sweeps"]
     a0 = sweeps[0]["param"]
     a1 = sweeps[1]["param"] if len(sweeps) > 1 else None
-    for ctrl in unique(r["controller"] for r in runs):
+    for ctrl in unique(r[COL.controller] for r in runs):
         models = experiment["models"]
         fig, axes = plt.subplots(1, len(models), figsize=(4.2 * len(models), 3.6), squeeze=False)
         for ax, model in zip(axes[0], models):
-            sel = [r for r in runs if r["controller"] == ctrl and r["model"] == model]
+            sel = [r for r in runs if r[COL.controller] == ctrl and r[COL.model] == model]
             for ok, colour, label in (("1", "tab:green", "recovered"), ("0", "tab:red", "not")):
-                pts = [r for r in sel if r["recovered"] == ok]
+                pts = [r for r in sel if r[COL.recovered] == ok]
                 ax.scatter([float(r[a0]) for r in pts],
                            [float(r[a1]) if a1 else 0.0 for r in pts], s=6, c=colour, label=label)
             ax.set_xlabel(a0)
@@ -195,10 +210,10 @@ def scatter_maps(out, runs, experiment):
 
 def bisection_figures(out, rows, experiment):
     param = experiment["bisection"]["param"]
-    for scenario in unique(r["scenario"] for r in rows):
-        sel = [r for r in rows if r["scenario"] == scenario and r["point"] == "0"]
-        labels = [f"{r['controller']}\n{r['model']}" for r in sel]
-        values = [number(r["largest_recovered"]) or 0.0 for r in sel]
+    for scenario in unique(r[COL.scenario] for r in rows):
+        sel = [r for r in rows if r[COL.scenario] == scenario and r[COL.point] == "0"]
+        labels = [f"{r[COL.controller]}\n{r[COL.model]}" for r in sel]
+        values = [number(r[COL.largest_recovered]) or 0.0 for r in sel]
         fig, ax = plt.subplots(figsize=(max(5, 0.9 * len(sel)), 3.6))
         ax.bar(range(len(sel)), values, color="tab:blue")
         ax.set_xticks(range(len(sel)))
@@ -213,13 +228,13 @@ def bisection_figures(out, rows, experiment):
 def mismatch_figure(out, runs):
     """One panel per model compared with full; a bar per (scenario, controller) where both
     runs finished ok (a failed run's difference measures the failure, not the model)."""
-    sel = [r for r in runs if r.get("max_diff_vs_full_pitch") and r["point"] == "0"]
+    sel = [r for r in runs if r.get(COL.max_diff_vs_full_pitch) and r[COL.point] == "0"]
     if not sel:
         return
-    full_ok = {(r["group"]): r["status"] == "ok" for r in runs if r["model"] == "full"}
-    scenarios = unique(r["scenario"] for r in sel)
-    controllers = unique(r["controller"] for r in sel)
-    models = unique(r["model"] for r in sel)
+    full_ok = {(r[COL.group]): r[COL.status] == "ok" for r in runs if r[COL.model] == "full"}
+    scenarios = unique(r[COL.scenario] for r in sel)
+    controllers = unique(r[COL.controller] for r in sel)
+    models = unique(r[COL.model] for r in sel)
     fig, axes = plt.subplots(len(models), 1, figsize=(max(7, 1.0 * len(scenarios)), 3.2 * len(models)),
                              squeeze=False)
     width = 0.8 / max(1, len(controllers))
@@ -227,9 +242,9 @@ def mismatch_figure(out, runs):
         for k, ctrl in enumerate(controllers):
             vals = []
             for s in scenarios:
-                v = [number(r["max_diff_vs_full_pitch"]) for r in sel
-                     if r["scenario"] == s and r["controller"] == ctrl and r["model"] == model
-                     and r["status"] == "ok" and full_ok.get(r["group"], False)]
+                v = [number(r[COL.max_diff_vs_full_pitch]) for r in sel
+                     if r[COL.scenario] == s and r[COL.controller] == ctrl and r[COL.model] == model
+                     and r[COL.status] == "ok" and full_ok.get(r[COL.group], False)]
                 vals.append(max(v[0], 1e-16) if v and v[0] is not None else math.nan)
             ax.bar([i + k * width for i in range(len(scenarios))], vals, width, label=ctrl)
         ax.set_yscale("log")
