@@ -1,6 +1,7 @@
 // The typed run records and their column tables: round trip, validation of damaged cells,
 // agreement with the shared description src/io/run_columns.json that plot_results.py reads.
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <regex>
 #include <set>
@@ -207,6 +208,17 @@ nlohmann::json shared_description() {
 
 std::vector<std::string> strings(const nlohmann::json& list) { return list.get<std::vector<std::string>>(); }
 
+/// Every column name the description holds (the sweep columns aside).
+std::set<std::string> described_names() {
+  const nlohmann::json d = shared_description();
+  std::set<std::string> names;
+  for (const char* table : {"runs", "bisection"})
+    for (const auto& [part, list] : d[table].items())
+      for (const auto& n : list) names.insert(n.get<std::string>());
+  for (const auto& n : d["pole_splits"]) names.insert(n.get<std::string>());
+  return names;
+}
+
 TEST(RunColumns, MatchTheSharedDescription) {
   const nlohmann::json d = shared_description();
   for (const bool diffs : {false, true}) {
@@ -232,12 +244,7 @@ TEST(RunColumns, MatchTheSharedDescription) {
 }
 
 TEST(RunColumns, ThePlotScriptNamesOnlyDescribedColumns) {
-  const nlohmann::json d = shared_description();
-  std::set<std::string> described;
-  for (const char* table : {"runs", "bisection"})
-    for (const auto& [part, names] : d[table].items())
-      for (const auto& n : names) described.insert(n.get<std::string>());
-  for (const auto& n : d["pole_splits"]) described.insert(n.get<std::string>());
+  const std::set<std::string> described = described_names();
   const std::string script = testing::slurp_existing(testing::source_file("src/io/plot_results.py"));
   const std::regex used(R"(COL\.([A-Za-z_][A-Za-z_0-9]*))");
   long uses = 0;
@@ -246,6 +253,23 @@ TEST(RunColumns, ThePlotScriptNamesOnlyDescribedColumns) {
   EXPECT_GT(uses, 20) << "the script reads its column names through COL";
   // No row indexed by a quoted name: every column name comes from the description.
   EXPECT_FALSE(std::regex_search(script, std::regex(R"(\br\[["'])"))) << "a literal column name in r[...]";
+}
+
+class PlotScript : public testing::ScratchDirTest {};
+
+TEST_F(PlotScript, LoadsItsColumnNamesFromTheDescription) {
+  // The script as the report runs it (/usr/bin/python3, with matplotlib): COL holds every
+  // described name that is a Python identifier, each spelled as the column.
+  const std::string out = path("names.txt").string();
+  const std::string command = "cd '" + testing::source_file("src/io") +
+                              "' && /usr/bin/python3 -c 'import plot_results as p; "
+                              "print(\"\\n\".join(sorted(k + \"=\" + v for k, v in vars(p.COL).items())))' > '" +
+                              out + "' 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << testing::slurp(out);
+  std::string lines;
+  for (const std::string& n : described_names())
+    if (std::regex_match(n, std::regex("[A-Za-z_][A-Za-z_0-9]*"))) lines += n + "=" + n + "\n";
+  EXPECT_EQ(testing::slurp(out), lines);
 }
 
 }  // namespace

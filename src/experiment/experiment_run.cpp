@@ -194,14 +194,32 @@ void choose_groups(Phases& p) {
         << " on " << p.jobs << " thread" << (p.jobs > 1 ? "s" : "") << "\n";
 }
 
+/// A table streamed record by record into its file (AtomicFile: in place only on commit()).
+template <class Record>
+class RecordFile {
+ public:
+  RecordFile(const std::string& path, Columns<Record> columns)
+      : file_(path), columns_(std::move(columns)) {
+    file_.stream() << csv_line(column_names(columns_)) << "\n";
+  }
+  void write(const Record& record) {
+    file_.stream() << csv_line(record_cells(columns_, record)) << "\n";
+    ++written_;
+  }
+  long written() const { return written_; }
+  void commit() { file_.commit(); }
+
+ private:
+  AtomicFile file_;
+  Columns<Record> columns_;
+  long written_ = 0;
+};
+
 /// (designs, plan) => runs.csv, streamed in run order. Returns the runs not ok.
 long runs_phase(const Phases& p) {
   const long total = p.groups * p.plan.models();
   Progress progress(p.log, "runs", total, p.options.progress);
-  const Columns<RunRecord> columns = run_columns(record_layout(p.context));
-  AtomicFile runs_csv(p.out_dir + "/runs.csv");
-  runs_csv.stream() << csv_line(column_names(columns)) << "\n";
-  long written = 0;
+  RecordFile<RunRecord> runs_csv(p.out_dir + "/runs.csv", run_columns(record_layout(p.context)));
   const bool complete = run_units(
       p.context, p.groups, p.jobs,
       [&](Worker& w, long k) {
@@ -212,14 +230,13 @@ long runs_phase(const Phases& p) {
       [&](const UnitOutput& out) {
         long failures = 0;
         for (const RunRecord& r : out.runs) {
-          runs_csv.stream() << csv_line(record_cells(columns, r)) << "\n";
+          runs_csv.write(r);
           failures += r.status != RecordStatus::ok;
         }
-        written += static_cast<long>(out.runs.size());
         progress.add(static_cast<long>(out.runs.size()), failures);
       });
   runs_csv.commit();
-  if (!complete) p.interrupted("runs", written, total);
+  if (!complete) p.interrupted("runs", runs_csv.written(), total);
   return progress.failures();
 }
 
@@ -234,10 +251,7 @@ void bisection_phase(const Phases& p) {
   long units = 0;
   for (long k = 0; k < p.groups; ++k) units += bisected(p.group(k)) ? models : 0;
   Progress progress(p.log, "bisections", units, p.options.progress);
-  const Columns<BisectionRecord> columns = bisection_columns(record_layout(p.context));
-  AtomicFile table(p.out_dir + "/bisection.csv");
-  table.stream() << csv_line(column_names(columns)) << "\n";
-  long written = 0;
+  RecordFile<BisectionRecord> table(p.out_dir + "/bisection.csv", bisection_columns(record_layout(p.context)));
   const bool complete = run_units(
       p.context, p.groups * models, p.jobs,
       [&](Worker& w, long k) {
@@ -251,13 +265,12 @@ void bisection_phase(const Phases& p) {
       },
       [&](const UnitOutput& out) {
         for (const BisectionRecord& r : out.bisections) {
-          table.stream() << csv_line(record_cells(columns, r)) << "\n";
+          table.write(r);
           progress.add(1, r.outcome == BisectionOutcome::error);
         }
-        written += static_cast<long>(out.bisections.size());
       });
   table.commit();
-  if (!complete) p.interrupted("bisections", written, units);
+  if (!complete) p.interrupted("bisections", table.written(), units);
 }
 
 void pole_split_phase(const Phases& p) {
