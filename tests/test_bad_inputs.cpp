@@ -142,8 +142,18 @@ Case cli(const std::string& name, std::vector<std::string> args,
 }
 
 const std::vector<std::string> kSimulate = {"simulate", "--model", "reduced", "--duration", "0.05"};
+/// kSimulate plus `more`; a flag of kSimulate that `more` gives again is taken from `more`
+/// only (a flag given twice is refused).
 std::vector<std::string> simulate(std::vector<std::string> more) {
-  std::vector<std::string> args = kSimulate;
+  std::vector<std::string> args;
+  for (size_t i = 0; i < kSimulate.size(); ++i) {
+    const bool flag = kSimulate[i].rfind("--", 0) == 0;
+    if (flag && std::find(more.begin(), more.end(), kSimulate[i]) != more.end()) {
+      ++i;  // skip the default value too
+      continue;
+    }
+    args.push_back(kSimulate[i]);
+  }
   args.insert(args.end(), more.begin(), more.end());
   return args;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iterator>
 #include <sstream>
 
@@ -36,15 +37,17 @@ Args parse_args(int argc, char** argv, const std::vector<std::string>& valued,
       a.positional.push_back(arg);
       continue;
     }
-    if (std::find(switches.begin(), switches.end(), arg) != switches.end()) {
-      a.flags.emplace(arg, "true");
-      continue;
-    }
-    if (std::find(valued.begin(), valued.end(), arg) == valued.end())
+    const bool is_switch = std::find(switches.begin(), switches.end(), arg) != switches.end();
+    if (!is_switch && std::find(valued.begin(), valued.end(), arg) == valued.end())
       throw input_error("command line", shorten_for_message(arg), shorten_for_message(arg),
                         "unknown option (twip --help)");
-    if (i + 1 >= argc) throw input_error("command line", arg, "", "needs a value");
-    a.flags.emplace(arg, argv[++i]);
+    if (!is_switch && i + 1 >= argc) throw input_error("command line", arg, "", "needs a value");
+    const std::string value = is_switch ? "true" : argv[++i];
+    if (a.has(arg) && arg != "--set")
+      throw input_error("command line", arg,
+                        shorten_for_message(a.get(arg)) + " then " + shorten_for_message(value),
+                        "given twice; give each flag once (only --set repeats)");
+    a.flags.emplace(arg, value);
   }
   return a;
 }
@@ -58,6 +61,8 @@ void require_no_positional(const Args& args) {
 std::map<std::string, double> parse_assignments(const std::string& text, const std::string& flag,
                                                 const std::vector<std::string>& allowed) {
   std::map<std::string, double> values;
+  if (text.empty())
+    throw input_error(flag, "value", "", "expected key=value pairs separated by commas");
   std::stringstream in(text);
   std::string item;
   while (std::getline(in, item, ',')) {
@@ -72,9 +77,21 @@ std::map<std::string, double> parse_assignments(const std::string& text, const s
       throw input_error(flag, shorten_for_message(key), shorten_for_message(item),
                         "unknown key; expected one of " + list);
     }
+    if (values.count(key))
+      throw input_error(flag, key, shorten_for_message(text), "given twice; give each key once");
     values[key] = parse_number(item.substr(eq + 1), flag, key);
   }
   return values;
+}
+
+void require_distinct_output(const std::string& out,
+                             const std::vector<std::pair<std::string, std::string>>& inputs) {
+  for (const auto& [flag, path] : inputs) {
+    std::error_code ec;
+    if (path.empty() || !std::filesystem::equivalent(out, path, ec)) continue;
+    throw input_error("command line", "-o", shorten_for_message(out),
+                      "is the " + flag + " input file; writing it would destroy the input");
+  }
 }
 
 double non_negative(const Args& args, const std::string& flag, double fallback) {

@@ -2,6 +2,7 @@
 // Command-line flags of the twip sub-commands, parsed in one place: every message names the
 // flag and the text as written ("command line: --jobs: 0: expected a whole number ...").
 #include <map>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -22,16 +23,24 @@ struct Args {
 };
 
 /// Parses argv[2..]. `valued` flags take the next argument, `switches` none; anything else
-/// starting with '-' (except "-" itself) is refused as an unknown option.
+/// starting with '-' (except "-" itself) is refused as an unknown option. A flag given twice
+/// is refused (the second would silently win) unless it is `--set`, which repeats by design.
 Args parse_args(int argc, char** argv, const std::vector<std::string>& valued,
                 const std::vector<std::string>& switches);
 
 /// Refuses positional arguments for commands that take none.
 void require_no_positional(const Args& args);
 
-/// "k=v,k=v" => map, keys checked against `allowed`; the flag names the messages.
+/// "k=v,k=v" => map, keys checked against `allowed`; the flag names the messages. An empty
+/// text and a key given twice are refused.
 std::map<std::string, double> parse_assignments(const std::string& text, const std::string& flag,
                                                 const std::vector<std::string>& allowed);
+
+/// Refuses an output path that names one of the command's input files (`--params robot.yaml
+/// -o robot.yaml` overwrote its own input): inputs are (flag, path) pairs; the same file
+/// reached through another spelling, a hard link or a symlink counts too.
+void require_distinct_output(const std::string& out,
+                             const std::vector<std::pair<std::string, std::string>>& inputs);
 
 /// A flag's number, refused unless finite and >= 0.
 double non_negative(const Args& args, const std::string& flag, double fallback);

@@ -76,6 +76,8 @@ int simulate_command(int argc, char** argv) {
   const ModelOptions options = model_options_from(a, {model, a.get("--design-model", model)});
   const Scenario scenario = scenario_from(a);
   const ControllerSpec spec = controller_from(a, model);
+  require_distinct_output(a.get("-o"), {{"--params", a.get("--params")},
+                                        {"--controller gains:", spec.gains_file}});
   {
     AtomicFile probe(a.get("-o"));  // an unwritable -o fails now, not after the simulation
   }
