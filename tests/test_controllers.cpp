@@ -44,18 +44,17 @@ TEST(Pismc, SlidingVariableObeysTheReachingLawOnTheNominalModel) {
 }
 
 TEST(Pismc, BoundaryLayerMakesTheReachingLawLinearInside) {
-  const PismcDesign d = paper_pismc_design();
-  ControllerOptions options;
-  options.boundary_layer = 1e6;  // |sigma| well inside the layer
-  const Pismc pismc(d, options);
+  PismcDesign d = paper_pismc_design();
+  d.boundary_layer = 1e6;  // |sigma| well inside the layer
+  const Pismc pismc(d);
   State e;
   e << 0.01, -0.02, 0.03, 0.1, -0.05, 0.2;
   Eigen::VectorXd z = Eigen::VectorXd::Zero(2);
   const Eigen::Vector2d sigma = pismc.sliding_variable(e, z);
-  ASSERT_LT(sigma.cwiseAbs().maxCoeff(), options.boundary_layer);
+  ASSERT_LT(sigma.cwiseAbs().maxCoeff(), d.boundary_layer);
   const Input u = pismc.law(0.0, e, z);
   const Eigen::Vector2d sigma_rate = d.C * (d.A * e + d.B * u) - pismc.state_rate(0.0, e, z);
-  const Eigen::Vector2d expected = -d.eta * d.eta * sigma / options.boundary_layer;
+  const Eigen::Vector2d expected = -d.eta * d.eta * sigma / d.boundary_layer;
   EXPECT_NEAR(sigma_rate[0], expected[0], 1e-8);  // round-off of ~1e4-sized terms
   EXPECT_NEAR(sigma_rate[1], expected[1], 1e-8);
 }

@@ -17,6 +17,7 @@
 
 #include "twip/errors.hpp"
 #include "twip/experiment/controller_spec.hpp"
+#include "twip/experiment/controller_kinds.hpp"
 #include "twip/experiment/experiment.hpp"
 #include "twip/models/robot_params.hpp"
 
@@ -66,26 +67,26 @@ TEST(ExperimentFilePaper, LoadsTheShippedPaperExperiment) {
   const twip::ControllerSpec& lqr = e.controllers[2];
   EXPECT_EQ(pp.label, "pp");
   EXPECT_EQ(pp.type, "pp");
-  EXPECT_EQ(pp.placement, "decoupled");
-  EXPECT_EQ(pp.balance_poles, (std::vector<double>{-1, -9, -50, -80}));
-  EXPECT_EQ(pp.heading_poles, (std::vector<double>{-100, -150}));
+  EXPECT_EQ(pp.kind<twip::PolePlacementOptions>().placement, "decoupled");
+  EXPECT_EQ(pp.kind<twip::PolePlacementOptions>().balance_poles, (std::vector<double>{-1, -9, -50, -80}));
+  EXPECT_EQ(pp.kind<twip::PolePlacementOptions>().heading_poles, (std::vector<double>{-100, -150}));
   EXPECT_EQ(pp.options.sample_period_s, 0.0);
 
   EXPECT_EQ(sm.label, "pismc");
   EXPECT_EQ(sm.type, "pismc");
-  EXPECT_EQ(sm.eta, 100.0);
+  EXPECT_EQ(sm.kind<twip::PismcOptions>().eta, 100.0);
   EXPECT_EQ(sm.options.sample_period_s, 0.001);
   // The paper's C, typed in independently of the library.
   const double C[2][6] = {{7899, 5400, 20, 200, 77, 500}, {81, 1, 600, 91, 150, 13}};
   for (int i = 0; i < 2; ++i)
-    for (int j = 0; j < 6; ++j) EXPECT_EQ(sm.sliding_surface(i, j), C[i][j]) << i << "," << j;
-  EXPECT_EQ(sm.balance_poles, (std::vector<double>{-1, -9, -50, -80}));
+    for (int j = 0; j < 6; ++j) EXPECT_EQ(sm.kind<twip::PismcOptions>().sliding_surface(i, j), C[i][j]) << i << "," << j;
+  EXPECT_EQ(sm.kind<twip::PismcOptions>().placement.balance_poles, (std::vector<double>{-1, -9, -50, -80}));
 
   EXPECT_EQ(lqr.label, "lqr");
   EXPECT_EQ(lqr.type, "lqr");
-  EXPECT_EQ(lqr.lqr_q, (std::vector<double>{400, 4, 100, 1, 100, 1}));
-  ASSERT_EQ(lqr.lqr_r.size(), 2u);
-  EXPECT_EQ(lqr.lqr_r[0], 0.0069444444444444);
+  EXPECT_EQ(lqr.kind<twip::LqrWeights>().Q, (std::vector<double>{400, 4, 100, 1, 100, 1}));
+  ASSERT_EQ(lqr.kind<twip::LqrWeights>().R.size(), 2u);
+  EXPECT_EQ(lqr.kind<twip::LqrWeights>().R[0], 0.0069444444444444);
 
   EXPECT_TRUE(e.pole_split_study);
   EXPECT_EQ(e.split_poles, (std::vector<double>{-1, -9, -50, -80, -100, -150}));

@@ -152,12 +152,12 @@ int linearize_command(int argc, char** argv) {
 }
 
 int simulate_command(int argc, char** argv) {
-  const Args a = parse_args(
-      argc, argv,
-      {"--model", "--params", "--set", "--x0", "--controller", "--design-model", "--voltage-offset",
-       "--duration", "--stop-pitch", "--control-dt", "--sample-dt", "--saturation",
-       "--boundary-layer", "--accuracy", "--integrator", "-o"},
-      {});
+  std::vector<std::string> valued{"--model",    "--params",     "--set",        "--x0",
+                                   "--controller", "--design-model", "--voltage-offset",
+                                   "--duration", "--stop-pitch", "--control-dt", "--sample-dt",
+                                   "--saturation", "--accuracy",   "--integrator", "-o"};
+  for (const std::string& flag : controller_kind_flags()) valued.push_back(flag);
+  const Args a = parse_args(argc, argv, valued, {});
   if (!a.positional.empty()) throw input_error("command line", "argument", a.positional[0], "unexpected");
   if (!a.has("-o")) throw input_error("command line", "-o", "", "required: the output CSV path");
   const std::string model = require_model(a);
@@ -180,26 +180,13 @@ int simulate_command(int argc, char** argv) {
   scenario.output_period_s = a.number("--sample-dt", scenario.output_period_s);
   validate_scenario(scenario, "command line", "--");
 
-  ControllerSpec spec;
   const std::string controller = a.get("--controller", "none");
-  if (controller.rfind("gains:", 0) == 0) {
-    spec.type = "gains";
-    spec.gains_file = controller.substr(6);
-  } else {
-    spec.type = controller;
-  }
-  spec.label = controller;
+  const CommandLineFlags flags{[&a](const std::string& flag) { return a.has(flag); },
+                               [&a](const std::string& flag, double fallback) {
+                                 return non_negative(a, flag, fallback);
+                               }};
+  ControllerSpec spec = controller_from_command_line(controller, flags);
   spec.design_model = a.get("--design-model", model);
-  // PISMC's sgn switching makes a continuous loop's right-hand side discontinuous: unless a
-  // boundary layer smooths it, it runs as a 1 kHz digital controller by default.
-  const bool smooth = a.has("--boundary-layer") || spec.type != "pismc";
-  spec.options.sample_period_s = non_negative(a, "--control-dt", smooth ? 0.0 : 0.001);
-  spec.options.saturation_V = non_negative(a, "--saturation", 0.0);
-  spec.options.boundary_layer = non_negative(a, "--boundary-layer", 0.0);
-  if (spec.type != "none" && spec.type != "gains" && spec.type != "pp" && spec.type != "lqr" &&
-      spec.type != "pismc")
-    throw input_error("--controller", "controller", controller,
-                      "unknown controller; expected none, pp, pismc, lqr or gains:FILE");
 
   {
     AtomicFile probe(a.get("-o"));  // an unwritable -o fails now, not after the simulation

@@ -34,7 +34,7 @@ Eigen::Vector2d Pismc::sliding_variable(const State& error, const Eigen::VectorX
 
 Input Pismc::law(double, const State& error, const Eigen::VectorXd& z) const {
   const Eigen::Vector2d sigma = sliding_variable(error, z);
-  const double phi = options().boundary_layer;
+  const double phi = design_.boundary_layer;
   Eigen::Vector2d switching;
   for (int i = 0; i < 2; ++i)
     switching[i] = phi > 0.0 ? std::clamp(sigma[i] / phi, -1.0, 1.0)

@@ -8,6 +8,8 @@
 #include "twip/io/table.hpp"
 #include "twip/experiment/experiment.hpp"
 #include "twip/experiment/run_plan.hpp"
+#include "controller_kinds/kind.hpp"
+#include "experiment_schema.hpp"
 #include "yaml_fields.hpp"
 
 namespace twip {
@@ -22,190 +24,47 @@ constexpr const char* kTooManyRuns =
     "more than 1e6 runs (the limit: the report reads runs.csv whole, ~1 KB per run); split the "
     "study into several files";
 
-State read_state(const Field& f) {
-  std::set<std::string> keys(state_names().begin(), state_names().end());
-  f.only_keys(keys);
-  State y = State::Zero();
-  for (int i = 0; i < 6; ++i) y[i] = f.number_or(state_names()[i], 0.0);
-  return y;
-}
-
-Disturbance read_disturbance(const Field& f) {
-  f.require_map();
-  using Kind = Disturbance::Kind;
-  static const std::map<std::string, Kind> kinds{{"force_pulse", Kind::force_pulse},
-                                                 {"impulse", Kind::impulse},
-                                                 {"torque_step", Kind::torque_step},
-                                                 {"torque_pulse", Kind::torque_pulse}};
-  const Field type = f.child("type");
-  const auto kind = kinds.find(type.string());
-  if (kind == kinds.end())
-    type.fail("unknown disturbance; expected force_pulse, impulse, torque_step or torque_pulse");
-  Disturbance d;
-  d.kind = kind->second;
-  d.t_s = f.child("t").number();
-  switch (d.kind) {
-    case Kind::force_pulse:
-      f.only_keys({"type", "t", "duration", "force", "height"});
-      d.duration_s = f.child("duration").number();
-      d.force_N = f.child("force").number();
-      d.height_m = f.number_or("height", 0.0);
-      break;
-    case Kind::impulse:
-      f.only_keys({"type", "t", "impulse", "height", "width"});
-      d.impulse_Ns = f.child("impulse").number();
-      d.height_m = f.number_or("height", 0.0);
-      d.duration_s = f.number_or("width", 1e-3);
-      break;
-    case Kind::torque_step:
-      f.only_keys({"type", "t", "torque"});
-      d.torque_Nm = f.child("torque").number();
-      break;
-    case Kind::torque_pulse:
-      f.only_keys({"type", "t", "duration", "torque"});
-      d.duration_s = f.child("duration").number();
-      d.torque_Nm = f.child("torque").number();
-      break;
-  }
-  return d;
-}
-
-Reference read_reference(const Field& f) {
-  f.require_sequence();
-  if (f.node.size() == 0) f.fail("needs at least one point");
-  Reference ref;
-  for (size_t i = 0; i < f.node.size(); ++i) {
-    const Field p = f.item(i);
-    p.only_keys({"t", "s", "v", "heading", "heading_rate"});
-    ReferencePoint r;
-    r.t_s = p.number_or("t", 0.0);
-    r.s_m = p.number_or("s", 0.0);
-    r.v_mps = p.number_or("v", 0.0);
-    r.heading_rad = p.number_or("heading", 0.0);
-    r.heading_rate_radps = p.number_or("heading_rate", 0.0);
-    if (!(r.t_s >= 0.0)) p.child("t").fail("must be >= 0 s");
-    if (i > 0 && !(r.t_s > ref.points.back().t_s))
-      p.child("t").fail("reference times must increase");
-    ref.points.push_back(r);
-  }
-  return ref;
-}
-
-Measurement read_measurement(const Field& f) {
-  f.only_keys({"noise", "delay"});
-  Measurement m;
-  if (f.has("noise")) {
-    const Field n = f.child("noise");
-    n.only_keys(std::set<std::string>(state_names().begin(), state_names().end()));
-    for (int i = 0; i < 6; ++i) m.noise_std[i] = n.number_or(state_names()[i], 0.0);
-  }
-  m.delay_s = f.number_or("delay", 0.0);
-  return m;
-}
+using experiment_schema::controller_keys;
 
 NamedScenario read_scenario(const Field& f, const std::string& default_name) {
   NamedScenario named;
   named.name = default_name;
-  Scenario& s = named.scenario;
   if (!f.node.IsDefined()) return named;
-  f.only_keys({"name", "x0", "duration", "sample_dt", "stop_pitch", "max_saturated",
-               "voltage_offset", "slope", "disturbances", "reference", "measurement"});
-  named.name = f.string_or("name", default_name);
-  if (named.name.empty() || named.name.find_first_of("/\\ ,\"") != std::string::npos)
-    f.child("name").fail("needs a name without spaces, commas, quotes or slashes");
-  if (f.has("x0")) s.initial_state = read_state(f.child("x0"));
-  s.duration_s = f.number_or("duration", s.duration_s);
-  s.output_period_s = f.number_or("sample_dt", s.output_period_s);
-  s.stop_pitch_rad = f.number_or("stop_pitch", s.stop_pitch_rad);
-  s.max_saturated_s = f.number_or("max_saturated", s.max_saturated_s);
-  if (f.has("voltage_offset")) {
-    const Field o = f.child("voltage_offset");
-    o.only_keys({"R", "L", "from"});
-    s.voltage_offset_V = Input(o.number_or("R", 0.0), o.number_or("L", 0.0));
-    s.voltage_offset_from_s = o.number_or("from", 0.0);
-  }
-  s.ground_slope_rad = f.number_or("slope", 0.0);
-  if (f.has("disturbances")) {
-    const Field list = f.child("disturbances");
-    list.require_sequence();
-    for (size_t i = 0; i < list.node.size(); ++i)
-      s.disturbances.push_back(read_disturbance(list.item(i)));
-  }
-  if (f.has("reference")) named.reference = read_reference(f.child("reference"));
-  if (f.has("measurement")) s.measurement = read_measurement(f.child("measurement"));
-  validate_scenario(s, f.file, f.path + ".");
+  f.only_keys(schema::names(experiment_schema::scenario_keys()));
+  schema::read(f, experiment_schema::scenario_keys(), named);
+  validate_scenario(named.scenario, f.file, f.path + ".");
   return named;
 }
 
-Eigen::Matrix<double, 2, 6> read_matrix_2x6(const Field& f) {
-  f.require_sequence();
-  if (f.node.size() != 2) f.fail("expected 2 rows of 6 numbers");
-  Eigen::Matrix<double, 2, 6> m;
-  for (size_t i = 0; i < 2; ++i) {
-    const std::vector<double> row = f.item(i).numbers();
-    if (row.size() != 6) f.item(i).fail("expected 6 numbers");
-    for (int j = 0; j < 6; ++j) m(i, j) = row[j];
-  }
-  return m;
+/// Every key some controller takes (a typo is named against all of them).
+std::set<std::string> every_controller_key() {
+  std::set<std::string> keys = schema::names(controller_keys());
+  for (const ControllerKind& kind : controller_kinds()) keys.insert(kind.keys.begin(), kind.keys.end());
+  return keys;
+}
+
+/// Refuses a key of another kind: `{type: pp, eta: 5}` would silently do nothing.
+void only_keys_of_kind(const Field& f, const ControllerKind& kind) {
+  std::set<std::string> own = schema::names(controller_keys());
+  own.insert(kind.keys.begin(), kind.keys.end());
+  for (const auto& entry : f.node)
+    if (!own.count(entry.first.Scalar()))
+      f.child(entry.first.Scalar())
+          .fail("not a key of " + kind.name + " controllers; theirs: " +
+                one_of(std::vector<std::string>(own.begin(), own.end())));
 }
 
 ControllerSpec read_controller(const Field& f) {
-  f.only_keys({"name", "type", "design_model", "placement", "balance_poles", "heading_poles",
-               "poles", "Q", "R", "eta", "C", "gains", "control_dt", "saturation",
-               "boundary_layer", "reference"});
+  f.only_keys(every_controller_key());
   ControllerSpec c;
   c.type = f.child("type").string();
   c.label = f.string_or("name", c.type);
-  static const std::set<std::string> types{"none", "pp", "pismc", "lqr", "gains"};
-  if (!types.count(c.type)) f.child("type").fail("unknown controller; expected none, pp, pismc, lqr or gains");
-  c.design_model = f.string_or("design_model", "");
-  if (!c.design_model.empty() &&
-      std::find(model_names().begin(), model_names().end(), c.design_model) == model_names().end())
-    f.child("design_model").fail("unknown model; expected " + one_of(model_names()));
-  c.placement = f.string_or("placement", c.placement);
-  if (c.placement != "decoupled" && c.placement != "slicot")
-    f.child("placement").fail("expected decoupled or slicot");
-  auto read_list = [&f](const std::string& key, size_t count, std::vector<double>& out) {
-    if (!f.has(key)) return;
-    out = f.child(key).numbers();
-    if (out.size() != count) f.child(key).fail("needs " + std::to_string(count) + " numbers");
-  };
-  read_list("balance_poles", 4, c.balance_poles);
-  read_list("heading_poles", 2, c.heading_poles);
-  read_list("poles", 6, c.poles);
-  read_list("Q", 6, c.lqr_q);
-  read_list("R", 2, c.lqr_r);
-  for (size_t i = 0; f.has("Q") && i < c.lqr_q.size(); ++i)
-    if (!(c.lqr_q[i] >= 0)) f.child("Q").item(i).fail("LQR state weights must be >= 0");
-  for (size_t i = 0; f.has("R") && i < c.lqr_r.size(); ++i)
-    if (!(c.lqr_r[i] > 0)) f.child("R").item(i).fail("LQR input weights must be > 0");
+  const ControllerKind* kind = find_controller_kind(c.type);
+  if (!kind) f.child("type").fail("unknown controller; expected " + one_of(controller_kind_names()));
+  only_keys_of_kind(f, *kind);
   c.key_path = f.path;
-  c.eta = f.number_or("eta", c.eta);
-  if (f.has("C")) c.sliding_surface = read_matrix_2x6(f.child("C"));
-  if (c.type == "gains") {
-    const std::string gains = f.child("gains").string();
-    c.gains_file = (std::filesystem::path(f.file).parent_path() / gains).string();
-    try {
-      read_gain_file(c.gains_file);
-    } catch (const InputError& error) {
-      f.child("gains").fail(std::string("cannot use the gain file: ") + error.what());
-    }
-  }
-  c.options.sample_period_s = f.number_or("control_dt", 0.0);
-  c.options.saturation_V = f.number_or("saturation", 0.0);
-  c.options.boundary_layer = f.number_or("boundary_layer", 0.0);
-  if (c.options.sample_period_s < 0) f.child("control_dt").fail("must be >= 0 s (0 = continuous)");
-  if (c.options.saturation_V < 0) f.child("saturation").fail("must be >= 0 V (0 = none)");
-  if (c.options.boundary_layer < 0) f.child("boundary_layer").fail("must be >= 0");
-  if (!(c.eta > 0)) f.child("eta").fail("must be > 0");
-  if (f.has("reference")) {
-    const Field r = f.child("reference");
-    r.only_keys({"s", "heading"});
-    ReferencePoint p;
-    p.s_m = r.number_or("s", 0.0);
-    p.heading_rad = r.number_or("heading", 0.0);
-    c.options.reference.points = {p};
-  }
+  kind->read(f, c.kind_options());
+  schema::read(f, controller_keys(), c);
   return c;
 }
 
@@ -242,13 +101,14 @@ void check_parameter_value(const Experiment& e, const std::string& param, double
       Scenario scenario = named.scenario;
       ControllerSpec controller = nominal;
       try {
-        apply_parameter(param, value, robot, payload, scenario, controller.options, e.source,
-                        where.path);
+        apply_parameter(param, value, robot, payload, scenario, controller, e.source, where.path);
         if (payload.mass_kg < 0)
           throw InputError("payload.mass must be >= 0 kg");
         validate_robot_params(with_payload(robot, payload), "robot");
         validate_scenario(scenario, "scenario " + named.name);
         validate_controller_options(controller, "controller");
+        if (param.rfind("controller.", 0) == 0)
+          validate_controller_parameter(controller, param.substr(11), value, "controller");
         if (scenario.measurement.active() && !(controller.options.sample_period_s > 0))
           throw InputError("scenario " + named.name + " with controller " + controller.label +
                            ": sensor noise and delay need a sampled controller (control_dt > 0)");
@@ -289,18 +149,9 @@ std::vector<SweepAxis> read_sweeps(const Field& f, const Experiment& e, bool ran
 }
 
 Bisection read_bisection(const Field& f, const Experiment& e) {
-  f.only_keys({"param", "low", "high", "tolerance", "max_iterations", "scenarios"});
+  f.only_keys(schema::names(experiment_schema::bisection_keys()));
   Bisection b;
-  b.param = f.child("param").string();
-  if (b.param.rfind("scenario.", 0) != 0 && b.param.rfind("controller.", 0) != 0)
-    f.child("param").fail("bisection searches a scenario.* or controller.* parameter (sweep the robot)");
-  b.low = f.child("low").number();
-  b.high = f.child("high").number();
-  if (!(b.high > b.low)) f.child("high").fail("must be > low");
-  b.relative_tolerance = f.number_or("tolerance", b.relative_tolerance);
-  if (!(b.relative_tolerance > 0 && b.relative_tolerance < 1))
-    f.child("tolerance").fail("must be in (0, 1): relative width of the final bracket");
-  if (f.has("max_iterations")) b.max_iterations = static_cast<int>(f.child("max_iterations").integer(1, 200));
+  schema::read(f, experiment_schema::bisection_keys(), b);
   if (f.has("scenarios")) {
     const Field list = f.child("scenarios");
     list.require_sequence();
@@ -363,10 +214,10 @@ std::vector<Animation> read_animations(const Field& f, const Experiment& e) {
 
 Experiment load_experiment(const std::string& path, const std::vector<std::string>& overrides) {
   const Field root = yaml_fields::load_file(path);
-  root.only_keys({"name", "description", "notes", "robot", "set", "payload", "models",
-                  "model_options", "scenario", "scenarios", "controllers", "sweeps", "sampling",
-                  "seed", "bisection", "trajectories", "animations", "pole_split_study",
-                  "split_poles", "report"});
+  std::set<std::string> top_level;
+  for (const experiment_schema::TopLevelKey& k : experiment_schema::top_level_keys())
+    top_level.insert(k.name);
+  root.only_keys(top_level);
   Experiment e;
   e.source = path;
   e.name = root.child("name").string();
@@ -396,9 +247,8 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
   e.robot = apply_param_overrides(e.robot, overrides, "--set");
   if (root.has("payload")) {
     const Field p = root.child("payload");
-    p.only_keys({"mass", "height"});
-    e.payload.mass_kg = p.number_or("mass", 0.0);
-    e.payload.height_m = p.number_or("height", 0.0);
+    p.only_keys(schema::names(experiment_schema::payload_keys()));
+    schema::read(p, experiment_schema::payload_keys(), e.payload);
     if (!(e.payload.mass_kg >= 0)) p.child("mass").fail("must be >= 0 kg");
     try {
       validate_robot_params(with_payload(e.robot, e.payload), "robot with the payload");
@@ -420,12 +270,8 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
   }
   if (root.has("model_options")) {
     const Field o = root.child("model_options");
-    o.only_keys({"accuracy", "constraint_tolerance", "max_step", "integrator"});
-    e.model_options.accuracy = o.number_or("accuracy", e.model_options.accuracy);
-    e.model_options.constraint_tolerance =
-        o.number_or("constraint_tolerance", e.model_options.constraint_tolerance);
-    e.model_options.max_step_s = o.number_or("max_step", e.model_options.max_step_s);
-    e.model_options.integrator = o.string_or("integrator", e.model_options.integrator);
+    o.only_keys(schema::names(experiment_schema::model_options_keys()));
+    schema::read(o, experiment_schema::model_options_keys(), e.model_options);
     for (const std::string& model : e.models)
       validate_model_options(e.model_options, path + ": model_options", model);
   }

@@ -206,16 +206,17 @@ Table pole_split_table(const Experiment& e, const RunContext& context, std::ostr
     const auto plant = make_plant(model, e.robot, e.model_options, e.source);
     for (const auto& [balance, heading] : pole_splits(six)) {
       ControllerSpec spec;
-      spec.balance_poles.clear();
-      spec.heading_poles.clear();
-      for (int i = 0; i < balance.size(); ++i) spec.balance_poles.push_back(balance[i].real());
-      for (int i = 0; i < heading.size(); ++i) spec.heading_poles.push_back(heading[i].real());
+      PolePlacementOptions& poles = spec.kind<PolePlacementOptions>();
+      poles.balance_poles.clear();
+      poles.heading_poles.clear();
+      for (int i = 0; i < balance.size(); ++i) poles.balance_poles.push_back(balance[i].real());
+      for (int i = 0; i < heading.size(); ++i) poles.heading_poles.push_back(heading[i].real());
       const auto controller =
           build_controller(spec, context.nominal_linearizations.at(model), e.source);
       const Trajectory traj =
           simulate(*plant, *controller, e.scenarios.front().scenario, e.source, context.stop);
       const RunMetrics m = compute_metrics(traj);
-      std::vector<std::string> row{model, join(spec.heading_poles), join(spec.balance_poles),
+      std::vector<std::string> row{model, join(poles.heading_poles), join(poles.balance_poles),
                                    to_string(traj.status), traj.reason};
       for (const MetricColumn& c : metric_columns())
         row.push_back(c.value ? format_number(m.*c.value) : format_number(m.*c.maybe));

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "twip/errors.hpp"
+#include "twip/experiment/disturbance_kinds.hpp"
 #include "twip/io/table.hpp"
 #include "twip/sim/noise.hpp"
 
@@ -29,8 +30,9 @@ std::pair<long, std::string> indexed_field(const std::string& rest) {
 }
 
 /// The double a parameter name designates inside the setup, or nullptr if there is none.
+/// `scratch` holds a controller kind's parameter on a controller of another kind.
 double* parameter_slot(const std::string& name, RobotParams& robot, Payload& payload,
-                       Scenario& scenario, ControllerOptions& options) {
+                       Scenario& scenario, ControllerSpec& controller, double& scratch) {
   auto after = [&name](const std::string& prefix) -> std::string {
     return name.rfind(prefix, 0) == 0 ? name.substr(prefix.size()) : std::string();
   };
@@ -41,12 +43,8 @@ double* parameter_slot(const std::string& name, RobotParams& robot, Payload& pay
   }
   if (name == "payload.mass") return &payload.mass_kg;
   if (name == "payload.height") return &payload.height_m;
-  if (const std::string key = after("controller."); !key.empty()) {
-    if (key == "control_dt") return &options.sample_period_s;
-    if (key == "saturation") return &options.saturation_V;
-    if (key == "boundary_layer") return &options.boundary_layer;
-    return nullptr;
-  }
+  if (const std::string key = after("controller."); !key.empty())
+    return controller_parameter(controller, key, scratch);
   const std::string key = after("scenario.");
   if (key.empty()) return nullptr;
   if (const std::string s = after("scenario.x0."); !s.empty())
@@ -61,17 +59,9 @@ double* parameter_slot(const std::string& name, RobotParams& robot, Payload& pay
   const auto [index, field] = indexed_field(key);
   if (index < 0 || index >= static_cast<long>(scenario.disturbances.size())) return nullptr;
   Disturbance& d = scenario.disturbances[index];
-  using Kind = Disturbance::Kind;
-  if (field == "t") return &d.t_s;
-  if (field == "duration" && d.kind != Kind::impulse && d.kind != Kind::torque_step)
-    return &d.duration_s;
-  if (field == "width" && d.kind == Kind::impulse) return &d.duration_s;
-  if (field == "force" && d.kind == Kind::force_pulse) return &d.force_N;
-  if (field == "impulse" && d.kind == Kind::impulse) return &d.impulse_Ns;
-  if (field == "height" && (d.kind == Kind::impulse || d.kind == Kind::force_pulse))
-    return &d.height_m;
-  if (field == "torque" && (d.kind == Kind::torque_step || d.kind == Kind::torque_pulse))
-    return &d.torque_Nm;
+  if (field == disturbance_start_key().name) return &(d.*disturbance_start_key().member);
+  for (const DisturbanceKey& k : disturbance_kind(d.kind).keys)
+    if (field == k.name) return &(d.*k.member);
   return nullptr;
 }
 
@@ -93,9 +83,10 @@ double uniform01(std::uint64_t seed, std::uint64_t counter) {
 }
 
 void apply_parameter(const std::string& name, double value, RobotParams& robot, Payload& payload,
-                     Scenario& scenario, ControllerOptions& options, const std::string& source,
+                     Scenario& scenario, ControllerSpec& controller, const std::string& source,
                      const std::string& key) {
-  double* slot = parameter_slot(name, robot, payload, scenario, options);
+  double scratch = 0.0;
+  double* slot = parameter_slot(name, robot, payload, scenario, controller, scratch);
   if (!slot) throw input_error(source, key, name, kParameterHelp);
   if (!std::isfinite(value)) throw input_error(source, key, format_number(value), "must be finite");
   *slot = value;
@@ -107,8 +98,9 @@ double parameter_value(const std::string& name, const Experiment& e, const std::
     RobotParams robot = e.robot;
     Payload payload = e.payload;
     Scenario scenario = e.scenarios[i].scenario;
-    ControllerOptions options = e.controllers.front().options;
-    const double* slot = parameter_slot(name, robot, payload, scenario, options);
+    ControllerSpec controller = e.controllers.front();
+    double scratch = 0.0;
+    const double* slot = parameter_slot(name, robot, payload, scenario, controller, scratch);
     if (!slot)
       throw input_error(e.source, key, name,
                         std::string(kParameterHelp) +
@@ -195,8 +187,8 @@ RunSetup RunPlan::setup(const RunGroup& group) const {
   Payload payload = e.payload;
   const std::vector<double> values = point_values(group.point);
   for (size_t a = 0; a < values.size(); ++a)
-    apply_parameter(e.sweeps[a].param, values[a], s.robot, payload, s.scenario,
-                    s.controller.options, e.source, e.sweeps[a].key_path + ".param");
+    apply_parameter(e.sweeps[a].param, values[a], s.robot, payload, s.scenario, s.controller,
+                    e.source, e.sweeps[a].key_path + ".param");
   s.robot = with_payload(s.robot, payload);
   validate_robot_params(s.robot, "run robot");
   s.scenario.measurement.seed = group.seed;

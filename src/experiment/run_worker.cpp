@@ -234,7 +234,7 @@ std::vector<std::string> Worker::bisect(const RunGroup& g, int m) {
     auto attempt = [&](double value, std::string& why) {
       RunSetup s = base;
       Payload unused;
-      apply_parameter(b.param, value, s.robot, unused, s.scenario, s.controller.options,
+      apply_parameter(b.param, value, s.robot, unused, s.scenario, s.controller,
                       e.source, "bisection.param");
       ++iterations;
       const RunOutcome o = simulate_one(c, p, s, c.designed[g.controller][m]);

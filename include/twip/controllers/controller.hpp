@@ -34,7 +34,6 @@ struct ControllerOptions {
   Reference reference;
   double saturation_V = 0.0;      ///< |V_i| <= saturation_V; 0 = no saturation (default)
   double sample_period_s = 0.0;   ///< zero-order hold period; 0 = continuous
-  double boundary_layer = 0.0;    ///< PISMC: sat(sigma/phi) instead of sgn(sigma); 0 = sgn
 };
 
 class Controller {

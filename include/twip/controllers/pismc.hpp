@@ -21,6 +21,7 @@ struct PismcDesign {
   GainMatrix K;                          ///< 2x6, A - B K Hurwitz
   Eigen::Matrix<double, 2, 6> C;         ///< sliding-surface matrix, C B nonsingular
   double eta = 100.0;                    ///< reaching gain: sigma' = -eta^2 sgn(sigma)
+  double boundary_layer = 0.0;           ///< phi >= 0: sat(sigma / phi) instead of sgn; 0 = sgn
 };
 
 class Pismc final : public Controller {

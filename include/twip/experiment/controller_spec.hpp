@@ -1,5 +1,18 @@
 #pragma once
 /// @file A controller as a user describes it (CLI flag or experiment file), and its build.
+///
+/// Controller kinds are rows of one table, controller_kinds() in
+/// src/experiment/controller_kinds/kinds.cpp; each row is made in its own file (none.cpp,
+/// pole_placement.cpp, lqr.cpp, pismc.cpp, gains.cpp) from the kind's options type, its keys
+/// (schema: read, experiment.json, docs), gain design, build and command-line flags.
+/// Adding a kind touches exactly:
+///   1. src/experiment/controller_kinds/<kind>.cpp (new): options type, keys, design, build;
+///   2. src/experiment/controller_kinds/kinds.cpp: its maker's declaration and one table row;
+///   3. docs/experiment_files.md, regenerated (tests/test_experiment_schema.cpp says how).
+/// tests/test_controller_kinds.cpp iterates the table, so the kind's documented example is
+/// parsed, written to JSON and built without a new test. Its options type goes into
+/// twip/experiment/controller_kinds.hpp only if code outside its file needs the fields.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -9,37 +22,47 @@
 
 namespace twip {
 
+/// A controller kind's own options (pp's poles, LQR's weights, PISMC's eta, C and boundary
+/// layer, the gain file): each kind derives its type (twip/experiment/controller_kinds.hpp).
+struct ControllerKindOptions {
+  virtual ~ControllerKindOptions() = default;
+  virtual std::unique_ptr<ControllerKindOptions> clone() const = 0;
+};
+
 /// Everything needed to build one controller from a design model's linearization.
 struct ControllerSpec {
   std::string label = "pp";  ///< name in results
-  /// "none" (zero volts), "pp" (pole placement), "lqr", "pismc", "gains" (from a file).
-  std::string type = "pp";
+  std::string type = "pp";   ///< the kind: one of controller_kind_names()
   /// Model whose linearization designs the gains; "" = the model it runs on.
   std::string design_model;
-  /// Pole placement method, for pp and the K inside pismc:
-  ///  "decoupled" (default): sum/difference voltages, balance_poles on (s, v, pitch,
-  ///     pitch_rate) and heading_poles on (heading, heading_rate). Default because the
-  ///     split decides whether the robot recovers from 30 deg at all (docs/control.md).
-  ///  "slicot": SLICOT SB01BD multi-input placement of `poles` (its K is one of many).
-  std::string placement = "decoupled";
-  std::vector<double> balance_poles{-1, -9, -50, -80};
-  std::vector<double> heading_poles{-100, -150};
-  std::vector<double> poles{-1, -9, -50, -80, -100, -150};
-  /// LQR weights: diagonals of Q (6) and R (2). Bryson's rule: 1/max^2 with s 5 cm,
-  /// v 0.5 m/s, pitch 0.1 rad, pitch rate 1 rad/s, heading 0.1 rad, heading rate 1 rad/s, 12 V.
-  std::vector<double> lqr_q{400, 4, 100, 1, 100, 1};
-  std::vector<double> lqr_r{1.0 / 144, 1.0 / 144};
-  /// PISMC: reaching gain and sliding surface (default: the paper's eta = 100 and C).
-  double eta = 100.0;
-  Eigen::Matrix<double, 2, 6> sliding_surface;
-  /// "gains": JSON file {"K": [[6 numbers], [6 numbers]]}.
-  std::string gains_file;
-  ControllerOptions options;
+  ControllerOptions options;  ///< what every kind takes
   /// Where the spec came from, prefixed to keys in messages ("controllers[1]"); may be empty.
   std::string key_path;
 
-  ControllerSpec();
+  ControllerSpec() = default;
+  ControllerSpec(const ControllerSpec& other);
+  ControllerSpec& operator=(const ControllerSpec& other);
+  ControllerSpec(ControllerSpec&&) noexcept = default;
+  ControllerSpec& operator=(ControllerSpec&&) noexcept = default;
+
+  /// The options of kind `type`: those set for it, else (e.g. after `type = "lqr"`) the kind's
+  /// defaults. Throws InputError for an unknown type.
+  const ControllerKindOptions& kind_options() const;
+  /// The same for editing: the kind's defaults are copied in first when needed.
+  ControllerKindOptions& kind_options();
+  /// kind_options() as the kind's type (std::bad_cast if `type` is another kind).
+  template <class Options>
+  const Options& kind() const { return dynamic_cast<const Options&>(kind_options()); }
+  template <class Options>
+  Options& kind() { return dynamic_cast<Options&>(kind_options()); }
+
+ private:
+  std::unique_ptr<ControllerKindOptions> kind_options_;
+  std::string kind_options_type_;  ///< the type kind_options_ belongs to
 };
+
+/// The controller kinds' names in table order ("none", "pp", "pismc", "lqr", "gains").
+std::vector<std::string> controller_kind_names();
 
 /// Builds the controller; `design` is the design model's linearization. Throws InputError
 /// naming `source` for impossible specs (wrong pole counts, unstabilizable, singular C B).
@@ -53,13 +76,40 @@ std::unique_ptr<Controller> build_controller_with_gain(const ControllerSpec& spe
                                                        const LinearModel& design,
                                                        const std::string& source);
 
-/// Throws InputError naming `source` and the key for a negative or non-finite option.
+/// Throws InputError naming `source` and the key for a negative or non-finite option (the
+/// shared ones and the kind's, e.g. PISMC's boundary_layer).
 void validate_controller_options(const ControllerSpec& spec, const std::string& source);
 
 /// The state-feedback gain a spec designs (pp, lqr, the K inside pismc, the gain file's K;
 /// zero for none). Runs SLICOT: call from one thread at a time.
 GainMatrix design_gain(const ControllerSpec& spec, const LinearModel& design,
                        const std::string& source);
+
+/// The sweep/bisection parameter `controller.<name>` of the spec (control_dt, saturation, or a
+/// kind's, e.g. boundary_layer), or nullptr when no kind has it. A kind's parameter on a spec
+/// of another kind designates a scratch value (it changes nothing there, as it never did).
+double* controller_parameter(ControllerSpec& spec, const std::string& name, double& scratch);
+
+/// Throws InputError as validate_controller_options would for `value` of parameter
+/// controller.<name> of a kind (boundary_layer), on any spec: a value is refused where it
+/// enters, whichever controllers it reaches.
+void validate_controller_parameter(const ControllerSpec& spec, const std::string& name,
+                                   double value, const std::string& source);
+
+/// The command-line flags as a controller kind reads them.
+struct CommandLineFlags {
+  std::function<bool(const std::string& flag)> given;
+  /// The flag's number, refused unless finite and >= 0 (naming the flag); `fallback` if absent.
+  std::function<double(const std::string& flag, double fallback)> non_negative;
+};
+
+/// Every flag a controller kind reads besides --control-dt and --saturation (--boundary-layer).
+std::vector<std::string> controller_kind_flags();
+
+/// The spec of `--controller TEXT` (a kind's name, or gains:FILE) with --control-dt,
+/// --saturation and the kinds' flags; label = TEXT, design_model is the caller's. Throws
+/// InputError("--controller", "controller", TEXT, ...) for an unknown kind.
+ControllerSpec controller_from_command_line(const std::string& text, const CommandLineFlags& flags);
 
 /// Reads {"K": [[6 numbers], [6 numbers]]}. Throws InputError naming file, key and value.
 GainMatrix read_gain_file(const std::string& path);

@@ -62,6 +62,7 @@
 #include <string>
 #include <vector>
 
+#include "twip/experiment/controller_kinds.hpp"
 #include "twip/experiment/controller_spec.hpp"
 #include "twip/models/models.hpp"
 #include "twip/sim/simulate.hpp"
@@ -127,6 +128,10 @@ struct Experiment {
 /// Parses and validates the file; `overrides` ("key=value") apply to the robot.
 /// Throws InputError naming the file, the key path (e.g. sweeps[1].values) and the value.
 Experiment load_experiment(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// The key reference of experiment files (docs/experiment_files.md), generated from the
+/// declarations that drive the reader and dump_experiment.
+std::string experiment_file_reference();
 
 /// The fully resolved experiment (every default filled in) as JSON: `twip run --dump`, and
 /// experiment.json in every output folder (merge checks shards against it).

@@ -49,11 +49,12 @@ class RunPlan {
   long point_count_ = 1;
 };
 
-/// Sets parameter `name` (experiment.hpp "Parameter names") to `value` in the setup; the
-/// payload is applied to the robot by the caller. Throws InputError(source, key, ...) for an
-/// unknown name or an index out of range.
+/// Sets parameter `name` (docs/experiment_files.md "Parameter names") to `value` in the setup;
+/// the payload is applied to the robot by the caller. A controller kind's parameter
+/// (controller.boundary_layer) changes nothing on a controller of another kind. Throws
+/// InputError(source, key, ...) for an unknown name or an index out of range.
 void apply_parameter(const std::string& name, double value, RobotParams& robot, Payload& payload,
-                     Scenario& scenario, ControllerOptions& options, const std::string& source,
+                     Scenario& scenario, ControllerSpec& controller, const std::string& source,
                      const std::string& key);
 
 /// The nominal value of a parameter (what a `scale` axis multiplies).

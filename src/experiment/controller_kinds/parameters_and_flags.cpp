@@ -1,0 +1,78 @@
+// What sweeps (controller.<name>) and the command line (--controller ...) reach of a kind.
+#include "kind.hpp"
+#include "twip/errors.hpp"
+#include "twip/format.hpp"
+
+namespace twip {
+
+double* controller_parameter(ControllerSpec& spec, const std::string& name, double& scratch) {
+  if (name == "control_dt") return &spec.options.sample_period_s;
+  if (name == "saturation") return &spec.options.saturation_V;
+  const ControllerKind* own = find_controller_kind(spec.type);
+  if (own && own->parameter)
+    if (double* slot = own->parameter(spec.kind_options(), name)) return slot;
+  for (const ControllerKind& kind : controller_kinds()) {
+    if (!kind.parameter) continue;
+    // Another kind's parameter: its default, changing nothing on this spec.
+    const std::unique_ptr<ControllerKindOptions> defaults = kind.defaults->clone();
+    if (const double* slot = kind.parameter(*defaults, name)) {
+      scratch = *slot;
+      return &scratch;
+    }
+  }
+  return nullptr;
+}
+
+void validate_controller_parameter(const ControllerSpec& spec, const std::string& name,
+                                   double value, const std::string& source) {
+  for (const ControllerKind& kind : controller_kinds()) {
+    if (!kind.parameter || !kind.validate) continue;
+    ControllerSpec as_kind = spec;
+    as_kind.type = kind.name;
+    if (double* slot = kind.parameter(as_kind.kind_options(), name)) {
+      *slot = value;
+      kind.validate(as_kind, source);
+    }
+  }
+}
+
+std::vector<std::string> controller_kind_flags() {
+  std::vector<std::string> flags;
+  for (const ControllerKind& kind : controller_kinds())
+    flags.insert(flags.end(), kind.flags.begin(), kind.flags.end());
+  return flags;
+}
+
+namespace {
+
+/// The kind `--controller text` names and the text after "name:" (gains:FILE); nullptr if none.
+std::pair<const ControllerKind*, std::string> kind_of_flag(const std::string& text) {
+  for (const ControllerKind& kind : controller_kinds()) {
+    if (text == kind.name) return {&kind, ""};
+    const bool takes_argument = kind.flag_form.find(':') != std::string::npos;
+    if (takes_argument && text.rfind(kind.name + ":", 0) == 0)
+      return {&kind, text.substr(kind.name.size() + 1)};
+  }
+  return {nullptr, ""};
+}
+
+}  // namespace
+
+ControllerSpec controller_from_command_line(const std::string& text, const CommandLineFlags& flags) {
+  const auto [kind, argument] = kind_of_flag(text);
+  ControllerSpec spec;
+  spec.label = text;
+  const double default_dt = kind && kind->default_control_dt ? kind->default_control_dt(flags) : 0.0;
+  spec.options.sample_period_s = flags.non_negative("--control-dt", default_dt);
+  spec.options.saturation_V = flags.non_negative("--saturation", 0.0);
+  // Every kind's flag is checked whichever kind runs (a bad value is a bad command line).
+  for (const std::string& flag : controller_kind_flags()) flags.non_negative(flag, 0.0);
+  if (!kind)
+    throw input_error("--controller", "controller", text,
+                      "unknown controller; expected " + one_of(controller_kind_flag_forms()));
+  spec.type = kind->name;
+  if (kind->read_flags) kind->read_flags(argument, flags, spec);
+  return spec;
+}
+
+}  // namespace twip

@@ -1,0 +1,37 @@
+#pragma once
+// The keys of each part of an experiment file, declared once (schema.hpp): the reader
+// (experiment_file.cpp), the experiment.json writer (experiment_json.cpp) and the key
+// reference (experiment_reference.cpp, docs/experiment_files.md) all use these.
+#include <string>
+#include <vector>
+
+#include "schema.hpp"
+#include "twip/experiment/experiment.hpp"
+
+namespace twip::experiment_schema {
+
+/// A key that is read by code (it needs other parts of the file) but written and documented here.
+struct TopLevelKey {
+  std::string name;
+  std::string doc;
+};
+
+/// The top-level keys of an experiment file, in reading order.
+const std::vector<TopLevelKey>& top_level_keys();
+
+/// One scenario (`scenario:` or an item of `scenarios:`): name, x0, ..., measurement.
+const schema::Section<NamedScenario>& scenario_keys();
+const schema::Section<Measurement>& measurement_keys();
+const schema::Section<ReferencePoint>& reference_point_keys();
+const schema::Section<Payload>& payload_keys();
+const schema::Section<ModelOptions>& model_options_keys();
+/// Every controller's keys besides its kind's (name and type are read first, by code).
+const schema::Section<ControllerSpec>& controller_keys();
+const schema::Section<Bisection>& bisection_keys();
+
+/// A disturbance entry of its kind (type and t first, then the kind's keys).
+Disturbance read_disturbance(const schema::Field& f);
+nlohmann::json disturbance_json(const Disturbance& d);
+nlohmann::json reference_json(const Reference& r);
+
+}  // namespace twip::experiment_schema

@@ -1,0 +1,119 @@
+#pragma once
+// The experiment-file schema: each part of a file (scenario, payload, a controller kind's
+// options, ...) declares its keys once, as a Section of Keys (name, member, unit, one-line doc),
+// in the spirit of Drake's Serialize(Archive*) with DRAKE_NVP. The declaration drives reading
+// (unknown-key checks and did-you-mean from the declared names, defaults), the experiment.json
+// writer and the key reference docs/experiment_files.md (a test regenerates it).
+// Cross-field checks (sweep values possible, names unique, ...) stay code after the read.
+#include <functional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "twip/format.hpp"
+#include "yaml_fields.hpp"
+
+namespace twip::schema {
+
+using yaml_fields::Field;
+
+/// One key of a section of S.
+template <class S>
+struct Key {
+  std::string name;
+  std::string unit;  ///< SI unit of a number ("s", "m", "V"); "" for none
+  std::string doc;   ///< one line for the key reference
+  bool required = false;
+  /// Reads the key's field (present, or absent when required: the read then names it missing).
+  /// Empty for a key the part's code reads (it needs other parts of the file).
+  std::function<void(const Field&, S&)> read;
+  std::function<nlohmann::json(const S&)> write;
+};
+
+template <class S>
+using Section = std::vector<Key<S>>;
+
+/// A fail-on-bad-value check of a number read from `field`.
+using NumberCheck = std::function<void(const Field& field, double value)>;
+
+template <class S>
+Key<S> number(std::string name, double S::*member, std::string unit, std::string doc,
+              NumberCheck check = nullptr) {
+  return {std::move(name), std::move(unit), std::move(doc), false,
+          [member, check](const Field& f, S& s) {
+            s.*member = f.number();
+            if (check) check(f, s.*member);
+          },
+          [member](const S& s) { return nlohmann::json(s.*member); }};
+}
+
+/// A list of exactly `count` numbers.
+template <class S>
+Key<S> numbers(std::string name, std::vector<double> S::*member, size_t count, std::string unit,
+               std::string doc) {
+  return {std::move(name), std::move(unit), std::move(doc), false,
+          [member, count](const Field& f, S& s) {
+            s.*member = f.numbers();
+            if ((s.*member).size() != count) f.fail("needs " + std::to_string(count) + " numbers");
+          },
+          [member](const S& s) { return nlohmann::json(s.*member); }};
+}
+
+template <class S>
+Key<S> text(std::string name, std::string S::*member, std::string doc) {
+  return {std::move(name), "", std::move(doc), false,
+          [member](const Field& f, S& s) { s.*member = f.string(); },
+          [member](const S& s) { return nlohmann::json(s.*member); }};
+}
+
+/// A key of S that is a key of its part `member` (e.g. PISMC's pole-placement keys).
+template <class S, class Part>
+Section<S> nested(const Section<Part>& part, Part S::*member) {
+  Section<S> keys;
+  for (const Key<Part>& k : part)
+    keys.push_back({k.name, k.unit, k.doc, k.required,
+                    [read = k.read, member](const Field& f, S& s) { read(f, s.*member); },
+                    [write = k.write, member](const S& s) { return write(s.*member); }});
+  return keys;
+}
+
+template <class S>
+std::set<std::string> names(const Section<S>& section) {
+  std::set<std::string> out;
+  for (const Key<S>& k : section) out.insert(k.name);
+  return out;
+}
+
+/// Reads the keys of `section` present in mapping `f` (and the required ones), in declaration
+/// order; unknown keys are the caller's check (only_keys), as a mapping may hold several parts.
+template <class S>
+void read(const Field& f, const Section<S>& section, S& s) {
+  for (const Key<S>& k : section)
+    if (k.read && (k.required || f.has(k.name))) k.read(f.child(k.name), s);
+}
+
+template <class S>
+void write(const Section<S>& section, const S& s, nlohmann::json& out) {
+  for (const Key<S>& k : section) out[k.name] = k.write(s);
+}
+
+template <class S>
+nlohmann::json to_json(const Section<S>& section, const S& s) {
+  nlohmann::json out = nlohmann::json::object();
+  write(section, s, out);
+  return out;
+}
+
+/// The section as Markdown table rows: key, default (from `defaults`), unit, meaning.
+template <class S>
+std::string doc_rows(const Section<S>& section, const S& defaults = S{}) {
+  std::string rows;
+  for (const Key<S>& k : section)
+    rows += "| `" + k.name + "` | " + (k.required ? "required" : "`" + k.write(defaults).dump() + "`") +
+            " | " + k.unit + " | " + k.doc + " |\n";
+  return rows;
+}
+
+}  // namespace twip::schema

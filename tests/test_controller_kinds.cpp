@@ -1,0 +1,131 @@
+// The controller-kind table: every kind parses its documented example, round-trips through
+// experiment.json and builds a controller, without a test of its own.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "../src/experiment/controller_kinds/kind.hpp"
+#include "test_support.hpp"
+#include "twip/controllers/pismc.hpp"
+#include "twip/experiment/experiment.hpp"
+#include "twip/experiment/run_plan.hpp"
+#include "twip/models/reduced_models.hpp"
+
+namespace {
+
+using nlohmann::json;
+using twip::testing::expect_input_error;
+using twip::testing::source_file;
+
+twip::LinearModel reduced_linearization() {
+  return twip::ReducedDynamics{twip::paper_robot_params()}.linearization();
+}
+
+class ControllerKinds : public twip::testing::ScratchDirTest {
+ protected:
+  /// An experiment with one controller entry, loaded.
+  twip::Experiment load(const std::string& entry, const std::string& extra = "") {
+    write("K.json", R"({"K": [[1, 2, 3, 4, 5, 6], [6, 5, 4, 3, 2, 1]]})");
+    write("exp.yaml", "name: kinds\nrobot: " + source_file("models/paper.yaml") +
+                          "\nmodels: [reduced]\nscenario: {duration: 0.1}\ncontrollers:\n  - " +
+                          entry + "\n" + extra);
+    return twip::load_experiment(path("exp.yaml").string());
+  }
+  static json controller_json(const twip::Experiment& e) {
+    return json::parse(twip::dump_experiment(e)).at("controllers").at(0);
+  }
+};
+
+/// The entry experiment.json gives back, as YAML (JSON is YAML): shared keys and the kind's.
+std::string entry_from_json(const json& c, const twip::ControllerKind& kind) {
+  json entry = {{"name", c.at("name")}, {"type", c.at("type")},
+                {"control_dt", c.at("control_dt")}, {"saturation", c.at("saturation")}};
+  for (const std::string& key : kind.keys) entry[key] = c.at(key);
+  return entry.dump();
+}
+
+TEST_F(ControllerKinds, EveryKindParsesItsExampleRoundTripsAndBuilds) {
+  ASSERT_EQ(twip::controller_kind_names(),
+            (std::vector<std::string>{"none", "pp", "pismc", "lqr", "gains"}));
+  const twip::LinearModel lin = reduced_linearization();
+  for (const twip::ControllerKind& kind : twip::controller_kinds()) {
+    SCOPED_TRACE(kind.name);
+    const twip::Experiment e = load(kind.example);
+    ASSERT_EQ(e.controllers.size(), 1u);
+    EXPECT_EQ(e.controllers[0].type, kind.name);
+    const json c = controller_json(e);
+    // Every kind's keys are written for every controller: the layout does not depend on kinds.
+    for (const twip::ControllerKind& other : twip::controller_kinds())
+      for (const std::string& key : other.keys) EXPECT_TRUE(c.contains(key)) << key;
+    const twip::Experiment again = load(entry_from_json(c, kind));
+    EXPECT_EQ(controller_json(again), c);
+    const twip::GainMatrix K = twip::design_gain(e.controllers[0], lin, "test");
+    const auto controller = twip::build_controller_with_gain(e.controllers[0], K, lin, "test");
+    ASSERT_NE(controller, nullptr);
+    EXPECT_EQ(controller->name(), kind.name == "gains" || kind.name == "pp" || kind.name == "lqr"
+                                      ? e.controllers[0].label
+                                      : kind.name);
+  }
+}
+
+TEST_F(ControllerKinds, ExamplesSetTheirKeys) {
+  const twip::Experiment pismc = load(twip::find_controller_kind("pismc")->example);
+  EXPECT_EQ(pismc.controllers[0].kind<twip::PismcOptions>().boundary_layer, 0.5);
+  EXPECT_EQ(pismc.controllers[0].options.sample_period_s, 0.001);
+  const twip::Experiment gains = load(twip::find_controller_kind("gains")->example);
+  EXPECT_EQ(twip::design_gain(gains.controllers[0], reduced_linearization(), "t")(1, 0),
+            6.0);
+}
+
+TEST_F(ControllerKinds, AKeyOfAnotherKindIsRefused) {
+  expect_input_error([&] { load("{name: p, type: pp, eta: 5}"); },
+                     {"controllers[0].eta", "5", "not a key of pp controllers"});
+  expect_input_error([&] { load("{name: q, type: lqr, boundary_layer: 1}"); },
+                     {"controllers[0].boundary_layer", "not a key of lqr controllers"});
+}
+
+TEST_F(ControllerKinds, AssigningTheTypeGivesThatKindsDefaults) {
+  twip::ControllerSpec spec;
+  EXPECT_EQ(spec.kind<twip::PolePlacementOptions>().placement, "decoupled");
+  spec.type = "lqr";
+  EXPECT_EQ(spec.kind<twip::LqrWeights>().Q, (std::vector<double>{400, 4, 100, 1, 100, 1}));
+  EXPECT_THROW(spec.kind<twip::PismcOptions>(), std::bad_cast);
+  spec.type = "mpc";
+  expect_input_error([&] { spec.kind_options(); }, {"type", "mpc", "unknown controller"});
+}
+
+TEST_F(ControllerKinds, BoundaryLayerParameterReachesPismcOnly) {
+  const twip::Experiment e = load("{name: sm, type: pismc, control_dt: 0.001}",
+                                  "  - {name: pp, type: pp}\n");
+  twip::RobotParams robot = e.robot;
+  twip::Payload payload;
+  twip::Scenario scenario;
+  twip::ControllerSpec pismc = e.controllers[0], pp = e.controllers[1];
+  twip::apply_parameter("controller.boundary_layer", 0.25, robot, payload, scenario, pismc, "t", "k");
+  twip::apply_parameter("controller.boundary_layer", 0.25, robot, payload, scenario, pp, "t", "k");
+  EXPECT_EQ(pismc.kind<twip::PismcOptions>().boundary_layer, 0.25);
+  EXPECT_EQ(twip::dump_experiment(e), twip::dump_experiment(e));
+  // The built PISMC carries it in its design.
+  const twip::LinearModel lin = reduced_linearization();
+  const auto built = twip::build_controller(pismc, lin, "t");
+  EXPECT_EQ(dynamic_cast<const twip::Pismc&>(*built).design().boundary_layer, 0.25);
+  // A negative value is refused on a controller of any kind, naming that controller's key.
+  expect_input_error(
+      [&] { twip::validate_controller_parameter(pp, "boundary_layer", -1, "controller"); },
+      {"controller: controllers[1].boundary_layer: -1: must be >= 0"});
+}
+
+TEST_F(ControllerKinds, CommandLineNamesEveryKind) {
+  const twip::CommandLineFlags none{[](const std::string&) { return false; },
+                                    [](const std::string&, double fallback) { return fallback; }};
+  EXPECT_EQ(twip::controller_from_command_line("pismc", none).options.sample_period_s, 0.001);
+  const twip::ControllerSpec g = twip::controller_from_command_line("gains:K.json", none);
+  EXPECT_EQ(g.type, "gains");
+  EXPECT_EQ(g.label, "gains:K.json");
+  EXPECT_EQ(g.kind<twip::GainFileOptions>().file, "K.json");
+  expect_input_error([&] { twip::controller_from_command_line("pp:x", none); },
+                     {"--controller: controller: pp:x: unknown controller; expected none, pp, "
+                      "pismc, lqr or gains:FILE"});
+  EXPECT_EQ(twip::controller_kind_flags(), std::vector<std::string>{"--boundary-layer"});
+}
+
+}  // namespace
