@@ -41,12 +41,25 @@ std::string disturbances() {
     text += "### type: " + kind.name + "\n\n" + kind.doc + ".\n\n" + kTableHead;
     for (const DisturbanceKey& k : kind.keys)
       text += "| `" + k.name + "` | " +
-              (k.required ? "required" : "`" + format_number(defaults.*k.member) + "`") + " | " +
+              (k.required ? "required" : "`" + nlohmann::json(defaults.*k.member).dump() + "`") + " | " +
               k.unit + " | " + k.doc + " |\n";
     text += "\n";
   }
   return text;
 }
+
+constexpr const char* kParameters = R"(## Parameter names (sweeps, bisection)
+
+- `robot.<robot-file key>`, `payload.mass`, `payload.height`
+- `scenario.x0.<state>`, `scenario.duration`, `scenario.slope`, `scenario.voltage_offset.R`, `scenario.voltage_offset.L`
+- `scenario.disturbances[i].<key of its type>` (`t` and the keys of the table above)
+- `scenario.measurement.noise.<state>`, `scenario.measurement.delay`
+- `controller.control_dt`, `controller.saturation` (every controller), `controller.boundary_layer` (pismc
+  controllers; on the others the value is checked but changes nothing)
+
+A `scale` axis multiplies the nominal value; `range: [low, high]` with `count` spaces values
+evenly. Bisection searches a `scenario.*` or `controller.*` parameter.
+)";
 
 }  // namespace
 
@@ -65,7 +78,7 @@ std::string experiment_file_reference() {
          disturbances() + controllers() +
          section("Payload", "`payload:`.", keys::payload_keys()) +
          section("Model options", "`model_options:`.", keys::model_options_keys()) +
-         section("Bisection", "`bisection:`.", keys::bisection_keys());
+         section("Bisection", "`bisection:`.", keys::bisection_keys()) + kParameters;
 }
 
 }  // namespace twip

@@ -42,7 +42,7 @@ schema::Section<ControllerSpec> make_controller_keys() {
       option_number("control_dt", &ControllerOptions::sample_period_s, "s",
                     "zero-order-hold period; 0 = continuous", "must be >= 0 s (0 = continuous)"),
       option_number("saturation", &ControllerOptions::saturation_V, "V",
-                    "|V_i| limit; 0 = none", "must be >= 0 V (0 = none)"),
+                    "limit of each voltage magnitude; 0 = none", "must be >= 0 V (0 = none)"),
       {"reference", "m, rad", "{s, heading}: constant reference of this controller", false,
        [](const Field& r, C& c) {
          r.only_keys({"s", "heading"});
@@ -75,15 +75,15 @@ const std::vector<TopLevelKey>& top_level_keys() {
       {"scenario", "one scenario, named default (table below)"},
       {"scenarios", "several scenarios, each with a unique name (instead of scenario)"},
       {"controllers", "required; one or more, designed on the nominal robot (tables below)"},
-      {"sweeps", "axes of the run grid: {param, values | scale | range + count}"},
-      {"sampling", "{mode: grid | random, count}: random draws each axis uniform in its span"},
+      {"sweeps", "axes of the run grid: {param, and values, scale, or range with count}"},
+      {"sampling", "{mode: grid or random, count}: random draws each axis uniform in its span"},
       {"seed", "base of every random draw (sampling, sensor noise); default 1"},
       {"bisection", "largest value each (controller, model) recovers from (table below)"},
-      {"trajectories", "all | none; default all without sweeps, none with sweeps"},
+      {"trajectories", "all or none; default all without sweeps, none with sweeps"},
       {"animations", "[{scenario, controller, models: [one or two], file: NAME.gif}]"},
       {"pole_split_study", "true: pp with every 4+2 split of split_poles, on every model"},
       {"split_poles", "the six poles of the split study, 1/s"},
-      {"report", "paper | study; default study"}};
+      {"report", "paper or study; default study"}};
   return keys;
 }
 

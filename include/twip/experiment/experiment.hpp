@@ -1,60 +1,11 @@
 #pragma once
 /// @file Experiment files: models x controllers x scenarios x sweep points, run and reported.
 ///
-/// Format (YAML; every key optional unless marked; paths relative to the file; README has a
-/// worked example):
-///   name: mismatch                 # required
-///   description: one line for the report
-///   notes: |                       # free text printed in the report (the study's physics)
-///   robot: ../models/paper.yaml    # required
-///   set: {chassis_mass: 1.2}       # parameter overrides of the nominal robot
-///   payload: {mass: 0, height: 0.1}  # point mass (kg) on the chassis axis, m above the axle
-///   models: [paper, reduced, full] # required
-///   model_options: {accuracy: 1e-8, constraint_tolerance: 1e-10, max_step: 0, integrator: ..}
-///   controllers:                   # required, one or more; designed on the NOMINAL robot
-///     - {name: pp, type: pp, placement: decoupled, balance_poles: [-1, -9, -50, -80],
-///        heading_poles: [-100, -150], design_model: reduced, control_dt: 0,
-///        saturation: 0, reference: {s: 0, heading: 0}}
-///     - {name: pismc, type: pismc, eta: 100, C: [[...6], [...6]], boundary_layer: 0}
-///     - {name: lqr, type: lqr, Q: [6 numbers], R: [2 numbers]}
-///   scenario: {...}                # one scenario (named "default"), or
-///   scenarios:                     # several, each with a unique name
-///     - name: push
-///       x0: {pitch: 0.5236}        # canonical state names
-///       duration: 10               # s
-///       sample_dt: 0.001           # output sample period, s
-///       stop_pitch: 1.2            # rad: beyond this the robot fell
-///       max_saturated: 1           # s at the supply limit => status saturated (0: never)
-///       voltage_offset: {R: 0, L: 0, from: 0}   # V added to the command from t = from
-///       slope: 0                   # rad, ground rises along +x
-///       reference: [{t: 0, s: 0, v: 0, heading: 0, heading_rate: 0}, ...]
-///                                  # piecewise linear; replaces every controller's reference
-///       measurement: {noise: {pitch: 1e-3, ...}, delay: 0.005}  # sampled controllers only
-///       disturbances: [            # Disturbance (twip/sim/simulate.hpp); t, s
-///         {type: impulse, t: 1.0, impulse: 0.5, height: 0.1, width: 0.001},  # N s, m, s
-///         {type: force_pulse, t: 2, duration: 0.1, force: 3, height: 0.1},   # N, m
-///         {type: torque_step, t: 3, torque: 0.05},                            # N m
-///         {type: torque_pulse, t: 4, duration: 0.1, torque: 0.2}]
-///   sweeps:                        # axes of the run grid (Parameter names below)
-///     - {param: payload.mass, values: [0, 0.5, 1, 1.5, 2]}
-///     - {param: robot.com_height, scale: [0.5, 1, 1.5]}       # times the nominal value
-///     - {param: scenario.x0.pitch, range: [0.1, 0.5], count: 5}  # evenly spaced
-///   sampling: {mode: random, count: 100}  # instead of the grid: each axis uniform in its span
-///   seed: 1                        # base of every random draw (sampling, sensor noise)
-///   bisection: {param: scenario.disturbances[0].impulse, low: 0, high: 5,
-///               tolerance: 0.01, scenarios: [push]}
-///                                  # largest value each (controller, model) recovers from
-///   trajectories: all | none       # default: all without sweeps, none with sweeps
-///   animations: [{scenario: turn, controller: lqr, models: [reduced, full], file: turn.gif}]
-///   pole_split_study: true         # pp with every 4+2 split of split_poles, on every model
-///   report: paper | study          # default study
-///
-/// Parameter names (sweeps, bisection):
-///   robot.<model-file key>       payload.mass, payload.height
-///   scenario.x0.<state>          scenario.duration  scenario.slope
-///   scenario.voltage_offset.R|L  scenario.disturbances[i].t|duration|width|force|impulse|height|torque
-///   scenario.measurement.noise.<state>   scenario.measurement.delay
-///   controller.control_dt|saturation|boundary_layer   (every controller)
+/// Format (YAML; paths relative to the file): docs/experiment_files.md lists every key with
+/// its default, unit and meaning. It is generated from the declarations that drive the reader
+/// and the experiment.json writer (src/experiment/experiment_schema*.cpp, the controller-kind
+/// table in src/experiment/controller_kinds/, twip/experiment/disturbance_kinds.hpp), so it
+/// cannot drift; README.md has a worked example.
 #include <atomic>
 #include <cstdint>
 #include <optional>
