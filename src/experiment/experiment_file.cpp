@@ -210,19 +210,9 @@ std::vector<Animation> read_animations(const Field& f, const Experiment& e) {
   return out;
 }
 
-}  // namespace
-
-Experiment load_experiment(const std::string& path, const std::vector<std::string>& overrides) {
-  const Field root = yaml_fields::load_file(path);
-  std::set<std::string> top_level;
-  for (const experiment_schema::TopLevelKey& k : experiment_schema::top_level_keys())
-    top_level.insert(k.name);
-  root.only_keys(top_level);
-  Experiment e;
-  e.source = path;
-  e.name = root.child("name").string();
-  e.description = root.string_or("description", "");
-  e.notes = root.string_or("notes", "");
+/// robot, set, --set overrides and payload: the nominal robot the controllers are designed on.
+void read_robot(const Field& root, const std::string& path, const std::vector<std::string>& overrides,
+                Experiment& e) {
   const std::string robot = root.child("robot").string();
   const std::string robot_path = (std::filesystem::path(path).parent_path() / robot).string();
   try {
@@ -256,7 +246,9 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
       p.fail(std::string("impossible payload: ") + error.what());
     }
   }
+}
 
+void read_models(const Field& root, const std::string& path, Experiment& e) {
   const Field models = root.child("models");
   models.require_sequence();
   if (models.node.size() == 0) models.fail("needs at least one model");
@@ -275,6 +267,9 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
     for (const std::string& model : e.models)
       validate_model_options(e.model_options, path + ": model_options", model);
   }
+}
+
+void read_scenarios(const Field& root, Experiment& e) {
   if (root.has("scenario") && root.has("scenarios"))
     root.child("scenarios").fail("give either scenario or scenarios, not both");
   if (root.has("scenarios")) {
@@ -292,6 +287,9 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
   } else {
     e.scenarios.push_back(read_scenario(root.child("scenario"), "default"));
   }
+}
+
+void read_controllers(const Field& root, Experiment& e) {
   const Field controllers = root.child("controllers");
   controllers.require_sequence();
   if (controllers.node.size() == 0) controllers.fail("needs at least one controller");
@@ -304,8 +302,10 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
       if (e.controllers[j].label == label)
         controllers.item(i).child("name").fail("duplicate controller name");
   }
-  if (root.has("seed")) e.seed = static_cast<std::uint64_t>(root.child("seed").integer(0, 1L << 53));
-  // Sampling first: read_sweeps refuses an oversized grid before checking its values.
+}
+
+/// sampling; read before the sweeps, which refuse an oversized grid before checking its values.
+void read_sampling(const Field& root, Experiment& e) {
   if (root.has("sampling")) {
     const Field s = root.child("sampling");
     s.only_keys({"mode", "count"});
@@ -315,9 +315,9 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
     if (e.random_sampling) e.random_count = s.child("count").integer(1, 10000000);
     else if (s.has("count")) s.child("count").fail("count belongs to mode: random");
   }
-  if (root.has("sweeps")) e.sweeps = read_sweeps(root.child("sweeps"), e, e.random_sampling);
-  if (e.random_sampling && e.sweeps.empty())
-    root.child("sampling").fail("random sampling needs sweeps to draw from");
+}
+
+void check_measurements_have_sampled_controllers(const Field& root, const Experiment& e) {
   // Sensor noise and delay need a sampled controller: refuse the pairing now instead of
   // recording each of its runs as an error (a control_dt sweep is checked value by value).
   const bool dt_swept = std::any_of(e.sweeps.begin(), e.sweeps.end(), [](const SweepAxis& a) {
@@ -332,11 +332,10 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
             .fail("sensor noise and delay need a sampled controller (control_dt > 0); " +
                   c.key_path + " (" + c.label + ") is continuous");
   }
-  const RunPlan plan(e);
-  if (static_cast<double>(plan.point_count()) * e.scenarios.size() * e.controllers.size() *
-          e.models.size() > kMaxRuns)
-    (root.has("sampling") ? root.child("sampling") : root.child("sweeps")).fail(kTooManyRuns);
-  if (root.has("bisection")) e.bisection = read_bisection(root.child("bisection"), e);
+}
+
+/// trajectories, animations, the split study and the report.
+void read_outputs(const Field& root, Experiment& e) {
   e.save_trajectories = e.sweeps.empty();
   if (root.has("trajectories")) {
     const std::string t = root.child("trajectories").string();
@@ -364,6 +363,37 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
   if (e.report != "paper" && e.report != "study") root.child("report").fail("expected paper or study");
   if (e.report == "paper" && (e.scenarios.size() != 1 || !e.sweeps.empty()))
     root.child("report").fail("the paper report needs one scenario and no sweeps");
+}
+
+}  // namespace
+
+Experiment load_experiment(const std::string& path, const std::vector<std::string>& overrides) {
+  const Field root = yaml_fields::load_file(path);
+  std::set<std::string> top_level;
+  for (const experiment_schema::TopLevelKey& k : experiment_schema::top_level_keys())
+    top_level.insert(k.name);
+  root.only_keys(top_level);
+  Experiment e;
+  e.source = path;
+  e.name = root.child("name").string();
+  e.description = root.string_or("description", "");
+  e.notes = root.string_or("notes", "");
+  read_robot(root, path, overrides, e);
+  read_models(root, path, e);
+  read_scenarios(root, e);
+  read_controllers(root, e);
+  if (root.has("seed")) e.seed = static_cast<std::uint64_t>(root.child("seed").integer(0, 1L << 53));
+  read_sampling(root, e);
+  if (root.has("sweeps")) e.sweeps = read_sweeps(root.child("sweeps"), e, e.random_sampling);
+  if (e.random_sampling && e.sweeps.empty())
+    root.child("sampling").fail("random sampling needs sweeps to draw from");
+  check_measurements_have_sampled_controllers(root, e);
+  const RunPlan plan(e);
+  if (static_cast<double>(plan.point_count()) * e.scenarios.size() * e.controllers.size() *
+          e.models.size() > kMaxRuns)
+    (root.has("sampling") ? root.child("sampling") : root.child("sweeps")).fail(kTooManyRuns);
+  if (root.has("bisection")) e.bisection = read_bisection(root.child("bisection"), e);
+  read_outputs(root, e);
   return e;
 }
 

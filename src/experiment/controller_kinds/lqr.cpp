@@ -1,4 +1,6 @@
 // Controller kind "lqr": state feedback from the continuous LQR with diagonal weights.
+#include <stdexcept>
+
 #include <Eigen/Dense>
 
 #include "kind.hpp"
@@ -36,7 +38,11 @@ ControllerKind lqr_kind() {
        weights("R", &LqrWeights::R, 2, true, "diagonal input weights (V_R, V_L), > 0")});
   kind.design_gain = [](const ControllerSpec& spec, const LinearModel& design,
                         const std::string&) {
+    // Precondition: the weights were checked where they were read (file position in messages);
+    // only their count is guarded here, as the maps below would read past a short list.
     const LqrWeights& w = spec.kind<LqrWeights>();
+    if (w.Q.size() != 6 || w.R.size() != 2)
+      throw std::invalid_argument("lqr: Q needs 6 and R 2 diagonal weights");
     const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(w.Q.data(), 6);
     const Eigen::VectorXd r = Eigen::Map<const Eigen::VectorXd>(w.R.data(), 2);
     return GainMatrix(
