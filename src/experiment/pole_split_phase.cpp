@@ -31,13 +31,14 @@ std::vector<PoleSplitRecord> pole_split_records(const Experiment& e, const RunCo
     const auto plant = make_plant(model, e.robot, e.model_options, e.source);
     for (const auto& [balance, heading] : splits) {
       ControllerSpec spec;
-      spec.balance_poles = real_parts(balance);
-      spec.heading_poles = real_parts(heading);
+      PolePlacementOptions& poles = spec.kind<PolePlacementOptions>();
+      poles.balance_poles = real_parts(balance);
+      poles.heading_poles = real_parts(heading);
       const auto controller =
           build_controller(spec, context.nominal_linearizations.at(model), e.source);
       const Trajectory traj =
           simulate(*plant, *controller, e.scenarios.front().scenario, e.source, context.stop);
-      PoleSplitRecord r{model, spec.heading_poles, spec.balance_poles,
+      PoleSplitRecord r{model, poles.heading_poles, poles.balance_poles,
                         record_status(traj.status), traj.reason, compute_metrics(traj)};
       log << "twip: split " << model << " heading {" << space_separated(r.heading_poles)
           << "}: " << to_string(r.status) << "\n";
