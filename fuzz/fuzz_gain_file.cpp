@@ -4,7 +4,7 @@
 #include <cstdint>
 
 #include "fuzz_support.hpp"
-#include "twip/experiment/controller_spec.hpp"
+#include "twip/io/gain_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   return twip::fuzz::load_input("gains.json", data, size,

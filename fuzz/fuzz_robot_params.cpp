@@ -4,7 +4,7 @@
 #include <cstdint>
 
 #include "fuzz_support.hpp"
-#include "twip/models/robot_params.hpp"
+#include "twip/io/robot_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   return twip::fuzz::load_input("robot.yaml", data, size,

@@ -1,5 +1,5 @@
-// Experiment files (twip::load_experiment) and gain files (twip::read_gain_file): the shipped
-// paper experiment, and every rejection naming the file, the key path and the value.
+// Experiment files (twip::load_experiment): the shipped paper experiment, and every rejection
+// naming the file, the key path and the value. Gain files: tests/test_gain_file.cpp.
 #include <gtest/gtest.h>
 
 #include "test_support.hpp"
@@ -241,66 +241,6 @@ TEST_F(ExperimentFile, RobotPathIsRelativeToTheExperimentFile) {
       write("sub/exp.yaml", replace_line(valid_experiment(), "robot:", "robot: ../robot.yaml"));
   const twip::Experiment e = twip::load_experiment(path);
   EXPECT_EQ(e.robot.chassis_mass, 1.13);
-}
-
-// ================================================================================ GainFile
-
-using GainFile = ScratchDir;
-
-TEST_F(GainFile, ReadsTwoRowsOfSixExactly) {
-  const std::string path =
-      write("K.json", R"({"K": [[-1.5, 2, 3e-3, -40, 5.25, 6], [7, -8, 9.125, 10, -11e2, 0]]})");
-  const twip::GainMatrix K = twip::read_gain_file(path);
-  const double expected[2][6] = {{-1.5, 2, 3e-3, -40, 5.25, 6}, {7, -8, 9.125, 10, -11e2, 0}};
-  for (int i = 0; i < 2; ++i)
-    for (int j = 0; j < 6; ++j) EXPECT_EQ(K(i, j), expected[i][j]) << i << "," << j;
-}
-
-TEST_F(GainFile, RowOfFiveNumbers) {
-  const std::string path = write("K.json", R"({"K": [[1,2,3,4,5,6], [1,2,3,4,5]]})");
-  expect_input_error([&] { twip::read_gain_file(path); },
-                     {path, "K[1]", "[1,2,3,4,5]", "6 numbers"});
-}
-
-TEST_F(GainFile, NonNumberEntry) {
-  const std::string path = write("K.json", R"({"K": [[1,2,3,4,5,6], [1,2,3,"x",5,6]]})");
-  expect_input_error([&] { twip::read_gain_file(path); }, {path, "K[1][3]", "\"x\""});
-}
-
-TEST_F(GainFile, NullEntry) {
-  const std::string path = write("K.json", R"({"K": [[1,2,null,4,5,6], [1,2,3,4,5,6]]})");
-  expect_input_error([&] { twip::read_gain_file(path); }, {path, "K[0][2]", "null"});
-}
-
-TEST_F(GainFile, MissingK) {
-  const std::string path = write("K.json", R"({"G": [[1,2,3,4,5,6], [1,2,3,4,5,6]]})");
-  expect_input_error([&] { twip::read_gain_file(path); }, {path, ": K:", "\"G\""});
-}
-
-TEST_F(GainFile, TopLevelNotAnObject) {
-  const std::string path = write("K.json", R"([[1,2,3,4,5,6], [1,2,3,4,5,6]])");
-  expect_input_error([&] { twip::read_gain_file(path); }, {path, ": K:", "object"});
-}
-
-TEST_F(GainFile, ThreeRows) {
-  const std::string path =
-      write("K.json", R"({"K": [[1,2,3,4,5,6], [1,2,3,4,5,6], [1,2,3,4,5,6]]})");
-  expect_input_error([&] { twip::read_gain_file(path); }, {path, ": K:", "2 rows"});
-}
-
-TEST_F(GainFile, MalformedJson) {
-  const std::string path = write("K.json", R"({"K": [[1,2,3,4,5,6], [1,2,3,4,5,6])");
-  expect_input_error([&] { twip::read_gain_file(path); }, {path, "malformed JSON"});
-}
-
-TEST_F(GainFile, EmptyFile) {
-  const std::string path = write("K.json", "");
-  expect_input_error([&] { twip::read_gain_file(path); }, {path});
-}
-
-TEST_F(GainFile, NonexistentFile) {
-  const std::string path = (dir_ / "absent.json").string();
-  expect_input_error([&] { twip::read_gain_file(path); }, {path, "cannot open"});
 }
 
 }  // namespace

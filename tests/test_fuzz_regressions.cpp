@@ -12,9 +12,9 @@
 
 #include "test_support.hpp"
 #include "twip/errors.hpp"
-#include "twip/experiment/controller_spec.hpp"
 #include "twip/experiment/experiment.hpp"
-#include "twip/models/robot_params.hpp"
+#include "twip/io/gain_file.hpp"
+#include "twip/io/robot_file.hpp"
 
 namespace fs = std::filesystem;
 

@@ -1,4 +1,5 @@
-// Robot parameter files: the paper file, every rejection rule, and --set overrides.
+// Robot parameter files: the paper file, every rejection rule, --set overrides, and that the
+// layers below the entry points take the params (and model options) as validated.
 #include <gtest/gtest.h>
 
 #include "test_support.hpp"
@@ -17,7 +18,10 @@
 
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
+#include "twip/io/robot_file.hpp"
+#include "twip/models/models.hpp"
 #include "twip/models/robot_params.hpp"
+#include "twip/models/plant.hpp"
 
 namespace fs = std::filesystem;
 using twip::InputError;
@@ -487,4 +491,61 @@ TEST(RobotParamsOverride, CombinedOverridesMayRepairEachOther) {
       twip::paper_robot_params(), {"chassis_roll_inertia=0.01", "chassis_pitch_inertia=0.01"});
   EXPECT_EQ(p.chassis_roll_inertia, 0.01);
   EXPECT_EQ(p.chassis_pitch_inertia, 0.01);
+}
+
+// ------------------------------------------------------------------ validate once
+// Params are validated where they enter (file, --set); make_plant and the ODE models take them
+// as valid. A library caller that skips the gate still gets an exception, never a crash: the
+// ODE plants refuse a non-finite state each step, the full model (whose Simbody asserts would
+// abort) keeps its own check.
+
+namespace {
+
+/// Zero volts from upright rest for 0.1 s; the paper's robot stays there.
+void rest_for_a_tenth_of_a_second(twip::Plant& plant) {
+  plant.reset(twip::State::Zero());
+  plant.set_voltages(twip::Input::Zero());
+  plant.advance_to(0.1);
+}
+
+}  // namespace
+
+TEST(RobotParamsValidateOnce, OdeModelWithNonFiniteParamsThrowsInsteadOfCrashing) {
+  RobotParams p = twip::paper_robot_params();
+  p.chassis_mass = std::numeric_limits<double>::quiet_NaN();
+  for (const std::string model : {"paper", "reduced"}) {
+    const auto plant = twip::make_plant(model, p);  // no check here: the caller validated
+    EXPECT_THROW(rest_for_a_tenth_of_a_second(*plant), twip::SimulationError) << model;
+  }
+  // The same robot with valid params rests without error, so the throw above is the NaN's.
+  for (const std::string model : {"paper", "reduced"})
+    EXPECT_NO_THROW(
+        rest_for_a_tenth_of_a_second(*twip::make_plant(model, twip::paper_robot_params())));
+}
+
+TEST(RobotParamsValidateOnce, FullModelKeepsItsCheckAgainstSimbodyAborts) {
+  RobotParams p = twip::paper_robot_params();
+  p.wheel_inertia = 0;  // singular wheel-pin mass matrix: Simbody would assert (abort)
+  expect_input_error([&] { twip::make_plant("full", p); },
+                     {"full model: wheel_inertia: 0: must be > 0 (kg m^2)"});
+}
+
+// ------------------------------------------------------------------ model option keys
+
+TEST(ModelOptionKeys, MessagesNameTheKeysTheCallerGives) {
+  twip::ModelOptions o;
+  o.max_step_s = -1;
+  // Default: the experiment-file keys.
+  expect_input_error([&] { twip::validate_model_options(o, "exp.yaml: model_options"); },
+                     {"exp.yaml: model_options: max_step: -1: must be >= 0 s (0 = unlimited)"});
+  const twip::ModelOptionKeys flags{"--accuracy", "--constraint-tolerance", "--max-step",
+                                    "--integrator"};
+  expect_input_error([&] { twip::validate_model_options(o, "command line", "", flags); },
+                     {"command line: --max-step: -1: must be >= 0 s (0 = unlimited)"});
+  o = twip::ModelOptions{};
+  o.integrator = "euler";
+  expect_input_error([&] { twip::validate_model_options(o, "command line", "full", flags); },
+                     {"command line: --integrator: euler: unknown; expected one of "});
+  // The integrator matters to the full model only.
+  EXPECT_NO_THROW(twip::validate_model_options(o, "command line", "paper", flags));
 }

@@ -18,6 +18,7 @@
 #include "twip/experiment/controller_spec.hpp"
 #include "twip/experiment/experiment.hpp"
 #include "twip/io/atomic_file.hpp"
+#include "twip/io/robot_file.hpp"
 #include "twip/io/results.hpp"
 #include "twip/models/models.hpp"
 #include "twip/sim/metrics.hpp"
@@ -123,16 +124,20 @@ double non_negative(const Args& a, const std::string& flag, double fallback) {
 RobotParams robot_from(const Args& a) {
   const RobotParams base = a.has("--params") ? load_robot_params(a.get("--params"))
                                              : paper_robot_params();
-  return apply_param_overrides(base, a.all("--set"), "--set");
+  // Each source is validated where it enters: the file by its loader, --set by the overrides.
+  const std::vector<std::string> sets = a.all("--set");
+  return sets.empty() ? base : apply_param_overrides(base, sets, "--set");
 }
 
 /// --accuracy and --integrator, checked for each model that will be built (the plant and the
 /// design model), naming the flag.
 ModelOptions model_options_from(const Args& a, const std::vector<std::string>& models) {
+  // The other two have no flag: their defaults are valid, but a message would name these.
+  const ModelOptionKeys flags{"--accuracy", "--constraint-tolerance", "--max-step", "--integrator"};
   ModelOptions o;
   o.accuracy = a.number("--accuracy", o.accuracy);
   o.integrator = a.get("--integrator", o.integrator);
-  for (const std::string& model : models) validate_model_options(o, "command line", model, "--");
+  for (const std::string& model : models) validate_model_options(o, "command line", model, flags);
   return o;
 }
 

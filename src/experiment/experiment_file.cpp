@@ -8,11 +8,13 @@
 #include "twip/io/table.hpp"
 #include "twip/experiment/experiment.hpp"
 #include "twip/experiment/run_plan.hpp"
-#include "yaml_fields.hpp"
+#include "twip/io/robot_file.hpp"
+#include "twip/io/strict_yaml.hpp"
 
 namespace twip {
 namespace {
 
+namespace yaml_fields = twip::yaml;  // the reader moved to io/ (twip/io/strict_yaml.hpp)
 using yaml_fields::Field;
 
 /// Runs are streamed to runs.csv in bounded memory, but the report and twip merge read the

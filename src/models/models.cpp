@@ -16,39 +16,40 @@ const std::vector<std::string>& model_names() {
 }
 
 void validate_model_options(const ModelOptions& o, const std::string& source,
-                            const std::string& model, const std::string& key_prefix) {
-  auto fail = [&](std::string key, const std::string& value, const std::string& problem) {
-    if (key_prefix == "--") std::replace(key.begin(), key.end(), '_', '-');
-    return input_error(source, key_prefix + key, value, problem);
-  };
+                            const std::string& model, const ModelOptionKeys& keys) {
   if (!(o.accuracy > 0.0 && o.accuracy < 1.0))
-    throw fail("accuracy", format_number(o.accuracy), "must be in (0, 1)");
+    throw input_error(source, keys.accuracy, format_number(o.accuracy), "must be in (0, 1)");
   if (!(o.max_step_s >= 0.0 && std::isfinite(o.max_step_s)))
-    throw fail("max_step", format_number(o.max_step_s), "must be >= 0 s (0 = unlimited)");
+    throw input_error(source, keys.max_step, format_number(o.max_step_s),
+                      "must be >= 0 s (0 = unlimited)");
   if (!(o.constraint_tolerance > 0.0 && o.constraint_tolerance < 1.0))
-    throw fail("constraint_tolerance", format_number(o.constraint_tolerance), "must be in (0, 1)");
+    throw input_error(source, keys.constraint_tolerance, format_number(o.constraint_tolerance),
+                      "must be in (0, 1)");
   if (model != "full") return;
   // The full model's limits, here only (FullModel's constructor calls this). Simbody asserts
   // (aborts) on some out-of-range values, and below ~1e-14 its tolerances ask for less than
   // the rounding of the state itself: it then shrinks steps or re-projects without end
   // (1e-16 hangs).
   constexpr double kFinestTolerance = 1e-14;
-  const std::string range = "must be in [" + format_number(kFinestTolerance) + ", 1) for the full model";
-  if (!(o.accuracy >= kFinestTolerance)) throw fail("accuracy", format_number(o.accuracy), range);
+  const std::string range =
+      "must be in [" + format_number(kFinestTolerance) + ", 1) for the full model";
+  if (!(o.accuracy >= kFinestTolerance))
+    throw input_error(source, keys.accuracy, format_number(o.accuracy), range);
   if (!(o.constraint_tolerance >= kFinestTolerance))
-    throw fail("constraint_tolerance", format_number(o.constraint_tolerance), range);
+    throw input_error(source, keys.constraint_tolerance, format_number(o.constraint_tolerance),
+                      range);
   const std::vector<std::string>& names = full_model_integrators();
   if (!o.integrator.empty() && std::find(names.begin(), names.end(), o.integrator) == names.end()) {
     std::string list;
     for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-    throw fail("integrator", o.integrator, "unknown; expected one of " + list);
+    throw input_error(source, keys.integrator, o.integrator, "unknown; expected one of " + list);
   }
 }
 
 std::unique_ptr<Plant> make_plant(const std::string& name, const RobotParams& params,
                                   const ModelOptions& options, const std::string& source) {
-  validate_robot_params(params, "robot parameters");
-  // The options are checked by each model's factory (validate_model_options), once.
+  // `params` were validated where they entered (header). The options are checked by each
+  // model's factory (validate_model_options), once.
   if (name == "paper") return make_paper_model(params, options);
   if (name == "reduced") return make_reduced_model(params, options);
   if (name == "full") return make_full_model(params, options);

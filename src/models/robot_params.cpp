@@ -1,22 +1,18 @@
-/// @file Robot parameter files: parsing, overrides and the single validation gate.
+/// @file Robot parameters: the field table, parsing of values, --set overrides and the single
+/// validation gate (files are read by twip/io/robot_file.hpp).
 #include "twip/models/robot_params.hpp"
-
-#include <yaml-cpp/eventhandler.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
-#include "twip/input_file.hpp"
+#include "twip/io/input_keys.hpp"
 
 namespace twip {
 namespace {
@@ -61,49 +57,6 @@ const FieldSpec* find_spec(const std::string& key) {
   for (const FieldSpec& spec : field_specs())
     if (key == spec.field.key) return &spec;
   return nullptr;
-}
-
-std::string lowercase(std::string text) {
-  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return text;
-}
-
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t substitute = diagonal + (a[i - 1] == b[j - 1] ? 0 : 1);
-      diagonal = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, substitute});
-    }
-  }
-  return row[b.size()];
-}
-
-/// "unknown key; did you mean X?" when some key is close (case-insensitive edit distance of at
-/// most a third of its length, at least 2); otherwise the full list, since a far-off guess
-/// would mislead.
-std::string unknown_key_problem(const std::string& key) {
-  const std::string wanted = lowercase(key);
-  const FieldSpec* best = nullptr;
-  std::size_t best_distance = 0;
-  for (const FieldSpec& spec : field_specs()) {
-    const std::size_t d = edit_distance(wanted, spec.field.key);
-    if (best == nullptr || d < best_distance) {
-      best = &spec;
-      best_distance = d;
-    }
-  }
-  const std::size_t limit = std::max<std::size_t>(2, std::strlen(best->field.key) / 3);
-  if (best_distance <= limit)
-    return std::string("unknown key; did you mean ") + best->field.key + "?";
-  std::string known;
-  for (const FieldSpec& spec : field_specs())
-    known += (known.empty() ? "" : ", ") + std::string(spec.field.key);
-  return "unknown key; known keys: " + known;
 }
 
 std::string unit_of(const std::string& key) {
@@ -207,105 +160,6 @@ void check_inertia_triangle(const RobotParams& p, const std::string& source) {
   }
 }
 
-// ------------------------------------------------------------------ YAML file reading
-
-/// A model file is a dozen lines; anything beyond this is the wrong file (or /dev/zero).
-constexpr InputFileKind kModelFile{"model file", std::size_t{1} << 20,
-                                   "a model file is a few `key: value` lines"};
-
-/// Counts the documents of a YAML stream through the parser's events only. yaml-cpp 0.7's
-/// LoadAll never returns on a ',' where a document should start (the file ",", or "- 1\n,"):
-/// its parser yields an empty document without consuming the token, forever, allocating a node
-/// each time (found by fuzzing). Here a document that starts where the previous one started is
-/// reported as `stuck_at`.
-class DocumentCounter final : public YAML::EventHandler {
- public:
-  void OnDocumentStart(const YAML::Mark& mark) override {
-    if (count > 0 && mark.pos == last_start.pos) stuck = true;
-    last_start = mark;
-    ++count;
-  }
-  void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark& /*mark*/, YAML::anchor_t /*anchor*/) override {}
-  void OnAlias(const YAML::Mark& /*mark*/, YAML::anchor_t /*anchor*/) override {}
-  void OnScalar(const YAML::Mark& /*mark*/, const std::string& /*tag*/, YAML::anchor_t /*anchor*/,
-                const std::string& /*value*/) override {}
-  void OnSequenceStart(const YAML::Mark& /*mark*/, const std::string& /*tag*/,
-                       YAML::anchor_t /*anchor*/, YAML::EmitterStyle::value /*style*/) override {}
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark& /*mark*/, const std::string& /*tag*/,
-                  YAML::anchor_t /*anchor*/, YAML::EmitterStyle::value /*style*/) override {}
-  void OnMapEnd() override {}
-
-  std::size_t count = 0;
-  bool stuck = false;
-  YAML::Mark last_start = YAML::Mark::null_mark();
-};
-
-std::string malformed(const std::string& path, const YAML::Mark& mark, const std::string& why) {
-  return path + ": malformed YAML at line " + std::to_string(mark.line + 1) + ", column " +
-         std::to_string(mark.column + 1) + ": " + why;
-}
-
-YAML::Node parse_single_mapping(const std::string& text, const std::string& path) {
-  const std::string expected =
-      "; expected one mapping of `key: value` lines, e.g. `chassis_mass: 1.13`";
-  YAML::Node root;
-  try {
-    std::istringstream stream(text);
-    YAML::Parser parser(stream);
-    DocumentCounter counter;
-    while (parser.HandleNextDocument(counter)) {
-      if (counter.stuck) throw InputError(malformed(path, counter.last_start, "unexpected ','"));
-    }
-    if (counter.count == 0) throw InputError(path + ": file is empty" + expected);
-    if (counter.count > 1)
-      throw InputError(path + ": file holds " + std::to_string(counter.count) +
-                       " YAML documents" + expected);
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(malformed(path, e.mark, e.msg));
-  }
-  if (root.IsMap()) return root;
-  if (root.IsSequence()) throw InputError(path + ": top level is a list" + expected);
-  if (root.IsScalar())
-    throw InputError(path + ": top level is the scalar '" + shorten_for_message(root.Scalar()) + "'" + expected);
-  throw InputError(path + ": top level is empty" + expected);
-}
-
-/// The value as the user wrote it, for messages: quotes kept, lists and maps in flow style.
-std::string describe_node(const YAML::Node& node) {
-  if (node.IsNull()) return "";
-  if (node.IsScalar()) {
-    const std::string& tag = node.Tag();
-    const std::string core = "tag:yaml.org,2002:";
-    if (tag == "?") return shorten_for_message(node.Scalar());
-    if (tag == "!") return "\"" + shorten_for_message(node.Scalar()) + "\"";
-    const std::string shown_tag =
-        tag.compare(0, core.size(), core) == 0 ? "!!" + tag.substr(core.size()) : tag;
-    return shown_tag + " " + shorten_for_message(node.Scalar());
-  }
-  YAML::Emitter out;
-  out << YAML::Flow << node;
-  return shorten_for_message(out.c_str());
-}
-
-double parse_value_node(const YAML::Node& node, const std::string& path, const std::string& key) {
-  if (!node.IsScalar()) {
-    const char* kind = node.IsSequence() ? "a list" : node.IsMap() ? "a mapping" : "empty";
-    throw input_error(path, key, describe_node(node), std::string("must be a number, not ") + kind);
-  }
-  // Tag "!" marks a quoted scalar: YAML says that is a string, whatever it looks like.
-  if (node.Tag() != "?")
-    throw input_error(path, key, describe_node(node),
-                      "must be a plain number (quoted or tagged values are strings)");
-  return parse_number(node.Scalar(), path, key);
-}
-
-std::string key_text(const YAML::Node& key) {
-  return key.IsScalar() ? shorten_for_message(key.Scalar()) : describe_node(key);
-}
-
 // ------------------------------------------------------------------ --set overrides
 
 std::string trim(const std::string& text) {
@@ -326,7 +180,7 @@ void apply_one_override(RobotParams& params, const std::string& arg, const std::
   const std::string value = trim(arg.substr(eq + 1));
   if (key.empty()) throw InputError(where + ": empty key before '='; expected key=value");
   const FieldSpec* spec = find_spec(key);
-  if (spec == nullptr) throw input_error(where, key, value, unknown_key_problem(key));
+  if (spec == nullptr) throw input_error(where, key, value, unknown_robot_param_problem(key));
   const double number = parse_number(value, where, key);
   check_field(*spec, number, where, &value);
   params.*(spec->field.member) = number;
@@ -341,6 +195,25 @@ const std::vector<ParamField>& robot_param_fields() {
     return out;
   }();
   return fields;
+}
+
+const ParamField* find_robot_param(const std::string& key) {
+  const FieldSpec* spec = find_spec(key);
+  return spec != nullptr ? &spec->field : nullptr;
+}
+
+std::string unknown_robot_param_problem(const std::string& key) {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> out;
+    for (const FieldSpec& spec : field_specs()) out.emplace_back(spec.field.key);
+    return out;
+  }();
+  return unknown_key_problem(key, keys, kRobotKeyRule);
+}
+
+void check_robot_param(const ParamField& field, double value, const std::string& source,
+                       const std::string& text) {
+  check_field(*find_spec(field.key), value, source, &text);
 }
 
 RobotParams paper_robot_params() {
@@ -371,35 +244,6 @@ double parse_number(const std::string& text, const std::string& source, const st
   if (errno == ERANGE && std::isinf(value))
     throw input_error(source, key, shorten_for_message(text), "must be finite (outside the range of double)");
   return value;
-}
-
-RobotParams load_robot_params(const std::string& path) {
-  const YAML::Node root = parse_single_mapping(read_input_file(path, kModelFile), path);
-  const std::vector<FieldSpec>& specs = field_specs();
-  std::vector<int> seen_on_line(specs.size(), 0);  // 1-based; 0 = not seen
-  RobotParams params;                              // optional keys keep their defaults
-  for (auto it = root.begin(); it != root.end(); ++it) {
-    const std::string key = key_text(it->first);
-    const FieldSpec* spec = it->first.IsScalar() ? find_spec(key) : nullptr;
-    if (spec == nullptr)
-      throw input_error(path, key, describe_node(it->second), unknown_key_problem(key));
-    const std::size_t index = static_cast<std::size_t>(spec - specs.data());
-    const int line = it->first.Mark().line + 1;
-    if (seen_on_line[index] != 0)
-      throw input_error(path, key, describe_node(it->second),
-                        "duplicated key (lines " + std::to_string(seen_on_line[index]) + " and " +
-                            std::to_string(line) + ")");
-    seen_on_line[index] = line;
-    const double value = parse_value_node(it->second, path, key);
-    check_field(*spec, value, path, &it->second.Scalar());
-    params.*(spec->field.member) = value;
-  }
-  for (std::size_t i = 0; i < specs.size(); ++i)
-    if (specs[i].field.required && seen_on_line[i] == 0)
-      throw input_error(path, specs[i].field.key, "<missing>",
-                        std::string("required key is missing (") + specs[i].field.unit + ")");
-  validate_robot_params(params, path);
-  return params;
 }
 
 RobotParams apply_param_overrides(RobotParams params, const std::vector<std::string>& overrides,

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "twip/controllers/controller.hpp"
+#include "twip/io/gain_file.hpp"  // read_gain_file, used by design_gain
 #include "twip/types.hpp"
 
 namespace twip {
@@ -60,8 +61,5 @@ void validate_controller_options(const ControllerSpec& spec, const std::string& 
 /// zero for none). Runs SLICOT: call from one thread at a time.
 GainMatrix design_gain(const ControllerSpec& spec, const LinearModel& design,
                        const std::string& source);
-
-/// Reads {"K": [[6 numbers], [6 numbers]]}. Throws InputError naming file, key and value.
-GainMatrix read_gain_file(const std::string& path);
 
 }  // namespace twip

@@ -21,20 +21,32 @@ struct ModelOptions {
   std::string integrator;
 };
 
-/// Throws InputError(source, key_prefix + field, value, problem) when an option is out of
-/// range; with model "full" also the full model's limits (tolerances >= 1e-14, a known
-/// integrator), which live only here. Fields: accuracy, constraint_tolerance, max_step,
-/// integrator; with key_prefix "--" they are named as flags (--accuracy,
-/// --constraint-tolerance, --max-step, --integrator). Every model's factory calls this.
-void validate_model_options(const ModelOptions& options, const std::string& source = "model options",
-                            const std::string& model = "", const std::string& key_prefix = "");
+/// The names the options go by where the user gave them, for messages. The defaults are the
+/// experiment-file keys (model_options:); the CLI passes its flags ("--accuracy", ...).
+struct ModelOptionKeys {
+  std::string accuracy = "accuracy";
+  std::string constraint_tolerance = "constraint_tolerance";
+  std::string max_step = "max_step";
+  std::string integrator = "integrator";
+};
+
+/// Throws InputError(source, key, value, problem), `key` taken from `keys`, when an option is
+/// out of range; with model "full" also the full model's limits (tolerances >= 1e-14, a known
+/// integrator), which live only here. Every model's factory calls this.
+void validate_model_options(const ModelOptions& options,
+                            const std::string& source = "model options",
+                            const std::string& model = "", const ModelOptionKeys& keys = {});
 
 /// "paper", "reduced", "full".
 const std::vector<std::string>& model_names();
 
-/// Builds the named plant. Throws InputError naming `source` and the name when unknown, or
-/// (from the model's factory, source "model options" / "full model") when an option is out
-/// of range.
+/// Builds the named plant. Precondition: `params` passed validate_robot_params, as every value
+/// does where it enters (robot file, --set, an experiment's payload and sweep values); they are
+/// not checked again here. Invalid params still never crash: the ODE models throw
+/// SimulationError once the state turns non-finite, and the full model checks them itself
+/// (Simbody's asserts abort rather than throw). Throws InputError naming `source` and the name
+/// when the name is unknown, or (from the model's factory, source "model options" / "full
+/// model") when an option is out of range.
 std::unique_ptr<Plant> make_plant(const std::string& name, const RobotParams& params,
                                   const ModelOptions& options = {},
                                   const std::string& source = "--model");

@@ -6,8 +6,9 @@
 namespace twip {
 
 /// The robot's parameters, with the names of docs/conventions.md ("Parameter names").
-/// Field names equal the model-file keys. Construct through load_robot_params() or
-/// paper_robot_params(); validate_robot_params() is the single gate every value passes.
+/// Field names equal the model-file keys. Construct through load_robot_params()
+/// (twip/io/robot_file.hpp), paper_robot_params() or apply_param_overrides(): values are
+/// validated there, where they enter; layers below (make_plant, the models) take them as valid.
 struct RobotParams {
   double chassis_mass = 1.13;             ///< M_p, kg
   double chassis_pitch_inertia = 0.0041;  ///< I_p about the COM, about a2, kg m^2
@@ -35,7 +36,8 @@ struct ParamField {
 /// All fields in docs/conventions.md order (plus optional ones last).
 const std::vector<ParamField>& robot_param_fields();
 
-/// The paper's robot (Nawawi et al., Sec. III), identical to models/paper.yaml.
+/// The paper's robot (Nawawi et al., Sec. III), identical to the shipped paper model file
+/// (tests/test_robot_params.cpp checks it).
 RobotParams paper_robot_params();
 
 /// Throws InputError naming `source`, the key and the value for the first value that is
@@ -43,9 +45,18 @@ RobotParams paper_robot_params();
 /// inertia or constant, or a chassis inertia violating the triangle inequality.
 void validate_robot_params(const RobotParams& params, const std::string& source);
 
-/// Reads a flat YAML mapping `key: value` (every required key exactly once, no unknown key),
-/// then validates. Throws InputError naming the file, key and value.
-RobotParams load_robot_params(const std::string& path);
+/// The table entry whose key is `key`, or nullptr.
+const ParamField* find_robot_param(const std::string& key);
+
+/// The problem for a key not in the table: "unknown key; did you mean chassis_mass?" when a
+/// key is close (case-insensitive), else "unknown key; known keys: " and all of them.
+std::string unknown_robot_param_problem(const std::string& key);
+
+/// Throws InputError(source, field.key, text, problem) unless `value` is finite and within the
+/// field's bound (> 0 for masses, lengths and the resistance, >= 0 otherwise). `text` is the
+/// value as the user wrote it, quoted in the message (shortened).
+void check_robot_param(const ParamField& field, double value, const std::string& source,
+                       const std::string& text);
 
 /// Applies "key=value" overrides (as from `--set`) in order, then validates.
 /// `source` names where they came from, e.g. "--set".

@@ -1,37 +1,22 @@
-#include "yaml_fields.hpp"
+/// @file The strict YAML reader (see twip/io/strict_yaml.hpp).
+#include "twip/io/strict_yaml.hpp"
 
-#include <algorithm>
+#include <yaml-cpp/eventhandler.h>
+
 #include <cmath>
-#include <map>
+#include <sstream>
 
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
 #include "twip/input_file.hpp"
+#include "twip/io/input_keys.hpp"
 #include "twip/models/robot_params.hpp"
 
-namespace twip::yaml_fields {
+namespace twip::yaml {
 namespace {
 
-size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<size_t> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t diagonal = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
-
 std::string key_text(const YAML::Node& key) {
-  if (key.IsScalar()) return shorten_for_message(key.Scalar());
-  YAML::Emitter out;
-  out << YAML::Flow << key;
-  return shorten_for_message(out.c_str());
+  return key.IsScalar() ? shorten_for_message(key.Scalar()) : flow_text(key);
 }
 
 /// An experiment is a page of YAML; a bigger file is the wrong file (or /dev/zero).
@@ -49,44 +34,102 @@ void check_keys(const YAML::Node& node, const std::string& path, const std::stri
                       "the document expands to more than 1000000 nodes (aliases of aliases?)");
   if (node.IsSequence()) {
     for (size_t i = 0; i < node.size(); ++i)
-      check_keys(node[i], path + "[" + std::to_string(i) + "]", file, budget);
+      check_keys(node[i], item_key_path(path, i), file, budget);
     return;
   }
   if (!node.IsMap()) return;
-  std::map<std::string, int> lines;
+  SeenKeys seen;
   for (const auto& entry : node) {
-    const std::string key = key_text(entry.first);
-    std::string where = path.empty() ? std::string() : path + ".";
-    where += key;
+    const std::string where = child_key_path(path, key_text(entry.first));
     const int line = entry.first.Mark().line + 1;
     if (!entry.first.IsScalar())
       throw input_error(file, where, "line " + std::to_string(line),
                         "a key must be a plain name, not a list or mapping");
-    const auto [it, fresh] = lines.emplace(entry.first.Scalar(), line);
-    if (!fresh)
+    if (const auto first_line = seen.add(entry.first.Scalar(), line))
       throw input_error(file, where, Field{entry.second, where, file}.text(),
-                        "duplicated key (lines " + std::to_string(it->second) + " and " +
-                            std::to_string(line) + ")");
+                        duplicated_key_problem(*first_line, line));
     check_keys(entry.second, where, file, budget);
   }
 }
 
+/// Counts the documents of a YAML stream through the parser's events only. yaml-cpp 0.7's
+/// LoadAll never returns on a ',' where a document should start (the file ",", or "- 1\n,"):
+/// its parser yields an empty document without consuming the token, forever, allocating a node
+/// each time (found by fuzzing). Here a document that starts where the previous one started is
+/// reported as `stuck`.
+class DocumentCounter final : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (count > 0 && mark.pos == last_start.pos) stuck = true;
+    last_start = mark;
+    ++count;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& /*mark*/, YAML::anchor_t /*anchor*/) override {}
+  void OnAlias(const YAML::Mark& /*mark*/, YAML::anchor_t /*anchor*/) override {}
+  void OnScalar(const YAML::Mark& /*mark*/, const std::string& /*tag*/, YAML::anchor_t /*anchor*/,
+                const std::string& /*value*/) override {}
+  void OnSequenceStart(const YAML::Mark& /*mark*/, const std::string& /*tag*/,
+                       YAML::anchor_t /*anchor*/, YAML::EmitterStyle::value /*style*/) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& /*mark*/, const std::string& /*tag*/,
+                  YAML::anchor_t /*anchor*/, YAML::EmitterStyle::value /*style*/) override {}
+  void OnMapEnd() override {}
+
+  std::size_t count = 0;
+  bool stuck = false;
+  YAML::Mark last_start = YAML::Mark::null_mark();
+};
+
 }  // namespace
 
+std::string flow_text(const YAML::Node& node) {
+  YAML::Emitter out;
+  out << YAML::Flow << node;
+  return shorten_for_message(out.c_str());
+}
+
+std::string written_text(const YAML::Node& node) {
+  if (node.IsNull()) return "";
+  if (!node.IsScalar()) return flow_text(node);
+  const std::string& tag = node.Tag();
+  const std::string core = "tag:yaml.org,2002:";
+  if (tag == "?") return shorten_for_message(node.Scalar());
+  if (tag == "!") return "\"" + shorten_for_message(node.Scalar()) + "\"";
+  const std::string shown_tag =
+      tag.compare(0, core.size(), core) == 0 ? "!!" + tag.substr(core.size()) : tag;
+  return shown_tag + " " + shorten_for_message(node.Scalar());
+}
+
+std::string malformed_yaml(const std::string& path, const YAML::Mark& mark, const std::string& why) {
+  return path + ": malformed YAML at line " + std::to_string(mark.line + 1) + ", column " +
+         std::to_string(mark.column + 1) + ": " + why;
+}
+
+std::size_t count_documents(const std::string& text, const std::string& path) {
+  std::istringstream stream(text);
+  YAML::Parser parser(stream);
+  DocumentCounter counter;
+  while (parser.HandleNextDocument(counter)) {
+    if (counter.stuck)
+      throw InputError(malformed_yaml(path, counter.last_start, "unexpected ','"));
+  }
+  return counter.count;
+}
+
 Field Field::child(const std::string& key) const {
-  return Field{node[key], path.empty() ? key : path + "." + key, file};
+  return Field{node[key], child_key_path(path, key), file};
 }
 Field Field::item(size_t index) const {
-  return Field{node[index], path + "[" + std::to_string(index) + "]", file};
+  return Field{node[index], item_key_path(path, index), file};
 }
 bool Field::has(const std::string& key) const { return node.IsMap() && node[key].IsDefined(); }
 
 std::string Field::text() const {
   if (!node.IsDefined()) return "<missing>";
-  if (node.IsScalar()) return shorten_for_message(node.Tag() == "!" ? "\"" + node.Scalar() + "\"" : node.Scalar());
-  YAML::Emitter out;
-  out << YAML::Flow << node;
-  return shorten_for_message(out.c_str());
+  if (node.IsScalar())
+    return shorten_for_message(node.Tag() == "!" ? "\"" + node.Scalar() + "\"" : node.Scalar());
+  return flow_text(node);
 }
 
 void Field::fail(const std::string& problem) const {
@@ -104,17 +147,12 @@ void Field::require_sequence() const {
 
 void Field::only_keys(const std::set<std::string>& allowed) const {
   require_map();
+  const std::vector<std::string> known(allowed.begin(), allowed.end());
   for (const auto& entry : node) {
-    const std::string key = key_text(entry.first);
     if (entry.first.IsScalar() && allowed.count(entry.first.Scalar())) continue;
-    std::string best;
-    size_t best_distance = 1000;
-    for (const std::string& a : allowed)
-      if (edit_distance(key, a) < best_distance) best = a, best_distance = edit_distance(key, a);
-    const Field unknown{entry.second, path.empty() ? key : path + "." + key, file};
-    unknown.fail(best_distance <= std::max<size_t>(2, key.size() / 3)
-                     ? "unknown key; did you mean " + best + "?"
-                     : "unknown key");
+    const std::string key = key_text(entry.first);
+    const Field unknown{entry.second, child_key_path(path, key), file};
+    unknown.fail(unknown_key_problem(key, known, kExperimentKeyRule));
   }
 }
 
@@ -161,7 +199,8 @@ Field load_file(const std::string& path) {
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw input_error(path, "yaml", "line " + std::to_string(e.mark.line + 1), shorten_for_message(e.msg));
+    throw input_error(path, "yaml", "line " + std::to_string(e.mark.line + 1),
+                      shorten_for_message(e.msg));
   }
   if (!root.IsDefined() || root.IsNull()) throw input_error(path, "file", path, "file is empty");
   long budget = 1000000;
@@ -169,4 +208,4 @@ Field load_file(const std::string& path) {
   return Field{root, "", path};
 }
 
-}  // namespace twip::yaml_fields
+}  // namespace twip::yaml
