@@ -2,7 +2,6 @@
 // numbers under the one key K, every rejection naming the file, the key path and the value.
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <string>
 
 #include "test_support.hpp"
@@ -13,15 +12,14 @@ namespace {
 
 using twip::testing::expect_input_error;
 
-class ScratchDir : public twip::testing::ScratchDirTest {
+class GainFile : public twip::testing::ScratchDirTest {
  protected:
+  /// Writes `text` as `name` in the scratch directory and returns its path.
   std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
-    return (dir_ / name).string();
+    ScratchDirTest::write(name, text);
+    return path(name).string();
   }
 };
-
-using GainFile = ScratchDir;
 
 TEST_F(GainFile, ReadsTwoRowsOfSixExactly) {
   const std::string path =
