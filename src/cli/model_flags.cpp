@@ -2,6 +2,7 @@
 
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
+#include "twip/io/robot_file.hpp"
 
 namespace twip::cli {
 
@@ -14,14 +15,19 @@ std::string require_model(const Args& args) {
 RobotParams robot_from(const Args& args) {
   const RobotParams base = args.has("--params") ? load_robot_params(args.get("--params"))
                                                 : paper_robot_params();
-  return apply_param_overrides(base, args.all("--set"), "--set");
+  // Each source is validated where it enters: the file by its loader, --set by the overrides.
+  const std::vector<std::string> sets = args.all("--set");
+  return sets.empty() ? base : apply_param_overrides(base, sets, "--set");
 }
 
 ModelOptions model_options_from(const Args& args, const std::vector<std::string>& models) {
+  // The other two have no flag: their defaults are valid, but a message would name these.
+  const ModelOptionKeys flags{"--accuracy", "--constraint-tolerance", "--max-step", "--integrator",
+                              "--max-steps-per-run"};
   ModelOptions o;
   o.accuracy = args.number("--accuracy", o.accuracy);
   o.integrator = args.get("--integrator", o.integrator);
-  for (const std::string& model : models) validate_model_options(o, "command line", model, "--");
+  for (const std::string& model : models) validate_model_options(o, "command line", model, flags);
   return o;
 }
 

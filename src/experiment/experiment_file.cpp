@@ -10,12 +10,13 @@
 #include "twip/experiment/run_plan.hpp"
 #include "controller_kinds/kind.hpp"
 #include "experiment_schema.hpp"
-#include "yaml_fields.hpp"
+#include "twip/io/robot_file.hpp"
+#include "twip/io/strict_yaml.hpp"
 
 namespace twip {
 namespace {
 
-using yaml_fields::Field;
+using yaml::Field;
 
 /// Runs are streamed to runs.csv in bounded memory, but the report and twip merge read the
 /// table whole (~1 KB per run in memory): the limit keeps that under about a gigabyte.
@@ -368,7 +369,7 @@ void read_outputs(const Field& root, Experiment& e) {
 }  // namespace
 
 Experiment load_experiment(const std::string& path, const std::vector<std::string>& overrides) {
-  const Field root = yaml_fields::load_file(path);
+  const Field root = yaml::load_file(path);
   std::set<std::string> top_level;
   for (const experiment_schema::TopLevelKey& k : experiment_schema::top_level_keys())
     top_level.insert(k.name);

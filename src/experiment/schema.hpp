@@ -13,11 +13,11 @@
 #include <nlohmann/json.hpp>
 
 #include "twip/format.hpp"
-#include "yaml_fields.hpp"
+#include "twip/io/strict_yaml.hpp"
 
 namespace twip::schema {
 
-using yaml_fields::Field;
+using yaml::Field;
 
 /// One key of a section of S.
 template <class S>

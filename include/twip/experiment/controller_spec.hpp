@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "twip/controllers/controller.hpp"
+#include "twip/io/gain_file.hpp"  // read_gain_file, used by design_gain
 #include "twip/types.hpp"
 
 namespace twip {
@@ -110,8 +111,5 @@ std::vector<std::string> controller_kind_flags();
 /// --saturation and the kinds' flags; label = TEXT, design_model is the caller's. Throws
 /// InputError("--controller", "controller", TEXT, ...) for an unknown kind.
 ControllerSpec controller_from_command_line(const std::string& text, const CommandLineFlags& flags);
-
-/// Reads {"K": [[6 numbers], [6 numbers]]}. Throws InputError naming file, key and value.
-GainMatrix read_gain_file(const std::string& path);
 
 }  // namespace twip

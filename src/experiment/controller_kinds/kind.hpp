@@ -21,7 +21,7 @@ struct ControllerKind {
   std::shared_ptr<const ControllerKindOptions> defaults;
   std::vector<std::string> keys;  ///< the kind's own keys, in declaration order
   /// The kind's keys of a controller entry (a mapping) into options.
-  std::function<void(const yaml_fields::Field&, ControllerKindOptions&)> read;
+  std::function<void(const yaml::Field&, ControllerKindOptions&)> read;
   /// The kind's keys into a controller's experiment.json object.
   std::function<void(const ControllerKindOptions&, nlohmann::json&)> write;
   /// Markdown rows of the kind's keys (key, default, unit, meaning).
@@ -55,7 +55,7 @@ ControllerKind make_kind(std::string name, std::string doc, std::string example,
   kind.example = std::move(example);
   kind.defaults = std::make_shared<const Options>();
   for (const auto& key : keys) kind.keys.push_back(key.name);
-  kind.read = [keys](const yaml_fields::Field& f, ControllerKindOptions& options) {
+  kind.read = [keys](const yaml::Field& f, ControllerKindOptions& options) {
     schema::read(f, keys, dynamic_cast<Options&>(options));
   };
   kind.write = [keys](const ControllerKindOptions& options, nlohmann::json& out) {
