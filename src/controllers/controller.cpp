@@ -23,6 +23,11 @@ Eigen::VectorXd Controller::state_rate(double, const State&, const Eigen::Vector
   return Eigen::VectorXd();
 }
 
+Eigen::VectorXd Controller::update(double t_s, const State& error, const Eigen::VectorXd& z,
+                                   double period_s) const {
+  return z + period_s * state_rate(t_s, error, z);
+}
+
 Input Controller::voltages(double t_s, const State& y, const Eigen::VectorXd& z,
                            const Input& offset_V) const {
   Input u = law(t_s, y - options_.reference.at(t_s), z) + offset_V;
@@ -33,6 +38,11 @@ Input Controller::voltages(double t_s, const State& y, const Eigen::VectorXd& z,
 
 Eigen::VectorXd Controller::rate(double t_s, const State& y, const Eigen::VectorXd& z) const {
   return state_rate(t_s, y - options_.reference.at(t_s), z);
+}
+
+Eigen::VectorXd Controller::next_state(double t_s, const State& y, const Eigen::VectorXd& z,
+                                       double period_s) const {
+  return update(t_s, y - options_.reference.at(t_s), z, period_s);
 }
 
 }  // namespace twip

@@ -1,8 +1,9 @@
 #pragma once
 /// @file Controller interface: immutable laws over the tracking error; state lives outside.
 ///
-/// input:  t (s), measured canonical state y, controller state z
-/// output: voltages [V_R, V_L] (V), after saturation; dz/dt for controllers with state
+/// input:  t (s), measured canonical state y, controller state z; T (s) for sampled control
+/// output: voltages [V_R, V_L] (V), after saturation; for controllers with state, dz/dt
+///         (continuous control) or z[k+1] (sampled control, period T)
 #include <memory>
 #include <string>
 #include <vector>
@@ -49,6 +50,13 @@ class Controller {
   /// dz/dt for the tracking error e; empty when state_dim() == 0.
   virtual Eigen::VectorXd state_rate(double t_s, const State& error,
                                      const Eigen::VectorXd& z) const;
+  /// The discrete update of a sampled controller (period_s = T = options().sample_period_s):
+  /// inputs t = t_k (s), tracking error e = y_k - reference(t_k), z = z_k, T (s);
+  /// output z[k+1], the state the next control instant t_k + T uses. Override it to write an
+  /// observer, filter or integrator (with anti-windup) directly as a discrete law. Default:
+  /// the explicit Euler step of the rate, z + T * state_rate(t, e, z). Unused when continuous.
+  virtual Eigen::VectorXd update(double t_s, const State& error, const Eigen::VectorXd& z,
+                                 double period_s) const;
 
   /// The entry point: saturate(law(t, y - reference(t), z) + offset_V). The offset is a
   /// voltage added to the command (e.g. `--voltage-offset`); the supply limit bounds the sum.
@@ -56,6 +64,9 @@ class Controller {
                  const Input& offset_V = Input::Zero()) const;
   /// dz/dt at measured state y.
   Eigen::VectorXd rate(double t_s, const State& y, const Eigen::VectorXd& z) const;
+  /// z[k+1] at measured state y: update(t, y - reference(t), z, period_s).
+  Eigen::VectorXd next_state(double t_s, const State& y, const Eigen::VectorXd& z,
+                             double period_s) const;
   const ControllerOptions& options() const { return options_; }
 
  private:
