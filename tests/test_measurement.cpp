@@ -424,9 +424,14 @@ TEST(MeasurementValidation, BadNoiseAndDelayNameTheFieldAndTheValue) {
   const Scenario negative_noise = with([](Measurement& m) { m.noise_std[kPitch] = -1e-3; });
   expect_input_error([&] { simulate(*loop.plant, loop.sampled(), negative_noise); },
                      {"scenario", "noise.pitch", "-0.001", ">= 0"});
+  // The command line names fields as flags (src/cli/main.cpp passes the same namer).
+  const KeyNamer flag_keys = [](std::string field) {
+    std::replace(field.begin(), field.end(), '_', '-');
+    return "--" + field;
+  };
   const Scenario infinite_noise =
       with([](Measurement& m) { m.noise_std[kHeadingRate] = INFINITY; });
-  expect_input_error([&] { validate_scenario(infinite_noise, "command line", "--"); },
+  expect_input_error([&] { validate_scenario(infinite_noise, "command line", flag_keys); },
                      {"command line", "--measurement.noise.heading-rate", "inf", "finite"});
   // the field check comes before the sampled-controller check
   expect_input_error(

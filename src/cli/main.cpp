@@ -178,7 +178,10 @@ int simulate_command(int argc, char** argv) {
   scenario.duration_s = a.number("--duration", scenario.duration_s);
   scenario.stop_pitch_rad = a.number("--stop-pitch", scenario.stop_pitch_rad);
   scenario.output_period_s = a.number("--sample-dt", scenario.output_period_s);
-  validate_scenario(scenario, "command line", "--");
+  validate_scenario(scenario, "command line", [](std::string field) {  // as flags: --sample-dt
+    std::replace(field.begin(), field.end(), '_', '-');
+    return "--" + field;
+  });
 
   ControllerSpec spec;
   const std::string controller = a.get("--controller", "none");

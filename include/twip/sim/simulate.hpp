@@ -13,6 +13,7 @@
 /// disturbance breakpoints, the voltage-offset start, the end.
 #include <cstdint>
 #include <atomic>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -56,8 +57,9 @@ ExternalLoad load_at(const std::vector<Disturbance>& disturbances, double t,
 /// there) or, while t_k < delay_s, the one taken at t = 0; only measurements a control instant
 /// of the run (t_k <= duration) uses are taken. Measurement j (j = 0 at t = 0, then 1, 2, ...
 /// in time order) of state i is y_i + noise_std_i * standard_normal(seed, j, i)
-/// (twip/sim/noise.hpp). The controller's digital integrator sees the same measurement, and so
-/// does the re-evaluation when a voltage offset steps in between control instants.
+/// (twip/sim/noise.hpp). The controller's discrete update (Controller::update) sees the same
+/// measurement, and so does the re-evaluation when a voltage offset steps in between control
+/// instants.
 struct Measurement {
   /// Standard deviation of zero-mean Gaussian noise added to each measured state, in the
   /// state's units [m, m/s, rad, rad/s, rad, rad/s]; >= 0, finite.
@@ -118,23 +120,35 @@ struct Trajectory {
   IntegratorStats stats;
 };
 
-/// Validates the scenario (throws InputError naming `source` and the field), then simulates.
-/// Controller sampling (options().sample_period_s > 0) holds u between instants k*T and
-/// integrates the controller state with z += T z'; otherwise the plant evaluates the law
+/// Validates the scenario (throws InputError naming `source` and the field, keys as
+/// validate_scenario(scenario, source) spells them), then simulates. Callers that validated
+/// at their boundary (files, flags) pay the check twice; it is cheap and keeps library callers
+/// (and the tests that rely on it) safe.
+/// Controller sampling (options().sample_period_s = T > 0) holds u between instants k*T and
+/// advances the controller state with its discrete update z[k+1] = Controller::update(t_k,
+/// e_k, z_k, T) (default: the Euler step z + T z'); otherwise the plant evaluates the law
 /// inside its right-hand side and integrates z with its own state.
 /// An active scenario.measurement with a continuous controller is refused: InputError
 /// `source: measurement: <nonzero fields>: noise and delay need a sampled controller ...`.
 /// Never throws for a failing run: status and reason say what happened.
 /// `cancel`, when given, is polled at every event; once it is true simulate() throws Interrupted.
+/// The stages it runs at each event: twip/sim/simulate_stages.hpp.
 Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& scenario,
                     const std::string& source = "scenario",
                     const std::atomic<bool>* cancel = nullptr);
 
-/// Throws InputError(source, key_prefix + field, value, problem). With key_prefix "--" the
-/// fields are named as flags (--sample-dt), else as file keys (scenario.sample_dt); the slope
-/// is `slope`, a disturbance field `disturbances[i].t|duration|width|force|impulse|height|torque`
-/// (`width` is the duration of an impulse), the measurement `delay` and `noise.<state name>`
-/// (`noise.pitch`; as a flag `--noise.pitch-rate`).
+/// Names a scenario field as the key the user wrote, for messages: (field) => key. Fields are
+/// x0, duration, sample_dt, stop_pitch, max_saturated, divergence_rate_limit, voltage_offset,
+/// slope, disturbances[i].type|t|duration|width|force|impulse|height|torque (`width` is the
+/// duration of an impulse), measurement.delay and measurement.noise.<state name>
+/// (measurement.noise.pitch_rate). A file reader prefixes its key path; the command line
+/// spells its flags.
+using KeyNamer = std::function<std::string(const std::string& field)>;
+
+/// Throws InputError(source, key_of(field), value, problem) for the first invalid field.
+void validate_scenario(const Scenario& scenario, const std::string& source,
+                       const KeyNamer& key_of);
+/// The same with key = key_prefix + field (e.g. "scenarios[2]." + "sample_dt").
 void validate_scenario(const Scenario& scenario, const std::string& source,
                        const std::string& key_prefix = "");
 
