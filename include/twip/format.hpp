@@ -31,6 +31,14 @@ inline std::string shorten_for_message(const std::string& text) {
   return shown;
 }
 
+/// A file key as the command line spells it: "sample_dt" => "--sample-dt". The CLI names the
+/// fields it validates through this (lower layers take a key-naming function, never this rule).
+inline std::string as_flag(std::string key) {
+  for (char& c : key)
+    if (c == '_') c = '-';
+  return "--" + key;
+}
+
 /// The choices of a name for messages: "paper, reduced or full" ("a" for one, "" for none).
 /// Every list of known names (models, controller kinds, disturbances) is spelled through this,
 /// from the registry that holds the names, never typed into a message.

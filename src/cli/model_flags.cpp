@@ -22,8 +22,8 @@ RobotParams robot_from(const Args& args) {
 
 ModelOptions model_options_from(const Args& args, const std::vector<std::string>& models) {
   // The other two have no flag: their defaults are valid, but a message would name these.
-  const ModelOptionKeys flags{"--accuracy", "--constraint-tolerance", "--max-step", "--integrator",
-                              "--max-steps-per-run"};
+  const ModelOptionKeys flags{as_flag("accuracy"), as_flag("constraint_tolerance"),
+                              as_flag("max_step"), as_flag("integrator"), as_flag("max_steps_per_run")};
   ModelOptions o;
   o.accuracy = args.number("--accuracy", o.accuracy);
   o.integrator = args.get("--integrator", o.integrator);

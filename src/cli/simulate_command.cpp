@@ -32,7 +32,7 @@ Scenario scenario_from(const Args& a) {
   scenario.duration_s = a.number("--duration", scenario.duration_s);
   scenario.stop_pitch_rad = a.number("--stop-pitch", scenario.stop_pitch_rad);
   scenario.output_period_s = a.number("--sample-dt", scenario.output_period_s);
-  validate_scenario(scenario, "command line", "--");
+  validate_scenario(scenario, "command line", as_flag);
   return scenario;
 }
 
