@@ -11,6 +11,7 @@
 #include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
+#include "output_names.hpp"
 #include "report.hpp"
 #include "pole_split_phase.hpp"
 #include "run_units.hpp"
@@ -19,6 +20,7 @@
 #include "twip/input_file.hpp"
 #include "twip/experiment/experiment.hpp"
 #include "twip/io/atomic_file.hpp"
+#include "twip/io/folder_lock.hpp"
 #include "twip/io/results.hpp"
 #include "twip/io/table.hpp"
 
@@ -298,8 +300,13 @@ void later_phases(const Phases& p) {
     pole_split_phase(p);
   std::error_code no_marker;
   std::filesystem::remove(p.out_dir + "/interrupted.json", no_marker);
-  if (o.shard_count == 1 && o.only_run < 0 && o.write_report) report::write_report(p.out_dir, p.log);
-  else p.log << "twip: wrote the tables of this share under " << p.out_dir
+  if (o.shard_count == 1 && o.only_run < 0 && o.write_report) {
+    try {
+      report::write_report(p.out_dir, p.log, o.stop);
+    } catch (const Interrupted&) {
+      p.interrupted("report", p.groups * p.plan.models(), p.groups * p.plan.models());
+    }
+  } else p.log << "twip: wrote the tables of this share under " << p.out_dir
              << " (twip merge makes the report)\n";
 }
 
@@ -317,8 +324,11 @@ int run_experiment(const Experiment& e, const std::string& out_dir, std::ostream
   context.save_trajectories = e.save_trajectories || options.only_run >= 0;
   context.compare_with_full =
       e.models.size() > 1 && std::find(e.models.begin(), e.models.end(), "full") != e.models.end();
+  check_output_names(context, out_dir);
   const nlohmann::json lin = DesignPhase(e, context, log).run();
   context.stop = options.stop;
+  const FolderLock lock(out_dir);  // one writer; a killed one's temporaries go now
+  remove_stale_temporaries(out_dir);
 
   Phases phases{e, plan, context, options, out_dir, log, {}};
   phases.jobs = options.jobs > 0 ? options.jobs

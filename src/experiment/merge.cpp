@@ -10,6 +10,7 @@
 #include "twip/experiment/experiment.hpp"
 #include "twip/experiment/run_record.hpp"
 #include "twip/io/atomic_file.hpp"
+#include "twip/io/folder_lock.hpp"
 #include "twip/io/table.hpp"
 
 namespace twip {
@@ -160,7 +161,8 @@ void merge_shards(const std::vector<std::string>& dirs, const std::string& out_d
   const Shards s = read_shards(dirs);
   const nlohmann::json e = parse_experiment(s.experiment, dirs.front() + "/experiment.json");
   const std::vector<size_t> order = run_order(s.runs, e["counts"]["runs"].get<long>(), dirs.front());
-  ensure_directory(out_dir);
+  const FolderLock lock(out_dir);  // creates the folder; one writer at a time
+  remove_stale_temporaries(out_dir);
   // Read (and so validated) before anything is written: a damaged row leaves no merged table.
   const std::string runs = merged_runs(s.runs, order);
   const std::string bisection =
