@@ -101,7 +101,12 @@ int merge_command(int argc, char** argv) {
   if (!a.has("-o")) throw input_error("command line", "-o", "", "required: the merged folder");
   require_output_folder(a.get("-o"));
   if (a.positional.empty()) throw input_error("command line", "DIR", "", "give the shard folders");
-  merge_shards(a.positional, a.get("-o"), std::cerr);
+  try {
+    merge_shards(a.positional, a.get("-o"), std::cerr);
+  } catch (const Interrupted& stop) {  // a plot script killed by Ctrl-C: no report.md
+    std::cerr << "twip: " << stop.what() << "; rerun the merge to finish\n";
+    return 128 + SIGINT;
+  }
   return 0;
 }
 

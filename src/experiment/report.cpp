@@ -1,6 +1,9 @@
 // Report plumbing: read an output folder, draw its figures and animations, write report.md.
 #include "report.hpp"
 
+#include <sys/wait.h>
+
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -9,6 +12,7 @@
 #include "twip/errors.hpp"
 #include "twip/input_file.hpp"
 #include "twip/io/atomic_file.hpp"
+#include "twip/sim/simulate.hpp"
 #include "twip/types.hpp"
 
 namespace twip::report {
@@ -31,9 +35,28 @@ std::string quoted(const std::string& s) {
   return q + "'";
 }
 
+/// True when a script's wait status (from std::system, through sh) says it was stopped by
+/// SIGINT or SIGTERM: killed by it, or sh's 128 + signal for a child killed by it.
+bool stopped_by_signal(int status) {
+  const int signal = WIFSIGNALED(status) ? WTERMSIG(status)
+                     : WIFEXITED(status) && WEXITSTATUS(status) > 128 ? WEXITSTATUS(status) - 128
+                                                                     : 0;
+  return signal == SIGINT || signal == SIGTERM;
+}
+
 /// Runs a script; its output goes to `log_file`. Plots are optional output: failure warns.
-bool run_script(const std::string& command, const std::string& log_file, std::ostream& log) {
-  if (std::system((command + " > " + quoted(log_file) + " 2>&1").c_str()) == 0) return true;
+/// std::system ignores SIGINT in this process while the script runs, so a Ctrl-C is seen
+/// only in how the script ended: that (or the stop flag) throws Interrupted, never a report
+/// that silently lacks figures.
+bool run_script(const std::string& command, const std::string& log_file, std::ostream& log,
+                const std::atomic<bool>* stop) {
+  const auto interrupted = [&] {
+    return Interrupted("the report was interrupted at " + command.substr(0, 60) + "...");
+  };
+  if (stop && stop->load()) throw interrupted();
+  const int status = std::system((command + " > " + quoted(log_file) + " 2>&1").c_str());
+  if (stopped_by_signal(status) || (stop && stop->load())) throw interrupted();
+  if (status == 0) return true;
   log << "twip: warning: " << command.substr(0, 60) << "... failed, see " << log_file << "\n";
   return false;
 }
@@ -52,7 +75,7 @@ std::vector<std::string> list_files(const std::string& dir, const std::string& e
 
 /// The experiment's animations from the trajectories of the first sweep point.
 std::vector<std::string> make_animations(const Inputs& in, const std::string& out_dir,
-                                         std::ostream& log) {
+                                         std::ostream& log, const std::atomic<bool>* stop) {
   std::vector<std::string> written;
   for (const auto& a : in.experiment["animations"]) {
     std::vector<std::string> files, labels;
@@ -77,7 +100,7 @@ std::vector<std::string> make_animations(const Inputs& in, const std::string& ou
     command += " --";
     for (const auto& f : files) command += " " + quoted(f);
     log << "twip: animating " << file << "\n";
-    if (run_script(command, out_dir + "/animations.log", log)) written.push_back(file);
+    if (run_script(command, out_dir + "/animations.log", log, stop)) written.push_back(file);
   }
   return written;
 }
@@ -107,13 +130,13 @@ Inputs read_inputs(const std::string& out_dir) {
   return in;
 }
 
-void write_report(const std::string& out_dir, std::ostream& log) {
+void write_report(const std::string& out_dir, std::ostream& log, const std::atomic<bool>* stop) {
   Inputs in = read_inputs(out_dir);
   ensure_directory(out_dir + "/figures");
   run_script(std::string("/usr/bin/python3 ") + quoted(TWIP_PLOT_SCRIPT) + " " + quoted(out_dir),
-             out_dir + "/figures.log", log);
+             out_dir + "/figures.log", log, stop);
   in.figures = list_files(out_dir + "/figures", ".png", "figures/");
-  in.animations = make_animations(in, out_dir, log);
+  in.animations = make_animations(in, out_dir, log, stop);
   const std::string markdown = in.experiment["report"] == "paper" ? paper_report_markdown(in)
                                                                   : study_report_markdown(in);
   write_file_atomically(out_dir + "/report.md", markdown);

@@ -2,6 +2,7 @@
 // Reports are made from the files of an output folder only (experiment.json, runs.csv,
 // bisection.csv, pole_splits.csv, linearizations.json), so one run and a merge of its shards
 // write the same report.
+#include <atomic>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -34,7 +35,10 @@ Inputs read_inputs(const std::string& out_dir);
 RunMetrics shown_metrics(const RunRecord& run);
 
 /// Figures (plot script), animations, then report.md (paper or study report), atomically.
-void write_report(const std::string& out_dir, std::ostream& log);
+/// Throws Interrupted (report.md not written) when a script was killed by SIGINT/SIGTERM or
+/// `stop` is set (a SIGTERM to this process while a script ran).
+void write_report(const std::string& out_dir, std::ostream& log,
+                  const std::atomic<bool>* stop = nullptr);
 
 std::string paper_report_markdown(const Inputs& inputs);
 std::string study_report_markdown(const Inputs& inputs);
