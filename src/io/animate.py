@@ -20,9 +20,13 @@ file, the header is row 1) to stderr and exits 2. The GIF is written to a tempor
 output directory and renamed, so a failed run never leaves a partial GIF.
 """
 import argparse
+import errno
 import math
 import os
 import sys
+
+sys.dont_write_bytecode = True  # no __pycache__ beside the scripts in the source tree
+from script_exit import run_guarded, shown  # noqa: E402 - beside this script
 
 REQUIRED = ["t", "s", "v", "pitch", "pitch_rate", "heading", "heading_rate", "x", "y",
             "V_R", "V_L"]
@@ -33,17 +37,12 @@ MAX_FRAMES_LIMIT = 5000
 MAX_LINE_CHARS = 1 << 16
 # A model file is a dozen lines.
 MAX_PARAMS_CHARS = 1 << 20
+# A GIF frame's delay is a 16-bit count of centiseconds.
+MAX_FRAME_DELAY_S = 655.35
 
 
 class InputError(Exception):
     pass
-
-
-def shown(part):
-    """A message part on one printable line of at most 300 characters (a huge cell must not
-    flood stderr, binary garbage must not reach the terminal raw)."""
-    text = "".join(c if c.isprintable() else "?" for c in str(part)[:301])
-    return text if len(text) <= 300 else text[:297] + "..."
 
 
 def fail(*parts):
@@ -283,10 +282,52 @@ class Robot:
         self.ax_top.add_patch(self.arrow)
 
 
+def process_is_dead(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return True
+    except OSError:
+        return False
+    return False
+
+
+def remove_stale_temporaries(directory, name):
+    """Removes ".NAME.tmp-<pid>.gif" files of processes that no longer exist (a killed
+    animation); a live process's file is kept."""
+    prefix, suffix = ".%s.tmp-" % name, ".gif"
+    try:
+        entries = os.listdir(directory)
+    except OSError:
+        return
+    for entry in entries:
+        pid = entry[len(prefix):-len(suffix)]
+        if entry.startswith(prefix) and entry.endswith(suffix) and pid.isdigit() \
+                and process_is_dead(int(pid)):
+            try:
+                os.remove(os.path.join(directory, entry))
+            except OSError:
+                pass
+
+
+def frame_timing(duration, fps, speed, max_frames):
+    """(frames, delay per frame in s) playing `duration` s at `speed` times real time; a delay
+    a GIF cannot hold (over 655.35 s, e.g. --speed 1e-300) is refused naming --speed."""
+    natural = duration * fps / speed
+    frames = max(2, min(max_frames, int(math.floor(min(natural, max_frames) + 1e-9)) + 1))
+    delay = duration / speed / (frames - 1)
+    if not delay <= MAX_FRAME_DELAY_S:
+        fail("command line", "--speed", speed,
+             "gives a frame delay of %.3g s; a GIF frame lasts at most %g s (use a larger "
+             "--speed)" % (delay, MAX_FRAME_DELAY_S))
+    return frames, delay
+
+
 def reserve_output(out):
     """Creates the temporary file the GIF is written to (next to `out`, renamed at the end), so
     an unwritable destination is refused before any input is read or any frame drawn."""
     directory = os.path.dirname(os.path.abspath(out))
+    remove_stale_temporaries(directory, os.path.basename(out))
     tmp = os.path.join(directory, ".%s.tmp-%d.gif" % (os.path.basename(out), os.getpid()))
     try:
         os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
@@ -304,11 +345,9 @@ def render(trajs, labels, geom, out, tmp, fps, speed, max_frames):
     t0 = min(tr["t"][0] for tr in trajs)
     t1 = max(tr["t"][-1] for tr in trajs)
     duration = t1 - t0
-    natural = int(math.floor(duration * fps / speed + 1e-9)) + 1
-    frames = max(2, min(max_frames, natural))
+    frames, delay = frame_timing(duration, fps, speed, max_frames)
     times = [t0 + duration * k / (frames - 1) for k in range(frames)]
     # GIF frame delay so that playback runs at `speed` times real time
-    delay = duration / speed / (frames - 1)
     writer_fps = 1.0 / delay
 
     rows = len(trajs)
@@ -373,10 +412,15 @@ def main(argv):
         try:
             geom = read_params(a.params) if a.params else dict(PAPER)
             trajs = [read_trajectory(path) for path in a.trajectories]
+            frames = render(trajs, labels, geom, a.out, tmp, a.fps, a.speed, a.max_frames)
         except InputError as e:
             print("twip: error: %s" % e, file=sys.stderr)
             return 2
-        frames = render(trajs, labels, geom, a.out, tmp, a.fps, a.speed, a.max_frames)
+        except OSError as e:  # a full disk (ENOSPC), a file-size limit (EFBIG), ...
+            reason = e.strerror or os.strerror(e.errno or errno.EIO)
+            print("twip: error: %s: cannot write: %s" % (shown(a.out), shown(reason)),
+                  file=sys.stderr)
+            return 2
     finally:
         if os.path.exists(tmp):
             os.remove(tmp)
@@ -385,4 +429,4 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    sys.exit(run_guarded(lambda: main(sys.argv[1:]), "animate.py"))

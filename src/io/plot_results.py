@@ -13,10 +13,18 @@ import csv
 import json
 import math
 import os
+import signal
 import sys
 import types
 
-import matplotlib
+sys.dont_write_bytecode = True  # no __pycache__ beside the scripts in the source tree
+from script_exit import die_now, run_guarded  # noqa: E402 - beside this script
+
+# Until run_guarded: a Ctrl-C while matplotlib is imported ends the script with no traceback.
+signal.signal(signal.SIGINT, die_now)
+signal.signal(signal.SIGTERM, die_now)
+
+import matplotlib  # noqa: E402 - after the handlers: a Ctrl-C while importing
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -58,10 +66,17 @@ def number(text):
 
 def save(fig, out, name):
     path = os.path.join(out, "figures", name)
-    tmp = path + ".tmp.png"
-    fig.savefig(tmp, dpi=100)
-    plt.close(fig)
-    os.replace(tmp, path)
+    # "<name>.tmp.<pid>.0": the pattern twip removes once <pid> is dead (a killed script)
+    tmp = "%s.tmp.%d.0" % (path, os.getpid())
+    try:
+        fig.savefig(tmp, dpi=100, format="png")
+        os.replace(tmp, path)
+    except OSError as e:  # name the figure (a failed write has no file name of its own)
+        raise OSError(e.errno, e.strerror or str(e), path) from e
+    finally:
+        plt.close(fig)
+        if os.path.exists(tmp):
+            os.remove(tmp)
 
 
 def unique(values):
@@ -278,5 +293,13 @@ def main(out):
     mismatch_figure(out, runs)
 
 
+def usage_then_main(argv):
+    if len(argv) != 1:
+        print("twip: error: usage: plot_results.py OUT_DIR", file=sys.stderr)
+        return 2
+    main(argv[0])
+    return 0
+
+
 if __name__ == "__main__":
-    main(sys.argv[1])
+    sys.exit(run_guarded(lambda: usage_then_main(sys.argv[1:]), "plot_results.py"))
