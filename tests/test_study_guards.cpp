@@ -136,8 +136,10 @@ TEST_F(StudyGuards, TemporariesOfADeadWriterAreRemovedByTheNextRunAndResume) {
                                   dead + ".0", "out/figures/tilt_lqr.png.tmp." + dead + ".0",
                                   "out/.turn.gif.tmp-" + dead + ".gif", "out/runs.csv.tmp." + live + ".5"})
     write(name, "partial");
+  write("out/.twip.lock", dead + "\n");  // its flock died with it: the file alone locks nothing
   const RunResult r = run({"run", "ok.yaml", "-o", "out", "--quiet", "--no-report"});
   ASSERT_EQ(r.exit_code, 0) << describe(r);
+  EXPECT_FALSE(fs::exists(path("out/.twip.lock")));
   for (const std::string& name : listing()) {
     if (name.find(live) != std::string::npos) continue;
     EXPECT_EQ(twip::temporary_file_pid(fs::path(name).filename().string()), -1) << name << " was left";
