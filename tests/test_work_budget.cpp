@@ -2,6 +2,9 @@
 // number of steps, whatever the wall clock; options that cannot finish are refused up front.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <filesystem>
+
 #include "test_support.hpp"
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
@@ -68,6 +71,48 @@ TEST(WorkBudget, TheCliRefusesATinyInductanceAtOnceWithExitTwo) {
   EXPECT_EQ(r.exit_code, 2) << describe(r);
   EXPECT_NE(r.err.find("motor_inductance: 1e-15"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists("/tmp/twip_work_budget_never.csv"));
+}
+
+/// With the stop flag already set, advance_to over a long interval (10 s at <= 1 ms steps)
+/// must give up within the polling period of 1000 steps instead of finishing the interval.
+void expect_stop_flag_ends_a_long_interval(const std::string& model) {
+  twip::ModelOptions options;
+  options.max_step_s = 1e-3;
+  auto plant = twip::make_plant(model, twip::paper_robot_params(), options);
+  plant->reset(twip::State::Zero());
+  std::atomic<bool> stop{true};
+  plant->set_stop_flag(&stop);
+  EXPECT_THROW(plant->advance_to(10.0), twip::Interrupted) << model;
+  const twip::IntegratorStats s = plant->stats();
+  EXPECT_LE(s.steps + s.failed_steps, 1000) << model;
+  EXPECT_LT(plant->observe().t_s, 1.01) << model;  // 1000 steps of <= 1 ms
+  plant->set_stop_flag(nullptr);
+  EXPECT_NO_THROW(plant->advance_to(plant->observe().t_s + 0.01)) << model;
+}
+
+TEST(WorkBudget, TheStopFlagEndsALongIntervalOnEveryModel) {
+  for (const std::string model : {"paper", "reduced", "full"}) expect_stop_flag_ends_a_long_interval(model);
+}
+
+TEST(WorkBudget, ARunWithMoreControlStepsThanTheBudgetIsRefusedUpFront) {
+  const auto r = run_cli({"simulate", "--model", "reduced", "--controller", "lqr", "--control-dt",
+                          "1e-9", "--duration", "10", "-o", "/tmp/twip_work_budget_never.csv"},
+                         std::filesystem::temp_directory_path());
+  EXPECT_EQ(r.exit_code, 2) << describe(r);
+  EXPECT_NE(r.err.find("control_dt: 1e-09: more than 2000000 control steps in 10 s"), std::string::npos)
+      << r.err;
+}
+
+TEST(WorkBudget, AStartBeyondThePhysicalRangeDivergesAtOnce) {
+  // heading_rate 1e6 rad/s > the 1e3 divergence limit: before, the full model integrated its
+  // first 10 ms interval for about a minute before saying so.
+  const auto path = std::filesystem::temp_directory_path() / "twip_work_budget_start.csv";
+  const auto r = run_cli({"simulate", "--model", "full", "--controller", "none", "--x0",
+                          "heading_rate=1e6", "--duration", "0.2", "-o", path.string()},
+                         std::filesystem::temp_directory_path());
+  EXPECT_EQ(r.exit_code, 3) << describe(r);
+  EXPECT_NE(r.err.find("left the physical range at t = 0 s"), std::string::npos) << r.err;
+  std::filesystem::remove(path);
 }
 
 }  // namespace

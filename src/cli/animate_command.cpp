@@ -125,10 +125,11 @@ int run_script(const AnimateRequest& r) {
   while (::waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
   }
+  // A script ended by a signal (Ctrl-C, SIGTERM, kill) was interrupted, not broken: 128 + n,
+  // like the shell and `twip run`; the script removes its temporary GIF itself.
   if (WIFSIGNALED(status)) {
-    std::cerr << "twip: internal error: the animation script died of signal " << WTERMSIG(status)
-              << "\n";
-    return 1;
+    std::cerr << "twip: the animation script was stopped by signal " << WTERMSIG(status) << "\n";
+    return 128 + WTERMSIG(status);
   }
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 1;
   if (code == 2) return 2;  // bad input: the script has printed the message

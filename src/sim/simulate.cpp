@@ -85,6 +85,9 @@ void Run::start() {
   }
   apply_load(0.0);  // reset() cleared the loads
   record();
+  // A start already beyond the physical range diverges at once, not after grinding through
+  // its first interval (heading_rate = 1e6 took a minute on the full model).
+  check_state(0.0, y0, scenario_.divergence_rate_limit);
 }
 
 bool Run::step() {
@@ -119,6 +122,21 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
   if (scenario.measurement.active() && !(controller.options().sample_period_s > 0.0))
     throw input_error(source, "measurement", describe(scenario.measurement),
                       "noise and delay need a sampled controller (control_dt > 0)");
+  const double period_s = controller.options().sample_period_s;
+  // Each control instant restarts the integrator: at least one step each, against the plant's
+  // work budget. A run that must exhaust it is refused before it starts (1e-9 s for 10 s hung).
+  if (period_s > 0.0 && scenario.duration_s / period_s > static_cast<double>(kMaxIntegrationStepsPerRun))
+    throw input_error(source, "control_dt", format_number(period_s),
+                      "more than " + std::to_string(kMaxIntegrationStepsPerRun) +
+                          " control steps in " + format_number(scenario.duration_s) +
+                          " s (each needs an integration step; the work budget of a run); "
+                          "choose a larger control_dt or a shorter duration");
+  // The plant polls the flag inside long intervals too; the guard clears it on every exit.
+  struct StopFlag {
+    Plant& plant;
+    ~StopFlag() { plant.set_stop_flag(nullptr); }
+  } stop_flag{plant};
+  plant.set_stop_flag(cancel);
   Trajectory traj;
   traj.model = plant.name();
   traj.controller = controller.name();

@@ -81,6 +81,7 @@ class FullModel final : public Plant {
   /// Central differences about upright rest, zero volts, no external load.
   LinearModel linearize() const override;
   IntegratorStats stats() const override;
+  void set_stop_flag(const std::atomic<bool>* stop) override { stop_ = stop; }
 
   /// Linearization x' = A x + B u about the state y_eq with voltages u_eq (no external load),
   /// e.g. steady rolling; central differences over constraint-consistent states.
@@ -101,6 +102,7 @@ class FullModel final : public Plant {
   std::array<double, 2> wheel_centre_heights() const;
 
  private:
+  const std::atomic<bool>* stop_ = nullptr;
   RobotParams params_;
   std::unique_ptr<full::RobotSystem> system_;
 };

@@ -5,6 +5,7 @@
 ///   reset(y0) -> { set_voltages(u) | set_feedback(law) } -> advance_to(t) -> observe()
 /// input:  voltages [V_R, V_L] (V), held (zero-order hold) or from a continuous feedback law
 /// output: Observation (canonical state, ground position, wheel angles, diagnostics)
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <stdexcept>
@@ -20,6 +21,14 @@ namespace twip {
 /// Thrown by advance_to() when integration fails (step-size underflow, projection failure,
 /// non-finite state). The message says which and at what time.
 class SimulationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Thrown by simulate() when its cancel flag is set (SIGINT/SIGTERM during a study), and by a
+/// plant's advance_to() when its stop flag is (Plant::set_stop_flag): the run is incomplete
+/// and must not be recorded as a result.
+class Interrupted : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
@@ -95,6 +104,11 @@ class Plant {
   /// Linearization about upright rest with zero volts, canonical coordinates.
   virtual LinearModel linearize() const = 0;
   virtual IntegratorStats stats() const = 0;
+  /// Polled inside advance_to() at least every 1000 integration steps: once *stop is true it
+  /// throws Interrupted, so one long interval (a stiff stretch, a long output period) cannot
+  /// outlast a SIGINT. nullptr (the default) = never. A plant whose intervals are always short
+  /// may ignore it (the default does).
+  virtual void set_stop_flag(const std::atomic<bool>* /*stop*/) {}
 };
 
 }  // namespace twip

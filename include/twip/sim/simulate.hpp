@@ -103,12 +103,6 @@ struct Scenario {
 /// (same sign) for max_saturated_s without a break (the controller has lost authority).
 enum class RunStatus { ok, fell, diverged, saturated };
 
-/// Thrown by simulate() when its cancel flag is set (SIGINT/SIGTERM during a study): the run
-/// is incomplete and must not be recorded as a result.
-class Interrupted : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 const char* to_string(RunStatus status);
 
 struct Trajectory {

@@ -76,6 +76,8 @@ auto translating_errors(const std::string& source, F&& action) {
     throw InputError(source + ": " + e.what());
   } catch (const InputError&) {
     throw;
+  } catch (const Interrupted&) {
+    throw;
   } catch (const std::runtime_error& e) {
     throw SimulationError(e.what());
   }
@@ -177,7 +179,8 @@ void FullModel::set_external_load(const ExternalLoad& load) {
 void FullModel::advance_to(double t_s) {
   require_finite("advance_to", "t", t_s);
   translating_errors("advance_to", [&] {
-    system_->advance_to(t_s);
+    if (!system_->advance_to(t_s, stop_))
+      throw Interrupted("full model: interrupted at t = " + format_number(system_->snapshot().t_s) + " s");
     return 0;
   });
 }

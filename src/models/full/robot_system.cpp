@@ -248,14 +248,14 @@ void RobotSystem::set_load(const LoadValues& load) {
   m.must_restart = true;
 }
 
-void RobotSystem::advance_to(double t_s) {
+bool RobotSystem::advance_to(double t_s, const std::atomic<bool>* stop) {
   Impl& m = *impl_;
   const double now = m.state().getTime();
   if (!(t_s >= now))
     throw std::invalid_argument("time " + format_number(t_s) + " s is before the current time " +
                                 format_number(now) + " s");
-  if (t_s == now) return;
-  m.translating_simbody_errors("integration", [&] {
+  if (t_s == now) return true;
+  return m.translating_simbody_errors("integration", [&] {
     if (m.must_restart) {
       // The inputs changed discontinuously: restart the step (Simbody keeps the step size).
       m.integrator->reinitialize(Stage::Dynamics, false);
@@ -270,11 +270,12 @@ void RobotSystem::advance_to(double t_s) {
         throw std::runtime_error("the run's work budget of " +
                                  std::to_string(m.options.max_steps_per_run) +
                                  " integration steps is used up (a stiff or runaway solution)");
+      if (stop && stop->load()) return false;
     }
     const SimTK::Vector& y = m.state().getY();
     for (int i = 0; i < y.size(); ++i)
       if (!std::isfinite(y[i])) throw std::runtime_error("non-finite state");
-    return 0;
+    return true;
   });
 }
 

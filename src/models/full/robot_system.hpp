@@ -3,6 +3,7 @@
 // std::function): included by the Eigen side (full_model.cpp) and implemented by the SimTK
 // side (robot_system.cpp). No Eigen and no Simbody header may appear here: SimTK's catch-all
 // operator templates clash with Eigen's.
+#include <atomic>
 #include <array>
 #include <functional>
 #include <memory>
@@ -84,7 +85,9 @@ class RobotSystem {
   /// z keeps its value if its size is feedback.state_dim, else (if empty) starts at zero.
   void set_feedback(PlainFeedback feedback);
   void set_load(const LoadValues& load);
-  void advance_to(double t_s);
+  /// Integrates to t_s; returns false (at an intermediate time) when *stop became true, which
+  /// is polled every <= 1000 internal steps. stop may be nullptr.
+  bool advance_to(double t_s, const std::atomic<bool>* stop = nullptr);
 
   Snapshot snapshot() const;
   /// Canonical dy/dt at the current state, inputs and load.

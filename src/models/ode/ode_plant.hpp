@@ -80,6 +80,8 @@ class OdePlant final : public Plant {
       if (stats_.steps > step_budget)
         fail("more than " + std::to_string(kMaxStepsPerAdvance) + " steps in one interval");
       if (stats_.steps + stats_.failed_steps >= options_.max_steps_per_run) fail(work_budget_used_up());
+      if (stop_ && (stats_.steps + stats_.failed_steps) % 1000 == 0 && stop_->load())
+        throw Interrupted(name_ + ": interrupted at t = " + std::to_string(t_) + " s");
       const double remaining = t_target - t_;
       // A step within 1e-12 relative of the target lands on it exactly.
       const bool last = dt_ >= remaining * (1.0 - 1e-12);
@@ -119,6 +121,7 @@ class OdePlant final : public Plant {
 
   LinearModel linearize() const override { return dynamics_.linearization(); }
   IntegratorStats stats() const override { return stats_; }
+  void set_stop_flag(const std::atomic<bool>* stop) override { stop_ = stop; }
   const Dynamics& dynamics() const { return dynamics_; }
 
  private:
@@ -184,6 +187,7 @@ class OdePlant final : public Plant {
   FeedbackLaw feedback_;
   ExternalLoad load_;
   IntegratorStats stats_;
+  const std::atomic<bool>* stop_ = nullptr;
 };
 
 }  // namespace twip::ode
