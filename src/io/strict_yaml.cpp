@@ -1,6 +1,8 @@
 /// @file The strict YAML reader (see twip/io/strict_yaml.hpp).
 #include "twip/io/strict_yaml.hpp"
 
+#include <cstdint>
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/eventhandler.h>
 
 #include <cmath>
@@ -166,9 +168,46 @@ double Field::number() const {
 double Field::number_or(const std::string& key, double fallback) const {
   return has(key) ? child(key).number() : fallback;
 }
+namespace {
+
+/// Byte offset of the first byte that breaks UTF-8 (RFC 3629: no overlong forms, surrogates
+/// or code points above U+10FFFF), or npos when `text` is valid. Text read from a file goes
+/// into experiment.json and the report, and a JSON writer refuses invalid UTF-8.
+std::size_t first_invalid_utf8(const std::string& text) {
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
+  for (std::size_t i = 0; i < text.size();) {
+    const unsigned char b = byte(i);
+    const std::size_t length = b < 0x80 ? 1 : (b >> 5) == 0x6 ? 2 : (b >> 4) == 0xE ? 3 : (b >> 3) == 0x1E ? 4 : 0;
+    if (length == 0 || i + length > text.size()) return i;
+    std::uint32_t code = length == 1 ? b : b & (0x7F >> length);
+    for (std::size_t k = 1; k < length; ++k) {
+      if ((byte(i + k) & 0xC0) != 0x80) return i;
+      code = (code << 6) | (byte(i + k) & 0x3F);
+    }
+    static constexpr std::uint32_t kSmallest[5] = {0, 0, 0x80, 0x800, 0x10000};
+    if (code < kSmallest[length] || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return i;
+    i += length;
+  }
+  return std::string::npos;
+}
+
+}  // namespace
+
 std::string Field::string() const {
   if (!node.IsDefined()) fail("required value is missing");
   if (!node.IsScalar()) fail("expected a string");
+  // "?" plain, "!" quoted, !!str: text. Other tags (!!binary, !custom) would be taken as text
+  // they are not.
+  const std::string& tag = node.Tag();
+  if (tag != "?" && tag != "!" && tag != "tag:yaml.org,2002:str")
+  {
+    const std::string core = "tag:yaml.org,2002:";
+    const std::string shown = tag.rfind(core, 0) == 0 ? "!!" + tag.substr(core.size()) : tag;
+    fail("expected a plain string (the tag " + shorten_for_message(shown) + " is not supported)");
+  }
+  const std::size_t bad = first_invalid_utf8(node.Scalar());
+  if (bad != std::string::npos)
+    fail("not valid UTF-8 text (byte " + std::to_string(bad) + " is not)");
   return node.Scalar();
 }
 std::string Field::string_or(const std::string& key, const std::string& fallback) const {
@@ -196,12 +235,21 @@ std::vector<double> Field::numbers() const {
 Field load_file(const std::string& path) {
   const std::string text = read_input_file(path, kExperimentFile);
   YAML::Node root;
+  std::size_t documents = 0;
   try {
     root = YAML::Load(text);
+    documents = count_documents(text, path);  // Load reads the first and ignores the rest
+  } catch (const YAML::DeepRecursion& e) {
+    throw input_error(path, "yaml", "line " + std::to_string(e.mark.line + 1),
+                      "nested deeper than " + std::to_string(e.depth()) +
+                          " levels (the reader's limit); an experiment file is a page of YAML");
   } catch (const YAML::Exception& e) {
     throw input_error(path, "yaml", "line " + std::to_string(e.mark.line + 1),
                       shorten_for_message(e.msg));
   }
+  if (documents > 1)
+    throw input_error(path, "file", std::to_string(documents) + " YAML documents",
+                      "an experiment file is one YAML document (remove each '---' after the first)");
   if (!root.IsDefined() || root.IsNull()) throw input_error(path, "file", path, "file is empty");
   long budget = 1000000;
   check_keys(root, "", path, budget);
