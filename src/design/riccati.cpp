@@ -53,34 +53,18 @@ SymmetricSpectrum spectrum_of(const Eigen::MatrixXd& symmetric) {
   return spectrum;
 }
 
-}  // namespace
+/// SB02OD's stabilizing solution X of A^T X + X A - X B R^-1 B^T X + Q = 0 and the
+/// generalized eigenvalues (alfar + i alfai) / beta of its pencil, stable ones first.
+struct RiccatiSolution {
+  Eigen::MatrixXd X;
+  std::vector<double> alfar, alfai, beta;
+};
 
-LqrResult lqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
-              const Eigen::MatrixXd& R) {
+/// A: n x n, B: n x m, Q: n x n (symmetric, scaled and restored by SB02OD), R: m x m; n >= 1.
+RiccatiSolution solve_continuous_riccati(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                         Eigen::MatrixXd& Q_work, Eigen::MatrixXd& R_work) {
   using namespace design_detail;
-  const std::string function = "lqr";
-  const auto [n, m] = require_state_input_pair(function, A, B);
-  require_square(function, "Q", Q, n);
-  require_square(function, "R", R, m);
-  require_symmetric(function, "Q", Q);
-  require_symmetric(function, "R", R);
-  Eigen::MatrixXd Q_work = 0.5 * (Q + Q.transpose());  // SB02OD scales it and restores it
-  Eigen::MatrixXd R_work = 0.5 * (R + R.transpose());
-  const SymmetricSpectrum q_spectrum = spectrum_of(Q_work);
-  require(n == 0 || q_spectrum.eigenvalues.minCoeff() >= -q_spectrum.rounding_level, function,
-          "Q must be positive semi-definite, smallest eigenvalue " +
-              number(n == 0 ? 0.0 : q_spectrum.eigenvalues.minCoeff()));
-  const SymmetricSpectrum r_spectrum = spectrum_of(R_work);
-  require(r_spectrum.eigenvalues.minCoeff() > r_spectrum.rounding_level, function,
-          "R must be positive definite, smallest eigenvalue " +
-              number(r_spectrum.eigenvalues.minCoeff()));
-
-  LqrResult result;
-  result.K = Eigen::MatrixXd::Zero(m, n);
-  result.P = Eigen::MatrixXd::Zero(n, n);
-  result.closed_loop_poles = Eigen::VectorXcd(n);
-  if (n == 0) return result;
-
+  const int n = static_cast<int>(A.rows()), m = static_cast<int>(B.cols());
   // DICO='C', JOBB='B' (B and R given, R^-1 never formed), FACT='N' (Q, R not factored),
   // UPLO='U', JOBL='Z' (no cross term L), SORT='S' (stable eigenvalues first: the stabilizing
   // solution).
@@ -109,13 +93,46 @@ LqrResult lqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::M
           alfai.data(), beta.data(), S.data(), &nnm, T.data(), &nnm, U.data(), &nn, &tol,
           iwork.data(), dwork.data(), &ldwork, bwork.data(), &info, 1, 1, 1, 1, 1, 1);
   if (info != 0) throw slicot_failure("SB02OD", info, sb02od_meaning(info));
+  return {X, alfar, alfai, beta};
+}
 
+}  // namespace
+
+LqrResult lqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+              const Eigen::MatrixXd& R) {
+  using namespace design_detail;
+  const std::string function = "lqr";
+  const auto [n, m] = require_state_input_pair(function, A, B);
+  require_square(function, "Q", Q, n);
+  require_square(function, "R", R, m);
+  require_symmetric(function, "Q", Q);
+  require_symmetric(function, "R", R);
+  Eigen::MatrixXd Q_work = 0.5 * (Q + Q.transpose());  // SB02OD scales it and restores it
+  Eigen::MatrixXd R_work = 0.5 * (R + R.transpose());
+  const SymmetricSpectrum q_spectrum = spectrum_of(Q_work);
+  require(n == 0 || q_spectrum.eigenvalues.minCoeff() >= -q_spectrum.rounding_level, function,
+          "Q must be positive semi-definite, smallest eigenvalue " +
+              number(n == 0 ? 0.0 : q_spectrum.eigenvalues.minCoeff()));
+  const SymmetricSpectrum r_spectrum = spectrum_of(R_work);
+  require(r_spectrum.eigenvalues.minCoeff() > r_spectrum.rounding_level, function,
+          "R must be positive definite, smallest eigenvalue " +
+              number(r_spectrum.eigenvalues.minCoeff()));
+
+  LqrResult result;
+  result.K = Eigen::MatrixXd::Zero(m, n);
+  result.P = Eigen::MatrixXd::Zero(n, n);
+  result.closed_loop_poles = Eigen::VectorXcd(n);
+  if (n == 0) return result;
+
+  const RiccatiSolution solution = solve_continuous_riccati(A, B, Q_work, R_work);
+  const Eigen::MatrixXd& X = solution.X;
   result.P = 0.5 * (X + X.transpose());
   // K = R^-1 B^T P by a Cholesky solve (R is symmetric positive definite, checked above).
   result.K = R_work.llt().solve(B.transpose() * result.P);
   for (int k = 0; k < n; ++k) {
     const auto i = static_cast<std::size_t>(k);
-    result.closed_loop_poles[k] = std::complex<double>(alfar[i], alfai[i]) / beta[i];
+    result.closed_loop_poles[k] =
+        std::complex<double>(solution.alfar[i], solution.alfai[i]) / solution.beta[i];
   }
   // SORT = 'S' only orders the pencil; confirm the feedback actually stabilizes.
   const Eigen::VectorXcd achieved = eigenvalues_of(A - B * result.K);

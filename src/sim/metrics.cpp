@@ -44,15 +44,13 @@ const std::vector<MetricColumn>& metric_columns() {
   return columns;
 }
 
-RunMetrics compute_metrics(const Trajectory& trajectory, const Reference& reference) {
-  RunMetrics m;
-  const auto& samples = trajectory.samples;
-  m.fell = trajectory.status == RunStatus::fell;
-  m.diverged = trajectory.status == RunStatus::diverged;
-  if (samples.empty()) return m;
-  m.final_time_s = samples.back().t_s;
-  const double pitch0 = samples.front().y[kPitch];
+namespace {
 
+using Samples = std::vector<Observation>;
+
+/// samples => first zero crossing of pitch, overshoot after it, pitch settling times.
+void pitch_response(const Samples& samples, RunMetrics& m) {
+  const double pitch0 = samples.front().y[kPitch];
   for (size_t i = 1; i < samples.size(); ++i) {
     const double a = samples[i - 1].y[kPitch], b = samples[i].y[kPitch];
     if ((a > 0.0 && b <= 0.0) || (a < 0.0 && b >= 0.0)) {
@@ -70,9 +68,12 @@ RunMetrics compute_metrics(const Trajectory& trajectory, const Reference& refere
   const double band = 0.02 * std::abs(pitch0);
   m.pitch_settling_2pct_s = settling_time(
       samples, [&samples, band](size_t i) { return std::abs(samples[i].y[kPitch]) <= band; });
+}
 
-  // One pass over the run; the reference is evaluated once per sample (a binary search).
-  // Every sum keeps its sample order, so the values are those of separate passes.
+/// (samples, reference) => whole-run peaks, RMS values, tracking errors and s settling.
+/// One pass; the reference is evaluated once per sample (a binary search). Every sum keeps
+/// its sample order, so the values are those of separate passes.
+void whole_run(const Samples& samples, const Reference& reference, RunMetrics& m) {
   std::vector<double> s_error(samples.size());  // |s - s_ref(t)| per sample
   State ref = State::Zero();  // the reference at the sample in hand; after the loop, the last
   double rate_sq = 0.0, voltage_sq = 0.0;
@@ -96,8 +97,10 @@ RunMetrics compute_metrics(const Trajectory& trajectory, const Reference& refere
   const Observation& last = samples.back();
   m.final_s_error_m = last.y[kS] - ref[kS];
   m.final_heading_error_rad = last.y[kHeading] - ref[kHeading];
+}
 
-  // Chattering: oscillation of the command about its mean over the last second.
+/// samples => means over the last second and the command's chattering about its mean there.
+void last_second(const Samples& samples, RunMetrics& m) {
   const double window_start = m.final_time_s - 1.0;
   Input mean = Input::Zero();
   int count = 0;
@@ -109,15 +112,28 @@ RunMetrics compute_metrics(const Trajectory& trajectory, const Reference& refere
     v_sum += o.y[kV];
     ++count;
   }
-  if (count > 0) {
-    m.mean_pitch_last_s_rad = pitch_sum / count;
-    m.mean_v_last_s_mps = v_sum / count;
-    mean /= count;
-    for (const Observation& o : samples)
-      if (o.t_s >= window_start)
-        m.chattering_amplitude_V =
-            std::max(m.chattering_amplitude_V, (o.voltages - mean).cwiseAbs().maxCoeff());
-  }
+  if (count == 0) return;
+  m.mean_pitch_last_s_rad = pitch_sum / count;
+  m.mean_v_last_s_mps = v_sum / count;
+  mean /= count;
+  for (const Observation& o : samples)
+    if (o.t_s >= window_start)
+      m.chattering_amplitude_V =
+          std::max(m.chattering_amplitude_V, (o.voltages - mean).cwiseAbs().maxCoeff());
+}
+
+}  // namespace
+
+// (trajectory) => pitch response; (trajectory, reference) => whole run; => last second.
+RunMetrics compute_metrics(const Trajectory& trajectory, const Reference& reference) {
+  RunMetrics m;
+  m.fell = trajectory.status == RunStatus::fell;
+  m.diverged = trajectory.status == RunStatus::diverged;
+  if (trajectory.samples.empty()) return m;
+  m.final_time_s = trajectory.samples.back().t_s;
+  pitch_response(trajectory.samples, m);
+  whole_run(trajectory.samples, reference, m);
+  last_second(trajectory.samples, m);
   return m;
 }
 
