@@ -63,6 +63,15 @@ TEST(WorkBudget, AFullModelTooStiffToIntegrateIsRefusedNamingTheLimit) {
   EXPECT_NO_THROW(twip::make_plant("full", p, {}));
 }
 
+TEST(WorkBudget, TheOdeModelsRefuseAnInductanceTheyWouldIgnore) {
+  twip::RobotParams p = twip::paper_robot_params();
+  p.motor_inductance = 1e-3;
+  for (const std::string model : {"paper", "reduced"})
+    expect_input_error([&] { twip::make_plant(model, p, {}); },
+                       {model + " model: motor_inductance: 0.001", "no armature inductance"});
+  EXPECT_NO_THROW(twip::make_plant("full", p, {}));
+}
+
 TEST(WorkBudget, TheCliRefusesATinyInductanceAtOnceWithExitTwo) {
   const auto r = run_cli({"simulate", "--model", "full", "--set", "motor_inductance=1e-15", "--x0",
                           "pitch=0.1", "--controller", "lqr", "--duration", "0.001", "-o",

@@ -2,15 +2,32 @@
 #include "ode_plant.hpp"
 #include "twip/models/reduced_models.hpp"
 
+#include "twip/errors.hpp"
+#include "twip/format.hpp"
+
 namespace twip {
+namespace {
+
+/// The ODE models have no current state: an inductance given to them would be ignored, and
+/// a comparison with `full` (which models it) would silently compare different motors.
+void require_no_inductance(const RobotParams& params, const std::string& model) {
+  if (params.motor_inductance != 0.0)
+    throw input_error(model + " model", "motor_inductance", format_number(params.motor_inductance),
+                      "the " + model + " model has no armature inductance (only full models "
+                      "it); use 0 with this model");
+}
+
+}  // namespace
 
 std::unique_ptr<Plant> make_paper_model(const RobotParams& params, const ModelOptions& options) {
   validate_model_options(options);
+  require_no_inductance(params, "paper");
   return std::make_unique<ode::OdePlant<PaperDynamics>>("paper", PaperDynamics{params}, options);
 }
 
 std::unique_ptr<Plant> make_reduced_model(const RobotParams& params, const ModelOptions& options) {
   validate_model_options(options);
+  require_no_inductance(params, "reduced");
   return std::make_unique<ode::OdePlant<ReducedDynamics>>("reduced", ReducedDynamics{params},
                                                           options);
 }
