@@ -126,6 +126,15 @@ TEST_F(CliAnimate, WritesAnimatedGif) {
   EXPECT_EQ(listing(), (std::set<std::string>{"t.csv", "out.gif"}));
 }
 
+TEST_F(CliAnimate, AByteOrderMarkIsDroppedLikeInYamlFiles) {
+  // A spreadsheet's "CSV UTF-8" starts with EF BB BF; before, the header became "?t,..." and
+  // the file was refused for a missing t column, while model files with one were read.
+  write("bom.csv", "\xef\xbb\xbf" + kHeader + kRow1 + kRow2);
+  const RunResult r = run({"animate", "bom.csv", "-o", "out.gif"});
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  EXPECT_EQ(slurp(dir_ / "out.gif").substr(0, 6), "GIF89a");
+}
+
 TEST_F(CliAnimate, MaxFramesFpsAndSpeedSetTheFrameCount) {
   copy_shared("t.csv");
   RunResult r = run({"animate", "t.csv", "--max-frames", "10", "-o", "a.gif"});

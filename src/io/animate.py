@@ -52,9 +52,10 @@ def fail(*parts):
 def text_lines(path, max_total=None):
     """(line number, line without its end) of a text file, read incrementally; undecodable
     bytes become U+FFFD (and then fail as "not a number"), a line longer than MAX_LINE_CHARS
-    or a file longer than max_total characters is refused while reading."""
+    or a file longer than max_total characters is refused while reading. A leading UTF-8 byte
+    order mark (spreadsheets write one) is dropped, as the YAML readers drop it."""
     try:
-        f = open(path, encoding="utf-8", errors="replace")
+        f = open(path, encoding="utf-8-sig", errors="replace")
     except OSError as e:
         fail(path, "cannot read: " + (e.strerror or str(e)))
     total = 0
