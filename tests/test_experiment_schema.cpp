@@ -68,3 +68,28 @@ TEST_F(ExperimentSchemaFile, DeclaredDefaultsAreWhatTheDumpShows) {
 }
 
 }  // namespace
+
+namespace {
+
+// Sweep axes, sampling and animations are declared in the schema too: the reader's allowed
+// keys and the reference come from the same declaration.
+TEST_F(ExperimentSchemaFile, SweepSamplingAndAnimationKeysComeFromTheirDeclarations) {
+  const std::string doc = twip::experiment_file_reference();
+  for (const char* row : {"## Sweep axes", "| `scale` | – |", "## Sampling", "| `mode` | required |",
+                          "## Animations", "| `file` | required |"})
+    EXPECT_NE(doc.find(row), std::string::npos) << row;
+  const std::string head = "name: e\nrobot: " + source_file("models/paper.yaml") +
+                           "\nmodels: [reduced]\ncontrollers: [{name: c, type: lqr}]\n";
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"sweeps: [{param: robot.chassis_mass, valuse: [1]}]\n", "sweeps[0].valuse"},
+      {"sweeps: [{param: robot.chassis_mass, values: [1]}]\nsampling: {mode: random, cont: 3}\n",
+       "sampling.cont"},
+      {"animations: [{controller: c, models: [reduced], fille: a.gif}]\n", "animations[0].fille"}};
+  for (const auto& [tail, key] : cases) {
+    write("e.yaml", head + tail);
+    twip::testing::expect_input_error([&] { twip::load_experiment(path("e.yaml").string()); },
+                                      {key, "unknown key"});
+  }
+}
+
+}  // namespace

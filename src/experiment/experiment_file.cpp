@@ -126,7 +126,7 @@ std::vector<SweepAxis> read_sweeps(const Field& f, const Experiment& e, bool ran
   std::vector<SweepAxis> axes;
   for (size_t i = 0; i < f.node.size(); ++i) {
     const Field a = f.item(i);
-    a.only_keys({"param", "values", "scale", "range", "count"});
+    a.only_keys(schema::names(experiment_schema::sweep_axis_keys()));
     SweepAxis axis;
     axis.key_path = a.path;
     axis.param = a.child("param").string();
@@ -183,7 +183,7 @@ std::vector<Animation> read_animations(const Field& f, const Experiment& e) {
   std::vector<Animation> out;
   for (size_t i = 0; i < f.node.size(); ++i) {
     const Field a = f.item(i);
-    a.only_keys({"scenario", "controller", "models", "file"});
+    a.only_keys(schema::names(experiment_schema::animation_keys()));
     Animation anim;
     anim.scenario = a.string_or("scenario", e.scenarios.front().name);
     if (std::none_of(e.scenarios.begin(), e.scenarios.end(),
@@ -309,7 +309,7 @@ void read_controllers(const Field& root, Experiment& e) {
 void read_sampling(const Field& root, Experiment& e) {
   if (root.has("sampling")) {
     const Field s = root.child("sampling");
-    s.only_keys({"mode", "count"});
+    s.only_keys(schema::names(experiment_schema::sampling_keys()));
     const std::string mode = s.child("mode").string();
     if (mode != "grid" && mode != "random") s.child("mode").fail("expected grid or random");
     e.random_sampling = mode == "random";

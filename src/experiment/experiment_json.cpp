@@ -46,14 +46,14 @@ std::string dump_experiment(const Experiment& e) {
             {"source", e.source}, {"robot", robot},                {"models", e.models}};
   write_parts(e, j);
   j["sweeps"] = json::array();
-  for (const SweepAxis& a : e.sweeps) j["sweeps"].push_back({{"param", a.param}, {"values", a.values}});
+  for (const SweepAxis& a : e.sweeps)
+    j["sweeps"].push_back(schema::to_json(experiment_schema::sweep_axis_keys(), a));
   j["sampling"] = sampling_json(e);
   j["seed"] = e.seed;
   j["trajectories"] = e.save_trajectories ? "all" : "none";
   j["animations"] = json::array();
   for (const Animation& a : e.animations)
-    j["animations"].push_back({{"scenario", a.scenario}, {"controller", a.controller},
-                               {"models", a.models}, {"file", a.file}});
+    j["animations"].push_back(schema::to_json(experiment_schema::animation_keys(), a));
   j["pole_split_study"] = e.pole_split_study;
   j["split_poles"] = e.split_poles;
   j["report"] = e.report;

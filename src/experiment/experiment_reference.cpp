@@ -78,7 +78,14 @@ std::string experiment_file_reference() {
          disturbances() + controllers() +
          section("Payload", "`payload:`.", keys::payload_keys()) +
          section("Model options", "`model_options:`.", keys::model_options_keys()) +
-         section("Bisection", "`bisection:`.", keys::bisection_keys()) + kParameters;
+         section("Bisection", "`bisection:`.", keys::bisection_keys()) +
+         section("Sweep axes", "Each item of `sweeps:`: `param` and exactly one of `values`, "
+                 "`scale` or `range` (with `count`). The grid is their product, first axis slowest.",
+                 keys::sweep_axis_keys()) +
+         section("Sampling", "`sampling:`.", keys::sampling_keys()) +
+         section("Animations", "Each item of `animations:` (needs `trajectories: all`).",
+                 keys::animation_keys()) +
+         kParameters;
 }
 
 }  // namespace twip

@@ -28,6 +28,14 @@ const schema::Section<ModelOptions>& model_options_keys();
 /// Every controller's keys besides its kind's (name and type are read first, by code).
 const schema::Section<ControllerSpec>& controller_keys();
 const schema::Section<Bisection>& bisection_keys();
+/// Each item of `sweeps:` (experiment.json holds param and the resolved values).
+const schema::Section<SweepAxis>& sweep_axis_keys();
+/// The `sampling:` part as the file has it (Experiment keeps random_sampling, random_count).
+struct SamplingKeys {};
+/// `sampling:` (read and written by code: count belongs to mode random only).
+const schema::Section<SamplingKeys>& sampling_keys();
+/// Each item of `animations:` (read by code: the names must exist in the experiment).
+const schema::Section<Animation>& animation_keys();
 
 /// A disturbance entry of its kind (type and t first, then the kind's keys).
 Disturbance read_disturbance(const schema::Field& f);

@@ -106,6 +106,41 @@ const schema::Section<ModelOptions>& model_options_keys() {
   return keys;
 }
 
+const schema::Section<SweepAxis>& sweep_axis_keys() {
+  using A = SweepAxis;
+  static const schema::Section<A> keys{
+      {"param", "", "the swept parameter (Parameter names below)", true, nullptr,
+       [](const A& a) { return nlohmann::json(a.param); }},
+      {"values", "", "the values, in the parameter's unit", false, nullptr,
+       [](const A& a) { return nlohmann::json(a.values); }},
+      schema::code_key<A>("scale", "", "factors times the nominal value (instead of values)"),
+      schema::code_key<A>("range", "", "[low, high], evenly spaced with count (instead of values)"),
+      schema::code_key<A>("count", "", "number of range values, 2 to 1000000")};
+  return keys;
+}
+
+const schema::Section<SamplingKeys>& sampling_keys() {
+  using S = SamplingKeys;
+  static const schema::Section<S> keys{
+      schema::code_key<S>("mode", "", "grid (the product of the axes) or random", true),
+      schema::code_key<S>("count", "", "mode random: number of uniform draws in the axes' span")};
+  return keys;
+}
+
+const schema::Section<Animation>& animation_keys() {
+  using A = Animation;
+  static const schema::Section<A> keys{
+      {"scenario", "", "a scenario's name; default the first", false, nullptr,
+       [](const A& a) { return nlohmann::json(a.scenario); }},
+      {"controller", "", "a controller's name", true, nullptr,
+       [](const A& a) { return nlohmann::json(a.controller); }},
+      {"models", "", "one or two of the experiment's models, side by side", true, nullptr,
+       [](const A& a) { return nlohmann::json(a.models); }},
+      {"file", "", "NAME.gif, written in the output folder", true, nullptr,
+       [](const A& a) { return nlohmann::json(a.file); }}};
+  return keys;
+}
+
 const schema::Section<Bisection>& bisection_keys() {
   using B = Bisection;
   static const schema::Section<B> keys{

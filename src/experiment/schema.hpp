@@ -29,8 +29,17 @@ struct Key {
   /// Reads the key's field (present, or absent when required: the read then names it missing).
   /// Empty for a key the part's code reads (it needs other parts of the file).
   std::function<void(const Field&, S&)> read;
+  /// Empty for a key the file has but experiment.json does not (it holds the resolved value
+  /// under another key, e.g. a sweep's `scale` becomes its `values`).
   std::function<nlohmann::json(const S&)> write;
 };
+
+/// A key the part's code reads and writes (it needs other parts of the file, or its JSON form
+/// differs): declared here for the allowed keys and the reference only.
+template <class S>
+Key<S> code_key(std::string name, std::string unit, std::string doc, bool required = false) {
+  return {std::move(name), std::move(unit), std::move(doc), required, nullptr, nullptr};
+}
 
 template <class S>
 using Section = std::vector<Key<S>>;
@@ -96,7 +105,8 @@ void read(const Field& f, const Section<S>& section, S& s) {
 
 template <class S>
 void write(const Section<S>& section, const S& s, nlohmann::json& out) {
-  for (const Key<S>& k : section) out[k.name] = k.write(s);
+  for (const Key<S>& k : section)
+    if (k.write) out[k.name] = k.write(s);
 }
 
 template <class S>
@@ -111,7 +121,8 @@ template <class S>
 std::string doc_rows(const Section<S>& section, const S& defaults = S{}) {
   std::string rows;
   for (const Key<S>& k : section)
-    rows += "| `" + k.name + "` | " + (k.required ? "required" : "`" + k.write(defaults).dump() + "`") +
+    rows += "| `" + k.name + "` | " +
+            (k.required ? "required" : k.write ? "`" + k.write(defaults).dump() + "`" : "–") +
             " | " + k.unit + " | " + k.doc + " |\n";
   return rows;
 }
