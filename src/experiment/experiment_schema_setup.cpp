@@ -109,10 +109,8 @@ const schema::Section<ModelOptions>& model_options_keys() {
 const schema::Section<SweepAxis>& sweep_axis_keys() {
   using A = SweepAxis;
   static const schema::Section<A> keys{
-      {"param", "", "the swept parameter (Parameter names below)", true, nullptr,
-       [](const A& a) { return nlohmann::json(a.param); }},
-      {"values", "", "the values, in the parameter's unit", false, nullptr,
-       [](const A& a) { return nlohmann::json(a.values); }},
+      schema::code_read_key<A>("param", &A::param, "the swept parameter (Parameter names below)", true),
+      schema::code_read_key<A>("values", &A::values, "the values, in the parameter's unit"),
       schema::code_key<A>("scale", "", "factors times the nominal value (instead of values)"),
       schema::code_key<A>("range", "", "[low, high], evenly spaced with count (instead of values)"),
       schema::code_key<A>("count", "", "number of range values, 2 to 1000000")};
@@ -130,14 +128,10 @@ const schema::Section<SamplingKeys>& sampling_keys() {
 const schema::Section<Animation>& animation_keys() {
   using A = Animation;
   static const schema::Section<A> keys{
-      {"scenario", "", "a scenario's name; default the first", false, nullptr,
-       [](const A& a) { return nlohmann::json(a.scenario); }},
-      {"controller", "", "a controller's name", true, nullptr,
-       [](const A& a) { return nlohmann::json(a.controller); }},
-      {"models", "", "one or two of the experiment's models, side by side", true, nullptr,
-       [](const A& a) { return nlohmann::json(a.models); }},
-      {"file", "", "NAME.gif, written in the output folder", true, nullptr,
-       [](const A& a) { return nlohmann::json(a.file); }}};
+      schema::code_read_key<A>("scenario", &A::scenario, "a scenario's name; default the first"),
+      schema::code_read_key<A>("controller", &A::controller, "a controller's name", true),
+      schema::code_read_key<A>("models", &A::models, "one or two of the experiment's models, side by side", true),
+      schema::code_read_key<A>("file", &A::file, "NAME.gif, written in the output folder", true)};
   return keys;
 }
 

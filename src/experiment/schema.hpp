@@ -34,6 +34,14 @@ struct Key {
   std::function<nlohmann::json(const S&)> write;
 };
 
+/// A key the part's code reads (it needs other parts of the file) but that is written to
+/// experiment.json as it is: `member` as JSON.
+template <class S, class T>
+Key<S> code_read_key(std::string name, T S::*member, std::string doc, bool required = false) {
+  return {std::move(name), "", std::move(doc), required, nullptr,
+          [member](const S& s) { return nlohmann::json(s.*member); }};
+}
+
 /// A key the part's code reads and writes (it needs other parts of the file, or its JSON form
 /// differs): declared here for the allowed keys and the reference only.
 template <class S>
