@@ -220,8 +220,13 @@ TEST(FullModelKane, AccelerationsMatchKaneEquationsAtRandomStates) {
     model.set_external_load(load);
     const State full = model.state_derivative();
     const State kane = kane_derivative(p, y, u, load);
-    for (int i = 0; i < 6; ++i)
+    // derivative_at (what trims and linearizations evaluate) is the running plant's
+    // derivative: the same realization of the same state, so equal to rounding.
+    const State at = model.derivative_at(y, u, load);
+    for (int i = 0; i < 6; ++i) {
       worst = std::max(worst, std::abs(full[i] - kane[i]) / (1.0 + std::abs(kane[i])));
+      EXPECT_NEAR(at[i], full[i], 1e-12 * (1.0 + std::abs(full[i]))) << "trial " << trial;
+    }
   }
   // Both sides are exact; the difference is rounding in Simbody's O(n) articulated-body
   // solve and constraint projection (~1e-14 relative); 1e-9 is the brief's bound.

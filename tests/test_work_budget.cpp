@@ -8,7 +8,9 @@
 #include "test_support.hpp"
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
+#include "twip/controllers/state_feedback.hpp"
 #include "twip/models/models.hpp"
+#include "twip/sim/simulate.hpp"
 
 namespace {
 
@@ -110,6 +112,26 @@ TEST(WorkBudget, ARunWithMoreControlStepsThanTheBudgetIsRefusedUpFront) {
   EXPECT_EQ(r.exit_code, 2) << describe(r);
   EXPECT_NE(r.err.find("control_dt: 1e-09: more than 2000000 control steps in 10 s"), std::string::npos)
       << r.err;
+}
+
+TEST(WorkBudget, TheUpFrontControlStepLimitIsThePlantsOwnBudget) {
+  // 10 s at 1 ms = 10,000 control steps: within the default budget (2e6), beyond a plant
+  // whose budget was lowered to 5,000; the refusal must come from the plant's own figure.
+  for (const std::string model : {"reduced", "full"}) {
+    twip::ModelOptions options;
+    options.max_steps_per_run = 5000;
+    auto plant = twip::make_plant(model, twip::paper_robot_params(), options);
+    EXPECT_EQ(plant->max_steps_per_run(), 5000) << model;
+    twip::ControllerOptions sampled;
+    sampled.sample_period_s = 1e-3;
+    const twip::StateFeedback lqr("lqr", twip::testing::default_lqr_gain(plant->linearize()),
+                                  sampled);
+    twip::Scenario scenario;
+    scenario.duration_s = 10.0;
+    expect_input_error([&] { twip::simulate(*plant, lqr, scenario, "scenario"); },
+                       {"control_dt", "more than 5000 control steps in 10 s"});
+    EXPECT_EQ(plant->stats().steps, 0) << model << ": refused before any integration";
+  }
 }
 
 TEST(WorkBudget, AStartBeyondThePhysicalRangeDivergesAtOnce) {

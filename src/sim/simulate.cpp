@@ -125,9 +125,10 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
   const double period_s = controller.options().sample_period_s;
   // Each control instant restarts the integrator: at least one step each, against the plant's
   // work budget. A run that must exhaust it is refused before it starts (1e-9 s for 10 s hung).
-  if (period_s > 0.0 && scenario.duration_s / period_s > static_cast<double>(kMaxIntegrationStepsPerRun))
+  const long budget = plant.max_steps_per_run();
+  if (period_s > 0.0 && scenario.duration_s / period_s > static_cast<double>(budget))
     throw input_error(source, "control_dt", format_number(period_s),
-                      "more than " + std::to_string(kMaxIntegrationStepsPerRun) +
+                      "more than " + std::to_string(budget) +
                           " control steps in " + format_number(scenario.duration_s) +
                           " s (each needs an integration step; the work budget of a run); "
                           "choose a larger control_dt or a shorter duration");

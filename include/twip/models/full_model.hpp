@@ -83,15 +83,18 @@ class FullModel final : public Plant {
   IntegratorStats stats() const override;
   void set_stop_flag(const std::atomic<bool>* stop) override { stop_ = stop; }
 
-  /// Linearization x' = A x + B u about the state y_eq with voltages u_eq (no external load),
-  /// e.g. steady rolling; central differences over constraint-consistent states.
-  LinearModel linearize_about(const State& y_eq, const Input& u_eq) const;
+  /// Linearization x' = A x + B u about the state y_eq with voltages u_eq under `load`, e.g.
+  /// steady rolling; central differences over constraint-consistent states.
+  LinearModel linearize_about(const State& y_eq, const Input& u_eq,
+                              const ExternalLoad& load = {}) const override;
   /// Canonical dy/dt = [v, v', pitch', pitch'', heading', heading''] at the current state with
   /// the current inputs and load (s' is r(phi_R' + phi_L')/2, equal to v when rolling).
   State state_derivative() const;
-  /// The same at the consistent state built from y as reset() does, with held voltages u and no
-  /// external load; the current state is untouched (this is what the linearizations evaluate).
-  State derivative_at(const State& y, const Input& u) const;
+  /// The same at the consistent state built from y as reset() does, with held voltages u and
+  /// `load`; the current state is untouched (this is what the linearizations evaluate).
+  State derivative_at(const State& y, const Input& u,
+                      const ExternalLoad& load = {}) const override;
+  long max_steps_per_run() const override { return max_steps_per_run_; }
   /// Kinetic energy + gravitational potential (zero at ground height z = 0), J.
   double mechanical_energy() const;
   /// Sum over both motors of tau_i (phi_i' - pitch'), W: the power motors feed the mechanism.
@@ -103,6 +106,7 @@ class FullModel final : public Plant {
 
  private:
   const std::atomic<bool>* stop_ = nullptr;
+  long max_steps_per_run_ = kMaxIntegrationStepsPerRun;
   RobotParams params_;
   std::unique_ptr<full::RobotSystem> system_;
 };

@@ -103,6 +103,20 @@ class Plant {
   virtual Observation observe() const = 0;
   /// Linearization about upright rest with zero volts, canonical coordinates.
   virtual LinearModel linearize() const = 0;
+  /// Canonical dy/dt at state y (axle midpoint at the origin, wheel angles from s and heading,
+  /// as reset() builds it) with voltages u held and `load` acting. The plant's own state,
+  /// inputs and load are untouched: trims and linearizations evaluate this. The default
+  /// throws SimulationError (a plant whose state is more than y, e.g. soft contact, may have
+  /// no derivative at y alone).
+  virtual State derivative_at(const State& y, const Input& u,
+                              const ExternalLoad& load = {}) const;
+  /// Linearization x' = A x + B u in deviation coordinates about (y_eq, u_eq) under `load`
+  /// (6x6, 6x2). The default: central differences of derivative_at (plant.cpp).
+  virtual LinearModel linearize_about(const State& y_eq, const Input& u_eq,
+                                      const ExternalLoad& load = {}) const;
+  /// The run's work budget (ModelOptions::max_steps_per_run): integration steps attempted
+  /// since reset() after which advance_to() throws SimulationError.
+  virtual long max_steps_per_run() const { return kMaxIntegrationStepsPerRun; }
   virtual IntegratorStats stats() const = 0;
   /// Polled inside advance_to() at least every 1000 integration steps: once *stop is true it
   /// throws Interrupted, so one long interval (a stiff stretch, a long output period) cannot
@@ -110,5 +124,12 @@ class Plant {
   /// may ignore it (the default does).
   virtual void set_stop_flag(const std::atomic<bool>* /*stop*/) {}
 };
+
+/// Central differences of `derivative` about (y_eq, u_eq): A (6x6) and B (6x2). Step
+/// h = 1e-5 max(1, |x_j|): truncation h^2 |f'''| / 6 and rounding eps |f| / h both near 1e-11
+/// relative for the robot's equations (no truncation for entries linear in rates and volts).
+LinearModel central_difference_linearization(
+    const std::function<State(const State&, const Input&)>& derivative, const State& y_eq,
+    const Input& u_eq);
 
 }  // namespace twip

@@ -68,6 +68,17 @@ void require_finite_input(const std::string& source, const Input& u) {
 }
 
 /// Runs `action`, turning the Simbody side's plain exceptions into the project's.
+void require_finite_load(const std::string& source, const ExternalLoad& load) {
+  require_finite(source, "force_N", load.force_N);
+  require_finite(source, "force_height_m", load.force_height_m);
+  require_finite(source, "pitch_torque_Nm", load.pitch_torque_Nm);
+  require_finite(source, "ground_slope_rad", load.ground_slope_rad);
+}
+
+full::LoadValues to_plain(const ExternalLoad& load) {
+  return {load.force_N, load.force_height_m, load.pitch_torque_Nm, load.ground_slope_rad};
+}
+
 template <class F>
 auto translating_errors(const std::string& source, F&& action) {
   try {
@@ -123,7 +134,7 @@ full::PlainFeedback to_plain(FeedbackLaw law) {
 const std::vector<std::string>& full_model_integrators() { return full::integrator_names(); }
 
 FullModel::FullModel(const RobotParams& params, const ModelOptions& options)
-    : params_(params) {
+    : max_steps_per_run_(options.max_steps_per_run), params_(params) {
   const full::SystemOptions checked = checked_options(options);
   // Simbody asserts abort rather than throw: every value passes the shared validator first
   // (it requires wheel_inertia > 0, without which the wheel pins' mass matrix is singular).
@@ -168,12 +179,8 @@ void FullModel::set_feedback(FeedbackLaw law) {
 }
 
 void FullModel::set_external_load(const ExternalLoad& load) {
-  require_finite("set_external_load", "force_N", load.force_N);
-  require_finite("set_external_load", "force_height_m", load.force_height_m);
-  require_finite("set_external_load", "pitch_torque_Nm", load.pitch_torque_Nm);
-  require_finite("set_external_load", "ground_slope_rad", load.ground_slope_rad);
-  system_->set_load(
-      {load.force_N, load.force_height_m, load.pitch_torque_Nm, load.ground_slope_rad});
+  require_finite_load("set_external_load", load);
+  system_->set_load(to_plain(load));
 }
 
 void FullModel::advance_to(double t_s) {
@@ -203,30 +210,12 @@ Observation FullModel::observe() const {
 
 LinearModel FullModel::linearize() const { return linearize_about(State::Zero(), Input::Zero()); }
 
-LinearModel FullModel::linearize_about(const State& y_eq, const Input& u_eq) const {
+LinearModel FullModel::linearize_about(const State& y_eq, const Input& u_eq,
+                                       const ExternalLoad& load) const {
   require_finite_state("linearize_about", y_eq);
   require_finite_input("linearize_about", u_eq);
-  const auto derivative = [&](const State& y, const Input& u) { return derivative_at(y, u); };
-  // Central differences: truncation error h^2 |f'''| / 6 (zero for the entries linear in
-  // velocities and volts), rounding error ~ eps |f| / h; h = 1e-5 (scaled by the value)
-  // keeps both near 1e-11 relative.
-  const auto step = [](double value) { return 1e-5 * std::max(1.0, std::abs(value)); };
-  LinearModel lin;
-  for (int j = 0; j < 6; ++j) {
-    State plus = y_eq, minus = y_eq;
-    const double h = step(y_eq[j]);
-    plus[j] += h;
-    minus[j] -= h;
-    lin.A.col(j) = (derivative(plus, u_eq) - derivative(minus, u_eq)) / (2.0 * h);
-  }
-  for (int j = 0; j < 2; ++j) {
-    Input plus = u_eq, minus = u_eq;
-    const double h = step(u_eq[j]);
-    plus[j] += h;
-    minus[j] -= h;
-    lin.B.col(j) = (derivative(y_eq, plus) - derivative(y_eq, minus)) / (2.0 * h);
-  }
-  return lin;
+  return central_difference_linearization(
+      [&](const State& y, const Input& u) { return derivative_at(y, u, load); }, y_eq, u_eq);
 }
 
 IntegratorStats FullModel::stats() const {
@@ -243,11 +232,13 @@ State FullModel::state_derivative() const {
   return from_plain(translating_errors("state_derivative", [&] { return system_->derivative(); }));
 }
 
-State FullModel::derivative_at(const State& y, const Input& u) const {
+State FullModel::derivative_at(const State& y, const Input& u, const ExternalLoad& load) const {
   require_finite_state("derivative_at", y);
   require_finite_input("derivative_at", u);
-  return from_plain(translating_errors(
-      "derivative_at", [&] { return system_->derivative_at(to_plain(y), {u[0], u[1]}); }));
+  require_finite_load("derivative_at", load);
+  return from_plain(translating_errors("derivative_at", [&] {
+    return system_->derivative_at(to_plain(y), {u[0], u[1]}, to_plain(load));
+  }));
 }
 
 double FullModel::mechanical_energy() const {

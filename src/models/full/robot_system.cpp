@@ -310,7 +310,8 @@ Canonical RobotSystem::derivative() const {
   });
 }
 
-Canonical RobotSystem::derivative_at(const Canonical& y, const Voltages& u) const {
+Canonical RobotSystem::derivative_at(const Canonical& y, const Voltages& u,
+                                      const LoadValues& load) const {
   const Impl& m = *impl_;
   return m.translating_simbody_errors("derivative", [&] {
     if (!m.scratch_valid || m.scratch.getNY() != m.state().getNY()) {
@@ -322,8 +323,8 @@ Canonical RobotSystem::derivative_at(const Canonical& y, const Voltages& u) cons
     m.bodies.set_canonical(s, y);
     m.motors->set_held_voltages(s, u);
     m.motors->set_feedback_on(s, false);
-    m.load->set_load(s, SimTK::Vec3(0));
-    m.set_gravity_for_slope(s, 0.0);
+    m.load->set_load(s, SimTK::Vec3(load.force_N, load.force_height_m, load.pitch_torque_Nm));
+    m.set_gravity_for_slope(s, load.ground_slope_rad);
     m.system.realize(s, Stage::Velocity);
     m.motors->reset_auxiliary_states(s);  // armature currents at their resistive values
     m.make_consistent(s);

@@ -93,8 +93,8 @@ class RobotSystem {
   /// Canonical dy/dt at the current state, inputs and load.
   Canonical derivative() const;
   /// Canonical dy/dt at the consistent state built from y (x = y = 0, as reset() does) with
-  /// held voltages u, no load, no feedback; does not touch the current state.
-  Canonical derivative_at(const Canonical& y, const Voltages& u) const;
+  /// held voltages u and `load`, no feedback; does not touch the current state.
+  Canonical derivative_at(const Canonical& y, const Voltages& u, const LoadValues& load) const;
   double mechanical_energy() const;
   double motor_shaft_power() const;
   double motor_shaft_work() const;

@@ -120,6 +120,10 @@ class OdePlant final : public Plant {
   }
 
   LinearModel linearize() const override { return dynamics_.linearization(); }
+  State derivative_at(const State& y, const Input& u, const ExternalLoad& load) const override {
+    return dynamics_.derivative(y, u, load);
+  }
+  long max_steps_per_run() const override { return options_.max_steps_per_run; }
   IntegratorStats stats() const override { return stats_; }
   void set_stop_flag(const std::atomic<bool>* stop) override { stop_ = stop; }
   const Dynamics& dynamics() const { return dynamics_; }
