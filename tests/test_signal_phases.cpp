@@ -72,6 +72,7 @@ class GroupChild {
     return false;
   }
   void signal_group(int signal) const { ::kill(-pid_, signal); }
+  void signal_process(int signal) const { ::kill(pid_, signal); }
   RunResult finish() {
     if (status_ < 0)
       while (::waitpid(pid_, &status_, 0) < 0 && errno == EINTR) {
@@ -159,6 +160,24 @@ TEST_F(SignalPhases, CtrlCDuringTheMergesFiguresExits130AndARerunCompletes) {
   signal_in_figures({"merge", "s1", "-o", "merged"}, "merged", SIGINT);
   const RunResult again = run({"merge", "s1", "-o", "merged"});
   ASSERT_EQ(again.exit_code, 0) << describe(again);
+  EXPECT_TRUE(fs::exists(path("merged/report.md")));
+}
+
+TEST_F(SignalPhases, SigtermToTheMergeAloneEndsItWith143AndARerunCompletes) {
+  // A scheduler's SIGTERM reaches merge, not its plot script: before, merge had no handler
+  // and died at once, leaving its lock file. Now it stops after the script, writes no report.
+  ASSERT_EQ(run({"run", "small.yaml", "-o", "s1", "--quiet", "--no-report"}).exit_code, 0);
+  GroupChild child({"merge", "s1", "-o", "merged"}, dir_);
+  const bool started = child.wait_for([&] { return fs::exists(path("merged/figures.log")); });
+  child.signal_process(SIGTERM);
+  const RunResult r = child.finish();
+  ASSERT_TRUE(started) << describe(r);
+  EXPECT_EQ(r.exit_code, 128 + SIGTERM) << describe(r);
+  EXPECT_NE(r.err.find("rerun the merge to finish"), std::string::npos) << describe(r);
+  EXPECT_FALSE(fs::exists(path("merged/report.md")));
+  EXPECT_FALSE(fs::exists(path("merged/.twip.lock")));
+  EXPECT_TRUE(temporaries_gone(path("merged")));
+  ASSERT_EQ(run({"merge", "s1", "-o", "merged"}).exit_code, 0);
   EXPECT_TRUE(fs::exists(path("merged/report.md")));
 }
 

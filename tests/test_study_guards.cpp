@@ -150,6 +150,33 @@ TEST_F(StudyGuards, TemporariesOfADeadWriterAreRemovedByTheNextRunAndResume) {
   EXPECT_FALSE(fs::exists(path("out/bisection.csv.tmp." + dead + ".1")));
 }
 
+/// The file names in `dir` (sorted).
+std::vector<std::string> names_in(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& f : fs::directory_iterator(dir)) names.push_back(f.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+TEST_F(StudyGuards, MergeCopiesOnlyTheTrajectoriesItsRowsNameAndRefusesAMissingOne) {
+  // Before, merge copied every file in a shard's trajectories/, a dead writer's temporaries
+  // and strays included, and did not notice a trajectory that runs.csv names but is gone.
+  write("ok.yaml", study("ok", kScenario, kControllers));
+  ASSERT_EQ(run({"run", "ok.yaml", "-o", "s1", "--quiet", "--no-report"}).exit_code, 0);
+  const std::vector<std::string> results = names_in(path("s1/trajectories"));
+  ASSERT_EQ(results.size(), 2u);
+  write("s1/trajectories/" + results[0] + ".tmp." + std::to_string(dead_pid()) + ".0", "partial");
+  write("s1/trajectories/notes.csv", "not a result");
+  const RunResult merged = run({"merge", "s1", "-o", "m"});
+  ASSERT_EQ(merged.exit_code, 0) << describe(merged);
+  EXPECT_EQ(names_in(path("m/trajectories")), results);
+  fs::remove(path("s1/trajectories/" + results[1]));
+  expect_refused(run({"merge", "s1", "-o", "m2"}),
+                 {"s1/runs.csv: trajectory: trajectories/" + results[1],
+                  "names this file but the shard has none"});
+  EXPECT_FALSE(fs::exists(path("m2/runs.csv")));
+}
+
 /// The table `file` with row `row` (1-based data row), column `column` set to `text`.
 void damage(const fs::path& file, int row, const std::string& column, const std::string& text) {
   twip::Table t = twip::read_csv_file(file.string());

@@ -12,7 +12,7 @@
 namespace twip::cli {
 namespace {
 
-/// Set by SIGINT/SIGTERM during `run`: the one process-wide flag a signal handler may touch
+/// Set by SIGINT/SIGTERM during `run` or `merge`: the one process-wide flag a signal handler may touch
 /// (lock-free atomics are async-signal-safe). The runner polls it through RunOptions::stop.
 std::atomic<bool> g_stop{false};
 volatile std::sig_atomic_t g_signal = 0;
@@ -97,15 +97,16 @@ int run_command(int argc, char** argv) {
 }
 
 int merge_command(int argc, char** argv) {
+  install_stop_handlers();
   const Args a = parse_args(argc, argv, {"-o"}, {});
   if (!a.has("-o")) throw input_error("command line", "-o", "", "required: the merged folder");
   require_output_folder(a.get("-o"));
   if (a.positional.empty()) throw input_error("command line", "DIR", "", "give the shard folders");
   try {
-    merge_shards(a.positional, a.get("-o"), std::cerr);
-  } catch (const Interrupted& stop) {  // a plot script killed by Ctrl-C: no report.md
+    merge_shards(a.positional, a.get("-o"), std::cerr, &g_stop);
+  } catch (const Interrupted& stop) {  // SIGINT/SIGTERM, or a plot script killed by one
     std::cerr << "twip: " << stop.what() << "; rerun the merge to finish\n";
-    return 128 + SIGINT;
+    return 128 + (g_signal ? static_cast<int>(g_signal) : SIGINT);
   }
   return 0;
 }

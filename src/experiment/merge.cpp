@@ -1,5 +1,6 @@
 // twip merge: shard folders => one folder, identical to an unsharded run's.
 #include <algorithm>
+#include <atomic>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
@@ -53,7 +54,6 @@ struct Shards {
   std::string experiment, linearizations, splits;
   GatheredTable runs, bisection;
   bool any_bisection = false;
-  std::vector<std::pair<fs::path, fs::path>> trajectories;  ///< (from, relative name)
 };
 
 void read_shard(const std::string& dir, const std::string& first, Shards& s) {
@@ -69,9 +69,6 @@ void read_shard(const std::string& dir, const std::string& first, Shards& s) {
     s.any_bisection = true;
   }
   if (fs::exists(dir + "/pole_splits.csv", ec)) s.splits = read_text(dir + "/pole_splits.csv");
-  if (fs::is_directory(dir + "/trajectories", ec))
-    for (const auto& f : fs::directory_iterator(dir + "/trajectories"))
-      s.trajectories.emplace_back(f.path(), fs::path("trajectories") / f.path().filename());
 }
 
 Shards read_shards(const std::vector<std::string>& dirs) {
@@ -120,13 +117,33 @@ std::vector<size_t> run_order(const GatheredTable& runs, long expected, const st
   return rows;
 }
 
-/// runs.csv in run order, every row read (validated) as a record and written back.
-std::string merged_runs(const GatheredTable& runs, const std::vector<size_t>& order) {
+/// A trajectory a merged row names: the shard's file and its name in the merged folder.
+struct TrajectoryCopy {
+  fs::path from, name;
+};
+
+/// runs.csv in run order, every row read (validated) as a record and written back, and the
+/// trajectory files those rows name (only those: a shard's stray or temporary files in
+/// trajectories/ are not results).
+std::pair<std::string, std::vector<TrajectoryCopy>> merged_runs(
+    const GatheredTable& runs, const std::vector<size_t>& order) {
   const Columns<RunRecord> columns =
       run_columns(run_layout_of(runs.table.header, runs.sources.empty() ? "runs.csv" : runs.sources.front()));
   std::vector<RunRecord> records;
-  for (size_t r : order) records.push_back(runs.record(columns, r));
-  return records_csv(columns, records);
+  std::vector<TrajectoryCopy> copies;
+  for (size_t r : order) {
+    records.push_back(runs.record(columns, r));
+    const std::string& name = records.back().trajectory;
+    if (name.empty()) continue;
+    const fs::path from = fs::path(runs.sources[r]).parent_path() / name;
+    std::error_code ec;
+    if (!fs::is_regular_file(from, ec))
+      throw input_error(runs.sources[r], "trajectory", name,
+                        "run " + std::to_string(records.back().run) +
+                            " names this file but the shard has none (" + from.string() + ")");
+    copies.push_back({from, name});
+  }
+  return {records_csv(columns, records), copies};
 }
 
 /// bisection.csv in unsharded order: group, then the experiment's model order.
@@ -143,20 +160,28 @@ std::string merged_bisections(const GatheredTable& bisection, const std::vector<
   return records_csv(columns, records);
 }
 
-void copy_trajectories(const Shards& s, const std::string& out_dir) {
-  if (!s.trajectories.empty()) ensure_directory(out_dir + "/trajectories");
-  for (const auto& [from, name] : s.trajectories) {
-    const fs::path to = fs::path(out_dir) / name;
+/// Throws Interrupted once `stop` is set (SIGINT/SIGTERM to merge): the lock is released by
+/// its destructor and every file written so far is complete; rerunning the merge finishes.
+void check_stop(const std::atomic<bool>* stop) {
+  if (stop && stop->load()) throw Interrupted("merge interrupted");
+}
+
+void copy_trajectories(const std::vector<TrajectoryCopy>& copies, const std::string& out_dir,
+                       const std::atomic<bool>* stop) {
+  for (const TrajectoryCopy& copy : copies) {
+    check_stop(stop);
+    const fs::path to = fs::path(out_dir) / copy.name;
+    ensure_directory(to.parent_path().string());
     std::error_code same;
-    if (fs::equivalent(from.parent_path(), to.parent_path(), same)) continue;
-    write_file_atomically(to.string(), read_text(from.string()));
+    if (fs::equivalent(copy.from, to, same)) continue;  // merging into a shard's own folder
+    write_file_atomically(to.string(), read_text(copy.from.string()));
   }
 }
 
 }  // namespace
 
 void merge_shards(const std::vector<std::string>& dirs, const std::string& out_dir,
-                  std::ostream& log) {
+                  std::ostream& log, const std::atomic<bool>* stop) {
   if (dirs.empty()) throw input_error("command line", "DIR", "", "give the shard folders to merge");
   const Shards s = read_shards(dirs);
   const nlohmann::json e = parse_experiment(s.experiment, dirs.front() + "/experiment.json");
@@ -164,17 +189,19 @@ void merge_shards(const std::vector<std::string>& dirs, const std::string& out_d
   const FolderLock lock(out_dir);  // creates the folder; one writer at a time
   remove_stale_temporaries(out_dir);
   // Read (and so validated) before anything is written: a damaged row leaves no merged table.
-  const std::string runs = merged_runs(s.runs, order);
+  const auto [runs, trajectories] = merged_runs(s.runs, order);
   const std::string bisection =
       s.any_bisection ? merged_bisections(s.bisection, e["models"].get<std::vector<std::string>>()) : "";
   write_file_atomically(out_dir + "/experiment.json", s.experiment);
   write_file_atomically(out_dir + "/linearizations.json", s.linearizations);
-  copy_trajectories(s, out_dir);
+  copy_trajectories(trajectories, out_dir, stop);
+  check_stop(stop);
   write_file_atomically(out_dir + "/runs.csv", runs);
   if (s.any_bisection) write_file_atomically(out_dir + "/bisection.csv", bisection);
   if (!s.splits.empty()) write_file_atomically(out_dir + "/pole_splits.csv", s.splits);
   log << "twip: merged " << dirs.size() << " shard(s), " << order.size() << " runs\n";
-  report::write_report(out_dir, log);
+  check_stop(stop);
+  report::write_report(out_dir, log, stop);
 }
 
 }  // namespace twip

@@ -114,8 +114,11 @@ int run_experiment(const Experiment& experiment, const std::string& out_dir, std
 
 /// Combines shard folders (each from `run --shard I/N` of the same experiment) into out_dir:
 /// the same runs.csv, tables, trajectories and report as one unsharded run. Throws InputError
-/// naming the folder when shards disagree, overlap or are missing.
+/// naming the folder when shards disagree, overlap or are missing, or a row names a trajectory
+/// its shard does not hold (only the files the rows name are copied). Throws Interrupted once
+/// `stop` is set (polled between files and around the report): the files written are complete
+/// and a rerun of the merge finishes.
 void merge_shards(const std::vector<std::string>& shard_dirs, const std::string& out_dir,
-                  std::ostream& log);
+                  std::ostream& log, const std::atomic<bool>* stop = nullptr);
 
 }  // namespace twip
