@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <fstream>
 
 #include "test_support.hpp"
 #include "twip/errors.hpp"
@@ -132,6 +133,36 @@ TEST(WorkBudget, TheUpFrontControlStepLimitIsThePlantsOwnBudget) {
                        {"control_dt", "more than 5000 control steps in 10 s"});
     EXPECT_EQ(plant->stats().steps, 0) << model << ": refused before any integration";
   }
+}
+
+TEST(WorkBudget, TheBudgetIsAnExperimentKeyAndASimulateFlag) {
+  // 1 s at 1 kHz = 1000 control steps, each needing an integration step: a budget of 100
+  // set by the flag or the file reaches the plant, and simulate refuses the run up front
+  // with that figure (the default budget, 2e6, would run it).
+  const auto dir = std::filesystem::temp_directory_path() / "twip_work_budget_key";
+  std::filesystem::create_directories(dir);
+  const std::string refusal = "control_dt: 0.001: more than 100 control steps in 1 s";
+  const auto r = run_cli({"simulate", "--model", "reduced", "--controller", "lqr", "--control-dt",
+                          "0.001", "--duration", "1", "--x0", "pitch=0.1", "--max-steps-per-run",
+                          "100", "-o", "flag.csv"},
+                         dir);
+  EXPECT_EQ(r.exit_code, 2) << describe(r);
+  EXPECT_NE(r.err.find(refusal), std::string::npos) << r.err;
+  const auto bad = run_cli({"simulate", "--model", "reduced", "--max-steps-per-run", "0", "-o", "x.csv"}, dir);
+  EXPECT_EQ(bad.exit_code, 2) << describe(bad);
+  EXPECT_NE(bad.err.find("--max-steps-per-run: 0"), std::string::npos) << bad.err;
+  {
+    std::ofstream f(dir / "budget.yaml");
+    f << "name: budget\nrobot: " << twip::testing::source_file("models/paper.yaml")
+      << "\nmodels: [reduced]\nmodel_options: {max_steps_per_run: 100}\n"
+         "controllers:\n  - {name: lqr, type: lqr, control_dt: 0.001}\n"
+         "scenarios:\n  - {name: tilt, x0: {pitch: 0.1}, duration: 1}\n";
+  }
+  const auto study = run_cli({"run", "budget.yaml", "-o", "out", "--quiet", "--no-report"}, dir);
+  EXPECT_EQ(study.exit_code, 0) << describe(study);
+  const std::string runs = twip::testing::slurp_existing(dir / "out" / "runs.csv");
+  EXPECT_NE(runs.find(",error,run scenario: " + refusal), std::string::npos) << runs;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(WorkBudget, AStartBeyondThePhysicalRangeDivergesAtOnce) {

@@ -17,7 +17,8 @@ constexpr const char* kUsage = R"(usage:
                 [--controller none|pp|pismc|lqr|gains:FILE] [--design-model NAME]
                 [--voltage-offset R=V,L=V,from=T] [--duration T] [--stop-pitch RAD]
                 [--control-dt DT] [--sample-dt DT] [--saturation V] [--boundary-layer PHI]
-                [--accuracy TOL] [--integrator NAME] -o OUT.csv
+                [--accuracy TOL] [--integrator NAME]
+                [--max-steps-per-run N] -o OUT.csv
                 (pismc without --boundary-layer defaults to --control-dt 0.001)
   twip run EXPERIMENT.yaml [-o DIR] [--set k=v ...] [--jobs N] [--shard I/N] [--run INDEX]
            [--dump] [--quiet] [--no-report] [--resume]

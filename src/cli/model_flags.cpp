@@ -21,12 +21,15 @@ RobotParams robot_from(const Args& args) {
 }
 
 ModelOptions model_options_from(const Args& args, const std::vector<std::string>& models) {
-  // The other two have no flag: their defaults are valid, but a message would name these.
+  // constraint_tolerance and max_step have no flag: their defaults are valid, but a message
+  // would name these.
   const ModelOptionKeys flags{as_flag("accuracy"), as_flag("constraint_tolerance"),
                               as_flag("max_step"), as_flag("integrator"), as_flag("max_steps_per_run")};
   ModelOptions o;
   o.accuracy = args.number("--accuracy", o.accuracy);
   o.integrator = args.get("--integrator", o.integrator);
+  o.max_steps_per_run =
+      whole_number(args, "--max-steps-per-run", o.max_steps_per_run, 1, 1'000'000'000'000);
   for (const std::string& model : models) validate_model_options(o, "command line", model, flags);
   return o;
 }

@@ -54,7 +54,7 @@ int simulate_command(int argc, char** argv) {
                                    "--controller", "--design-model", "--voltage-offset",
                                    "--duration",   "--stop-pitch",   "--control-dt",   "--sample-dt",
                                    "--saturation",
-                                   "--accuracy",   "--integrator",   "-o"};
+                                   "--accuracy",   "--integrator",   "--max-steps-per-run", "-o"};
   for (const std::string& flag : controller_kind_flags()) valued.push_back(flag);
   const Args a = parse_args(argc, argv, valued, {});
   require_no_positional(a);

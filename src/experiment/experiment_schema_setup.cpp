@@ -102,7 +102,10 @@ const schema::Section<ModelOptions>& model_options_keys() {
                         "full model: constraint projection tolerance"),
       schema::number<M>("max_step", &M::max_step_s, "s", "largest integrator step; 0 = none"),
       schema::text<M>("integrator", &M::integrator, "full model: rk-merson (\"\"), rk3, "
-                      "rk-feldberg, rk2 or verlet")};
+                      "rk-feldberg, rk2 or verlet"),
+      schema::whole_number<M>("max_steps_per_run", &M::max_steps_per_run, 1, 1'000'000'000'000,
+                              "work budget: integration steps (accepted and rejected) a run "
+                              "may attempt before it ends as diverged")};
   return keys;
 }
 

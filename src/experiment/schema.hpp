@@ -66,6 +66,14 @@ Key<S> number(std::string name, double S::*member, std::string unit, std::string
           [member](const S& s) { return nlohmann::json(s.*member); }};
 }
 
+/// A whole number in [min, max].
+template <class S>
+Key<S> whole_number(std::string name, long S::*member, long min, long max, std::string doc) {
+  return {std::move(name), "", std::move(doc), false,
+          [member, min, max](const Field& f, S& s) { s.*member = f.integer(min, max); },
+          [member](const S& s) { return nlohmann::json(s.*member); }};
+}
+
 /// A list of exactly `count` numbers.
 template <class S>
 Key<S> numbers(std::string name, std::vector<double> S::*member, size_t count, std::string unit,
