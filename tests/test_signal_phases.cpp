@@ -276,6 +276,30 @@ TEST_F(SignalPhases, AFullDiskIsOneLineAndExitTwoFromAnimate) {
   EXPECT_FALSE(any_file(dir_, ".gif")) << "the temporary GIF was left";
 }
 
+TEST_F(SignalPhases, AFullDiskDuringTheRunsLeavesOnlyCompleteFilesAndResumeCompletes) {
+  // A per-file limit of 16 KiB (EFBIG, as ENOSPC would) lets experiment.json and
+  // linearizations.json through and stops the first trajectory (~200 rows, ~30 KB). The
+  // folder is then a resumable partial study: no runs.csv or report claims completeness,
+  // no temporary is left, and --resume writes what an uninterrupted run writes.
+  write("two.yaml", "name: two\nrobot: " + source_file("models/paper.yaml") +
+                        "\nmodels: [reduced]\ncontrollers:\n  - {name: lqr, type: lqr}\n"
+                        "  - {name: pp, type: pp}\nscenarios:\n"
+                        "  - {name: tilt, x0: {pitch: 0.1}, duration: 2, sample_dt: 0.01}\n");
+  GroupChild child({"run", "two.yaml", "-o", "cut", "--quiet", "--no-report"}, dir_,
+                   file_size_limit(16384));
+  const RunResult r = child.finish();
+  EXPECT_EQ(r.exit_code, 2) << describe(r);
+  EXPECT_NE(r.err.find("twip: error: cut/trajectories/"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(path("cut/experiment.json")));
+  EXPECT_FALSE(fs::exists(path("cut/runs.csv")));
+  EXPECT_FALSE(any_file(path("cut"), ".tmp")) << "a temporary file was left";
+  const RunResult resumed = run({"run", "two.yaml", "-o", "cut", "--quiet", "--no-report", "--resume"});
+  ASSERT_EQ(resumed.exit_code, 0) << describe(resumed);
+  ASSERT_EQ(run({"run", "two.yaml", "-o", "whole", "--quiet", "--no-report"}).exit_code, 0);
+  EXPECT_EQ(slurp_existing(path("cut/runs.csv")), slurp_existing(path("whole/runs.csv")));
+}
+
 TEST_F(SignalPhases, AFullDiskMakesThePlotScriptFailInOneLine) {
   ASSERT_EQ(run({"run", "small.yaml", "-o", "out", "--quiet", "--no-report"}).exit_code, 0);
   // The tables are written; the limit now stops the first PNG (tens of kB).
