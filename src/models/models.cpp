@@ -5,13 +5,14 @@
 
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
+#include "twip/models/exact_model.hpp"
 #include "twip/models/full_model.hpp"
 #include "twip/models/reduced_models.hpp"
 
 namespace twip {
 
 const std::vector<std::string>& model_names() {
-  static const std::vector<std::string> names{"paper", "reduced", "full"};
+  static const std::vector<std::string> names{"paper", "reduced", "exact", "full"};
   return names;
 }
 
@@ -55,6 +56,7 @@ std::unique_ptr<Plant> make_plant(const std::string& name, const RobotParams& pa
   // model's factory (validate_model_options), once.
   if (name == "paper") return make_paper_model(params, options);
   if (name == "reduced") return make_reduced_model(params, options);
+  if (name == "exact") return make_exact_model(params, options);
   if (name == "full") return make_full_model(params, options);
   throw input_error(source, "model", name, "unknown model; expected " + one_of(model_names()));
 }

@@ -41,7 +41,7 @@ void validate_model_options(const ModelOptions& options,
                             const std::string& source = "model options",
                             const std::string& model = "", const ModelOptionKeys& keys = {});
 
-/// "paper", "reduced", "full".
+/// "paper", "reduced", "exact", "full".
 const std::vector<std::string>& model_names();
 
 /// Builds the named plant. Precondition: `params` passed validate_robot_params, as every value

@@ -1,5 +1,6 @@
-// Factories of the two ODE plants.
+// Factories of the ODE plants.
 #include "ode_plant.hpp"
+#include "twip/models/exact_model.hpp"
 #include "twip/models/reduced_models.hpp"
 
 #include "twip/errors.hpp"
@@ -30,6 +31,12 @@ std::unique_ptr<Plant> make_reduced_model(const RobotParams& params, const Model
   require_no_inductance(params, "reduced");
   return std::make_unique<ode::OdePlant<ReducedDynamics>>("reduced", ReducedDynamics{params},
                                                           options);
+}
+
+std::unique_ptr<Plant> make_exact_model(const RobotParams& params, const ModelOptions& options) {
+  validate_model_options(options);
+  require_no_inductance(params, "exact");
+  return std::make_unique<ode::OdePlant<ExactDynamics>>("exact", ExactDynamics{params}, options);
 }
 
 }  // namespace twip
