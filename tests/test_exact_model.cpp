@@ -203,24 +203,24 @@ double linearization_difference(const LinearModel& a, const LinearModel& b) {
   return worst;
 }
 
-/// Central differences of ExactDynamics::derivative (step 1e-5 relative to the coordinate).
+/// Column j of the central difference of f at x (step 1e-5 relative to the coordinate).
+template <class Vector, class Function>
+State central_difference(const Vector& x, int j, const Function& f) {
+  const double h = 1e-5 * std::max(1.0, std::abs(x[j]));
+  Vector plus = x, minus = x;
+  plus[j] += h;
+  minus[j] -= h;
+  return (f(plus) - f(minus)) / (2 * h);
+}
+
+/// Central differences of ExactDynamics::derivative in the state and in the volts.
 LinearModel central_differences(const ExactDynamics& d, const State& y, const Input& u,
                                 const ExternalLoad& load) {
   LinearModel lin;
-  for (int j = 0; j < 6; ++j) {
-    const double h = 1e-5 * std::max(1.0, std::abs(y[j]));
-    State plus = y, minus = y;
-    plus[j] += h;
-    minus[j] -= h;
-    lin.A.col(j) = (d.derivative(plus, u, load) - d.derivative(minus, u, load)) / (2 * h);
-  }
-  for (int j = 0; j < 2; ++j) {
-    const double h = 1e-5 * std::max(1.0, std::abs(u[j]));
-    Input plus = u, minus = u;
-    plus[j] += h;
-    minus[j] -= h;
-    lin.B.col(j) = (d.derivative(y, plus, load) - d.derivative(y, minus, load)) / (2 * h);
-  }
+  const auto of_state = [&](const State& x) { return d.derivative(x, u, load); };
+  const auto of_volts = [&](const Input& x) { return d.derivative(y, x, load); };
+  for (int j = 0; j < 6; ++j) lin.A.col(j) = central_difference(y, j, of_state);
+  for (int j = 0; j < 2; ++j) lin.B.col(j) = central_difference(u, j, of_volts);
   return lin;
 }
 
