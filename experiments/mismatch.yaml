@@ -1,10 +1,10 @@
-# Model mismatch: controllers designed on `paper` and on `reduced`, run on all three models.
+# Model mismatch: controllers designed on `paper` and on `reduced`, run on every model.
 # Where does the reduced model stop being trustworthy? Run:
 #   build/twip run experiments/mismatch.yaml -o results/mismatch
 name: mismatch
 description: >
   Pole placement, PISMC and LQR designed on the paper's equations and on the consistent
-  reduced model, each run on paper, reduced and full: tilt recovery, a heading step, turning
+  reduced model, each run on paper, reduced, exact and full: tilt recovery, a heading step, turning
   while balancing at several rates, a forward-speed change.
 notes: |
   Sources of mismatch, from the derivations (docs/models.md):
@@ -18,8 +18,11 @@ notes: |
     depends on pitch; the reduced model has neither. So the reduced-vs-full mismatch is zero to
     integrator accuracy without turning and grows with the turn rate and with the tilt during
     the turn.
+  - exact vs full: the same equations in closed form (Kane, rolling embedded): differences
+    at integrator accuracy in every scenario; exact's rows show what reduced's dropped terms
+    cost, without Simbody's cost.
 robot: ../models/paper.yaml
-models: [paper, reduced, full]
+models: [paper, reduced, exact, full]
 controllers:
   - {name: pp_paper, type: pp, design_model: paper}
   - {name: pp_reduced, type: pp, design_model: reduced}
