@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <random>
 
 #include <Eigen/Dense>
@@ -346,6 +347,22 @@ TEST(ExactModel, IsAPlantOfTheRegistry) {
   ModelOptions bad;
   bad.accuracy = 0.0;
   expect_input_error([&] { make_plant("exact", p, bad); }, {"accuracy", "must be in (0, 1)"});
+}
+
+TEST(ExactModel, TheCliLinearizesAndSimulatesIt) {
+  using twip::testing::describe;
+  using twip::testing::run_cli;
+  const std::filesystem::path dir = std::filesystem::temp_directory_path();
+  const auto lin = run_cli({"linearize", "--model", "exact", "--json"}, dir);
+  ASSERT_EQ(lin.exit_code, 0) << describe(lin);
+  // The unstable pitch entry A[pitch_rate, pitch] = 172.116 (docs/models.md), as printed.
+  EXPECT_NE(lin.out.find("172.11"), std::string::npos) << lin.out;
+  const std::string csv = (dir / "twip_exact_cli.csv").string();
+  const auto sim = run_cli({"simulate", "--model", "exact", "--controller", "lqr", "--x0",
+                            "pitch=0.1", "--duration", "1", "-o", csv}, dir);
+  EXPECT_EQ(sim.exit_code, 0) << describe(sim);
+  EXPECT_NE(sim.err.find("exact / lqr: ok"), std::string::npos) << describe(sim);
+  std::filesystem::remove(csv);
 }
 
 }  // namespace
