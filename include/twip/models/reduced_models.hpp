@@ -16,6 +16,10 @@ struct PaperDynamics {
   State derivative(const State& y, const Input& u, const ExternalLoad& load = {}) const;
   /// Analytic linearization about upright rest.
   LinearModel linearization() const;
+  /// Analytic Jacobian of derivative() at (y, u) under `load`: x' = A x + B u in deviation
+  /// coordinates (A 6x6 in 1/s etc., B 6x2 per volt). Equals linearization() at rest.
+  LinearModel linearization_about(const State& y, const Input& u,
+                                  const ExternalLoad& load = {}) const;
 };
 
 /// Newton-Euler model of chassis + two wheels: planar forward/pitch dynamics with motor
@@ -26,6 +30,9 @@ struct ReducedDynamics {
   RobotParams params;
   State derivative(const State& y, const Input& u, const ExternalLoad& load = {}) const;
   LinearModel linearization() const;
+  /// Analytic Jacobian of derivative() at (y, u) under `load` (as PaperDynamics').
+  LinearModel linearization_about(const State& y, const Input& u,
+                                  const ExternalLoad& load = {}) const;
   /// Yaw inertia about the vertical through O at upright, kg m^2.
   double yaw_inertia() const;
 };

@@ -34,6 +34,46 @@ GeneralizedLoad generalized_load(const RobotParams& p, const State& y, const Ext
   return q;
 }
 
+GeneralizedLoadJacobian generalized_load_jacobian(const RobotParams& p, const State& y,
+                                                  const ExternalLoad& load) {
+  const double pitch = y[kPitch], heading = y[kHeading];
+  GeneralizedLoadJacobian j;
+  // Term by term the derivatives of generalized_load().
+  j.d_pitch.pitch_Nm = -load.force_N * load.force_height_m * std::sin(pitch);
+  if (load.ground_slope_rad != 0.0) {
+    const double sa = std::sin(load.ground_slope_rad);
+    const double ca = std::cos(load.ground_slope_rad);
+    const double Mpl = p.chassis_mass * p.com_height;
+    const double along_a1 = -p.gravity * sa * std::cos(heading);
+    const double along_a2 = p.gravity * sa * std::sin(heading);
+    // d(along_a1)/d(heading) = along_a2 and d(along_a2)/d(heading) = -along_a1.
+    j.d_heading.forward_N = (p.chassis_mass + 2.0 * p.wheel_mass) * along_a2;
+    j.d_pitch.pitch_Nm +=
+        Mpl * (-along_a1 * std::sin(pitch) + p.gravity * (ca - 1.0) * std::cos(pitch));
+    j.d_heading.pitch_Nm = Mpl * along_a2 * std::cos(pitch);
+    j.d_pitch.heading_Nm = Mpl * std::cos(pitch) * along_a2;
+    j.d_heading.heading_Nm = -Mpl * std::sin(pitch) * along_a1;
+  }
+  return j;
+}
+
+LinearModel assemble_linearization_about(const PlanarJacobianAbout& planar) {
+  Eigen::Matrix<double, 2, 8> d_rhs = planar.dF;
+  d_rhs.col(kPitch) -= planar.dmass_dpitch * planar.accel;
+  const Eigen::Matrix<double, 2, 8> d_accel = planar.mass.partialPivLu().solve(d_rhs);
+  LinearModel lin;
+  lin.A(kS, kV) = 1.0;
+  lin.A(kPitch, kPitchRate) = 1.0;
+  lin.A(kHeading, kHeadingRate) = 1.0;
+  lin.A.row(kV) = d_accel.row(0).head<6>();
+  lin.B.row(kV) = d_accel.row(0).tail<2>();
+  lin.A.row(kPitchRate) = planar.pitch_sign * d_accel.row(1).head<6>();
+  lin.B.row(kPitchRate) = planar.pitch_sign * d_accel.row(1).tail<2>();
+  lin.A.row(kHeadingRate) = planar.dheading_accel.head<6>();
+  lin.B.row(kHeadingRate) = planar.dheading_accel.tail<2>();
+  return lin;
+}
+
 LinearModel assemble_linearization(const PlanarJacobian& planar, double yaw_damping,
                                    double yaw_gain) {
   const Eigen::Matrix2d inverse = planar.mass.inverse();

@@ -120,6 +120,10 @@ class OdePlant final : public Plant {
   }
 
   LinearModel linearize() const override { return dynamics_.linearization(); }
+  LinearModel linearize_about(const State& y, const Input& u,
+                              const ExternalLoad& load) const override {
+    return dynamics_.linearization_about(y, u, load);  // analytic
+  }
   State derivative_at(const State& y, const Input& u, const ExternalLoad& load) const override {
     return dynamics_.derivative(y, u, load);
   }

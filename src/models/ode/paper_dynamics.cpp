@@ -74,6 +74,38 @@ State PaperDynamics::derivative(const State& y, const Input& u, const ExternalLo
   return dy;
 }
 
+LinearModel PaperDynamics::linearization_about(const State& y, const Input& u,
+                                              const ExternalLoad& load) const {
+  const PaperCoefficients c(params);
+  const double pitch = y[kPitch], pitch_rate = y[kPitchRate], g = params.gravity;
+  const ode::GeneralizedLoadJacobian dq = ode::generalized_load_jacobian(params, y, load);
+  enum Column { kColumnVR = 6, kColumnVL = 7 };
+  // In (x, theta_p) with theta_p = pi - pitch: cos(theta_p) = -cos(pitch),
+  // sin(theta_p) = sin(pitch), theta_p'^2 = pitch'^2; the load's pitch torque enters negated.
+  ode::PlanarJacobianAbout planar;
+  planar.pitch_sign = -1.0;
+  planar.mass << c.B3, -c.Mpl * std::cos(pitch), -c.Mpl * std::cos(pitch), c.A1;
+  planar.dmass_dpitch << 0.0, c.Mpl * std::sin(pitch), c.Mpl * std::sin(pitch), 0.0;
+  const State dy = derivative(y, u, load);
+  planar.accel << dy[kV], -dy[kPitchRate];
+  planar.dF.setZero();
+  planar.dF(0, kV) = -c.damping_forward;
+  planar.dF(0, kPitch) = c.Mpl * pitch_rate * pitch_rate * std::cos(pitch) + dq.d_pitch.forward_N;
+  planar.dF(0, kPitchRate) = 2.0 * c.Mpl * pitch_rate * std::sin(pitch);
+  planar.dF(0, kHeading) = dq.d_heading.forward_N;
+  planar.dF(0, kColumnVR) = planar.dF(0, kColumnVL) = c.drive_forward;
+  planar.dF(1, kV) = c.damping_pitch;
+  planar.dF(1, kPitch) = -c.Mpl * g * std::cos(pitch) - dq.d_pitch.pitch_Nm;
+  planar.dF(1, kHeading) = -dq.d_heading.pitch_Nm;
+  planar.dF(1, kColumnVR) = planar.dF(1, kColumnVL) = -c.drive_pitch;
+  planar.dheading_accel.setZero();
+  planar.dheading_accel(kPitch) = dq.d_pitch.heading_Nm / params.chassis_yaw_inertia;
+  planar.dheading_accel(kHeading) = dq.d_heading.heading_Nm / params.chassis_yaw_inertia;
+  planar.dheading_accel(kColumnVR) = c.heading_gain;
+  planar.dheading_accel(kColumnVL) = -c.heading_gain;
+  return ode::assemble_linearization_about(planar);
+}
+
 LinearModel PaperDynamics::linearization() const {
   const PaperCoefficients c(params);
   // At theta_p = pi: cos = -1, sin(theta_p) = sin(pitch) ~ pitch, th'^2 terms vanish.

@@ -68,6 +68,41 @@ State ReducedDynamics::derivative(const State& y, const Input& u, const External
   return dy;
 }
 
+LinearModel ReducedDynamics::linearization_about(const State& y, const Input& u,
+                                                 const ExternalLoad& load) const {
+  const ReducedCoefficients c(params);
+  const double r = params.wheel_radius, D = params.wheel_track, g = params.gravity;
+  const double pitch = y[kPitch], pitch_rate = y[kPitchRate];
+  const double k = c.emf_torque_per_rate, kv = c.torque_per_volt;
+  const ode::GeneralizedLoadJacobian dq = ode::generalized_load_jacobian(params, y, load);
+  enum Column { kColumnVR = 6, kColumnVL = 7 };
+  ode::PlanarJacobianAbout planar;
+  planar.mass << c.m, c.Mpl * std::cos(pitch), c.Mpl * std::cos(pitch), c.A1;
+  planar.dmass_dpitch << 0.0, -c.Mpl * std::sin(pitch), -c.Mpl * std::sin(pitch), 0.0;
+  const State dy = derivative(y, u, load);
+  planar.accel << dy[kV], dy[kPitchRate];
+  // tau_R + tau_L = kv (V_R + V_L) - k (2 v / r - 2 pitch'): d/dv = -2k/r, d/dpitch' = 2k.
+  planar.dF.setZero();
+  planar.dF(0, kV) = -2.0 * k / (r * r);
+  planar.dF(0, kPitch) = c.Mpl * std::cos(pitch) * pitch_rate * pitch_rate + dq.d_pitch.forward_N;
+  planar.dF(0, kPitchRate) = 2.0 * c.Mpl * std::sin(pitch) * pitch_rate + 2.0 * k / r;
+  planar.dF(0, kHeading) = dq.d_heading.forward_N;
+  planar.dF(0, kColumnVR) = planar.dF(0, kColumnVL) = kv / r;
+  planar.dF(1, kV) = 2.0 * k / r;
+  planar.dF(1, kPitch) = c.Mpl * g * std::cos(pitch) + dq.d_pitch.pitch_Nm;
+  planar.dF(1, kPitchRate) = -2.0 * k;
+  planar.dF(1, kHeading) = dq.d_heading.pitch_Nm;
+  planar.dF(1, kColumnVR) = planar.dF(1, kColumnVL) = -kv;
+  // J heading'' = D/(2r) (kv (V_R - V_L) - k D heading'/r) + Q_heading.
+  planar.dheading_accel.setZero();
+  planar.dheading_accel(kPitch) = dq.d_pitch.heading_Nm / c.yaw_inertia;
+  planar.dheading_accel(kHeading) = dq.d_heading.heading_Nm / c.yaw_inertia;
+  planar.dheading_accel(kHeadingRate) = -0.5 * D / r * k * D / r / c.yaw_inertia;
+  planar.dheading_accel(kColumnVR) = 0.5 * D / r * kv / c.yaw_inertia;
+  planar.dheading_accel(kColumnVL) = -planar.dheading_accel(kColumnVR);
+  return ode::assemble_linearization_about(planar);
+}
+
 LinearModel ReducedDynamics::linearization() const {
   const ReducedCoefficients c(params);
   const double r = params.wheel_radius, D = params.wheel_track;
