@@ -9,6 +9,8 @@ namespace twip::cli {
 
 int linearize_command(int argc, char** argv);  ///< linearize_command.cpp
 int simulate_command(int argc, char** argv);   ///< simulate_command.cpp
+int trim_command(int argc, char** argv);       ///< trim_command.cpp
+int design_command(int argc, char** argv);     ///< design_command.cpp
 int run_command(int argc, char** argv);        ///< run_command.cpp
 int merge_command(int argc, char** argv);      ///< run_command.cpp
 /// `twip animate TRAJ.csv [TRAJ2.csv] -o OUT.gif ...` (animate_command.cpp): 2 when the

@@ -1,9 +1,10 @@
-// `twip linearize`: A, B of a model at upright rest as JSON.
+// `twip linearize`: A, B of a model at upright rest, or about the trim of --about, as JSON.
 #include <cmath>
 #include <iostream>
 
 #include "commands.hpp"
 #include "model_flags.hpp"
+#include "operating_flags.hpp"
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
 #include "twip/io/results.hpp"
@@ -32,14 +33,25 @@ void require_finite(const LinearModel& lin, const std::string& model) {
 }  // namespace
 
 int linearize_command(int argc, char** argv) {
-  const Args a = parse_args(argc, argv, {"--model", "--params", "--set", "--accuracy", "--integrator"},
+  const Args a = parse_args(argc, argv,
+                            {"--model", "--params", "--set", "--accuracy", "--integrator", "--about"},
                             {"--json"});
   require_no_positional(a);
   const std::string model = require_model(a);
   auto plant = make_plant(model, robot_from(a), model_options_from(a, {model}));
-  const LinearModel lin = plant->linearize();
+  if (!a.has("--about")) {  // upright rest: the output as it always was
+    const LinearModel lin = plant->linearize();
+    require_finite(lin, model);
+    std::cout << to_json(lin).dump(a.has("--json") ? -1 : 2) << "\n";
+    return 0;
+  }
+  const Trim trim = trim_from(*plant, about_from(a), "--about", a.get("--about"));
+  const LinearModel lin = linearize_at_trim(*plant, trim);
   require_finite(lin, model);
-  std::cout << to_json(lin).dump(a.has("--json") ? -1 : 2) << "\n";
+  nlohmann::json out = to_json(lin);
+  out["coordinates"] = "deviation from the trim: x = y - trim.state, u = V - trim.input";
+  out["trim"] = trim_json(trim);
+  std::cout << out.dump(a.has("--json") ? -1 : 2) << "\n";
   return 0;
 }
 

@@ -1,7 +1,9 @@
-// twip command line: dispatches to the sub-commands (commands.hpp). Usage: twip --help.
+// twip command line: dispatches to the sub-commands (commands.hpp). Usage: twip --help,
+// twip COMMAND --help.
 #include <cstring>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "twip/errors.hpp"
@@ -10,46 +12,88 @@
 
 namespace {
 
-constexpr const char* kUsage = R"(usage:
-  twip linearize --model NAME [--params FILE] [--set k=v ...] --json
-  twip simulate --model NAME [--params FILE] [--set k=v ...]
+struct Command {
+  const char* name;
+  int (*run)(int, char**);
+  const char* usage;
+};
+
+const std::vector<Command>& commands() {
+  using namespace twip::cli;
+  static const std::vector<Command> table{
+      {"trim", trim_command, R"(  twip trim --model NAME [--params FILE] [--set k=v ...] [--v V] [--heading-rate W]
+            [--slope A] --json
+           (the equilibrium of a steady motion: v m/s, heading rate W rad/s, straight uphill on a
+            slope of A rad; prints state [s, v, pitch, ...] and voltages [V_R, V_L] by name and
+            the residual max(|v'|, |pitch''|, |heading''|); exit 2 when none exists)
+)"},
+      {"linearize", linearize_command, R"(  twip linearize --model NAME [--params FILE] [--set k=v ...]
+                 [--about v=..,heading_rate=..,slope=..] --json
+           (A, B at upright rest; with --about in deviation coordinates about that trim, the
+            trim included in the output)
+)"},
+      {"design", design_command, R"(  twip design --model NAME --controller pp|lqr|pismc [--params FILE] [--set k=v ...]
+              [--Q q1,..,q6] [--R r1,r2] [--poles p1,..,p6] [--about v=..,heading_rate=..,slope=..]
+              [--control-dt DT [--delay D]] [--boundary-layer PHI] --json
+           (K; open- and closed-loop eigenvalues; with --control-dt the sampled loop's, exactly
+            discretized with the measurement delay D as simulate runs it; controllability and
+            observability ranks; PISMC's Lyapunov verdict (3.9). --poles: 4 balance then 2
+            heading poles for the decoupled placement)
+)"},
+      {"simulate", simulate_command, R"(  twip simulate --model NAME [--params FILE] [--set k=v ...]
                 [--x0 s=..,v=..,pitch=..,pitch_rate=..,heading=..,heading_rate=..]
                 [--controller none|pp|pismc|lqr|gains:FILE] [--design-model NAME]
+                [--Q q1,..,q6] [--R r1,r2] [--poles p1,..,p6]
                 [--voltage-offset R=V,L=V,from=T] [--duration T] [--stop-pitch RAD]
                 [--control-dt DT] [--sample-dt DT] [--saturation V] [--boundary-layer PHI]
                 [--accuracy TOL] [--integrator NAME] -o OUT.csv
                 (pismc without --boundary-layer defaults to --control-dt 0.001)
-  twip run EXPERIMENT.yaml [-o DIR] [--set k=v ...] [--jobs N] [--shard I/N] [--run INDEX]
+)"},
+      {"run", run_command, R"(  twip run EXPERIMENT.yaml [-o DIR] [--set k=v ...] [--jobs N] [--shard I/N] [--run INDEX]
            [--dump] [--quiet] [--no-report] [--resume]
            (--jobs: threads, default all cores, same results for any N; --shard: only shard
             I of N, for job arrays; --run: only that run's group, trajectories saved;
             --dump: print the resolved experiment as JSON and exit; SIGINT/SIGTERM stop
             within a second keeping every finished run, exit 130/143, and --resume
             then runs only the missing ones)
-  twip merge -o OUT SHARD_DIR...   (shard folders of one experiment => one run's folder)
-  twip animate TRAJ.csv [TRAJ2.csv --labels A,B] [--params FILE] [--fps N] [--speed X]
+)"},
+      {"merge", merge_command, R"(  twip merge -o OUT SHARD_DIR...   (shard folders of one experiment => one run's folder)
+)"},
+      {"animate", animate_command, R"(  twip animate TRAJ.csv [TRAJ2.csv --labels A,B] [--params FILE] [--fps N] [--speed X]
                [--max-frames N] -o OUT.gif
-Units: SI, radians. Exit: 0 ok, 2 bad input,
+)"}};
+  return table;
+}
+
+constexpr const char* kFooter = R"(Units: SI, radians. Exit: 0 ok, 2 bad input,
 3 (simulate) the run did not finish ok: fell or diverged, its data is still written;
 run records such runs in its report and exits 0. 1 internal error.
 )";
+
+bool is_help(const char* arg) { return !std::strcmp(arg, "--help") || !std::strcmp(arg, "-h"); }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace twip;
-  using namespace twip::cli;
-  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
-    std::cout << kUsage << "models: " << one_of(model_names()) << "\n";
+  if (argc < 2 || is_help(argv[1])) {
+    std::cout << "usage:\n";
+    for (const Command& c : commands()) std::cout << c.usage;
+    std::cout << kFooter << "models: " << one_of(model_names()) << "\n";
     return argc < 2 ? 2 : 0;
   }
   const std::string command = argv[1];
   try {
-    if (command == "linearize") return linearize_command(argc, argv);
-    if (command == "simulate") return simulate_command(argc, argv);
-    if (command == "run") return run_command(argc, argv);
-    if (command == "merge") return merge_command(argc, argv);
-    if (command == "animate") return animate_command(argc, argv);
+    for (const Command& c : commands()) {
+      if (command != c.name) continue;
+      bool help = false;
+      for (int i = 2; i < argc; ++i) help = help || is_help(argv[i]);
+      if (help) {
+        std::cout << "usage:\n" << c.usage << kFooter << "models: " << one_of(model_names()) << "\n";
+        return 0;
+      }
+      return c.run(argc, argv);
+    }
     throw input_error("command line", "command", shorten_for_message(command),
                       "unknown command (twip --help)");
   } catch (const InputError& e) {

@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "model_flags.hpp"
+#include "operating_flags.hpp"
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
 #include "twip/experiment/controller_kinds.hpp"
@@ -36,26 +37,13 @@ Scenario scenario_from(const Args& a) {
   return scenario;
 }
 
-/// --controller and the kinds' flags (controller_kind_flags()), --design-model => a spec.
-ControllerSpec controller_from(const Args& a, const std::string& model) {
-  const CommandLineFlags flags{[&a](const std::string& flag) { return a.has(flag); },
-                               [&a](const std::string& flag, double fallback) {
-                                 return non_negative(a, flag, fallback);
-                               }};
-  ControllerSpec spec = controller_from_command_line(a.get("--controller", "none"), flags);
-  spec.design_model = a.get("--design-model", model);
-  return spec;
-}
-
 }  // namespace
 
 int simulate_command(int argc, char** argv) {
-  std::vector<std::string> valued{"--model",      "--params",       "--set",          "--x0",
-                                   "--controller", "--design-model", "--voltage-offset",
-                                   "--duration",   "--stop-pitch",   "--control-dt",   "--sample-dt",
-                                   "--saturation",
-                                   "--accuracy",   "--integrator",   "-o"};
-  for (const std::string& flag : controller_kind_flags()) valued.push_back(flag);
+  std::vector<std::string> valued{"--model",    "--params",     "--set",        "--x0",
+                                  "--voltage-offset", "--duration", "--stop-pitch", "--sample-dt",
+                                  "--accuracy", "--integrator", "-o"};
+  for (const std::string& flag : controller_flags()) valued.push_back(flag);
   const Args a = parse_args(argc, argv, valued, {});
   require_no_positional(a);
   if (!a.has("-o")) throw input_error("command line", "-o", "", "required: the output CSV path");

@@ -1,0 +1,102 @@
+// `twip design`: a controller's gain and its loop's eigenvalues, ranks and Lyapunov verdict.
+#include <algorithm>
+#include <complex>
+#include <iostream>
+
+#include <Eigen/Dense>
+
+#include "commands.hpp"
+#include "model_flags.hpp"
+#include "operating_flags.hpp"
+#include "twip/controllers/pismc.hpp"
+#include "twip/design/control_design.hpp"
+#include "twip/design/sampled_loop.hpp"
+#include "twip/errors.hpp"
+#include "twip/experiment/controller_kinds.hpp"
+#include "twip/format.hpp"
+#include "twip/io/results.hpp"
+
+namespace twip::cli {
+namespace {
+
+/// [[re, im], ...] by ascending real part (then imaginary), so the output is reproducible.
+nlohmann::json eigenvalues_json(Eigen::VectorXcd values) {
+  std::vector<std::complex<double>> sorted(values.data(), values.data() + values.size());
+  std::sort(sorted.begin(), sorted.end(), [](auto a, auto b) {
+    return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag();
+  });
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& z : sorted) out.push_back({z.real(), z.imag()});
+  return out;
+}
+
+/// The output the design's loop is judged through: LQR's Q^(1/2) (detectability of (Q, A)
+/// is what its Riccati equation needs), PISMC's sliding surface C, else the full state.
+Eigen::MatrixXd judged_output(const ControllerSpec& spec) {
+  if (spec.type == "lqr") {
+    const std::vector<double>& q = spec.kind<LqrWeights>().Q;
+    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(q.data(), 6)).cwiseSqrt().asDiagonal();
+  }
+  if (spec.type == "pismc") return spec.kind<PismcOptions>().sliding_surface;
+  return Eigen::MatrixXd::Identity(6, 6);
+}
+
+/// Sampled-loop eigenvalues at --control-dt with --delay (the runner's exact discretization).
+nlohmann::json sampled_json(const Args& a, const LinearModel& lin, const GainMatrix& K, double T) {
+  const double delay = non_negative(a, "--delay", 0.0);
+  if (delay > 1000 * T)
+    throw input_error("command line", "--delay", a.get("--delay"), "must be at most 1000 --control-dt");
+  const Eigen::VectorXcd z = sampled_closed_loop_eigenvalues(lin.A, lin.B, K, T, delay);
+  return {{"control_dt", T},
+          {"delay", delay},
+          {"closed_loop_eigenvalues", eigenvalues_json(z)},
+          {"spectral_radius", z.cwiseAbs().maxCoeff()},
+          {"stable", z.cwiseAbs().maxCoeff() < 1.0}};
+}
+
+}  // namespace
+
+int design_command(int argc, char** argv) {
+  std::vector<std::string> valued{"--model", "--params", "--set", "--accuracy", "--integrator",
+                                  "--about", "--delay"};
+  for (const std::string& flag : controller_flags()) valued.push_back(flag);
+  const Args a = parse_args(argc, argv, valued, {"--json"});
+  require_no_positional(a);
+  const std::string model = require_model(a);
+  if (!a.has("--controller"))
+    throw input_error("command line", "--controller", "", "required (pp, lqr or pismc)");
+  if (a.has("--delay") && !a.has("--control-dt"))
+    throw input_error("command line", "--delay", a.get("--delay"), "needs --control-dt (a sampled loop)");
+  const ControllerSpec spec = controller_from(a, model);
+  auto plant = make_plant(spec.design_model, robot_from(a), model_options_from(a, {spec.design_model}),
+                          "--design-model");
+  nlohmann::json out{{"model", spec.design_model}, {"controller", spec.label}};
+  LinearModel lin = plant->linearize();
+  if (a.has("--about")) {
+    const Trim trim = trim_from(*plant, about_from(a), "--about", a.get("--about"));
+    lin = linearize_at_trim(*plant, trim);
+    out["trim"] = trim_json(trim);
+  }
+  const GainMatrix K = design_gain(spec, lin, "command line");
+  build_controller_with_gain(spec, K, lin, "command line");  // refuses e.g. a singular C B
+  const Eigen::MatrixXd closed = lin.A - lin.B * K;
+  out["states"] = state_names();
+  out["inputs"] = input_names();
+  out["K"] = to_json(Eigen::MatrixXd(K));
+  out["open_loop_eigenvalues"] = eigenvalues_json(lin.A.eigenvalues());
+  out["closed_loop_eigenvalues"] = eigenvalues_json(closed.eigenvalues());
+  out["controllability_rank"] = controllability_rank(lin.A, lin.B);
+  out["observability_rank"] = observability_rank(lin.A, judged_output(spec));
+  if (spec.type == "pismc") {
+    // Paper (3.9): on sigma = 0 the error obeys e' = (A - B K) e; P > 0 for Q = I proves it.
+    const LyapunovResult l = lyap(closed, Eigen::MatrixXd::Identity(6, 6));
+    out["lyapunov"] = {{"Q", "identity"}, {"P_positive_definite", l.positive_definite},
+                       {"P_eigenvalues", std::vector<double>(l.eigenvalues.data(), l.eigenvalues.data() + 6)},
+                       {"relative_residual", l.relative_residual}};
+  }
+  if (spec.options.sample_period_s > 0) out["sampled"] = sampled_json(a, lin, K, spec.options.sample_period_s);
+  std::cout << out.dump(a.has("--json") ? -1 : 2) << "\n";
+  return 0;
+}
+
+}  // namespace twip::cli
