@@ -48,6 +48,9 @@ find_package(LAPACK REQUIRED)
 find_package(BLAS REQUIRED)
 find_package(Threads REQUIRED)
 find_library(SLICOT_LIBRARY NAMES slicot REQUIRED)
+# MuJoCo 2.2.2 from Debian's libmujoco-dev (the `mujoco` model): mujoco/mujoco.h, libmujoco.so.
+find_path(MUJOCO_INCLUDE_DIR NAMES mujoco/mujoco.h REQUIRED)
+find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)
 
 # ---------------------------------------------------------------- library
 file(GLOB_RECURSE TWIP_SOURCES CONFIGURE_DEPENDS src/*.cpp)
@@ -63,8 +66,9 @@ target_compile_definitions(twip_lib PRIVATE
 target_link_libraries(twip_lib
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE ${Simbody_LIBRARIES} yaml-cpp Boost::boost
-          ${SLICOT_LIBRARY} LAPACK::LAPACK BLAS::BLAS gfortran Threads::Threads)
-target_include_directories(twip_lib PRIVATE ${Simbody_INCLUDE_DIR})
+          ${SLICOT_LIBRARY} LAPACK::LAPACK BLAS::BLAS gfortran Threads::Threads
+          ${MUJOCO_LIBRARY})
+target_include_directories(twip_lib PRIVATE ${Simbody_INCLUDE_DIR} ${MUJOCO_INCLUDE_DIR})
 
 # Debian's Simbody is built without NDEBUG and StateImpl.h changes layout under
 # NDEBUG: every translation unit that includes Simbody must be compiled with

@@ -6,12 +6,13 @@
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
 #include "twip/models/full_model.hpp"
+#include "twip/models/mujoco_model.hpp"
 #include "twip/models/reduced_models.hpp"
 
 namespace twip {
 
 const std::vector<std::string>& model_names() {
-  static const std::vector<std::string> names{"paper", "reduced", "full"};
+  static const std::vector<std::string> names{"paper", "reduced", "full", "mujoco"};
   return names;
 }
 
@@ -28,6 +29,7 @@ void validate_model_options(const ModelOptions& o, const std::string& source,
   if (!(o.max_steps_per_run >= 1))
     throw input_error(source, keys.max_steps_per_run, std::to_string(o.max_steps_per_run),
                       "must be >= 1");
+  if (model == "mujoco") validate_mujoco_options(o.mujoco, source, keys);
   if (model != "full") return;
   // The full model's limits, here only (FullModel's constructor calls this). Simbody asserts
   // (aborts) on some out-of-range values, and below ~1e-14 its tolerances ask for less than
@@ -56,6 +58,7 @@ std::unique_ptr<Plant> make_plant(const std::string& name, const RobotParams& pa
   if (name == "paper") return make_paper_model(params, options);
   if (name == "reduced") return make_reduced_model(params, options);
   if (name == "full") return make_full_model(params, options);
+  if (name == "mujoco") return make_mujoco_model(params, options);
   throw input_error(source, "model", name, "unknown model; expected " + one_of(model_names()));
 }
 

@@ -8,6 +8,19 @@
 
 namespace twip {
 
+/// The mujoco model's options (twip/models/mujoco_model.hpp): MuJoCo's fixed step and
+/// integrator, the wheels' contact shape and the soft-contact parameters of wheels and ground.
+struct MujocoOptions {
+  double timestep_s = 1e-3;         ///< MuJoCo's fixed step, s: (0, 0.01]
+  std::string integrator = "euler"; ///< "euler" (semi-implicit) or "rk4" (mujoco_integrators())
+  std::string contact = "sphere";   ///< wheel contact shape: "sphere" or "cylinder"
+  double friction = 1.0;            ///< sliding friction coefficient wheel-ground, > 0
+  /// MuJoCo solref: [time constant s, damping ratio]; time constant >= 2 timesteps.
+  std::vector<double> solref{0.02, 1.0};
+  /// MuJoCo solimp: [d_min, d_max, width m]; 0 < d_min <= d_max < 1, width > 0.
+  std::vector<double> solimp{0.9, 0.95, 0.001};
+};
+
 /// Integration options shared by all models; each model documents how it uses them.
 struct ModelOptions {
   /// Relative (and absolute) local error tolerance of the adaptive integrator.
@@ -22,6 +35,8 @@ struct ModelOptions {
   /// Work budget: a run fails (SimulationError, status diverged) once it has attempted more
   /// integration steps than this since reset() (plant.hpp kMaxIntegrationStepsPerRun); >= 1.
   long max_steps_per_run = kMaxIntegrationStepsPerRun;
+  /// mujoco model only.
+  MujocoOptions mujoco;
 };
 
 /// The names the options go by where the user gave them, for messages. The defaults are the
@@ -32,16 +47,23 @@ struct ModelOptionKeys {
   std::string max_step = "max_step";
   std::string integrator = "integrator";
   std::string max_steps_per_run = "max_steps_per_run";
+  std::string mujoco_timestep = "mujoco_timestep";
+  std::string mujoco_integrator = "mujoco_integrator";
+  std::string mujoco_contact = "mujoco_contact";
+  std::string mujoco_friction = "mujoco_friction";
+  std::string mujoco_solref = "mujoco_solref";
+  std::string mujoco_solimp = "mujoco_solimp";
 };
 
 /// Throws InputError(source, key, value, problem), `key` taken from `keys`, when an option is
 /// out of range; with model "full" also the full model's limits (tolerances >= 1e-14, a known
-/// integrator), which live only here. Every model's factory calls this.
+/// integrator), which live only here; with model "mujoco" the MujocoOptions
+/// (validate_mujoco_options). Every model's factory calls this.
 void validate_model_options(const ModelOptions& options,
                             const std::string& source = "model options",
                             const std::string& model = "", const ModelOptionKeys& keys = {});
 
-/// "paper", "reduced", "full".
+/// "paper", "reduced", "full", "mujoco".
 const std::vector<std::string>& model_names();
 
 /// Builds the named plant. Precondition: `params` passed validate_robot_params, as every value

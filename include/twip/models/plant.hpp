@@ -78,12 +78,13 @@ struct Observation {
   double wheel_angle_L_rad = 0.0;
   double slip_speed_mps = 0.0;    ///< max contact-point speed of the wheels (0 for ODE models)
   double constraint_error = 0.0;  ///< max |constraint residual| (0 for ODE models)
+  double penetration_m = 0.0;     ///< deepest wheel-ground penetration (soft contact: mujoco)
 };
 
 class Plant {
  public:
   virtual ~Plant() = default;
-  /// "paper", "reduced" or "full".
+  /// "paper", "reduced", "full" or "mujoco".
   virtual std::string name() const = 0;
   virtual const RobotParams& params() const = 0;
 

@@ -1,0 +1,116 @@
+#pragma once
+/// @file The `mujoco` plant: the robot in MuJoCo 2.2.2 with soft wheel-ground contact.
+///
+/// The same three bodies as `full`, generated as MJCF from RobotParams (mujoco_mjcf): the
+/// chassis on a free joint (frame at the axle midpoint O, COM com_height above it), two wheels
+/// on hinges about the chassis axle at +-wheel_track/2 (spin inertia I_w, diametral I_w/2),
+/// sphere (default) or cylinder wheel geoms touching a ground plane z = 0 with soft contact
+/// (MujocoOptions: solref, solimp, friction, condim 3, pyramidal cone). The DC motors are
+/// MuJoCo `general` actuators on the hinges with an affine bias: the hinge coordinate is the
+/// motor angle phi_i - pitch, so tau = (k_m/R) V - (k_m k_e/R) (phi_i' - pitch') is exactly
+/// docs/conventions.md's motor, its reaction on the chassis applied by MuJoCo's joint space;
+/// no per-step force code. Inductance is not modelled (refused).
+///
+/// Time stepping: MuJoCo's fixed step (MujocoOptions::timestep_s, default 1 ms; the last step
+/// before a requested time is shortened to land on it), Euler (semi-implicit) or RK4.
+/// Continuous feedback is evaluated once per MuJoCo step and held over it; the controller
+/// state z is integrated by explicit Euler with the same step.
+///
+/// Canonical observation: pitch and heading are the chassis's yaw-pitch-roll angles (the
+/// small roll the soft contact allows is not a state); v = O' . a1; s = the integral of the
+/// displacement of O along the heading (not r(phi_R + phi_L)/2, which differs by the slip);
+/// slip_speed_mps = the largest horizontal speed of a wheel's material point straight below
+/// its centre; penetration_m = the deepest contact (-dist over MuJoCo's contacts).
+///
+/// reset() starts at the upright static contact equilibrium: the wheel-centre height at which
+/// MuJoCo's vertical acceleration at rest is zero (found once at construction by bisection
+/// with mj_forward), for any pitch. derivative_at() and the linearizations evaluate
+/// mj_forward at that contact state with rolling-consistent velocities (zero slip): the
+/// instantaneous response of the soft contact, in which MuJoCo enforces the contact
+/// acceleration only partially (impedance d); docs/models.md says how far it is from rigid
+/// rolling.
+///
+/// Not thread-safe (one mjData); separate plants are independent.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "twip/models/models.hpp"
+#include "twip/models/plant.hpp"
+
+namespace twip {
+
+namespace mujoco_detail {
+struct Simulation;  // mjModel + mjData (src/models/mujoco/simulation.hpp)
+}
+
+/// "euler" (default), "rk4".
+const std::vector<std::string>& mujoco_integrators();
+/// "sphere" (default), "cylinder".
+const std::vector<std::string>& mujoco_contact_shapes();
+
+/// Throws InputError(source, key, value, problem) for an out-of-range MujocoOptions value,
+/// keys from `keys` (mujoco_*).
+void validate_mujoco_options(const MujocoOptions& options, const std::string& source,
+                             const ModelOptionKeys& keys = {});
+
+/// The MJCF document of the robot with these options (gravity -g z; slopes tilt it at run
+/// time). Precondition: valid params (wheel_inertia > 0) and options.
+std::string mujoco_mjcf(const RobotParams& params, const MujocoOptions& options);
+
+class MujocoModel final : public Plant {
+ public:
+  /// Throws InputError for bad options (validate_model_options, model "mujoco"),
+  /// motor_inductance != 0 or wheel_inertia <= 0.
+  MujocoModel(const RobotParams& params, const ModelOptions& options);
+  ~MujocoModel() override;
+  MujocoModel(const MujocoModel&) = delete;
+  MujocoModel& operator=(const MujocoModel&) = delete;
+
+  std::string name() const override { return "mujoco"; }
+  const RobotParams& params() const override { return params_; }
+  void reset(const State& y0, double t0_s = 0.0,
+             const Eigen::VectorXd& z0 = Eigen::VectorXd()) override;
+  void set_voltages(const Input& u) override;
+  void set_feedback(FeedbackLaw law) override;
+  void set_external_load(const ExternalLoad& load) override;
+  void advance_to(double t_s) override;
+  Observation observe() const override;
+  /// Central differences of derivative_at about upright rest, zero volts.
+  LinearModel linearize() const override;
+  State derivative_at(const State& y, const Input& u,
+                      const ExternalLoad& load = {}) const override;
+  long max_steps_per_run() const override { return options_.max_steps_per_run; }
+  IntegratorStats stats() const override { return stats_; }
+  void set_stop_flag(const std::atomic<bool>* stop) override { stop_ = stop; }
+
+  /// Static penetration of each wheel at upright rest (reset's contact state), m.
+  double static_penetration_m() const { return static_penetration_m_; }
+  /// Sum of the contact normal forces on the wheels now, N.
+  double contact_normal_force_N() const;
+
+ private:
+  double find_static_penetration() const;
+  State canonical() const;
+  Input voltages(const State& y) const;
+  void step_once(double h);
+
+  RobotParams params_;
+  ModelOptions options_;
+  std::unique_ptr<mujoco_detail::Simulation> sim_;
+  double static_penetration_m_ = 0.0;
+  double t_ = 0.0;
+  double s_m_ = 0.0;         ///< integrated forward distance of O along the heading
+  double heading_rad_ = 0.0; ///< unwrapped heading
+  Eigen::VectorXd z_;
+  Input held_ = Input::Zero();
+  FeedbackLaw feedback_;
+  ExternalLoad load_;
+  IntegratorStats stats_;
+  const std::atomic<bool>* stop_ = nullptr;
+};
+
+/// Builds the mujoco plant (the registry's "mujoco").
+std::unique_ptr<Plant> make_mujoco_model(const RobotParams& params, const ModelOptions& options);
+
+}  // namespace twip

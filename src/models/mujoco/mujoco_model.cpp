@@ -1,0 +1,257 @@
+// The mujoco plant (twip/models/mujoco_model.hpp): Plant on top of MuJoCo's mj_step.
+#include "twip/models/mujoco_model.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+
+#include "simulation.hpp"
+#include "twip/errors.hpp"
+#include "twip/format.hpp"
+
+namespace twip {
+namespace {
+
+using mujoco_detail::ChassisMotion;
+using mujoco_detail::chassis_motion;
+
+void require_finite(const std::string& source, const std::string& key, double value) {
+  if (!std::isfinite(value)) throw input_error(source, key, format_number(value), "must be finite");
+}
+
+/// Gravity tilted by the slope (ground rises along +x) and the chassis load as a force and
+/// torque at the chassis COM (MuJoCo's xfrc_applied): the force F a1 acts at O + h b3, the
+/// torque about the horizontal axle direction.
+void apply_load(const RobotParams& p, const ExternalLoad& load, mjModel* m, mjData* d,
+                int chassis) {
+  m->opt.gravity[0] = -p.gravity * std::sin(load.ground_slope_rad);
+  m->opt.gravity[1] = 0.0;
+  m->opt.gravity[2] = -p.gravity * std::cos(load.ground_slope_rad);
+  mjtNum* wrench = d->xfrc_applied + 6 * chassis;
+  for (int i = 0; i < 6; ++i) wrench[i] = 0.0;
+  if (load.force_N == 0.0 && load.pitch_torque_Nm == 0.0) return;
+  const ChassisMotion c = chassis_motion(m, d);
+  const Eigen::Vector3d a1(std::cos(c.heading), std::sin(c.heading), 0.0);
+  const Eigen::Vector3d a2(-std::sin(c.heading), std::cos(c.heading), 0.0);
+  const Eigen::Vector3d force = load.force_N * a1;
+  const Eigen::Vector3d lever = (load.force_height_m - p.com_height) * c.rotation.col(2);
+  const Eigen::Vector3d torque = lever.cross(force) + load.pitch_torque_Nm * a2;
+  for (int i = 0; i < 3; ++i) {
+    wrench[i] = force[i];
+    wrench[3 + i] = torque[i];
+  }
+}
+
+/// (-pi, pi] difference of two angles.
+double wrapped_difference(double a, double b) { return std::remainder(a - b, 2.0 * M_PI); }
+
+[[noreturn]] void fail(double t, const std::string& what) {
+  throw SimulationError("mujoco model: integration failed at t = " + format_number(t) + " s: " + what);
+}
+
+}  // namespace
+
+MujocoModel::MujocoModel(const RobotParams& params, const ModelOptions& options)
+    : params_(params), options_(options) {
+  validate_model_options(options, "mujoco model", "mujoco");
+  if (params.motor_inductance != 0.0)
+    throw input_error("mujoco model", "motor_inductance", format_number(params.motor_inductance),
+                      "the mujoco model has no armature inductance (only full models it); use 0 "
+                      "with this model");
+  if (!(params.wheel_inertia > 0.0))  // the hinge's mass matrix entry would be singular
+    throw input_error("mujoco model", "wheel_inertia", format_number(params.wheel_inertia),
+                      "must be > 0 for the mujoco model");
+  try {
+    sim_ = mujoco_detail::load_simulation(mujoco_mjcf(params, options.mujoco));
+  } catch (const std::runtime_error& e) {
+    throw SimulationError(std::string("mujoco model: ") + e.what());
+  }
+  static_penetration_m_ = find_static_penetration();
+  reset(State::Zero());
+}
+
+MujocoModel::~MujocoModel() = default;
+
+double MujocoModel::find_static_penetration() const {
+  mjModel* m = sim_->model.get();
+  mjData* d = sim_->scratch.get();
+  // Vertical acceleration of O at upright rest with the wheels `depth` into the ground: < 0
+  // above the equilibrium, > 0 below (the contact force grows with depth). Bisection to
+  // rounding: ~60 mj_forward calls, once per plant.
+  const auto vertical_acceleration = [&](double depth) {
+    mj_resetData(m, d);
+    mujoco_detail::set_canonical(params_, State::Zero(), params_.wheel_radius - depth, d);
+    mj_forward(m, d);
+    return d->qacc[2];
+  };
+  double above = 0.0, below = 0.5 * params_.wheel_radius;
+  if (!(vertical_acceleration(above) < 0.0 && vertical_acceleration(below) > 0.0))
+    throw SimulationError("mujoco model: no static contact equilibrium within half a wheel "
+                          "radius of penetration (contact parameters too soft)");
+  while (below - above > 1e-15) {
+    const double middle = 0.5 * (above + below);
+    (vertical_acceleration(middle) < 0.0 ? above : below) = middle;
+  }
+  return 0.5 * (above + below);
+}
+
+void MujocoModel::reset(const State& y0, double t0_s, const Eigen::VectorXd& z0) {
+  for (int i = 0; i < 6; ++i) require_finite("reset", "y." + state_names()[i], y0[i]);
+  require_finite("reset", "t0", t0_s);
+  for (Eigen::Index i = 0; i < z0.size(); ++i)
+    require_finite("reset", "z0[" + std::to_string(i) + "]", z0[i]);
+  mjData* d = sim_->data.get();
+  mj_resetData(sim_->model.get(), d);
+  mujoco_detail::set_canonical(params_, y0, params_.wheel_radius - static_penetration_m_, d);
+  d->time = t0_s;
+  t_ = t0_s;
+  s_m_ = y0[kS];
+  heading_rad_ = y0[kHeading];
+  z_ = z0;
+  held_ = Input::Zero();
+  feedback_ = FeedbackLaw{};
+  load_ = ExternalLoad{};
+  stats_ = IntegratorStats{};
+}
+
+void MujocoModel::set_voltages(const Input& u) {
+  for (int i = 0; i < 2; ++i) require_finite("set_voltages", input_names()[i], u[i]);
+  held_ = u;
+  feedback_ = FeedbackLaw{};
+}
+
+void MujocoModel::set_feedback(FeedbackLaw law) {
+  if (!law.voltages) throw input_error("set_feedback", "voltages", "", "must be a function");
+  if (law.state_dim < 0)
+    throw input_error("set_feedback", "state_dim", std::to_string(law.state_dim), "must be >= 0");
+  if (law.state_dim > 0 && !law.state_rate)
+    throw input_error("set_feedback", "state_rate", "", "must be a function when state_dim > 0");
+  if (z_.size() == 0) z_ = Eigen::VectorXd::Zero(law.state_dim);
+  if (z_.size() != law.state_dim)
+    throw input_error("set_feedback", "state_dim", std::to_string(law.state_dim),
+                      "does not match the controller state of reset() (" +
+                          std::to_string(z_.size()) + ")");
+  feedback_ = std::move(law);
+}
+
+void MujocoModel::set_external_load(const ExternalLoad& load) {
+  require_finite("set_external_load", "force_N", load.force_N);
+  require_finite("set_external_load", "force_height_m", load.force_height_m);
+  require_finite("set_external_load", "pitch_torque_Nm", load.pitch_torque_Nm);
+  require_finite("set_external_load", "ground_slope_rad", load.ground_slope_rad);
+  load_ = load;
+}
+
+State MujocoModel::canonical() const {
+  const ChassisMotion c = chassis_motion(sim_->model.get(), sim_->data.get());
+  State y;
+  y << s_m_, c.velocity.dot(Eigen::Vector3d(std::cos(c.heading), std::sin(c.heading), 0.0)),
+      c.pitch, c.pitch_rate, heading_rad_, c.heading_rate;
+  return y;
+}
+
+Input MujocoModel::voltages(const State& y) const {
+  if (!feedback_.voltages) return held_;
+  const Input u = feedback_.voltages(t_, y, z_);
+  // MuJoCo would zero a non-finite control silently (mjWARN_BADCTRL).
+  if (!u.allFinite()) fail(t_, "the feedback law returned non-finite voltages");
+  return u;
+}
+
+void MujocoModel::step_once(double h) {
+  mjModel* m = sim_->model.get();
+  mjData* d = sim_->data.get();
+  const State y = canonical();
+  const Input u = voltages(y);
+  d->ctrl[0] = u[0];
+  d->ctrl[1] = u[1];
+  apply_load(params_, load_, m, d, sim_->chassis_body);
+  const Eigen::VectorXd z_rate = feedback_.state_rate && z_.size() > 0
+                                     ? feedback_.state_rate(t_, y, z_)
+                                     : Eigen::VectorXd::Zero(z_.size());
+  const ChassisMotion before = chassis_motion(m, d);
+  m->opt.timestep = h;
+  mj_step(m, d);
+  ++stats_.steps;
+  stats_.rhs_evaluations += options_.mujoco.integrator == "rk4" ? 4 : 1;
+  if (mujoco_detail::went_bad(d)) fail(t_, "MuJoCo reported a bad (non-finite or huge) state");
+  z_ += h * z_rate;
+  const ChassisMotion after = chassis_motion(m, d);
+  const double heading_step = wrapped_difference(after.heading, before.heading);
+  // s advances by O's displacement along the heading at mid-step (exact on straight lines).
+  const double mid = before.heading + 0.5 * heading_step;
+  s_m_ += (after.position - before.position).dot(Eigen::Vector3d(std::cos(mid), std::sin(mid), 0.0));
+  heading_rad_ += heading_step;
+  if (!std::isfinite(s_m_) || !z_.allFinite()) fail(t_, "the state became non-finite");
+}
+
+void MujocoModel::advance_to(double t_s) {
+  require_finite("advance_to", "t", t_s);
+  if (!(t_s >= t_))
+    throw SimulationError("mujoco model: advance_to(" + format_number(t_s) +
+                          ") is before the current time " + format_number(t_));
+  const double dt = options_.mujoco.timestep_s;
+  while (t_ < t_s) {
+    const long attempted = stats_.steps + stats_.failed_steps;
+    if (attempted >= options_.max_steps_per_run)
+      fail(t_, "the run's work budget of " + std::to_string(options_.max_steps_per_run) +
+                   " integration steps is used up");
+    if (stop_ && attempted % 1000 == 0 && stop_->load())
+      throw Interrupted("mujoco model: interrupted at t = " + format_number(t_) + " s");
+    // A remainder within 1e-9 steps of a full step is taken as one step landing on t_s.
+    const double remaining = t_s - t_;
+    const bool last = remaining <= dt * (1.0 + 1e-9);
+    step_once(last ? remaining : dt);
+    t_ = last ? t_s : t_ + dt;
+    sim_->data->time = t_;
+  }
+  sim_->model->opt.timestep = dt;
+}
+
+Observation MujocoModel::observe() const {
+  mjModel* m = sim_->model.get();
+  mjData* d = sim_->data.get();
+  mj_forward(m, d);  // contacts of the current state (mj_step leaves those of the last one)
+  Observation o;
+  o.t_s = t_;
+  o.y = canonical();
+  o.z = z_;
+  o.x_m = d->qpos[0];
+  o.y_m = d->qpos[1];
+  o.voltages = voltages(o.y);
+  o.wheel_angle_R_rad = d->qpos[7] + o.y[kPitch];
+  o.wheel_angle_L_rad = d->qpos[8] + o.y[kPitch];
+  o.slip_speed_mps = mujoco_detail::wheel_slip_speed(params_, m, d);
+  o.penetration_m = mujoco_detail::deepest_penetration(d);
+  return o;
+}
+
+State MujocoModel::derivative_at(const State& y, const Input& u, const ExternalLoad& load) const {
+  for (int i = 0; i < 6; ++i) require_finite("derivative_at", "y." + state_names()[i], y[i]);
+  for (int i = 0; i < 2; ++i) require_finite("derivative_at", input_names()[i], u[i]);
+  mjModel* m = sim_->model.get();
+  mjData* d = sim_->scratch.get();
+  mj_resetData(m, d);
+  mujoco_detail::set_canonical(params_, y, params_.wheel_radius - static_penetration_m_, d);
+  d->ctrl[0] = u[0];
+  d->ctrl[1] = u[1];
+  apply_load(params_, load, m, d, sim_->chassis_body);
+  mj_forward(m, d);
+  State dy = mujoco_detail::canonical_derivative(m, d);
+  apply_load(params_, load_, m, sim_->data.get(), sim_->chassis_body);  // the plant's own gravity
+  return dy;
+}
+
+LinearModel MujocoModel::linearize() const { return linearize_about(State::Zero(), Input::Zero()); }
+
+double MujocoModel::contact_normal_force_N() const {
+  mj_forward(sim_->model.get(), sim_->data.get());
+  return mujoco_detail::contact_normal_force(sim_->model.get(), sim_->data.get());
+}
+
+std::unique_ptr<Plant> make_mujoco_model(const RobotParams& params, const ModelOptions& options) {
+  return std::make_unique<MujocoModel>(params, options);
+}
+
+}  // namespace twip
