@@ -39,6 +39,7 @@ const std::vector<MetricColumn>& metric_columns() {
       {"rms_voltage_V", &M::rms_voltage_V, nullptr},
       {"chattering_amplitude_V", &M::chattering_amplitude_V, nullptr},
       {"max_slip_mps", &M::max_slip_mps, nullptr},
+      {"max_penetration_m", &M::max_penetration_m, nullptr},
       {"max_constraint_error", &M::max_constraint_error, nullptr},
       {"final_time_s", &M::final_time_s, nullptr}};
   return columns;
@@ -88,6 +89,7 @@ void whole_run(const Samples& samples, const Reference& reference, RunMetrics& m
     m.peak_abs_s_m = std::max(m.peak_abs_s_m, std::abs(o.y[kS]));
     m.peak_abs_voltage_V = std::max(m.peak_abs_voltage_V, o.voltages.cwiseAbs().maxCoeff());
     m.max_slip_mps = std::max(m.max_slip_mps, o.slip_speed_mps);
+    m.max_penetration_m = std::max(m.max_penetration_m, o.penetration_m);
     m.max_constraint_error = std::max(m.max_constraint_error, o.constraint_error);
   }
   m.rms_heading_rate_error_radps = std::sqrt(rate_sq / samples.size());

@@ -29,6 +29,7 @@ struct RunMetrics {
   /// Voltage oscillation about its mean over the last second: max |V - mean| (both motors).
   double chattering_amplitude_V = 0.0;
   double max_slip_mps = 0.0;
+  double max_penetration_m = 0.0;  ///< deepest wheel-ground penetration (0 but for soft contact)
   double max_constraint_error = 0.0;
   bool fell = false;
   bool diverged = false;
