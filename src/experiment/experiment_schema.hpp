@@ -25,6 +25,8 @@ const schema::Section<Measurement>& measurement_keys();
 const schema::Section<ReferencePoint>& reference_point_keys();
 const schema::Section<Payload>& payload_keys();
 const schema::Section<ModelOptions>& model_options_keys();
+/// The mujoco model's keys (mujoco_*), part of model_options_keys().
+const schema::Section<MujocoOptions>& mujoco_options_keys();
 /// Every controller's keys besides its kind's (name and type are read first, by code).
 const schema::Section<ControllerSpec>& controller_keys();
 const schema::Section<Bisection>& bisection_keys();

@@ -103,6 +103,26 @@ const schema::Section<ModelOptions>& model_options_keys() {
       schema::number<M>("max_step", &M::max_step_s, "s", "largest integrator step; 0 = none"),
       schema::text<M>("integrator", &M::integrator, "full model: rk-merson (\"\"), rk3, "
                       "rk-feldberg, rk2 or verlet")};
+  static const schema::Section<M> all = [] {
+    schema::Section<M> merged = keys;
+    for (const schema::Key<M>& k : schema::nested(mujoco_options_keys(), &M::mujoco))
+      merged.push_back(k);
+    return merged;
+  }();
+  return all;
+}
+
+const schema::Section<MujocoOptions>& mujoco_options_keys() {
+  using O = MujocoOptions;
+  static const schema::Section<O> keys{
+      schema::number<O>("mujoco_timestep", &O::timestep_s, "s", "mujoco model: fixed MuJoCo step"),
+      schema::text<O>("mujoco_integrator", &O::integrator, "mujoco model: euler or rk4"),
+      schema::text<O>("mujoco_contact", &O::contact, "mujoco model: wheel shape, sphere or cylinder"),
+      schema::number<O>("mujoco_friction", &O::friction, "", "mujoco model: sliding friction coefficient"),
+      schema::numbers<O>("mujoco_solref", &O::solref, 2, "s, –",
+                         "mujoco model: contact [time constant, damping ratio]"),
+      schema::numbers<O>("mujoco_solimp", &O::solimp, 3, "–, –, m",
+                         "mujoco model: contact impedance [d_min, d_max, width]")};
   return keys;
 }
 
