@@ -19,7 +19,7 @@ notes: |
     integrator accuracy without turning and grows with the turn rate and with the tilt during
     the turn.
 robot: ../models/paper.yaml
-models: [paper, reduced, full]
+models: [paper, reduced, full, mujoco]
 controllers:
   - {name: pp_paper, type: pp, design_model: paper}
   - {name: pp_reduced, type: pp, design_model: reduced}
