@@ -22,7 +22,7 @@ notes: |
     at integrator accuracy in every scenario; exact's rows show what reduced's dropped terms
     cost, without Simbody's cost.
 robot: ../models/paper.yaml
-models: [paper, reduced, exact, full]
+models: [paper, reduced, exact, full, mujoco]
 controllers:
   - {name: pp_paper, type: pp, design_model: paper}
   - {name: pp_reduced, type: pp, design_model: reduced}
