@@ -48,14 +48,29 @@ std::string disturbances() {
   return text;
 }
 
+constexpr const char* kReferenceIntro =
+    "Each item of `scenario.reference`. Between points, v and heading_rate are constant (they "
+    "step at a point's t) or, on the segment ending at a point with `ramp: true`, linear in t; "
+    "s and heading are their exact integrals (linear, or quadratic on a ramp) and continue "
+    "across a point unless it gives `s` or `heading` (then they step to it). Before the first "
+    "point the reference is rest at the origin. Example: `[{t: 0}, {t: 1, v: 0.5, ramp: true}, "
+    "{t: 4, v: 0}]` accelerates at 0.5 m/s^2 to 0.5 m/s at t = 1 s, drives 1.5 m and stops "
+    "(a speed step) at s = 1.75 m, where it stays.";
+
 constexpr const char* kParameters = R"(## Parameter names (sweeps, bisection)
 
 - `robot.<robot-file key>`, `payload.mass`, `payload.height`
 - `scenario.x0.<state>`, `scenario.duration`, `scenario.slope`, `scenario.voltage_offset.R`, `scenario.voltage_offset.L`
 - `scenario.disturbances[i].<key of its type>` (`t` and the keys of the table above)
 - `scenario.measurement.noise.<state>`, `scenario.measurement.delay`
-- `controller.control_dt`, `controller.saturation` (every controller), `controller.boundary_layer` (pismc
-  controllers; on the others the value is checked but changes nothing)
+- `scenario.reference[i].t|s|v|heading|heading_rate|ramp` (of the reference the controllers follow;
+  `ramp` takes 0 or 1; an unset `s` or `heading` has its continuation as nominal value)
+- `controller.control_dt`, `controller.saturation` (every controller); the kinds' own:
+  `controller.boundary_layer`, `controller.eta` (pismc), `controller.Q[i]`, `controller.R[i]` (lqr),
+  `controller.poles[i]`, `controller.balance_poles[i]`, `controller.heading_poles[i]` (pp, pismc).
+  A kind's parameter changes only the controllers of that kind (at least one must have it); a
+  point that changes Q, R, poles or eta re-designs that controller there (on its design model,
+  nominal robot)
 
 A `scale` axis multiplies the nominal value; `range: [low, high]` with `count` spaces values
 evenly. Bisection searches a `scenario.*` or `controller.*` parameter.
@@ -73,7 +88,7 @@ std::string experiment_file_reference() {
          top_level() +
          section("Scenario", "`scenario:` or each item of `scenarios:`.", keys::scenario_keys()) +
          section("Measurement", "`scenario.measurement`.", keys::measurement_keys()) +
-         section("Reference points", "Each item of `scenario.reference`: piecewise linear.",
+         section("Reference points", kReferenceIntro,
                  keys::reference_point_keys()) +
          disturbances() + controllers() +
          section("Payload", "`payload:`.", keys::payload_keys()) +

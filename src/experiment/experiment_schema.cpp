@@ -109,7 +109,8 @@ schema::Section<NamedScenario> make_scenario_keys() {
       voltage_offset_key(),
       scenario_number("slope", &Scenario::ground_slope_rad, "rad", "ground rises along +x"),
       disturbances_key(),
-      custom<N>("reference", "m, rad", "piecewise-linear reference points (table below); replaces "
+      custom<N>("reference", "m, rad", "reference points (table below): continuous s and heading, v and heading_rate "
+                "stepping or ramping; replaces "
                 "every controller's reference",
                 [](const Field& f, N& n) { n.reference = read_reference(f); },
                 [](const N& n) { return n.reference ? reference_json(*n.reference) : json(nullptr); }),
@@ -139,14 +140,35 @@ const schema::Section<Measurement>& measurement_keys() {
   return keys;
 }
 
+namespace {
+
+/// An optional number of a reference point: unset = continue from the previous segment.
+Key<ReferencePoint> continued(std::string name, std::optional<double> ReferencePoint::*member,
+                              std::string unit, std::string doc) {
+  return custom<ReferencePoint>(
+      std::move(name), std::move(unit), std::move(doc),
+      [member](const Field& f, ReferencePoint& r) { r.*member = f.number(); },
+      [member](const ReferencePoint& r) { return r.*member ? json(*(r.*member)) : json(nullptr); });
+}
+
+}  // namespace
+
 const schema::Section<ReferencePoint>& reference_point_keys() {
   using R = ReferencePoint;
   static const schema::Section<R> keys{
       schema::number<R>("t", &R::t_s, "s", "from this time on (>= 0, increasing)"),
-      schema::number<R>("s", &R::s_m, "m", "position at t"),
-      schema::number<R>("v", &R::v_mps, "m/s", "speed from t on"),
-      schema::number<R>("heading", &R::heading_rad, "rad", "heading at t"),
-      schema::number<R>("heading_rate", &R::heading_rate_radps, "rad/s", "heading rate from t on")};
+      continued("s", &R::s_m, "m", "position at t (a step to it); null = continue from the "
+                "previous segment (continuous)"),
+      schema::number<R>("v", &R::v_mps, "m/s", "speed from t on (a step at t, unless `ramp`)"),
+      continued("heading", &R::heading_rad, "rad", "heading at t (a step to it); null = continue "
+                "from the previous segment (continuous)"),
+      schema::number<R>("heading_rate", &R::heading_rate_radps, "rad/s",
+                        "heading rate from t on (a step at t, unless `ramp`)"),
+      custom<R>("ramp", "", "true: v and heading_rate change linearly from the previous point's "
+                "values (rest at t = 0 for the first point) to this point's at t, so s and "
+                "heading are quadratic in between; false: they step at t",
+                [](const Field& f, R& r) { r.ramp = f.boolean(); },
+                [](const R& r) { return json(r.ramp); })};
   return keys;
 }
 

@@ -151,4 +151,22 @@ void validate_scenario(const Scenario& scenario, const std::string& source,
   });
 }
 
+void validate_reference(const Reference& reference, const std::string& source,
+                        const std::string& key_prefix) {
+  for (size_t i = 0; i < reference.points.size(); ++i) {
+    const ReferencePoint& p = reference.points[i];
+    const std::string key = key_prefix + "[" + std::to_string(i) + "].";
+    const std::pair<const char*, double> fields[] = {
+        {"t", p.t_s}, {"s", p.s_m.value_or(0.0)}, {"v", p.v_mps},
+        {"heading", p.heading_rad.value_or(0.0)}, {"heading_rate", p.heading_rate_radps}};
+    for (const auto& [field, value] : fields)
+      if (!std::isfinite(value)) throw input_error(source, key + field, format_number(value), "must be finite");
+    if (!(p.t_s >= 0.0)) throw input_error(source, key + "t", format_number(p.t_s), "must be >= 0 s");
+    if (i > 0 && !(p.t_s > reference.points[i - 1].t_s))
+      throw input_error(source, key + "t", format_number(p.t_s),
+                        "reference times must increase (the previous point is at " +
+                            format_number(reference.points[i - 1].t_s) + " s)");
+  }
+}
+
 }  // namespace twip

@@ -5,6 +5,8 @@
 /// output: voltages [V_R, V_L] (V), after saturation; for controllers with state, dz/dt
 ///         (continuous control) or z[k+1] (sampled control, period T)
 #include <memory>
+#include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -14,20 +16,31 @@
 
 namespace twip {
 
-/// Piecewise-linear reference: from t_s on, s = s_m + v_mps (t - t_s) and
-/// heading = heading_rad + heading_rate_radps (t - t_s). Pitch references are zero.
+/// One point of a reference. From t_s on, until the next point:
+///  - v and heading_rate hold this point's values (they step at t_s), unless the *next* point
+///    has `ramp`: then they change linearly from this point's values at t_s to the next
+///    point's at its time (v and heading_rate piecewise linear, s and heading quadratic there);
+///  - s and heading integrate v and heading_rate (exactly: linear, or quadratic on a ramp);
+///  - s and heading start from this point's s_m and heading_rad when given, else continue from
+///    the previous segment (so a reference is continuous unless s or heading is given).
+/// Before the first point the reference is rest at the origin; a first point with `ramp`
+/// ramps v and heading_rate from that rest at t = 0. Pitch references are zero.
 struct ReferencePoint {
   double t_s = 0.0;
-  double s_m = 0.0;
+  std::optional<double> s_m;  ///< m; unset = continue from the previous segment
   double v_mps = 0.0;
-  double heading_rad = 0.0;
+  std::optional<double> heading_rad;  ///< rad; unset = continue from the previous segment
   double heading_rate_radps = 0.0;
+  bool ramp = false;  ///< v, heading_rate reach this point's values linearly from the previous
 };
 
 struct Reference {
   std::vector<ReferencePoint> points;  ///< sorted by t_s; empty = rest at the origin
-  /// Reference state [s, v, 0, 0, heading, heading_rate] at time t_s.
+  /// Reference state [s, v, 0, 0, heading, heading_rate] at time t_s (see ReferencePoint).
   State at(double t_s) const;
+  /// s and heading at point i's time as the reference gives them there (its own values when
+  /// given, else the continuation of the previous segment): m, rad.
+  std::pair<double, double> position_at_point(size_t i) const;
 };
 
 /// Options every controller accepts.

@@ -146,4 +146,10 @@ void validate_scenario(const Scenario& scenario, const std::string& source,
 void validate_scenario(const Scenario& scenario, const std::string& source,
                        const std::string& key_prefix = "");
 
+/// Throws InputError(source, key_prefix + "[i].t", ...) unless the reference's times are
+/// finite, >= 0 and increasing and its values finite (what a sweep of
+/// scenario.reference[i].* must keep).
+void validate_reference(const Reference& reference, const std::string& source,
+                        const std::string& key_prefix);
+
 }  // namespace twip
