@@ -95,12 +95,13 @@ std::vector<double> read_axis_values(const Field& f, const Experiment& e, const 
 /// Refuses a value that makes the nominal setup impossible, naming the key and the value.
 void check_parameter_value(const Experiment& e, const std::string& param, double value,
                            const Field& where) {
-  for (const NamedScenario& named : e.scenarios) {
-    for (const ControllerSpec& nominal : e.controllers) {
+  for (size_t si = 0; si < e.scenarios.size(); ++si) {
+    const NamedScenario& named = e.scenarios[si];
+    for (size_t ci = 0; ci < e.controllers.size(); ++ci) {
       RobotParams robot = e.robot;
       Payload payload = e.payload;
       Scenario scenario = named.scenario;
-      ControllerSpec controller = nominal;
+      ControllerSpec controller = controller_of(e, static_cast<int>(si), static_cast<int>(ci));
       try {
         apply_parameter(param, value, robot, payload, scenario, controller, e.source, where.path);
         if (payload.mass_kg < 0)
@@ -108,6 +109,7 @@ void check_parameter_value(const Experiment& e, const std::string& param, double
         validate_robot_params(with_payload(robot, payload), "robot");
         validate_scenario(scenario, "scenario " + named.name);
         validate_controller_options(controller, "controller");
+        validate_reference(controller.options.reference, "scenario " + named.name, "reference");
         if (param.rfind("controller.", 0) == 0)
           validate_controller_parameter(controller, param.substr(11), value, "controller");
         if (scenario.measurement.active() && !(controller.options.sample_period_s > 0))

@@ -1,8 +1,10 @@
 #include "twip/experiment/run_plan.hpp"
 
 #include <cmath>
+#include <map>
 
 #include "twip/errors.hpp"
+#include "twip/format.hpp"
 #include "twip/experiment/disturbance_kinds.hpp"
 #include "twip/io/table.hpp"
 #include "twip/sim/noise.hpp"
@@ -16,9 +18,10 @@ int state_index(const std::string& name) {
   return -1;
 }
 
-/// "disturbances[3].impulse" => (3, "impulse"); index -1 when the form does not match.
-std::pair<long, std::string> indexed_field(const std::string& rest) {
-  const std::string prefix = "disturbances[";
+/// "disturbances[3].impulse" => (3, "impulse") for list "disturbances"; index -1 when the
+/// form does not match.
+std::pair<long, std::string> indexed_field(const std::string& rest, const std::string& list) {
+  const std::string prefix = list + "[";
   if (rest.rfind(prefix, 0) != 0) return {-1, ""};
   const size_t close = rest.find("].", prefix.size());
   if (close == std::string::npos) return {-1, ""};
@@ -29,34 +32,32 @@ std::pair<long, std::string> indexed_field(const std::string& rest) {
   return {std::stol(digits), rest.substr(close + 2)};
 }
 
-/// The double a parameter name designates inside the setup, or nullptr if there is none.
-/// `scratch` holds a controller kind's parameter on a controller of another kind.
-double* parameter_slot(const std::string& name, RobotParams& robot, Payload& payload,
-                       Scenario& scenario, ControllerSpec& controller, double& scratch) {
-  auto after = [&name](const std::string& prefix) -> std::string {
-    return name.rfind(prefix, 0) == 0 ? name.substr(prefix.size()) : std::string();
-  };
-  if (const std::string key = after("robot."); !key.empty()) {
-    for (const ParamField& f : robot_param_fields())
-      if (key == f.key) return &(robot.*f.member);
-    return nullptr;
-  }
-  if (name == "payload.mass") return &payload.mass_kg;
-  if (name == "payload.height") return &payload.height_m;
-  if (const std::string key = after("controller."); !key.empty())
-    return controller_parameter(controller, key, scratch);
-  const std::string key = after("scenario.");
-  if (key.empty()) return nullptr;
-  if (const std::string s = after("scenario.x0."); !s.empty())
-    return state_index(s) >= 0 ? &scenario.initial_state[state_index(s)] : nullptr;
-  if (const std::string s = after("scenario.measurement.noise."); !s.empty())
-    return state_index(s) >= 0 ? &scenario.measurement.noise_std[state_index(s)] : nullptr;
-  if (key == "measurement.delay") return &scenario.measurement.delay_s;
-  if (key == "duration") return &scenario.duration_s;
-  if (key == "slope") return &scenario.ground_slope_rad;
-  if (key == "voltage_offset.R") return &scenario.voltage_offset_V[kVR];
-  if (key == "voltage_offset.L") return &scenario.voltage_offset_V[kVL];
-  const auto [index, field] = indexed_field(key);
+/// Where a parameter's value lives: a number, or a flag (0 or 1) such as a reference's ramp.
+struct Slot {
+  double* number = nullptr;
+  bool* flag = nullptr;
+  explicit operator bool() const { return number || flag; }
+};
+
+/// `reference[i].<field>` of the reference the controller follows. An unset s or heading is
+/// first set to its continuation, so its nominal value is the one the reference had there.
+Slot reference_slot(const std::string& key, Reference& reference) {
+  const auto [index, field] = indexed_field(key, "reference");
+  if (index < 0 || index >= static_cast<long>(reference.points.size())) return {};
+  ReferencePoint& p = reference.points[index];
+  const auto [s, heading] = reference.position_at_point(index);
+  if (field == "t") return {&p.t_s, nullptr};
+  if (field == "v") return {&p.v_mps, nullptr};
+  if (field == "heading_rate") return {&p.heading_rate_radps, nullptr};
+  if (field == "ramp") return {nullptr, &p.ramp};
+  if (field == "s") return {&(p.s_m ? *p.s_m : p.s_m.emplace(s)), nullptr};
+  if (field == "heading") return {&(p.heading_rad ? *p.heading_rad : p.heading_rad.emplace(heading)), nullptr};
+  return {};
+}
+
+/// `disturbances[i].<field>` of the scenario.
+double* disturbance_slot(const std::string& key, Scenario& scenario) {
+  const auto [index, field] = indexed_field(key, "disturbances");
   if (index < 0 || index >= static_cast<long>(scenario.disturbances.size())) return nullptr;
   Disturbance& d = scenario.disturbances[index];
   if (field == disturbance_start_key().name) return &(d.*disturbance_start_key().member);
@@ -65,11 +66,52 @@ double* parameter_slot(const std::string& name, RobotParams& robot, Payload& pay
   return nullptr;
 }
 
+/// The double a parameter name designates inside the setup, or nullptr if there is none.
+double* scenario_slot(const std::string& key, Scenario& scenario) {
+  auto after = [&key](const std::string& prefix) -> std::string {
+    return key.rfind(prefix, 0) == 0 ? key.substr(prefix.size()) : std::string();
+  };
+  if (const std::string s = after("x0."); !s.empty())
+    return state_index(s) >= 0 ? &scenario.initial_state[state_index(s)] : nullptr;
+  if (const std::string s = after("measurement.noise."); !s.empty())
+    return state_index(s) >= 0 ? &scenario.measurement.noise_std[state_index(s)] : nullptr;
+  if (key == "measurement.delay") return &scenario.measurement.delay_s;
+  if (key == "duration") return &scenario.duration_s;
+  if (key == "slope") return &scenario.ground_slope_rad;
+  if (key == "voltage_offset.R") return &scenario.voltage_offset_V[kVR];
+  if (key == "voltage_offset.L") return &scenario.voltage_offset_V[kVL];
+  return disturbance_slot(key, scenario);
+}
+
+/// The value a parameter name designates inside the setup, or none.
+/// `scratch` holds a controller kind's parameter on a controller of another kind.
+Slot parameter_slot(const std::string& name, RobotParams& robot, Payload& payload,
+                    Scenario& scenario, ControllerSpec& controller, double& scratch) {
+  auto after = [&name](const std::string& prefix) -> std::string {
+    return name.rfind(prefix, 0) == 0 ? name.substr(prefix.size()) : std::string();
+  };
+  if (const std::string key = after("robot."); !key.empty()) {
+    for (const ParamField& f : robot_param_fields())
+      if (key == f.key) return {&(robot.*f.member), nullptr};
+    return {};
+  }
+  if (name == "payload.mass") return {&payload.mass_kg, nullptr};
+  if (name == "payload.height") return {&payload.height_m, nullptr};
+  if (const std::string key = after("controller."); !key.empty())
+    return {controller_parameter(controller, key, scratch), nullptr};
+  const std::string key = after("scenario.");
+  if (key.empty()) return {};
+  if (key.rfind("reference[", 0) == 0) return reference_slot(key, controller.options.reference);
+  return {scenario_slot(key, scenario), nullptr};
+}
+
 const char* kParameterHelp =
     "unknown parameter; expected robot.<model-file key>, payload.mass|height, "
     "scenario.x0.<state>, scenario.measurement.noise.<state>, scenario.measurement.delay, scenario.duration|slope|voltage_offset.R|L, "
-    "scenario.disturbances[i].<field of that disturbance>, or "
-    "controller.control_dt|saturation|boundary_layer";
+    "scenario.disturbances[i].<field of that disturbance>, "
+    "scenario.reference[i].t|s|v|heading|heading_rate|ramp, or controller.control_dt|saturation "
+    "or a parameter of the controllers' kinds (boundary_layer, eta, Q[i], R[i], poles[i], "
+    "balance_poles[i], heading_poles[i])";
 
 }  // namespace
 
@@ -86,30 +128,109 @@ void apply_parameter(const std::string& name, double value, RobotParams& robot, 
                      Scenario& scenario, ControllerSpec& controller, const std::string& source,
                      const std::string& key) {
   double scratch = 0.0;
-  double* slot = parameter_slot(name, robot, payload, scenario, controller, scratch);
+  const Slot slot = parameter_slot(name, robot, payload, scenario, controller, scratch);
   if (!slot) throw input_error(source, key, name, kParameterHelp);
   if (!std::isfinite(value)) throw input_error(source, key, format_number(value), "must be finite");
-  *slot = value;
+  if (slot.number) {
+    *slot.number = value;
+  } else {
+    if (value != 0.0 && value != 1.0)
+      throw input_error(source, key, format_number(value), "must be 0 (false) or 1 (true)");
+    *slot.flag = value == 1.0;
+  }
 }
 
+ControllerSpec controller_of(const Experiment& e, int scenario, int controller) {
+  ControllerSpec spec = e.controllers[controller];
+  if (e.scenarios[scenario].reference) spec.options.reference = *e.scenarios[scenario].reference;
+  return spec;
+}
+
+namespace {
+
+/// The first controller of `e` whose own kind has parameter `name` (a controller.* name of a
+/// kind), else an InputError naming `key`: a sweep that would change no controller is refused.
+int controller_with(const std::string& name, const Experiment& e, const std::string& key) {
+  std::vector<std::string> kinds;
+  for (size_t c = 0; c < e.controllers.size(); ++c) {
+    ControllerSpec spec = e.controllers[c];
+    double scratch = 0.0;
+    const double* slot = controller_parameter(spec, name.substr(11), scratch);
+    if (!slot) return 0;  // unknown everywhere: parameter_value reports it
+    if (slot != &scratch) return static_cast<int>(c);
+    kinds.push_back(spec.type);
+  }
+  throw input_error(e.source, key, name,
+                    "no controller of this experiment has it (their kinds: " + one_of(kinds) +
+                        "); it is a parameter of another controller kind, or its index is out "
+                        "of range");
+}
+
+}  // namespace
+
 double parameter_value(const std::string& name, const Experiment& e, const std::string& key) {
+  const bool kind_parameter = name.rfind("controller.", 0) == 0 &&
+                              name != "controller.control_dt" && name != "controller.saturation";
+  const int controller = kind_parameter ? controller_with(name, e, key) : 0;
   double value = 0.0;
   for (size_t i = e.scenarios.size(); i-- > 0;) {  // every scenario must have it
     RobotParams robot = e.robot;
     Payload payload = e.payload;
     Scenario scenario = e.scenarios[i].scenario;
-    ControllerSpec controller = e.controllers.front();
+    ControllerSpec spec = controller_of(e, static_cast<int>(i), controller);
     double scratch = 0.0;
-    const double* slot = parameter_slot(name, robot, payload, scenario, controller, scratch);
+    const Slot slot = parameter_slot(name, robot, payload, scenario, spec, scratch);
     if (!slot)
       throw input_error(e.source, key, name,
                         std::string(kParameterHelp) +
                             (e.scenarios.size() > 1 ? " (scenario " + e.scenarios[i].name +
                                                           " has no such parameter)"
                                                     : ""));
-    value = *slot;
+    value = slot.number ? *slot.number : (*slot.flag ? 1.0 : 0.0);
   }
   return value;
+}
+
+std::string parameter_unit(const std::string& name) {
+  static const char* const state_units[6] = {"m", "m/s", "rad", "rad/s", "rad", "rad/s"};
+  auto after = [&name](const std::string& prefix) -> std::string {
+    return name.rfind(prefix, 0) == 0 ? name.substr(prefix.size()) : std::string();
+  };
+  auto field_of = [](const std::string& key) { return key.substr(key.find("].") + 2); };
+  if (const std::string key = after("robot."); !key.empty()) {
+    const ParamField* f = find_robot_param(key);
+    return f ? f->unit : "";
+  }
+  if (name == "payload.mass") return "kg";
+  if (name == "payload.height") return "m";
+  for (const char* prefix : {"scenario.x0.", "scenario.measurement.noise."})
+    if (const std::string s = after(prefix); !s.empty())
+      return state_index(s) >= 0 ? state_units[state_index(s)] : "";
+  const std::map<std::string, std::string> units{
+      {"scenario.measurement.delay", "s"}, {"scenario.duration", "s"}, {"scenario.slope", "rad"},
+      {"scenario.voltage_offset.R", "V"}, {"scenario.voltage_offset.L", "V"},
+      {"controller.control_dt", "s"}, {"controller.saturation", "V"}, {"controller.eta", "1/s"}};
+  if (const auto it = units.find(name); it != units.end()) return it->second;
+  if (after("scenario.reference[").size()) {
+    const std::map<std::string, std::string> reference{
+        {"t", "s"}, {"s", "m"}, {"v", "m/s"}, {"heading", "rad"}, {"heading_rate", "rad/s"}};
+    const auto it = reference.find(field_of(name));
+    return it != reference.end() ? it->second : "";
+  }
+  if (after("scenario.disturbances[").size()) {
+    const std::string field = field_of(name);
+    if (field == disturbance_start_key().name) return disturbance_start_key().unit;
+    for (const DisturbanceKind& kind : disturbance_kinds())
+      for (const DisturbanceKey& k : kind.keys)
+        if (k.name == field) return k.unit;
+  }
+  if (name.find("poles[") != std::string::npos) return "1/s";
+  return "";
+}
+
+std::string parameter_label(const std::string& name) {
+  const std::string unit = parameter_unit(name);
+  return unit.empty() ? name : name + " (" + unit + ")";
 }
 
 RobotParams with_payload(const RobotParams& robot, const Payload& payload) {
@@ -181,9 +302,7 @@ RunSetup RunPlan::setup(const RunGroup& group) const {
   RunSetup s;
   s.robot = e.robot;
   s.scenario = e.scenarios[group.scenario].scenario;
-  s.controller = e.controllers[group.controller];
-  if (e.scenarios[group.scenario].reference)
-    s.controller.options.reference = *e.scenarios[group.scenario].reference;
+  s.controller = controller_of(e, group.scenario, group.controller);
   Payload payload = e.payload;
   const std::vector<double> values = point_values(group.point);
   for (size_t a = 0; a < values.size(); ++a)
@@ -194,6 +313,7 @@ RunSetup RunPlan::setup(const RunGroup& group) const {
   s.scenario.measurement.seed = group.seed;
   validate_scenario(s.scenario, "run scenario");
   validate_controller_options(s.controller, "run controller");
+  validate_reference(s.controller.options.reference, "run controller", "reference");
   return s;
 }
 

@@ -129,6 +129,17 @@ Plant& Worker::plant(const std::string& model, const RobotParams& robot,
 
 namespace {
 
+/// The nominal design, or, when the point changed what the controller is made of (Q, R,
+/// poles, eta: same_design_options), the controller re-designed on the same design model.
+DesignedController designed_for(const RunContext& c, const RunGroup& g, int model,
+                                const RunSetup& setup) {
+  DesignedController d = c.designed[g.controller][model];
+  if (same_design_options(c.experiment->controllers[g.controller], setup.controller)) return d;
+  const std::lock_guard<std::mutex> lock(*c.design_lock);
+  d.K = design_gain(setup.controller, d.design, "run controller");
+  return d;
+}
+
 /// (setup, plant, designed controller) => outcome (status, trajectory, metrics); exceptions
 /// become status error. The linear closed-loop rate is run_group's: bisection attempts do not
 /// need it.
@@ -138,10 +149,13 @@ RunOutcome simulate_one(const RunContext& c, Plant& plant, const RunSetup& setup
   try {
     const auto controller = build_controller_with_gain(setup.controller, designed.K,
                                                        designed.design, "run controller");
-    out.trajectory = simulate(plant, *controller, setup.scenario, "run scenario", c.stop);
+    const DemandRecorder recorder(*controller, setup.scenario);
+    out.trajectory = simulate(plant, recorder, setup.scenario, "run scenario", c.stop);
     out.status = record_status(out.trajectory.status);
     out.reason = one_line(out.trajectory.reason);
     out.metrics = compute_metrics(out.trajectory, setup.controller.options.reference);
+    out.metrics.supply_demand_ratio =
+        supply_demand_ratio(recorder.peak_demand_V(), setup.robot.motor_supply_voltage);
   } catch (const Interrupted&) {
     throw;
   } catch (const std::exception& error) {
@@ -192,7 +206,7 @@ RunOutcome Worker::simulate_model(const RunGroup& g, const RunSetup& setup, bool
   try {
     std::unique_ptr<Plant> scratch;
     Plant& p = plant(e.models[m], setup.robot, scratch);
-    const DesignedController& designed = c.designed[g.controller][m];
+    const DesignedController designed = designed_for(c, g, m, setup);
     // Before the simulation: the run model linearized for the run's robot.
     const LinearModel run_lin = nominal ? c.nominal_linearizations.at(e.models[m]) : p.linearize();
     const double rate = closed_loop_rate(run_lin.A, run_lin.B, designed.K,
@@ -249,7 +263,7 @@ BisectionRecord Worker::bisect(const RunGroup& g, int m) {
       apply_parameter(b.param, value, s.robot, unused, s.scenario, s.controller,
                       e.source, "bisection.param");
       ++record.iterations;
-      const RunOutcome o = simulate_one(c, p, s, c.designed[g.controller][m]);
+      const RunOutcome o = simulate_one(c, p, s, designed_for(c, g, m, s));
       why = o.status == RecordStatus::ok ? "ok but not settled within 0.01 rad"
                                          : std::string(to_string(o.status)) + ": " + o.reason;
       return recovered(o.status, o.metrics);

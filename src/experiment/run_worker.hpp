@@ -5,6 +5,7 @@
 #include <atomic>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,6 +33,9 @@ struct RunContext {
   bool save_trajectories = false;
   bool compare_with_full = false;  ///< full and at least one other model: diff columns
   const std::atomic<bool>* stop = nullptr;  ///< set on SIGINT/SIGTERM: runs throw Interrupted
+  /// Serializes the designs of sweep points that change a controller's Q, R, poles or eta
+  /// (SLICOT runs in one thread at a time).
+  std::shared_ptr<std::mutex> design_lock = std::make_shared<std::mutex>();
 };
 
 /// The sweep and diff columns of this experiment's runs.csv and bisection.csv.

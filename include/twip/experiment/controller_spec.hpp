@@ -87,9 +87,13 @@ GainMatrix design_gain(const ControllerSpec& spec, const LinearModel& design,
                        const std::string& source);
 
 /// The sweep/bisection parameter `controller.<name>` of the spec (control_dt, saturation, or a
-/// kind's, e.g. boundary_layer), or nullptr when no kind has it. A kind's parameter on a spec
+/// kind's: boundary_layer, eta, Q[i], R[i], poles[i], balance_poles[i], heading_poles[i]), or nullptr when no kind has it. A kind's parameter on a spec
 /// of another kind designates a scratch value (it changes nothing there, as it never did).
 double* controller_parameter(ControllerSpec& spec, const std::string& name, double& scratch);
+
+/// True when the two specs design the same gain: same kind and kind options (a sweep point
+/// that changes Q, R, poles or eta re-designs its controller; shared options do not count).
+bool same_design_options(const ControllerSpec& a, const ControllerSpec& b);
 
 /// Throws InputError as validate_controller_options would for `value` of parameter
 /// controller.<name> of a kind (boundary_layer), on any spec: a value is refused where it

@@ -51,15 +51,28 @@ class RunPlan {
 
 /// Sets parameter `name` (docs/experiment_files.md "Parameter names") to `value` in the setup;
 /// the payload is applied to the robot by the caller. A controller kind's parameter
-/// (controller.boundary_layer) changes nothing on a controller of another kind. Throws
-/// InputError(source, key, ...) for an unknown name or an index out of range.
+/// (controller.boundary_layer, Q[i], ...) changes nothing on a controller of another kind; a
+/// flag (scenario.reference[i].ramp) takes 0 or 1. Throws InputError(source, key, ...) for an
+/// unknown name or an index out of range.
 void apply_parameter(const std::string& name, double value, RobotParams& robot, Payload& payload,
                      Scenario& scenario, ControllerSpec& controller, const std::string& source,
                      const std::string& key);
 
-/// The nominal value of a parameter (what a `scale` axis multiplies).
+/// Controller `controller` as it runs scenario `scenario` (the scenario's reference, if it has
+/// one, replaces the controller's own): what a sweep point's parameters are applied to.
+ControllerSpec controller_of(const Experiment& experiment, int scenario, int controller);
+
+/// The nominal value of a parameter (what a `scale` axis multiplies; a flag is 0 or 1; an
+/// unset reference s or heading is its continuation). A kind's controller.* parameter is read
+/// on the first controller of that kind; InputError naming `key` when no controller has it.
 double parameter_value(const std::string& name, const Experiment& experiment,
                        const std::string& key);
+
+/// The SI unit of a parameter's values ("kg", "rad", "1/s"; "" for a dimensionless one such
+/// as an LQR weight or a ramp flag, or an unknown name): axis and column labels of reports.
+std::string parameter_unit(const std::string& name);
+/// "name (unit)", or the name alone when it has no unit.
+std::string parameter_label(const std::string& name);
 
 /// The robot with a point-mass payload on the chassis axis: chassis mass, COM height and the
 /// pitch and roll inertias about the new COM (parallel-axis theorem); yaw inertia unchanged

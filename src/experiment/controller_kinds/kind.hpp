@@ -80,6 +80,16 @@ std::vector<std::string> controller_kind_flag_forms();
 /// `source: <key path>.key: ...` prefix of a spec's messages.
 std::string key_of(const ControllerSpec& spec, const std::string& key);
 
+/// The element `name` designates in one of `lists` ("Q[3]" => &Q[3] of the list named "Q"),
+/// or nullptr when no list has that name or the index is out of range.
+double* indexed_option(const std::string& name,
+                       const std::vector<std::pair<std::string, std::vector<double>*>>& lists);
+/// The sweep parameters of pole placement: poles[i], balance_poles[i], heading_poles[i].
+double* pole_placement_parameter(PolePlacementOptions& o, const std::string& name);
+/// Throws InputError (source, the spec's key) unless every pole of `o` is finite and negative.
+void validate_pole_placement(const PolePlacementOptions& o, const ControllerSpec& spec,
+                             const std::string& source);
+
 /// The pole-placement gain shared by pp and pismc (throws InputError for impossible poles).
 GainMatrix place_poles(const PolePlacementOptions& o, const ControllerSpec& spec,
                        const LinearModel& design, const std::string& source);

@@ -6,6 +6,8 @@
 #include "kind.hpp"
 #include "twip/controllers/state_feedback.hpp"
 #include "twip/design/control_design.hpp"
+#include "twip/errors.hpp"
+#include "twip/format.hpp"
 
 namespace twip {
 namespace {
@@ -51,6 +53,21 @@ ControllerKind lqr_kind() {
   kind.build = [](const ControllerSpec& spec, const GainMatrix& K, const LinearModel&,
                   const std::string&) -> std::unique_ptr<Controller> {
     return std::make_unique<StateFeedback>(spec.label, K, spec.options);
+  };
+  kind.parameter = [](ControllerKindOptions& options, const std::string& name) {
+    LqrWeights& w = dynamic_cast<LqrWeights&>(options);
+    return indexed_option(name, {{"Q", &w.Q}, {"R", &w.R}});
+  };
+  kind.validate = [](const ControllerSpec& spec, const std::string& source) {
+    const LqrWeights& w = spec.kind<LqrWeights>();
+    for (size_t i = 0; i < w.Q.size(); ++i)
+      if (!(w.Q[i] >= 0.0) || !std::isfinite(w.Q[i]))
+        throw input_error(source, key_of(spec, "Q[" + std::to_string(i) + "]"),
+                          format_number(w.Q[i]), "LQR state weights must be >= 0");
+    for (size_t i = 0; i < w.R.size(); ++i)
+      if (!(w.R[i] > 0.0) || !std::isfinite(w.R[i]))
+        throw input_error(source, key_of(spec, "R[" + std::to_string(i) + "]"),
+                          format_number(w.R[i]), "LQR input weights must be > 0");
   };
   return kind;
 }

@@ -5,6 +5,31 @@
 
 namespace twip {
 
+double* indexed_option(const std::string& name,
+                       const std::vector<std::pair<std::string, std::vector<double>*>>& lists) {
+  for (const auto& [list, values] : lists) {
+    const std::string prefix = list + "[";
+    if (name.size() < prefix.size() + 2 || name.rfind(prefix, 0) != 0 || name.back() != ']')
+      continue;
+    const std::string digits = name.substr(prefix.size(), name.size() - prefix.size() - 1);
+    if (digits.empty() || digits.size() > 6 || digits.find_first_not_of("0123456789") != std::string::npos)
+      return nullptr;
+    const size_t index = std::stoul(digits);
+    return index < values->size() ? &(*values)[index] : nullptr;
+  }
+  return nullptr;
+}
+
+bool same_design_options(const ControllerSpec& a, const ControllerSpec& b) {
+  if (a.type != b.type) return false;
+  const ControllerKind* kind = find_controller_kind(a.type);
+  if (!kind) return true;
+  nlohmann::json ja, jb;
+  kind->write(a.kind_options(), ja);
+  kind->write(b.kind_options(), jb);
+  return ja == jb;
+}
+
 double* controller_parameter(ControllerSpec& spec, const std::string& name, double& scratch) {
   if (name == "control_dt") return &spec.options.sample_period_s;
   if (name == "saturation") return &spec.options.saturation_V;

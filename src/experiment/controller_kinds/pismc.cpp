@@ -76,12 +76,19 @@ ControllerKind pismc_kind() {
   };
   kind.build = build;
   kind.parameter = [](ControllerKindOptions& options, const std::string& name) -> double* {
-    return name == "boundary_layer" ? &dynamic_cast<O&>(options).boundary_layer : nullptr;
+    O& o = dynamic_cast<O&>(options);
+    if (name == "boundary_layer") return &o.boundary_layer;
+    if (name == "eta") return &o.eta;
+    return pole_placement_parameter(o.placement, name);
   };
   kind.validate = [](const ControllerSpec& spec, const std::string& source) {
-    const double phi = spec.kind<O>().boundary_layer;
-    if (!(phi >= 0.0) || !std::isfinite(phi))
-      throw input_error(source, key_of(spec, "boundary_layer"), format_number(phi), "must be >= 0");
+    const O& o = spec.kind<O>();
+    if (!(o.boundary_layer >= 0.0) || !std::isfinite(o.boundary_layer))
+      throw input_error(source, key_of(spec, "boundary_layer"), format_number(o.boundary_layer),
+                        "must be >= 0");
+    if (!(o.eta > 0.0) || !std::isfinite(o.eta))
+      throw input_error(source, key_of(spec, "eta"), format_number(o.eta), "must be > 0");
+    validate_pole_placement(o.placement, spec, source);
   };
   // sgn switching makes a continuous loop's right-hand side discontinuous: unless a boundary
   // layer smooths it, PISMC runs as a 1 kHz digital controller by default.

@@ -46,6 +46,19 @@ schema::Section<PolePlacementOptions> pole_placement_keys() {
           schema::numbers<O>("poles", &O::poles, 6, "1/s", "slicot: the six poles, negative")};
 }
 
+double* pole_placement_parameter(PolePlacementOptions& o, const std::string& name) {
+  return indexed_option(name, {{"poles", &o.poles},
+                               {"balance_poles", &o.balance_poles},
+                               {"heading_poles", &o.heading_poles}});
+}
+
+void validate_pole_placement(const PolePlacementOptions& o, const ControllerSpec& spec,
+                             const std::string& source) {
+  as_poles(o.poles, 6, source, key_of(spec, "poles"));
+  as_poles(o.balance_poles, 4, source, key_of(spec, "balance_poles"));
+  as_poles(o.heading_poles, 2, source, key_of(spec, "heading_poles"));
+}
+
 GainMatrix place_poles(const PolePlacementOptions& o, const ControllerSpec& spec,
                        const LinearModel& design, const std::string& source) {
   if (o.placement == "slicot")
@@ -70,6 +83,12 @@ ControllerKind pole_placement_kind() {
   kind.build = [](const ControllerSpec& spec, const GainMatrix& K, const LinearModel&,
                   const std::string&) -> std::unique_ptr<Controller> {
     return std::make_unique<StateFeedback>(spec.label, K, spec.options);
+  };
+  kind.parameter = [](ControllerKindOptions& options, const std::string& name) {
+    return pole_placement_parameter(dynamic_cast<PolePlacementOptions&>(options), name);
+  };
+  kind.validate = [](const ControllerSpec& spec, const std::string& source) {
+    validate_pole_placement(spec.kind<PolePlacementOptions>(), spec, source);
   };
   return kind;
 }
