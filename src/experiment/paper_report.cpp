@@ -191,7 +191,7 @@ std::string paper_report_markdown(const Inputs& in) {
   o << "\n";
   if (in.splits) o << splits_section(*in.splits);
   o << model_agreement_section(in) << metrics_table(runs) << gains_section(in)
-    << linearizations_section(in) << figures_section(in);
+    << supply_section(in) << linearizations_section(in) << figures_section(in);
   return o.str();
 }
 

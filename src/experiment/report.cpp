@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "twip/errors.hpp"
+#include "twip/experiment/run_plan.hpp"
 #include "twip/input_file.hpp"
 #include "twip/io/atomic_file.hpp"
 #include "twip/sim/simulate.hpp"
@@ -130,9 +131,25 @@ Inputs read_inputs(const std::string& out_dir) {
   return in;
 }
 
+namespace {
+
+/// The units of the swept and bisected parameters, for the plot script's axis labels.
+nlohmann::json axes_json(const Inputs& in) {
+  nlohmann::json units = nlohmann::json::object();
+  for (const auto& axis : in.experiment["sweeps"])
+    units[axis["param"].get<std::string>()] = parameter_unit(axis["param"].get<std::string>());
+  if (in.experiment.contains("bisection") && in.experiment["bisection"].is_object())
+    units[in.experiment["bisection"]["param"].get<std::string>()] =
+        parameter_unit(in.experiment["bisection"]["param"].get<std::string>());
+  return {{"units", units}};
+}
+
+}  // namespace
+
 void write_report(const std::string& out_dir, std::ostream& log, const std::atomic<bool>* stop) {
   Inputs in = read_inputs(out_dir);
   ensure_directory(out_dir + "/figures");
+  write_file_atomically(out_dir + "/figures/axes.json", axes_json(in).dump(1) + "\n");
   run_script(std::string("/usr/bin/python3 ") + quoted(TWIP_PLOT_SCRIPT) + " " + quoted(out_dir),
              out_dir + "/figures.log", log, stop);
   in.figures = list_files(out_dir + "/figures", ".png", "figures/");
@@ -204,6 +221,47 @@ std::string figures_section(const Inputs& in) {
   for (const auto& f : in.figures) o << "![" << f << "](" << f << ")\n\n";
   for (const auto& a : in.animations) o << "Animation: [" << a << "](" << a << ")\n\n";
   return o.str();
+}
+
+/// "payload.mass = 0.5 kg, scenario.x0.pitch = 0.2 rad" (empty without sweeps).
+std::string sweep_label(const RecordLayout& layout, const std::vector<double>& values) {
+  std::string label;
+  for (size_t a = 0; a < layout.sweep_params.size() && a < values.size(); ++a) {
+    const std::string unit = parameter_unit(layout.sweep_params[a]);
+    label += (a ? ", " : "") + layout.sweep_params[a] + " = " + format_number(values[a]) +
+             (unit.empty() ? "" : " " + unit);
+  }
+  return label;
+}
+
+std::string supply_section(const Inputs& in) {
+  std::ostringstream list;
+  long checked = 0, over = 0;
+  double worst = 0.0;
+  for (const RunRecord& r : in.runs) {
+    if (!r.metrics || !r.metrics->supply_demand_ratio) continue;
+    const std::optional<double>& ratio = r.metrics->supply_demand_ratio;
+    ++checked;
+    worst = std::max(worst, *ratio);
+    if (!(*ratio > 1.0)) continue;
+    if (over++ < 25)
+      list << "- run " << r.run << " (" << r.model << " / " << r.controller << " / " << r.scenario
+           << (r.sweep_values.empty() ? "" : ", " + sweep_label(in.layout, r.sweep_values))
+           << "): demand " << num(*ratio) << " x the supply\n";
+  }
+  std::ostringstream o;
+  o << "## Supply voltage\n\n";
+  if (checked == 0)
+    return o.str() + "The robot file gives no `motor_supply_voltage`: the supply is unlimited "
+                     "and no run is checked against it (the peak voltages are in the metrics).\n\n";
+  o << checked << " runs checked against the robot's `motor_supply_voltage` (runs.csv "
+       "`supply_demand_ratio`: peak unsaturated demand / supply, offset included); largest "
+       "ratio " << num(worst) << ". ";
+  if (over == 0) return o.str() + "No run demanded more than the supply.\n\n";
+  o << "**" << over << " runs demanded more than the supply** (a real robot would saturate "
+       "there; a controller's `saturation` models that)" << (over > 25 ? ", the first 25 listed" : "")
+    << ":\n\n" << list.str();
+  return o.str() + "\n";
 }
 
 }  // namespace twip::report

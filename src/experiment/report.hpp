@@ -49,8 +49,14 @@ std::string study_report_markdown(const Inputs& inputs);
 std::string outcome_section(const Inputs& inputs, const std::vector<std::string>& controllers,
                             const std::vector<std::string>& models);
 std::string failures_section(const Inputs& inputs);
+/// The supply check: the runs whose peak unsaturated demand exceeded the robot's
+/// motor_supply_voltage (supply_demand_ratio > 1), the first 25 listed; a one-line note
+/// when no run has a supply (unlimited).
+std::string supply_section(const Inputs& inputs);
 
 /// Shared pieces.
+/// "payload.mass = 0.5 kg, scenario.x0.pitch = 0.2 rad": a run's sweep point with units.
+std::string sweep_label(const RecordLayout& layout, const std::vector<double>& values);
 std::string num(double v, int digits = 3);
 std::string opt(const std::optional<double>& v, int digits = 3);
 std::string linearizations_section(const Inputs& inputs);

@@ -48,6 +48,7 @@ const std::vector<FieldSpec>& field_specs() {
        Bound::non_negative},
       {{"motor_resistance", "ohm", &P::motor_resistance, true}, Bound::positive},
       {{"gravity", "m/s^2", &P::gravity, true}, Bound::non_negative},
+      {{"motor_supply_voltage", "V", &P::motor_supply_voltage, false}, Bound::non_negative},
       {{"motor_inductance", "H", &P::motor_inductance, false}, Bound::non_negative},
   };
   return specs;

@@ -5,7 +5,21 @@
 #include <functional>
 #include <vector>
 
+#include "twip/sim/simulate_stages.hpp"
+
 namespace twip {
+
+Input DemandRecorder::law(double t_s, const State& error, const Eigen::VectorXd& z) const {
+  const Input u = inner_.law(t_s, error, z);
+  peak_demand_V_ = std::max(peak_demand_V_, (u + offset_at(scenario_, t_s)).cwiseAbs().maxCoeff());
+  return u;
+}
+
+std::optional<double> supply_demand_ratio(double peak_demand_V, double supply_V) {
+  if (!(supply_V > 0.0)) return std::nullopt;
+  return peak_demand_V / supply_V;
+}
+
 namespace {
 
 /// Time after which `inside(i)` holds for every later sample i; empty if it fails at the end.
@@ -36,6 +50,7 @@ const std::vector<MetricColumn>& metric_columns() {
       {"mean_pitch_last_s_rad", &M::mean_pitch_last_s_rad, nullptr},
       {"mean_v_last_s_mps", &M::mean_v_last_s_mps, nullptr},
       {"peak_abs_voltage_V", &M::peak_abs_voltage_V, nullptr},
+      {"supply_demand_ratio", nullptr, &M::supply_demand_ratio},
       {"rms_voltage_V", &M::rms_voltage_V, nullptr},
       {"chattering_amplitude_V", &M::chattering_amplitude_V, nullptr},
       {"max_slip_mps", &M::max_slip_mps, nullptr},

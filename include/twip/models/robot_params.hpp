@@ -23,6 +23,10 @@ struct RobotParams {
   double motor_back_emf_constant = 0.006087;  ///< k_e, V s / rad
   double motor_resistance = 3.0;              ///< R, ohm
   double gravity = 9.81;                      ///< g, m / s^2
+  /// V; optional key, 0 = unlimited (not given). Recorded against each run's peak demand
+  /// (runs.csv supply_demand_ratio); it does not limit the command (a controller's
+  /// `saturation` does).
+  double motor_supply_voltage = 0.0;
   double motor_inductance = 0.0;  ///< L, H; optional key, 0 = no armature inductance state
 };
 

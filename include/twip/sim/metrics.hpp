@@ -26,6 +26,10 @@ struct RunMetrics {
   double mean_v_last_s_mps = 0.0;
   double rms_voltage_V = 0.0;         ///< over both motors and the run
   double peak_abs_voltage_V = 0.0;
+  /// Peak unsaturated demand max_t max_i |law_i + offset_i| over the robot's
+  /// motor_supply_voltage; empty when the supply is unlimited (not given). > 1: the run asked
+  /// for more than the supply (set by the caller from DemandRecorder::peak_demand_V).
+  std::optional<double> supply_demand_ratio;
   /// Voltage oscillation about its mean over the last second: max |V - mean| (both motors).
   double chattering_amplitude_V = 0.0;
   double max_slip_mps = 0.0;
@@ -43,6 +47,37 @@ struct MetricColumn {
 };
 /// Every metric except the fell/diverged flags (the run status says those), in table order.
 const std::vector<MetricColumn>& metric_columns();
+
+/// A controller that behaves as `inner` and records the peak magnitude of the voltages its
+/// law demands before saturation, the scenario's voltage offset included (V). It sees every
+/// evaluation of the law: each control instant of a sampled controller, and each integrator
+/// stage of a continuous one (stages lie within the step's error of the trajectory).
+/// One run at a time: the peak is mutable state of this object.
+class DemandRecorder final : public Controller {
+ public:
+  DemandRecorder(const Controller& inner, const Scenario& scenario)
+      : Controller(inner.options()), inner_(inner), scenario_(scenario) {}
+  std::string name() const override { return inner_.name(); }
+  int state_dim() const override { return inner_.state_dim(); }
+  Input law(double t_s, const State& error, const Eigen::VectorXd& z) const override;
+  Eigen::VectorXd state_rate(double t_s, const State& error,
+                             const Eigen::VectorXd& z) const override {
+    return inner_.state_rate(t_s, error, z);
+  }
+  Eigen::VectorXd update(double t_s, const State& error, const Eigen::VectorXd& z,
+                         double period_s) const override {
+    return inner_.update(t_s, error, z, period_s);
+  }
+  double peak_demand_V() const { return peak_demand_V_; }
+
+ private:
+  const Controller& inner_;
+  const Scenario& scenario_;
+  mutable double peak_demand_V_ = 0.0;
+};
+
+/// peak_demand_V / supply_V, or empty when supply_V is 0 (unlimited).
+std::optional<double> supply_demand_ratio(double peak_demand_V, double supply_V);
 
 /// Position and heading errors are against `reference` (empty = rest at the origin).
 RunMetrics compute_metrics(const Trajectory& trajectory, const Reference& reference = {});
