@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "report.hpp"
+#include "twip/experiment/run_plan.hpp"
 
 namespace twip::report {
 namespace {
@@ -47,20 +48,39 @@ std::string sweep_text(const RunRecord& r, size_t axis) {
   return axis < r.sweep_values.size() ? format_number(r.sweep_values[axis]) : std::string();
 }
 
+/// The header cells of the sweep axes ("| payload.mass (kg) ") and their separators.
+std::pair<std::string, std::string> sweep_header(const RecordLayout& layout) {
+  std::string head, rule;
+  for (const std::string& param : layout.sweep_params) {
+    head += "| " + parameter_label(param) + " ";
+    rule += "|---";
+  }
+  return {head, rule};
+}
+
+/// The sweep values of a record as table cells, matching sweep_header.
+std::string sweep_cells(const std::vector<double>& values) {
+  std::string cells;
+  for (double v : values) cells += "| " + format_number(v) + " ";
+  return cells;
+}
+
 std::string scenario_metrics_section(const Inputs& in, const std::vector<std::string>& scenarios) {
   std::ostringstream o;
-  o << "## Metrics per scenario (first sweep point)\n\n";
-  const Groups<RunRecord> by_scenario_point(in.runs, [](const RunRecord& r) {
-    return Groups<RunRecord>::Key{r.scenario, std::to_string(r.point)};
+  o << "## Metrics per scenario\n\n";
+  if (!in.layout.sweep_params.empty()) o << "One row per run: every sweep point.\n\n";
+  const Groups<RunRecord> by_scenario(in.runs, [](const RunRecord& r) {
+    return Groups<RunRecord>::Key{r.scenario};
   });
+  const auto [sweep_head, sweep_rule] = sweep_header(in.layout);
   for (const auto& s : scenarios) {
-    o << "### " << s << "\n\n| controller | design | model | status | max abs pitch (rad) | "
+    o << "### " << s << "\n\n" << sweep_head << "| controller | design | model | status | max abs pitch (rad) | "
          "overshoot (rad) | settle ±0.01 rad (s) | final s error (m) | final heading error "
          "(rad) | rms heading-rate error (rad/s) | mean pitch last 1 s (rad) | mean v last 1 s "
-         "(m/s) | peak abs V | rms V |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-    for (const RunRecord* r : by_scenario_point({s, "0"})) {
+         "(m/s) | peak abs V | rms V |\n" << sweep_rule << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const RunRecord* r : by_scenario({s})) {
       const RunMetrics m = shown_metrics(*r);
-      o << "| " << r->controller << " | " << r->design_model << " | " << r->model << " | "
+      o << sweep_cells(r->sweep_values) << "| " << r->controller << " | " << r->design_model << " | " << r->model << " | "
         << to_string(r->status) << " | " << num(m.max_abs_pitch_rad) << " | "
         << num(m.pitch_overshoot_rad) << " | " << opt(m.pitch_settling_001rad_s) << " | "
         << num(m.final_s_error_m) << " | " << num(m.final_heading_error_rad) << " | "
@@ -211,14 +231,17 @@ std::string bisection_section(const Inputs& in) {
     << num(b["low"].get<double>()) << ", " << num(b["high"].get<double>())
     << "] to a relative bracket of " << num(b["tolerance"].get<double>())
     << " (recovered = ok and settled within 0.01 rad). `recovers_at_high` means the true "
-       "limit is above the searched range.\n\n| scenario | controller | model | point | largest "
-       "recovered | smallest failed | outcome | runs | failure at the smallest failed |\n"
-       "|---|---|---|---|---|---|---|---|---|\n";
+       "limit is above the searched range.\n\n";
+  const auto [sweep_head, sweep_rule] = sweep_header(in.layout);
+  const std::string unit = parameter_unit(b["param"].get<std::string>());
+  o << "| scenario | controller | model " << sweep_head << "| largest recovered" << (unit.empty() ? "" : " (" + unit + ")")
+    << " | smallest failed | outcome | runs | failure at the smallest failed |\n"
+       "|---|---|---" << sweep_rule << "|---|---|---|---|---|\n";
   for (const BisectionRecord& r : *in.bisection) {
     std::string why = r.failure_at_smallest_failed;
     if (why.size() > 90) why = why.substr(0, 87) + "...";
-    o << "| " << r.scenario << " | " << r.controller << " | " << r.model << " | " << r.point
-      << " | " << (r.largest_recovered ? num(*r.largest_recovered, 4) : "–") << " | "
+    o << "| " << r.scenario << " | " << r.controller << " | " << r.model << " "
+      << sweep_cells(r.sweep_values) << "| " << (r.largest_recovered ? num(*r.largest_recovered, 4) : "–") << " | "
       << (r.smallest_failed ? num(*r.smallest_failed, 4) : "–") << " | " << to_string(r.outcome)
       << " | " << r.iterations << " | " << why << " |\n";
   }
@@ -254,6 +277,30 @@ std::string pairing_section(const Inputs& in) {
   return o.str() + "\n";
 }
 
+/// Per (controller, model): the bisections and how each ended (the study's own result).
+std::string bisection_outcomes(const std::vector<BisectionRecord>& records,
+                               const std::vector<std::string>& controllers,
+                               const std::vector<std::string>& models) {
+  std::ostringstream o;
+  o << "The bisection searches (one per scenario and sweep point): *limit found* = converged "
+       "bracket, *above range* = recovered at `high`, *fails at low* = not even `low` recovered, "
+       "*not converged* = iterations ran out, *error* = could not be set up.\n\n| controller | model | "
+       "searches | limit found | above range | fails at low | not converged | error |\n"
+       "|---|---|---|---|---|---|---|---|\n";
+  for (const auto& c : controllers)
+    for (const auto& m : models) {
+      std::map<BisectionOutcome, long> count;
+      long searches = 0;
+      for (const BisectionRecord& r : records)
+        if (r.controller == c && r.model == m) ++count[r.outcome], ++searches;
+      o << "| " << c << " | " << m << " | " << searches << " | " << count[BisectionOutcome::converged]
+        << " | " << count[BisectionOutcome::recovers_at_high] << " | "
+        << count[BisectionOutcome::fails_at_low] << " | " << count[BisectionOutcome::max_iterations]
+        << " | " << count[BisectionOutcome::error] << " |\n";
+    }
+  return o.str() + "\n";
+}
+
 }  // namespace
 
 std::string outcome_section(const Inputs& in, const std::vector<std::string>& controllers,
@@ -267,12 +314,17 @@ std::string outcome_section(const Inputs& in, const std::vector<std::string>& co
        "model linearized for the run's robot, decays: every real part of eig(A - B K) < 0 for "
        "continuous control, every |eig(Phi - Gamma K)| < 1 of the exact zero-order-hold "
        "discretization for a sampled controller (column closed_loop_max_real_1ps: the slowest "
-       "rate, log|eig| / T when sampled). Saturation, noise and delay are not in it.\n\n"
-       "| controller | model | runs | recovered | ok | fell | diverged | saturated | error | "
-       "linearly stable |\n|---|---|---|---|---|---|---|---|---|---|\n";
+       "rate, log|eig| / T when sampled). Saturation, noise and delay are not in it.\n\n";
+  if (!in.bisection)
+    o << "| controller | model | runs | recovered | ok | fell | diverged | saturated | error | "
+         "linearly stable |\n|---|---|---|---|---|---|---|---|---|---|\n";
   const Groups<RunRecord> by_pairing(in.runs, [](const RunRecord& r) {
     return Groups<RunRecord>::Key{r.controller, r.model};
   });
+  if (in.bisection) o << bisection_outcomes(*in.bisection, controllers, models) << "Runs at the nominal value of `"
+                     << in.experiment["bisection"]["param"].get<std::string>() << "` (the searches' own runs are in the "
+                     "table above):\n\n| controller | model | runs | recovered | ok | fell | diverged | saturated | error | "
+                     "linearly stable |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : controllers)
     for (const auto& m : models) {
       const auto& runs = by_pairing({c, m});
@@ -300,7 +352,9 @@ std::string failures_section(const Inputs& in) {
     ++total;
     if (shown++ < 25)
       o << "- run " << r.run << " (" << r.model << " / " << r.controller << " / " << r.scenario
-        << ", point " << r.point << "): " << to_string(r.status) << " — " << r.reason << "\n";
+        << ", " << (in.layout.sweep_params.empty() ? "point " + std::to_string(r.point)
+                                                    : sweep_label(in.layout, r.sweep_values))
+        << "): " << to_string(r.status) << " — " << r.reason << "\n";
   }
   if (total == 0) return "";
   return "## Runs that did not finish ok (" + std::to_string(total) + ", first 25 listed)\n\n" +
@@ -325,7 +379,8 @@ std::string study_report_markdown(const Inputs& in) {
   o << outcome_section(in, controllers, models) << bisection_section(in)
     << mismatch_section(in, scenarios, controllers) << pairing_section(in)
     << recovery_maps_section(in, scenarios, controllers, models)
-    << scenario_metrics_section(in, scenarios) << failures_section(in) << figures_section(in)
+    << scenario_metrics_section(in, scenarios) << failures_section(in) << supply_section(in)
+    << figures_section(in)
     << gains_section(in) << linearizations_section(in);
   return o.str();
 }

@@ -6,8 +6,13 @@ under OUT/figures/, each to a temporary name then renamed, so none is ever half-
   paper report: <controller>_<heading|tilt|position>.png, every model overlaid (Figs. 4-9)
   study report: <scenario>_<controller>.png time histories (first sweep point), models overlaid;
                 map_<scenario>_<controller>.png recovery maps over the first two sweep axes;
-                scatter_<controller>.png for random sampling; bisection_<scenario>.png;
+                scatter_<controller>.png for random sampling; bisection_<scenario>.png
+                (the limit against the first sweep axis, a line per controller x model);
                 mismatch.png (max tilt difference against full).
+A map with one row or column is drawn as a line plot; a figure with nothing to plot is not
+drawn. figures/figures.json lists what each figure plots (kind, axes labels and scales, lines)
+and each skipped figure with its reason; figures/axes.json (written by twip beforehand) gives
+the unit of each swept or bisected parameter. `plot_results.py --describe OUT` prints it.
 """
 import csv
 import json
@@ -62,6 +67,36 @@ def number(text):
         return float(text)
     except (TypeError, ValueError):
         return None
+
+
+DESCRIPTION = {"figures": [], "skipped": []}
+UNITS = {}
+
+
+def label(param):
+    """A parameter with its unit, e.g. "payload.mass (kg)"."""
+    unit = UNITS.get(param, "")
+    return f"{param} ({unit})" if unit else param
+
+
+def scale_for(values):
+    """Linear unless the positive data span more than 10x (then log)."""
+    v = [abs(x) for x in values if x is not None and math.isfinite(x) and x != 0]
+    return "log" if v and min(x for x in values if x is not None and math.isfinite(x)) > 0 \
+        and max(v) > 10 * min(v) else "linear"
+
+
+def describe(name, kind, ax=None, lines=0, **extra):
+    entry = {"file": name, "kind": kind, "lines": lines}
+    if ax is not None:
+        entry.update(x=ax.get_xlabel(), y=ax.get_ylabel(), xscale=ax.get_xscale(),
+                     yscale=ax.get_yscale())
+    entry.update(extra)
+    DESCRIPTION["figures"].append(entry)
+
+
+def skip(name, reason):
+    DESCRIPTION["skipped"].append({"file": name, "reason": reason})
 
 
 def save(fig, out, name):
@@ -122,6 +157,7 @@ def paper_figures(out, runs):
                 ax.set_xlabel("time (s)")
                 ax.grid(True, alpha=0.3)
             fig.tight_layout()
+            describe(f"{ctrl}_{tag}.png", "time_history", axes[0], len(data))
             save(fig, out, f"{ctrl}_{tag}.png")
 
 
@@ -144,6 +180,7 @@ def time_histories(out, runs):
         axes.flat[0].legend(fontsize=8)
         fig.suptitle(f"{scenario}: {ctrl}")
         fig.tight_layout()
+        describe(f"{scenario}_{ctrl}.png", "time_history", axes.flat[0], len(data))
         save(fig, out, f"{scenario}_{ctrl}.png")
 
 
@@ -163,6 +200,10 @@ def recovery_maps(out, runs, experiment):
             x0 = sorted(unique(float(r[a0]) for r in sel))
             x1 = sorted(unique(float(r[a1]) for r in sel)) if a1 else [0.0]
             x2 = sorted(unique(float(r[a2]) for r in sel)) if a2 else [None]
+            if not many and (len(x0) == 1 or len(x1) == 1):
+                recovery_lines(out, sel, scenario, ctrl, models,
+                               a1 if len(x0) == 1 and a1 else a0, a2, x2)
+                continue
             fig, axes = plt.subplots(len(x2), len(models), figsize=(4.2 * len(models), 3.4 * len(x2)),
                                      squeeze=False)
             for row, z in enumerate(x2):
@@ -189,16 +230,48 @@ def recovery_maps(out, runs, experiment):
                     ax.set_xticklabels([f"{v:.3g}" for v in x0], rotation=45, fontsize=7)
                     ax.set_yticks(range(len(x1)))
                     ax.set_yticklabels([f"{v:.3g}" for v in x1] if a1 else [""], fontsize=7)
-                    ax.set_xlabel(a0, fontsize=8)
+                    ax.set_xlabel(label(a0), fontsize=8)
                     if a1:
-                        ax.set_ylabel(a1, fontsize=8)
+                        ax.set_ylabel(label(a1), fontsize=8)
                     title = model + (f", {a2} = {z:.3g}" if a2 else "")
                     ax.set_title(title + " (grey: not recovered)", fontsize=8)
                     fig.colorbar(im, ax=ax,
                                  label="fraction recovered" if many else "tilt overshoot (rad)")
             fig.suptitle(f"recovery map: {ctrl}, {scenario}")
             fig.tight_layout()
+            describe(f"map_{scenario}_{ctrl}.png", "map", axes[0][0], 0, panels=len(x2) * len(models))
             save(fig, out, f"map_{scenario}_{ctrl}.png")
+
+
+def recovery_lines(out, sel, scenario, ctrl, models, x_param, a2, x2):
+    """A map with one row or column: tilt overshoot against the varying axis, a line per model
+    (and third-axis value); runs that did not recover are red crosses on the axis."""
+    name = f"map_{scenario}_{ctrl}.png"
+    fig, ax = plt.subplots(figsize=(7, 4))
+    lines, xs = 0, []
+    for model in models:
+        for z in x2:
+            rs = sorted((float(r[x_param]), r) for r in sel if r[COL.model] == model
+                        and (a2 is None or float(r[a2]) == z))
+            if not rs:
+                continue
+            xs += [x for x, _ in rs]
+            ax.plot([x for x, _ in rs],
+                    [number(r[COL.pitch_overshoot_rad]) if r[COL.recovered] == "1" else math.nan
+                     for _, r in rs], "o-",
+                    label=model + (f", {a2} = {z:.3g}" if a2 and x_param != a2 else ""))
+            bad = [x for x, r in rs if r[COL.recovered] != "1"]
+            ax.plot(bad, [0.0] * len(bad), "x", color="tab:red")
+            lines += 1
+    ax.set_xlabel(label(x_param))
+    ax.set_ylabel("tilt overshoot (rad); red x: not recovered")
+    ax.set_xscale(scale_for(xs))
+    ax.set_title(f"recovery: {ctrl}, {scenario}", fontsize=9)
+    ax.legend(fontsize=7)
+    ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    describe(name, "lines", ax, lines)
+    save(fig, out, name)
 
 
 def scatter_maps(out, runs, experiment):
@@ -214,30 +287,62 @@ def scatter_maps(out, runs, experiment):
                 pts = [r for r in sel if r[COL.recovered] == ok]
                 ax.scatter([float(r[a0]) for r in pts],
                            [float(r[a1]) if a1 else 0.0 for r in pts], s=6, c=colour, label=label)
-            ax.set_xlabel(a0)
-            ax.set_ylabel(a1 or "")
+            ax.set_xlabel(label(a0))
+            ax.set_ylabel(label(a1) if a1 else "")
             ax.set_title(model, fontsize=9)
             ax.legend(fontsize=7)
         fig.suptitle(f"random sampling: {ctrl}")
         fig.tight_layout()
+        describe(f"scatter_{ctrl}.png", "scatter", axes[0][0], 2 * len(models))
         save(fig, out, f"scatter_{ctrl}.png")
 
 
 def bisection_figures(out, rows, experiment):
+    """Without sweeps: a bar per controller x model. With sweeps: the limit against the first
+    axis, one line per controller x model (and per value of the other axes)."""
     param = experiment["bisection"]["param"]
+    axes_params = [a["param"] for a in experiment["sweeps"]]
     for scenario in unique(r[COL.scenario] for r in rows):
-        sel = [r for r in rows if r[COL.scenario] == scenario and r[COL.point] == "0"]
-        labels = [f"{r[COL.controller]}\n{r[COL.model]}" for r in sel]
-        values = [number(r[COL.largest_recovered]) or 0.0 for r in sel]
-        fig, ax = plt.subplots(figsize=(max(5, 0.9 * len(sel)), 3.6))
-        ax.bar(range(len(sel)), values, color="tab:blue")
-        ax.set_xticks(range(len(sel)))
-        ax.set_xticklabels(labels, fontsize=8)
-        ax.set_ylabel(f"largest recovered\n{param}")
-        ax.set_title(f"{scenario}: bisection")
-        ax.grid(True, axis="y", alpha=0.3)
+        name = f"bisection_{scenario}.png"
+        sel = [r for r in rows if r[COL.scenario] == scenario]
+        if not any(number(r[COL.largest_recovered]) is not None for r in sel):
+            skip(name, "no search recovered even at the low end: nothing to plot")
+            continue
+        if not axes_params:
+            labels = [f"{r[COL.controller]}\n{r[COL.model]}" for r in sel]
+            values = [number(r[COL.largest_recovered]) or 0.0 for r in sel]
+            fig, ax = plt.subplots(figsize=(max(5, 0.9 * len(sel)), 3.6))
+            ax.bar(range(len(sel)), values, color="tab:blue")
+            ax.set_xticks(range(len(sel)))
+            ax.set_xticklabels(labels, fontsize=8)
+            ax.set_ylabel(f"largest recovered {label(param)}")
+            ax.set_title(f"{scenario}: bisection")
+            ax.grid(True, axis="y", alpha=0.3)
+            fig.tight_layout()
+            describe(name, "bars", ax, len(sel))
+            save(fig, out, name)
+            continue
+        x_param, others = axes_params[0], axes_params[1:]
+        fig, ax = plt.subplots(figsize=(7, 4))
+        lines, ys = 0, []
+        for key in unique((r[COL.controller], r[COL.model]) + tuple(r[p] for p in others) for r in sel):
+            pts = sorted((float(r[x_param]), number(r[COL.largest_recovered])) for r in sel
+                         if (r[COL.controller], r[COL.model]) + tuple(r[p] for p in others) == key)
+            extra = ", ".join(f"{p} = {v}" for p, v in zip(others, key[2:]))
+            ax.plot([p[0] for p in pts], [math.nan if p[1] is None else p[1] for p in pts], "o-",
+                    label=f"{key[0]} / {key[1]}" + (f" ({extra})" if extra else ""))
+            ys += [p[1] for p in pts]
+            lines += 1
+        ax.set_xlabel(label(x_param))
+        ax.set_ylabel(f"largest recovered {label(param)}")
+        ax.set_xscale(scale_for([float(r[x_param]) for r in sel]))
+        ax.set_yscale(scale_for(ys))
+        ax.set_title(f"{scenario}: bisection limit against {x_param}", fontsize=9)
+        ax.legend(fontsize=7)
+        ax.grid(True, alpha=0.3)
         fig.tight_layout()
-        save(fig, out, f"bisection_{scenario}.png")
+        describe(name, "lines", ax, lines)
+        save(fig, out, name)
 
 
 def mismatch_figure(out, runs):
@@ -245,7 +350,7 @@ def mismatch_figure(out, runs):
     runs finished ok (a failed run's difference measures the failure, not the model)."""
     sel = [r for r in runs if r.get(COL.max_diff_vs_full_pitch) and r[COL.point] == "0"]
     if not sel:
-        return
+        return  # no model compared with full: not a figure of this study
     full_ok = {(r[COL.group]): r[COL.status] == "ok" for r in runs if r[COL.model] == "full"}
     scenarios = unique(r[COL.scenario] for r in sel)
     controllers = unique(r[COL.controller] for r in sel)
@@ -253,6 +358,7 @@ def mismatch_figure(out, runs):
     fig, axes = plt.subplots(len(models), 1, figsize=(max(7, 1.0 * len(scenarios)), 3.2 * len(models)),
                              squeeze=False)
     width = 0.8 / max(1, len(controllers))
+    drawn = []
     for ax, model in zip(axes[:, 0], models):
         for k, ctrl in enumerate(controllers):
             vals = []
@@ -262,20 +368,45 @@ def mismatch_figure(out, runs):
                      and r[COL.status] == "ok" and full_ok.get(r[COL.group], False)]
                 vals.append(max(v[0], 1e-16) if v and v[0] is not None else math.nan)
             ax.bar([i + k * width for i in range(len(scenarios))], vals, width, label=ctrl)
-        ax.set_yscale("log")
+            drawn += [v for v in vals if math.isfinite(v)]
+        ax.set_yscale(scale_for(drawn))
         ax.set_xticks([i + 0.4 - width / 2 for i in range(len(scenarios))])
         ax.set_xticklabels(scenarios, rotation=20, fontsize=8)
         ax.set_ylabel("max |pitch - pitch_full| (rad)")
         ax.set_title(f"{model} against full (bars only where both runs finished ok)", fontsize=9)
         ax.legend(fontsize=7, ncol=3)
         ax.grid(True, axis="y", alpha=0.3)
+    if not drawn:
+        plt.close(fig)
+        skip("mismatch.png", "no run and its full partner both finished ok: no difference to show")
+        return
     fig.tight_layout()
+    describe("mismatch.png", "bars", axes[0, 0], len(controllers) * len(models))
     save(fig, out, "mismatch.png")
 
 
 def main(out):
     with open(os.path.join(out, "experiment.json")) as f:
         experiment = json.load(f)
+    units_file = os.path.join(out, "figures", "axes.json")
+    if os.path.exists(units_file):
+        with open(units_file) as f:
+            UNITS.update(json.load(f)["units"])
+    try:
+        draw(out, experiment)
+    finally:
+        write_description(out)
+
+
+def write_description(out):
+    path = os.path.join(out, "figures", "figures.json")
+    tmp = "%s.tmp.%d.0" % (path, os.getpid())
+    with open(tmp, "w") as f:
+        json.dump(DESCRIPTION, f, indent=1)
+    os.replace(tmp, path)
+
+
+def draw(out, experiment):
     runs = read_table(os.path.join(out, "runs.csv"))
     os.makedirs(os.path.join(out, "figures"), exist_ok=True)
     if experiment["report"] == "paper":
@@ -294,8 +425,12 @@ def main(out):
 
 
 def usage_then_main(argv):
+    if len(argv) == 2 and argv[0] == "--describe":
+        with open(os.path.join(argv[1], "figures", "figures.json")) as f:
+            print(f.read())
+        return 0
     if len(argv) != 1:
-        print("twip: error: usage: plot_results.py OUT_DIR", file=sys.stderr)
+        print("twip: error: usage: plot_results.py OUT_DIR | --describe OUT_DIR", file=sys.stderr)
         return 2
     main(argv[0])
     return 0
