@@ -123,13 +123,16 @@ TEST(RobotParamsPaper, FileMatchesConventionsTable) {
 
 TEST(RobotParamsPaper, FieldTableFollowsConventionsOrder) {
   const auto& fields = twip::robot_param_fields();
-  ASSERT_EQ(fields.size(), table().size() + 1);
+  // The conventions table, then the optional keys: motor_supply_voltage, motor_inductance.
+  ASSERT_EQ(fields.size(), table().size() + 2);
   for (std::size_t i = 0; i < table().size(); ++i) {
     EXPECT_EQ(fields[i].key, table()[i].first);
     EXPECT_TRUE(fields[i].required) << fields[i].key;
   }
   EXPECT_STREQ(fields.back().key, "motor_inductance");
   EXPECT_FALSE(fields.back().required);
+  EXPECT_STREQ(fields[fields.size() - 2].key, "motor_supply_voltage");
+  EXPECT_FALSE(fields[fields.size() - 2].required);
 }
 
 TEST(RobotParamsPaper, PaperParamsAreValid) {
