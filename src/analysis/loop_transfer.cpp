@@ -1,0 +1,173 @@
+// Loop transfer and closed-loop matrix of a plant under a linear compensator, continuous or
+// sampled with a zero-order hold and a measurement delay (exact discretization).
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+
+#include "twip/analysis/loop_analysis.hpp"
+#include "twip/design/control_design.hpp"
+
+namespace twip {
+namespace {
+
+using Complex = std::complex<double>;
+
+/// A resolvent solve this badly conditioned is a pole on the evaluation contour.
+constexpr double kSingularRcond = 1e-13;
+
+/// The delay d = (whole_steps + 1) T - (T - fraction): the measurement y_k is
+/// Phi(T - tau) x[k - l - 1] + Gamma(T - tau) u[k - l - 1], d = l T + tau, 0 <= tau < T.
+struct DelaySplit {
+  int whole_steps = 0;  ///< l
+  double fraction_s = 0.0;  ///< tau
+};
+
+DelaySplit split_delay(double delay_s, double period_s) {
+  double steps = delay_s / period_s;
+  // A delay within round-off of a whole number of periods is that number (as the runner snaps).
+  if (std::abs(steps - std::round(steps)) < 1e-9) steps = std::round(steps);
+  const int l = static_cast<int>(std::floor(steps));
+  return {l, std::max(0.0, delay_s - l * period_s)};
+}
+
+/// Exact discretization of the plant over T and of the measurement's fraction T - tau.
+struct SampledPlant {
+  Discretization period;
+  Discretization measurement;
+  int whole_steps = 0;
+};
+
+SampledPlant sample(const Loop& loop) {
+  const DelaySplit d = split_delay(loop.delay_s, loop.period_s);
+  return {discretize_zoh(loop.A, loop.B, loop.period_s),
+          discretize_zoh(loop.A, loop.B, loop.period_s - d.fraction_s), d.whole_steps};
+}
+
+/// (p I - M)^-1 N, or NaN where p I - M is singular.
+Eigen::MatrixXcd resolvent_times(Complex p, const Eigen::MatrixXd& M, const Eigen::MatrixXd& N) {
+  if (M.rows() == 0) return Eigen::MatrixXcd::Zero(0, N.cols());
+  const Eigen::MatrixXcd shifted =
+      p * Eigen::MatrixXcd::Identity(M.rows(), M.rows()) - M.cast<Complex>();
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(shifted);
+  if (!(lu.rcond() > kSingularRcond))
+    return Eigen::MatrixXcd::Constant(M.rows(), N.cols(), Complex(NAN, NAN));
+  return lu.solve(N.cast<Complex>());
+}
+
+/// C_K(p) = D + C (p I - A_c)^-1 B_c.
+Eigen::MatrixXcd compensator_transfer(const LinearCompensator& c, Complex p) {
+  return c.D.cast<Complex>() + c.C.cast<Complex>() * resolvent_times(p, c.A, c.B);
+}
+
+void require(bool ok, const std::string& problem) {
+  if (!ok) throw std::invalid_argument("loop analysis: " + problem);
+}
+
+}  // namespace
+
+LinearCompensator state_feedback_compensator(const Eigen::MatrixXd& K) {
+  return {Eigen::MatrixXd::Zero(0, 0), Eigen::MatrixXd::Zero(0, K.cols()),
+          Eigen::MatrixXd::Zero(K.rows(), 0), K};
+}
+
+LinearCompensator pismc_compensator(const PismcDesign& d, double period_s) {
+  if (!(d.boundary_layer > 0.0)) return state_feedback_compensator(d.K);
+  const Eigen::Matrix2d reaching =
+      Eigen::Matrix2d(d.C * d.B).inverse() * (d.eta * d.eta / d.boundary_layer);
+  const Eigen::Matrix<double, 2, 6> integral_gain = d.C * (d.A - d.B * d.K);
+  LinearCompensator c;
+  c.D = d.K + reaching * d.C;  // u = -K e - R (C e - z) = -(K + R C) e + R z
+  c.C = -reaching;
+  c.A = Eigen::MatrixXd::Identity(2, 2) * (period_s > 0.0 ? 1.0 : 0.0);
+  c.B = period_s > 0.0 ? Eigen::MatrixXd(period_s * integral_gain) : Eigen::MatrixXd(integral_gain);
+  return c;
+}
+
+void validate_loop(const Loop& loop) {
+  const auto n = loop.A.rows(), m = loop.B.cols();
+  const LinearCompensator& c = loop.controller;
+  const auto nz = c.A.rows();
+  require(loop.A.cols() == n && loop.B.rows() == n, "A must be n x n and B n x m");
+  require(c.A.cols() == nz && c.B.rows() == nz && c.B.cols() == n && c.C.rows() == m &&
+              c.C.cols() == nz && c.D.rows() == m && c.D.cols() == n,
+          "the compensator's sizes do not fit the plant");
+  require(loop.A.allFinite() && loop.B.allFinite() && c.A.allFinite() && c.B.allFinite() &&
+              c.C.allFinite() && c.D.allFinite(),
+          "non-finite matrix entries");
+  require(loop.period_s >= 0.0 && std::isfinite(loop.period_s), "the period must be >= 0");
+  require(loop.delay_s >= 0.0 && std::isfinite(loop.delay_s), "the delay must be >= 0");
+  require(loop.period_s > 0.0 || loop.delay_s == 0.0,
+          "a measurement delay needs sampled control (period > 0)");
+}
+
+std::function<Eigen::MatrixXcd(double)> loop_transfer_function(const Loop& loop) {
+  validate_loop(loop);
+  if (loop.period_s == 0.0)
+    return [loop](double w) -> Eigen::MatrixXcd {
+      const Complex s(0.0, w);
+      return compensator_transfer(loop.controller, s) * resolvent_times(s, loop.A, loop.B);
+    };
+  const SampledPlant p = sample(loop);
+  return [loop, p](double w) -> Eigen::MatrixXcd {
+    const Complex z = std::exp(Complex(0.0, w * loop.period_s));
+    // P(z) = z^-(l+1) [Phi_a (zI - Phi)^-1 Gamma + Gamma_a] from u to the measured state.
+    const Eigen::MatrixXcd plant =
+        std::pow(z, -(p.whole_steps + 1)) *
+        (p.measurement.Phi.cast<Complex>() * resolvent_times(z, p.period.Phi, p.period.Gamma) +
+         p.measurement.Gamma.cast<Complex>());
+    return compensator_transfer(loop.controller, z) * plant;
+  };
+}
+
+Eigen::MatrixXcd loop_transfer(const Loop& loop, double omega_radps) {
+  return loop_transfer_function(loop)(omega_radps);
+}
+
+namespace {
+
+Eigen::MatrixXd continuous_closed_loop(const Loop& loop) {
+  const auto n = loop.A.rows(), nz = loop.controller.A.rows();
+  const LinearCompensator& c = loop.controller;
+  Eigen::MatrixXd M(n + nz, n + nz);
+  M << loop.A - loop.B * c.D, -loop.B * c.C, c.B, c.A;
+  return M;
+}
+
+/// State [x_k, q_k, q_{k-1}, ..., q_{k-l}, z_k] with q_j = Phi_a x_{j-1} + Gamma_a u_{j-1} the
+/// measurement that control instant j + l uses; u_k = -(D q_{k-l} + C z_k).
+Eigen::MatrixXd sampled_closed_loop(const Loop& loop) {
+  const SampledPlant p = sample(loop);
+  const LinearCompensator& c = loop.controller;
+  const Eigen::Index n = loop.A.rows(), nz = c.A.rows(), l = p.whole_steps;
+  const Eigen::Index measured = n * (1 + l), controller = n * (2 + l), size = controller + nz;
+  Eigen::MatrixXd input = Eigen::MatrixXd::Zero(c.D.rows(), size);  // u_k = input * state
+  input.middleCols(measured, n) = -c.D;
+  input.middleCols(controller, nz) = -c.C;
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(size, size);
+  M.topRows(n) = p.period.Gamma * input;
+  M.topLeftCorner(n, n) += p.period.Phi;
+  M.middleRows(n, n) = p.measurement.Gamma * input;
+  M.block(n, 0, n, n) += p.measurement.Phi;
+  for (Eigen::Index i = 1; i <= l; ++i) M.block(n * (1 + i), n * i, n, n).setIdentity();
+  M.block(controller, controller, nz, nz) = c.A;
+  M.block(controller, measured, nz, n) = c.B;
+  return M;
+}
+
+}  // namespace
+
+Eigen::MatrixXd closed_loop_matrix(const Loop& loop) {
+  validate_loop(loop);
+  return loop.period_s == 0.0 ? continuous_closed_loop(loop) : sampled_closed_loop(loop);
+}
+
+double closed_loop_rate(const Loop& loop) {
+  const Eigen::VectorXcd eig = closed_loop_matrix(loop).eigenvalues();
+  if (loop.period_s == 0.0) return eig.real().maxCoeff();
+  return std::log(eig.cwiseAbs().maxCoeff()) / loop.period_s;
+}
+
+}  // namespace twip
