@@ -11,6 +11,7 @@ int linearize_command(int argc, char** argv);  ///< linearize_command.cpp
 int simulate_command(int argc, char** argv);   ///< simulate_command.cpp
 int run_command(int argc, char** argv);        ///< run_command.cpp
 int merge_command(int argc, char** argv);      ///< run_command.cpp
+int margins_command(int argc, char** argv);    ///< margins_command.cpp
 /// `twip animate TRAJ.csv [TRAJ2.csv] -o OUT.gif ...` (animate_command.cpp): 2 when the
 /// script refused its input (it printed the message), 1 an internal error.
 int animate_command(int argc, char** argv);

@@ -26,6 +26,7 @@ constexpr const char* kUsage = R"(usage:
             --dump: print the resolved experiment as JSON and exit; SIGINT/SIGTERM stop
             within a second keeping every finished run, exit 130/143, and --resume
             then runs only the missing ones)
+  twip margins --model NAME --controller pp|lqr|pismc [--control-dt DT] [--delay D] --json  (--help)
   twip merge -o OUT SHARD_DIR...   (shard folders of one experiment => one run's folder)
   twip animate TRAJ.csv [TRAJ2.csv --labels A,B] [--params FILE] [--fps N] [--speed X]
                [--max-frames N] -o OUT.gif
@@ -49,6 +50,7 @@ int main(int argc, char** argv) {
     if (command == "simulate") return simulate_command(argc, argv);
     if (command == "run") return run_command(argc, argv);
     if (command == "merge") return merge_command(argc, argv);
+    if (command == "margins") return margins_command(argc, argv);
     if (command == "animate") return animate_command(argc, argv);
     throw input_error("command line", "command", shorten_for_message(command),
                       "unknown command (twip --help)");
