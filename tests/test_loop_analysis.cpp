@@ -214,6 +214,20 @@ TEST(LoopAnalysis, PredictedDelayMarginOfTheSampledLoopIsWhereTheSimulatedRobotS
   EXPECT_NEAR(critical, simulated, T / 4);
 }
 
+TEST(LoopAnalysis, ContinuousLqrHasKalmansGuaranteedMargins) {
+  // R = rho I: (I + L)^H (I + L) >= I at every w (the return-difference inequality), so
+  // sigma_max(S) <= 1, each input tolerates gain factors in (1/2, inf) and 60 deg of phase.
+  const LinearModel lin = reduced_linearization();
+  const LoopMargins m = loop_margins({lin.A, lin.B, state_feedback_compensator(default_lqr_gain(lin))});
+  ASSERT_TRUE(m.stable);
+  EXPECT_LE(m.sensitivity_peak, 1.0 + 1e-9);  // the peak is |S| -> 1 as w -> inf
+  for (const ScalarMargins& l : m.per_input) {
+    EXPECT_LT(l.gain_margin_lower, 0.5);
+    EXPECT_TRUE(std::isinf(l.gain_margin_upper));
+    EXPECT_GE(l.phase_margin_rad, kPi / 3);
+  }
+}
+
 TEST(LoopAnalysis, RefusesInconsistentLoops) {
   Loop loop = integrator_lag_loop(1.0, 1.0);
   loop.delay_s = 0.01;  // a delay without sampling
