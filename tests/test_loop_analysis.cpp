@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "test_support.hpp"
 #include "twip/analysis/loop_analysis.hpp"
@@ -226,6 +227,29 @@ TEST(LoopAnalysis, ContinuousLqrHasKalmansGuaranteedMargins) {
     EXPECT_TRUE(std::isinf(l.gain_margin_upper));
     EXPECT_GE(l.phase_margin_rad, kPi / 3);
   }
+}
+
+class MarginsCli : public testing::ScratchDirTest {};
+
+TEST_F(MarginsCli, PrintsTheSampledLoopsMarginsAndRefusesADelayWithoutSampling) {
+  const auto r = testing::run_cli({"margins", "--model", "reduced", "--controller", "lqr",
+                                   "--control-dt", "0.01", "--json", "--bode", "bode.csv"},
+                                  dir_);
+  ASSERT_EQ(r.exit_code, 0) << testing::describe(r);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  // The same loop as the simulated delay bisection above: its exact critical delay.
+  const LinearModel lin = reduced_linearization();
+  const Loop loop{lin.A, lin.B, state_feedback_compensator(default_lqr_gain(lin)), 0.01, 0.0};
+  EXPECT_NEAR(j["sampled"]["critical_measurement_delay_s"].get<double>(),
+              critical_measurement_delay_s(loop, 1.0), 1e-9);
+  EXPECT_TRUE(j["continuous"]["per_input"]["V_R"]["gain_margin_upper"].is_null());  // infinite
+  EXPECT_NE(testing::slurp_existing(dir_ / "bode.csv").find("sampled,"), std::string::npos);
+  const auto bad = testing::run_cli(
+      {"margins", "--model", "reduced", "--controller", "lqr", "--delay", "0.01"}, dir_);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--delay: 0.01: a measurement delay needs a sampled controller"),
+            std::string::npos)
+      << bad.err;
 }
 
 TEST(LoopAnalysis, RefusesInconsistentLoops) {
