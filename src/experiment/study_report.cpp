@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "report.hpp"
+#include "margins_report.hpp"
 
 namespace twip::report {
 namespace {
@@ -325,7 +326,8 @@ std::string study_report_markdown(const Inputs& in) {
   o << outcome_section(in, controllers, models) << bisection_section(in)
     << mismatch_section(in, scenarios, controllers) << pairing_section(in)
     << recovery_maps_section(in, scenarios, controllers, models)
-    << scenario_metrics_section(in, scenarios) << failures_section(in) << figures_section(in)
+    << scenario_metrics_section(in, scenarios) << margins_section(in) << failures_section(in)
+    << figures_section(in)
     << gains_section(in) << linearizations_section(in);
   return o.str();
 }

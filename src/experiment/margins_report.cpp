@@ -1,0 +1,126 @@
+// The study report's loop analysis (margins_report.hpp).
+#include "margins_report.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "twip/analysis/margins_output.hpp"
+#include "twip/controllers/pismc.hpp"
+#include "twip/io/atomic_file.hpp"
+
+namespace twip::report {
+namespace {
+
+using json = nlohmann::json;
+
+Eigen::MatrixXd matrix_of(const json& rows) {
+  Eigen::MatrixXd m(rows.size(), rows.empty() ? 0 : rows[0].size());
+  for (Eigen::Index i = 0; i < m.rows(); ++i)
+    for (Eigen::Index j = 0; j < m.cols(); ++j) m(i, j) = rows[i][j].get<double>();
+  return m;
+}
+
+const json* controller_entry(const Inputs& in, const std::string& name) {
+  for (const json& c : in.experiment["controllers"])
+    if (c["name"] == name) return &c;
+  return nullptr;
+}
+
+/// A pairing's loops from one design entry of linearizations.json.
+PairingLoops loops_of(const Inputs& in, const json& design) {
+  const json& models = in.linearizations["models"];
+  const json& run = models[design["model"].get<std::string>()];
+  const Eigen::MatrixXd K = matrix_of(design["K"]);
+  const json* c = controller_entry(in, design["controller"].get<std::string>());
+  std::function<LinearCompensator(double)> compensator = [K](double) {
+    return state_feedback_compensator(K);
+  };
+  if (c && (*c)["type"] == "pismc") {
+    const json& d = models[design["design_model"].get<std::string>()];
+    const PismcDesign p{matrix_of(d["A"]), matrix_of(d["B"]), K, matrix_of((*c)["C"]),
+                        (*c)["eta"].get<double>(), (*c)["boundary_layer"].get<double>()};
+    compensator = [p](double T) { return pismc_compensator(p, T); };
+  }
+  return pairing_loops(matrix_of(run["A"]), matrix_of(run["B"]), compensator,
+                       design["control_dt_s"].get<double>(), 0.0);
+}
+
+/// The designs worth analysing: a zero K ("none") has no loop.
+std::vector<const json*> analysed_designs(const Inputs& in) {
+  std::vector<const json*> designs;
+  for (const json& d : in.linearizations["designs"])
+    if (matrix_of(d["K"]).cwiseAbs().maxCoeff() > 0.0) designs.push_back(&d);
+  return designs;
+}
+
+std::string cell(const json& v, double scale = 1.0, int digits = 3) {
+  return v.is_null() ? "∞" : num(v.get<double>() * scale, digits);
+}
+
+/// "| loop | stable | GM V_R | PM V_R | DM V_R | GM V_L | ... | disk | |S| | |T| | common DM |".
+std::string margins_row(const std::string& pairing, const std::string& loop, const json& m) {
+  std::ostringstream o;
+  o << "| " << pairing << " | " << loop << " | " << (m["stable"].get<bool>() ? "yes" : "**no**");
+  for (const char* input : {"V_R", "V_L"}) {
+    const json& l = m["per_input"][input];
+    o << " | " << num(l["gain_margin_lower"].get<double>()) << "–" << cell(l["gain_margin_upper"])
+      << " | " << cell(l["phase_margin_deg"], 1.0, 3) << " | " << cell(l["delay_margin_s"], 1e3);
+  }
+  const json& mimo = m["mimo"];
+  o << " | " << cell(mimo["disk_margin"]) << " (×" << cell(mimo["disk_gain_margin"]) << ", "
+    << num(mimo["disk_phase_margin_deg"].get<double>()) << "°) | " << cell(mimo["sensitivity_peak"])
+    << " | " << cell(mimo["complementary_peak"]) << " | " << cell(mimo["common_delay_margin_s"], 1e3)
+    << " |\n";
+  return o.str();
+}
+
+}  // namespace
+
+void write_margin_data(const Inputs& in, const std::string& out_dir) {
+  if (in.experiment["report"] == "paper") return;
+  ensure_directory(out_dir + "/margins");
+  json index = json::array();
+  const auto designs = analysed_designs(in);
+  for (size_t i = 0; i < designs.size(); ++i) {
+    const std::string file = "margins/pairing_" + std::to_string(i) + ".csv";
+    write_file_atomically(out_dir + "/" + file, frequency_response_csv(loops_of(in, *designs[i])));
+    index.push_back({{"file", file}, {"figure", "figures/margins_" + std::to_string(i) + ".png"},
+                     {"controller", (*designs[i])["controller"]}, {"model", (*designs[i])["model"]}});
+  }
+  write_file_atomically(out_dir + "/margins/index.json", index.dump(2) + "\n");
+}
+
+std::string margins_section(const Inputs& in) {
+  const auto designs = analysed_designs(in);
+  if (designs.empty()) return "";
+  std::ostringstream o;
+  o << "## Loop analysis (margins)\n\nNominal robot at upright rest, the run model's "
+       "linearization under the designed controller (PISMC: its linear part inside the boundary "
+       "layer, or its equivalent control -K e when phi = 0), broken at each motor input with the "
+       "other loop closed: gain margin as the factor range [lower–upper] keeping the loop "
+       "stable, phase margin (deg), delay margin (ms); MIMO, both inputs at once: the symmetric "
+       "disk margin alpha (its guaranteed simultaneous gain factor and phase), the peaks of "
+       "sigma_max(S) and sigma_max(T), and the delay margin for a delay common to both channels "
+       "(ms). The sampled loop is the exact zero-order-hold discretization up to pi/T, without "
+       "measurement delay. ∞: no crossover. Definitions: docs/control.md, \"Loop analysis\"; "
+       "the same with a delay: `twip margins`.\n\n"
+       "| controller / model | loop | stable | GM V_R | PM V_R | DM V_R | GM V_L | PM V_L | "
+       "DM V_L | disk (gain ×, phase) | peak S | peak T | common DM |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const json* d : designs) {
+    const json m = pairing_margins_json(loops_of(in, *d), false);
+    const std::string pairing =
+        (*d)["controller"].get<std::string>() + " / " + (*d)["model"].get<std::string>();
+    o << margins_row(pairing, "continuous", m["continuous"]);
+    if (m.contains("sampled"))
+      o << margins_row(pairing, "T = " + num((*d)["control_dt_s"].get<double>() * 1e3) + " ms",
+                       m["sampled"]);
+  }
+  o << "\nBode (loop at each input) and Nyquist figures, one per pairing in the order above:";
+  for (const std::string& f : in.figures)
+    if (f.rfind("figures/margins_", 0) == 0) o << " [" << f << "](" << f << ")";
+  o << "\n\n";
+  return o.str();
+}
+
+}  // namespace twip::report
