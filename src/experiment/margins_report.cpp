@@ -6,6 +6,7 @@
 
 #include "twip/analysis/margins_output.hpp"
 #include "twip/controllers/pismc.hpp"
+#include "twip/errors.hpp"
 #include "twip/io/atomic_file.hpp"
 
 namespace twip::report {
@@ -76,7 +77,7 @@ std::string margins_row(const std::string& pairing, const std::string& loop, con
 
 }  // namespace
 
-void write_margin_data(const Inputs& in, const std::string& out_dir) {
+void write_margin_data(const Inputs& in, const std::string& out_dir, std::ostream& log) try {
   if (in.experiment["report"] == "paper") return;
   ensure_directory(out_dir + "/margins");
   json index = json::array();
@@ -88,6 +89,8 @@ void write_margin_data(const Inputs& in, const std::string& out_dir) {
                      {"controller", (*designs[i])["controller"]}, {"model", (*designs[i])["model"]}});
   }
   write_file_atomically(out_dir + "/margins/index.json", index.dump(2) + "\n");
+} catch (const InputError& e) {
+  log << "twip: warning: loop-analysis data not written: " << e.what() << "\n";
 }
 
 std::string margins_section(const Inputs& in) {

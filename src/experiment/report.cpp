@@ -137,7 +137,7 @@ void write_report(const std::string& out_dir, std::ostream& log, const std::atom
   ensure_directory(out_dir + "/figures");
   run_script(std::string("/usr/bin/python3 ") + quoted(TWIP_PLOT_SCRIPT) + " " + quoted(out_dir),
              out_dir + "/figures.log", log, stop);
-  write_margin_data(in, out_dir);  // loop analysis: margins/*.csv => figures/margins_*.png
+  write_margin_data(in, out_dir, log);  // loop analysis: margins/*.csv => figures/margins_*.png
   const fs::path margins_script = fs::path(TWIP_PLOT_SCRIPT).parent_path() / "plot_margins.py";
   run_script("/usr/bin/python3 " + quoted(margins_script.string()) + " " + quoted(out_dir),
              out_dir + "/margins.log", log, stop);
