@@ -13,6 +13,7 @@ int trim_command(int argc, char** argv);       ///< trim_command.cpp
 int design_command(int argc, char** argv);     ///< design_command.cpp
 int run_command(int argc, char** argv);        ///< run_command.cpp
 int merge_command(int argc, char** argv);      ///< run_command.cpp
+int margins_command(int argc, char** argv);    ///< margins_command.cpp
 /// `twip animate TRAJ.csv [TRAJ2.csv] -o OUT.gif ...` (animate_command.cpp): 2 when the
 /// script refused its input (it printed the message), 1 an internal error.
 int animate_command(int argc, char** argv);

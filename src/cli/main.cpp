@@ -58,6 +58,20 @@ const std::vector<Command>& commands() {
             within a second keeping every finished run, exit 130/143, and --resume
             then runs only the missing ones)
 )"},
+      {"margins", margins_command, R"(  twip margins --model NAME --controller pp|lqr|pismc|gains:FILE [--params FILE] [--set k=v ...]
+               [--design-model NAME] [--Q ..] [--R ..] [--poles ..] [--control-dt DT] [--delay D]
+               [--boundary-layer PHI] [--bode FILE.csv] [--json]
+           (loop analysis at upright rest on the model's linearization: the loop broken at each
+            motor input (the other closed) -- gain margins (factors), phase margin (deg), delay
+            margin (s), disk margin, |S| and |T| peaks -- and at both inputs: the MIMO
+            symmetric disk margin (mu over independent perturbations of both inputs),
+            sensitivity peaks and the margin for a delay common to both channels. With
+            --control-dt DT > 0 also the sampled loop (zero-order hold, exact discretization,
+            measurement delay D s, as simulate runs it) up to pi/DT, with the exact critical
+            measurement delay. pismc: its linear part inside the boundary layer
+            (--boundary-layer PHI > 0), else its equivalent control -K e. null: infinite or
+            none. --bode writes the frequency responses; docs/control.md, "Loop analysis")
+)"},
       {"merge", merge_command, R"(  twip merge -o OUT SHARD_DIR...   (shard folders of one experiment => one run's folder)
 )"},
       {"animate", animate_command, R"(  twip animate TRAJ.csv [TRAJ2.csv --labels A,B] [--params FILE] [--fps N] [--speed X]
