@@ -45,11 +45,15 @@ EventSchedule::EventSchedule(const Scenario& scenario, double control_period_s, 
 }
 
 double EventSchedule::next_stop() const {
-  double t_next = std::min({output_.time(), control_.time(), end_s_});
+  return std::min(output_.time(), next_input_change());  // +infinity parts when unused
+}
+
+double EventSchedule::next_input_change() const {
+  double t_next = std::min(control_.time(), end_s_);
   if (offset_pending_) t_next = std::min(t_next, offset_from_s_);
   if (next_breakpoint_ < breakpoints_.size())
     t_next = std::min(t_next, breakpoints_[next_breakpoint_]);
-  return std::min(t_next, measurement_.time());  // +infinity when not measuring
+  return std::min(t_next, measurement_.time());
 }
 
 DueEvents EventSchedule::reach(double t) {

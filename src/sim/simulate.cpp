@@ -92,7 +92,11 @@ void Run::start() {
 
 bool Run::step() {
   const double t = schedule_.next_stop();
-  plant_.advance_to(t);
+  // Only an output is due at t: the inputs hold until the next input change, so the plant
+  // may step past t and interpolate (dense output); at every input change it stops exactly.
+  const double held_until = schedule_.next_input_change();
+  if (held_until > t + event_tolerance(t)) plant_.advance_to_output(t, held_until);
+  else plant_.advance_to(t);
   t_ = t;
   const DueEvents due = schedule_.reach(t);
   if (due.load_changes) apply_load(due.load_time_s);  // before any check or control at t

@@ -21,15 +21,22 @@
 ///    slip that integration errors leave is projected away once it exceeds this (measured:
 ///    <= 1.7e-10 m/s at the defaults in a violent open-loop run, ~1e-14 at 1e-12/1e-12);
 ///  - max_step_s: step-size bound (0 = none);
-///  - integrator: one of full_model_integrators(); "" means "rk-merson" (Runge-Kutta-Merson,
-///    4th order, 5 evaluations per step): the best choice whenever steps may be long
-///    (continuous control, open loop). For zero-order-hold control at 1 kHz, where every step
-///    ends at a sample anyway, "rk3" is about twice as fast with ~1e-8 error over 10 s
-///    (bench/bench_full_model.cpp).
-/// advance_to() stops exactly at the requested time (no interpolation), and a change of
+///  - integrator: one of full_model_integrators(), or "" (the default): the automatic
+///    choice, Runge-Kutta-Merson (4th order, 5 evaluations per step; best whenever steps may
+///    be long: continuous control, open loop), switching to "rk3" (3 evaluations per step)
+///    once a zero-order-hold interval is shorter than the step rk-merson predicts, i.e. when
+///    the samples, not the accuracy, bound the steps (1 kHz ZOH); back to rk-merson on
+///    set_feedback() or reset(). Both are error-controlled at `accuracy`
+///    (docs/performance.md has the measurements behind the choice).
+/// Integration strategy: advance_to() stops exactly at the requested time, and a change of
 /// voltages, feedback or load restarts the integrator there (cheap: Simbody keeps the step
-/// size). Continuous feedback is evaluated at every force evaluation; its controller state z
-/// is a Simbody continuous state integrated with the mechanics.
+/// size). advance_to_output() (an output instant, inputs held until a later time) does not
+/// stop the integrator: it steps on up to the next input change and reports the state at the
+/// output time interpolated (Simbody's cubic Hermite interpolation, projected onto the
+/// rolling constraints), so output samples never shorten the steps. An input change at a
+/// time the integrator has already stepped past restarts it from the reported state.
+/// Continuous feedback is evaluated at every force evaluation; its controller state z is a
+/// Simbody continuous state integrated with the mechanics.
 ///
 /// Not thread-safe: const methods update Simbody's caches.
 /// No Simbody header is included here (pimpl): Simbody and Eigen live in separate
@@ -76,7 +83,11 @@ class FullModel final : public Plant {
   /// size than law.state_dim.
   void set_feedback(FeedbackLaw law) override;
   void set_external_load(const ExternalLoad& load) override;
+  /// Stops exactly at t_s (an input may change there).
   void advance_to(double t_s) override;
+  /// Dense output: steps on up to inputs_held_until_s and reports the state at t_s
+  /// interpolated (see the file comment).
+  void advance_to_output(double t_s, double inputs_held_until_s) override;
   Observation observe() const override;
   /// Central differences about upright rest, zero volts, no external load.
   LinearModel linearize() const override;

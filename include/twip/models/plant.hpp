@@ -100,6 +100,16 @@ class Plant {
   virtual void set_external_load(const ExternalLoad& load) = 0;
   /// Integrates to t_s >= current time, stopping exactly there. Throws SimulationError.
   virtual void advance_to(double t_s) = 0;
+  /// Integrates to the output instant t_s, at which no input changes: the inputs in force stay
+  /// as they are until at least inputs_held_until_s (>= t_s; the next control instant, load
+  /// change or end). A plant may then step past t_s up to inputs_held_until_s and report at
+  /// t_s a state interpolated to its integrator's accuracy (dense output), so output samples
+  /// never shorten its steps. A later input change before its integrator's time is still
+  /// handled (it restarts from the reported state). The default: advance_to(t_s).
+  virtual void advance_to_output(double t_s, double inputs_held_until_s) {
+    (void)inputs_held_until_s;
+    advance_to(t_s);
+  }
   virtual Observation observe() const = 0;
   /// Linearization about upright rest with zero volts, canonical coordinates.
   virtual LinearModel linearize() const = 0;

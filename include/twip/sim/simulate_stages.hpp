@@ -3,7 +3,8 @@
 ///
 /// One event of the loop (simulate.cpp), in this order:
 ///   EventSchedule::next_stop  (clocks, breakpoints, offset, measurements) => t
-///   plant.advance_to(t); EventSchedule::reach(t)                          => DueEvents
+///   plant.advance_to(t) (or advance_to_output(t, next_input_change) when
+///   only an output is due at t); EventSchedule::reach(t)                   => DueEvents
 ///   load_at(disturbances, load time) when a breakpoint was reached        => plant load
 ///   plant.observe(); check_state                                          => y or diverged
 ///   Sensor::take (measurement due) / Sensor::seen_at (control due)        => y_m(t - delay)
@@ -51,6 +52,10 @@ class EventSchedule {
   EventSchedule(const Scenario& scenario, double control_period_s, bool measuring);
   /// The next stop: the earliest pending instant, never past the end.
   double next_stop() const;
+  /// The earliest pending instant at which an input may change (control, disturbance
+  /// breakpoint, offset start, measurement, the end): output instants before it are not input
+  /// changes, so a plant may interpolate them (Plant::advance_to_output).
+  double next_input_change() const;
   /// (stop t just reached) => what is due at t; those events are consumed.
   DueEvents reach(double t_s);
 

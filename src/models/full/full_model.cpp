@@ -18,8 +18,7 @@ namespace {
 full::SystemOptions checked_options(const ModelOptions& options) {
   validate_model_options(options, "full model", "full");
   full::SystemOptions checked;
-  checked.integrator =
-      options.integrator.empty() ? full::integrator_names().front() : options.integrator;
+  checked.integrator = options.integrator;  // "": the automatic choice (robot_system.cpp)
   checked.accuracy = options.accuracy;
   checked.constraint_tolerance = options.constraint_tolerance;
   checked.max_step_s = options.max_step_s;
@@ -183,10 +182,12 @@ void FullModel::set_external_load(const ExternalLoad& load) {
   system_->set_load(to_plain(load));
 }
 
-void FullModel::advance_to(double t_s) {
+void FullModel::advance_to(double t_s) { advance_to_output(t_s, t_s); }
+
+void FullModel::advance_to_output(double t_s, double inputs_held_until_s) {
   require_finite("advance_to", "t", t_s);
   translating_errors("advance_to", [&] {
-    if (!system_->advance_to(t_s, stop_))
+    if (!system_->advance_to(t_s, inputs_held_until_s, stop_))
       throw Interrupted("full model: interrupted at t = " + format_number(system_->snapshot().t_s) + " s");
     return 0;
   });

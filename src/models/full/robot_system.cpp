@@ -57,7 +57,11 @@ struct RobotSystem::Impl {
   SimTK::Force::Gravity gravity{forces, matter, -SimTK::ZAxis, params.gravity};
   MotorDrive* motors = nullptr;  // owned by `forces`
   ChassisLoad* load = nullptr;   // owned by `forces`
-  std::unique_ptr<SimTK::Integrator> integrator;
+  std::unique_ptr<SimTK::Integrator> integrator;  // the one stepping
+  // Automatic choice (options.integrator ""): rk-merson, and rk3 while zero-order-hold
+  // intervals are shorter than the step rk-merson would take (choose_for_hold_interval).
+  std::unique_ptr<SimTK::Integrator> spare_integrator;
+  bool on_hold_integrator = false;
   PlainFeedback feedback;        // the law MotorDrive calls while feedback is on
   bool must_restart = false;     // a discrete input changed since the last step
   Counters earlier;              // statistics of earlier integrator runs since reset()
@@ -78,15 +82,51 @@ struct RobotSystem::Impl {
     const State& defaults = system.getDefaultState();
     system.realize(defaults, Stage::Instance);
     bodies.cache_constraint_layout(defaults);
-    integrator = make_integrator(options.integrator, system);
-    integrator->setAccuracy(options.accuracy);
-    integrator->setConstraintTolerance(options.constraint_tolerance);
-    if (options.max_step_s > 0) integrator->setMaximumStepSize(options.max_step_s);
-    // Stop exactly at every requested time: the caller changes inputs there.
-    integrator->setAllowInterpolation(false);
+    const bool automatic = options.integrator.empty();
+    integrator = configured(automatic ? kLongStepIntegrator : options.integrator);
+    if (automatic) spare_integrator = configured(kHoldIntegrator);
+  }
+
+  // The automatic choice, measured (bench/bench_full_model.cpp, docs/performance.md): with
+  // 1 kHz zero-order hold every step ends at a sample, and 3 evaluations per step (rk3) beat
+  // 5 (rk-merson) at the same error control; with long steps the 4th order wins.
+  static constexpr const char* kLongStepIntegrator = "rk-merson";
+  static constexpr const char* kHoldIntegrator = "rk3";
+
+  std::unique_ptr<SimTK::Integrator> configured(const std::string& name) const {
+    std::unique_ptr<SimTK::Integrator> made = make_integrator(name, system);
+    made->setAccuracy(options.accuracy);
+    made->setConstraintTolerance(options.constraint_tolerance);
+    if (options.max_step_s > 0) made->setMaximumStepSize(options.max_step_s);
+    // Output instants between input changes are interpolated (the integrator steps on up to
+    // the advance limit, the next input change); at an input change stepTo() is called with
+    // the limit at the report time, so it stops exactly there.
+    made->setAllowInterpolation(true);
     // stepTo() returns after this many internal steps, so advance_to() can check the work
     // budget; the next stepTo() continues the same step sequence.
-    integrator->setInternalStepLimit(kStepsBetweenChecks);
+    made->setInternalStepLimit(kStepsBetweenChecks);
+    return made;
+  }
+
+  /// Automatic choice only: switches to the hold integrator (hold = true) or back, restarting
+  /// from the current state. Sticky: the hold integrator stays until set_feedback() or reset().
+  void use_hold_integrator(bool hold) {
+    if (!spare_integrator || hold == on_hold_integrator) return;
+    const State current = state();
+    retire_statistics();
+    std::swap(integrator, spare_integrator);
+    on_hold_integrator = hold;
+    integrator->initialize(current);
+    integrator->resetAllStatistics();  // its earlier counts are in `earlier` already
+    must_restart = false;
+  }
+
+  /// At a restart after a held-voltage change: when the hold interval ends before the step
+  /// the long-step integrator predicts, every step ends at a sample (the hold bounds it).
+  void choose_for_hold_interval(double interval_s) {
+    if (spare_integrator && !on_hold_integrator && !motors->feedback_on(state()) &&
+        interval_s < integrator->getPredictedNextStepSize())
+      use_hold_integrator(true);
   }
 
   static constexpr int kStepsBetweenChecks = 1000;
@@ -110,16 +150,31 @@ struct RobotSystem::Impl {
     return s;
   }
 
+  /// Adds the stepping integrator's statistics to `earlier` (before it is re-initialized).
+  void retire_statistics() {
+    earlier.steps += integrator->getNumStepsTaken();
+    earlier.failed_steps += integrator->getNumStepsAttempted() - integrator->getNumStepsTaken();
+    earlier.realizations += integrator->getNumRealizations();
+    earlier.projections += integrator->getNumProjections();
+  }
+
   void start_integrator(const State& initial) {
-    if (integrator_started) {  // Simbody asserts when asked before the first initialize()
-      earlier.steps += integrator->getNumStepsTaken();
-      earlier.failed_steps += integrator->getNumStepsAttempted() - integrator->getNumStepsTaken();
-      earlier.realizations += integrator->getNumRealizations();
-      earlier.projections += integrator->getNumProjections();
-    }
+    // Simbody asserts when asked for statistics before the first initialize().
+    if (integrator_started) retire_statistics();
     integrator->initialize(initial);
+    integrator->resetAllStatistics();  // initialize() keeps the realization count
     integrator_started = true;
     must_restart = false;
+  }
+
+  /// Before an input changes: if the reported state is interpolated (the integrator has
+  /// stepped past it), restart from the reported state, so the change takes effect at the
+  /// reported time and not at the integrator's. Only when the caller changes an input before
+  /// the limit it gave advance_to(); the simulate loop never does.
+  void settle_at_reported_time() {
+    if (!integrator->isStateInterpolated()) return;
+    const State reported = state();
+    start_integrator(reported);
   }
 
   /// Projects u onto the rolling constraints (the rolling formulas already satisfy them up to
@@ -176,6 +231,10 @@ void RobotSystem::reset(const Canonical& y0, double t0_s, const std::vector<doub
     m.set_gravity_for_slope(s, 0.0);
     m.make_consistent(s);
     m.motors->reset_auxiliary_states(s);
+    if (m.on_hold_integrator) {  // a new run starts with the long-step integrator
+      std::swap(m.integrator, m.spare_integrator);
+      m.on_hold_integrator = false;
+    }
     m.start_integrator(s);
     m.integrator->resetAllStatistics();  // statistics count from here
     m.earlier = Counters{};
@@ -197,12 +256,14 @@ void RobotSystem::reset(const Canonical& y0, double t0_s, const std::vector<doub
 
 void RobotSystem::set_voltages(const Voltages& u) {
   Impl& m = *impl_;
+  // Unchanged held voltages are no discontinuity: the integrator just continues.
+  if (!m.motors->feedback_on(m.state()) && m.motors->held_voltages(m.state()) == u) return;
+  m.settle_at_reported_time();
   State& s = m.mutable_state();
   if (m.motors->feedback_on(s)) {
     m.motors->set_feedback_on(s, false);
     m.must_restart = true;
   }
-  // Unchanged held voltages are no discontinuity: the integrator just continues.
   if (m.motors->held_voltages(s) != u) {
     m.motors->set_held_voltages(s, u);
     m.must_restart = true;
@@ -212,6 +273,8 @@ void RobotSystem::set_voltages(const Voltages& u) {
 void RobotSystem::set_feedback(PlainFeedback feedback) {
   Impl& m = *impl_;
   m.translating_simbody_errors("set_feedback", [&] {
+    m.settle_at_reported_time();
+    m.use_hold_integrator(false);  // continuous control: long steps
     const int dim = m.motors->controller_dim(m.state());
     if (feedback.state_dim != dim && dim != 0)
       throw std::invalid_argument("controller state z has size " + std::to_string(dim) +
@@ -242,13 +305,18 @@ void RobotSystem::set_feedback(PlainFeedback feedback) {
 
 void RobotSystem::set_load(const LoadValues& load) {
   Impl& m = *impl_;
+  m.translating_simbody_errors("set_load", [&] {
+    m.settle_at_reported_time();
+    return 0;
+  });
   State& s = m.mutable_state();
   m.load->set_load(s, SimTK::Vec3(load.force_N, load.force_height_m, load.pitch_torque_Nm));
   m.set_gravity_for_slope(s, load.ground_slope_rad);
   m.must_restart = true;
 }
 
-bool RobotSystem::advance_to(double t_s, const std::atomic<bool>* stop) {
+bool RobotSystem::advance_to(double t_s, double advance_limit_s,
+                             const std::atomic<bool>* stop) {
   Impl& m = *impl_;
   const double now = m.state().getTime();
   if (!(t_s >= now))
@@ -258,11 +326,12 @@ bool RobotSystem::advance_to(double t_s, const std::atomic<bool>* stop) {
   return m.translating_simbody_errors("integration", [&] {
     if (m.must_restart) {
       // The inputs changed discontinuously: restart the step (Simbody keeps the step size).
-      m.integrator->reinitialize(Stage::Dynamics, false);
+      m.choose_for_hold_interval(t_s - now);
+      if (m.must_restart) m.integrator->reinitialize(Stage::Dynamics, false);
       m.must_restart = false;
     }
     while (m.integrator->getTime() < t_s) {
-      m.integrator->stepTo(t_s);
+      m.integrator->stepTo(t_s, std::max(t_s, advance_limit_s));
       if (m.integrator->isSimulationOver())
         throw std::runtime_error(SimTK::Integrator::getTerminationReasonString(
             m.integrator->getTerminationReason()));

@@ -20,7 +20,9 @@ using Canonical = std::array<double, 6>;
 using Voltages = std::array<double, 2>;
 
 struct SystemOptions {
-  std::string integrator = "rk-merson";  ///< one of integrator_names()
+  /// One of integrator_names(), or "" for the automatic choice: rk-merson, switching to rk3
+  /// while zero-order-hold intervals are shorter than rk-merson's predicted step.
+  std::string integrator;
   double accuracy = 1e-8;
   double constraint_tolerance = 1e-10;
   double max_step_s = 0.0;  ///< 0 = unbounded
@@ -86,8 +88,11 @@ class RobotSystem {
   void set_feedback(PlainFeedback feedback);
   void set_load(const LoadValues& load);
   /// Integrates to t_s; returns false (at an intermediate time) when *stop became true, which
-  /// is polled every <= 1000 internal steps. stop may be nullptr.
-  bool advance_to(double t_s, const std::atomic<bool>* stop = nullptr);
+  /// is polled every <= 1000 internal steps. stop may be nullptr. With advance_limit_s > t_s
+  /// (the inputs hold until then) the integrator may step on up to advance_limit_s and the
+  /// state at t_s is interpolated (Simbody's 3rd-order Hermite, projected onto the
+  /// constraints); with advance_limit_s <= t_s it stops exactly at t_s.
+  bool advance_to(double t_s, double advance_limit_s, const std::atomic<bool>* stop = nullptr);
 
   Snapshot snapshot() const;
   /// Canonical dy/dt at the current state, inputs and load.
