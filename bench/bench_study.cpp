@@ -13,12 +13,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
+
+#include "twip/models/models.hpp"
 
 namespace {
 
@@ -84,6 +87,7 @@ void BM_Study(benchmark::State& state, const std::string& model, long mass_point
     state.SetIterationTime(c.wall_s);
   }
   if (c.status != 0) state.SkipWithError("twip run failed");
+  state.SetLabel(model);
   const double runs = static_cast<double>(mass_points * height_points);
   state.counters["wall_s"] = c.wall_s;
   state.counters["runs"] = runs;
@@ -101,6 +105,16 @@ BENCHMARK_CAPTURE(BM_Study, reduced_250_runs, std::string("reduced"), 10, 25)
 BENCHMARK_CAPTURE(BM_Study, reduced_4000_runs, std::string("reduced"), 160, 25)
     ->Arg(2)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Study, full_100_runs, std::string("full"), 10, 10)
+    ->Arg(1)->Arg(2)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+// Issue 12: sweep throughput of the full model and of the fastest exact model ("exact" when
+// registered, else "reduced": the model name is printed in the benchmark's label).
+std::string fast_model() {
+  const std::vector<std::string>& names = twip::model_names();
+  return std::find(names.begin(), names.end(), "exact") != names.end() ? "exact" : "reduced";
+}
+BENCHMARK_CAPTURE(BM_Study, full_1000_runs, std::string("full"), 40, 25)
+    ->Arg(1)->Arg(2)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Study, fast_model_10000_runs, fast_model(), 100, 100)
     ->Arg(1)->Arg(2)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Study, full_1_run, std::string("full"), 1, 1)
     ->Arg(1)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);

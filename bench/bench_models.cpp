@@ -1,0 +1,150 @@
+// Every registered model side by side, in one process and interleaved (issue 12 part 4): the
+// 10 s closed loop (LQR from a 0.1 rad tilt, 10 ms output) in each control mode (continuous;
+// 1 kHz zero-order hold). Runs: build/twip_bench --benchmark_filter=SideBySide
+//
+// The models come from model_names(), so models registered later (exact, mujoco) join by
+// themselves. Every model runs the same gain (the project's default LQR designed on
+// `reduced`'s linearization: a soft-contact plant need not have a linearization of its own).
+// Rounds interleave all (model, mode) pairs, so a load change on the shared machine hits all
+// of them alike; each figure is the median over the rounds of the process CPU time per run.
+//
+// Printed per (model, mode): CPU per run, integrator steps and right-hand-side evaluations
+// (Simbody realizations for `full`), evaluations per simulated second, CPU per evaluation,
+// the largest wheel contact-point speed (slip) at the output samples, and each figure's ratio
+// to the same mode's run of the reference model: `mujoco` when registered, else `full` (the
+// table says which).
+#include <benchmark/benchmark.h>
+
+#include <time.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "twip/experiment/controller_spec.hpp"
+#include "twip/models/models.hpp"
+#include "twip/sim/simulate.hpp"
+
+namespace twip {
+namespace {
+
+constexpr double kRunLength_s = 10.0;
+constexpr int kRounds = 5;
+
+double process_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+/// The reference of the ratios: "mujoco" when registered, else "full".
+std::string reference_model() {
+  const std::vector<std::string>& names = model_names();
+  return std::find(names.begin(), names.end(), "mujoco") != names.end() ? "mujoco" : "full";
+}
+
+Scenario closed_loop_scenario() {
+  Scenario scenario;
+  scenario.initial_state[kPitch] = 0.1;
+  scenario.duration_s = kRunLength_s;
+  scenario.output_period_s = 0.01;
+  return scenario;
+}
+
+/// One (model, control mode) pair and what its runs measured.
+struct Pair {
+  std::string model;
+  double control_dt_s = 0.0;  ///< 0 = continuous
+  std::unique_ptr<Plant> plant;
+  std::unique_ptr<Controller> controller;
+  std::vector<double> cpu_s;  ///< one per round
+  IntegratorStats stats;
+  double max_slip_mps = 0.0;
+  std::string status;
+
+  std::string mode() const { return control_dt_s > 0 ? "1 kHz ZOH" : "continuous"; }
+  double median_cpu_s() const {
+    std::vector<double> sorted = cpu_s;
+    std::sort(sorted.begin(), sorted.end());
+    return sorted[sorted.size() / 2];
+  }
+};
+
+std::vector<Pair> make_pairs() {
+  const RobotParams params;
+  const LinearModel design = make_plant("reduced", params)->linearize();
+  std::vector<Pair> pairs;
+  for (const std::string& name : model_names())
+    for (const double control_dt_s : {0.0, 1e-3}) {
+      Pair pair;
+      pair.model = name;
+      pair.control_dt_s = control_dt_s;
+      pair.plant = make_plant(name, params);
+      ControllerSpec spec;
+      spec.type = "lqr";  // the default Bryson weights
+      spec.options.sample_period_s = control_dt_s;
+      pair.controller = build_controller(spec, design, "bench");
+      pairs.push_back(std::move(pair));
+    }
+  return pairs;
+}
+
+void run_once(Pair& pair, const Scenario& scenario) {
+  const double start = process_cpu_s();
+  const Trajectory traj = simulate(*pair.plant, *pair.controller, scenario);
+  pair.cpu_s.push_back(process_cpu_s() - start);
+  pair.stats = traj.stats;
+  pair.status = to_string(traj.status);
+  pair.max_slip_mps = 0.0;
+  for (const Observation& ob : traj.samples)
+    pair.max_slip_mps = std::max(pair.max_slip_mps, ob.slip_speed_mps);
+}
+
+double ratio(double value, double reference) { return reference > 0 ? value / reference : 0.0; }
+
+void print_table(const std::vector<Pair>& pairs, const std::string& reference) {
+  std::map<std::string, const Pair*> reference_run;  // by mode
+  for (const Pair& pair : pairs)
+    if (pair.model == reference) reference_run[pair.mode()] = &pair;
+  std::printf("\nSide by side, 10 s LQR from 0.1 rad, 10 ms output, median of %d interleaved "
+              "rounds; ratios (x) to `%s` in the same mode%s\n",
+              kRounds, reference.c_str(),
+              reference == "mujoco" ? "" : " (no `mujoco` model registered)");
+  std::printf("%-8s %-10s %10s %7s %8s %8s %9s %10s %9s %8s %8s %8s %s\n", "model", "mode",
+              "CPU_ms", "steps", "evals", "evals/s", "us/eval", "slip_mps", "CPU_x", "evals_x",
+              "eval_x", "slip_x", "status");
+  for (const Pair& p : pairs) {
+    const Pair& ref = *reference_run.at(p.mode());
+    const double cpu = p.median_cpu_s(), ref_cpu = ref.median_cpu_s();
+    const double evals = static_cast<double>(p.stats.rhs_evaluations);
+    const double ref_evals = static_cast<double>(ref.stats.rhs_evaluations);
+    const double per_eval = evals > 0 ? cpu / evals : 0.0;
+    const double ref_per_eval = ref_evals > 0 ? ref_cpu / ref_evals : 0.0;
+    std::printf("%-8s %-10s %10.2f %7ld %8ld %8.0f %9.3f %10.3g %9.3f %8.3f %8.3f %8.3g %s\n",
+                p.model.c_str(), p.mode().c_str(), 1e3 * cpu, p.stats.steps,
+                p.stats.rhs_evaluations, evals / kRunLength_s, 1e6 * per_eval, p.max_slip_mps,
+                ratio(cpu, ref_cpu), ratio(evals, ref_evals), ratio(per_eval, ref_per_eval),
+                ratio(p.max_slip_mps, ref.max_slip_mps), p.status.c_str());
+  }
+  std::fflush(stdout);
+}
+
+void BM_SideBySide(benchmark::State& state) {
+  std::vector<Pair> pairs = make_pairs();
+  const Scenario scenario = closed_loop_scenario();
+  for (auto _ : state)
+    for (int round = 0; round < kRounds; ++round)
+      for (Pair& pair : pairs) run_once(pair, scenario);
+  const std::string reference = reference_model();
+  print_table(pairs, reference);
+  for (const Pair& p : pairs) {
+    const std::string key = p.model + (p.control_dt_s > 0 ? "_zoh" : "_cont");
+    state.counters[key + "_ms"] = 1e3 * p.median_cpu_s();
+  }
+}
+BENCHMARK(BM_SideBySide)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace twip
