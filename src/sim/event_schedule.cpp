@@ -48,8 +48,18 @@ double EventSchedule::next_stop() const {
   return std::min(output_.time(), next_input_change());  // +infinity parts when unused
 }
 
+EventSchedule::EventSchedule(const Scenario& scenario, double control_period_s, bool measuring,
+                             std::vector<double> law_breakpoints)
+    : EventSchedule(scenario, control_period_s, measuring) {
+  for (const double b : law_breakpoints)
+    if (b > 0.0 && b < end_s_) law_breakpoints_.push_back(b);
+  std::sort(law_breakpoints_.begin(), law_breakpoints_.end());
+}
+
 double EventSchedule::next_input_change() const {
   double t_next = std::min(control_.time(), end_s_);
+  if (next_law_breakpoint_ < law_breakpoints_.size())
+    t_next = std::min(t_next, law_breakpoints_[next_law_breakpoint_]);
   if (offset_pending_) t_next = std::min(t_next, offset_from_s_);
   if (next_breakpoint_ < breakpoints_.size())
     t_next = std::min(t_next, breakpoints_[next_breakpoint_]);
@@ -73,6 +83,9 @@ DueEvents EventSchedule::reach(double t) {
     due.measurement_time_s = measurement_.time();
     ++measurement_.next;
   }
+  while (next_law_breakpoint_ < law_breakpoints_.size() &&
+         law_breakpoints_[next_law_breakpoint_] <= t + event_tolerance(t))
+    ++next_law_breakpoint_;
   due.control = control_.due(t);
   if (offset_pending_ && t >= offset_from_s_) {
     offset_pending_ = false;

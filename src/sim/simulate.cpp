@@ -30,13 +30,24 @@ std::string describe(const Measurement& m) {
   return text;
 }
 
+/// Where a continuous law's reference jumps (its points' times): input changes, so a plant
+/// with dense output stops there instead of stepping across the jump. None when sampled.
+std::vector<double> reference_breakpoints(const Controller& controller) {
+  std::vector<double> times;
+  if (controller.options().sample_period_s > 0.0) return times;
+  for (const ReferencePoint& point : controller.options().reference.points)
+    times.push_back(point.t_s);
+  return times;
+}
+
 /// One run: the stages of simulate_stages.hpp over one plant, controller and scenario.
 class Run {
  public:
   Run(Plant& plant, const Controller& controller, const Scenario& scenario, Trajectory& traj)
       : plant_(plant), controller_(controller), scenario_(scenario), traj_(traj),
         measuring_(scenario.measurement.active()),
-        schedule_(scenario, controller.options().sample_period_s, measuring_),
+        schedule_(scenario, controller.options().sample_period_s, measuring_,
+                  reference_breakpoints(controller)),
         sensor_(scenario.measurement),
         watch_(controller.options().saturation_V, scenario.max_saturated_s) {
     if (controller.options().sample_period_s > 0.0) sampled_.emplace(controller, scenario, plant);

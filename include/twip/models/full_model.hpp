@@ -21,13 +21,11 @@
 ///    slip that integration errors leave is projected away once it exceeds this (measured:
 ///    <= 1.7e-10 m/s at the defaults in a violent open-loop run, ~1e-14 at 1e-12/1e-12);
 ///  - max_step_s: step-size bound (0 = none);
-///  - integrator: one of full_model_integrators(), or "" (the default): the automatic
-///    choice, Runge-Kutta-Merson (4th order, 5 evaluations per step; best whenever steps may
-///    be long: continuous control, open loop), switching to "rk3" (3 evaluations per step)
-///    once a zero-order-hold interval is shorter than the step rk-merson predicts, i.e. when
-///    the samples, not the accuracy, bound the steps (1 kHz ZOH); back to rk-merson on
-///    set_feedback() or reset(). Both are error-controlled at `accuracy`
-///    (docs/performance.md has the measurements behind the choice).
+///  - integrator: one of full_model_integrators(), or "" (the default): Runge-Kutta-Merson
+///    (4th order, 5 evaluations per step). rk3 is 1.45x faster for a smooth 1 kHz ZOH LQR
+///    but took 5x the steps of rk-merson under PISMC's 1 kHz chattering (mismatch study), so
+///    the automatic switch to it (robot_system.cpp, kSwitchToHoldIntegrator) is off
+///    (docs/performance.md).
 /// Integration strategy: advance_to() stops exactly at the requested time, and a change of
 /// voltages, feedback or load restarts the integrator there (cheap: Simbody keeps the step
 /// size). advance_to_output() (an output instant, inputs held until a later time) does not

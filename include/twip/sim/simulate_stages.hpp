@@ -50,6 +50,10 @@ class EventSchedule {
  public:
   /// (scenario, control period T in s (0 = continuous), measuring) => schedule from t = 0.
   EventSchedule(const Scenario& scenario, double control_period_s, bool measuring);
+  /// The same, plus the instants at which a continuous law jumps (reference breakpoints):
+  /// input changes, stopped at exactly, with nothing else due there.
+  EventSchedule(const Scenario& scenario, double control_period_s, bool measuring,
+                std::vector<double> law_breakpoints);
   /// The next stop: the earliest pending instant, never past the end.
   double next_stop() const;
   /// The earliest pending instant at which an input may change (control, disturbance
@@ -82,6 +86,8 @@ class EventSchedule {
   MeasurementClock measurement_;
   std::vector<double> breakpoints_;  ///< ascending, unique, in (0, end)
   size_t next_breakpoint_ = 0;
+  std::vector<double> law_breakpoints_;  ///< ascending, in (0, end)
+  size_t next_law_breakpoint_ = 0;
   double offset_from_s_;
   bool offset_pending_;
 };

@@ -84,7 +84,10 @@ struct RobotSystem::Impl {
     bodies.cache_constraint_layout(defaults);
     const bool automatic = options.integrator.empty();
     integrator = configured(automatic ? kLongStepIntegrator : options.integrator);
-    if (automatic) spare_integrator = configured(kHoldIntegrator);
+    // The switch to rk3 under short holds is off: measured on the mismatch study, PISMC's
+    // 1 kHz chattering made rk3 take 5x the steps of rk-merson (docs/performance.md).
+    constexpr bool kSwitchToHoldIntegrator = false;
+    if (automatic && kSwitchToHoldIntegrator) spare_integrator = configured(kHoldIntegrator);
   }
 
   // The automatic choice, measured (bench/bench_full_model.cpp, docs/performance.md): with
