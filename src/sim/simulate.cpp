@@ -30,13 +30,24 @@ std::string describe(const Measurement& m) {
   return text;
 }
 
+/// Where a continuous law's reference jumps (its points' times): input changes, so a plant
+/// with dense output stops there instead of stepping across the jump. None when sampled.
+std::vector<double> reference_breakpoints(const Controller& controller) {
+  std::vector<double> times;
+  if (controller.options().sample_period_s > 0.0) return times;
+  for (const ReferencePoint& point : controller.options().reference.points)
+    times.push_back(point.t_s);
+  return times;
+}
+
 /// One run: the stages of simulate_stages.hpp over one plant, controller and scenario.
 class Run {
  public:
   Run(Plant& plant, const Controller& controller, const Scenario& scenario, Trajectory& traj)
       : plant_(plant), controller_(controller), scenario_(scenario), traj_(traj),
         measuring_(scenario.measurement.active()),
-        schedule_(scenario, controller.options().sample_period_s, measuring_),
+        schedule_(scenario, controller.options().sample_period_s, measuring_,
+                  reference_breakpoints(controller)),
         sensor_(scenario.measurement),
         watch_(controller.options().saturation_V, scenario.max_saturated_s) {
     if (controller.options().sample_period_s > 0.0) sampled_.emplace(controller, scenario, plant);
@@ -92,7 +103,11 @@ void Run::start() {
 
 bool Run::step() {
   const double t = schedule_.next_stop();
-  plant_.advance_to(t);
+  // Only an output is due at t: the inputs hold until the next input change, so the plant
+  // may step past t and interpolate (dense output); at every input change it stops exactly.
+  const double held_until = schedule_.next_input_change();
+  if (held_until > t + event_tolerance(t)) plant_.advance_to_output(t, held_until);
+  else plant_.advance_to(t);
   t_ = t;
   const DueEvents due = schedule_.reach(t);
   if (due.load_changes) apply_load(due.load_time_s);  // before any check or control at t
