@@ -19,11 +19,14 @@ using testing::expect_input_error;
 // exact root (stiffness ~ 1..1e3 per unit), so 1e-10 bounds its error in rad and volts.
 constexpr double kTrimTolerance = 1e-10;
 
+/// The trim of the paper robot on `model`, its supply `supply_V` (robot key
+/// motor_supply_voltage; 0 = unlimited).
 Trim trim_of(const std::string& model, OperatingPoint point, double supply_V = 0.0) {
   TrimRequest request;
   request.point = point;
-  request.supply_V = supply_V;
-  return find_trim(*make_plant(model, RobotParams{}, ModelOptions{}), request);
+  RobotParams robot;
+  robot.motor_supply_voltage = supply_V;
+  return find_trim(*make_plant(model, robot, ModelOptions{}), request);
 }
 
 OperatingPoint slope(double alpha) {

@@ -122,10 +122,11 @@ Trim find_trim(const Plant& plant, const TrimRequest& request) {
   trim.u = Input(x[1], x[2]);
   trim.residual = steady_residual(plant, request.point, trim.load, x).cwiseAbs().maxCoeff();
   const double peak = trim.u.cwiseAbs().maxCoeff();
-  if (request.supply_V > 0 && peak > request.supply_V)
+  const double supply_V = plant.params().motor_supply_voltage;  // 0 = unlimited
+  if (supply_V > 0 && peak > supply_V)
     refuse(request, plant.name(),
            "it needs " + format_number(peak) + " V, beyond the supply of " +
-               format_number(request.supply_V) + " V");
+               format_number(supply_V) + " V (motor_supply_voltage)");
   return trim;
 }
 

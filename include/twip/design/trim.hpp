@@ -32,8 +32,6 @@ struct Trim {
 /// Where a trim is asked for, so a refusal names it: "source: key: value: problem".
 struct TrimRequest {
   OperatingPoint point;
-  /// |V_R|, |V_L| must stay <= supply_V; 0 = unlimited (RobotParams has no supply key yet).
-  double supply_V = 0.0;
   std::string source = "trim";
   std::string key = "operating point";
   std::string value;  ///< the point as the user wrote it ("" = printed from `point`)
@@ -43,7 +41,8 @@ struct TrimRequest {
 /// difference Jacobian of plant.derivative_at; converges to residual <= 1e-12.
 /// @throws InputError naming the request when no equilibrium exists: a turn on a slope (the
 ///   slope's pull turns with the heading), the plant has no derivative_at (names the model),
-///   no convergence, |pitch| >= pi/2, or a voltage beyond supply_V.
+///   no convergence, |pitch| >= pi/2, or a voltage beyond the robot's
+///   motor_supply_voltage (when set).
 Trim find_trim(const Plant& plant, const TrimRequest& request);
 
 /// The trim's linearization x' = A x + B u, x = y - trim.y, u = V - trim.u (the plant's own,
