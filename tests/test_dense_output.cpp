@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "test_support.hpp"
 #include "twip/models/full_model.hpp"
 #include "twip/sim/simulate_stages.hpp"
 
@@ -17,11 +18,9 @@ State tilted() {
   return y;
 }
 
-/// u = -K y with the stabilizing gain of tests/test_full_model.cpp.
+/// u = -K y with the stabilizing gain of test_support.hpp.
 FeedbackLaw lqr_law() {
-  GainMatrix K;
-  K << -7.0710678, -16.12867, -181.25931, -14.983728, 7.0710678, 2.6294849,  //
-      -7.0710678, -16.12867, -181.25931, -14.983728, -7.0710678, -2.6294849;
+  const GainMatrix K = twip::testing::stabilizing_gain();
   FeedbackLaw law;
   law.voltages = [K](double, const State& y, const Eigen::VectorXd&) -> Input { return -K * y; };
   return law;

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <random>
 
+#include "test_support.hpp"
 #include "twip/errors.hpp"
 #include "twip/models/full_model.hpp"
 #include "twip/models/reduced_models.hpp"
@@ -108,14 +109,7 @@ LinearModel analytic_linearization(const RobotParams& p) {
   return lin;
 }
 
-/// A stabilizing LQR gain for the paper robot (Q = diag(10,1,10,1,10,1), R = 0.1 I on the
-/// reduced linearization); FullModelControl.GainStabilizesTheLinearization verifies it.
-GainMatrix stabilizing_gain() {
-  GainMatrix K;
-  K << -7.0710678, -16.12867, -181.25931, -14.983728, 7.0710678, 2.6294849,  //
-      -7.0710678, -16.12867, -181.25931, -14.983728, -7.0710678, -2.6294849;
-  return K;
-}
+using twip::testing::stabilizing_gain;
 
 /// u = u_ff - K (y - y_ref(t)) tracking steady turning at (v_ref, heading_rate_ref), with the
 /// feedforward voltages at which the motors give zero torque in that motion.

@@ -66,6 +66,16 @@ inline std::string slurp_existing(const std::filesystem::path& path) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
+/// A stabilizing LQR gain for the paper robot (Q = diag(10,1,10,1,10,1), R = 0.1 I on the
+/// reduced linearization), fixed as numbers so the full-model tests do not depend on the
+/// design code; FullModelControl.GainStabilizesTheLinearization verifies it.
+inline GainMatrix stabilizing_gain() {
+  GainMatrix K;
+  K << -7.0710678, -16.12867, -181.25931, -14.983728, 7.0710678, 2.6294849,  //
+      -7.0710678, -16.12867, -181.25931, -14.983728, -7.0710678, -2.6294849;
+  return K;
+}
+
 /// The project's default LQR (Bryson weights of ControllerSpec) designed on `lin`.
 inline GainMatrix default_lqr_gain(const LinearModel& lin) {
   ControllerSpec spec;

@@ -243,6 +243,18 @@ def recovery_maps(out, runs, experiment):
             save(fig, out, f"map_{scenario}_{ctrl}.png")
 
 
+def finish_line_plot(out, name, fig, ax, lines, xlabel, ylabel, title):
+    """Labels, legend and grid of a one-axes line plot, then describe and save it."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=7)
+    ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    describe(name, "lines", ax, lines)
+    save(fig, out, name)
+
+
 def recovery_lines(out, sel, scenario, ctrl, models, x_param, a2, x2):
     """A map with one row or column: tilt overshoot against the varying axis, a line per model
     (and third-axis value); runs that did not recover are red crosses on the axis."""
@@ -263,15 +275,9 @@ def recovery_lines(out, sel, scenario, ctrl, models, x_param, a2, x2):
             bad = [x for x, r in rs if r[COL.recovered] != "1"]
             ax.plot(bad, [0.0] * len(bad), "x", color="tab:red")
             lines += 1
-    ax.set_xlabel(label(x_param))
-    ax.set_ylabel("tilt overshoot (rad); red x: not recovered")
     ax.set_xscale(scale_for(xs))
-    ax.set_title(f"recovery: {ctrl}, {scenario}", fontsize=9)
-    ax.legend(fontsize=7)
-    ax.grid(True, alpha=0.3)
-    fig.tight_layout()
-    describe(name, "lines", ax, lines)
-    save(fig, out, name)
+    finish_line_plot(out, name, fig, ax, lines, label(x_param),
+                     "tilt overshoot (rad); red x: not recovered", f"recovery: {ctrl}, {scenario}")
 
 
 def scatter_maps(out, runs, experiment):
@@ -333,16 +339,10 @@ def bisection_figures(out, rows, experiment):
                     label=f"{key[0]} / {key[1]}" + (f" ({extra})" if extra else ""))
             ys += [p[1] for p in pts]
             lines += 1
-        ax.set_xlabel(label(x_param))
-        ax.set_ylabel(f"largest recovered {label(param)}")
         ax.set_xscale(scale_for([float(r[x_param]) for r in sel]))
         ax.set_yscale(scale_for(ys))
-        ax.set_title(f"{scenario}: bisection limit against {x_param}", fontsize=9)
-        ax.legend(fontsize=7)
-        ax.grid(True, alpha=0.3)
-        fig.tight_layout()
-        describe(name, "lines", ax, lines)
-        save(fig, out, name)
+        finish_line_plot(out, name, fig, ax, lines, label(x_param), f"largest recovered {label(param)}",
+                         f"{scenario}: bisection limit against {x_param}")
 
 
 def mismatch_figure(out, runs):
