@@ -161,6 +161,10 @@ TEST(MujocoModel, BadOptionsAreInputErrors) {
                      {"mujoco_solimp", "[0.99 0.9 0.001]", "d_min <= d_max"});
   expect_input_error(build([](MujocoOptions& o) { o.solimp = {0.9, 0.95}; }),
                      {"mujoco_solimp", "[0.9 0.95]"});
+  // Valid one by one, but too soft together to hold the robot up: bad input, not an internal
+  // error (before: "twip: internal error: ... no static contact equilibrium", exit 1).
+  expect_input_error(build([](MujocoOptions& o) { o.friction = 10; }),
+                     {"mujoco model", "mujoco_friction", "10, [0.02 1]", "no static contact equilibrium"});
   RobotParams inductive;
   inductive.motor_inductance = 1e-3;
   expect_input_error([&] { make_plant("mujoco", inductive); },

@@ -86,9 +86,21 @@ double MujocoModel::find_static_penetration() const {
     return d->qacc[2];
   };
   double above = 0.0, below = 0.5 * params_.wheel_radius;
-  if (!(vertical_acceleration(above) < 0.0 && vertical_acceleration(below) > 0.0))
-    throw SimulationError("mujoco model: no static contact equilibrium within half a wheel "
-                          "radius of penetration (contact parameters too soft)");
+  // Bad input, not a failure of the run: these contact options cannot hold the robot up.
+  // With the pyramidal friction cone MuJoCo softens the normal direction as the friction
+  // grows (measured: friction 2 holds the paper robot, 5 does not).
+  if (!(vertical_acceleration(above) < 0.0 && vertical_acceleration(below) > 0.0)) {
+    const MujocoOptions& o = options_.mujoco;
+    throw input_error("mujoco model", "mujoco_friction, mujoco_solref, mujoco_solimp",
+                      format_number(o.friction) + ", [" + format_number(o.solref[0]) + " " +
+                          format_number(o.solref[1]) + "], [" + format_number(o.solimp[0]) +
+                          " " + format_number(o.solimp[1]) + " " + format_number(o.solimp[2]) +
+                          "]",
+                      "no static contact equilibrium within half a wheel radius of "
+                      "penetration: the contact is too soft (a large friction softens the "
+                      "normal contact of MuJoCo's pyramidal cone; lower mujoco_friction or "
+                      "stiffen mujoco_solref)");
+  }
   while (below - above > 1e-15) {
     const double middle = 0.5 * (above + below);
     (vertical_acceleration(middle) < 0.0 ? above : below) = middle;
