@@ -21,6 +21,11 @@ notes: |
   - exact vs full: the same equations in closed form (Kane, rolling embedded): differences
     at integrator accuracy in every scenario; exact's rows show what reduced's dropped terms
     cost, without Simbody's cost.
+  - mujoco vs full: soft wheel contact with finite friction (mujoco_friction 1): slip and
+    penetration of ~1 mm. Where the command asks more torque than friction passes to the
+    ground (pp_paper's thousands of volts; pp_reduced from 30 deg, in the speed change and the
+    drive-turn) mujoco's wheels spin and the run fails, while full's rigid rolling, which
+    never slips, recovers: those recoveries need a friction no real wheel has.
 robot: ../models/paper.yaml
 models: [paper, reduced, exact, full, mujoco]
 controllers:
