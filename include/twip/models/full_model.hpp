@@ -24,8 +24,7 @@
 ///  - integrator: one of full_model_integrators(), or "" (the default): Runge-Kutta-Merson
 ///    (4th order, 5 evaluations per step). rk3 is 1.45x faster for a smooth 1 kHz ZOH LQR
 ///    but took 5x the steps of rk-merson under PISMC's 1 kHz chattering (mismatch study), so
-///    the automatic switch to it (robot_system.cpp, kSwitchToHoldIntegrator) is off
-///    (docs/performance.md).
+///    rk-merson is the default in every control mode (docs/performance.md).
 /// Integration strategy: advance_to() stops exactly at the requested time, and a change of
 /// voltages, feedback or load restarts the integrator there (cheap: Simbody keeps the step
 /// size). advance_to_output() (an output instant, inputs held until a later time) does not

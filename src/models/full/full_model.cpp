@@ -18,7 +18,7 @@ namespace {
 full::SystemOptions checked_options(const ModelOptions& options) {
   validate_model_options(options, "full model", "full");
   full::SystemOptions checked;
-  checked.integrator = options.integrator;  // "": the automatic choice (robot_system.cpp)
+  checked.integrator = options.integrator;  // "": rk-merson
   checked.accuracy = options.accuracy;
   checked.constraint_tolerance = options.constraint_tolerance;
   checked.max_step_s = options.max_step_s;

@@ -57,11 +57,7 @@ struct RobotSystem::Impl {
   SimTK::Force::Gravity gravity{forces, matter, -SimTK::ZAxis, params.gravity};
   MotorDrive* motors = nullptr;  // owned by `forces`
   ChassisLoad* load = nullptr;   // owned by `forces`
-  std::unique_ptr<SimTK::Integrator> integrator;  // the one stepping
-  // Automatic choice (options.integrator ""): rk-merson, and rk3 while zero-order-hold
-  // intervals are shorter than the step rk-merson would take (choose_for_hold_interval).
-  std::unique_ptr<SimTK::Integrator> spare_integrator;
-  bool on_hold_integrator = false;
+  std::unique_ptr<SimTK::Integrator> integrator;
   PlainFeedback feedback;        // the law MotorDrive calls while feedback is on
   bool must_restart = false;     // a discrete input changed since the last step
   Counters earlier;              // statistics of earlier integrator runs since reset()
@@ -82,19 +78,13 @@ struct RobotSystem::Impl {
     const State& defaults = system.getDefaultState();
     system.realize(defaults, Stage::Instance);
     bodies.cache_constraint_layout(defaults);
-    const bool automatic = options.integrator.empty();
-    integrator = configured(automatic ? kLongStepIntegrator : options.integrator);
-    // The switch to rk3 under short holds is off: measured on the mismatch study, PISMC's
-    // 1 kHz chattering made rk3 take 5x the steps of rk-merson (docs/performance.md).
-    constexpr bool kSwitchToHoldIntegrator = false;
-    if (automatic && kSwitchToHoldIntegrator) spare_integrator = configured(kHoldIntegrator);
+    integrator = configured(options.integrator.empty() ? kDefaultIntegrator : options.integrator);
   }
 
-  // The automatic choice, measured (bench/bench_full_model.cpp, docs/performance.md): with
-  // 1 kHz zero-order hold every step ends at a sample, and 3 evaluations per step (rk3) beat
-  // 5 (rk-merson) at the same error control; with long steps the 4th order wins.
-  static constexpr const char* kLongStepIntegrator = "rk-merson";
-  static constexpr const char* kHoldIntegrator = "rk3";
+  // rk-merson for every control mode, from measurements (docs/performance.md): rk3 is 1.45x
+  // faster for a smooth 1 kHz zero-order-hold LQR but took 5x the steps under PISMC's 1 kHz
+  // chattering (mismatch study), so an automatic switch to it was built, measured and dropped.
+  static constexpr const char* kDefaultIntegrator = "rk-merson";
 
   std::unique_ptr<SimTK::Integrator> configured(const std::string& name) const {
     std::unique_ptr<SimTK::Integrator> made = make_integrator(name, system);
@@ -109,27 +99,6 @@ struct RobotSystem::Impl {
     // budget; the next stepTo() continues the same step sequence.
     made->setInternalStepLimit(kStepsBetweenChecks);
     return made;
-  }
-
-  /// Automatic choice only: switches to the hold integrator (hold = true) or back, restarting
-  /// from the current state. Sticky: the hold integrator stays until set_feedback() or reset().
-  void use_hold_integrator(bool hold) {
-    if (!spare_integrator || hold == on_hold_integrator) return;
-    const State current = state();
-    retire_statistics();
-    std::swap(integrator, spare_integrator);
-    on_hold_integrator = hold;
-    integrator->initialize(current);
-    integrator->resetAllStatistics();  // its earlier counts are in `earlier` already
-    must_restart = false;
-  }
-
-  /// At a restart after a held-voltage change: when the hold interval ends before the step
-  /// the long-step integrator predicts, every step ends at a sample (the hold bounds it).
-  void choose_for_hold_interval(double interval_s) {
-    if (spare_integrator && !on_hold_integrator && !motors->feedback_on(state()) &&
-        interval_s < integrator->getPredictedNextStepSize())
-      use_hold_integrator(true);
   }
 
   static constexpr int kStepsBetweenChecks = 1000;
@@ -234,10 +203,6 @@ void RobotSystem::reset(const Canonical& y0, double t0_s, const std::vector<doub
     m.set_gravity_for_slope(s, 0.0);
     m.make_consistent(s);
     m.motors->reset_auxiliary_states(s);
-    if (m.on_hold_integrator) {  // a new run starts with the long-step integrator
-      std::swap(m.integrator, m.spare_integrator);
-      m.on_hold_integrator = false;
-    }
     m.start_integrator(s);
     m.integrator->resetAllStatistics();  // statistics count from here
     m.earlier = Counters{};
@@ -277,7 +242,6 @@ void RobotSystem::set_feedback(PlainFeedback feedback) {
   Impl& m = *impl_;
   m.translating_simbody_errors("set_feedback", [&] {
     m.settle_at_reported_time();
-    m.use_hold_integrator(false);  // continuous control: long steps
     const int dim = m.motors->controller_dim(m.state());
     if (feedback.state_dim != dim && dim != 0)
       throw std::invalid_argument("controller state z has size " + std::to_string(dim) +
@@ -329,8 +293,7 @@ bool RobotSystem::advance_to(double t_s, double advance_limit_s,
   return m.translating_simbody_errors("integration", [&] {
     if (m.must_restart) {
       // The inputs changed discontinuously: restart the step (Simbody keeps the step size).
-      m.choose_for_hold_interval(t_s - now);
-      if (m.must_restart) m.integrator->reinitialize(Stage::Dynamics, false);
+      m.integrator->reinitialize(Stage::Dynamics, false);
       m.must_restart = false;
     }
     while (m.integrator->getTime() < t_s) {

@@ -20,8 +20,7 @@ using Canonical = std::array<double, 6>;
 using Voltages = std::array<double, 2>;
 
 struct SystemOptions {
-  /// One of integrator_names(), or "" for the automatic choice: rk-merson, switching to rk3
-  /// while zero-order-hold intervals are shorter than rk-merson's predicted step.
+  /// One of integrator_names(), or "" for the default (rk-merson).
   std::string integrator;
   double accuracy = 1e-8;
   double constraint_tolerance = 1e-10;
