@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "../finite_inputs.hpp"
 #include "robot_system.hpp"
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
@@ -54,30 +55,16 @@ State from_plain(const full::Canonical& plain) {
   return y;
 }
 
-void require_finite(const std::string& source, const std::string& key, double value) {
-  if (!std::isfinite(value)) throw input_error(source, key, format_number(value), "must be finite");
-}
-
-void require_finite_state(const std::string& source, const State& y) {
-  for (int i = 0; i < 6; ++i) require_finite(source, "y." + state_names()[i], y[i]);
-}
-
-void require_finite_input(const std::string& source, const Input& u) {
-  for (int i = 0; i < 2; ++i) require_finite(source, input_names()[i], u[i]);
-}
-
-/// Runs `action`, turning the Simbody side's plain exceptions into the project's.
-void require_finite_load(const std::string& source, const ExternalLoad& load) {
-  require_finite(source, "force_N", load.force_N);
-  require_finite(source, "force_height_m", load.force_height_m);
-  require_finite(source, "pitch_torque_Nm", load.pitch_torque_Nm);
-  require_finite(source, "ground_slope_rad", load.ground_slope_rad);
-}
+using plant_inputs::require_finite;
+using plant_inputs::require_finite_input;
+using plant_inputs::require_finite_load;
+using plant_inputs::require_finite_state;
 
 full::LoadValues to_plain(const ExternalLoad& load) {
   return {load.force_N, load.force_height_m, load.pitch_torque_Nm, load.ground_slope_rad};
 }
 
+/// Runs `action`, turning the Simbody side's plain exceptions into the project's.
 template <class F>
 auto translating_errors(const std::string& source, F&& action) {
   try {

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include "../finite_inputs.hpp"
 #include "simulation.hpp"
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
@@ -16,9 +17,7 @@ namespace {
 using mujoco_detail::ChassisMotion;
 using mujoco_detail::chassis_motion;
 
-void require_finite(const std::string& source, const std::string& key, double value) {
-  if (!std::isfinite(value)) throw input_error(source, key, format_number(value), "must be finite");
-}
+using plant_inputs::require_finite;
 
 /// Gravity tilted by the slope (ground rises along +x) and the chassis load as a force and
 /// torque at the chassis COM (MuJoCo's xfrc_applied): the force F a1 acts at O + h b3, the
@@ -109,7 +108,7 @@ double MujocoModel::find_static_penetration() const {
 }
 
 void MujocoModel::reset(const State& y0, double t0_s, const Eigen::VectorXd& z0) {
-  for (int i = 0; i < 6; ++i) require_finite("reset", "y." + state_names()[i], y0[i]);
+  plant_inputs::require_finite_state("reset", y0);
   require_finite("reset", "t0", t0_s);
   for (Eigen::Index i = 0; i < z0.size(); ++i)
     require_finite("reset", "z0[" + std::to_string(i) + "]", z0[i]);
@@ -128,7 +127,7 @@ void MujocoModel::reset(const State& y0, double t0_s, const Eigen::VectorXd& z0)
 }
 
 void MujocoModel::set_voltages(const Input& u) {
-  for (int i = 0; i < 2; ++i) require_finite("set_voltages", input_names()[i], u[i]);
+  plant_inputs::require_finite_input("set_voltages", u);
   held_ = u;
   feedback_ = FeedbackLaw{};
 }
@@ -148,10 +147,7 @@ void MujocoModel::set_feedback(FeedbackLaw law) {
 }
 
 void MujocoModel::set_external_load(const ExternalLoad& load) {
-  require_finite("set_external_load", "force_N", load.force_N);
-  require_finite("set_external_load", "force_height_m", load.force_height_m);
-  require_finite("set_external_load", "pitch_torque_Nm", load.pitch_torque_Nm);
-  require_finite("set_external_load", "ground_slope_rad", load.ground_slope_rad);
+  plant_inputs::require_finite_load("set_external_load", load);
   load_ = load;
 }
 
