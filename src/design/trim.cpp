@@ -28,19 +28,15 @@ Eigen::Vector3d steady_residual(const Plant& plant, const OperatingPoint& point,
   return {dy[kV], dy[kPitchRate], dy[kHeadingRate]};
 }
 
-/// Central differences, h = 1e-6 max(1, |x_j|): the equations are smooth in all three, and
-/// Newton's quadratic convergence needs only a Jacobian good to ~1e-8 relative.
+/// d(v', pitch'', heading'')/d(pitch, V_R, V_L): rows of the plant's own linearization at the
+/// unknowns (analytic for the ODE models, central differences otherwise).
 Eigen::Matrix3d steady_jacobian(const Plant& plant, const OperatingPoint& point,
                                 const ExternalLoad& load, const Unknowns& x) {
+  const LinearModel lin = plant.linearize_about(trim_state(point, x[0]), Input(x[1], x[2]), load);
   Eigen::Matrix3d J;
-  for (int j = 0; j < 3; ++j) {
-    const double h = 1e-6 * std::max(1.0, std::abs(x[j]));
-    Unknowns plus = x, minus = x;
-    plus[j] += h;
-    minus[j] -= h;
-    J.col(j) = (steady_residual(plant, point, load, plus) -
-                steady_residual(plant, point, load, minus)) / (2.0 * h);
-  }
+  const int rows[3] = {kV, kPitchRate, kHeadingRate};
+  for (int i = 0; i < 3; ++i)
+    J.row(i) << lin.A(rows[i], kPitch), lin.B(rows[i], kVR), lin.B(rows[i], kVL);
   return J;
 }
 

@@ -37,8 +37,8 @@ struct TrimRequest {
   std::string value;  ///< the point as the user wrote it ("" = printed from `point`)
 };
 
-/// Newton on (pitch, V_R, V_L) for v' = 0, pitch'' = 0, heading'' = 0 with a central-
-/// difference Jacobian of plant.derivative_at; converges to residual <= 1e-12.
+/// Newton on (pitch, V_R, V_L) for v' = 0, pitch'' = 0, heading'' = 0 on plant.derivative_at,
+/// its Jacobian from plant.linearize_about; converges to residual <= 1e-12.
 /// @throws InputError naming the request when no equilibrium exists: a turn on a slope (the
 ///   slope's pull turns with the heading), the plant has no derivative_at (names the model),
 ///   no convergence, |pitch| >= pi/2, or a voltage beyond the robot's
