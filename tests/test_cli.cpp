@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "twip/experiment/controller_spec.hpp"
+#include "twip/models/models.hpp"
 #include "twip/models/reduced_models.hpp"
 #include "twip/models/robot_params.hpp"
 #include "twip/types.hpp"
@@ -254,6 +255,34 @@ TEST_F(CliLinearize, FullModelMatchesReducedAtUprightRest) {
       EXPECT_NEAR(B(i, k), ref, tol) << "B(" << i << "," << k << ")";
     }
   }
+}
+
+// The mujoco contact options are flags too: each one reaches the plant (the linearization
+// through the CLI equals the library's with the same options, bit for bit: same code, same
+// doubles) and changes it (a stiffer, shorter-step contact moves the A entries), and a
+// --mujoco-* flag on another model is refused rather than ignored.
+TEST_F(CliLinearize, MujocoContactFlagsReachThePlant) {
+  const std::vector<std::string> flags{"--model", "mujoco", "--mujoco-timestep", "0.0005",
+                                       "--mujoco-solref", "0.005,1", "--mujoco-friction", "1.5"};
+  const json j = linearize(flags);
+  twip::ModelOptions options;
+  options.mujoco.timestep_s = 0.0005;
+  options.mujoco.solref = {0.005, 1.0};
+  options.mujoco.friction = 1.5;
+  const twip::LinearModel lin = twip::make_plant("mujoco", twip::paper_robot_params(), options)->linearize();
+  EXPECT_TRUE(matrices_near(matrix_from_json(j.at("A")), lin.A, 0, 0));
+  EXPECT_TRUE(matrices_near(matrix_from_json(j.at("B")), lin.B, 0, 0));
+  const Eigen::MatrixXd A_default = matrix_from_json(linearize({"--model", "mujoco"}).at("A"));
+  EXPECT_GT((A_default - lin.A).cwiseAbs().maxCoeff(), 1e-9) << "the flags changed nothing";
+
+  const RunResult other = run({"linearize", "--model", "full", "--mujoco-friction", "2", "--json"});
+  EXPECT_EQ(other.exit_code, 2) << describe(other);
+  EXPECT_NE(other.err.find("--mujoco-friction: 2: applies to --model mujoco only"), std::string::npos)
+      << other.err;
+  const RunResult bad = run({"linearize", "--model", "mujoco", "--mujoco-solimp", "0.9,0.95", "--json"});
+  EXPECT_EQ(bad.exit_code, 2) << describe(bad);
+  EXPECT_NE(bad.err.find("--mujoco-solimp: 0.9,0.95: expected 3 comma-separated numbers"),
+            std::string::npos) << bad.err;
 }
 
 // =============================================================================== simulate

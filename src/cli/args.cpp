@@ -24,6 +24,22 @@ std::vector<std::string> Args::all(const std::string& flag) const {
   return values;
 }
 
+/// "1,2,3" => numbers, exactly `count`, each checked by `ok` (its rule in `rule`).
+std::vector<double> number_list(const Args& args, const std::string& flag, size_t count,
+                                bool (*ok)(double), const std::string& rule) {
+  const std::string text = args.get(flag);
+  std::vector<double> values;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) values.push_back(parse_number(item, flag, flag.substr(2)));
+  if (values.size() != count)
+    throw input_error("command line", flag, shorten_for_message(text),
+                      "expected " + std::to_string(count) + " comma-separated numbers");
+  for (double v : values)
+    if (!ok(v)) throw input_error("command line", flag, shorten_for_message(text), rule);
+  return values;
+}
+
 double Args::number(const std::string& flag, double fallback) const {
   return has(flag) ? parse_number(get(flag), flag, flag.substr(2)) : fallback;
 }

@@ -42,6 +42,11 @@ std::map<std::string, double> parse_assignments(const std::string& text, const s
 void require_distinct_output(const std::string& out,
                              const std::vector<std::pair<std::string, std::string>>& inputs);
 
+/// "1,2,3" => numbers, exactly `count`, each checked by `ok` (its rule in `rule`), the
+/// messages naming the flag and its text.
+std::vector<double> number_list(const Args& args, const std::string& flag, size_t count,
+                                bool (*ok)(double), const std::string& rule);
+
 /// A flag's number, refused unless finite and >= 0.
 double non_negative(const Args& args, const std::string& flag, double fallback);
 

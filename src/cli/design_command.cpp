@@ -57,9 +57,9 @@ nlohmann::json sampled_json(const Args& a, const LinearModel& lin, const GainMat
 }  // namespace
 
 int design_command(int argc, char** argv) {
-  std::vector<std::string> valued{"--model", "--params", "--set", "--accuracy", "--integrator",
-                                  "--about", "--delay"};
+  std::vector<std::string> valued{"--model", "--params", "--set", "--about", "--delay"};
   for (const std::string& flag : controller_flags()) valued.push_back(flag);
+  for (const std::string& flag : model_option_flags()) valued.push_back(flag);
   const Args a = parse_args(argc, argv, valued, {"--json"});
   require_no_positional(a);
   const std::string model = require_model(a);

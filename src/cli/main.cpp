@@ -80,7 +80,12 @@ const std::vector<Command>& commands() {
   return table;
 }
 
-constexpr const char* kFooter = R"(Units: SI, radians. Exit: 0 ok, 2 bad input,
+constexpr const char* kFooter = R"(Model options (trim, linearize, design, simulate, margins; the experiment file's
+model_options keys): [--accuracy TOL] [--integrator NAME] [--max-steps-per-run N]
+  mujoco only: [--mujoco-timestep DT] [--mujoco-integrator euler|rk4]
+  [--mujoco-contact sphere|cylinder] [--mujoco-friction MU] [--mujoco-solref T,ZETA]
+  [--mujoco-solimp DMIN,DMAX,WIDTH]  (docs/experiment_files.md, model_options)
+Units: SI, radians. Exit: 0 ok, 2 bad input,
 3 (simulate) the run did not finish ok: fell or diverged, its data is still written;
 run records such runs in its report and exits 0. 1 internal error.
 )";

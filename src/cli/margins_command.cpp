@@ -14,9 +14,9 @@
 namespace twip::cli {
 
 int margins_command(int argc, char** argv) {
-  std::vector<std::string> valued{"--model", "--params", "--set", "--delay", "--bode",
-                                  "--accuracy", "--integrator"};
+  std::vector<std::string> valued{"--model", "--params", "--set", "--delay", "--bode"};
   for (const std::string& flag : controller_flags()) valued.push_back(flag);
+  for (const std::string& flag : model_option_flags()) valued.push_back(flag);
   const Args a = parse_args(argc, argv, valued, {"--json"});
   require_no_positional(a);
   const std::string model = require_model(a);

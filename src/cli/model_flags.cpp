@@ -1,5 +1,7 @@
 #include "model_flags.hpp"
 
+#include <algorithm>
+
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
 #include "twip/io/robot_file.hpp"
@@ -20,16 +22,57 @@ RobotParams robot_from(const Args& args) {
   return sets.empty() ? base : apply_param_overrides(base, sets, "--set");
 }
 
+namespace {
+
+const std::vector<std::string> kMujocoFlags{"--mujoco-timestep", "--mujoco-integrator",
+                                            "--mujoco-contact",  "--mujoco-friction",
+                                            "--mujoco-solref",   "--mujoco-solimp"};
+
+bool any_number(double) { return true; }  // validate_mujoco_options judges the values
+
+MujocoOptions mujoco_options_from(const Args& args, const std::vector<std::string>& models) {
+  MujocoOptions o;
+  const bool mujoco = std::find(models.begin(), models.end(), "mujoco") != models.end();
+  for (const std::string& flag : kMujocoFlags)
+    if (args.has(flag) && !mujoco)
+      throw input_error("command line", flag, shorten_for_message(args.get(flag)),
+                        "applies to --model mujoco only");
+  o.timestep_s = args.number("--mujoco-timestep", o.timestep_s);
+  o.integrator = args.get("--mujoco-integrator", o.integrator);
+  o.contact = args.get("--mujoco-contact", o.contact);
+  o.friction = args.number("--mujoco-friction", o.friction);
+  if (args.has("--mujoco-solref"))
+    o.solref = number_list(args, "--mujoco-solref", 2, any_number, "");
+  if (args.has("--mujoco-solimp"))
+    o.solimp = number_list(args, "--mujoco-solimp", 3, any_number, "");
+  return o;
+}
+
+}  // namespace
+
+std::vector<std::string> model_option_flags() {
+  std::vector<std::string> flags{"--accuracy", "--integrator", "--max-steps-per-run"};
+  flags.insert(flags.end(), kMujocoFlags.begin(), kMujocoFlags.end());
+  return flags;
+}
+
 ModelOptions model_options_from(const Args& args, const std::vector<std::string>& models) {
   // constraint_tolerance and max_step have no flag: their defaults are valid, but a message
   // would name these.
-  const ModelOptionKeys flags{as_flag("accuracy"), as_flag("constraint_tolerance"),
-                              as_flag("max_step"), as_flag("integrator"), as_flag("max_steps_per_run")};
+  ModelOptionKeys flags{as_flag("accuracy"), as_flag("constraint_tolerance"),
+                        as_flag("max_step"), as_flag("integrator"), as_flag("max_steps_per_run")};
+  flags.mujoco_timestep = as_flag(flags.mujoco_timestep);
+  flags.mujoco_integrator = as_flag(flags.mujoco_integrator);
+  flags.mujoco_contact = as_flag(flags.mujoco_contact);
+  flags.mujoco_friction = as_flag(flags.mujoco_friction);
+  flags.mujoco_solref = as_flag(flags.mujoco_solref);
+  flags.mujoco_solimp = as_flag(flags.mujoco_solimp);
   ModelOptions o;
   o.accuracy = args.number("--accuracy", o.accuracy);
   o.integrator = args.get("--integrator", o.integrator);
   o.max_steps_per_run =
       whole_number(args, "--max-steps-per-run", o.max_steps_per_run, 1, 1'000'000'000'000);
+  o.mujoco = mujoco_options_from(args, models);
   for (const std::string& model : models) validate_model_options(o, "command line", model, flags);
   return o;
 }

@@ -1,6 +1,6 @@
 #pragma once
-// The flags that choose a model and its robot: --model, --params, --set, --accuracy,
-// --integrator (linearize and simulate).
+// The flags that choose a model and its robot: --model, --params, --set, and its options
+// (--accuracy, --integrator, --max-steps-per-run, --mujoco-*), for every command that builds a plant.
 #include <string>
 #include <vector>
 
@@ -13,8 +13,13 @@ namespace twip::cli {
 std::string require_model(const Args& args);
 /// --params FILE (default: the paper's robot) with every --set applied.
 RobotParams robot_from(const Args& args);
-/// --accuracy and --integrator, checked for each model that will be built (the plant and the
-/// design model), naming the flag.
+/// The model-option flags model_options_from() reads, for parse_args: --accuracy,
+/// --integrator, --max-steps-per-run and the mujoco model's --mujoco-timestep,
+/// --mujoco-integrator, --mujoco-contact, --mujoco-friction, --mujoco-solref T,ZETA,
+/// --mujoco-solimp DMIN,DMAX,WIDTH (the experiment file's model_options keys).
+std::vector<std::string> model_option_flags();
+/// Those flags, checked for each model that will be built (the plant and the design model),
+/// naming the flag; a --mujoco-* flag is refused unless one of `models` is "mujoco".
 ModelOptions model_options_from(const Args& args, const std::vector<std::string>& models);
 
 }  // namespace twip::cli

@@ -42,8 +42,9 @@ Scenario scenario_from(const Args& a) {
 int simulate_command(int argc, char** argv) {
   std::vector<std::string> valued{"--model",    "--params",     "--set",        "--x0",
                                   "--voltage-offset", "--duration", "--stop-pitch", "--sample-dt",
-                                  "--accuracy", "--integrator", "--max-steps-per-run", "-o"};
+                                  "-o"};
   for (const std::string& flag : controller_flags()) valued.push_back(flag);
+  for (const std::string& flag : model_option_flags()) valued.push_back(flag);
   const Args a = parse_args(argc, argv, valued, {});
   require_no_positional(a);
   if (!a.has("-o")) throw input_error("command line", "-o", "", "required: the output CSV path");

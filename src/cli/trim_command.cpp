@@ -8,10 +8,9 @@
 namespace twip::cli {
 
 int trim_command(int argc, char** argv) {
-  const Args a = parse_args(argc, argv,
-                            {"--model", "--params", "--set", "--accuracy", "--integrator", "--v",
-                             "--heading-rate", "--slope"},
-                            {"--json"});
+  std::vector<std::string> valued{"--model", "--params", "--set", "--v", "--heading-rate", "--slope"};
+  for (const std::string& flag : model_option_flags()) valued.push_back(flag);
+  const Args a = parse_args(argc, argv, valued, {"--json"});
   require_no_positional(a);
   const std::string model = require_model(a);
   auto plant = make_plant(model, robot_from(a), model_options_from(a, {model}));
