@@ -4,7 +4,8 @@
 // runs to show memory flat in the number of runs; and a single full run for the cost model
 // "full sweep ~ single-run cost x runs / cores".
 //
-// Counters: wall_s = wall time of the study (tables only, --no-report), runs, runs_per_s,
+// Counters: wall_s = wall time of the study (tables only, --no-report), cpu_s = its user +
+// system CPU (comparable on a loaded machine, where wall_s is not), runs, runs_per_s,
 // peak_rss_MB = the child's maximum resident set size.
 // Targets (issue 4): 1000-run reduced sweep < 5 s on this 2-core machine; the full sweep near
 // single-run cost x runs / cores; memory flat in the number of runs.
@@ -47,6 +48,7 @@ std::string study(const std::string& model, long mass_points, long height_points
 
 struct Child {
   double wall_s = 0;
+  double cpu_s = 0;  ///< user + system CPU of the child: a load-independent cost figure
   double peak_rss_MB = 0;
   int status = -1;
 };
@@ -70,6 +72,8 @@ Child run_cli(const std::vector<std::string>& args) {
   Child c;
   c.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   c.peak_rss_MB = usage.ru_maxrss / 1024.0;  // Linux: kilobytes
+  const auto seconds = [](const timeval& tv) { return tv.tv_sec + 1e-6 * tv.tv_usec; };
+  c.cpu_s = seconds(usage.ru_utime) + seconds(usage.ru_stime);
   c.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return c;
 }
@@ -90,6 +94,7 @@ void BM_Study(benchmark::State& state, const std::string& model, long mass_point
   state.SetLabel(model);
   const double runs = static_cast<double>(mass_points * height_points);
   state.counters["wall_s"] = c.wall_s;
+  state.counters["cpu_s"] = c.cpu_s;
   state.counters["runs"] = runs;
   state.counters["runs_per_s"] = runs / c.wall_s;
   state.counters["peak_rss_MB"] = c.peak_rss_MB;
