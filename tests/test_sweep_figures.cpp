@@ -19,12 +19,14 @@ using testing::source_file;
 class SweepFigures : public testing::ScratchDirTest {
  protected:
   /// A tiny study: reduced only, a tilt, the given sweep axes and an x0.pitch bisection.
-  nlohmann::json figures_of(const std::string& sweeps) {
+  nlohmann::json figures_of(const std::string& sweeps,
+                            const std::string& bisection = "{low: 0.05, high: 1.2, tolerance: 0.3}") {
     write("s.yaml", "name: s\nrobot: " + source_file("models/paper.yaml") +
                         "\nmodels: [reduced]\ncontrollers: [{name: lqr, type: lqr}]\n"
                         "scenarios: [{name: tilt, x0: {pitch: 0.1}, duration: 1.5, sample_dt: 0.01}]\n"
                         "sweeps: " + sweeps + "\n"
-                        "bisection: {param: scenario.x0.pitch, low: 0.05, high: 1.2, tolerance: 0.3}\n");
+                        "bisection: " + bisection.substr(0, bisection.size() - 1) +
+                        ", param: scenario.x0.pitch}\n");
     const testing::RunResult r = testing::run_cli({"run", "s.yaml", "-o", "out", "--quiet"}, dir_);
     EXPECT_EQ(r.exit_code, 0) << describe(r);
     // The script's own description (what `plot_results.py --describe out` prints).
@@ -69,6 +71,23 @@ TEST_F(SweepFigures, OneTwoAndThreeAxes) {
   for (const nlohmann::json* j : {&one, &two, &three})  // no full model: no mismatch figure
     for (const auto& f : (*j)["figures"]) EXPECT_NE(f["file"], "mismatch.png");
   EXPECT_FALSE(std::filesystem::exists(path("out/figures/mismatch.png")));
+}
+
+// A figure the script does not draw is named in report.md with the script's reason, not
+// silently missing: a bisection whose low end (1.4 rad, beyond any recovery of this robot:
+// the wheels cannot accelerate it back) already fails has no limit to plot.
+TEST_F(SweepFigures, ASkippedFigureIsNamedInTheReportWithItsReason) {
+  const nlohmann::json j = figures_of("[{param: payload.mass, values: [0, 0.5]}]",
+                                      "{low: 1.4, high: 1.5, tolerance: 0.05}");
+  ASSERT_TRUE(j.contains("skipped")) << j.dump();
+  bool listed = false;
+  for (const auto& s : j["skipped"]) listed = listed || s["file"] == "bisection_tilt.png";
+  EXPECT_TRUE(listed) << j.dump();
+  const std::string report = testing::slurp_existing(path("out/report.md"));
+  EXPECT_NE(report.find("Not drawn:\n\n- bisection_tilt.png: no search recovered even at the low "
+                        "end: nothing to plot\n"),
+            std::string::npos)
+      << report;
 }
 
 }  // namespace

@@ -146,6 +146,17 @@ nlohmann::json axes_json(const Inputs& in) {
   return {{"units", units}};
 }
 
+/// figures.json's "skipped" entries as "file: reason"; none when the script did not write it
+/// (plotting failed: figures.log says why, and the Figures section says so).
+std::vector<std::string> skipped_figures(const std::string& figures_json) {
+  std::error_code ec;
+  if (!fs::exists(figures_json, ec)) return {};
+  std::vector<std::string> out;
+  for (const auto& s : read_json(figures_json).value("skipped", nlohmann::json::array()))
+    out.push_back(s.value("file", "?") + ": " + s.value("reason", ""));
+  return out;
+}
+
 }  // namespace
 
 void write_report(const std::string& out_dir, std::ostream& log, const std::atomic<bool>* stop) {
@@ -159,6 +170,7 @@ void write_report(const std::string& out_dir, std::ostream& log, const std::atom
   run_script("/usr/bin/python3 " + quoted(margins_script.string()) + " " + quoted(out_dir),
              out_dir + "/margins.log", log, stop);
   in.figures = list_files(out_dir + "/figures", ".png", "figures/");
+  in.skipped_figures = skipped_figures(out_dir + "/figures/figures.json");
   in.animations = make_animations(in, out_dir, log, stop);
   const std::string markdown = in.experiment["report"] == "paper" ? paper_report_markdown(in)
                                                                   : study_report_markdown(in);
@@ -226,6 +238,11 @@ std::string figures_section(const Inputs& in) {
   if (in.figures.empty()) o << "No figures (plotting failed or nothing to plot; see figures.log).\n\n";
   for (const auto& f : in.figures) o << "![" << f << "](" << f << ")\n\n";
   for (const auto& a : in.animations) o << "Animation: [" << a << "](" << a << ")\n\n";
+  if (!in.skipped_figures.empty()) {
+    o << "Not drawn:\n\n";
+    for (const auto& s : in.skipped_figures) o << "- " << s << "\n";
+    o << "\n";
+  }
   return o.str();
 }
 

@@ -25,6 +25,8 @@ struct Inputs {  // NOLINT(bugprone-exception-escape)
   std::optional<std::vector<PoleSplitRecord>> splits;
   std::vector<std::string> figures;     ///< PNG files, relative to the folder
   std::vector<std::string> animations;  ///< GIF files written, relative to the folder
+  /// Figures the plot script chose not to draw: "file: reason" (figures/figures.json "skipped").
+  std::vector<std::string> skipped_figures;
 };
 
 /// Reads the tables (as records) and JSON files of an output folder. Throws InputError naming
