@@ -109,6 +109,13 @@ if(BUILD_TESTING)
   # its output shown rather than the whole test timing out silently.
   target_compile_definitions(twip_tests PRIVATE TWIP_TEST_TIMEOUT=${TWIP_TEST_TIMEOUT})
   gtest_discover_tests(twip_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${TWIP_TEST_TIMEOUT})
+  # A real Slurm job array (tests/slurm/run_slurm_study.sh): skipped (77) where Slurm cannot
+  # start here (not root, packages missing), with the reason in its output.
+  add_test(NAME slurm.JobArrayMergesToTheUnshardedBytes
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm/run_slurm_study.sh $<TARGET_FILE:twip>
+                   ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(slurm.JobArrayMergesToTheUnshardedBytes PROPERTIES
+    LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT ${TWIP_TEST_TIMEOUT} RESOURCE_LOCK slurm)
 endif()
 
 # ---------------------------------------------------------------- benchmark
