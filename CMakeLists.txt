@@ -50,6 +50,10 @@ find_package(Threads REQUIRED)
 find_library(SLICOT_LIBRARY NAMES slicot REQUIRED)
 # MuJoCo 2.2.2 from Debian's libmujoco-dev (the `mujoco` model): mujoco/mujoco.h, libmujoco.so.
 find_path(MUJOCO_INCLUDE_DIR NAMES mujoco/mujoco.h REQUIRED)
+# Exports (docs/io.md): .mat v5 through libmatio-dev, the .npz zip's CRC-32 from zlib1g-dev.
+find_library(MATIO_LIBRARY NAMES matio REQUIRED)
+find_path(MATIO_INCLUDE_DIR NAMES matio.h REQUIRED)  # in the default include path on Debian
+find_package(ZLIB REQUIRED)
 find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)
 
 # ---------------------------------------------------------------- library
@@ -63,11 +67,13 @@ target_compile_options(twip_lib PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(twip_lib PRIVATE
   TWIP_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/src/io/plot_results.py"
   TWIP_ANIMATE_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/src/io/animate.py")
+# The version the trajectory sidecars record (only results.cpp needs it).
+set_source_files_properties(src/io/results.cpp PROPERTIES COMPILE_DEFINITIONS TWIP_VERSION="${PROJECT_VERSION}")
 target_link_libraries(twip_lib
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE ${Simbody_LIBRARIES} yaml-cpp Boost::boost
           ${SLICOT_LIBRARY} LAPACK::LAPACK BLAS::BLAS gfortran Threads::Threads
-          ${MUJOCO_LIBRARY})
+          ${MUJOCO_LIBRARY} ${MATIO_LIBRARY} ZLIB::ZLIB)
 target_include_directories(twip_lib PRIVATE ${Simbody_INCLUDE_DIR} ${MUJOCO_INCLUDE_DIR})
 
 # Debian's Simbody is built without NDEBUG and StateImpl.h changes layout under
@@ -98,6 +104,12 @@ if(BUILD_TESTING)
     TWIP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     TWIP_CLI="$<TARGET_FILE:twip>")
   add_dependencies(twip_tests twip)
+  # tests/test_exports.cpp: a real URDF parser (liburdfdom-dev) and MuJoCo load the exports.
+  find_library(URDFDOM_MODEL_LIBRARY NAMES urdfdom_model REQUIRED)
+  find_path(URDFDOM_INCLUDE_DIR NAMES urdf_parser/urdf_parser.h REQUIRED)  # /usr/include
+  target_link_libraries(twip_tests PRIVATE ${URDFDOM_MODEL_LIBRARY} ${MUJOCO_LIBRARY})
+  set_source_files_properties(tests/test_exports.cpp PROPERTIES
+    COMPILE_DEFINITIONS TWIP_EXPECTED_VERSION="${PROJECT_VERSION}")
   # Sanitized code runs several times slower (the CLI study tests spawn it): a longer limit
   # there, so a timeout means a hang rather than instrumentation cost.
   if(TWIP_SANITIZE)

@@ -265,7 +265,8 @@ TEST_F(CliSimulate, PolePlacementRecoversFromTilt) {
                            "pitch=0.1", "--duration", "2", "-o", "F.csv"});
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   EXPECT_TRUE(r.out.empty()) << r.out;
-  EXPECT_EQ(listing(), std::set<std::string>{"F.csv"}) << "temporary files left behind";
+  EXPECT_EQ(listing(), (std::set<std::string>{"F.csv", "F.csv.json"}))  // the CSV and its sidecar
+      << "temporary files left behind";
   const Csv csv = read_csv(path("F.csv"));
   EXPECT_EQ(csv.header.substr(0, kCanonicalHeader.size()), kCanonicalHeader);
   // Extra columns may follow, separated by a comma.
@@ -297,7 +298,7 @@ TEST_F(CliSimulate, NoControllerFallsWithExit3AndStillWritesCsv) {
   EXPECT_EQ(r.exit_code, 3) << describe(r);
   EXPECT_NE(r.err.find("fell"), std::string::npos) << r.err;
   ASSERT_TRUE(fs::exists(path("fall.csv"))) << describe(r);
-  EXPECT_EQ(listing(), std::set<std::string>{"fall.csv"});
+  EXPECT_EQ(listing(), (std::set<std::string>{"fall.csv", "fall.csv.json"}));
   const Csv csv = read_csv(path("fall.csv"));
   ASSERT_GE(csv.rows.size(), 2u);
   EXPECT_EQ(csv.at(0, "pitch"), 0.1);

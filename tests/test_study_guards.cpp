@@ -163,13 +163,18 @@ TEST_F(StudyGuards, MergeCopiesOnlyTheTrajectoriesItsRowsNameAndRefusesAMissingO
   // and strays included, and did not notice a trajectory that runs.csv names but is gone.
   write("ok.yaml", study("ok", kScenario, kControllers));
   ASSERT_EQ(run({"run", "ok.yaml", "-o", "s1", "--quiet", "--no-report"}).exit_code, 0);
-  const std::vector<std::string> results = names_in(path("s1/trajectories"));
+  // Each trajectory CSV comes with its sidecar CSV.json (twip/io/results.hpp).
+  const std::vector<std::string> files = names_in(path("s1/trajectories"));
+  std::vector<std::string> results;
+  for (const std::string& name : files)
+    if (name.size() > 4 && name.compare(name.size() - 4, 4, ".csv") == 0) results.push_back(name);
   ASSERT_EQ(results.size(), 2u);
+  ASSERT_EQ(files.size(), 4u);
   write("s1/trajectories/" + results[0] + ".tmp." + std::to_string(dead_pid()) + ".0", "partial");
   write("s1/trajectories/notes.csv", "not a result");
   const RunResult merged = run({"merge", "s1", "-o", "m"});
   ASSERT_EQ(merged.exit_code, 0) << describe(merged);
-  EXPECT_EQ(names_in(path("m/trajectories")), results);
+  EXPECT_EQ(names_in(path("m/trajectories")), files);
   fs::remove(path("s1/trajectories/" + results[1]));
   expect_refused(run({"merge", "s1", "-o", "m2"}),
                  {"s1/runs.csv: trajectory: trajectories/" + results[1],

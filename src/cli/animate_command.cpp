@@ -46,6 +46,7 @@ struct AnimateRequest {
   std::vector<std::string> inputs;
   std::string out, params, labels, fps, speed;
   bool has_labels = false;
+  bool quiet = false;  ///< --quiet: the script prints only errors
   int max_frames = 400;
 };
 
@@ -105,6 +106,7 @@ int run_script(const AnimateRequest& r) {
                                 "--max-frames", std::to_string(r.max_frames)};
   if (!r.params.empty()) args.insert(args.end(), {"--params", r.params});
   if (r.has_labels) args.insert(args.end(), {"--labels", r.labels});
+  if (r.quiet) args.emplace_back("--quiet");
   args.emplace_back("--");
   args.insert(args.end(), r.inputs.begin(), r.inputs.end());
   std::vector<char*> cargs;
@@ -148,6 +150,10 @@ int run_script(const AnimateRequest& r) {
 
 namespace twip::cli {
 
-int animate_command(int argc, char** argv) { return run_script(read_request(argc, argv)); }
+int animate_command(int argc, char** argv, std::ostream& info) {
+  AnimateRequest request = read_request(argc, argv);
+  request.quiet = !info;  // the --quiet stream (commands.hpp)
+  return run_script(request);
+}
 
 }  // namespace twip::cli

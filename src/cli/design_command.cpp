@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 
+#include "array_output.hpp"
 #include "commands.hpp"
 #include "model_flags.hpp"
 #include "operating_flags.hpp"
@@ -56,12 +57,14 @@ nlohmann::json sampled_json(const Args& a, const LinearModel& lin, const GainMat
 
 }  // namespace
 
-int design_command(int argc, char** argv) {
+int design_command(int argc, char** argv, std::ostream&) {
   std::vector<std::string> valued{"--model", "--params", "--set", "--accuracy", "--integrator",
                                   "--about", "--delay"};
   for (const std::string& flag : controller_flags()) valued.push_back(flag);
+  for (const std::string& flag : array_output_flags()) valued.push_back(flag);
   const Args a = parse_args(argc, argv, valued, {"--json"});
   require_no_positional(a);
+  check_array_output(a);
   const std::string model = require_model(a);
   if (!a.has("--controller"))
     throw input_error("command line", "--controller", "", "required (pp, lqr or pismc)");
@@ -80,6 +83,8 @@ int design_command(int argc, char** argv) {
   const GainMatrix K = design_gain(spec, lin, "command line");
   build_controller_with_gain(spec, K, lin, "command line");  // refuses e.g. a singular C B
   const Eigen::MatrixXd closed = lin.A - lin.B * K;
+  out["A"] = to_json(Eigen::MatrixXd(lin.A));  // the loop's model, for --format npz|mat users
+  out["B"] = to_json(Eigen::MatrixXd(lin.B));
   out["states"] = state_names();
   out["inputs"] = input_names();
   out["K"] = to_json(Eigen::MatrixXd(K));
@@ -95,7 +100,7 @@ int design_command(int argc, char** argv) {
                        {"relative_residual", l.relative_residual}};
   }
   if (spec.options.sample_period_s > 0) out["sampled"] = sampled_json(a, lin, K, spec.options.sample_period_s);
-  std::cout << out.dump(a.has("--json") ? -1 : 2) << "\n";
+  write_array_output(a, out);
   return 0;
 }
 

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "array_output.hpp"
 #include "commands.hpp"
 #include "model_flags.hpp"
 #include "operating_flags.hpp"
@@ -32,17 +33,18 @@ void require_finite(const LinearModel& lin, const std::string& model) {
 
 }  // namespace
 
-int linearize_command(int argc, char** argv) {
-  const Args a = parse_args(argc, argv,
-                            {"--model", "--params", "--set", "--accuracy", "--integrator", "--about"},
-                            {"--json"});
+int linearize_command(int argc, char** argv, std::ostream&) {
+  std::vector<std::string> valued{"--model", "--params", "--set", "--accuracy", "--integrator", "--about"};
+  for (const std::string& flag : array_output_flags()) valued.push_back(flag);
+  const Args a = parse_args(argc, argv, valued, {"--json"});
   require_no_positional(a);
+  check_array_output(a);
   const std::string model = require_model(a);
   auto plant = make_plant(model, robot_from(a), model_options_from(a, {model}));
   if (!a.has("--about")) {  // upright rest: the output as it always was
     const LinearModel lin = plant->linearize();
     require_finite(lin, model);
-    std::cout << to_json(lin).dump(a.has("--json") ? -1 : 2) << "\n";
+    write_array_output(a, to_json(lin));
     return 0;
   }
   const Trim trim = trim_from(*plant, about_from(a), "--about", a.get("--about"));
@@ -51,7 +53,7 @@ int linearize_command(int argc, char** argv) {
   nlohmann::json out = to_json(lin);
   out["coordinates"] = "deviation from the trim: x = y - trim.state, u = V - trim.input";
   out["trim"] = trim_json(trim);
-  std::cout << out.dump(a.has("--json") ? -1 : 2) << "\n";
+  write_array_output(a, out);
   return 0;
 }
 

@@ -1,5 +1,6 @@
 // twip command line: dispatches to the sub-commands (commands.hpp). Usage: twip --help,
 // twip COMMAND --help.
+#include <algorithm>
 #include <cstring>
 #include <iostream>
 #include <string>
@@ -14,9 +15,30 @@ namespace {
 
 struct Command {
   const char* name;
-  int (*run)(int, char**);
+  int (*run)(int, char**, std::ostream&);
   const char* usage;
 };
+
+constexpr const char* kDesignUsage = R"(  twip design --model NAME --controller pp|lqr|pismc [--params FILE] [--set k=v ...]
+              [--Q q1,..,q6] [--R r1,r2] [--poles p1,..,p6] [--about v=..,heading_rate=..,slope=..]
+              [--control-dt DT [--delay D]] [--boundary-layer PHI] [--format json|npz|mat [-o FILE]] --json
+           (K, the design model's A and B; open- and closed-loop eigenvalues; with --control-dt the sampled loop's, exactly
+            discretized with the measurement delay D as simulate runs it; controllability and
+            observability ranks; PISMC's Lyapunov verdict (3.9). --poles: 4 balance then 2
+            heading poles for the decoupled placement. --format npz|mat -o FILE: the same values
+            as NumPy .npz or MATLAB .mat arrays, docs/io.md)
+)";
+
+constexpr const char* kAnimateUsage = R"(  twip animate TRAJ.csv [TRAJ2.csv --labels A,B] [--params FILE] [--fps N] [--speed X]
+               [--max-frames N] -o OUT.gif
+           (the robot's geometry: --params, else the trajectory's sidecar TRAJ.csv.json, else
+            the paper robot)
+)";
+
+constexpr const char* kExportUsage = R"(  twip export --format urdf|mjcf [--params FILE] [--set k=v ...] -o OUT
+           (the robot for ROS/RViz, Drake, Pinocchio (URDF: chassis and two continuous wheel
+            joints, inertias from the parameters) or MuJoCo (MJCF: the mujoco model's own))
+)";
 
 const std::vector<Command>& commands() {
   using namespace twip::cli;
@@ -28,18 +50,11 @@ const std::vector<Command>& commands() {
             the residual max(|v'|, |pitch''|, |heading''|); exit 2 when none exists)
 )"},
       {"linearize", linearize_command, R"(  twip linearize --model NAME [--params FILE] [--set k=v ...]
-                 [--about v=..,heading_rate=..,slope=..] --json
+                 [--about v=..,heading_rate=..,slope=..] [--format json|npz|mat [-o FILE]] --json
            (A, B at upright rest; with --about in deviation coordinates about that trim, the
             trim included in the output)
 )"},
-      {"design", design_command, R"(  twip design --model NAME --controller pp|lqr|pismc [--params FILE] [--set k=v ...]
-              [--Q q1,..,q6] [--R r1,r2] [--poles p1,..,p6] [--about v=..,heading_rate=..,slope=..]
-              [--control-dt DT [--delay D]] [--boundary-layer PHI] --json
-           (K; open- and closed-loop eigenvalues; with --control-dt the sampled loop's, exactly
-            discretized with the measurement delay D as simulate runs it; controllability and
-            observability ranks; PISMC's Lyapunov verdict (3.9). --poles: 4 balance then 2
-            heading poles for the decoupled placement)
-)"},
+      {"design", design_command, kDesignUsage},
       {"simulate", simulate_command, R"(  twip simulate --model NAME [--params FILE] [--set k=v ...]
                 [--x0 s=..,v=..,pitch=..,pitch_rate=..,heading=..,heading_rate=..]
                 [--controller none|pp|pismc|lqr|gains:FILE] [--design-model NAME]
@@ -48,7 +63,8 @@ const std::vector<Command>& commands() {
                 [--control-dt DT] [--sample-dt DT] [--saturation V] [--boundary-layer PHI]
                 [--accuracy TOL] [--integrator NAME]
                 [--max-steps-per-run N] -o OUT.csv
-                (pismc without --boundary-layer defaults to --control-dt 0.001)
+                (pismc without --boundary-layer defaults to --control-dt 0.001; OUT.csv.json
+                 beside it says what the trajectory is: robot, controller and K, scenario, units)
 )"},
       {"run", run_command, R"(  twip run EXPERIMENT.yaml [-o DIR] [--set k=v ...] [--jobs N] [--shard I/N] [--run INDEX]
            [--dump] [--quiet] [--no-report] [--resume]
@@ -74,18 +90,32 @@ const std::vector<Command>& commands() {
 )"},
       {"merge", merge_command, R"(  twip merge -o OUT SHARD_DIR...   (shard folders of one experiment => one run's folder)
 )"},
-      {"animate", animate_command, R"(  twip animate TRAJ.csv [TRAJ2.csv --labels A,B] [--params FILE] [--fps N] [--speed X]
-               [--max-frames N] -o OUT.gif
-)"}};
+      {"animate", animate_command, kAnimateUsage},
+      {"export", export_command, kExportUsage}};
   return table;
 }
 
-constexpr const char* kFooter = R"(Units: SI, radians. Exit: 0 ok, 2 bad input,
+constexpr const char* kFooter = R"(Every command takes --quiet: no progress or status messages, only errors (results
+on stdout and files are unchanged).
+Units: SI, radians. Exit: 0 ok, 2 bad input,
 3 (simulate) the run did not finish ok: fell or diverged, its data is still written;
 run records such runs in its report and exits 0. 1 internal error.
 )";
 
 bool is_help(const char* arg) { return !std::strcmp(arg, "--help") || !std::strcmp(arg, "-h"); }
+
+/// argv without its --quiet switches (after the command word), and whether there was one.
+std::pair<std::vector<char*>, bool> without_quiet(int argc, char** argv) {
+  std::vector<char*> kept(argv, argv + std::min(argc, 2));
+  bool quiet = false;
+  for (int i = 2; i < argc; ++i) {
+    const bool is_quiet = !std::strcmp(argv[i], "--quiet");
+    quiet = quiet || is_quiet;
+    if (!is_quiet) kept.push_back(argv[i]);
+  }
+  kept.push_back(nullptr);
+  return {kept, quiet};
+}
 
 }  // namespace
 
@@ -107,7 +137,9 @@ int main(int argc, char** argv) {
         std::cout << "usage:\n" << c.usage << kFooter << "models: " << one_of(model_names()) << "\n";
         return 0;
       }
-      return c.run(argc, argv);
+      auto [args, quiet] = without_quiet(argc, argv);
+      std::ostream dropped(nullptr);  // --quiet: writes to it go nowhere
+      return c.run(static_cast<int>(args.size()) - 1, args.data(), quiet ? dropped : std::cerr);
     }
     throw input_error("command line", "command", shorten_for_message(command),
                       "unknown command (twip --help)");

@@ -13,7 +13,7 @@
 
 namespace twip::cli {
 
-int margins_command(int argc, char** argv) {
+int margins_command(int argc, char** argv, std::ostream&) {
   std::vector<std::string> valued{"--model", "--params", "--set", "--delay", "--bode",
                                   "--accuracy", "--integrator"};
   for (const std::string& flag : controller_flags()) valued.push_back(flag);

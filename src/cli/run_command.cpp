@@ -56,11 +56,11 @@ void require_output_folder(const std::string& out) {
     throw input_error("command line", "-o", "", "the output folder must not be empty");
 }
 
-RunOptions run_options_from(const Args& a) {
+RunOptions run_options_from(const Args& a, const std::ostream& info) {
   RunOptions options;
   options.jobs = static_cast<int>(whole_number(a, "--jobs", 0, 1, 1024));
   options.only_run = whole_number(a, "--run", -1, 0, 1L << 40);
-  options.progress = !a.has("--quiet");
+  options.progress = static_cast<bool>(info);  // false under --quiet (commands.hpp)
   options.write_report = !a.has("--no-report");
   options.resume = a.has("--resume");
   if (a.has("--shard")) read_shard(a, options);
@@ -70,14 +70,14 @@ RunOptions run_options_from(const Args& a) {
 
 }  // namespace
 
-int run_command(int argc, char** argv) {
+int run_command(int argc, char** argv, std::ostream& info) {
   install_stop_handlers();  // first: a signal during loading or design also ends cleanly
   const Args a = parse_args(argc, argv, {"-o", "--set", "--jobs", "--shard", "--run"},
-                            {"--dump", "--quiet", "--no-report", "--resume"});
+                            {"--dump", "--no-report", "--resume"});
   if (a.positional.size() != 1)
     throw input_error("command line", "run", std::to_string(a.positional.size()) + " files",
                       "expected exactly one experiment file");
-  const RunOptions options = run_options_from(a);
+  const RunOptions options = run_options_from(a, info);
   const Experiment e = load_experiment(a.positional[0], a.all("--set"));
   if (a.has("--dump")) {
     std::cout << dump_experiment(e);
@@ -88,7 +88,7 @@ int run_command(int argc, char** argv) {
   // Runs that fell or diverged are results of the study (recorded in the report), not a
   // failure of the command. An interruption keeps the finished runs: exit 128 + signal.
   try {
-    run_experiment(e, out, std::cerr, options);
+    run_experiment(e, out, info, options);
   } catch (const Interrupted& stop) {
     std::cerr << "twip: " << stop.what() << "\n";
     return 128 + (g_signal ? static_cast<int>(g_signal) : SIGINT);
@@ -96,14 +96,14 @@ int run_command(int argc, char** argv) {
   return 0;
 }
 
-int merge_command(int argc, char** argv) {
+int merge_command(int argc, char** argv, std::ostream& info) {
   install_stop_handlers();
   const Args a = parse_args(argc, argv, {"-o"}, {});
   if (!a.has("-o")) throw input_error("command line", "-o", "", "required: the merged folder");
   require_output_folder(a.get("-o"));
   if (a.positional.empty()) throw input_error("command line", "DIR", "", "give the shard folders");
   try {
-    merge_shards(a.positional, a.get("-o"), std::cerr, &g_stop);
+    merge_shards(a.positional, a.get("-o"), info, &g_stop);
   } catch (const Interrupted& stop) {  // SIGINT/SIGTERM, or a plot script killed by one
     std::cerr << "twip: " << stop.what() << "; rerun the merge to finish\n";
     return 128 + (g_signal ? static_cast<int>(g_signal) : SIGINT);

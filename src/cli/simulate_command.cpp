@@ -9,6 +9,7 @@
 #include "twip/format.hpp"
 #include "twip/experiment/controller_kinds.hpp"
 #include "twip/experiment/controller_spec.hpp"
+#include "twip/experiment/experiment.hpp"
 #include "twip/io/atomic_file.hpp"
 #include "twip/io/results.hpp"
 #include "twip/sim/metrics.hpp"
@@ -39,7 +40,7 @@ Scenario scenario_from(const Args& a) {
 
 }  // namespace
 
-int simulate_command(int argc, char** argv) {
+int simulate_command(int argc, char** argv, std::ostream& info) {
   std::vector<std::string> valued{"--model",    "--params",     "--set",        "--x0",
                                   "--voltage-offset", "--duration", "--stop-pitch", "--sample-dt",
                                   "--accuracy", "--integrator", "--max-steps-per-run", "-o"};
@@ -61,11 +62,14 @@ int simulate_command(int argc, char** argv) {
   const LinearModel design = spec.design_model == model
                                  ? plant->linearize()
                                  : make_plant(spec.design_model, robot, options, "--design-model")->linearize();
-  const auto controller = build_controller(spec, design, "command line");
+  const GainMatrix K = design_gain(spec, design, "command line");
+  const auto controller = build_controller_with_gain(spec, K, design, "command line");
   const Trajectory traj = simulate(*plant, *controller, scenario, "command line");
   write_trajectory_csv(traj, a.get("-o"));
+  write_trajectory_sidecar(describe_trajectory(model, robot, spec, K, {"command line", scenario, std::nullopt}),
+                           traj, a.get("-o"));
   const RunMetrics m = compute_metrics(traj);
-  std::cerr << "twip simulate: " << model << " / " << spec.label << ": " << to_string(traj.status)
+  info << "twip simulate: " << model << " / " << spec.label << ": " << to_string(traj.status)
             << (traj.reason.empty() ? "" : " (" + traj.reason + ")") << "; peak |V| "
             << m.peak_abs_voltage_V << " V; wrote " << a.get("-o") << "\n";
   return traj.status == RunStatus::ok ? 0 : 3;

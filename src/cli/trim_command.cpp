@@ -7,7 +7,7 @@
 
 namespace twip::cli {
 
-int trim_command(int argc, char** argv) {
+int trim_command(int argc, char** argv, std::ostream&) {
   const Args a = parse_args(argc, argv,
                             {"--model", "--params", "--set", "--accuracy", "--integrator", "--v",
                              "--heading-rate", "--slope"},

@@ -39,6 +39,14 @@ void write_parts(const Experiment& e, json& j) {
 
 }  // namespace
 
+TrajectoryDescription describe_trajectory(const std::string& model, const RobotParams& robot,
+                                          const ControllerSpec& controller, const GainMatrix& K,
+                                          const NamedScenario& scenario) {
+  json c = controller_json(controller);
+  c["K"] = to_json(Eigen::MatrixXd(K));
+  return {model, robot, c, schema::to_json(keys::scenario_keys(), scenario)};
+}
+
 std::string dump_experiment(const Experiment& e) {
   json robot;
   for (const ParamField& f : robot_param_fields()) robot[f.key] = e.robot.*f.member;

@@ -12,6 +12,7 @@
 #include "twip/experiment/run_record.hpp"
 #include "twip/io/atomic_file.hpp"
 #include "twip/io/folder_lock.hpp"
+#include "twip/io/results.hpp"
 #include "twip/io/table.hpp"
 
 namespace twip {
@@ -142,6 +143,9 @@ std::pair<std::string, std::vector<TrajectoryCopy>> merged_runs(
                         "run " + std::to_string(records.back().run) +
                             " names this file but the shard has none (" + from.string() + ")");
     copies.push_back({from, name});
+    // Its sidecar (twip/io/results.hpp) travels with it; shards of older twips have none.
+    const fs::path sidecar = trajectory_sidecar_path(from.string());
+    if (fs::is_regular_file(sidecar, ec)) copies.push_back({sidecar, trajectory_sidecar_path(name)});
   }
   return {records_csv(columns, records), copies};
 }

@@ -111,6 +111,7 @@ RunRecord run_record(const RunContext& c, const RunGroup& g, int m, const RunOut
   if (c.save_trajectories && o.status != RecordStatus::error && !o.trajectory.samples.empty()) {
     r.trajectory = trajectory_path(c, g, m);
     write_trajectory_csv(o.trajectory, c.out_dir + "/" + r.trajectory);
+    write_trajectory_sidecar(o.description, o.trajectory, c.out_dir + "/" + r.trajectory);
   }
   return r;
 }
@@ -213,6 +214,11 @@ RunOutcome Worker::simulate_model(const RunGroup& g, const RunSetup& setup, bool
                                          setup.controller.options.sample_period_s);
     RunOutcome out = simulate_one(c, p, setup, designed);
     out.closed_loop_max_real = rate;
+    if (c.save_trajectories) {
+      NamedScenario scenario = e.scenarios[g.scenario];
+      scenario.scenario = setup.scenario;  // with the point's scenario values
+      out.description = describe_trajectory(e.models[m], setup.robot, setup.controller, designed.K, scenario);
+    }
     return out;
   } catch (const Interrupted&) {
     throw;

@@ -12,6 +12,7 @@
 
 #include "twip/experiment/run_plan.hpp"
 #include "twip/experiment/run_record.hpp"
+#include "twip/io/results.hpp"
 #include "twip/models/plant.hpp"
 #include "twip/sim/metrics.hpp"
 
@@ -59,6 +60,7 @@ struct RunOutcome {
   Trajectory trajectory;
   RunMetrics metrics;
   std::optional<double> closed_loop_max_real;  ///< 1/s; set once the linear loop is known
+  TrajectoryDescription description;  ///< for the trajectory's sidecar (set when saved)
 };
 
 /// The runs.csv record of model `model` of group `group` from its outcome and, when the

@@ -21,6 +21,7 @@ output directory and renamed, so a failed run never leaves a partial GIF.
 """
 import argparse
 import errno
+import json
 import math
 import os
 import sys
@@ -104,6 +105,24 @@ def read_params(path):
     if missing:
         fail(path, "missing key(s) " + ", ".join(missing))
     return found
+
+
+def read_sidecar_geometry(trajectory):
+    """The robot of TRAJ.csv's sidecar TRAJ.csv.json (twip writes it beside every trajectory:
+    docs/io.md), or None when there is none."""
+    path = trajectory + ".json"
+    if not os.path.isfile(path):
+        return None
+    text = "".join(line + "\n" for _, line in text_lines(path, MAX_PARAMS_CHARS))
+    try:
+        robot = json.loads(text)["robot"]
+        geom = {k: robot[k] for k in PAPER}
+    except (ValueError, KeyError, TypeError):
+        fail(path, "robot", "not a twip trajectory sidecar (no robot with %s)" % ", ".join(PAPER))
+    for key, x in geom.items():
+        if isinstance(x, bool) or not isinstance(x, (int, float)) or not (math.isfinite(x) and x > 0):
+            fail(path, "robot." + key, str(x), "must be a finite number > 0")
+    return geom
 
 
 def read_trajectory(path):
@@ -383,6 +402,7 @@ def main(argv):
     p.add_argument("--speed", type=float, default=1.0)
     p.add_argument("--max-frames", type=int, default=400)
     p.add_argument("--labels")
+    p.add_argument("--quiet", action="store_true")
     a = p.parse_args(argv)
     try:
         if len(a.trajectories) > 2:
@@ -411,7 +431,8 @@ def main(argv):
         return 2
     try:
         try:
-            geom = read_params(a.params) if a.params else dict(PAPER)
+            geom = read_params(a.params) if a.params else (
+                read_sidecar_geometry(a.trajectories[0]) or dict(PAPER))
             trajs = [read_trajectory(path) for path in a.trajectories]
             frames = render(trajs, labels, geom, a.out, tmp, a.fps, a.speed, a.max_frames)
         except InputError as e:
@@ -425,7 +446,8 @@ def main(argv):
     finally:
         if os.path.exists(tmp):
             os.remove(tmp)
-    print("wrote %s (%d frames)" % (a.out, frames))
+    if not a.quiet:
+        print("wrote %s (%d frames)" % (a.out, frames))
     return 0
 
 

@@ -29,6 +29,36 @@ void write_trajectory_csv(const Trajectory& trajectory, const std::string& path)
   file.commit();
 }
 
+const std::vector<std::pair<std::string, std::string>>& trajectory_column_units() {
+  static const std::vector<std::pair<std::string, std::string>> columns{
+      {"t", "s"},           {"s", "m"},          {"v", "m/s"},       {"pitch", "rad"},
+      {"pitch_rate", "rad/s"}, {"heading", "rad"}, {"heading_rate", "rad/s"}, {"x", "m"},
+      {"y", "m"},           {"V_R", "V"},        {"V_L", "V"},       {"wheel_angle_R", "rad"},
+      {"wheel_angle_L", "rad"}, {"slip_speed", "m/s"}, {"constraint_error", "m, m/s (largest rolling-constraint residual)"}};
+  return columns;
+}
+
+std::string trajectory_sidecar_path(const std::string& csv_path) { return csv_path + ".json"; }
+
+nlohmann::json trajectory_sidecar(const TrajectoryDescription& d, const Trajectory& trajectory) {
+  nlohmann::json robot, units, columns = nlohmann::json::array();
+  for (const ParamField& f : robot_param_fields()) {
+    robot[f.key] = d.robot.*f.member;
+    units[f.key] = f.unit;
+  }
+  for (const auto& [name, unit] : trajectory_column_units()) columns.push_back({{"name", name}, {"unit", unit}});
+  return {{"twip_version", TWIP_VERSION}, {"model", d.model},      {"robot", robot},
+          {"robot_units", units},         {"controller", d.controller}, {"scenario", d.scenario},
+          {"columns", columns},           {"status", to_string(trajectory.status)},
+          {"reason", trajectory.reason}};
+}
+
+void write_trajectory_sidecar(const TrajectoryDescription& description, const Trajectory& trajectory,
+                              const std::string& csv_path) {
+  write_file_atomically(trajectory_sidecar_path(csv_path),
+                        trajectory_sidecar(description, trajectory).dump(1) + "\n");
+}
+
 nlohmann::json to_json(const Eigen::MatrixXd& matrix) {
   nlohmann::json rows = nlohmann::json::array();
   for (int i = 0; i < matrix.rows(); ++i) {

@@ -15,6 +15,7 @@
 
 #include "twip/experiment/controller_kinds.hpp"
 #include "twip/experiment/controller_spec.hpp"
+#include "twip/io/results.hpp"
 #include "twip/models/models.hpp"
 #include "twip/sim/simulate.hpp"
 
@@ -87,6 +88,12 @@ std::string experiment_file_reference();
 /// The fully resolved experiment (every default filled in) as JSON: `twip run --dump`, and
 /// experiment.json in every output folder (merge checks shards against it).
 std::string dump_experiment(const Experiment& experiment);
+
+/// The sidecar description of a run's trajectory (twip/io/results.hpp): the controller and
+/// scenario as experiment.json spells them, the controller with the gain K it ran.
+TrajectoryDescription describe_trajectory(const std::string& model, const RobotParams& robot,
+                                          const ControllerSpec& controller, const GainMatrix& K,
+                                          const NamedScenario& scenario);
 
 /// How to run: parallelism, sharding, selection.
 struct RunOptions {

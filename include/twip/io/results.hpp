@@ -1,9 +1,12 @@
 #pragma once
 /// @file Writers for results: trajectory CSV (CONVENTIONS columns), metrics and models as JSON.
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "twip/models/robot_params.hpp"
 #include "twip/sim/metrics.hpp"
 #include "twip/sim/simulate.hpp"
 #include "twip/types.hpp"
@@ -15,6 +18,31 @@ namespace twip {
 std::string trajectory_csv_header();
 /// Writes the CSV atomically (temporary file, then rename). Throws InputError naming the path.
 void write_trajectory_csv(const Trajectory& trajectory, const std::string& path);
+
+/// What a trajectory CSV holds, for its JSON sidecar: the run's model, robot (after any
+/// sweep), controller settings with the gain it ran ("K", 2 x 6, V per state unit in
+/// docs/conventions.md order) and scenario, as experiment.json spells them.
+struct TrajectoryDescription {
+  std::string model;
+  RobotParams robot;
+  nlohmann::json controller;
+  nlohmann::json scenario;
+};
+
+/// Every CSV column (trajectory_csv_header order) with its unit ("1" for a pure number).
+const std::vector<std::pair<std::string, std::string>>& trajectory_column_units();
+
+/// "<csv_path>.json": where a trajectory's sidecar is.
+std::string trajectory_sidecar_path(const std::string& csv_path);
+
+/// The sidecar: {"twip_version", "model", "robot" (key: value), "robot_units", "controller",
+/// "scenario", "columns" [{"name", "unit"}], "status", "reason"}. No time stamp or path: the
+/// same run gives the same bytes (studies stay byte-identical under jobs, shards, resume).
+nlohmann::json trajectory_sidecar(const TrajectoryDescription& description, const Trajectory& trajectory);
+
+/// Writes trajectory_sidecar beside `csv_path` atomically. Throws InputError naming the path.
+void write_trajectory_sidecar(const TrajectoryDescription& description, const Trajectory& trajectory,
+                              const std::string& csv_path);
 
 nlohmann::json to_json(const LinearModel& model);  ///< {"states","inputs","A","B"}
 nlohmann::json to_json(const Eigen::MatrixXd& matrix);  ///< rows of numbers
