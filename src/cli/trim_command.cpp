@@ -7,7 +7,7 @@
 
 namespace twip::cli {
 
-int trim_command(int argc, char** argv) {
+int trim_command(int argc, char** argv, std::ostream&) {
   std::vector<std::string> valued{"--model", "--params", "--set", "--v", "--heading-rate", "--slope"};
   for (const std::string& flag : model_option_flags()) valued.push_back(flag);
   const Args a = parse_args(argc, argv, valued, {"--json"});
