@@ -54,7 +54,7 @@ find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)
 
 # ---------------------------------------------------------------- library
 file(GLOB_RECURSE TWIP_SOURCES CONFIGURE_DEPENDS src/*.cpp)
-list(FILTER TWIP_SOURCES EXCLUDE REGEX "src/cli/.*")
+list(FILTER TWIP_SOURCES EXCLUDE REGEX "src/(cli|python)/.*")
 add_library(twip_lib ${TWIP_SOURCES})
 set_target_properties(twip_lib PROPERTIES OUTPUT_NAME twip)
 add_library(twip::twip ALIAS twip_lib)
@@ -109,6 +109,19 @@ if(BUILD_TESTING)
   # its output shown rather than the whole test timing out silently.
   target_compile_definitions(twip_tests PRIVATE TWIP_TEST_TIMEOUT=${TWIP_TEST_TIMEOUT})
   gtest_discover_tests(twip_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${TWIP_TEST_TIMEOUT})
+endif()
+
+# ---------------------------------------------------------------- Python module (src/python)
+# twip's NumPy API: build/python/twip (PYTHONPATH=build/python), docs/python.md. Off under
+# sanitizers: an uninstrumented python3 cannot load an ASan-instrumented extension.
+if(TWIP_SANITIZE AND NOT TWIP_SANITIZE STREQUAL "OFF")
+  set(_twip_python_default OFF)
+else()
+  set(_twip_python_default ON)
+endif()
+option(TWIP_PYTHON "Build the Python module twip (pybind11, /usr/bin/python3)" ${_twip_python_default})
+if(TWIP_PYTHON)
+  add_subdirectory(src/python)
 endif()
 
 # ---------------------------------------------------------------- benchmark

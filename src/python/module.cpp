@@ -1,0 +1,72 @@
+// twip._twip: the compiled half of the Python module `twip` (docs/python.md).
+#include <algorithm>
+
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "twip/errors.hpp"
+#include "twip/format.hpp"
+#include "twip/models/plant.hpp"
+
+namespace twip::python {
+
+void bind_errors(py::module_& m) {
+  // Bad input is a ValueError, a failed integration a RuntimeError: the standard Python
+  // meanings, so `except ValueError` works without knowing twip's own classes.
+  py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+  py::register_exception<SimulationError>(m, "SimulationError", PyExc_RuntimeError);
+  py::register_exception<Interrupted>(m, "Interrupted", PyExc_RuntimeError);
+}
+
+std::string repr_for_message(const py::handle& value) {
+  return shorten_for_message(py::repr(value).cast<std::string>());
+}
+
+double number_from(const py::handle& value, const std::string& source, const std::string& key) {
+  if (!py::isinstance<py::bool_>(value)) {
+    try {
+      return value.cast<double>();
+    } catch (const py::cast_error&) {
+    }
+  }
+  throw input_error(source, key, repr_for_message(value), "not a number");
+}
+
+State state_from(const py::handle& value, const std::string& source, const std::string& key) {
+  State state = State::Zero();
+  if (py::isinstance<py::dict>(value)) {
+    const std::vector<std::string> names(state_names().begin(), state_names().end());
+    for (const auto& [name, item] : value.cast<py::dict>()) {
+      const std::string text = py::str(name).cast<std::string>();
+      const auto at = std::find(names.begin(), names.end(), text);
+      if (at == names.end())
+        throw input_error(source, key, text, "unknown state; expected " + one_of(names));
+      state[at - names.begin()] = number_from(item, source, key + "." + text);
+    }
+    return state;
+  }
+  if (py::isinstance<py::str>(value) || !py::hasattr(value, "__len__"))
+    throw input_error(source, key, repr_for_message(value),
+                      "expected 6 numbers [s, v, pitch, pitch_rate, heading, heading_rate] "
+                      "or a dict by state name");
+  const py::list list = py::list(py::reinterpret_borrow<py::object>(value));
+  if (list.size() != 6)
+    throw input_error(source, key, repr_for_message(value),
+                      "expected 6 numbers [s, v, pitch, pitch_rate, heading, heading_rate], got " +
+                          std::to_string(list.size()));
+  for (size_t i = 0; i < 6; ++i) state[i] = number_from(list[i], source, key + "." + state_names()[i]);
+  return state;
+}
+
+PYBIND11_MODULE(_twip, m) {
+  m.doc() = "twip's library from Python: parameters, models, design, controllers, simulation";
+  bind_errors(m);
+  bind_params(m);
+  bind_models(m);
+  bind_design(m);
+  bind_controllers(m);
+  bind_simulate(m);
+  bind_experiments(m);
+}
+
+}  // namespace twip::python
