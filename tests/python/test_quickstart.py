@@ -1,0 +1,21 @@
+"""examples/python/quickstart.py runs as a user runs it and shows the physics it claims."""
+import os
+import subprocess
+import sys
+
+from conftest import source_path
+
+
+def test_quickstart_runs_and_plots(tmp_path):
+    out = tmp_path / "quickstart.png"
+    done = subprocess.run([sys.executable, source_path("examples", "python", "quickstart.py"),
+                           str(out)], capture_output=True, text=True, timeout=120,
+                          env=dict(os.environ, MPLBACKEND="Agg"))
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    # Upright rest is unstable (one positive real pole), the pair is controllable, and both
+    # closed loops recover from 10 degrees.
+    assert "controllable: True" in lines
+    assert any(line.startswith("continuous: ok") for line in lines), done.stdout
+    assert any(line.startswith("python 1 kHz: ok") for line in lines), done.stdout
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and out.stat().st_size > 10_000
