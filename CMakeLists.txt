@@ -58,7 +58,7 @@ find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)
 
 # ---------------------------------------------------------------- library
 file(GLOB_RECURSE TWIP_SOURCES CONFIGURE_DEPENDS src/*.cpp)
-list(FILTER TWIP_SOURCES EXCLUDE REGEX "src/cli/.*")
+list(FILTER TWIP_SOURCES EXCLUDE REGEX "src/(cli|python)/.*")
 add_library(twip_lib ${TWIP_SOURCES})
 set_target_properties(twip_lib PROPERTIES OUTPUT_NAME twip)
 add_library(twip::twip ALIAS twip_lib)
@@ -128,6 +128,19 @@ if(BUILD_TESTING)
                    ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(slurm.JobArrayMergesToTheUnshardedBytes PROPERTIES
     LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT ${TWIP_TEST_TIMEOUT} RESOURCE_LOCK slurm)
+endif()
+
+# ---------------------------------------------------------------- Python module (src/python)
+# twip's NumPy API: build/python/twip (PYTHONPATH=build/python), docs/python.md. Off under
+# sanitizers: an uninstrumented python3 cannot load an ASan-instrumented extension.
+if(TWIP_SANITIZE AND NOT TWIP_SANITIZE STREQUAL "OFF")
+  set(_twip_python_default OFF)
+else()
+  set(_twip_python_default ON)
+endif()
+option(TWIP_PYTHON "Build the Python module twip (pybind11, /usr/bin/python3)" ${_twip_python_default})
+if(TWIP_PYTHON)
+  add_subdirectory(src/python)
 endif()
 
 # ---------------------------------------------------------------- benchmark
