@@ -28,6 +28,8 @@ ControllerSpec::ControllerSpec(const ControllerSpec& other)
       type(other.type),
       design_model(other.design_model),
       options(other.options),
+      design_point(other.design_point),
+      redesign_per_point(other.redesign_per_point),
       key_path(other.key_path),
       kind_options_(other.kind_options_ ? other.kind_options_->clone() : nullptr),
       kind_options_type_(other.kind_options_type_) {}

@@ -70,7 +70,9 @@ constexpr const char* kParameters = R"(## Parameter names (sweeps, bisection)
   `controller.poles[i]`, `controller.balance_poles[i]`, `controller.heading_poles[i]` (pp, pismc).
   A kind's parameter changes only the controllers of that kind (at least one must have it); a
   point that changes Q, R, poles or eta re-designs that controller there (on its design model,
-  nominal robot)
+  nominal robot; each point's robot with `redesign: per_point`)
+- `controller.design_point.v|heading_rate|slope` (controllers with a `design_point`; an unset
+  key swept starts from 0): each point re-trims and re-designs the controller there
 
 A `scale` axis multiplies the nominal value; `range: [low, high]` with `count` spaces values
 evenly. Bisection searches a `scenario.*` or `controller.*` parameter.

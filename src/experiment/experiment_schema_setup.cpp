@@ -1,5 +1,8 @@
 // The keys of the robot-side parts (payload, model_options), controllers, bisection and the
 // top level.
+#include <cmath>
+#include <optional>
+
 #include "controller_kinds/kind.hpp"
 #include "experiment_schema.hpp"
 #include "twip/models/models.hpp"
@@ -20,6 +23,37 @@ Key<ControllerSpec> option_number(std::string name, double ControllerOptions::*m
             if (c.options.*member < 0) f.fail(problem);
           },
           [member](const ControllerSpec& c) { return json(c.options.*member); }};
+}
+
+void read_design_point(const Field& f, ControllerSpec& c) {
+  f.require_map();
+  f.only_keys({"v", "heading_rate", "slope"});
+  DesignPoint p;
+  const auto number = [&f](const char* key) -> std::optional<double> {
+    if (!f.has(key)) return std::nullopt;
+    const Field value = f.child(key);
+    const double x = value.number();
+    if (!std::isfinite(x)) value.fail("must be finite");
+    return x;
+  };
+  p.v_mps = number("v");
+  p.heading_rate_radps = number("heading_rate");
+  p.slope_rad = number("slope");
+  if (p.slope_rad && !(std::abs(*p.slope_rad) < M_PI / 2))
+    f.child("slope").fail("must be finite with |slope| < pi/2 rad");
+  c.design_point = p;
+}
+
+json design_point_json(const ControllerSpec& c) {
+  if (!c.design_point) return json(nullptr);
+  json out = json::object();
+  const auto put = [&out](const char* key, const std::optional<double>& x) {
+    out[key] = x ? json(*x) : json("(scenario)");
+  };
+  put("v", c.design_point->v_mps);
+  put("heading_rate", c.design_point->heading_rate_radps);
+  put("slope", c.design_point->slope_rad);
+  return out;
 }
 
 schema::Section<ControllerSpec> make_controller_keys() {
@@ -52,6 +86,21 @@ schema::Section<ControllerSpec> make_controller_keys() {
          c.options.reference.points = {p};
        },
        [](const C& c) { return reference_json(c.options.reference); }},
+      {"design_point", "m/s, rad/s, rad",
+       "{v, heading_rate, slope}: design about this steady motion's trim (trim voltages fed "
+       "forward, feedback on the deviation; docs/control.md); an unset key takes the "
+       "scenario's (slope, the reference's v and heading_rate), so {} is each scenario's own "
+       "operating point; absent = upright rest",
+       false, read_design_point, design_point_json},
+      {"redesign", "",
+       "nominal (designed on the nominal robot) or per_point (on each sweep point's robot)",
+       false,
+       [](const Field& f, C& c) {
+         const std::string how = f.string();
+         if (how != "nominal" && how != "per_point") f.fail("expected nominal or per_point");
+         c.redesign_per_point = how == "per_point";
+       },
+       [](const C& c) { return json(c.redesign_per_point ? "per_point" : "nominal"); }},
   };
 }
 

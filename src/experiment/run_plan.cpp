@@ -111,7 +111,7 @@ const char* kParameterHelp =
     "scenario.disturbances[i].<field of that disturbance>, "
     "scenario.reference[i].t|s|v|heading|heading_rate|ramp, or controller.control_dt|saturation "
     "or a parameter of the controllers' kinds (boundary_layer, eta, Q[i], R[i], poles[i], "
-    "balance_poles[i], heading_poles[i])";
+    "balance_poles[i], heading_poles[i]), or controller.design_point.v|heading_rate|slope";
 
 }  // namespace
 
@@ -209,7 +209,9 @@ std::string parameter_unit(const std::string& name) {
   const std::map<std::string, std::string> units{
       {"scenario.measurement.delay", "s"}, {"scenario.duration", "s"}, {"scenario.slope", "rad"},
       {"scenario.voltage_offset.R", "V"}, {"scenario.voltage_offset.L", "V"},
-      {"controller.control_dt", "s"}, {"controller.saturation", "V"}, {"controller.eta", "1/s"}};
+      {"controller.control_dt", "s"}, {"controller.saturation", "V"}, {"controller.eta", "1/s"},
+      {"controller.design_point.v", "m/s"}, {"controller.design_point.heading_rate", "rad/s"},
+      {"controller.design_point.slope", "rad"}};
   if (const auto it = units.find(name); it != units.end()) return it->second;
   if (after("scenario.reference[").size()) {
     const std::map<std::string, std::string> reference{

@@ -14,10 +14,12 @@
 /// twip/experiment/controller_kinds.hpp only if code outside its file needs the fields.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "twip/controllers/controller.hpp"
+#include "twip/design/trim.hpp"
 #include "twip/io/gain_file.hpp"  // read_gain_file, used by design_gain
 #include "twip/types.hpp"
 
@@ -30,6 +32,16 @@ struct ControllerKindOptions {
   virtual std::unique_ptr<ControllerKindOptions> clone() const = 0;
 };
 
+/// A controller's `design_point` as written (docs/control.md, "Design point"): the steady
+/// motion it is designed about. Every unset key takes the value of the scenario it runs in
+/// (slope: scenario.slope; v, heading_rate: the reference it follows), so `design_point: {}`
+/// designs at each scenario's own operating point.
+struct DesignPoint {
+  std::optional<double> v_mps;               ///< m/s
+  std::optional<double> heading_rate_radps;  ///< rad/s
+  std::optional<double> slope_rad;           ///< rad
+};
+
 /// Everything needed to build one controller from a design model's linearization.
 struct ControllerSpec {
   std::string label = "pp";  ///< name in results
@@ -37,6 +49,11 @@ struct ControllerSpec {
   /// Model whose linearization designs the gains; "" = the model it runs on.
   std::string design_model;
   ControllerOptions options;  ///< what every kind takes
+  /// Design about this steady motion's trim (resolve_design_point); unset = upright rest.
+  std::optional<DesignPoint> design_point;
+  /// `redesign: per_point`: under a sweep, design on each point's own robot (and design
+  /// point); false = on the nominal robot.
+  bool redesign_per_point = false;
   /// Where the spec came from, prefixed to keys in messages ("controllers[1]"); may be empty.
   std::string key_path;
 
@@ -76,6 +93,25 @@ std::unique_ptr<Controller> build_controller_with_gain(const ControllerSpec& spe
                                                        const GainMatrix& K,
                                                        const LinearModel& design,
                                                        const std::string& source);
+
+/// The steady motion of spec's design point in a scenario on `slope_rad` whose reference is
+/// spec.options.reference: unset keys from the scenario. The reference must be that steady
+/// motion (every point with the point's v and heading_rate, no ramp, from t = 0 when moving;
+/// s and heading steps allowed) or empty; a given slope must be the scenario's. Otherwise
+/// InputError(source, "<key path>.design_point.<key>", value, what the scenario has).
+OperatingPoint resolve_design_point(const ControllerSpec& spec, double slope_rad,
+                                    const std::string& source);
+
+/// spec made to follow `point`: an empty reference becomes the steady motion (s = v t,
+/// heading = w t from t = 0); a given one is kept (resolve_design_point checked it).
+void follow_steady_motion(ControllerSpec& spec, const OperatingPoint& point);
+
+/// The controller `inner` about `trim` (TrimOffset): u = trim.u + inner's law on the
+/// deviation from the trim state.
+std::unique_ptr<Controller> about_trim(std::unique_ptr<Controller> inner, const Trim& trim);
+
+/// True when the two resolved points name the same steady motion (v, heading_rate, slope).
+bool same_operating_point(const OperatingPoint& a, const OperatingPoint& b);
 
 /// Throws InputError naming `source` and the key for a negative or non-finite option (the
 /// shared ones and the kind's, e.g. PISMC's boundary_layer).

@@ -1,4 +1,6 @@
 // What sweeps (controller.<name>) and the command line (--controller ...) reach of a kind.
+#include <optional>
+
 #include "kind.hpp"
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
@@ -30,9 +32,30 @@ bool same_design_options(const ControllerSpec& a, const ControllerSpec& b) {
   return ja == jb;
 }
 
+namespace {
+
+/// design_point.v|heading_rate|slope of the spec (an unset key starts from 0), scratch when the
+/// spec has no design point, nullptr for another name.
+double* design_point_parameter(ControllerSpec& spec, const std::string& name, double& scratch) {
+  const std::string prefix = "design_point.";
+  if (name.rfind(prefix, 0) != 0) return nullptr;
+  const std::string key = name.substr(prefix.size());
+  if (key != "v" && key != "heading_rate" && key != "slope") return nullptr;
+  if (!spec.design_point) return &(scratch = 0.0);
+  DesignPoint& p = *spec.design_point;
+  std::optional<double>& slot = key == "v"              ? p.v_mps
+                                : key == "heading_rate" ? p.heading_rate_radps
+                                                        : p.slope_rad;
+  if (!slot) slot = 0.0;
+  return &*slot;
+}
+
+}  // namespace
+
 double* controller_parameter(ControllerSpec& spec, const std::string& name, double& scratch) {
   if (name == "control_dt") return &spec.options.sample_period_s;
   if (name == "saturation") return &spec.options.saturation_V;
+  if (name.rfind("design_point.", 0) == 0) return design_point_parameter(spec, name, scratch);
   const ControllerKind* own = find_controller_kind(spec.type);
   if (own && own->parameter)
     if (double* slot = own->parameter(spec.kind_options(), name)) return slot;
