@@ -47,8 +47,9 @@ const std::vector<Command>& commands() {
                 [--voltage-offset R=V,L=V,from=T] [--duration T] [--stop-pitch RAD]
                 [--control-dt DT] [--sample-dt DT] [--saturation V] [--boundary-layer PHI]
                 [--accuracy TOL] [--integrator NAME]
-                [--max-steps-per-run N] -o OUT.csv
-                (pismc without --boundary-layer defaults to --control-dt 0.001)
+                [--max-steps-per-run N] [--about v=V,heading_rate=W,slope=A] -o OUT.csv
+                (pismc without --boundary-layer defaults to --control-dt 0.001; --about: u = u_trim
+                 - K (y - y_ref) designed at that trim, s_ref = V t, heading_ref = W t, on slope A)
 )"},
       {"run", run_command, R"(  twip run EXPERIMENT.yaml [-o DIR] [--set k=v ...] [--jobs N] [--shard I/N] [--run INDEX]
            [--dump] [--quiet] [--no-report] [--resume]

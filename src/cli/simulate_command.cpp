@@ -1,6 +1,7 @@
 // `twip simulate`: one closed-loop run of one model => a trajectory CSV.
 #include <algorithm>
 #include <iostream>
+#include <optional>
 
 #include "commands.hpp"
 #include "model_flags.hpp"
@@ -42,7 +43,8 @@ Scenario scenario_from(const Args& a) {
 int simulate_command(int argc, char** argv) {
   std::vector<std::string> valued{"--model",    "--params",     "--set",        "--x0",
                                   "--voltage-offset", "--duration", "--stop-pitch", "--sample-dt",
-                                  "--accuracy", "--integrator", "--max-steps-per-run", "-o"};
+                                  "--accuracy", "--integrator", "--max-steps-per-run", "--about",
+                                  "-o"};
   for (const std::string& flag : controller_flags()) valued.push_back(flag);
   const Args a = parse_args(argc, argv, valued, {});
   require_no_positional(a);
@@ -50,18 +52,32 @@ int simulate_command(int argc, char** argv) {
   const std::string model = require_model(a);
   const RobotParams robot = robot_from(a);
   const ModelOptions options = model_options_from(a, {model, a.get("--design-model", model)});
-  const Scenario scenario = scenario_from(a);
-  const ControllerSpec spec = controller_from(a, model);
+  Scenario scenario = scenario_from(a);
+  ControllerSpec spec = controller_from(a, model);
+  if (a.has("--about")) {  // the robot runs on the slope it is designed for
+    const OperatingPoint about = about_from(a);
+    scenario.ground_slope_rad = about.slope_rad;
+    validate_scenario(scenario, "command line", as_flag);
+    spec.design_point = DesignPoint{about.v_mps, about.heading_rate_radps, about.slope_rad};
+  }
   require_distinct_output(a.get("-o"), {{"--params", a.get("--params")},
                                         {"--controller gains:", spec.type == "gains" ? spec.kind<GainFileOptions>().file : ""}});
   {
     AtomicFile probe(a.get("-o"));  // an unwritable -o fails now, not after the simulation
   }
   auto plant = make_plant(model, robot, options);
-  const LinearModel design = spec.design_model == model
-                                 ? plant->linearize()
-                                 : make_plant(spec.design_model, robot, options, "--design-model")->linearize();
-  const auto controller = build_controller(spec, design, "command line");
+  const auto design_plant =
+      spec.design_model == model ? nullptr : make_plant(spec.design_model, robot, options, "--design-model");
+  const Plant& designer = design_plant ? *design_plant : *plant;
+  std::optional<Trim> trim;
+  if (spec.design_point) {
+    const OperatingPoint point = resolve_design_point(spec, scenario.ground_slope_rad, "command line");
+    trim = trim_from(designer, point, "--about", a.get("--about"));
+    follow_steady_motion(spec, point);
+  }
+  const LinearModel design = trim ? linearize_at_trim(designer, *trim) : designer.linearize();
+  std::unique_ptr<Controller> controller = build_controller(spec, design, "command line");
+  if (trim) controller = about_trim(std::move(controller), *trim);
   const Trajectory traj = simulate(*plant, *controller, scenario, "command line");
   write_trajectory_csv(traj, a.get("-o"));
   const RunMetrics m = compute_metrics(traj);

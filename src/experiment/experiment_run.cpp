@@ -15,6 +15,7 @@
 #include "report.hpp"
 #include "pole_split_phase.hpp"
 #include "run_units.hpp"
+#include "run_worker.hpp"
 #include "twip/design/control_design.hpp"
 #include "twip/errors.hpp"
 #include "twip/input_file.hpp"
@@ -58,7 +59,18 @@ class DesignPhase {
 
   nlohmann::json run() {
     for (const std::string& model : e_.models) linearization(model);
-    for (const ControllerSpec& spec : e_.controllers) context_.designed.push_back(design(spec));
+    for (size_t c = 0; c < e_.controllers.size(); ++c) {
+      const ControllerSpec& spec = e_.controllers[c];
+      context_.designed_in_scenario.emplace_back();
+      if (!spec.design_point) {
+        context_.designed.push_back(design(spec));
+        continue;
+      }
+      for (size_t s = 0; s < e_.scenarios.size(); ++s)
+        context_.designed_in_scenario.back().push_back(
+            design_at_point(controller_of(e_, static_cast<int>(s), static_cast<int>(c)), s));
+      context_.designed.push_back(context_.designed_in_scenario.back().front());
+    }
     return json_;
   }
 
@@ -89,6 +101,46 @@ class DesignPhase {
       d.K = known->second;
       build_controller_with_gain(spec, d.K, d.design, e_.source);  // refuses a singular C B now
       json_["designs"].push_back(design_json(spec, model, d, linearization(model)));
+      per_model.push_back(d);
+    }
+    return per_model;
+  }
+
+  /// A design-point controller's gain per run model in scenario `s`: the design model's trim at
+  /// the point resolved there, one design per design model; the verdict at the run model's
+  /// own trim.
+  std::vector<DesignedController> design_at_point(const ControllerSpec& spec, size_t s) {
+    const Scenario& scenario = e_.scenarios[s].scenario;
+    const OperatingPoint point = resolve_design_point(spec, scenario.ground_slope_rad, e_.source);
+    const std::string key = (spec.key_path.empty() ? "" : spec.key_path + ".") + "design_point";
+    std::vector<DesignedController> per_model;
+    std::map<std::string, DesignedController> by_design_model;
+    for (const std::string& model : e_.models) {
+      const std::string design_model = spec.design_model.empty() ? model : spec.design_model;
+      auto known = by_design_model.find(design_model);
+      if (known == by_design_model.end()) {
+        log_ << "twip: trimming " << design_model << " at " << operating_point_text(point) << "\n";
+        DesignedController d =
+            linearized_design(design_model, e_.robot, e_.model_options, point, e_.source, key);
+        d.K = design_gain(spec, d.design, e_.source);
+        known = by_design_model.emplace(design_model, d).first;
+      }
+      const DesignedController& d = known->second;
+      build_controller_with_gain(spec, d.K, d.design, e_.source);  // refuses a singular C B now
+      const LinearModel run =
+          linearized_design(model, e_.robot, e_.model_options, point, e_.source, key).design;
+      nlohmann::json j = design_json(spec, model, d, run);
+      j["scenario"] = e_.scenarios[s].name;
+      j["design_point"] = {{"v", point.v_mps}, {"heading_rate", point.heading_rate_radps},
+                           {"slope", point.slope_rad}};
+      j["trim"] = {{"pitch", d.trim->y[kPitch]}, {"V_R", d.trim->u[kVR]},
+                   {"V_L", d.trim->u[kVL]}, {"residual", d.trim->residual}};
+      // The loops at the point, for the report's margins (margins_report.cpp).
+      j["A"] = to_json(Eigen::MatrixXd(run.A));
+      j["B"] = to_json(Eigen::MatrixXd(run.B));
+      j["design_A"] = to_json(Eigen::MatrixXd(d.design.A));
+      j["design_B"] = to_json(Eigen::MatrixXd(d.design.B));
+      json_["designs"].push_back(j);
       per_model.push_back(d);
     }
     return per_model;

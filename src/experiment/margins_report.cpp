@@ -30,7 +30,8 @@ const json* controller_entry(const Inputs& in, const std::string& name) {
 /// A pairing's loops from one design entry of linearizations.json.
 PairingLoops loops_of(const Inputs& in, const json& design) {
   const json& models = in.linearizations["models"];
-  const json& run = models[design["model"].get<std::string>()];
+  // A design-point entry carries its own loops (at the trims); others use the rest ones.
+  const json& run = design.contains("A") ? design : models[design["model"].get<std::string>()];
   const Eigen::MatrixXd K = matrix_of(design["K"]);
   const json* c = controller_entry(in, design["controller"].get<std::string>());
   std::function<LinearCompensator(double)> compensator = [K](double) {
@@ -38,7 +39,9 @@ PairingLoops loops_of(const Inputs& in, const json& design) {
   };
   if (c && (*c)["type"] == "pismc") {
     const json& d = models[design["design_model"].get<std::string>()];
-    const PismcDesign p{matrix_of(d["A"]), matrix_of(d["B"]), K, matrix_of((*c)["C"]),
+    const bool own = design.contains("design_A");
+    const PismcDesign p{matrix_of(own ? design["design_A"] : d["A"]),
+                        matrix_of(own ? design["design_B"] : d["B"]), K, matrix_of((*c)["C"]),
                         (*c)["eta"].get<double>(), (*c)["boundary_layer"].get<double>()};
     compensator = [p](double T) { return pismc_compensator(p, T); };
   }
@@ -113,7 +116,8 @@ std::string margins_section(const Inputs& in) {
   for (const json* d : designs) {
     const json m = pairing_margins_json(loops_of(in, *d), false);
     const std::string pairing =
-        (*d)["controller"].get<std::string>() + " / " + (*d)["model"].get<std::string>();
+        (*d)["controller"].get<std::string>() + " / " + (*d)["model"].get<std::string>() +
+        (d->contains("scenario") ? " (" + (*d)["scenario"].get<std::string>() + ")" : "");
     o << margins_row(pairing, "continuous", m["continuous"]);
     if (m.contains("sampled"))
       o << margins_row(pairing, "T = " + num((*d)["control_dt_s"].get<double>() * 1e3) + " ms",

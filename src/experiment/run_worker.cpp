@@ -115,6 +115,27 @@ RunRecord run_record(const RunContext& c, const RunGroup& g, int m, const RunOut
   return r;
 }
 
+DesignedController linearized_design(const std::string& design_model, const RobotParams& robot,
+                                     const ModelOptions& options,
+                                     const std::optional<OperatingPoint>& point,
+                                     const std::string& source, const std::string& key) {
+  DesignedController d;
+  d.design_model = design_model;
+  const auto plant = make_plant(design_model, robot, options, source);
+  if (!point) {
+    d.design = plant->linearize();
+    return d;
+  }
+  TrimRequest request;
+  request.point = *point;
+  request.source = source;
+  request.key = key;
+  d.point = *point;
+  d.trim = find_trim(*plant, request);
+  d.design = linearize_at_trim(*plant, *d.trim);
+  return d;
+}
+
 Plant& Worker::plant(const std::string& model, const RobotParams& robot,
                      std::unique_ptr<Plant>& scratch) {
   const Experiment& e = *context_.experiment;
@@ -129,15 +150,46 @@ Plant& Worker::plant(const std::string& model, const RobotParams& robot,
 
 namespace {
 
-/// The nominal design, or, when the point changed what the controller is made of (Q, R,
-/// poles, eta: same_design_options), the controller re-designed on the same design model.
+/// The run's design point, resolved against its scenario and reference; none without one.
+std::optional<OperatingPoint> run_design_point(const RunSetup& setup) {
+  if (!setup.controller.design_point) return std::nullopt;
+  return resolve_design_point(setup.controller, setup.scenario.ground_slope_rad, "run controller");
+}
+
+/// The nominal design (of the run's scenario, with a design point), or, when the point
+/// changed what the controller is made of (Q, R, poles, eta: same_design_options), the
+/// controller re-designed on the same design model; when it moved the design point, or with
+/// `redesign: per_point` changed the robot, re-trimmed and re-linearized there first.
 DesignedController designed_for(const RunContext& c, const RunGroup& g, int model,
                                 const RunSetup& setup) {
-  DesignedController d = c.designed[g.controller][model];
-  if (same_design_options(c.experiment->controllers[g.controller], setup.controller)) return d;
+  const Experiment& e = *c.experiment;
+  // designed_in_scenario may be shorter (a context built without design points).
+  const bool per_scenario = g.controller < static_cast<int>(c.designed_in_scenario.size()) &&
+                            !c.designed_in_scenario[g.controller].empty();
+  DesignedController d = per_scenario ? c.designed_in_scenario[g.controller][g.scenario][model]
+                                      : c.designed[g.controller][model];
+  const std::optional<OperatingPoint> point = run_design_point(setup);
+  const bool moved = point && !same_operating_point(*point, d.point);
+  const bool own_robot = setup.controller.redesign_per_point && !same_robot(setup.robot, e.robot);
+  if (!moved && !own_robot &&
+      same_design_options(e.controllers[g.controller], setup.controller))
+    return d;
+  if (moved || own_robot)
+    d = linearized_design(d.design_model, own_robot ? setup.robot : e.robot, e.model_options,
+                          point, "run controller", "design_point");
   const std::lock_guard<std::mutex> lock(*c.design_lock);
   d.K = design_gain(setup.controller, d.design, "run controller");
   return d;
+}
+
+/// The controller a run uses: the designed gain, about the trim with a design point (its
+/// reference then follows the steady motion unless the scenario gives one).
+std::unique_ptr<Controller> run_controller(const RunSetup& setup, const DesignedController& d,
+                                           ControllerSpec& spec) {
+  spec = setup.controller;
+  if (!d.trim) return build_controller_with_gain(spec, d.K, d.design, "run controller");
+  follow_steady_motion(spec, d.point);
+  return about_trim(build_controller_with_gain(spec, d.K, d.design, "run controller"), *d.trim);
 }
 
 /// (setup, plant, designed controller) => outcome (status, trajectory, metrics); exceptions
@@ -147,13 +199,13 @@ RunOutcome simulate_one(const RunContext& c, Plant& plant, const RunSetup& setup
                         const DesignedController& designed) {
   RunOutcome out;
   try {
-    const auto controller = build_controller_with_gain(setup.controller, designed.K,
-                                                       designed.design, "run controller");
+    ControllerSpec spec;
+    const auto controller = run_controller(setup, designed, spec);
     const DemandRecorder recorder(*controller, setup.scenario);
     out.trajectory = simulate(plant, recorder, setup.scenario, "run scenario", c.stop);
     out.status = record_status(out.trajectory.status);
     out.reason = one_line(out.trajectory.reason);
-    out.metrics = compute_metrics(out.trajectory, setup.controller.options.reference);
+    out.metrics = compute_metrics(out.trajectory, spec.options.reference);
     out.metrics.supply_demand_ratio =
         supply_demand_ratio(recorder.peak_demand_V(), setup.robot.motor_supply_voltage);
   } catch (const Interrupted&) {
@@ -207,8 +259,13 @@ RunOutcome Worker::simulate_model(const RunGroup& g, const RunSetup& setup, bool
     std::unique_ptr<Plant> scratch;
     Plant& p = plant(e.models[m], setup.robot, scratch);
     const DesignedController designed = designed_for(c, g, m, setup);
-    // Before the simulation: the run model linearized for the run's robot.
-    const LinearModel run_lin = nominal ? c.nominal_linearizations.at(e.models[m]) : p.linearize();
+    // Before the simulation: the run model linearized for the run's robot (with a design
+    // point: at the run model's own trim there, so the rate is that of the designed loop).
+    const LinearModel run_lin =
+        designed.trim ? linearized_design(e.models[m], setup.robot, e.model_options, designed.point,
+                                          "run model", "design_point").design
+        : nominal     ? c.nominal_linearizations.at(e.models[m])
+                      : p.linearize();
     const double rate = closed_loop_rate(run_lin.A, run_lin.B, designed.K,
                                          setup.controller.options.sample_period_s);
     RunOutcome out = simulate_one(c, p, setup, designed);

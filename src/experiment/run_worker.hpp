@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "twip/design/trim.hpp"
 #include "twip/experiment/run_plan.hpp"
 #include "twip/experiment/run_record.hpp"
 #include "twip/models/plant.hpp"
@@ -20,15 +21,29 @@ namespace twip {
 /// A controller's gain as designed (main thread, SLICOT) for one run model.
 struct DesignedController {
   std::string design_model;
-  LinearModel design;  ///< the design model's linearization (nominal robot)
+  LinearModel design;  ///< the design model's linearization (nominal robot; at the trim)
   GainMatrix K = GainMatrix::Zero();
+  /// With a design point: the design model's trim there and the resolved point.
+  std::optional<Trim> trim;
+  OperatingPoint point;
 };
+
+/// The linearization `design_model` on `robot` gives a controller: at the trim of `point`
+/// (kept in the result, refusals naming source and key) or, without one, at upright rest.
+/// K is left zero for the caller's design_gain.
+DesignedController linearized_design(const std::string& design_model, const RobotParams& robot,
+                                     const ModelOptions& options,
+                                     const std::optional<OperatingPoint>& point,
+                                     const std::string& source, const std::string& key);
 
 struct RunContext {
   const Experiment* experiment = nullptr;
   const RunPlan* plan = nullptr;
   std::map<std::string, LinearModel> nominal_linearizations;  ///< by model name
   std::vector<std::vector<DesignedController>> designed;      ///< [controller][model index]
+  /// Controllers with a design point, designed at each scenario's resolved point:
+  /// [controller][scenario][model index] (empty for the others; designed = its scenario 0).
+  std::vector<std::vector<std::vector<DesignedController>>> designed_in_scenario;
   std::string out_dir;
   bool save_trajectories = false;
   bool compare_with_full = false;  ///< full and at least one other model: diff columns

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "report.hpp"
+#include "design_point_report.hpp"
 #include "margins_report.hpp"
 #include "twip/experiment/run_plan.hpp"
 
@@ -378,7 +379,7 @@ std::string study_report_markdown(const Inputs& in) {
   if (!e["notes"].get<std::string>().empty())
     o << "## Study notes\n\n" << e["notes"].get<std::string>() << "\n\n";
   o << outcome_section(in, controllers, models) << bisection_section(in)
-    << mismatch_section(in, scenarios, controllers) << pairing_section(in)
+    << mismatch_section(in, scenarios, controllers) << design_point_section(in) << pairing_section(in)
     << recovery_maps_section(in, scenarios, controllers, models)
     << scenario_metrics_section(in, scenarios) << margins_section(in) << failures_section(in)
     << supply_section(in)

@@ -406,6 +406,44 @@ def write_description(out):
     os.replace(tmp, path)
 
 
+def design_point_figure(out, runs, experiment):
+    """Designing at the operating point: per scenario, |final s error| against the first sweep
+    axis, a line per controller x model (controllers with a design point solid, rest dashed);
+    runs that did not finish ok are red crosses on the axis."""
+    op = {c["name"] for c in experiment["controllers"] if c.get("design_point") is not None}
+    if not op:
+        return
+    name = "design_point.png"
+    if not experiment["sweeps"] or not runs:
+        skip(name, "no sweep axis to plot the design-point comparison against")
+        return
+    x_param = experiment["sweeps"][0]["param"]
+    scenarios = unique(r[COL.scenario] for r in runs)
+    fig, axes = plt.subplots(1, len(scenarios), figsize=(5.5 * len(scenarios), 4), squeeze=False)
+    lines = 0
+    for ax, scenario in zip(axes[0], scenarios):
+        sel = [r for r in runs if r[COL.scenario] == scenario]
+        for ctrl in unique(r[COL.controller] for r in sel):
+            for model in unique(r[COL.model] for r in sel):
+                rs = sorted((float(r[x_param]), r) for r in sel
+                            if r[COL.controller] == ctrl and r[COL.model] == model)
+                ok = [(x, abs(number(r[COL.final_s_error_m]))) for x, r in rs if r[COL.status] == "ok"]
+                ax.plot([x for x, _ in ok], [y for _, y in ok], "o-" if ctrl in op else "s--",
+                        label=f"{ctrl} / {model}")
+                bad = [x for x, r in rs if r[COL.status] != "ok"]
+                ax.plot(bad, [0.0] * len(bad), "x", color="tab:red")
+                lines += 1
+        ax.set_xlabel(label(x_param))
+        ax.set_ylabel("|final s error| (m); red x: did not stay up")
+        ax.set_title(scenario, fontsize=9)
+        ax.legend(fontsize=7)
+        ax.grid(True, alpha=0.3)
+    fig.suptitle("designed at rest vs at the operating point")
+    fig.tight_layout()
+    describe(name, "lines", axes[0][0], lines, panels=len(scenarios))
+    save(fig, out, name)
+
+
 def draw(out, experiment):
     runs = read_table(os.path.join(out, "runs.csv"))
     os.makedirs(os.path.join(out, "figures"), exist_ok=True)
@@ -422,6 +460,7 @@ def draw(out, experiment):
     if bisection:
         bisection_figures(out, bisection, experiment)
     mismatch_figure(out, runs)
+    design_point_figure(out, runs, experiment)
 
 
 def usage_then_main(argv):
