@@ -123,8 +123,9 @@ TEST(RobotParamsPaper, FileMatchesConventionsTable) {
 
 TEST(RobotParamsPaper, FieldTableFollowsConventionsOrder) {
   const auto& fields = twip::robot_param_fields();
-  // The conventions table, then the optional keys: motor_supply_voltage, motor_inductance.
-  ASSERT_EQ(fields.size(), table().size() + 2);
+  // The conventions table, then the optional keys: wheel_friction, motor_supply_voltage,
+  // motor_inductance.
+  ASSERT_EQ(fields.size(), table().size() + 3);
   for (std::size_t i = 0; i < table().size(); ++i) {
     EXPECT_EQ(fields[i].key, table()[i].first);
     EXPECT_TRUE(fields[i].required) << fields[i].key;

@@ -141,7 +141,7 @@ TEST(RunRecord, DamagedCellsAreRefusedWithFileRowAndColumn) {
   expect_refused(with_cell("pitch_overshoot_rad", "nan"),
                  {"out/runs.csv: row 2, pitch_overshoot_rad: nan: expected a finite number"});
   expect_refused(with_cell("status", "exploded"),
-                 {"out/runs.csv: row 2, status: exploded: expected ok, fell, diverged, saturated or error"});
+                 {"out/runs.csv: row 2, status: exploded: expected ok, fell, diverged, saturated, lifted, slipped or error"});
   expect_refused(with_cell("steps", "many"), {"out/runs.csv: row 2, steps: many: expected a whole number"});
   expect_refused(with_cell("chassis_mass", "1.1kg"), {"row 2, chassis_mass: 1.1kg: expected a number"});
   expect_refused(with_cell("recovered", "yes"), {"row 2, recovered", "expected 0 or 1"});
@@ -238,7 +238,8 @@ TEST(RunColumns, MatchTheSharedDescription) {
   EXPECT_EQ(column_names(pole_split_columns()), strings(d["pole_splits"]));
   std::vector<std::string> statuses;
   for (RecordStatus s : {RecordStatus::ok, RecordStatus::fell, RecordStatus::diverged,
-                         RecordStatus::saturated, RecordStatus::error})
+                         RecordStatus::saturated, RecordStatus::lifted, RecordStatus::slipped,
+                         RecordStatus::error})
     statuses.emplace_back(to_string(s));
   EXPECT_EQ(statuses, strings(d["statuses"]));
 }

@@ -49,6 +49,11 @@ std::string study_report_markdown(const Inputs& inputs);
 std::string outcome_section(const Inputs& inputs, const std::vector<std::string>& controllers,
                             const std::vector<std::string>& models);
 std::string failures_section(const Inputs& inputs);
+/// The contact check (issue 15): per (controller, model) with contact forces, the recoveries
+/// that lifted a wheel or needed mu_req > 0.5, and the extremes; "" when no run has contact
+/// forces (contact_report.cpp).
+std::string contact_section(const Inputs& inputs, const std::vector<std::string>& controllers,
+                            const std::vector<std::string>& models);
 /// The supply check: the runs whose peak unsaturated demand exceeded the robot's
 /// motor_supply_voltage (supply_demand_ratio > 1), the first 25 listed; a one-line note
 /// when no run has a supply (unlimited).

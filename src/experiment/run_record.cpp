@@ -12,8 +12,10 @@
 namespace twip {
 namespace {
 
-constexpr RecordStatus kStatuses[] = {RecordStatus::ok, RecordStatus::fell, RecordStatus::diverged,
-                                      RecordStatus::saturated, RecordStatus::error};
+constexpr RecordStatus kStatuses[] = {RecordStatus::ok,        RecordStatus::fell,
+                                      RecordStatus::diverged,  RecordStatus::saturated,
+                                      RecordStatus::lifted,    RecordStatus::slipped,
+                                      RecordStatus::error};
 constexpr BisectionOutcome kOutcomes[] = {BisectionOutcome::converged, BisectionOutcome::max_iterations,
                                           BisectionOutcome::fails_at_low,
                                           BisectionOutcome::recovers_at_high, BisectionOutcome::error};
@@ -248,6 +250,8 @@ RecordStatus record_status(RunStatus status) {
     case RunStatus::fell: return RecordStatus::fell;
     case RunStatus::diverged: return RecordStatus::diverged;
     case RunStatus::saturated: return RecordStatus::saturated;
+    case RunStatus::lifted: return RecordStatus::lifted;
+    case RunStatus::slipped: return RecordStatus::slipped;
   }
   return RecordStatus::error;
 }
@@ -258,6 +262,8 @@ const char* to_string(RecordStatus status) {
     case RecordStatus::fell: return "fell";
     case RecordStatus::diverged: return "diverged";
     case RecordStatus::saturated: return "saturated";
+    case RecordStatus::lifted: return "lifted";
+    case RecordStatus::slipped: return "slipped";
     case RecordStatus::error: return "error";
   }
   return "?";

@@ -302,6 +302,18 @@ std::string bisection_outcomes(const std::vector<BisectionRecord>& records,
   return o.str() + "\n";
 }
 
+/// The outcome table's header (outcome_section).
+constexpr const char* kOutcomeHeader =
+    "| controller | model | runs | recovered | ok | fell | diverged | saturated | lifted | "
+    "slipped | invalid recoveries | error | linearly stable |\n"
+    "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+
+/// Lifted or slipped, yet settled within 0.01 rad: a recovery the rolling contact cannot give.
+bool recovered_with_invalid_contact(const RunRecord& r) {
+  return (r.status == RecordStatus::lifted || r.status == RecordStatus::slipped) && r.metrics &&
+         r.metrics->pitch_settling_001rad_s.has_value();
+}
+
 }  // namespace
 
 std::string outcome_section(const Inputs& in, const std::vector<std::string>& controllers,
@@ -309,38 +321,42 @@ std::string outcome_section(const Inputs& in, const std::vector<std::string>& co
   std::ostringstream o;
   o << "## Outcomes\n\nStatus: ok (ran to the end), fell (|pitch| passed stop_pitch), diverged "
        "(integration failed or the state left the physical range; the reason says which), "
-       "saturated (the command stayed at the supply limit for max_saturated s), error (the "
-       "run could not be set up). A run *recovered* when it finished ok with |pitch| inside 0.01 rad for "
+       "saturated (the command stayed at the supply limit for max_saturated s), lifted (ran "
+       "to the end, but a wheel's normal force reached <= 0: it would have left the ground), "
+       "slipped (ran to the end, but the friction demand exceeded the robot's wheel_friction), "
+       "error (the run could not be set up). *Invalid recoveries* are lifted or slipped runs "
+       "that settled within 0.01 rad: recoveries that relied on a wheel pulling the ground or "
+       "on more friction than given (runs.csv min_normal_force_N, max_friction_required). A run *recovered* when it finished ok with |pitch| inside 0.01 rad for "
        "good by its end. *Linearly stable* counts runs whose linear closed loop, on the run "
        "model linearized for the run's robot, decays: every real part of eig(A - B K) < 0 for "
        "continuous control, every |eig(Phi - Gamma K)| < 1 of the exact zero-order-hold "
        "discretization for a sampled controller (column closed_loop_max_real_1ps: the slowest "
        "rate, log|eig| / T when sampled). Saturation, noise and delay are not in it.\n\n";
   if (!in.bisection)
-    o << "| controller | model | runs | recovered | ok | fell | diverged | saturated | error | "
-         "linearly stable |\n|---|---|---|---|---|---|---|---|---|---|\n";
+    o << kOutcomeHeader;
   const Groups<RunRecord> by_pairing(in.runs, [](const RunRecord& r) {
     return Groups<RunRecord>::Key{r.controller, r.model};
   });
   if (in.bisection) o << bisection_outcomes(*in.bisection, controllers, models) << "Runs at the nominal value of `"
                      << in.experiment["bisection"]["param"].get<std::string>() << "` (the searches' own runs are in the "
-                     "table above):\n\n| controller | model | runs | recovered | ok | fell | diverged | saturated | error | "
-                     "linearly stable |\n|---|---|---|---|---|---|---|---|---|---|\n";
+                     "table above):\n\n" << kOutcomeHeader;
   for (const auto& c : controllers)
     for (const auto& m : models) {
       const auto& runs = by_pairing({c, m});
       std::map<RecordStatus, long> count;
-      long stable = 0, recovered = 0;
+      long stable = 0, recovered = 0, invalid_recoveries = 0;
       for (const RunRecord* r : runs) {
         ++count[r->status];
         recovered += r->recovered;
+        invalid_recoveries += recovered_with_invalid_contact(*r);
         const auto& re = r->closed_loop_max_real_1ps;
         stable += re && *re < 0;
       }
       o << "| " << c << " | " << m << " | " << runs.size() << " | " << recovered << " | "
         << count[RecordStatus::ok] << " | " << count[RecordStatus::fell] << " | "
         << count[RecordStatus::diverged] << " | " << count[RecordStatus::saturated] << " | "
-        << count[RecordStatus::error] << " | " << stable << " |\n";
+        << count[RecordStatus::lifted] << " | " << count[RecordStatus::slipped] << " | "
+        << invalid_recoveries << " | " << count[RecordStatus::error] << " | " << stable << " |\n";
     }
   return o.str() + "\n";
 }
@@ -377,7 +393,8 @@ std::string study_report_markdown(const Inputs& in) {
        "INDEX` (the `run` column).\n\n";
   if (!e["notes"].get<std::string>().empty())
     o << "## Study notes\n\n" << e["notes"].get<std::string>() << "\n\n";
-  o << outcome_section(in, controllers, models) << bisection_section(in)
+  o << outcome_section(in, controllers, models) << contact_section(in, controllers, models)
+    << bisection_section(in)
     << mismatch_section(in, scenarios, controllers) << pairing_section(in)
     << recovery_maps_section(in, scenarios, controllers, models)
     << scenario_metrics_section(in, scenarios) << margins_section(in) << failures_section(in)

@@ -6,25 +6,46 @@
 
 namespace twip {
 
-std::string trajectory_csv_header() {
-  return "t,s,v,pitch,pitch_rate,heading,heading_rate,x,y,V_R,V_L,"
-         "wheel_angle_R,wheel_angle_L,slip_speed,constraint_error";
+std::string trajectory_csv_header(bool contact_columns) {
+  return std::string("t,s,v,pitch,pitch_rate,heading,heading_rate,x,y,V_R,V_L,"
+                     "wheel_angle_R,wheel_angle_L,slip_speed,constraint_error") +
+         (contact_columns ? ",normal_force_R_N,normal_force_L_N,long_force_R_N,long_force_L_N,"
+                            "lateral_force_N,friction_required"
+                          : "");
 }
+
+namespace {
+
+/// The contact cells after the existing ones, with their leading commas; friction_required is
+/// -1 while a wheel is lifted (no demand is defined: the cell must stay a finite number).
+std::string contact_cells(const ContactForces& f) {
+  char cells[160];
+  std::snprintf(cells, sizeof cells, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", f.normal_R_N,
+                f.normal_L_N, f.long_R_N, f.long_L_N, f.lateral_N,
+                friction_required(f).value_or(-1.0));
+  return cells;
+}
+
+}  // namespace
 
 void write_trajectory_csv(const Trajectory& trajectory, const std::string& path) {
   AtomicFile file(path);
   std::ostream& out = file.stream();
-  out << trajectory_csv_header() << '\n';
+  // The contact columns only for a model that computes contact forces (full, exact).
+  const bool contact = !trajectory.samples.empty() && trajectory.samples.front().contact;
+  out << trajectory_csv_header(contact) << '\n';
   char line[512];
   for (const Observation& o : trajectory.samples) {
     // 12 significant digits: well below every tolerance the project states, and stable text.
     std::snprintf(line, sizeof line,
                   "%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,"
-                  "%.12g,%.12g,%.6g,%.6g\n",
+                  "%.12g,%.12g,%.6g,%.6g",
                   o.t_s, o.y[0], o.y[1], o.y[2], o.y[3], o.y[4], o.y[5], o.x_m, o.y_m,
                   o.voltages[kVR], o.voltages[kVL], o.wheel_angle_R_rad, o.wheel_angle_L_rad,
                   o.slip_speed_mps, o.constraint_error);
     out << line;
+    if (contact) out << contact_cells(o.contact.value_or(ContactForces{}));
+    out << '\n';
   }
   file.commit();
 }

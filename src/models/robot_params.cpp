@@ -48,6 +48,7 @@ const std::vector<FieldSpec>& field_specs() {
        Bound::non_negative},
       {{"motor_resistance", "ohm", &P::motor_resistance, true}, Bound::positive},
       {{"gravity", "m/s^2", &P::gravity, true}, Bound::non_negative},
+      {{"wheel_friction", "", &P::wheel_friction, false}, Bound::non_negative},
       {{"motor_supply_voltage", "V", &P::motor_supply_voltage, false}, Bound::non_negative},
       {{"motor_inductance", "H", &P::motor_inductance, false}, Bound::non_negative},
   };
@@ -129,7 +130,7 @@ void check_field(const FieldSpec& spec, double value, const std::string& source,
                  const std::string* text = nullptr) {
   const std::string key = spec.field.key;
   const std::string shown = text != nullptr ? shorten_for_message(*text) : format_number(value);
-  const std::string unit = std::string(" (") + spec.field.unit + ")";
+  const std::string unit = *spec.field.unit ? std::string(" (") + spec.field.unit + ")" : "";
   if (!std::isfinite(value)) throw input_error(source, key, shown, "must be finite");
   if (spec.bound == Bound::positive && !(value > 0))
     throw input_error(source, key, shown, "must be > 0" + unit);

@@ -56,6 +56,8 @@ const std::vector<MetricColumn>& metric_columns() {
       {"max_slip_mps", &M::max_slip_mps, nullptr},
       {"max_penetration_m", &M::max_penetration_m, nullptr},
       {"max_constraint_error", &M::max_constraint_error, nullptr},
+      {"min_normal_force_N", nullptr, &M::min_normal_force_N},
+      {"max_friction_required", nullptr, &M::max_friction_required},
       {"final_time_s", &M::final_time_s, nullptr}};
   return columns;
 }
@@ -146,6 +148,8 @@ RunMetrics compute_metrics(const Trajectory& trajectory, const Reference& refere
   RunMetrics m;
   m.fell = trajectory.status == RunStatus::fell;
   m.diverged = trajectory.status == RunStatus::diverged;
+  m.min_normal_force_N = trajectory.contact.min_normal_force_N;
+  m.max_friction_required = trajectory.contact.max_friction_required;
   if (trajectory.samples.empty()) return m;
   m.final_time_s = trajectory.samples.back().t_s;
   pitch_response(trajectory.samples, m);

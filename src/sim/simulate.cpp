@@ -14,6 +14,8 @@ const char* to_string(RunStatus status) {
     case RunStatus::fell: return "fell";
     case RunStatus::diverged: return "diverged";
     case RunStatus::saturated: return "saturated";
+    case RunStatus::lifted: return "lifted";
+    case RunStatus::slipped: return "slipped";
   }
   return "unknown";
 }
@@ -49,7 +51,8 @@ class Run {
         schedule_(scenario, controller.options().sample_period_s, measuring_,
                   reference_breakpoints(controller)),
         sensor_(scenario.measurement),
-        watch_(controller.options().saturation_V, scenario.max_saturated_s) {
+        watch_(controller.options().saturation_V, scenario.max_saturated_s),
+        contact_(plant.params().wheel_friction) {
     if (controller.options().sample_period_s > 0.0) sampled_.emplace(controller, scenario, plant);
   }
   /// t = 0: reset, the first command or the feedback law, the loads, the first sample.
@@ -62,6 +65,8 @@ class Run {
  private:
   void record() {
     store_sample(plant_.observe(), sampled_ ? &sampled_->state() : nullptr, traj_.samples);
+    contact_.check(traj_.samples.back());
+    traj_.contact = contact_.summary();
   }
   void apply_load(double t) {
     plant_.set_external_load(load_at(scenario_.disturbances, t, scenario_.ground_slope_rad));
@@ -80,6 +85,7 @@ class Run {
   EventSchedule schedule_;
   Sensor sensor_;
   SaturationWatch watch_;
+  ContactWatch contact_;
   std::optional<SampledControl> sampled_;
   double t_ = 0.0;
 };
@@ -113,6 +119,8 @@ bool Run::step() {
   if (due.load_changes) apply_load(due.load_time_s);  // before any check or control at t
   const Observation now = plant_.observe();
   check_state(t, now.y, scenario_.divergence_rate_limit);
+  contact_.check(now);
+  traj_.contact = contact_.summary();
   // Taken (and queued) before any control decision at t: with zero delay it is used at once.
   if (due.measurement) sensor_.take(due.measurement_time_s, now.y);
   // Between control instants the offset is added to the held command at once; at a control
@@ -164,6 +172,7 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
       if (cancel && cancel->load(std::memory_order_relaxed))
         throw Interrupted("interrupted at t = " + std::to_string(run.time()) + " s");
     } while (run.step());
+    judge_contact(traj.contact, traj.status, traj.reason);
   } catch (const SimulationError& e) {
     traj.status = RunStatus::diverged;
     traj.reason = e.what();

@@ -22,7 +22,7 @@ namespace twip {
 
 /// A run's outcome: the simulation's RunStatus, or error when the run could not be set up or
 /// simulated (bad robot for a sweep point, singular design, an exception).
-enum class RecordStatus { ok, fell, diverged, saturated, error };
+enum class RecordStatus { ok, fell, diverged, saturated, lifted, slipped, error };
 RecordStatus record_status(RunStatus status);
 const char* to_string(RecordStatus status);
 

@@ -18,6 +18,9 @@ struct ExactDynamics {
   /// (y, u, load) => dy/dt, canonical coordinates [s, v, pitch, pitch_rate, heading,
   /// heading_rate]; u volts [V_R, V_L]; load beyond nominal gravity (ExternalLoad).
   State derivative(const State& y, const Input& u, const ExternalLoad& load = {}) const;
+  /// (y, u, load) => the ground's forces on the wheels: Newton-Euler of each wheel and of the
+  /// whole robot given derivative(y, u, load) (src/models/ode/contact_reactions.hpp).
+  ContactForces contact_forces(const State& y, const Input& u, const ExternalLoad& load = {}) const;
   /// Analytic linearization about upright rest (y = 0, u = 0, no load).
   LinearModel linearization() const;
   /// Closed-form Jacobians A = d(dy/dt)/dy, B = d(dy/dt)/du of derivative() at (y_eq, u_eq,

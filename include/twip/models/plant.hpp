@@ -8,11 +8,13 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include <Eigen/Core>
 
+#include "twip/models/contact.hpp"
 #include "twip/models/robot_params.hpp"
 #include "twip/types.hpp"
 
@@ -79,6 +81,10 @@ struct Observation {
   double slip_speed_mps = 0.0;    ///< max contact-point speed of the wheels (0 for ODE models)
   double constraint_error = 0.0;  ///< max |constraint residual| (0 for ODE models)
   double penetration_m = 0.0;     ///< deepest wheel-ground penetration (soft contact: mujoco)
+  // Contact (issue 15): the ground's forces on the wheels at t_s (full: Simbody's constraint
+  // multipliers and the Planar mobilizer's reaction; exact: closed-form Newton-Euler). Empty
+  // for the models that do not compute them (paper, reduced, mujoco).
+  std::optional<ContactForces> contact;
 };
 
 class Plant {

@@ -28,6 +28,9 @@ struct RobotParams {
   /// `saturation` does).
   double motor_supply_voltage = 0.0;
   double motor_inductance = 0.0;  ///< L, H; optional key, 0 = no armature inductance state
+  /// mu, Coulomb friction coefficient of wheel and ground; optional key, 0 = not given (runs
+  /// are not judged for sliding). A run whose friction demand exceeds it is `slipped`.
+  double wheel_friction = 0.0;
 };
 
 /// One entry of the parameter table: key, unit, and member pointer.

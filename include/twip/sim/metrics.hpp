@@ -35,6 +35,11 @@ struct RunMetrics {
   double max_slip_mps = 0.0;
   double max_penetration_m = 0.0;  ///< deepest wheel-ground penetration (0 but for soft contact)
   double max_constraint_error = 0.0;
+  /// Smallest wheel normal force over the run's events, N (<= 0: a wheel lifted); and the
+  /// largest friction demand mu_req while both wheels touched (ContactSummary). Empty for a
+  /// model without contact forces (paper, reduced, mujoco).
+  std::optional<double> min_normal_force_N;
+  std::optional<double> max_friction_required;
   bool fell = false;
   bool diverged = false;
   double final_time_s = 0.0;

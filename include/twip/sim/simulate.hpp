@@ -15,6 +15,7 @@
 #include <atomic>
 #include <functional>
 #include <stdexcept>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -101,17 +102,31 @@ struct Scenario {
 /// (step-size underflow, step budget, constraint projection) or the state left the physical
 /// range or became non-finite. saturated: a motor's command sat at the same supply limit
 /// (same sign) for max_saturated_s without a break (the controller has lost authority).
-enum class RunStatus { ok, fell, diverged, saturated };
+/// lifted: ran to the end, but a wheel's normal force was <= 0 at some event (the rolling
+/// model is not valid from then on; the reason names the wheel and the time). slipped: ran to
+/// the end with both wheels down, but the friction demand exceeded the robot's
+/// wheel_friction (only when given). Models without contact forces are never lifted/slipped.
+enum class RunStatus { ok, fell, diverged, saturated, lifted, slipped };
 
 const char* to_string(RunStatus status);
+
+/// The contact checks of a run (ContactWatch): every event, i.e. every output and control
+/// instant, not only the stored samples. All empty for a model without contact forces.
+struct ContactSummary {
+  std::optional<double> min_normal_force_N;     ///< smallest N_R or N_L, N
+  std::optional<double> max_friction_required;  ///< largest mu_req while both wheels touched
+  std::string lift_off;  ///< the first lift-off: wheel, time and force; empty = none
+  std::string slip;      ///< the first mu_req > wheel_friction; empty = none or not judged
+};
 
 struct Trajectory {
   std::string model;
   std::string controller;
   std::vector<Observation> samples;  ///< at t = k * output_period_s, plus the final instant
   RunStatus status = RunStatus::ok;
-  std::string reason;                ///< why the run stopped early; empty when ok
+  std::string reason;                ///< why the run stopped early or is invalid; empty when ok
   IntegratorStats stats;
+  ContactSummary contact;
 };
 
 /// Validates the scenario (throws InputError naming `source` and the field, keys as

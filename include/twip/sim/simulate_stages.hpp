@@ -131,6 +131,25 @@ class SaturationWatch {
   double pinned_since_s_[2] = {-1.0, -1.0};
 };
 
+/// Lift-off and friction demand over a run's events (issue 15): the smallest normal force,
+/// the largest friction demand and the first event at which a wheel lifted (normal <= 0) or
+/// the demand exceeded wheel_friction (> 0; 0 = not judged). Ignores observations without
+/// contact forces. Resolution: the events themselves (output and control instants); a
+/// lift-off shorter than their spacing can pass unseen.
+class ContactWatch {
+ public:
+  explicit ContactWatch(double wheel_friction) : wheel_friction_(wheel_friction) {}
+  void check(const Observation& observation);
+  const ContactSummary& summary() const { return summary_; }
+
+ private:
+  double wheel_friction_;
+  ContactSummary summary_;
+};
+/// (status of a run that finished, contact summary) => lifted or slipped with its reason when
+/// the contact was lost; ok runs only (a fall or divergence says more).
+void judge_contact(const ContactSummary& contact, RunStatus& status, std::string& reason);
+
 /// (t in s, true state, divergence limit) => throws SimulationError when y is non-finite or
 /// |v| or an angular rate exceeds the limit (m/s, rad/s).
 void check_state(double t_s, const State& y, double divergence_rate_limit);

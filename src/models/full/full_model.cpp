@@ -193,6 +193,8 @@ Observation FullModel::observe() const {
   out.wheel_angle_L_rad = snap.wheel_angle_L_rad;
   out.slip_speed_mps = snap.slip_speed_mps;
   out.constraint_error = snap.constraint_error;
+  const std::array<double, 5>& f = snap.contact;
+  out.contact = ContactForces{f[0], f[1], f[2], f[3], f[4]};
   return out;
 }
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "contact_forces.hpp"
 #include "motor_drive.hpp"
 #include "robot_bodies.hpp"
 #include "twip/format.hpp"
@@ -318,7 +319,7 @@ Snapshot RobotSystem::snapshot() const {
   const Impl& m = *impl_;
   return m.translating_simbody_errors("observe", [&] {
     const State& s = m.state();
-    m.system.realize(s, Stage::Dynamics);
+    m.system.realize(s, Stage::Acceleration);  // the contact forces need the multipliers
     Snapshot out;
     out.t_s = s.getTime();
     out.y = m.bodies.canonical(s);
@@ -333,6 +334,7 @@ Snapshot RobotSystem::snapshot() const {
     out.wheel_angle_L_rad = phi[1];
     out.slip_speed_mps = m.bodies.slip_speed(s);
     out.constraint_error = max_abs_constraint_error(s);
+    out.contact = ground_forces(m.matter, m.bodies, s);
     return out;
   });
 }

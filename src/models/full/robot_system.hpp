@@ -63,6 +63,9 @@ struct Snapshot {
   double wheel_angle_R_rad = 0.0, wheel_angle_L_rad = 0.0;
   double slip_speed_mps = 0.0;
   double constraint_error = 0.0;
+  /// The ground's forces on the wheels [N_R, N_L, F_long,R, F_long,L, F_lat], N
+  /// (twip::ContactForces; contact_forces.hpp says how they are obtained).
+  std::array<double, 5> contact{};
 };
 
 struct Counters {

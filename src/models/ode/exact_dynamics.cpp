@@ -13,10 +13,12 @@
 // J_w = M_w D^2/2 + I_w + I_w D^2/(2 r^2), and Q the loads' generalized forces beyond nominal
 // gravity (generalized_loads.cpp: the same virtual work in 3D, since the load point's
 // heading partial velocity h sin(pitch) a2 is normal to the force).
+#include <array>
 #include <cmath>
 
 #include <Eigen/Dense>
 
+#include "contact_reactions.hpp"
 #include "generalized_loads.hpp"
 #include "twip/models/exact_model.hpp"
 
@@ -55,6 +57,16 @@ struct ExactTerms {
   double heading_torque;         ///< N m
 };
 
+/// [tau_R, tau_L] (N m) on the wheels about +a2, from the motor shaft speeds phi_i' - pitch'
+/// that rolling gives.
+std::array<double, 2> motor_torques(const ExactCoefficients& c, const State& y, const Input& u) {
+  const double v = y[kV], pitch_rate = y[kPitchRate], heading_rate = y[kHeadingRate];
+  const double shaft_rate_R = (v + 0.5 * c.D * heading_rate) / c.r - pitch_rate;
+  const double shaft_rate_L = (v - 0.5 * c.D * heading_rate) / c.r - pitch_rate;
+  return {c.torque_per_volt * u[kVR] - c.emf_torque_per_rate * shaft_rate_R,
+          c.torque_per_volt * u[kVL] - c.emf_torque_per_rate * shaft_rate_L};
+}
+
 ExactTerms exact_terms(const ExactCoefficients& c, const RobotParams& p, const State& y,
                        const Input& u, const ExternalLoad& load) {
   ExactTerms t;
@@ -62,11 +74,7 @@ ExactTerms exact_terms(const ExactCoefficients& c, const RobotParams& p, const S
   const double sn = std::sin(y[kPitch]), cs = std::cos(y[kPitch]);
   t.sin_pitch = sn;
   t.cos_pitch = cs;
-  // Motor shaft speeds phi_i' - pitch' from rolling.
-  const double shaft_rate_R = (v + 0.5 * c.D * heading_rate) / c.r - pitch_rate;
-  const double shaft_rate_L = (v - 0.5 * c.D * heading_rate) / c.r - pitch_rate;
-  const double tau_R = c.torque_per_volt * u[kVR] - c.emf_torque_per_rate * shaft_rate_R;
-  const double tau_L = c.torque_per_volt * u[kVL] - c.emf_torque_per_rate * shaft_rate_L;
+  const auto [tau_R, tau_L] = motor_torques(c, y, u);
   const ode::GeneralizedLoad q = ode::generalized_load(p, y, load);
   t.mass << c.m, c.Mpl * cs, c.Mpl * cs, c.A1;
   t.planar_force << c.Mpl * sn * (pitch_rate * pitch_rate + heading_rate * heading_rate) +
@@ -149,6 +157,13 @@ State ExactDynamics::derivative(const State& y, const Input& u, const ExternalLo
   dy << y[kV], accel[0], y[kPitchRate], accel[1], y[kHeadingRate],
       t.heading_torque / t.yaw_inertia;
   return dy;
+}
+
+ContactForces ExactDynamics::contact_forces(const State& y, const Input& u,
+                                            const ExternalLoad& load) const {
+  return ode::rolling_contact_forces(params, y, derivative(y, u, load),
+                                     motor_torques(ExactCoefficients(params), y, u),
+                                     load.ground_slope_rad);
 }
 
 LinearModel ExactDynamics::linearization() const {

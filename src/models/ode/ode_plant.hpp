@@ -5,6 +5,8 @@
 // Integrated vector: [y (6 canonical), x_m, y_m (ground position of O), z (controller)].
 #include <cmath>
 #include <sstream>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <boost/numeric/odeint.hpp>
@@ -13,6 +15,13 @@
 #include "twip/models/plant.hpp"
 
 namespace twip::ode {
+
+/// Dynamics with closed-form contact forces (ExactDynamics::contact_forces).
+template <class Dynamics, class = void>
+struct HasContactForces : std::false_type {};
+template <class Dynamics>
+struct HasContactForces<Dynamics, std::void_t<decltype(std::declval<const Dynamics&>().contact_forces(
+                                      State(), Input(), ExternalLoad()))>> : std::true_type {};
 
 template <class Dynamics>
 class OdePlant final : public Plant {
@@ -116,6 +125,8 @@ class OdePlant final : public Plant {
     const double ds = obs.y[kS] - s0_, dheading = obs.y[kHeading] - heading0_;
     obs.wheel_angle_R_rad = (ds + 0.5 * D * dheading) / r;
     obs.wheel_angle_L_rad = (ds - 0.5 * D * dheading) / r;
+    if constexpr (HasContactForces<Dynamics>::value)
+      obs.contact = dynamics_.contact_forces(obs.y, obs.voltages, load_);
     return obs;
   }
 
