@@ -4,6 +4,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -61,8 +62,11 @@ struct RiccatiSolution {
 };
 
 /// A: n x n, B: n x m, Q: n x n (symmetric, scaled and restored by SB02OD), R: m x m; n >= 1.
-RiccatiSolution solve_continuous_riccati(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                                         Eigen::MatrixXd& Q_work, Eigen::MatrixXd& R_work) {
+/// dico "C": the continuous equation above; "D": the discrete one,
+/// X = A^T X A - A^T X B (R + B^T X B)^-1 B^T X A + Q.
+RiccatiSolution solve_riccati(const char* dico, const Eigen::MatrixXd& A,
+                              const Eigen::MatrixXd& B, Eigen::MatrixXd& Q_work,
+                              Eigen::MatrixXd& R_work) {
   using namespace design_detail;
   const int n = static_cast<int>(A.rows()), m = static_cast<int>(B.cols());
   // DICO='C', JOBB='B' (B and R given, R^-1 never formed), FACT='N' (Q, R not factored),
@@ -84,11 +88,12 @@ RiccatiSolution solve_continuous_riccati(const Eigen::MatrixXd& A, const Eigen::
   std::vector<int> iwork(static_cast<std::size_t>(std::max({1, m, nn})));
   // Documented minimum for SLICOT 5.0, JOBB = 'B': max(14n + 23, 16n, 2n + m, 3m); extra room
   // lets DGGES use blocked code.
+  // (discrete: max(7 (2n + 1) + 16, 16n, 2n + m, 3m), below the continuous bound for n >= 1).
   const int ldwork = std::max({14 * n + 23, 16 * n, nn + m, 3 * m}) + 64 * nnm;
   std::vector<double> dwork(static_cast<std::size_t>(ldwork));
   std::vector<int> bwork(static_cast<std::size_t>(nn));  // Fortran LOGICAL
   int info = 0;
-  sb02od_("C", "B", "N", "U", "Z", "S", &n, &m, &p, A.data(), &n, B.data(), &n, Q_work.data(), &n,
+  sb02od_(dico, "B", "N", "U", "Z", "S", &n, &m, &p, A.data(), &n, B.data(), &n, Q_work.data(), &n,
           R_work.data(), &m, &cross_weight_unused, &ldl, &rcond, X.data(), &n, alfar.data(),
           alfai.data(), beta.data(), S.data(), &nnm, T.data(), &nnm, U.data(), &nn, &tol,
           iwork.data(), dwork.data(), &ldwork, bwork.data(), &info, 1, 1, 1, 1, 1, 1);
@@ -96,13 +101,13 @@ RiccatiSolution solve_continuous_riccati(const Eigen::MatrixXd& A, const Eigen::
   return {X, alfar, alfai, beta};
 }
 
-}  // namespace
-
-LqrResult lqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
-              const Eigen::MatrixXd& R) {
+/// Checks and symmetrizes the weights of a Riccati equation (state weight Q: n x n, positive
+/// semi-definite; input weight R: m x m, positive definite); throws std::invalid_argument.
+std::pair<Eigen::MatrixXd, Eigen::MatrixXd> checked_weights(const std::string& function,
+                                                            const Eigen::MatrixXd& Q,
+                                                            const Eigen::MatrixXd& R, int n,
+                                                            int m) {
   using namespace design_detail;
-  const std::string function = "lqr";
-  const auto [n, m] = require_state_input_pair(function, A, B);
   require_square(function, "Q", Q, n);
   require_square(function, "R", R, m);
   require_symmetric(function, "Q", Q);
@@ -117,6 +122,17 @@ LqrResult lqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::M
   require(r_spectrum.eigenvalues.minCoeff() > r_spectrum.rounding_level, function,
           "R must be positive definite, smallest eigenvalue " +
               number(r_spectrum.eigenvalues.minCoeff()));
+  return {Q_work, R_work};
+}
+
+}  // namespace
+
+LqrResult lqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+              const Eigen::MatrixXd& R) {
+  using namespace design_detail;
+  const std::string function = "lqr";
+  const auto [n, m] = require_state_input_pair(function, A, B);
+  auto [Q_work, R_work] = checked_weights(function, Q, R, n, m);
 
   LqrResult result;
   result.K = Eigen::MatrixXd::Zero(m, n);
@@ -124,7 +140,7 @@ LqrResult lqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::M
   result.closed_loop_poles = Eigen::VectorXcd(n);
   if (n == 0) return result;
 
-  const RiccatiSolution solution = solve_continuous_riccati(A, B, Q_work, R_work);
+  const RiccatiSolution solution = solve_riccati("C", A, B, Q_work, R_work);
   const Eigen::MatrixXd& X = solution.X;
   result.P = 0.5 * (X + X.transpose());
   // K = R^-1 B^T P by a Cholesky solve (R is symmetric positive definite, checked above).
@@ -142,6 +158,30 @@ LqrResult lqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::M
         "(largest real part " + number(achieved.real().maxCoeff()) +
         "); (A, B) must be stabilizable and (Q, A) detectable");
   }
+  return result;
+}
+
+KalmanResult discrete_kalman(const Eigen::MatrixXd& Phi, const Eigen::MatrixXd& C,
+                             const Eigen::MatrixXd& W, const Eigen::MatrixXd& V) {
+  using namespace design_detail;
+  const std::string function = "discrete_kalman";
+  // The filter's Riccati equation is the discrete LQR equation of the dual pair (Phi^T, C^T).
+  const Eigen::MatrixXd A = Phi.transpose(), B = C.transpose();
+  const auto [n, p] = require_state_input_pair(function, A, B);
+  auto [W_work, V_work] = checked_weights(function, W, V, n, p);
+  const RiccatiSolution solution = solve_riccati("D", A, B, W_work, V_work);
+  KalmanResult result;
+  result.P = 0.5 * (solution.X + solution.X.transpose());
+  const Eigen::MatrixXd innovation = C * result.P * C.transpose() + V_work;
+  // M = P C^T S^-1 by a Cholesky solve of the (positive definite) innovation covariance S.
+  result.M = innovation.llt().solve(C * result.P).transpose();
+  result.L = Phi * result.M;
+  result.estimator_poles = eigenvalues_of(Phi - result.L * C);
+  const double radius = result.estimator_poles.cwiseAbs().maxCoeff();
+  if (!(radius < 1.0))
+    throw std::runtime_error(function + ": the Riccati solution returned by SB02OD does not "
+                             "stabilize Phi - L C (spectral radius " + number(radius) +
+                             "); (C, Phi) must be detectable and (Phi, W) stabilizable");
   return result;
 }
 

@@ -105,6 +105,24 @@ struct LqrResult {
 LqrResult lqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
               const Eigen::MatrixXd& R);
 
+/// Steady-state discrete Kalman filter of x[k+1] = Phi x[k] + Gamma u[k] + w[k],
+/// m[k] = C x[k] + D u + v[k], w ~ N(0, W), v ~ N(0, V) white and independent.
+struct KalmanResult {
+  Eigen::MatrixXd P;  ///< a priori error covariance E[(x - x_k|k-1)(...)^T] (n x n), symmetric
+  Eigen::MatrixXd M;  ///< update gain P C^T (C P C^T + V)^-1 (n x p): x_k|k = x_k|k-1 + M e_k
+  Eigen::MatrixXd L;  ///< predictor gain Phi M (n x p): x_k+1|k = Phi x_k|k-1 + Gamma u + L e_k
+  Eigen::VectorXcd estimator_poles;  ///< eig(Phi - L C) (dim n), inside the unit circle
+};
+
+/// The filter's Riccati equation P = Phi P Phi^T - Phi P C^T (C P C^T + V)^-1 C P Phi^T + W,
+/// solved with SLICOT SB02OD (DICO = 'D', the dual LQR problem (Phi^T, C^T, W, V)); then M, L.
+/// @param[in] Phi (n x n), C (p x n), W (n x n) symmetric positive semi-definite, V (p x p)
+///            symmetric positive definite; symmetry and definiteness checked as in lqr().
+/// @throws std::invalid_argument on wrong sizes or weights; std::runtime_error if SB02OD fails
+///         or Phi - L C is not stable ((C, Phi) not detectable, (Phi, W) not stabilizable).
+KalmanResult discrete_kalman(const Eigen::MatrixXd& Phi, const Eigen::MatrixXd& C,
+                             const Eigen::MatrixXd& W, const Eigen::MatrixXd& V);
+
 /// Decoupled pole placement for the canonical 6-state / 2-input robot model
 /// (state [s, v, pitch, pitch_rate, heading, heading_rate], inputs [V_R, V_L]).
 ///
