@@ -1,6 +1,7 @@
 #include "twip/controllers/controller.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace twip {
 
@@ -83,10 +84,27 @@ Eigen::VectorXd Controller::update(double t_s, const State& error, const Eigen::
 
 Input Controller::voltages(double t_s, const State& y, const Eigen::VectorXd& z,
                            const Input& offset_V) const {
-  Input u = law(t_s, y - options_.reference.at(t_s), z) + offset_V;
-  if (options_.saturation_V > 0.0)
-    u = u.cwiseMax(-options_.saturation_V).cwiseMin(options_.saturation_V);
-  return u;
+  return saturated(law(t_s, y - options_.reference.at(t_s), z) + offset_V);
+}
+
+Input Controller::saturated(const Input& u) const {
+  if (!(options_.saturation_V > 0.0)) return u;
+  return u.cwiseMax(-options_.saturation_V).cwiseMin(options_.saturation_V);
+}
+
+Input Controller::law_from_readings(double, const Eigen::VectorXd&, const Eigen::VectorXd&) const {
+  throw std::logic_error(name() + ": this controller reads the state, not sensors");
+}
+
+Eigen::VectorXd Controller::update_from_readings(double, const Eigen::VectorXd&,
+                                                 const Eigen::VectorXd&, const Input&,
+                                                 double) const {
+  throw std::logic_error(name() + ": this controller reads the state, not sensors");
+}
+
+Input Controller::voltages_from_readings(double t_s, const Eigen::VectorXd& readings,
+                                         const Eigen::VectorXd& z, const Input& offset_V) const {
+  return saturated(law_from_readings(t_s, readings, z) + offset_V);
 }
 
 Eigen::VectorXd Controller::rate(double t_s, const State& y, const Eigen::VectorXd& z) const {

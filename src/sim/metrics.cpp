@@ -10,7 +10,15 @@
 namespace twip {
 
 Input DemandRecorder::law(double t_s, const State& error, const Eigen::VectorXd& z) const {
-  const Input u = inner_.law(t_s, error, z);
+  return recorded(t_s, inner_.law(t_s, error, z));
+}
+
+Input DemandRecorder::law_from_readings(double t_s, const Eigen::VectorXd& readings,
+                                        const Eigen::VectorXd& z) const {
+  return recorded(t_s, inner_.law_from_readings(t_s, readings, z));
+}
+
+Input DemandRecorder::recorded(double t_s, const Input& u) const {
   peak_demand_V_ = std::max(peak_demand_V_, (u + offset_at(scenario_, t_s)).cwiseAbs().maxCoeff());
   return u;
 }

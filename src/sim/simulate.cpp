@@ -89,7 +89,8 @@ void Run::start() {
   if (sampled_) {
     plant_.reset(y0, 0.0, Eigen::VectorXd());
     if (measuring_) sensor_.take(0.0, y0);
-    sampled_->update(0.0, measuring_ ? sensor_.seen_at(0.0) : y0);
+    if (controller_.sensors()) sampled_->update_from_sensors(0.0, plant_.observe());
+    else sampled_->update(0.0, measuring_ ? sensor_.seen_at(0.0) : y0);
   } else {
     plant_.reset(y0, 0.0, Eigen::VectorXd::Zero(controller_.state_dim()));
     plant_.set_feedback(continuous_law(controller_, scenario_));
@@ -118,7 +119,8 @@ bool Run::step() {
   // Between control instants the offset is added to the held command at once; at a control
   // instant the update applies it.
   if (due.offset_starts && sampled_ && !due.control) sampled_->offset_steps_in(t);
-  if (due.control) sampled_->update(t, measuring_ ? sensor_.seen_at(t) : now.y);
+  if (due.control && controller_.sensors()) sampled_->update_from_sensors(t, now);
+  else if (due.control) sampled_->update(t, measuring_ ? sensor_.seen_at(t) : now.y);
   const std::string fell = fall_reason(t, now.y, scenario_.stop_pitch_rad);
   if (!fell.empty()) return stop(RunStatus::fell, fell);
   // The command in force now: sampled, the one held; continuous, the law's output in `now`
@@ -138,6 +140,13 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
     throw input_error(source, "measurement", describe(scenario.measurement),
                       "noise and delay need a sampled controller (control_dt > 0)");
   const double period_s = controller.options().sample_period_s;
+  if (controller.sensors() && !(period_s > 0.0))
+    throw input_error(source, "control_dt", format_number(period_s),
+                      "a controller that reads sensors is sampled: needs control_dt > 0");
+  if (controller.sensors() && scenario.measurement.active())
+    throw input_error(source, "measurement", describe(scenario.measurement),
+                      "a controller that reads sensors has their noise (its sensors); the "
+                      "state measurement's noise and delay do not apply to it");
   // Each control instant restarts the integrator: at least one step each, against the plant's
   // work budget. A run that must exhaust it is refused before it starts (1e-9 s for 10 s hung).
   const long budget = plant.max_steps_per_run();

@@ -89,7 +89,9 @@ SampledControl::SampledControl(const Controller& controller, const Scenario& sce
       plant_(plant),
       z_(Eigen::VectorXd::Zero(controller.state_dim())),
       held_y_(scenario.initial_state),
-      held_z_(z_) {}
+      held_z_(z_) {
+  if (controller.sensors()) sensor_noise_.emplace(*controller.sensors());
+}
 
 void SampledControl::update(double t_s, const State& y) {
   held_t_s_ = t_s;
@@ -101,8 +103,29 @@ void SampledControl::update(double t_s, const State& y) {
   command(u);
 }
 
+void SampledControl::update_from_sensors(double t_s, const Observation& now) {
+  const double slope = scenario_.ground_slope_rad;
+  const State y_dot =
+      plant_.derivative_at(now.y, commanded_, load_at(scenario_.disturbances, t_s, slope));
+  const Readings ideal =
+      ideal_readings(now.y, y_dot, now.wheel_angle_R_rad, now.wheel_angle_L_rad,
+                     *controller_.sensors(), plant_.params().gravity, slope);
+  held_t_s_ = t_s;
+  held_y_ = now.y;
+  held_z_ = z_;
+  held_readings_ = sensor_noise_->sample(t_s, ideal);
+  const Input u =
+      controller_.voltages_from_readings(t_s, held_readings_, z_, offset_at(scenario_, t_s));
+  z_ = controller_.update_from_readings(t_s, held_readings_, z_, u,
+                                        controller_.options().sample_period_s);
+  command(u);
+}
+
 void SampledControl::offset_steps_in(double t_s) {
-  command(controller_.voltages(held_t_s_, held_y_, held_z_, offset_at(scenario_, t_s)));
+  const Input offset = offset_at(scenario_, t_s);
+  command(sensor_noise_
+              ? controller_.voltages_from_readings(held_t_s_, held_readings_, held_z_, offset)
+              : controller_.voltages(held_t_s_, held_y_, held_z_, offset));
 }
 
 void SampledControl::command(const Input& u) {

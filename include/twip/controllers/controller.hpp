@@ -16,6 +16,8 @@
 
 namespace twip {
 
+struct SensorSet;  // twip/estimation/sensors.hpp
+
 /// One point of a reference. From t_s on, until the next point:
 ///  - v and heading_rate hold this point's values (they step at t_s), unless the *next* point
 ///    has `ramp`: then they change linearly from this point's values at t_s to the next
@@ -79,9 +81,29 @@ class Controller {
   /// z[k+1] at measured state y: update(t, y - reference(t), z, period_s).
   Eigen::VectorXd next_state(double t_s, const State& y, const Eigen::VectorXd& z,
                              double period_s) const;
+
+  // ---- Controllers that read sensors instead of the state (twip/estimation/sensors.hpp).
+  /// The sensors this controller reads; nullptr (the default) = it sees the state y. A
+  /// controller with sensors is sampled: at each control instant t_k the loop passes it the
+  /// readings m_k (Readings, taken at t_k with the input u_{k-1} still held) below.
+  virtual const SensorSet* sensors() const { return nullptr; }
+  /// Voltages before saturation from readings m_k and z_k. Default: std::logic_error.
+  virtual Input law_from_readings(double t_s, const Eigen::VectorXd& readings,
+                                  const Eigen::VectorXd& z) const;
+  /// z[k+1] from readings m_k, z_k and the voltages u_k actually applied (after saturation
+  /// and offset). Default: std::logic_error.
+  virtual Eigen::VectorXd update_from_readings(double t_s, const Eigen::VectorXd& readings,
+                                               const Eigen::VectorXd& z, const Input& applied_V,
+                                               double period_s) const;
+  /// saturate(law_from_readings(t, m, z) + offset_V), as voltages() for the state.
+  Input voltages_from_readings(double t_s, const Eigen::VectorXd& readings,
+                               const Eigen::VectorXd& z, const Input& offset_V = Input::Zero()) const;
+
   const ControllerOptions& options() const { return options_; }
 
  private:
+  /// u clipped to +-saturation_V (unchanged when saturation_V = 0).
+  Input saturated(const Input& u) const;
   ControllerOptions options_;
 };
 

@@ -53,6 +53,7 @@ const std::vector<MetricColumn>& metric_columns();
 /// law demands before saturation, the scenario's voltage offset included (V). It sees every
 /// evaluation of the law: each control instant of a sampled controller, and each integrator
 /// stage of a continuous one (stages lie within the step's error of the trajectory).
+/// A controller that reads sensors is recorded the same way (law_from_readings).
 /// One run at a time: the peak is mutable state of this object.
 class DemandRecorder final : public Controller {
  public:
@@ -69,9 +70,19 @@ class DemandRecorder final : public Controller {
                          double period_s) const override {
     return inner_.update(t_s, error, z, period_s);
   }
+  const SensorSet* sensors() const override { return inner_.sensors(); }
+  Input law_from_readings(double t_s, const Eigen::VectorXd& readings,
+                          const Eigen::VectorXd& z) const override;
+  Eigen::VectorXd update_from_readings(double t_s, const Eigen::VectorXd& readings,
+                                       const Eigen::VectorXd& z, const Input& applied_V,
+                                       double period_s) const override {
+    return inner_.update_from_readings(t_s, readings, z, applied_V, period_s);
+  }
   double peak_demand_V() const { return peak_demand_V_; }
 
  private:
+  /// u, its peak (offset at t added) recorded.
+  Input recorded(double t_s, const Input& u) const;
   const Controller& inner_;
   const Scenario& scenario_;
   mutable double peak_demand_V_ = 0.0;

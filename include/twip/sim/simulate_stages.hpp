@@ -13,12 +13,14 @@
 ///   store_sample (output due, or the run stops)                           => Trajectory
 #include <cstdint>
 #include <deque>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "twip/controllers/controller.hpp"
+#include "twip/estimation/sensors.hpp"
 #include "twip/models/plant.hpp"
 #include "twip/sim/simulate.hpp"
 
@@ -154,6 +156,10 @@ class SampledControl {
   /// (control instant t in s, measured state y) => u held by the plant, z advanced.
   /// Throws SimulationError when the controller returns non-finite voltages.
   void update(double t_s, const State& y);
+  /// (control instant t in s, the plant's observation) for a controller with sensors: the
+  /// readings of its SensorSet at t (the plant's accelerations under the held u_{k-1} and the
+  /// load at t; Plant::derivative_at), noise added, then u_k held and z advanced from them.
+  void update_from_sensors(double t_s, const Observation& now);
   /// (event t in s) => the held command re-evaluated with offset_at(t).
   void offset_steps_in(double t_s);
   const Input& commanded() const { return commanded_; }
@@ -169,6 +175,9 @@ class SampledControl {
   State held_y_;             ///< ... the measurement it used ...
   Eigen::VectorXd held_z_;   ///< ... and the controller state it used
   Input commanded_ = Input::Zero();
+  // ---- controllers with sensors (Controller::sensors() non-null)
+  std::optional<SensorNoise> sensor_noise_;
+  Readings held_readings_ = Readings::Zero();  ///< the readings the last update used
 };
 
 /// The continuous closed loop: the plant evaluates voltages(t, y, z, offset(t)) and the rate

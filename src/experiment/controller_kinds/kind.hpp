@@ -93,6 +93,13 @@ void validate_pole_placement(const PolePlacementOptions& o, const ControllerSpec
 /// The pole-placement gain shared by pp and pismc (throws InputError for impossible poles).
 GainMatrix place_poles(const PolePlacementOptions& o, const ControllerSpec& spec,
                        const LinearModel& design, const std::string& source);
+/// The LQR weight keys Q, R (lqr.cpp), shared by lqr and the kinds built on an LQR gain.
+schema::Section<LqrWeights> lqr_weight_keys();
+/// The continuous LQR gain of diagonal weights w on the design model (lqr.cpp).
+GainMatrix lqr_gain(const LqrWeights& w, const LinearModel& design);
+/// Throws InputError (source, the spec's Q[i] / R[i]) for a negative or non-finite weight.
+void validate_lqr_weights(const LqrWeights& w, const ControllerSpec& spec,
+                          const std::string& source);
 /// The pole-placement keys shared by pp and pismc.
 schema::Section<PolePlacementOptions> pole_placement_keys();
 

@@ -10,10 +10,13 @@ ControllerKind pole_placement_kind();  // pole_placement.cpp
 ControllerKind pismc_kind();           // pismc.cpp
 ControllerKind lqr_kind();             // lqr.cpp
 ControllerKind gains_kind();           // gains.cpp
+ControllerKind lqg_kind();             // lqg.cpp
+ControllerKind lqi_kind();             // lqi.cpp
 
 const std::vector<ControllerKind>& controller_kinds() {
   static const std::vector<ControllerKind> kinds{none_kind(), pole_placement_kind(), pismc_kind(),
-                                                 lqr_kind(), gains_kind()};
+                                                 lqr_kind(), gains_kind(), lqg_kind(),
+                                                 lqi_kind()};
   return kinds;
 }
 

@@ -1,0 +1,75 @@
+#pragma once
+/// @file LQG: a state-feedback gain K on the steady-state Kalman filter of the sampled
+/// linearization, reading an IMU and wheel encoders (twip/estimation/sensors.hpp).
+///
+/// input:  readings m_k (Readings) at control instant t_k = k T, taken under u_{k-1}
+/// output: u_k = -K (x_k|k - reference(t_k)), saturated; z = [x_k+1|k (6), u_k (2)]
+/// The filter (docs/estimation.md): with the rows of SensorLinearization,
+///   x_k|k   = x_k|k-1 + M (m_k - C x_k|k-1 - D u_{k-1})
+///   x_k+1|k = Phi x_k|k + Gamma u_k
+/// so on the linear model the closed loop has the LQR poles eig(Phi - Gamma K), the
+/// estimator poles eig(Phi - L C) and two zeros (the stored u_{k-1}): the separation principle.
+#include <string>
+
+#include "twip/controllers/controller.hpp"
+#include "twip/design/control_design.hpp"
+#include "twip/estimation/sensors.hpp"
+
+namespace twip {
+
+/// The robot geometry an estimator needs (its own nominal values), m and m/s^2.
+struct EstimatorGeometry {
+  double wheel_radius_m = 0.051;
+  double wheel_track_m = 0.2;
+  double gravity_mps2 = 9.81;
+};
+
+/// Process noise of the filter's model, per sample: W = process_noise_V^2 Gamma Gamma^T (a
+/// random voltage-equivalent disturbance on each motor) + diag(state_noise^2) (in the state's
+/// units, canonical order).
+struct ProcessNoise {
+  double input_V = 0.5;
+  State state = State::Constant(1e-6);
+};
+
+/// Everything the LQG controller holds: the sampled model, the sensor rows, the filter.
+struct LqgDesign {
+  GainMatrix K;
+  Discretization plant;          ///< exact ZOH of the continuous linearization, period T
+  SensorLinearization sensors;
+  KalmanResult filter;           ///< from discrete_kalman (SLICOT SB02OD)
+};
+
+/// (continuous linearization about upright rest, K, T > 0 in s, sensors, geometry, process
+/// noise) => the design. Throws std::invalid_argument / std::runtime_error as
+/// discrete_kalman (every used sensor channel needs a nonzero noise or quantization).
+LqgDesign design_lqg(const LinearModel& model, const GainMatrix& K, double period_s,
+                     const SensorSet& sensors, const EstimatorGeometry& geometry,
+                     const ProcessNoise& noise);
+
+class LqgController final : public Controller {
+ public:
+  /// options.sample_period_s must be the design's T.
+  LqgController(std::string label, LqgDesign design, SensorSet sensors,
+                ControllerOptions options);
+  std::string name() const override { return label_; }
+  int state_dim() const override { return 8; }
+  /// The full-state law -K e (what the loop never calls while sensors() is set).
+  Input law(double t_s, const State& error, const Eigen::VectorXd& z) const override;
+  const SensorSet* sensors() const override { return &sensor_set_; }
+  Input law_from_readings(double t_s, const Eigen::VectorXd& readings,
+                          const Eigen::VectorXd& z) const override;
+  Eigen::VectorXd update_from_readings(double t_s, const Eigen::VectorXd& readings,
+                                       const Eigen::VectorXd& z, const Input& applied_V,
+                                       double period_s) const override;
+  const LqgDesign& design() const { return design_; }
+  /// x_k|k from readings m_k and z_k = [x_k|k-1, u_{k-1}].
+  State filtered(const Eigen::VectorXd& readings, const Eigen::VectorXd& z) const;
+
+ private:
+  std::string label_;
+  LqgDesign design_;
+  SensorSet sensor_set_;
+};
+
+}  // namespace twip

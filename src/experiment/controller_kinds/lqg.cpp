@@ -1,0 +1,80 @@
+// Controller kind "lqg": the lqr kind's gain on a steady-state Kalman filter of an IMU and
+// wheel encoders (twip/estimation/lqg.hpp).
+#include <mutex>
+#include <stdexcept>
+
+#include "sensing_keys.hpp"
+#include "twip/errors.hpp"
+#include "twip/format.hpp"
+
+namespace twip {
+namespace {
+
+struct LqgOptions : KindOptions<LqgOptions> {
+  LqrWeights lqr;
+  SensingOptions sensing;
+  double process_noise_V = ProcessNoise{}.input_V;  ///< the filter's W (ProcessNoise), V
+};
+using O = LqgOptions;
+
+schema::Section<O> lqg_keys() {
+  schema::Section<O> keys = schema::nested<O>(lqr_weight_keys(), &O::lqr);
+  for (auto& key : schema::nested<O>(sensing_keys(), &O::sensing)) keys.push_back(key);
+  keys.push_back(schema::number<O>(
+      "process_noise", &O::process_noise_V, "V",
+      "the filter's model noise: a random voltage of this std on each motor per sample, > 0",
+      [](const schema::Field& f, double v) {
+        if (!(v > 0)) f.fail("must be > 0");
+      }));
+  return keys;
+}
+
+std::unique_ptr<Controller> build(const ControllerSpec& spec, const GainMatrix& K,
+                                  const LinearModel& design, const std::string& source) {
+  require_sampled(spec, source);
+  const O& o = spec.kind<O>();
+  ProcessNoise noise;
+  noise.input_V = o.process_noise_V;
+  try {
+    const std::lock_guard<std::mutex> lock(build_design_lock());
+    LqgDesign d = design_lqg(design, K, spec.options.sample_period_s, o.sensing.sensor_set(),
+                             o.sensing.geometry, noise);
+    return std::make_unique<LqgController>(spec.label, std::move(d), o.sensing.sensor_set(),
+                                           spec.options);
+  } catch (const std::exception& e) {
+    throw input_error(source, key_of(spec, "type"), spec.type,
+                      std::string("no Kalman filter for these sensors: ") + e.what() +
+                          " (every gyro, accelerometer and encoder channel needs noise > 0)");
+  }
+}
+
+}  // namespace
+
+ControllerKind lqg_kind() {
+  ControllerKind kind = make_kind<O>(
+      "lqg", "the lqr gain on a steady-state Kalman filter of an IMU and two wheel encoders",
+      "{name: lqg, type: lqg, control_dt: 0.005, gyro_noise: 0.005, accel_noise: 0.05, "
+      "encoder_counts: 1024, imu_height: 0.05}",
+      lqg_keys());
+  kind.design_gain = [](const ControllerSpec& spec, const LinearModel& design,
+                        const std::string&) { return lqr_gain(spec.kind<O>().lqr, design); };
+  kind.build = build;
+  kind.parameter = [](ControllerKindOptions& options, const std::string& name) -> double* {
+    O& o = dynamic_cast<O&>(options);
+    if (name == "process_noise") return &o.process_noise_V;
+    if (double* sensing = sensing_parameter(o.sensing, name)) return sensing;
+    return indexed_option(name, {{"Q", &o.lqr.Q}, {"R", &o.lqr.R}});
+  };
+  kind.validate = [](const ControllerSpec& spec, const std::string& source) {
+    const O& o = spec.kind<O>();
+    validate_lqr_weights(o.lqr, spec, source);
+    validate_sensing(o.sensing, spec, source);
+    if (!(o.process_noise_V > 0.0) || !std::isfinite(o.process_noise_V))
+      throw input_error(source, key_of(spec, "process_noise"), format_number(o.process_noise_V),
+                        "must be > 0");
+  };
+  kind.default_control_dt = [](const CommandLineFlags&) { return 0.005; };
+  return kind;
+}
+
+}  // namespace twip

@@ -1,0 +1,83 @@
+// Controller kind "lqi": LQR with integral action on s and anti-windup (twip/controllers/lqi.hpp).
+#include <mutex>
+
+#include "sensing_keys.hpp"
+#include "twip/controllers/lqi.hpp"
+#include "twip/errors.hpp"
+#include "twip/format.hpp"
+
+namespace twip {
+namespace {
+
+struct LqiOptions : KindOptions<LqiOptions> {
+  LqrWeights lqr;
+  /// Bryson's rule for xi = int (s - s_ref) dt: 1 / (0.03 m s)^2.
+  double integral_weight = 1000.0;
+  std::string anti_windup = "conditional";  ///< "conditional" or "none"
+};
+using O = LqiOptions;
+
+const std::vector<std::string>& anti_windup_names() {
+  static const std::vector<std::string> names{"conditional", "none"};
+  return names;
+}
+
+schema::Section<O> lqi_keys() {
+  schema::Section<O> keys = schema::nested<O>(lqr_weight_keys(), &O::lqr);
+  keys.push_back(schema::number<O>("integral_weight", &O::integral_weight, "1/(m s)^2",
+                                   "weight of xi = int (s - s_ref) dt in the augmented LQR, > 0",
+                                   [](const schema::Field& f, double v) {
+                                     if (!(v > 0)) f.fail("must be > 0");
+                                   }));
+  keys.push_back({"anti_windup", "",
+                  "\"conditional\" (hold xi while integrating would deepen saturation) or "
+                  "\"none\"",
+                  false,
+                  [](const schema::Field& f, O& o) {
+                    o.anti_windup = f.string();
+                    bool known = false;
+                    for (const std::string& name : anti_windup_names()) known |= name == o.anti_windup;
+                    if (!known) f.fail("expected " + one_of(anti_windup_names()));
+                  },
+                  [](const O& o) { return nlohmann::json(o.anti_windup); }});
+  return keys;
+}
+
+LqiGain design(const O& o, const LinearModel& model) {
+  const Eigen::Matrix<double, 6, 1> q = Eigen::Map<const Eigen::VectorXd>(o.lqr.Q.data(), 6);
+  const Eigen::Vector2d r = Eigen::Map<const Eigen::VectorXd>(o.lqr.R.data(), 2);
+  return lqi_gain(model, q.asDiagonal().toDenseMatrix(), o.integral_weight,
+                  r.asDiagonal().toDenseMatrix());
+}
+
+}  // namespace
+
+ControllerKind lqi_kind() {
+  ControllerKind kind = make_kind<O>(
+      "lqi", "LQR on the state and int (s - s_ref) dt, with conditional-integration anti-windup",
+      "{name: lqi, type: lqi, integral_weight: 1000, anti_windup: conditional}", lqi_keys());
+  kind.design_gain = [](const ControllerSpec& spec, const LinearModel& model,
+                        const std::string&) { return design(spec.kind<O>(), model).K; };
+  kind.build = [](const ControllerSpec& spec, const GainMatrix&, const LinearModel& model,
+                  const std::string&) -> std::unique_ptr<Controller> {
+    const O& o = spec.kind<O>();
+    const std::lock_guard<std::mutex> lock(build_design_lock());
+    return std::make_unique<Lqi>(spec.label, design(o, model), o.anti_windup == "conditional",
+                                 spec.options);
+  };
+  kind.parameter = [](ControllerKindOptions& options, const std::string& name) -> double* {
+    O& o = dynamic_cast<O&>(options);
+    if (name == "integral_weight") return &o.integral_weight;
+    return indexed_option(name, {{"Q", &o.lqr.Q}, {"R", &o.lqr.R}});
+  };
+  kind.validate = [](const ControllerSpec& spec, const std::string& source) {
+    const O& o = spec.kind<O>();
+    validate_lqr_weights(o.lqr, spec, source);
+    if (!(o.integral_weight > 0.0) || !std::isfinite(o.integral_weight))
+      throw input_error(source, key_of(spec, "integral_weight"), format_number(o.integral_weight),
+                        "must be > 0");
+  };
+  return kind;
+}
+
+}  // namespace twip

@@ -1,0 +1,112 @@
+// Keys of the sensor set and the estimator geometry, shared by the sensing controller kinds.
+#include "sensing_keys.hpp"
+
+#include <cmath>
+
+#include "twip/errors.hpp"
+#include "twip/format.hpp"
+
+namespace twip {
+namespace {
+
+using O = SensingOptions;
+
+/// A number of the sensor set (a member of SensorSet), >= 0.
+schema::Key<O> sensor_number(const std::string& name, double SensorSet::*member,
+                             const std::string& unit, const std::string& doc) {
+  return {name, unit, doc, false,
+          [member](const schema::Field& f, O& o) {
+            const double v = f.number();
+            if (!(v >= 0)) f.fail("must be >= 0");
+            o.sensors.*member = v;
+          },
+          [member](const O& o) { return nlohmann::json(o.sensors.*member); }};
+}
+
+schema::Key<O> geometry_number(const std::string& name, double EstimatorGeometry::*member,
+                               const std::string& unit, const std::string& doc) {
+  return {name, unit, doc, false,
+          [member](const schema::Field& f, O& o) {
+            const double v = f.number();
+            if (!(v > 0)) f.fail("must be > 0");
+            o.geometry.*member = v;
+          },
+          [member](const O& o) { return nlohmann::json(o.geometry.*member); }};
+}
+
+/// The sensor set's numbers by key (each >= 0).
+struct SensorNumber {
+  const char* name;
+  double SensorSet::*member;
+  const char* unit;
+  const char* doc;
+};
+constexpr SensorNumber kSensorNumbers[] = {
+    {"imu_height", &SensorSet::imu_height_m, "m",
+     "IMU on the chassis axis, this far above the axle, >= 0"},
+    {"gyro_noise", &SensorSet::gyro_noise_radps, "rad/s",
+     "white-noise std of each gyro axis per sample, >= 0"},
+    {"gyro_bias", &SensorSet::gyro_bias_radps, "rad/s",
+     "initial bias of both gyro axes, >= 0 (the filters do not estimate it)"},
+    {"gyro_bias_walk", &SensorSet::gyro_bias_walk, "rad/s/sqrt(s)", "gyro bias random walk, >= 0"},
+    {"accel_noise", &SensorSet::accel_noise_mps2, "m/s^2",
+     "white-noise std of each accelerometer axis per sample, >= 0"},
+    {"encoder_counts", &SensorSet::encoder_counts_per_rev, "",
+     "encoder counts per motor revolution; 0 = unquantized"}};
+
+}  // namespace
+
+SensingOptions::SensingOptions() {
+  sensors.gyro_noise_radps = 0.005;
+  sensors.accel_noise_mps2 = 0.05;
+  sensors.encoder_counts_per_rev = 1024;
+}
+
+SensorSet SensingOptions::sensor_set() const {
+  SensorSet s = sensors;
+  s.seed = static_cast<std::uint64_t>(sensor_seed);
+  return s;
+}
+
+schema::Section<O> sensing_keys() {
+  schema::Section<O> keys;
+  for (const SensorNumber& n : kSensorNumbers)
+    keys.push_back(sensor_number(n.name, n.member, n.unit, n.doc));
+  keys.push_back(schema::whole_number<O>("sensor_seed", &O::sensor_seed, 0, 1L << 53,
+                                         "seed of the sensors' noise stream"));
+  keys.push_back(geometry_number("wheel_radius", &EstimatorGeometry::wheel_radius_m, "m",
+                                 "the estimator's nominal r (set it to the robot's), > 0"));
+  keys.push_back(geometry_number("wheel_track", &EstimatorGeometry::wheel_track_m, "m",
+                                 "the estimator's nominal D (set it to the robot's), > 0"));
+  keys.push_back(geometry_number("gravity", &EstimatorGeometry::gravity_mps2, "m/s^2",
+                                 "the estimator's nominal g, > 0"));
+  return keys;
+}
+
+double* sensing_parameter(SensingOptions& o, const std::string& name) {
+  for (const SensorNumber& number : kSensorNumbers)
+    if (name == number.name) return &(o.sensors.*number.member);
+  return nullptr;
+}
+
+void validate_sensing(const SensingOptions& o, const ControllerSpec& spec,
+                      const std::string& source) {
+  for (const SensorNumber& number : kSensorNumbers) {
+    const double v = o.sensors.*number.member;
+    if (!std::isfinite(v) || !(v >= 0))
+      throw input_error(source, key_of(spec, number.name), format_number(v), "must be >= 0");
+  }
+}
+
+std::mutex& build_design_lock() {
+  static std::mutex lock;
+  return lock;
+}
+
+void require_sampled(const ControllerSpec& spec, const std::string& source) {
+  if (!(spec.options.sample_period_s > 0.0))
+    throw input_error(source, key_of(spec, "control_dt"), format_number(spec.options.sample_period_s),
+                      spec.type + " reads sensors at control instants: needs control_dt > 0");
+}
+
+}  // namespace twip

@@ -1,0 +1,42 @@
+#pragma once
+// The keys shared by the controller kinds that read sensors (lqg.cpp, complementary.cpp):
+// the sensor set and the estimator's nominal geometry (twip/estimation/).
+#include <mutex>
+#include <string>
+
+#include "kind.hpp"
+#include "twip/estimation/lqg.hpp"
+#include "twip/estimation/sensors.hpp"
+
+namespace twip {
+
+/// What every sensing kind holds besides its own options.
+struct SensingOptions {
+  /// Defaults: a MEMS IMU 5 cm above the axle (gyro 0.005 rad/s, accelerometer 0.05 m/s^2
+  /// per sample) and 1024-count motor encoders.
+  SensorSet sensors;
+  long sensor_seed = 1;  ///< the sensors' noise stream (SensorSet::seed)
+  EstimatorGeometry geometry;
+  SensingOptions();
+  /// sensors with seed = sensor_seed.
+  SensorSet sensor_set() const;
+};
+
+/// imu_height, gyro_noise, gyro_bias, gyro_bias_walk, accel_noise, encoder_counts,
+/// sensor_seed, wheel_radius, wheel_track, gravity.
+schema::Section<SensingOptions> sensing_keys();
+/// The sweep parameters among them (the numbers; not the seed), or nullptr.
+double* sensing_parameter(SensingOptions& o, const std::string& name);
+/// Throws InputError (source, the spec's key) for a value out of range (a sweep's).
+void validate_sensing(const SensingOptions& o, const ControllerSpec& spec,
+                      const std::string& source);
+/// Throws InputError (source, control_dt) unless the spec is sampled: sensors are read at
+/// control instants.
+void require_sampled(const ControllerSpec& spec, const std::string& source);
+
+/// The lock of the control designs that kinds run when they build a controller (lqg's Kalman
+/// filter, lqi's augmented LQR): build runs in the runner's worker threads, SLICOT one call
+/// at a time (design_gain's rule). It guards calls, no data.
+std::mutex& build_design_lock();
+
+}  // namespace twip

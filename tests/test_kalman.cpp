@@ -1,0 +1,200 @@
+// Steady-state discrete Kalman filter (discrete_kalman, SLICOT SB02OD) and LQG.
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "twip/design/control_design.hpp"
+#include "twip/estimation/lqg.hpp"
+#include "twip/models/reduced_models.hpp"
+#include "twip/models/models.hpp"
+#include "twip/sim/noise.hpp"
+#include "twip/sim/simulate.hpp"
+#include "test_support.hpp"
+
+namespace twip {
+namespace {
+
+/// The LQG of the reduced model at T = 5 ms: LQR with the lqr kind's Bryson weights, realistic
+/// IMU noise and 1024-count encoders.
+struct LinearLqg {
+  LinearModel model = ReducedDynamics{RobotParams{}}.linearization();
+  SensorSet sensors;
+  LqgDesign design;
+  double T = 0.005;
+  LinearLqg() {
+    sensors.gyro_noise_radps = 0.005;
+    sensors.accel_noise_mps2 = 0.05;
+    sensors.encoder_counts_per_rev = 1024;
+    sensors.imu_height_m = 0.08;
+    Eigen::VectorXd q(6), r(2);
+    q << 400, 4, 100, 1, 100, 1;
+    r << 1.0 / 144, 1.0 / 144;
+    const GainMatrix K =
+        lqr(model.A, model.B, q.asDiagonal().toDenseMatrix(), r.asDiagonal().toDenseMatrix()).K;
+    design = design_lqg(model, K, T, sensors, EstimatorGeometry{}, ProcessNoise{});
+  }
+  Eigen::MatrixXd W() const {
+    const ProcessNoise noise;
+    return noise.input_V * noise.input_V * design.plant.Gamma * design.plant.Gamma.transpose() +
+           Eigen::MatrixXd(noise.state.cwiseAbs2().asDiagonal());
+  }
+  Eigen::MatrixXd V() const { return reading_variances(sensors).asDiagonal(); }
+  /// The readings vector whose filter channels are `rows` (the rest zero).
+  static Readings readings(const Eigen::Matrix<double, 5, 1>& rows) {
+    Readings m = Readings::Zero();
+    for (int i = 0; i < 5; ++i) m[SensorLinearization::channels[i]] = rows[i];
+    return m;
+  }
+};
+
+/// The Riccati right-hand side Phi P Phi^T - Phi P C^T (C P C^T + V)^-1 C P Phi^T + W.
+Eigen::MatrixXd riccati_step(const Eigen::MatrixXd& Phi, const Eigen::MatrixXd& C,
+                             const Eigen::MatrixXd& W, const Eigen::MatrixXd& V,
+                             const Eigen::MatrixXd& P) {
+  const Eigen::MatrixXd S = C * P * C.transpose() + V;
+  return Phi * P * Phi.transpose() -
+         Phi * P * C.transpose() * S.ldlt().solve(C * P * Phi.transpose()) + W;
+}
+
+TEST(Kalman, SlicotsSolutionIsTheFixedPointOfTheFiltersOwnRecursion) {
+  const LinearLqg lqg;
+  const KalmanResult& f = lqg.design.filter;
+  const Eigen::MatrixXd& Phi = lqg.design.plant.Phi;
+  const Eigen::MatrixXd C = lqg.design.sensors.C;
+  // Residual of the equation itself, relative to P: rounding of a few 6x6 products, 1e-12.
+  const Eigen::MatrixXd residual = riccati_step(Phi, C, lqg.W(), lqg.V(), f.P) - f.P;
+  EXPECT_LT(residual.norm() / f.P.norm(), 1e-10);
+  // The covariance recursion from P0 = W converges to it (estimator poles |z| < 1: the error
+  // contracts geometrically; 20,000 steps reach rounding level).
+  Eigen::MatrixXd P = lqg.W();
+  for (int k = 0; k < 20000; ++k) P = riccati_step(Phi, C, lqg.W(), lqg.V(), P);
+  EXPECT_LT((P - f.P).norm() / f.P.norm(), 1e-8);
+  // The gains are the ones of that P.
+  const Eigen::MatrixXd S = C * f.P * C.transpose() + lqg.V();
+  EXPECT_LT((f.M * S - f.P * C.transpose()).norm() / (f.P * C.transpose()).norm(), 1e-12);
+  EXPECT_LT((f.L - Phi * f.M).norm() / f.L.norm(), 1e-15);
+  EXPECT_LT(f.estimator_poles.cwiseAbs().maxCoeff(), 1.0);
+}
+
+/// The closed loop of the LQG controller's own update on the exact sampled linear plant, as
+/// a matrix on (x_k, z_k) = (state, [x_k|k-1, u_{k-1}]): the controller is linear (reference
+/// at rest, no saturation), so its columns are its responses to unit vectors.
+Eigen::MatrixXd closed_loop(const LinearLqg& lqg, const LqgController& controller) {
+  const LqgDesign& d = lqg.design;
+  Eigen::MatrixXd M(14, 14);
+  for (int j = 0; j < 14; ++j) {
+    const Eigen::VectorXd v = Eigen::VectorXd::Unit(14, j);
+    const State x = v.head<6>();
+    const Eigen::VectorXd z = v.tail<8>();
+    const Readings m =
+        LinearLqg::readings(d.sensors.C * x + d.sensors.D * Input(z.tail<2>()));
+    const Input u = controller.voltages_from_readings(0.0, m, z);
+    M.col(j) << d.plant.Phi * x + d.plant.Gamma * u,
+        controller.update_from_readings(0.0, m, z, u, lqg.T);
+  }
+  return M;
+}
+
+/// max over a of min over b |a - b|, both ways: the distance of two eigenvalue sets.
+double set_distance(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) {
+  double worst = 0.0;
+  for (int pass = 0; pass < 2; ++pass) {
+    const Eigen::VectorXcd& from = pass ? b : a;
+    const Eigen::VectorXcd& to = pass ? a : b;
+    for (int i = 0; i < from.size(); ++i)
+      worst = std::max(worst, (to.array() - from[i]).abs().minCoeff());
+  }
+  return worst;
+}
+
+TEST(Kalman, LqgClosedLoopPolesAreTheLqrAndEstimatorPoles) {
+  const LinearLqg lqg;
+  ControllerOptions options;
+  options.sample_period_s = lqg.T;
+  const LqgController controller("lqg", lqg.design, lqg.sensors, options);
+  const Eigen::MatrixXd loop = closed_loop(lqg, controller);
+  Eigen::VectorXcd expected(14);
+  const LqgDesign& d = lqg.design;
+  expected << Eigen::EigenSolver<Eigen::MatrixXd>(d.plant.Phi - d.plant.Gamma * d.K).eigenvalues(),
+      d.filter.estimator_poles, 0.0, 0.0;  // the two zeros: the stored u_{k-1}
+  const Eigen::VectorXcd achieved = Eigen::EigenSolver<Eigen::MatrixXd>(loop).eigenvalues();
+  // Simple eigenvalues of modulus <= 1 of a 14x14 matrix with entries up to ~1e3 (K): their
+  // rounding is ~1e-13; the two zeros form a defective-free block (the u row is a function
+  // of (x, e) only), so they are as accurate.
+  EXPECT_LT(set_distance(achieved, expected), 1e-10);
+  EXPECT_LT(achieved.cwiseAbs().maxCoeff(), 1.0);
+}
+
+TEST(Kalman, MonteCarloEstimationErrorHasThePredictedCovariance) {
+  // The LQG loop on the sampled linear plant with w ~ N(0, W) and Gaussian reading noise
+  // v ~ N(0, V): after 400 steps (the slowest estimator pole |z| ~ 0.99 has decayed to 2%,
+  // and x_0|−1 = x_0 = 0 starts the error at 0 < P) the a priori error x_k - x_k|k-1 of
+  // 1500 independent runs has covariance P. Each diagonal's sample variance has relative
+  // standard deviation sqrt(2/1500) = 3.7%; the bound is 5 of them, 18%. The transient's
+  // deficit of order 0.98^... is far below that (see the assertion on its decay).
+  const LinearLqg lqg;
+  ControllerOptions options;
+  options.sample_period_s = lqg.T;
+  const LqgController controller("lqg", lqg.design, lqg.sensors, options);
+  const LqgDesign& d = lqg.design;
+  const ProcessNoise noise;
+  const Eigen::VectorXd sigma_v = reading_variances(lqg.sensors).cwiseSqrt();
+  const int runs = 1500, steps = 400;
+  ASSERT_LT(std::pow(d.filter.estimator_poles.cwiseAbs().maxCoeff(), steps), 0.05);
+  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(6, 6);
+  for (int run = 0; run < runs; ++run) {
+    State x = State::Zero();
+    Eigen::VectorXd z = Eigen::VectorXd::Zero(8);
+    const auto normal = [run](int k, int channel) {
+      return standard_normal(static_cast<std::uint64_t>(run), static_cast<std::uint64_t>(k),
+                             channel);
+    };
+    for (int k = 0; k < steps; ++k) {
+      Eigen::Matrix<double, 5, 1> v;
+      for (int i = 0; i < 5; ++i) v[i] = sigma_v[i] * normal(k, i);
+      const Readings m =
+          LinearLqg::readings(d.sensors.C * x + d.sensors.D * Input(z.tail<2>()) + v);
+      const Input u = controller.voltages_from_readings(0.0, m, z);
+      z = controller.update_from_readings(0.0, m, z, u, lqg.T);
+      State w = noise.input_V * d.plant.Gamma * Input(normal(k, 5), normal(k, 6));
+      for (int i = 0; i < 6; ++i) w[i] += noise.state[i] * normal(k, 7 + i);
+      x = d.plant.Phi * x + d.plant.Gamma * u + w;
+    }
+    const State error = x - z.head<6>();
+    sum += error * error.transpose();
+  }
+  const Eigen::MatrixXd covariance = sum / runs;
+  for (int i = 0; i < 6; ++i)
+    EXPECT_NEAR(covariance(i, i), d.filter.P(i, i), 0.18 * d.filter.P(i, i)) << state_names()[i];
+}
+
+TEST(Kalman, RefusesASensorSetWithoutNoise) {
+  // Noise-free gyros and accelerometer make V singular: no Kalman filter exists.
+  const LinearLqg lqg;
+  SensorSet ideal;
+  EXPECT_THROW(design_lqg(lqg.model, lqg.design.K, 0.005, ideal, EstimatorGeometry{},
+                          ProcessNoise{}),
+               std::invalid_argument);
+}
+
+TEST(Kalman, TheLoopRefusesASensorControllerWithoutSamplingOrWithStateNoise) {
+  const LinearLqg lqg;
+  ControllerOptions options;  // continuous
+  const LqgController continuous("lqg", lqg.design, lqg.sensors, options);
+  const auto plant = make_plant("reduced", RobotParams{});
+  testing::expect_input_error([&] { simulate(*plant, continuous, Scenario{}); },
+                              {"control_dt", "reads sensors", "control_dt > 0"});
+  options.sample_period_s = lqg.T;
+  const LqgController sampled("lqg", lqg.design, lqg.sensors, options);
+  Scenario noisy;
+  noisy.measurement.noise_std[kPitch] = 0.01;
+  testing::expect_input_error([&] { simulate(*plant, sampled, noisy); },
+                              {"measurement", "noise.pitch 0.01", "do not apply"});
+}
+
+}  // namespace
+}  // namespace twip
