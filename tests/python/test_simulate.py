@@ -6,21 +6,26 @@ import twip
 from conftest import run_cli
 
 
-@pytest.mark.parametrize("model,controller,flags,python_controller", [
-    ("paper", "lqr", [], twip.LQR()),
-    ("reduced", "pismc", [], twip.PISMC()),  # 1 kHz zero-order hold, sgn switching
-    ("full", "pp", ["--control-dt", "0.001"], twip.PolePlacement(control_dt=0.001)),
+# The paper's pp from 0.3 rad on full asks ~1100 V and its normal force on the left wheel turns
+# negative after 13 ms: the run ends "lifted" (exit 3 from the CLI, data still written), with
+# the contact-force columns in both CSVs.
+@pytest.mark.parametrize("model,controller,flags,python_controller,status", [
+    ("paper", "lqr", [], twip.LQR(), "ok"),
+    ("reduced", "pismc", [], twip.PISMC(), "ok"),  # 1 kHz zero-order hold, sgn switching
+    ("full", "pp", ["--control-dt", "0.001"], twip.PolePlacement(control_dt=0.001), "lifted"),
 ])
 def test_trajectory_csv_is_the_clis_byte_for_byte(tmp_path, model, controller, flags,
-                                                  python_controller):
+                                                  python_controller, status):
     cli_csv = tmp_path / "cli.csv"
-    run_cli("simulate", "--model", model, "--controller", controller, *flags,
-            "--x0", "pitch=0.3,heading=0.1", "--duration", "1.5", "-o", str(cli_csv))
+    done = run_cli("simulate", "--model", model, "--controller", controller, *flags,
+                   "--x0", "pitch=0.3,heading=0.1", "--duration", "1.5", "-o", str(cli_csv),
+                   check=False)
+    assert done.returncode == (0 if status == "ok" else 3), done.stderr
     res = twip.simulate(model, twip.RobotParams(), python_controller,
                         x0={"pitch": 0.3, "heading": 0.1}, duration=1.5)
     res.to_csv(str(tmp_path / "module.csv"))
     assert (tmp_path / "module.csv").read_bytes() == cli_csv.read_bytes()
-    assert res.status == "ok" and res.reason == ""
+    assert res.status == status and (res.reason == "") == (status == "ok")
     assert res.t[0] == 0 and res.t[-1] == pytest.approx(1.5, abs=1e-12)
     assert res.pitch[0] == 0.3 and res.columns[:3] == ["t", "s", "v"]
 
