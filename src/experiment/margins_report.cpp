@@ -1,6 +1,7 @@
 // The study report's loop analysis (margins_report.hpp).
 #include "margins_report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -27,11 +28,19 @@ const json* controller_entry(const Inputs& in, const std::string& name) {
   return nullptr;
 }
 
-/// A pairing's loops from one design entry of linearizations.json.
-PairingLoops loops_of(const Inputs& in, const json& design) {
+/// A design entry of linearizations.json, analysed on the run model's linearization `at`: its
+/// own (a design-point entry's trims), or another entry's trims (a rest design at an operating
+/// point), or, when null, at upright rest.
+struct Pairing {
+  const json* design;
+  const json* at;
+};
+
+/// A pairing's loops.
+PairingLoops loops_of(const Inputs& in, const Pairing& pairing) {
+  const json& design = *pairing.design;
   const json& models = in.linearizations["models"];
-  // A design-point entry carries its own loops (at the trims); others use the rest ones.
-  const json& run = design.contains("A") ? design : models[design["model"].get<std::string>()];
+  const json& run = pairing.at ? *pairing.at : models[design["model"].get<std::string>()];
   const Eigen::MatrixXd K = matrix_of(design["K"]);
   const json* c = controller_entry(in, design["controller"].get<std::string>());
   std::function<LinearCompensator(double)> compensator = [K](double) {
@@ -49,12 +58,37 @@ PairingLoops loops_of(const Inputs& in, const json& design) {
                        design["control_dt_s"].get<double>(), 0.0);
 }
 
-/// The designs worth analysing: a zero K ("none") has no loop.
-std::vector<const json*> analysed_designs(const Inputs& in) {
-  std::vector<const json*> designs;
-  for (const json& d : in.linearizations["designs"])
-    if (matrix_of(d["K"]).cwiseAbs().maxCoeff() > 0.0) designs.push_back(&d);
-  return designs;
+/// The pairings worth analysing: every design with a nonzero K ("none" has no loop) where it
+/// was designed (a design-point entry at its trims, a rest design at upright rest), and each
+/// rest design also at every operating point a design-point entry of the same run model
+/// linearized (once per scenario), so fixed and re-designed gains compare at the same point.
+std::vector<Pairing> analysed_pairings(const Inputs& in) {
+  std::vector<Pairing> pairings;
+  const json& designs = in.linearizations["designs"];
+  for (const json& d : designs) {
+    if (matrix_of(d["K"]).cwiseAbs().maxCoeff() == 0.0) continue;
+    const bool at_point = d.contains("A");
+    pairings.push_back({&d, at_point ? &d : nullptr});
+    if (at_point) continue;
+    std::vector<std::string> scenarios;
+    for (const json& p : designs) {
+      if (!p.contains("A") || p["model"] != d["model"]) continue;
+      const std::string scenario = p["scenario"].get<std::string>();
+      if (std::find(scenarios.begin(), scenarios.end(), scenario) != scenarios.end()) continue;
+      scenarios.push_back(scenario);
+      pairings.push_back({&d, &p});
+    }
+  }
+  return pairings;
+}
+
+/// "lqr / full", with the operating point's scenario when analysed at one.
+std::string pairing_label(const Pairing& p) {
+  const json& d = *p.design;
+  std::string label = d["controller"].get<std::string>() + " / " + d["model"].get<std::string>();
+  if (!p.at) return label;
+  const std::string scenario = (*p.at)["scenario"].get<std::string>();
+  return label + (p.at == p.design ? " (" + scenario + ")" : " (rest design at " + scenario + "'s trim)");
 }
 
 std::string cell(const json& v, double scale = 1.0, int digits = 3) {
@@ -84,12 +118,13 @@ void write_margin_data(const Inputs& in, const std::string& out_dir, std::ostrea
   if (in.experiment["report"] == "paper") return;
   ensure_directory(out_dir + "/margins");
   json index = json::array();
-  const auto designs = analysed_designs(in);
-  for (size_t i = 0; i < designs.size(); ++i) {
+  const std::vector<Pairing> pairings = analysed_pairings(in);
+  for (size_t i = 0; i < pairings.size(); ++i) {
     const std::string file = "margins/pairing_" + std::to_string(i) + ".csv";
-    write_file_atomically(out_dir + "/" + file, frequency_response_csv(loops_of(in, *designs[i])));
+    write_file_atomically(out_dir + "/" + file, frequency_response_csv(loops_of(in, pairings[i])));
     index.push_back({{"file", file}, {"figure", "figures/margins_" + std::to_string(i) + ".png"},
-                     {"controller", (*designs[i])["controller"]}, {"model", (*designs[i])["model"]}});
+                     {"controller", (*pairings[i].design)["controller"]},
+                     {"model", (*pairings[i].design)["model"]}, {"label", pairing_label(pairings[i])}});
   }
   write_file_atomically(out_dir + "/margins/index.json", index.dump(2) + "\n");
 } catch (const InputError& e) {
@@ -97,11 +132,12 @@ void write_margin_data(const Inputs& in, const std::string& out_dir, std::ostrea
 }
 
 std::string margins_section(const Inputs& in) {
-  const auto designs = analysed_designs(in);
-  if (designs.empty()) return "";
+  const std::vector<Pairing> pairings = analysed_pairings(in);
+  if (pairings.empty()) return "";
   std::ostringstream o;
-  o << "## Loop analysis (margins)\n\nNominal robot at upright rest, the run model's "
-       "linearization under the designed controller (PISMC: its linear part inside the boundary "
+  o << "## Loop analysis (margins)\n\nNominal robot at upright rest (a design-point "
+       "controller at its scenario's trim, and each rest design also at those trims, labelled), "
+       "the run model's linearization under the designed controller (PISMC: its linear part inside the boundary "
        "layer, or its equivalent control -K e when phi = 0), broken at each motor input with the "
        "other loop closed: gain margin as the factor range [lower–upper] keeping the loop "
        "stable, phase margin (deg), delay margin (ms); MIMO, both inputs at once: the symmetric "
@@ -113,14 +149,12 @@ std::string margins_section(const Inputs& in) {
        "| controller / model | loop | stable | GM V_R | PM V_R | DM V_R | GM V_L | PM V_L | "
        "DM V_L | disk (gain ×, phase) | peak S | peak T | common DM |\n"
        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const json* d : designs) {
-    const json m = pairing_margins_json(loops_of(in, *d), false);
-    const std::string pairing =
-        (*d)["controller"].get<std::string>() + " / " + (*d)["model"].get<std::string>() +
-        (d->contains("scenario") ? " (" + (*d)["scenario"].get<std::string>() + ")" : "");
+  for (const Pairing& p : pairings) {
+    const json m = pairing_margins_json(loops_of(in, p), false);
+    const std::string pairing = pairing_label(p);
     o << margins_row(pairing, "continuous", m["continuous"]);
     if (m.contains("sampled"))
-      o << margins_row(pairing, "T = " + num((*d)["control_dt_s"].get<double>() * 1e3) + " ms",
+      o << margins_row(pairing, "T = " + num((*p.design)["control_dt_s"].get<double>() * 1e3) + " ms",
                        m["sampled"]);
   }
   o << "\nBode (loop at each input) and Nyquist figures, one per pairing in the order above:";

@@ -115,7 +115,8 @@ def main(args):
         index = json.load(f)
     for entry in index:
         loops = read_response(os.path.join(out, entry["file"]))
-        title = "%s on %s: loop broken at the motor inputs" % (entry["controller"], entry["model"])
+        pairing = entry.get("label", "%s / %s" % (entry["controller"], entry["model"]))
+        title = "%s: loop broken at the motor inputs" % pairing
         save(draw(loops, title), os.path.join(out, entry["figure"]))
     return 0
 
