@@ -2,6 +2,8 @@
 
 #include <utility>
 
+#include <Eigen/Dense>
+
 namespace twip {
 namespace {
 
@@ -28,6 +30,10 @@ LqgDesign design_lqg(const LinearModel& model, const GainMatrix& K, double perio
                             Eigen::MatrixXd(noise.state.cwiseAbs2().asDiagonal());
   const Eigen::MatrixXd V = reading_variances(sensors).asDiagonal();
   d.filter = discrete_kalman(d.plant.Phi, d.sensors.C, W, V);
+  const Eigen::MatrixXd P0 = noise.prior.cwiseAbs2().asDiagonal();
+  const Eigen::MatrixXd C = d.sensors.C;
+  const Eigen::MatrixXd S = C * P0 * C.transpose() + V;
+  d.initial_gain = S.ldlt().solve(C * P0).transpose();  // S symmetric: (S^-1 C P0)^T
   return d;
 }
 
@@ -41,16 +47,26 @@ Input LqgController::law(double, const State& error, const Eigen::VectorXd&) con
 }
 
 State LqgController::filtered(const Eigen::VectorXd& readings, const Eigen::VectorXd& z) const {
+  return z.head<6>() + design_.filter.M * innovation(readings, z);
+}
+
+Eigen::Matrix<double, 5, 1> LqgController::innovation(const Eigen::VectorXd& readings,
+                                                      const Eigen::VectorXd& z) const {
   const State predicted = z.head<6>();
   const Input previous_u = z.tail<2>();
-  const Eigen::Matrix<double, 5, 1> innovation =
-      used_channels(readings) - design_.sensors.C * predicted - design_.sensors.D * previous_u;
-  return predicted + design_.filter.M * innovation;
+  return used_channels(readings) - design_.sensors.C * predicted - design_.sensors.D * previous_u;
 }
 
 Input LqgController::law_from_readings(double t_s, const Eigen::VectorXd& readings,
                                        const Eigen::VectorXd& z) const {
   return -design_.K * (filtered(readings, z) - options().reference.at(t_s));
+}
+
+Eigen::VectorXd LqgController::start_from_readings(const Eigen::VectorXd& readings,
+                                                   const Eigen::VectorXd& z) const {
+  Eigen::VectorXd start = z;
+  start.head<6>() += design_.initial_gain * innovation(readings, z);
+  return start;
 }
 
 Eigen::VectorXd LqgController::update_from_readings(double, const Eigen::VectorXd& readings,

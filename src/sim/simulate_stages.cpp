@@ -112,8 +112,10 @@ void SampledControl::update_from_sensors(double t_s, const Observation& now) {
                      *controller_.sensors(), plant_.params().gravity, slope);
   held_t_s_ = t_s;
   held_y_ = now.y;
-  held_z_ = z_;
   held_readings_ = sensor_noise_->sample(t_s, ideal);
+  if (!started_) z_ = controller_.start_from_readings(held_readings_, z_);
+  started_ = true;
+  held_z_ = z_;
   const Input u =
       controller_.voltages_from_readings(t_s, held_readings_, z_, offset_at(scenario_, t_s));
   z_ = controller_.update_from_readings(t_s, held_readings_, z_, u,

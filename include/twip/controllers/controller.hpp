@@ -95,6 +95,13 @@ class Controller {
   virtual Eigen::VectorXd update_from_readings(double t_s, const Eigen::VectorXd& readings,
                                                const Eigen::VectorXd& z, const Input& applied_V,
                                                double period_s) const;
+  /// z_0 from the first readings m_0 (taken under u_-1 = 0) and the loop's z = 0, before the
+  /// first law_from_readings: an estimator's start on its prior. Default: z unchanged.
+  virtual Eigen::VectorXd start_from_readings(const Eigen::VectorXd& readings,
+                                              const Eigen::VectorXd& z) const {
+    (void)readings;
+    return z;
+  }
   /// saturate(law_from_readings(t, m, z) + offset_V), as voltages() for the state.
   Input voltages_from_readings(double t_s, const Eigen::VectorXd& readings,
                                const Eigen::VectorXd& z, const Input& offset_V = Input::Zero()) const;

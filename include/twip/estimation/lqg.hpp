@@ -30,6 +30,9 @@ struct EstimatorGeometry {
 struct ProcessNoise {
   double input_V = 0.5;
   State state = State::Constant(1e-6);
+  /// Std of the state before the first reading (prior P0 = diag(prior^2) about x = 0), in the
+  /// state's units: a robot released within ~0.3 rad of upright, slowly moving.
+  State prior = (State() << 0.1, 0.1, 0.3, 1.0, 0.3, 1.0).finished();
 };
 
 /// Everything the LQG controller holds: the sampled model, the sensor rows, the filter.
@@ -38,6 +41,10 @@ struct LqgDesign {
   Discretization plant;          ///< exact ZOH of the continuous linearization, period T
   SensorLinearization sensors;
   KalmanResult filter;           ///< from discrete_kalman (SLICOT SB02OD)
+  /// Update gain of the first reading m_0 on the prior (start_from_readings): P0 C^T (C P0 C^T + V)^-1 (6 x 5). The
+  /// steady-state M trusts the model so much that a start 0.1 rad off would decay only with
+  /// the slowest estimator pole (~0.2 s at 5 ms), slower than the robot falls.
+  Eigen::MatrixXd initial_gain;
 };
 
 /// (continuous linearization about upright rest, K, T > 0 in s, sensors, geometry, process
@@ -65,8 +72,15 @@ class LqgController final : public Controller {
   const LqgDesign& design() const { return design_; }
   /// x_k|k from readings m_k and z_k = [x_k|k-1, u_{k-1}].
   State filtered(const Eigen::VectorXd& readings, const Eigen::VectorXd& z) const;
+  /// z_0 = [x_0|-1 + initial_gain (m_0 - C x_0|-1 - D u_-1), u_-1]: the first reading on the
+  /// prior (then the regular update corrects the small residual with M).
+  Eigen::VectorXd start_from_readings(const Eigen::VectorXd& readings,
+                                      const Eigen::VectorXd& z) const override;
 
  private:
+  /// m_k - C x_k|k-1 - D u_{k-1} on the filter's channels.
+  Eigen::Matrix<double, 5, 1> innovation(const Eigen::VectorXd& readings,
+                                         const Eigen::VectorXd& z) const;
   std::string label_;
   LqgDesign design_;
   SensorSet sensor_set_;

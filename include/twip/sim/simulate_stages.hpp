@@ -197,6 +197,7 @@ class SampledControl {
   // ---- controllers with sensors (Controller::sensors() non-null)
   std::optional<SensorNoise> sensor_noise_;
   Readings held_readings_ = Readings::Zero();  ///< the readings the last update used
+  bool started_ = false;  ///< Controller::start_from_readings has seen the first readings
 };
 
 /// The continuous closed loop: the plant evaluates voltages(t, y, z, offset(t)) and the rate
