@@ -201,7 +201,11 @@ RunOutcome simulate_one(const RunContext& c, Plant& plant, const RunSetup& setup
   RunOutcome out;
   try {
     ControllerSpec spec;
+    // Building runs control design for some kinds (lqg's Kalman filter, lqi's augmented LQR):
+    // SLICOT one call at a time, under the same lock as design_gain.
+    std::unique_lock<std::mutex> building(*c.design_lock);
     const auto controller = run_controller(setup, designed, spec);
+    building.unlock();
     const DemandRecorder recorder(*controller, setup.scenario);
     out.trajectory = simulate(plant, recorder, setup.scenario, "run scenario", c.stop);
     out.status = record_status(out.trajectory.status);

@@ -1,6 +1,5 @@
 // Controller kind "lqg": the lqr kind's gain on a steady-state Kalman filter of an IMU and
 // wheel encoders (twip/estimation/lqg.hpp).
-#include <mutex>
 #include <stdexcept>
 
 #include "sensing_keys.hpp"
@@ -36,7 +35,6 @@ std::unique_ptr<Controller> build(const ControllerSpec& spec, const GainMatrix& 
   ProcessNoise noise;
   noise.input_V = o.process_noise_V;
   try {
-    const std::lock_guard<std::mutex> lock(build_design_lock());
     LqgDesign d = design_lqg(design, K, spec.options.sample_period_s, o.sensing.sensor_set(),
                              o.sensing.geometry, noise);
     return std::make_unique<LqgController>(spec.label, std::move(d), o.sensing.sensor_set(),

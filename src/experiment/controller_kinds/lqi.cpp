@@ -1,5 +1,4 @@
 // Controller kind "lqi": LQR with integral action on s and anti-windup (twip/controllers/lqi.hpp).
-#include <mutex>
 
 #include "sensing_keys.hpp"
 #include "twip/controllers/lqi.hpp"
@@ -61,7 +60,6 @@ ControllerKind lqi_kind() {
   kind.build = [](const ControllerSpec& spec, const GainMatrix&, const LinearModel& model,
                   const std::string&) -> std::unique_ptr<Controller> {
     const O& o = spec.kind<O>();
-    const std::lock_guard<std::mutex> lock(build_design_lock());
     return std::make_unique<Lqi>(spec.label, design(o, model), o.anti_windup == "conditional",
                                  spec.options);
   };

@@ -98,11 +98,6 @@ void validate_sensing(const SensingOptions& o, const ControllerSpec& spec,
   }
 }
 
-std::mutex& build_design_lock() {
-  static std::mutex lock;
-  return lock;
-}
-
 void require_sampled(const ControllerSpec& spec, const std::string& source) {
   if (!(spec.options.sample_period_s > 0.0))
     throw input_error(source, key_of(spec, "control_dt"), format_number(spec.options.sample_period_s),

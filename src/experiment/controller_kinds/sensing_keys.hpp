@@ -1,7 +1,6 @@
 #pragma once
 // The keys shared by the controller kinds that read sensors (lqg.cpp, complementary.cpp):
 // the sensor set and the estimator's nominal geometry (twip/estimation/).
-#include <mutex>
 #include <string>
 
 #include "kind.hpp"
@@ -34,9 +33,5 @@ void validate_sensing(const SensingOptions& o, const ControllerSpec& spec,
 /// control instants.
 void require_sampled(const ControllerSpec& spec, const std::string& source);
 
-/// The lock of the control designs that kinds run when they build a controller (lqg's Kalman
-/// filter, lqi's augmented LQR): build runs in the runner's worker threads, SLICOT one call
-/// at a time (design_gain's rule). It guards calls, no data.
-std::mutex& build_design_lock();
 
 }  // namespace twip
