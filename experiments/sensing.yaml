@@ -3,8 +3,8 @@
 #   build/twip run experiments/sensing.yaml -o results/sensing
 name: sensing
 description: >
-  The largest push each controller recovers from (bisection to 2 %), a recovery from a
-  0.2 rad tilt and the steady state on a 2 deg slope, at 12 V and 1, 5 and 10 ms sampling:
+  The largest push and the largest initial tilt each controller recovers from (bisections
+  to 2 %) and the steady state on a 2 deg slope, at 12 V and 1, 5 and 10 ms sampling:
   LQR seeing the exact state, LQG seeing a gyro (0.005 rad/s), an accelerometer 5 cm above
   the axle (0.05 m/s^2) and 1024-count encoders, and LQI (LQR with integral action on s).
 notes: |
@@ -33,10 +33,7 @@ scenarios:
     slope: 0.0349065850
 sweeps:
   - {param: controller.control_dt, values: [0.001, 0.005, 0.01]}
-bisection:
-  param: scenario.disturbances[0].impulse
-  low: 0
-  high: 2
-  tolerance: 0.02
-  scenarios: [push]
+bisection:                   # each scenario its own search
+  - {param: "scenario.disturbances[0].impulse", low: 0, high: 2, tolerance: 0.02, scenarios: [push]}
+  - {param: scenario.x0.pitch, low: 0.01, high: 1.2, tolerance: 0.02, scenarios: [tilt]}
 trajectories: none

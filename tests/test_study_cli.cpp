@@ -2,12 +2,14 @@
 // reproducing one run, failing runs recorded, and an independent check of a bisection.
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "test_support.hpp"
+#include "../src/experiment/report.hpp"
 #include "twip/controllers/state_feedback.hpp"
 #include "twip/io/table.hpp"
 #include "twip/models/models.hpp"
@@ -191,6 +193,44 @@ TEST_F(StudyCli, BisectionLimitRecoversAndJustAboveItDoesNot) {
   };
   EXPECT_TRUE(recovered_from(ok));
   EXPECT_FALSE(recovered_from(bad));
+}
+
+TEST_F(StudyCli, TwoSearchesEachBisectTheirOwnScenarioAndTheReportComparesToTheFirstController) {
+  // The largest push on one scenario and the largest tilt on another, for two controllers:
+  // each row has its search's param, and the report's share column is the ratio of the rows'
+  // limits (recomputed here from bisection.csv).
+  write("two.yaml", "name: two\nrobot: " + source_file("models/paper.yaml") +
+                        "\nmodels: [reduced]\ncontrollers:\n  - {name: lqr, type: lqr, saturation: 12}\n"
+                        "  - {name: pp, type: pp, saturation: 12}\n"
+                        "scenarios:\n  - {name: tilt, duration: 3}\n"
+                        "  - {name: push, duration: 3, disturbances: [{type: impulse, t: 0.5, impulse: 0.1, height: 0.07}]}\n"
+                        "bisection:\n"
+                        "  - {param: \"scenario.disturbances[0].impulse\", low: 0, high: 2, tolerance: 0.05, scenarios: [push]}\n"
+                        "  - {param: scenario.x0.pitch, low: 0.01, high: 1.0, tolerance: 0.05, scenarios: [tilt]}\n");
+  run_ok({"run", "two.yaml", "-o", "out"});
+  const twip::Table t = twip::read_csv_file(path("out/bisection.csv"));
+  ASSERT_EQ(t.rows.size(), 4u);  // (tilt, push) x (lqr, pp)
+  std::map<std::pair<std::string, std::string>, double> limit;
+  for (size_t r = 0; r < t.rows.size(); ++r) {
+    EXPECT_EQ(t.cell(r, "param"), t.cell(r, "scenario") == "push" ? "scenario.disturbances[0].impulse"
+                                                                   : "scenario.x0.pitch");
+    ASSERT_EQ(t.cell(r, "outcome"), "converged") << t.cell(r, "failure_at_smallest_failed");
+    limit[{t.cell(r, "scenario"), t.cell(r, "controller")}] = *t.number(r, "largest_recovered");
+  }
+  const std::string report = slurp(path("out/report.md"));
+  EXPECT_NE(report.find("## Largest recoverable `scenario.disturbances[0].impulse`"), std::string::npos);
+  EXPECT_NE(report.find("## Largest recoverable `scenario.x0.pitch`"), std::string::npos);
+  EXPECT_NE(report.find("| of lqr's |"), std::string::npos);
+  for (const char* scenario : {"tilt", "push"}) {
+    const double share = 100 * limit[{scenario, "pp"}] / limit[{scenario, "lqr"}];
+    const std::string cell = "| " + std::string(scenario) + " | pp | reduced | " +
+                             twip::report::num(limit[{scenario, "pp"}], 4) + " | " +
+                             twip::report::num(share, 3) + " % |";
+    EXPECT_NE(report.find(cell), std::string::npos) << cell << "\n" << report;
+    EXPECT_NE(report.find("| " + std::string(scenario) + " | lqr | reduced | " +
+                          twip::report::num(limit[{scenario, "lqr"}], 4) + " | 100 % |"),
+              std::string::npos);
+  }
 }
 
 TEST_F(StudyCli, RunFlagsAreChecked) {

@@ -56,8 +56,8 @@ TEST_F(StudyFile, ScenariosSweepsAndBisectionResolve) {
   EXPECT_EQ(e.sweeps[2].values.back(), 0.3);
   EXPECT_NEAR(e.sweeps[2].values[1], 0.2, 1e-16);
   EXPECT_FALSE(e.save_trajectories) << "sweeps default to no trajectories";
-  ASSERT_TRUE(e.bisection.has_value());
-  EXPECT_EQ(e.bisection->scenarios, (std::vector<std::string>{"push"}));
+  ASSERT_EQ(e.bisections.size(), 1u);
+  EXPECT_EQ(e.bisections[0].scenarios, (std::vector<std::string>{"push"}));
 
   const twip::RunPlan plan(e);
   EXPECT_EQ(plan.point_count(), 3 * 2 * 3);
@@ -176,6 +176,18 @@ TEST_F(StudyFile, BadStudyFilesNameTheKeyPathAndValue) {
           {"bisection.low", "-1", "saturation"});
   refused("bisection: {param: scenario.x0.pitch, low: 0, high: 1, scenarios: [nope]}\n",
           {"bisection.scenarios[0]", "nope", "no scenario"});
+  // A list of searches: each scenario at most once, a search without scenarios alone.
+  refused("scenarios: [{name: a}, {name: b}]\nbisection:\n"
+          "  - {param: scenario.x0.pitch, low: 0, high: 1, scenarios: [a, b]}\n"
+          "  - {param: scenario.x0.pitch, low: 0, high: 1, scenarios: [b]}\n",
+          {"bisection[1].scenarios", "scenario b is already bisected by bisection[0]"});
+  refused("scenarios: [{name: a}, {name: b}]\nbisection:\n"
+          "  - {param: scenario.x0.pitch, low: 0, high: 1}\n"
+          "  - {param: scenario.x0.v, low: 0, high: 1, scenarios: [b]}\n",
+          {"bisection[1]", "already bisected by bisection[0]"});
+  refused("bisection: []\n", {"bisection", "at least one search"});
+  refused("scenarios: [{name: a}]\nbisection:\n  - {param: scenario.x0.pitch, low: 2, high: 1}\n",
+          {"bisection[0].high", "must be > low"});
   refused("animations: [{controller: pp, models: [full], file: a.gif}]\n",
           {"animations[0].models[0]", "full", "not one of the experiment's models"});
   refused("animations: [{controller: pp, models: [reduced], file: ../a.gif}]\n",
@@ -183,6 +195,21 @@ TEST_F(StudyFile, BadStudyFilesNameTheKeyPathAndValue) {
   refused("payload: {mass: -0.5}\n", {"payload.mass", "-0.5", ">= 0"});
   refused("trajectories: some\n", {"trajectories", "some", "all or none"});
   refused("report: paper\nscenarios: [{name: a}, {name: b}]\n", {"report", "one scenario"});
+}
+
+TEST_F(StudyFile, EachScenarioHasItsOwnSearch) {
+  const twip::Experiment e = load(
+      "scenarios:\n  - {name: tilt, duration: 2}\n"
+      "  - {name: push, duration: 3, disturbances: [{type: impulse, t: 1, impulse: 0.1}]}\n"
+      "bisection:\n  - {param: \"scenario.disturbances[0].impulse\", low: 0, high: 5, scenarios: [push]}\n"
+      "  - {param: scenario.x0.pitch, low: 0, high: 1, scenarios: [tilt]}\n");
+  ASSERT_EQ(e.bisections.size(), 2u);
+  EXPECT_EQ(twip::bisection_of(e, "push")->param, "scenario.disturbances[0].impulse");
+  EXPECT_EQ(twip::bisection_of(e, "tilt")->param, "scenario.x0.pitch");
+  const nlohmann::json j = nlohmann::json::parse(twip::dump_experiment(e));
+  ASSERT_EQ(j["bisections"].size(), 2u);
+  EXPECT_EQ(j["bisections"][1]["scenarios"], nlohmann::json::array({"tilt"}));
+  EXPECT_EQ(twip::bisection_of(load("scenarios: [{name: a}]\n"), "a"), nullptr);
 }
 
 TEST_F(StudyFile, DumpHasEveryResolvedDefault) {

@@ -180,6 +180,31 @@ Bisection read_bisection(const Field& f, const Experiment& e) {
   return b;
 }
 
+/// `bisection:` a mapping (one search) or a sequence of them. Each scenario is bisected by at
+/// most one search: a search without `scenarios` takes every scenario, so it must be the only one.
+std::vector<Bisection> read_bisections(const Field& f, const Experiment& e) {
+  if (!f.node.IsSequence()) return {read_bisection(f, e)};
+  if (f.node.size() == 0) f.fail("needs at least one search");
+  std::vector<Bisection> out;
+  std::map<std::string, size_t> bisected_by;  // scenario => index of its search
+  for (size_t i = 0; i < f.node.size(); ++i) {
+    const Field item = f.item(i);
+    out.push_back(read_bisection(item, e));
+    std::vector<std::string> names = out.back().scenarios;
+    if (names.empty())
+      for (const NamedScenario& s : e.scenarios) names.push_back(s.name);
+    for (const std::string& name : names) {
+      const auto [at, fresh] = bisected_by.emplace(name, i);
+      if (!fresh)
+        (item.has("scenarios") ? item.child("scenarios") : item)
+            .fail("scenario " + name + " is already bisected by " + f.path + "[" +
+                  std::to_string(at->second) +
+                  "]; give each search its own scenarios (a search without scenarios takes all)");
+    }
+  }
+  return out;
+}
+
 std::vector<Animation> read_animations(const Field& f, const Experiment& e) {
   f.require_sequence();
   std::vector<Animation> out;
@@ -395,9 +420,17 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
   if (static_cast<double>(plan.point_count()) * e.scenarios.size() * e.controllers.size() *
           e.models.size() > kMaxRuns)
     (root.has("sampling") ? root.child("sampling") : root.child("sweeps")).fail(kTooManyRuns);
-  if (root.has("bisection")) e.bisection = read_bisection(root.child("bisection"), e);
+  if (root.has("bisection")) e.bisections = read_bisections(root.child("bisection"), e);
   read_outputs(root, e);
   return e;
+}
+
+const Bisection* bisection_of(const Experiment& experiment, const std::string& scenario_name) {
+  for (const Bisection& b : experiment.bisections)
+    if (b.scenarios.empty() ||
+        std::find(b.scenarios.begin(), b.scenarios.end(), scenario_name) != b.scenarios.end())
+      return &b;
+  return nullptr;
 }
 
 }  // namespace twip

@@ -34,7 +34,8 @@ void write_parts(const Experiment& e, json& j) {
   for (const NamedScenario& s : e.scenarios)
     j["scenarios"].push_back(schema::to_json(keys::scenario_keys(), s));
   for (const ControllerSpec& c : e.controllers) j["controllers"].push_back(controller_json(c));
-  j["bisection"] = e.bisection ? schema::to_json(keys::bisection_keys(), *e.bisection) : json(nullptr);
+  j["bisections"] = json::array();
+  for (const Bisection& b : e.bisections) j["bisections"].push_back(schema::to_json(keys::bisection_keys(), b));
 }
 
 }  // namespace

@@ -95,7 +95,11 @@ std::string experiment_file_reference() {
          disturbances() + controllers() +
          section("Payload", "`payload:`.", keys::payload_keys()) +
          section("Model options", "`model_options:`.", keys::model_options_keys()) +
-         section("Bisection", "`bisection:`.", keys::bisection_keys()) +
+         section("Bisection", "`bisection:` one search, or a list of searches (e.g. the largest push "
+                 "on one scenario and the largest tilt on another). Each scenario is bisected by "
+                 "at most one search; a search without `scenarios` takes every scenario, so it "
+                 "must then be the only one. bisection.csv has a `param` column.",
+                 keys::bisection_keys()) +
          section("Sweep axes", "Each item of `sweeps:`: `param` and exactly one of `values`, "
                  "`scale` or `range` (with `count`). The grid is their product, first axis slowest.",
                  keys::sweep_axis_keys()) +

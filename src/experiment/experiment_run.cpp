@@ -296,11 +296,9 @@ long runs_phase(const Phases& p) {
 
 /// (designs, plan) => bisection.csv: (group, model) units, in that order.
 void bisection_phase(const Phases& p) {
-  const Bisection& b = *p.e.bisection;
   const int models = p.plan.models();
   auto bisected = [&](const RunGroup& g) {
-    return b.scenarios.empty() || std::find(b.scenarios.begin(), b.scenarios.end(),
-                                            p.e.scenarios[g.scenario].name) != b.scenarios.end();
+    return bisection_of(p.e, p.e.scenarios[g.scenario].name) != nullptr;
   };
   long units = 0;
   for (long k = 0; k < p.groups; ++k) units += bisected(p.group(k)) ? models : 0;
@@ -347,7 +345,7 @@ void write_preamble(const Phases& p, const std::string& experiment_json, const n
 /// The tables after the runs: bisections, pole splits (first shard only), then the report.
 void later_phases(const Phases& p) {
   const RunOptions& o = p.options;
-  if (p.e.bisection && o.only_run < 0) bisection_phase(p);
+  if (!p.e.bisections.empty() && o.only_run < 0) bisection_phase(p);
   if (p.e.pole_split_study && o.shard_index == 1 && o.only_run < 0 && !(o.resume && p.previous.splits))
     pole_split_phase(p);
   std::error_code no_marker;

@@ -140,9 +140,8 @@ nlohmann::json axes_json(const Inputs& in) {
   nlohmann::json units = nlohmann::json::object();
   for (const auto& axis : in.experiment["sweeps"])
     units[axis["param"].get<std::string>()] = parameter_unit(axis["param"].get<std::string>());
-  if (in.experiment.contains("bisection") && in.experiment["bisection"].is_object())
-    units[in.experiment["bisection"]["param"].get<std::string>()] =
-        parameter_unit(in.experiment["bisection"]["param"].get<std::string>());
+  for (const auto& search : in.experiment["bisections"])
+    units[search["param"].get<std::string>()] = parameter_unit(search["param"].get<std::string>());
   return {{"units", units}};
 }
 

@@ -317,7 +317,7 @@ std::vector<RunRecord> Worker::run_group(const RunGroup& g) {
 BisectionRecord Worker::bisect(const RunGroup& g, int m) {
   const RunContext& c = context_;
   const Experiment& e = *c.experiment;
-  const Bisection& b = *e.bisection;
+  const Bisection& b = *bisection_of(e, e.scenarios[g.scenario].name);  // bisection_phase's choice
   BisectionRecord record = identity_of<BisectionRecord>(c, g, m);
   record.param = b.param;
   try {

@@ -225,29 +225,61 @@ std::string recovery_maps_section(const Inputs& in, const std::vector<std::strin
   return o.str();
 }
 
+/// Whether search `b` (an entry of experiment.json "bisections") bisects scenario `name`.
+bool bisects(const json& b, const std::string& name) {
+  const auto scenarios = names_of(b["scenarios"]);
+  return scenarios.empty() || std::find(scenarios.begin(), scenarios.end(), name) != scenarios.end();
+}
+
+/// "87 %": r's limit as a share of the reference controller's in the same scenario, model and
+/// sweep point; "–" when either is not bracketed or the reference limit is 0.
+std::string share_of_reference(const BisectionRecord& r, const Groups<BisectionRecord>& by_cell,
+                               const std::string& reference) {
+  const auto& ref = by_cell({r.scenario, reference, r.model, sweep_cells(r.sweep_values)});
+  if (ref.empty() || !ref.front()->largest_recovered || !r.largest_recovered ||
+      *ref.front()->largest_recovered == 0.0)
+    return "–";
+  return num(100.0 * *r.largest_recovered / *ref.front()->largest_recovered, 3) + " %";
+}
+
+/// One section per search: its records (the scenarios it bisects) and, with several
+/// controllers, each limit as a share of the first controller's (the file's reference).
 std::string bisection_section(const Inputs& in) {
   if (!in.bisection) return "";
-  const json& b = in.experiment["bisection"];
-  std::ostringstream o;
-  o << "## Largest recoverable `" << b["param"].get<std::string>() << "`\n\nBisection in ["
-    << num(b["low"].get<double>()) << ", " << num(b["high"].get<double>())
-    << "] to a relative bracket of " << num(b["tolerance"].get<double>())
-    << " (recovered = ok and settled within 0.01 rad). `recovers_at_high` means the true "
-       "limit is above the searched range.\n\n";
+  const auto controllers = names_of(in.experiment["controllers"], "name");
+  const bool compare = controllers.size() > 1;
+  const Groups<BisectionRecord> by_cell(*in.bisection, [](const BisectionRecord& r) {
+    return Groups<BisectionRecord>::Key{r.scenario, r.controller, r.model, sweep_cells(r.sweep_values)};
+  });
   const auto [sweep_head, sweep_rule] = sweep_header(in.layout);
-  const std::string unit = parameter_unit(b["param"].get<std::string>());
-  o << "| scenario | controller | model " << sweep_head << "| largest recovered" << (unit.empty() ? "" : " (" + unit + ")")
-    << " | smallest failed | outcome | runs | failure at the smallest failed |\n"
-       "|---|---|---" << sweep_rule << "|---|---|---|---|---|\n";
-  for (const BisectionRecord& r : *in.bisection) {
-    std::string why = r.failure_at_smallest_failed;
-    if (why.size() > 90) why = why.substr(0, 87) + "...";
-    o << "| " << r.scenario << " | " << r.controller << " | " << r.model << " "
-      << sweep_cells(r.sweep_values) << "| " << (r.largest_recovered ? num(*r.largest_recovered, 4) : "–") << " | "
-      << (r.smallest_failed ? num(*r.smallest_failed, 4) : "–") << " | " << to_string(r.outcome)
-      << " | " << r.iterations << " | " << why << " |\n";
+  std::ostringstream o;
+  for (const json& b : in.experiment["bisections"]) {
+    const std::string param = b["param"].get<std::string>(), unit = parameter_unit(param);
+    o << "## Largest recoverable `" << param << "`\n\nBisection in [" << num(b["low"].get<double>())
+      << ", " << num(b["high"].get<double>()) << "] to a relative bracket of "
+      << num(b["tolerance"].get<double>())
+      << " (recovered = ok and settled within 0.01 rad). `recovers_at_high` means the true "
+         "limit is above the searched range.";
+    if (compare)
+      o << " *Of " << controllers.front() << "'s* is the limit as a share of the first "
+        << "controller's (" << controllers.front() << ") in the same scenario, model and sweep point.";
+    o << "\n\n| scenario | controller | model " << sweep_head << "| largest recovered"
+      << (unit.empty() ? "" : " (" + unit + ")") << (compare ? " | of " + controllers.front() + "'s" : "")
+      << " | smallest failed | outcome | runs | failure at the smallest failed |\n|---|---|---"
+      << sweep_rule << (compare ? "|---" : "") << "|---|---|---|---|---|\n";
+    for (const BisectionRecord& r : *in.bisection) {
+      if (!bisects(b, r.scenario)) continue;
+      std::string why = r.failure_at_smallest_failed;
+      if (why.size() > 90) why = why.substr(0, 87) + "...";
+      o << "| " << r.scenario << " | " << r.controller << " | " << r.model << " "
+        << sweep_cells(r.sweep_values) << "| " << (r.largest_recovered ? num(*r.largest_recovered, 4) : "–")
+        << (compare ? " | " + share_of_reference(r, by_cell, controllers.front()) : "") << " | "
+        << (r.smallest_failed ? num(*r.smallest_failed, 4) : "–") << " | " << to_string(r.outcome)
+        << " | " << r.iterations << " | " << why << " |\n";
+    }
+    o << "\n";
   }
-  return o.str() + "\n";
+  return o.str();
 }
 
 /// "yes", "**no**" or "**no** (sampled)" from a design of linearizations.json; "–" when the
@@ -338,9 +370,13 @@ std::string outcome_section(const Inputs& in, const std::vector<std::string>& co
   const Groups<RunRecord> by_pairing(in.runs, [](const RunRecord& r) {
     return Groups<RunRecord>::Key{r.controller, r.model};
   });
-  if (in.bisection) o << bisection_outcomes(*in.bisection, controllers, models) << "Runs at the nominal value of `"
-                     << in.experiment["bisection"]["param"].get<std::string>() << "` (the searches' own runs are in the "
-                     "table above):\n\n" << kOutcomeHeader;
+  if (in.bisection) {
+    std::string params;
+    for (const json& b : in.experiment["bisections"])
+      params += (params.empty() ? "`" : ", `") + b["param"].get<std::string>() + "`";
+    o << bisection_outcomes(*in.bisection, controllers, models) << "Runs at the nominal value of "
+      << params << " (the searches' own runs are in the table above):\n\n" << kOutcomeHeader;
+  }
   for (const auto& c : controllers)
     for (const auto& m : models) {
       const auto& runs = by_pairing({c, m});

@@ -306,11 +306,11 @@ def scatter_maps(out, runs, experiment):
 def bisection_figures(out, rows, experiment):
     """Without sweeps: a bar per controller x model. With sweeps: the limit against the first
     axis, one line per controller x model (and per value of the other axes)."""
-    param = experiment["bisection"]["param"]
     axes_params = [a["param"] for a in experiment["sweeps"]]
     for scenario in unique(r[COL.scenario] for r in rows):
         name = f"bisection_{scenario}.png"
         sel = [r for r in rows if r[COL.scenario] == scenario]
+        param = sel[0][COL.param]  # one search per scenario (experiment.json "bisections")
         if not any(number(r[COL.largest_recovered]) is not None for r in sel):
             skip(name, "no search recovered even at the low end: nothing to plot")
             continue

@@ -69,13 +69,18 @@ struct Experiment {
   bool random_sampling = false;
   long random_count = 0;
   std::uint64_t seed = 1;
-  std::optional<Bisection> bisection;
+  /// `bisection:` one search or a list; each scenario is bisected by at most one of them
+  /// (bisection_of), so bisection.csv has one row per (group, model).
+  std::vector<Bisection> bisections;
   bool save_trajectories = true;
   std::vector<Animation> animations;
   bool pole_split_study = false;
   std::vector<double> split_poles{-1, -9, -50, -80, -100, -150};
   std::string report = "study";
 };
+
+/// The search that bisects scenario `scenario_name`, or nullptr when none does.
+const Bisection* bisection_of(const Experiment& experiment, const std::string& scenario_name);
 
 /// Parses and validates the file; `overrides` ("key=value") apply to the robot.
 /// Throws InputError naming the file, the key path (e.g. sweeps[1].values) and the value.
