@@ -27,7 +27,7 @@ scenarios:
     disturbances: [{type: impulse, t: 0.5, impulse: 0.1, height: 0.07, width: 0.001}]
   - name: tilt
     duration: 4
-    x0: {pitch: 0.2}
+    x0: {pitch: 0.1}             # nominal runs; the bisection finds the limit
   - name: slope
     duration: 8
     slope: 0.0349065850

@@ -8,7 +8,10 @@
 #include "twip/controllers/pismc.hpp"
 #include "twip/experiment/experiment.hpp"
 #include "twip/experiment/run_plan.hpp"
+#include "twip/models/models.hpp"
 #include "twip/models/reduced_models.hpp"
+#include "twip/sim/metrics.hpp"
+#include "twip/sim/simulate.hpp"
 
 namespace {
 
@@ -64,6 +67,32 @@ TEST_F(ControllerKinds, EveryKindParsesItsExampleRoundTripsAndBuilds) {
     EXPECT_EQ(controller->name(), kind.name == "gains" || kind.name == "pp" || kind.name == "lqr"
                                       ? e.controllers[0].label
                                       : kind.name);
+  }
+}
+
+TEST_F(ControllerKinds, EveryKindRunsTheSameInsideTheDemandRecorder) {
+  // The runner wraps every controller in a DemandRecorder (the supply check). It must change
+  // nothing: the same run bit for bit. It once dropped start_from_readings, so every LQG run
+  // of `twip run` started its estimate at 0 and fell from tilts simulate() recovered from.
+  const auto plant = twip::make_plant("reduced", twip::paper_robot_params());
+  const twip::LinearModel lin = plant->linearize();
+  for (const twip::ControllerKind& kind : twip::controller_kinds()) {
+    SCOPED_TRACE(kind.name);
+    twip::ControllerSpec spec = load(kind.example).controllers[0];
+    spec.options.saturation_V = 12;
+    const auto controller = twip::build_controller(spec, lin, "test");
+    twip::Scenario scenario;
+    scenario.initial_state[twip::kPitch] = 0.09;
+    scenario.duration_s = 1.0;
+    const twip::Trajectory alone = twip::simulate(*plant, *controller, scenario);
+    const twip::DemandRecorder recorder(*controller, scenario);
+    const twip::Trajectory recorded = twip::simulate(*plant, recorder, scenario);
+    ASSERT_EQ(alone.samples.size(), recorded.samples.size());
+    EXPECT_EQ(alone.status, recorded.status);
+    for (size_t i = 0; i < alone.samples.size(); ++i) {
+      ASSERT_EQ(alone.samples[i].y, recorded.samples[i].y) << "t = " << alone.samples[i].t_s;
+      ASSERT_EQ(alone.samples[i].voltages, recorded.samples[i].voltages);
+    }
   }
 }
 

@@ -287,6 +287,35 @@ TEST(OdePlant, StopsExactlyAtTheRequestedInstants) {
   EXPECT_THROW(plant->advance_to(0.1), SimulationError);  // backwards in time
 }
 
+TEST(OdePlant, AResetToAnotherControllerStateSizeRunsAsAFreshPlant) {
+  // A plant is reused across runs (twip run's workers, Python): a run with z of size 0, then
+  // one integrating z' = pitch (size 1), must equal that run on a new plant bit for bit.
+  auto run_with_integral = [](Plant& plant) {
+    State y0 = State::Zero();
+    y0[kPitch] = 0.05;
+    plant.reset(y0, 0.0, Eigen::VectorXd::Zero(1));
+    FeedbackLaw law;
+    law.state_dim = 1;
+    law.voltages = [](double, const State& y, const Eigen::VectorXd& z) -> Input {
+      return Input::Constant(20 * y[kPitch] + 5 * z[0]);
+    };
+    law.state_rate = [](double, const State& y, const Eigen::VectorXd&) {
+      return Eigen::VectorXd::Constant(1, y[kPitch]);
+    };
+    plant.set_feedback(law);
+    plant.advance_to(0.3);
+    return plant.observe();
+  };
+  auto fresh = make_reduced_model(RobotParams{}, ModelOptions{});
+  const Observation expected = run_with_integral(*fresh);
+  auto reused = make_reduced_model(RobotParams{}, ModelOptions{});
+  reused->reset(State::Zero(), 0.0, Eigen::VectorXd());
+  reused->advance_to(0.1);  // sizes the stepper's buffers for 8 numbers
+  const Observation got = run_with_integral(*reused);
+  EXPECT_EQ(got.y, expected.y);
+  EXPECT_EQ(got.z, expected.z);
+}
+
 TEST(OdePlant, ResetRejectsNonFiniteStates) {
   auto plant = make_paper_model(RobotParams{}, ModelOptions{});
   State y0 = State::Zero();

@@ -59,7 +59,9 @@ const std::vector<MetricColumn>& metric_columns();
 /// evaluation of the law: each control instant of a sampled controller, and each integrator
 /// stage of a continuous one (stages lie within the step's error of the trajectory).
 /// A controller that reads sensors is recorded the same way (law_from_readings).
-/// One run at a time: the peak is mutable state of this object.
+/// One run at a time: the peak is mutable state of this object. Every virtual of Controller
+/// is forwarded (a missed one silently changes the runs of `twip run` against simulate():
+/// ControllerKinds.EveryKindRunsTheSameInsideTheDemandRecorder).
 class DemandRecorder final : public Controller {
  public:
   DemandRecorder(const Controller& inner, const Scenario& scenario)
@@ -82,6 +84,10 @@ class DemandRecorder final : public Controller {
                                        const Eigen::VectorXd& z, const Input& applied_V,
                                        double period_s) const override {
     return inner_.update_from_readings(t_s, readings, z, applied_V, period_s);
+  }
+  Eigen::VectorXd start_from_readings(const Eigen::VectorXd& readings,
+                                      const Eigen::VectorXd& z) const override {
+    return inner_.start_from_readings(readings, z);
   }
   double peak_demand_V() const { return peak_demand_V_; }
 

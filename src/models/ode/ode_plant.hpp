@@ -30,9 +30,7 @@ class OdePlant final : public Plant {
       : name_(std::move(name)),
         dynamics_(std::move(dynamics)),
         options_(options),
-        stepper_(boost::numeric::odeint::make_controlled(
-            options.accuracy, options.accuracy, options.max_step_s,
-            boost::numeric::odeint::runge_kutta_dopri5<std::vector<double>>())) {
+        stepper_(make_stepper(options)) {
     reset(State::Zero(), 0.0, Eigen::VectorXd());
   }
 
@@ -43,6 +41,10 @@ class OdePlant final : public Plant {
     if (!y0.allFinite() || !z0.allFinite() || !std::isfinite(t0_s))
       throw SimulationError(name_ + ": reset with a non-finite state");
     t_ = t0_s;
+    // Odeint's initially_resizer sizes the stepper's buffers at its first step only: a reset
+    // to another controller-state size (lqg sampled, then lqi continuous on one plant) needs
+    // a new stepper, or it integrates the old size (read past the state: a crash or garbage).
+    if (x_.size() != static_cast<size_t>(8 + z0.size())) stepper_ = make_stepper(options_);
     x_.assign(8 + z0.size(), 0.0);
     for (int i = 0; i < 6; ++i) x_[i] = y0[i];
     for (int i = 0; i < z0.size(); ++i) x_[8 + i] = z0[i];
@@ -193,6 +195,11 @@ class OdePlant final : public Plant {
   static constexpr long kMaxStepsPerAdvance = 200000;
   using Stepper = decltype(boost::numeric::odeint::make_controlled(
       1.0, 1.0, 0.0, boost::numeric::odeint::runge_kutta_dopri5<std::vector<double>>()));
+  static Stepper make_stepper(const ModelOptions& options) {
+    return boost::numeric::odeint::make_controlled(
+        options.accuracy, options.accuracy, options.max_step_s,
+        boost::numeric::odeint::runge_kutta_dopri5<std::vector<double>>());
+  }
 
   std::string name_;
   Dynamics dynamics_;
