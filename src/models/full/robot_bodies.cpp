@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "axle_mobilizer.hpp"
 #include "rolling_constraint.hpp"
 
 namespace twip::full {
@@ -43,8 +44,9 @@ RobotBodies::RobotBodies(SimTK::SimbodyMatterSubsystem& matter, const RobotParam
   const double r = p.wheel_radius, half_track = 0.5 * p.wheel_track;
   SimTK::MobilizedBody& ground = matter.updGround();
   // The axle frame carries no mass; Simbody accepts it because it is not a terminal body.
-  axle = SimTK::MobilizedBody::Planar(ground, Transform(Vec3(0, 0, r)), SimTK::Body::Massless(),
-                                      Transform());
+  axle_mobilizer = new AxleMobilizer(matter);
+  axle = SimTK::MobilizedBody::Custom(ground, axle_mobilizer, Transform(Vec3(0, 0, r)),
+                                      SimTK::Body::Massless(), Transform());
   chassis = SimTK::MobilizedBody::Pin(axle, pin_about_y_at(Vec3(0)), chassis_body(p),
                                       pin_about_y_at(Vec3(0)));
   wheel_right = SimTK::MobilizedBody::Pin(chassis, pin_about_y_at(Vec3(0, -half_track, 0)),
@@ -64,12 +66,11 @@ void RobotBodies::cache_constraint_layout(const SimTK::State& state) const {
   const std::array<SimTK::ConstrainedMobilizerIndex, 4> mobilizers =
       rolling_equations->mobilizers();
   for (int m = 0; m < 4; ++m)
-    for (int k = 0; k < (m == 0 ? 3 : 1); ++k)
+    for (int k = 0; k < (m == 0 ? 2 : 1); ++k)
       layout.constrained_u[next++] =
           rolling.getConstrainedUIndex(state, mobilizers[m], SimTK::MobilizerUIndex(k));
-  layout.heading_q = axle.getFirstQIndex(state);
-  layout.heading_u = axle.getFirstUIndex(state);
   rolling_equations->set_layout(layout);
+  axle_mobilizer->set_indices(axle.getFirstQIndex(state), axle.getFirstUIndex(state));
 }
 
 std::array<double, 2> RobotBodies::wheel_angles(const SimTK::State& state) const {
@@ -82,15 +83,12 @@ std::array<double, 2> RobotBodies::shaft_rates(const SimTK::State& state) const 
 }
 
 Canonical RobotBodies::canonical(const SimTK::State& state) const {
-  const double heading = axle.getOneQ(state, 0);
   const std::array<double, 2> phi = wheel_angles(state);
-  const double forward_speed = axle.getOneU(state, 1) * std::cos(heading) +
-                               axle.getOneU(state, 2) * std::sin(heading);
   return {0.5 * wheel_radius * (phi[0] + phi[1]),
-          forward_speed,
+          axle.getOneU(state, 1),
           chassis.getOneQ(state, 0),
           chassis.getOneU(state, 0),
-          heading,
+          axle.getOneQ(state, 0),
           axle.getOneU(state, 0)};
 }
 
@@ -102,8 +100,7 @@ void RobotBodies::set_canonical(SimTK::State& state, const Canonical& y) const {
   axle.setOneQ(state, 1, 0.0);
   axle.setOneQ(state, 2, 0.0);
   axle.setOneU(state, 0, heading_rate);
-  axle.setOneU(state, 1, v * std::cos(heading));
-  axle.setOneU(state, 2, v * std::sin(heading));
+  axle.setOneU(state, 1, v);
   chassis.setOneQ(state, 0, pitch);
   chassis.setOneU(state, 0, pitch_rate);
   wheel_right.setOneQ(state, 0, (s + half_track * heading) / r - pitch);
@@ -113,23 +110,16 @@ void RobotBodies::set_canonical(SimTK::State& state, const Canonical& y) const {
 }
 
 Canonical RobotBodies::canonical_derivative(const SimTK::State& state) const {
-  const double heading = axle.getOneQ(state, 0), heading_rate = axle.getOneU(state, 0);
-  const double c = std::cos(heading), s = std::sin(heading);
-  const double xdot = axle.getOneU(state, 1), ydot = axle.getOneU(state, 2);
-  const double xddot = axle.getOneUDot(state, 1), yddot = axle.getOneUDot(state, 2);
   const double pitch_rate = chassis.getOneU(state, 0);
   // s' = r (phi_R' + phi_L') / 2 with phi_i' = pitch' + pin rate.
   const double path_rate = 0.5 * wheel_radius *
                            (2 * pitch_rate + wheel_right.getOneU(state, 0) +
                             wheel_left.getOneU(state, 0));
-  // v = x' cos(heading) + y' sin(heading): v' adds heading' times the lateral speed (zero on
-  // the constraint manifold, kept for exactness off it).
-  const double forward_accel = xddot * c + yddot * s + heading_rate * (-xdot * s + ydot * c);
   return {path_rate,
-          forward_accel,
+          axle.getOneUDot(state, 1),
           pitch_rate,
           chassis.getOneUDot(state, 0),
-          heading_rate,
+          axle.getOneU(state, 0),
           axle.getOneUDot(state, 0)};
 }
 

@@ -8,17 +8,21 @@
 
 namespace twip::full {
 
+class AxleMobilizer;
 class RollingConstraint;
 
-/// Tree: Ground -Planar-> axle frame -Pin-> chassis -Pin-> right wheel, left wheel.
-///  - axle frame: massless yaw frame at height r; Planar q = [heading, x, y] with the plane the
-///    ground's xy, u = q' (heading rate, x', y' in ground);
+/// Tree: Ground -AxleMobilizer-> axle frame -Pin-> chassis -Pin-> right wheel, left wheel.
+///  - axle frame: massless yaw frame at height r; q = [heading, x, y] in the ground's xy plane,
+///    u = [heading rate, forward speed v]: it moves only along a1, so the lateral no-slip
+///    condition holds by construction (axle_mobilizer.hpp);
 ///  - chassis: q = pitch about a2 (+y of the axle frame), > 0 leans forward;
 ///  - wheels: q = phi_i - pitch (the motor/encoder angle), about a2, right at -D/2 a2.
-/// Rolling without slip: RollingConstraint (three nonholonomic equations in mobility space).
+/// Rolling without slip along a1: RollingConstraint (two nonholonomic equations in mobility
+/// space).
 /// The wheel centres are at height r by construction; there is no position constraint.
 struct RobotBodies {
-  SimTK::MobilizedBody::Planar axle;
+  SimTK::MobilizedBody::Custom axle;
+  AxleMobilizer* axle_mobilizer = nullptr;  ///< owned by `axle`
   SimTK::MobilizedBody::Pin chassis;
   SimTK::MobilizedBody::Pin wheel_right;
   SimTK::MobilizedBody::Pin wheel_left;
@@ -29,8 +33,8 @@ struct RobotBodies {
 
   /// Builds the bodies, mobilizers and the rolling constraint in `matter`.
   RobotBodies(SimTK::SimbodyMatterSubsystem& matter, const RobotParams& params);
-  /// Tells the rolling constraint where its speeds are; once, from a state realized to
-  /// Stage::Instance (the layout is fixed by the topology).
+  /// Tells the rolling constraint and the axle mobilizer where their coordinates and speeds
+  /// are; once, from a state realized to Stage::Instance (fixed by the topology).
   void cache_constraint_layout(const SimTK::State& state) const;
 
   /// Canonical y from q and u only (no realization needed).

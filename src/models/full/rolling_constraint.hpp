@@ -1,29 +1,27 @@
 #pragma once
 // SimTK side only. Rolling without slip of both wheels as one Constraint::Custom in mobility
-// space: three nonholonomic equations, linear in the generalized speeds.
+// space: two nonholonomic equations, linear in the generalized speeds with constant
+// coefficients (the lateral condition is embedded in the axle mobilizer, axle_mobilizer.hpp).
 #include <Simbody.h>
 
 #include <array>
 
 namespace twip::full {
 
-/// With the tree of RobotBodies (Planar axle frame u = [heading', x', y'], chassis pitch pin,
-/// wheel pins with rates w_i = phi_i' - pitch'), c = cos(heading), s = sin(heading) and
-/// v = c x' + s y', the velocity errors are the slip velocities of the wheels' material contact
-/// points (m/s):
-///   lateral (both wheels alike, the wheels only spin about a2):  -s x' + c y'
-///   right wheel, along a1:   v + (D/2) heading' - r (pitch' + w_R)
-///   left wheel,  along a1:   v - (D/2) heading' - r (pitch' + w_L)
-/// Their time derivatives are written out exactly, and the constraint forces are the
-/// transposed rows applied as mobility forces.
+/// With the tree of RobotBodies (axle frame u = [heading', v], chassis pitch pin, wheel pins
+/// with rates w_i = phi_i' - pitch'), the velocity errors are the slip velocities along a1 of
+/// the wheels' material contact points (m/s):
+///   right wheel:   v + (D/2) heading' - r (pitch' + w_R)
+///   left wheel:    v - (D/2) heading' - r (pitch' + w_L)
+/// Their coefficients are constant, so their time derivatives are the same rows applied to
+/// the accelerations, and the constraint forces are the transposed rows applied as mobility
+/// forces. Each multiplier is (minus) the longitudinal ground force at its wheel.
 ///
-/// These are the equations three Constraint::NoSlip1D give when their contact points and
-/// directions are fixed in the axle frame (as case body; a Ground-fixed point would not follow
-/// the robot, and a lateral NoSlip1D on a wheel doubles the centripetal term, Simbody issue
-/// #135). Both were validated against Kane's equations (NoSlip1D 2e-14, this 2e-13 relative)
-/// and energy conservation (5e-13 over 5 s); this one is used because it needs no body
-/// kinematics and reads its speeds through indices cached once (set_layout): a 1 kHz
-/// closed-loop run takes 1.5x fewer instructions (callgrind).
+/// History: the axle frame was a Planar mobilizer (u = heading', x', y') with a third,
+/// lateral row -sin(heading) x' + cos(heading) y'; embedding that row in the mobilizer
+/// removes one speed and one multiplier (docs/performance.md, "Constraint formulation").
+/// NoSlip1D constraints with contact points fixed in the axle frame give the same equations;
+/// this form needs no body kinematics and reads its speeds through indices cached once.
 class RollingConstraint : public SimTK::Constraint::Custom::Implementation {
  public:
   RollingConstraint(SimTK::SimbodyMatterSubsystem& matter, const SimTK::MobilizedBody& axle,
@@ -33,16 +31,14 @@ class RollingConstraint : public SimTK::Constraint::Custom::Implementation {
 
   Implementation* clone() const override { return new RollingConstraint(*this); }
 
-  /// Where the six constrained speeds (heading', x', y', pitch', w_R, w_L) sit in Simbody's
-  /// constrained-u arrays, and the heading's index in the State's q and u. Fixed by the
-  /// topology; RobotSystem sets them once from the Constraint handle after realizeInstance.
+  /// Where the five constrained speeds (heading', v, pitch', w_R, w_L) sit in Simbody's
+  /// constrained-u arrays. Fixed by the topology; RobotSystem sets them once from the
+  /// Constraint handle after realizeInstance.
   struct Layout {
-    std::array<SimTK::ConstrainedUIndex, 6> constrained_u;
-    SimTK::QIndex heading_q;
-    SimTK::UIndex heading_u;  ///< followed by x', y'
+    std::array<SimTK::ConstrainedUIndex, 5> constrained_u;
   };
   void set_layout(const Layout& layout) { layout_ = layout; }
-  /// Constrained mobilizers in the order the six speeds come (axle x3, chassis, wheels).
+  /// Constrained mobilizers in the order the five speeds come (axle x2, chassis, wheels).
   std::array<SimTK::ConstrainedMobilizerIndex, 4> mobilizers() const {
     return {axle_, chassis_, wheel_right_, wheel_left_};
   }
@@ -62,8 +58,8 @@ class RollingConstraint : public SimTK::Constraint::Custom::Implementation {
       SimTK::Array_<SimTK::Real, SimTK::ConstrainedUIndex>& mobility_forces) const override;
 
  private:
-  /// The three rows applied to speeds or accelerations `w` (constrained-u order) at heading.
-  void rows(double heading, const SimTK::Array_<SimTK::Real, SimTK::ConstrainedUIndex>& w,
+  /// The two rows applied to speeds or accelerations `w` (constrained-u order).
+  void rows(const SimTK::Array_<SimTK::Real, SimTK::ConstrainedUIndex>& w,
             SimTK::Array_<SimTK::Real>& out) const;
 
   SimTK::ConstrainedMobilizerIndex axle_, chassis_, wheel_right_, wheel_left_;
