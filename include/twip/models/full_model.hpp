@@ -1,12 +1,12 @@
 #pragma once
 /// @file The `full` plant: the robot as a Simbody multibody system with exact rolling.
 ///
-/// Bodies: a massless axle (yaw) frame on a Planar mobilizer at height r (x, y, heading), the
-/// chassis on a pitch pin, each wheel on a pin from the chassis (its coordinate is the motor
-/// angle phi_i - pitch, so a mobility force there is motor torque plus reaction). Rolling
-/// without slip: three nonholonomic equations (longitudinal at each wheel's contact point,
-/// one lateral) in a Constraint::Custom; they equal three Constraint::NoSlip1D with the axle
-/// frame as case body, which were validated too but need ~1.5x the instructions per run. DC
+/// Bodies: a massless axle (yaw) frame at height r on a nonholonomic custom mobilizer
+/// (q = heading, x, y; u = heading rate, forward speed: the lateral no-slip condition is
+/// embedded), the chassis on a pitch pin, each wheel on a pin from the chassis (its coordinate
+/// is the motor angle phi_i - pitch, so a mobility force there is motor torque plus reaction).
+/// Rolling without slip along a1: two nonholonomic equations (one at each wheel's contact
+/// point) in a Constraint::Custom (docs/performance.md, "Constraint formulation"). DC
 /// motors per docs/conventions.md on the wheel pins; optional armature inductance
 /// (params.motor_inductance > 0: the currents become states; stiff for small L/R).
 /// The contact slip and wheel heights reported are computed from the bodies' kinematics,

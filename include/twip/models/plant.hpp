@@ -82,7 +82,7 @@ struct Observation {
   double constraint_error = 0.0;  ///< max |constraint residual| (0 for ODE models)
   double penetration_m = 0.0;     ///< deepest wheel-ground penetration (soft contact: mujoco)
   // Contact (issue 15): the ground's forces on the wheels at t_s (full: Simbody's constraint
-  // multipliers and the Planar mobilizer's reaction; exact: closed-form Newton-Euler). Empty
+  // multipliers and the axle mobilizer's reaction; exact: closed-form Newton-Euler). Empty
   // for the models that do not compute them (paper, reduced, mujoco).
   std::optional<ContactForces> contact;
 };
