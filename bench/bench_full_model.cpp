@@ -112,6 +112,47 @@ void BM_ClosedLoopContinuous(benchmark::State& state, const std::string& integra
   report(state, result);
 }
 
+/// Steady turn at v = 0.5 m/s, 2 rad/s (a 0.25 m circle), continuous LQR tracking it:
+/// u = u_trim - K (y - y_ref(t)) with y_ref = [v t, v, 0, 0, w t, w] and u_trim the back-EMF
+/// voltages that hold the upright turn exactly (FullModelEquilibrium test). Observed every
+/// 10 ms, interpolated (dense output), so the steps are the integrator's own choice: with the
+/// old Planar axle (x', y' rotate at w) the same turn took ~3x the steps of the axle
+/// mobilizer's (w, v) (docs/performance.md).
+RunResult turning_run(FullModel& model, const GainMatrix& K) {
+  const RobotParams& p = model.params();
+  const double v = 0.5, rate = 2.0, half = 0.5 * p.wheel_track;
+  const double scale = p.motor_back_emf_constant / p.wheel_radius;
+  const Input trim(scale * (v + half * rate), scale * (v - half * rate));
+  RunResult result;
+  State y0 = State::Zero();
+  y0[kV] = v;
+  y0[kHeadingRate] = rate;
+  model.reset(y0);
+  FeedbackLaw law;
+  law.voltages = [K, trim, y0](double t, const State& y, const Eigen::VectorXd&) -> Input {
+    State ref = y0;
+    ref[kS] = y0[kV] * t;
+    ref[kHeading] = y0[kHeadingRate] * t;
+    return trim - K * (y - ref);
+  };
+  model.set_feedback(law);
+  for (int k = 1; k <= 1000; ++k) {
+    model.advance_to_output(0.01 * k, kRunLength_s);  // dense output: outputs cut no steps
+    result.max_slip_mps = std::max(result.max_slip_mps, model.observe().slip_speed_mps);
+  }
+  result.stats = model.stats();
+  result.final_pitch_rad = model.observe().y[kPitch];
+  return result;
+}
+
+void BM_ClosedLoopTurning(benchmark::State& state) {
+  FullModel model(RobotParams{}, ModelOptions{});
+  const GainMatrix K = lqr_gain();
+  RunResult result;
+  for (auto _ : state) result = turning_run(model, K);
+  report(state, result);
+}
+
 // One realize(Acceleration) at a new state: scratch copy of the Simbody State, q and u set,
 // velocity projection, full realization, canonical readout.
 void BM_DerivativeAtNewState(benchmark::State& state) {
@@ -167,6 +208,7 @@ BENCHMARK_CAPTURE(BM_ClosedLoopContinuous, rk_merson_default_observe_10ms,
 BENCHMARK_CAPTURE(BM_ClosedLoopContinuous, rk_merson_tight_observe_10ms, std::string("rk-merson"),
                   true, 1e-2)
     ->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_ClosedLoopTurning)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_DerivativeAtNewState)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AccelerationAfterVoltageChange)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Linearize)->Unit(benchmark::kMicrosecond);
