@@ -1,6 +1,7 @@
 #include "twip/sim/simulate.hpp"
 
 #include <optional>
+#include <stdexcept>
 
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
@@ -153,8 +154,13 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
                       "a controller that reads sensors is sampled: needs control_dt > 0");
   if (controller.sensors() && scenario.measurement.active())
     throw input_error(source, "measurement", describe(scenario.measurement),
-                      "a controller that reads sensors has their noise (its sensors); the "
-                      "state measurement's noise and delay do not apply to it");
+                      "a controller that reads sensors has their noise and delay (its sensors: "
+                      "sensor_delay); the state measurement's noise and delay do not apply to it");
+  if (controller.sensors()) try {
+      sensor_schedule(*controller.sensors(), period_s);
+    } catch (const std::invalid_argument& e) {
+      throw input_error(source, "control_dt", format_number(period_s), e.what());
+    }
   // Each control instant restarts the integrator: at least one step each, against the plant's
   // work budget. A run that must exhaust it is refused before it starts (1e-9 s for 10 s hung).
   const long budget = plant.max_steps_per_run();

@@ -90,7 +90,8 @@ SampledControl::SampledControl(const Controller& controller, const Scenario& sce
       z_(Eigen::VectorXd::Zero(controller.state_dim())),
       held_y_(scenario.initial_state),
       held_z_(z_) {
-  if (controller.sensors()) sensor_noise_.emplace(*controller.sensors());
+  if (controller.sensors())
+    sensors_.emplace(*controller.sensors(), controller.options().sample_period_s);
 }
 
 void SampledControl::update(double t_s, const State& y) {
@@ -112,7 +113,8 @@ void SampledControl::update_from_sensors(double t_s, const Observation& now) {
                      *controller_.sensors(), plant_.params().gravity, slope);
   held_t_s_ = t_s;
   held_y_ = now.y;
-  held_readings_ = sensor_noise_->sample(t_s, ideal);
+  const long step = std::lround(t_s / controller_.options().sample_period_s);
+  held_readings_ = sensors_->read(step, t_s, ideal);
   if (!started_) z_ = controller_.start_from_readings(held_readings_, z_);
   started_ = true;
   held_z_ = z_;
@@ -125,7 +127,7 @@ void SampledControl::update_from_sensors(double t_s, const Observation& now) {
 
 void SampledControl::offset_steps_in(double t_s) {
   const Input offset = offset_at(scenario_, t_s);
-  command(sensor_noise_
+  command(sensors_
               ? controller_.voltages_from_readings(held_t_s_, held_readings_, held_z_, offset)
               : controller_.voltages(held_t_s_, held_y_, held_z_, offset));
 }

@@ -40,6 +40,14 @@ struct SensorSet {
   double accel_noise_mps2 = 0.0;       ///< white noise std of each accelerometer axis, m/s^2
   double encoder_counts_per_rev = 0.0; ///< counts per motor revolution; 0 = no quantization
   std::uint64_t seed = 0;              ///< noise stream (twip/sim/noise.hpp)
+  /// Sample periods, s: each a whole number of control periods T; 0 = every control instant.
+  /// Between its samples the loop holds a sensor's last sample (twip/estimation/sensor_timing.hpp).
+  double gyro_period_s = 0.0;
+  double accel_period_s = 0.0;
+  double encoder_period_s = 0.0;
+  /// The controller deciding at t_k sees the readings sampled at t_k - delay (a whole number of
+  /// control periods, >= 0), or the first ones while t_k < delay; s.
+  double delay_s = 0.0;
 };
 
 /// Specific force a_P - g at the IMU point P = O + h (sin pitch a1 + cos pitch a3), in chassis

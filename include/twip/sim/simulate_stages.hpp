@@ -20,7 +20,7 @@
 #include <Eigen/Core>
 
 #include "twip/controllers/controller.hpp"
-#include "twip/estimation/sensors.hpp"
+#include "twip/estimation/sensor_timing.hpp"
 #include "twip/models/plant.hpp"
 #include "twip/sim/simulate.hpp"
 
@@ -177,7 +177,8 @@ class SampledControl {
   void update(double t_s, const State& y);
   /// (control instant t in s, the plant's observation) for a controller with sensors: the
   /// readings of its SensorSet at t (the plant's accelerations under the held u_{k-1} and the
-  /// load at t; Plant::derivative_at), noise added, then u_k held and z advanced from them.
+  /// load at t; Plant::derivative_at), noise added, each sensor sampled at its own rate and
+  /// held, delayed (SampledSensors), then u_k held and z advanced from them.
   void update_from_sensors(double t_s, const Observation& now);
   /// (event t in s) => the held command re-evaluated with offset_at(t).
   void offset_steps_in(double t_s);
@@ -195,7 +196,7 @@ class SampledControl {
   Eigen::VectorXd held_z_;   ///< ... and the controller state it used
   Input commanded_ = Input::Zero();
   // ---- controllers with sensors (Controller::sensors() non-null)
-  std::optional<SensorNoise> sensor_noise_;
+  std::optional<SampledSensors> sensors_;
   Readings held_readings_ = Readings::Zero();  ///< the readings the last update used
   bool started_ = false;  ///< Controller::start_from_readings has seen the first readings
 };
