@@ -1,6 +1,8 @@
 #include "twip/estimation/lqg.hpp"
 
+#include <cmath>
 #include <utility>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -13,6 +15,20 @@ Eigen::Matrix<double, 5, 1> used_channels(const Eigen::VectorXd& readings) {
   Eigen::Matrix<double, 5, 1> m;
   for (int row = 0; row < 5; ++row) m[row] = readings[SensorLinearization::channels[row]];
   return m;
+}
+
+/// The steady update gain of each phase of the sensors' sampling pattern (LqgDesign).
+std::vector<Eigen::MatrixXd> phase_gains(const LqgDesign& d, const Eigen::MatrixXd& W,
+                                         const Eigen::MatrixXd& V) {
+  if (d.schedule.every_instant()) return {d.filter.M};  // today's SLICOT gain, exactly
+  std::vector<std::vector<bool>> fresh;
+  for (long p = 0; p < d.schedule.hyperperiod(); ++p) {
+    const FreshChannels channels = d.schedule.fresh(p);
+    std::vector<bool> rows;
+    for (int channel : SensorLinearization::channels) rows.push_back(channels[channel]);
+    fresh.push_back(rows);
+  }
+  return periodic_kalman(d.plant.Phi, d.sensors.C, W, V, d.filter.P, fresh).M;
 }
 
 }  // namespace
@@ -30,6 +46,8 @@ LqgDesign design_lqg(const LinearModel& model, const GainMatrix& K, double perio
                             Eigen::MatrixXd(noise.state.cwiseAbs2().asDiagonal());
   const Eigen::MatrixXd V = reading_variances(sensors).asDiagonal();
   d.filter = discrete_kalman(d.plant.Phi, d.sensors.C, W, V);
+  d.schedule = sensor_schedule(sensors, period_s);
+  d.phase_gains = phase_gains(d, W, V);
   const Eigen::MatrixXd P0 = noise.prior.cwiseAbs2().asDiagonal();
   const Eigen::MatrixXd C = d.sensors.C;
   const Eigen::MatrixXd S = C * P0 * C.transpose() + V;
@@ -46,8 +64,14 @@ Input LqgController::law(double, const State& error, const Eigen::VectorXd&) con
   return -design_.K * error;
 }
 
-State LqgController::filtered(const Eigen::VectorXd& readings, const Eigen::VectorXd& z) const {
-  return z.head<6>() + design_.filter.M * innovation(readings, z);
+const Eigen::MatrixXd& LqgController::gain_at(double t_s) const {
+  const long step = std::lround(t_s / options().sample_period_s);
+  return design_.phase_gains[static_cast<std::size_t>(step % design_.schedule.hyperperiod())];
+}
+
+State LqgController::filtered(double t_s, const Eigen::VectorXd& readings,
+                              const Eigen::VectorXd& z) const {
+  return z.head<6>() + gain_at(t_s) * innovation(readings, z);
 }
 
 Eigen::Matrix<double, 5, 1> LqgController::innovation(const Eigen::VectorXd& readings,
@@ -59,7 +83,7 @@ Eigen::Matrix<double, 5, 1> LqgController::innovation(const Eigen::VectorXd& rea
 
 Input LqgController::law_from_readings(double t_s, const Eigen::VectorXd& readings,
                                        const Eigen::VectorXd& z) const {
-  return -design_.K * (filtered(readings, z) - options().reference.at(t_s));
+  return -design_.K * (filtered(t_s, readings, z) - options().reference.at(t_s));
 }
 
 Eigen::VectorXd LqgController::start_from_readings(const Eigen::VectorXd& readings,
@@ -69,11 +93,12 @@ Eigen::VectorXd LqgController::start_from_readings(const Eigen::VectorXd& readin
   return start;
 }
 
-Eigen::VectorXd LqgController::update_from_readings(double, const Eigen::VectorXd& readings,
+Eigen::VectorXd LqgController::update_from_readings(double t_s, const Eigen::VectorXd& readings,
                                                     const Eigen::VectorXd& z,
                                                     const Input& applied_V, double) const {
   Eigen::VectorXd next(8);
-  next.head<6>() = design_.plant.Phi * filtered(readings, z) + design_.plant.Gamma * applied_V;
+  next.head<6>() =
+      design_.plant.Phi * filtered(t_s, readings, z) + design_.plant.Gamma * applied_V;
   next.tail<2>() = applied_V;
   return next;
 }

@@ -13,6 +13,8 @@
 
 #include "twip/controllers/controller.hpp"
 #include "twip/design/control_design.hpp"
+#include "twip/estimation/periodic_kalman.hpp"
+#include "twip/estimation/sensor_timing.hpp"
 #include "twip/estimation/sensors.hpp"
 
 namespace twip {
@@ -40,7 +42,12 @@ struct LqgDesign {
   GainMatrix K;
   Discretization plant;          ///< exact ZOH of the continuous linearization, period T
   SensorLinearization sensors;
-  KalmanResult filter;           ///< from discrete_kalman (SLICOT SB02OD)
+  KalmanResult filter;           ///< from discrete_kalman (SLICOT SB02OD), every row fresh
+  /// The sensors' sampling pattern (sensor_schedule of the SensorSet at T) and the update gain
+  /// of each phase k mod hyperperiod: {filter.M} itself when every sensor is sampled at every
+  /// instant, else the periodic filter's gains (periodic_kalman, zero columns on stale rows).
+  SensorSchedule schedule;
+  std::vector<Eigen::MatrixXd> phase_gains;
   /// Update gain of the first reading m_0 on the prior (start_from_readings): P0 C^T (C P0 C^T + V)^-1 (6 x 5). The
   /// steady-state M trusts the model so much that a start 0.1 rad off would decay only with
   /// the slowest estimator pole (~0.2 s at 5 ms), slower than the robot falls.
@@ -49,7 +56,8 @@ struct LqgDesign {
 
 /// (continuous linearization about upright rest, K, T > 0 in s, sensors, geometry, process
 /// noise) => the design. Throws std::invalid_argument / std::runtime_error as
-/// discrete_kalman (every used sensor channel needs a nonzero noise or quantization).
+/// discrete_kalman (every used sensor channel needs a nonzero noise or quantization) and
+/// sensor_schedule (a period or the delay not a whole number of T).
 LqgDesign design_lqg(const LinearModel& model, const GainMatrix& K, double period_s,
                      const SensorSet& sensors, const EstimatorGeometry& geometry,
                      const ProcessNoise& noise);
@@ -70,8 +78,11 @@ class LqgController final : public Controller {
                                        const Eigen::VectorXd& z, const Input& applied_V,
                                        double period_s) const override;
   const LqgDesign& design() const { return design_; }
-  /// x_k|k from readings m_k and z_k = [x_k|k-1, u_{k-1}].
-  State filtered(const Eigen::VectorXd& readings, const Eigen::VectorXd& z) const;
+  /// x_k|k from readings m_k and z_k = [x_k|k-1, u_{k-1}] at t_k: the update with the gain of
+  /// phase k mod hyperperiod, so a held (stale) reading does not enter.
+  State filtered(double t_s, const Eigen::VectorXd& readings, const Eigen::VectorXd& z) const;
+  /// The update gain used at control instant t_k (LqgDesign::phase_gains).
+  const Eigen::MatrixXd& gain_at(double t_s) const;
   /// z_0 = [x_0|-1 + initial_gain (m_0 - C x_0|-1 - D u_-1), u_-1]: the first reading on the
   /// prior (then the regular update corrects the small residual with M).
   Eigen::VectorXd start_from_readings(const Eigen::VectorXd& readings,
