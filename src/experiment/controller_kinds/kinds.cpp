@@ -12,11 +12,12 @@ ControllerKind lqr_kind();             // lqr.cpp
 ControllerKind gains_kind();           // gains.cpp
 ControllerKind lqg_kind();             // lqg.cpp
 ControllerKind lqi_kind();             // lqi.cpp
+ControllerKind complementary_kind();   // complementary.cpp
 
 const std::vector<ControllerKind>& controller_kinds() {
   static const std::vector<ControllerKind> kinds{none_kind(), pole_placement_kind(), pismc_kind(),
                                                  lqr_kind(), gains_kind(), lqg_kind(),
-                                                 lqi_kind()};
+                                                 lqi_kind(), complementary_kind()};
   return kinds;
 }
 

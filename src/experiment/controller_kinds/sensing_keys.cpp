@@ -2,8 +2,10 @@
 #include "sensing_keys.hpp"
 
 #include <cmath>
+#include <utility>
 
 #include "twip/errors.hpp"
+#include "twip/estimation/sensor_timing.hpp"
 #include "twip/format.hpp"
 
 namespace twip {
@@ -52,7 +54,24 @@ constexpr SensorNumber kSensorNumbers[] = {
     {"accel_noise", &SensorSet::accel_noise_mps2, "m/s^2",
      "white-noise std of each accelerometer axis per sample, >= 0"},
     {"encoder_counts", &SensorSet::encoder_counts_per_rev, "",
-     "encoder counts per motor revolution; 0 = unquantized"}};
+     "encoder counts per motor revolution; 0 = unquantized"},
+    {"gyro_period", &SensorSet::gyro_period_s, "s",
+     "gyro sample period: 0 (every control instant) or a whole multiple of control_dt; held "
+     "between samples"},
+    {"accel_period", &SensorSet::accel_period_s, "s",
+     "accelerometer sample period: 0 or a whole multiple of control_dt; held between samples"},
+    {"encoder_period", &SensorSet::encoder_period_s, "s",
+     "encoder sample period: 0 or a whole multiple of control_dt; held between samples"},
+    {"sensor_delay", &SensorSet::delay_s, "s",
+     "the controller at t sees the readings sampled at t - sensor_delay: a whole multiple of "
+     "control_dt, >= 0 (the filters do not compensate it)"}};
+
+/// The timing keys, each a whole number of control periods (sensor_timing.hpp).
+constexpr std::pair<const char*, double SensorSet::*> kTimingKeys[] = {
+    {"gyro_period", &SensorSet::gyro_period_s},
+    {"accel_period", &SensorSet::accel_period_s},
+    {"encoder_period", &SensorSet::encoder_period_s},
+    {"sensor_delay", &SensorSet::delay_s}};
 
 }  // namespace
 
@@ -95,6 +114,15 @@ void validate_sensing(const SensingOptions& o, const ControllerSpec& spec,
     const double v = o.sensors.*number.member;
     if (!std::isfinite(v) || !(v >= 0))
       throw input_error(source, key_of(spec, number.name), format_number(v), "must be >= 0");
+  }
+  const double T = spec.options.sample_period_s;
+  if (!(T > 0.0)) return;  // require_sampled refuses it when built
+  for (const auto& [key, member] : kTimingKeys) {
+    const double v = o.sensors.*member;
+    if (whole_control_periods(v, T) < 0)
+      throw input_error(source, key_of(spec, key), format_number(v),
+                        "must be 0 or a whole multiple of control_dt " + format_number(T) +
+                            " (sensors are read at control instants)");
   }
 }
 

@@ -22,11 +22,13 @@ struct SensingOptions {
 };
 
 /// imu_height, gyro_noise, gyro_bias, gyro_bias_walk, accel_noise, encoder_counts,
-/// sensor_seed, wheel_radius, wheel_track, gravity.
+/// gyro_period, accel_period, encoder_period, sensor_delay, sensor_seed, wheel_radius,
+/// wheel_track, gravity.
 schema::Section<SensingOptions> sensing_keys();
 /// The sweep parameters among them (the numbers; not the seed), or nullptr.
 double* sensing_parameter(SensingOptions& o, const std::string& name);
-/// Throws InputError (source, the spec's key) for a value out of range (a sweep's).
+/// Throws InputError (source, the spec's key) for a value out of range (a sweep's), and for a
+/// sample period or delay that is not a whole number of the spec's control_dt.
 void validate_sensing(const SensingOptions& o, const ControllerSpec& spec,
                       const std::string& source);
 /// Throws InputError (source, control_dt) unless the spec is sampled: sensors are read at
