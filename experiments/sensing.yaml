@@ -21,6 +21,12 @@ controllers:
   - {name: lqr, type: lqr, saturation: 12, control_dt: 0.005}
   - {name: lqg, type: lqg, saturation: 12, control_dt: 0.005}
   - {name: lqi, type: lqi, saturation: 12, control_dt: 0.005}
+  # LQR on a complementary pitch filter (tau 0.5 s) + wheel odometry, the same IMU and
+  # encoders as lqg; cf subtracts the linear model's v' + h pitch'' from accel_x, cf_raw
+  # takes accel_x as gravity alone (docs/estimation.md, "Complementary filter and odometry").
+  - {name: cf, type: complementary, saturation: 12, control_dt: 0.005, motion_terms: compensate}
+  - {name: cf_raw, type: complementary, saturation: 12, control_dt: 0.005, motion_terms: ignore}
+  - {name: cf_i, type: complementary, saturation: 12, control_dt: 0.005, integral_weight: 1000}
 scenarios:
   - name: push                 # impulse at the COM height at t = 0.5 s
     duration: 4

@@ -7,6 +7,8 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "twip/controllers/lqi.hpp"
+#include "twip/controllers/state_feedback.hpp"
 #include "twip/design/control_design.hpp"
 #include "twip/estimation/complementary.hpp"
 #include "twip/models/models.hpp"
@@ -26,16 +28,16 @@ GainMatrix lqr_gain_of(const LinearModel& model) {
 }
 
 ComplementaryController filter(const SensorSet& sensors, bool compensate, double tau = 0.5,
-                               double saturation_V = 0.0) {
+                               double saturation_V = 0.0, double velocity_filter_s = 0.02) {
   const auto plant = make_plant("reduced", RobotParams{});
   const LinearModel model = plant->linearize();
   ControllerOptions options;
   options.sample_period_s = kT;
   options.saturation_V = saturation_V;
   return ComplementaryController(
-      "cf", design_complementary(model, lqr_gain_of(model), tau, compensate, sensors,
-                                 EstimatorGeometry{}, kT),
-      sensors, options);
+      "cf", design_complementary(model, ComplementaryTuning{tau, compensate, velocity_filter_s},
+                                 sensors, EstimatorGeometry{}, kT),
+      std::make_shared<StateFeedback>("lqr", lqr_gain_of(model), options), sensors, options);
 }
 
 /// The filter fed constant readings m for `steps` control steps from its start: z after.
@@ -125,15 +127,16 @@ TEST(Complementary, OdometryIsWithinOneCountOfTheTrueDistanceAndHeading) {
 struct LoopRun {
   Trajectory trajectory;
   double rms_pitch_error = 0.0;  ///< of the estimate at the control instants, first 1 s
+  double rms_voltage_settled = 0.0;  ///< of V_R over t >= 2 s (the noise through K)
 };
 
-LoopRun recover(bool compensate) {
+LoopRun recover(bool compensate, double velocity_filter_s = 0.02) {
   SensorSet sensors;
   sensors.gyro_noise_radps = 0.005;
   sensors.accel_noise_mps2 = 0.05;
   sensors.encoder_counts_per_rev = 1024;
   sensors.seed = 5;
-  const ComplementaryController cf = filter(sensors, compensate, 0.5, 12.0);
+  const ComplementaryController cf = filter(sensors, compensate, 0.5, 12.0, velocity_filter_s);
   const auto plant = make_plant("reduced", RobotParams{});
   Scenario scenario;
   scenario.initial_state[kPitch] = 0.1;
@@ -145,6 +148,10 @@ LoopRun recover(bool compensate) {
   for (const Observation& o : run.trajectory.samples)  // z[0] after step k = pitch estimate k
     if (o.t_s <= 1.0) sum += std::pow(o.z[0] - o.y[kPitch], 2), ++n;
   run.rms_pitch_error = std::sqrt(sum / n);
+  sum = 0.0, n = 0;
+  for (const Observation& o : run.trajectory.samples)
+    if (o.t_s >= 2.0) sum += o.voltages[0] * o.voltages[0], ++n;
+  run.rms_voltage_settled = std::sqrt(sum / n);
   return run;
 }
 
@@ -159,6 +166,61 @@ TEST(Complementary, ClosedLoopOnReducedRecoversFromATenthOfARadianAt12V) {
   EXPECT_LT(compensated.rms_pitch_error, ignored.rms_pitch_error);
   std::printf("rms pitch error over the first 1 s: compensated %.3g rad, ignored %.3g rad\n",
               compensated.rms_pitch_error, ignored.rms_pitch_error);
+}
+
+TEST(Complementary, TheVelocityLowPassCutsTheEncoderQuantizationNoiseInTheCommand) {
+  // A count step differenced over 5 ms is r (2 pi/1024) / T = 0.063 m/s of v, which K_v
+  // turns into volts; the 20 ms low-pass (b = 0.2) spreads each step over ~4 samples and, for
+  // white steps, passes b / (2 - b) of their variance: about a third of the std (measured
+  // 0.91 V -> 0.29 V rms; the settled robot crosses counts rarely, so it is no white noise).
+  const LoopRun raw = recover(true, 0.0), filtered = recover(true);
+  EXPECT_EQ(raw.trajectory.status, RunStatus::ok) << raw.trajectory.reason;
+  EXPECT_LT(filtered.rms_voltage_settled, 0.6 * raw.rms_voltage_settled);
+  std::printf("settled rms V_R: raw difference %.3g V, 20 ms low-pass %.3g V\n",
+              raw.rms_voltage_settled, filtered.rms_voltage_settled);
+}
+
+/// Final s error (m) on a 2 degree slope after 8 s at 12 V, the filter compensating, with the
+/// plain LQR gain or with LQI (integral_weight 1000, the lqi kind's default) on the estimate.
+double final_s_error_on_slope(bool integral) {
+  const auto plant = make_plant("reduced", RobotParams{});
+  const LinearModel model = plant->linearize();
+  SensorSet sensors;
+  sensors.gyro_noise_radps = 0.005;
+  sensors.accel_noise_mps2 = 0.05;
+  sensors.encoder_counts_per_rev = 1024;
+  ControllerOptions options;
+  options.sample_period_s = kT;
+  options.saturation_V = 12.0;
+  Eigen::Matrix<double, 6, 1> q;
+  q << 400, 4, 100, 1, 100, 1;
+  std::shared_ptr<const Controller> law;
+  if (integral)
+    law = std::make_shared<Lqi>("lqi", lqi_gain(model, q.asDiagonal().toDenseMatrix(), 1000.0,
+                                                Eigen::Matrix2d::Identity() / 144.0),
+                                true, options);
+  else
+    law = std::make_shared<StateFeedback>("lqr", lqr_gain_of(model), options);
+  const ComplementaryController cf(
+      "cf", design_complementary(model, ComplementaryTuning{}, sensors, EstimatorGeometry{}, kT),
+      law, sensors, options);
+  Scenario scenario;
+  scenario.ground_slope_rad = 0.0349065850;
+  scenario.duration_s = 8.0;
+  const Trajectory traj = simulate(*plant, cf, scenario);
+  EXPECT_EQ(traj.status, RunStatus::ok) << traj.reason;
+  return traj.samples.back().y[kS];
+}
+
+TEST(Complementary, WithIntegralActionOnTheEstimateTheSlopeOffsetVanishes) {
+  const double plain = final_s_error_on_slope(false), integral = final_s_error_on_slope(true);
+  // LQR balances the slope's pull with K_s s: centimetres (measured -7.5 cm). LQI drives the
+  // odometry's s to 0, so the true s is off by the odometry's r |pitch estimate - pitch|,
+  // below r alpha = 1.8 mm if the filter took the accelerometer's tilt from the vertical
+  // (pitch - alpha) alone, plus noise: 5 mm (measured 0.2 mm).
+  EXPECT_GT(std::abs(plain), 0.03);
+  EXPECT_LT(std::abs(integral), 0.005);
+  std::printf("final s on a 2 deg slope: lqr %.4g m, lqi %.4g m\n", plain, integral);
 }
 
 }  // namespace

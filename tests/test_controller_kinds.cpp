@@ -45,7 +45,8 @@ std::string entry_from_json(const json& c, const twip::ControllerKind& kind) {
 
 TEST_F(ControllerKinds, EveryKindParsesItsExampleRoundTripsAndBuilds) {
   ASSERT_EQ(twip::controller_kind_names(),
-            (std::vector<std::string>{"none", "pp", "pismc", "lqr", "gains", "lqg", "lqi"}));
+            (std::vector<std::string>{"none", "pp", "pismc", "lqr", "gains", "lqg", "lqi",
+                                      "complementary"}));
   const twip::LinearModel lin = reduced_linearization();
   for (const twip::ControllerKind& kind : twip::controller_kinds()) {
     SCOPED_TRACE(kind.name);
@@ -124,7 +125,7 @@ TEST_F(ControllerKinds, CommandLineNamesEveryKind) {
   EXPECT_EQ(g.kind<twip::GainFileOptions>().file, "K.json");
   expect_input_error([&] { twip::controller_from_command_line("pp:x", none); },
                      {"--controller: controller: pp:x: unknown controller; expected none, pp, "
-                      "pismc, lqr, gains:FILE, lqg or lqi"});
+                      "pismc, lqr, gains:FILE, lqg, lqi or complementary"});
   EXPECT_EQ(twip::controller_kind_flags(), std::vector<std::string>{"--boundary-layer"});
 }
 

@@ -25,16 +25,16 @@ double accelerometer_pitch(double accel_x_mps2, double accel_z_mps2, double moti
   return std::atan2(-(accel_x_mps2 - motion_mps2), accel_z_mps2);
 }
 
-ComplementaryDesign design_complementary(const LinearModel& model, const GainMatrix& K,
-                                         double time_constant_s, bool compensate_motion,
+ComplementaryDesign design_complementary(const LinearModel& model,
+                                         const ComplementaryTuning& tuning,
                                          const SensorSet& sensors,
                                          const EstimatorGeometry& geometry, double period_s) {
-  if (!(time_constant_s > 0.0) || !std::isfinite(time_constant_s))
+  if (!(tuning.time_constant_s > 0.0) || !std::isfinite(tuning.time_constant_s))
     throw std::invalid_argument("the complementary filter's time constant must be > 0");
+  if (!(tuning.velocity_filter_s >= 0.0) || !std::isfinite(tuning.velocity_filter_s))
+    throw std::invalid_argument("the velocity filter's time constant must be >= 0");
   ComplementaryDesign d;
-  d.K = K;
-  d.time_constant_s = time_constant_s;
-  d.compensate_motion = compensate_motion;
+  d.tuning = tuning;
   d.sensors = linearize_sensors(model, sensors, geometry.wheel_radius_m, geometry.wheel_track_m,
                                 geometry.gravity_mps2);
   d.geometry = geometry;
@@ -43,16 +43,18 @@ ComplementaryDesign design_complementary(const LinearModel& model, const GainMat
 }
 
 ComplementaryController::ComplementaryController(std::string label, ComplementaryDesign design,
+                                                 std::shared_ptr<const Controller> state_law,
                                                  SensorSet sensors, ControllerOptions options)
     : Controller(std::move(options)), label_(std::move(label)), design_(std::move(design)),
-      sensor_set_(sensors) {}
+      state_law_(std::move(state_law)), sensor_set_(sensors) {}
 
-Input ComplementaryController::law(double, const State& error, const Eigen::VectorXd&) const {
-  return -design_.K * error;
+Input ComplementaryController::law(double t_s, const State& error,
+                                   const Eigen::VectorXd& z) const {
+  return state_law_->law(t_s, error, z.tail(state_law_->state_dim()));
 }
 
 double ComplementaryController::motion(const State& x, const Input& previous_u) const {
-  if (!design_.compensate_motion) return 0.0;
+  if (!design_.tuning.compensate_motion) return 0.0;
   // Row accel_x of the linearization is v' + h pitch'' - g pitch: add the gravity part back.
   return design_.sensors.C.row(kAccelX) * x + design_.geometry.gravity_mps2 * x[kPitch] +
          design_.sensors.D.row(kAccelX).dot(previous_u);
@@ -69,7 +71,7 @@ State ComplementaryController::estimate(double t_s, const Eigen::VectorXd& m,
   x[kHeadingRate] = m[kGyroYaw] / std::cos(x[kPitch]);
   if (fresh[kAccelX]) {
     const double Ta = T * static_cast<double>(design_.schedule.accel);
-    const double a = design_.time_constant_s / (design_.time_constant_s + Ta);
+    const double a = design_.tuning.time_constant_s / (design_.tuning.time_constant_s + Ta);
     const double from_accel =
         accelerometer_pitch(m[kAccelX], m[kAccelZ], motion(x, z.segment<2>(kZInput)));
     x[kPitch] = a * x[kPitch] + (1.0 - a) * from_accel;
@@ -78,14 +80,17 @@ State ComplementaryController::estimate(double t_s, const Eigen::VectorXd& m,
   const Odometry odo = odometry(m[kEncoderR], m[kEncoderL], x[kPitch], design_.geometry);
   x[kS] = odo.s_m;
   x[kHeading] = odo.heading_rad;
-  if (fresh[kEncoderR])  // the difference over one encoder period
-    x[kV] = (odo.s_m - z[kZSampledS]) / (T * static_cast<double>(design_.schedule.encoder));
+  if (fresh[kEncoderR]) {  // the difference over one encoder period, low-passed
+    const double Te = T * static_cast<double>(design_.schedule.encoder);
+    const double b = Te / (design_.tuning.velocity_filter_s + Te);
+    x[kV] += b * ((odo.s_m - z[kZSampledS]) / Te - x[kV]);
+  }
   return x;
 }
 
 Input ComplementaryController::law_from_readings(double t_s, const Eigen::VectorXd& readings,
                                                  const Eigen::VectorXd& z) const {
-  return -design_.K * (estimate(t_s, readings, z) - options().reference.at(t_s));
+  return law(t_s, estimate(t_s, readings, z) - options().reference.at(t_s), z);
 }
 
 Eigen::VectorXd ComplementaryController::start_from_readings(const Eigen::VectorXd& m,
@@ -105,8 +110,12 @@ Eigen::VectorXd ComplementaryController::update_from_readings(double t_s,
   const State x = estimate(t_s, readings, z);
   const bool encoder_sampled =
       design_.schedule.fresh(step_of(t_s, options().sample_period_s))[kEncoderR];
-  Eigen::VectorXd next(5);
-  next << x[kPitch], encoder_sampled ? x[kS] : z[kZSampledS], x[kV], applied_V;
+  const int law_dim = state_law_->state_dim();
+  Eigen::VectorXd next(5 + law_dim);
+  next.head<5>() << x[kPitch], encoder_sampled ? x[kS] : z[kZSampledS], x[kV], applied_V;
+  if (law_dim > 0)
+    next.tail(law_dim) = state_law_->update(t_s, x - options().reference.at(t_s),
+                                            z.tail(law_dim), options().sample_period_s);
   return next;
 }
 

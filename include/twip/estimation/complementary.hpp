@@ -4,15 +4,19 @@
 ///
 /// input:  readings m_k (Readings) at control instant t_k = k T, taken under u_{k-1}, each
 ///         sensor at its own rate and held between samples (twip/estimation/sensor_timing.hpp)
-/// output: u_k = -K (x_k - reference(t_k)), saturated, with the estimate x_k:
+/// output: u_k = the state law on x_k - reference(t_k) (LQR -K e, or LQI with its integral),
+///         saturated, with the estimate x_k:
 ///   pitch    th_k = a (th_{k-1} + T gyro_pitch) + (1 - a) th_acc   (accelerometer fresh)
 ///            th_k = th_{k-1} + T gyro_pitch                         (else),  a = tau/(tau + T_a)
 ///   th_acc   = atan2(-(accel_x - motion), accel_z),  motion = v' + h pitch'' of the linear
 ///            model at the estimate and u_{k-1} (compensated) or 0 (ignored)
 ///   s        = r ((enc_R + enc_L)/2 + th_k),  heading = r (enc_R - enc_L) / D
-///   v        = (s - s at the previous encoder sample) / T_e at an encoder sample, else held
+///   v        = v_{k-1} + b ((s - s at the previous encoder sample) / T_e - v_{k-1}) at an
+///            encoder sample, else held; b = T_e / (velocity_filter + T_e)
 ///   pitch_rate = gyro_pitch,  heading_rate = gyro_yaw / cos th_k
-/// z = [th_k-1, s at the last encoder sample, v_k-1, u_k-1 (2)]. Derivations: docs/estimation.md.
+/// z = [th_k-1, s at the last encoder sample, v_k-1, u_k-1 (2), the law's own z].
+/// Derivations: docs/estimation.md.
+#include <memory>
 #include <string>
 
 #include "twip/controllers/controller.hpp"
@@ -36,30 +40,42 @@ Odometry odometry(double encoder_R_rad, double encoder_L_rad, double pitch_rad,
 /// (f = g (-sin pitch, 0, cos pitch)).
 double accelerometer_pitch(double accel_x_mps2, double accel_z_mps2, double motion_mps2);
 
-struct ComplementaryDesign {
-  GainMatrix K;                   ///< state feedback on the estimate (the lqr kind's gain)
-  double time_constant_s = 0.5;   ///< crossover tau: gyro above 1/tau, accelerometer below
+/// The filter's tuning.
+struct ComplementaryTuning {
+  double time_constant_s = 0.5;   ///< crossover tau: gyro above 1/tau, accelerometer below, s
   bool compensate_motion = true;  ///< subtract the modelled v' + h pitch'' from accel_x
+  /// Time constant of the first-order low-pass on the differenced velocity, s (0 = the raw
+  /// difference). One count of 1024 differenced over 5 ms is 0.063 m/s of v, volts through
+  /// the LQR's K_v: 20 ms cut the settled command noise from 0.91 to 0.29 V rms
+  /// (test_complementary.cpp) for a lag of ~20 ms in v.
+  double velocity_filter_s = 0.02;
+};
+
+struct ComplementaryDesign {
+  ComplementaryTuning tuning;
   SensorLinearization sensors;    ///< row 2 (accel_x) gives the modelled motion term
   EstimatorGeometry geometry;
   SensorSchedule schedule;        ///< the sensors' rates, in control periods
 };
 
-/// (continuous linearization about upright rest, K, time constant > 0 in s, compensate,
+/// (continuous linearization about upright rest, tuning (tau > 0, velocity filter >= 0),
 /// sensors, geometry, T > 0 in s) => the design. Throws std::invalid_argument as
-/// sensor_schedule, or for tau <= 0.
-ComplementaryDesign design_complementary(const LinearModel& model, const GainMatrix& K,
-                                         double time_constant_s, bool compensate_motion,
+/// sensor_schedule, or for a tuning out of range.
+ComplementaryDesign design_complementary(const LinearModel& model,
+                                         const ComplementaryTuning& tuning,
                                          const SensorSet& sensors,
                                          const EstimatorGeometry& geometry, double period_s);
 
 class ComplementaryController final : public Controller {
  public:
-  /// options.sample_period_s must be the design's T.
-  ComplementaryController(std::string label, ComplementaryDesign design, SensorSet sensors,
+  /// `state_law`: a full-state controller (StateFeedback, Lqi) fed the estimate's tracking
+  /// error; its law is used unsaturated and its z advanced by its own update. options:
+  /// sample_period_s must be the design's T.
+  ComplementaryController(std::string label, ComplementaryDesign design,
+                          std::shared_ptr<const Controller> state_law, SensorSet sensors,
                           ControllerOptions options);
   std::string name() const override { return label_; }
-  int state_dim() const override { return 5; }
+  int state_dim() const override { return 5 + state_law_->state_dim(); }
   Input law(double t_s, const State& error, const Eigen::VectorXd& z) const override;
   const SensorSet* sensors() const override { return &sensor_set_; }
   Input law_from_readings(double t_s, const Eigen::VectorXd& readings,
@@ -80,6 +96,7 @@ class ComplementaryController final : public Controller {
   double motion(const State& x, const Input& previous_u) const;
   std::string label_;
   ComplementaryDesign design_;
+  std::shared_ptr<const Controller> state_law_;
   SensorSet sensor_set_;
 };
 

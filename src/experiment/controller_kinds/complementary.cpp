@@ -4,6 +4,8 @@
 
 #include "sensing_keys.hpp"
 #include "twip/errors.hpp"
+#include "twip/controllers/lqi.hpp"
+#include "twip/controllers/state_feedback.hpp"
 #include "twip/estimation/complementary.hpp"
 #include "twip/format.hpp"
 
@@ -13,8 +15,10 @@ namespace {
 struct ComplementaryOptions : KindOptions<ComplementaryOptions> {
   LqrWeights lqr;
   SensingOptions sensing;
-  double time_constant_s = 0.5;            ///< crossover tau of the pitch filter, s
+  double time_constant_s = ComplementaryTuning{}.time_constant_s;      ///< s
+  double velocity_filter_s = ComplementaryTuning{}.velocity_filter_s;  ///< s
   std::string motion_terms = "compensate";  ///< "compensate" or "ignore"
+  double integral_weight = 0.0;  ///< 0: the LQR gain; > 0: LQI (lqi kind) on the estimate
 };
 using O = ComplementaryOptions;
 
@@ -32,6 +36,19 @@ schema::Section<O> complementary_keys() {
       [](const schema::Field& f, double v) {
         if (!(v > 0)) f.fail("must be > 0");
       }));
+  keys.push_back(schema::number<O>(
+      "velocity_filter", &O::velocity_filter_s, "s",
+      "time constant of the low-pass on the encoders' differenced velocity, >= 0 (0 = raw)",
+      [](const schema::Field& f, double v) {
+        if (!(v >= 0)) f.fail("must be >= 0");
+      }));
+  keys.push_back(schema::number<O>(
+      "integral_weight", &O::integral_weight, "1/(m s)^2",
+      "0: the lqr gain on the estimate; > 0: the lqi kind's gain and conditional anti-windup "
+      "with this weight of int (s - s_ref) dt",
+      [](const schema::Field& f, double v) {
+        if (!(v >= 0)) f.fail("must be >= 0");
+      }));
   keys.push_back({"motion_terms", "",
                   "\"compensate\" (subtract the linear model's v' + h pitch'' from accel_x) or "
                   "\"ignore\" (take accel_x as gravity alone)",
@@ -47,15 +64,25 @@ schema::Section<O> complementary_keys() {
   return keys;
 }
 
+/// The full-state law on the estimate: the lqr gain K, or LQI with anti-windup.
+std::shared_ptr<const Controller> state_law(const ControllerSpec& spec, const GainMatrix& K,
+                                            const LinearModel& design) {
+  const O& o = spec.kind<O>();
+  if (!(o.integral_weight > 0.0)) return std::make_shared<StateFeedback>(spec.label, K, spec.options);
+  return std::make_shared<Lqi>(spec.label, lqi_gain_of_weights(o.lqr, o.integral_weight, design), true, spec.options);
+}
+
 std::unique_ptr<Controller> build(const ControllerSpec& spec, const GainMatrix& K,
                                   const LinearModel& design, const std::string& source) {
   require_sampled(spec, source);
   const O& o = spec.kind<O>();
   try {
-    ComplementaryDesign d = design_complementary(
-        design, K, o.time_constant_s, o.motion_terms == "compensate", o.sensing.sensor_set(),
-        o.sensing.geometry, spec.options.sample_period_s);
+    const ComplementaryTuning tuning{o.time_constant_s, o.motion_terms == "compensate",
+                                     o.velocity_filter_s};
+    ComplementaryDesign d = design_complementary(design, tuning, o.sensing.sensor_set(),
+                                                 o.sensing.geometry, spec.options.sample_period_s);
     return std::make_unique<ComplementaryController>(spec.label, std::move(d),
+                                                     state_law(spec, K, design),
                                                      o.sensing.sensor_set(), spec.options);
   } catch (const std::invalid_argument& e) {
     throw input_error(source, key_of(spec, "type"), spec.type, e.what());
@@ -68,15 +95,20 @@ ControllerKind complementary_kind() {
   ControllerKind kind = make_kind<O>(
       "complementary",
       "the lqr gain on a complementary pitch filter (gyro + accelerometer) and wheel odometry",
-      "{name: cf, type: complementary, control_dt: 0.005, time_constant: 0.5, "
+      "{name: complementary, type: complementary, control_dt: 0.005, time_constant: 0.5, "
       "motion_terms: ignore, gyro_noise: 0.005, accel_noise: 0.05, encoder_counts: 1024}",
       complementary_keys());
   kind.design_gain = [](const ControllerSpec& spec, const LinearModel& design,
-                        const std::string&) { return lqr_gain(spec.kind<O>().lqr, design); };
+                        const std::string&) {
+    const O& o = spec.kind<O>();
+    return o.integral_weight > 0.0 ? lqi_gain_of_weights(o.lqr, o.integral_weight, design).K : lqr_gain(o.lqr, design);
+  };
   kind.build = build;
   kind.parameter = [](ControllerKindOptions& options, const std::string& name) -> double* {
     O& o = dynamic_cast<O&>(options);
     if (name == "time_constant") return &o.time_constant_s;
+    if (name == "velocity_filter") return &o.velocity_filter_s;
+    if (name == "integral_weight") return &o.integral_weight;
     if (double* sensing = sensing_parameter(o.sensing, name)) return sensing;
     return indexed_option(name, {{"Q", &o.lqr.Q}, {"R", &o.lqr.R}});
   };
@@ -87,6 +119,12 @@ ControllerKind complementary_kind() {
     if (!(o.time_constant_s > 0.0) || !std::isfinite(o.time_constant_s))
       throw input_error(source, key_of(spec, "time_constant"), format_number(o.time_constant_s),
                         "must be > 0");
+    if (!(o.integral_weight >= 0.0) || !std::isfinite(o.integral_weight))
+      throw input_error(source, key_of(spec, "integral_weight"), format_number(o.integral_weight),
+                        "must be >= 0");
+    if (!(o.velocity_filter_s >= 0.0) || !std::isfinite(o.velocity_filter_s))
+      throw input_error(source, key_of(spec, "velocity_filter"),
+                        format_number(o.velocity_filter_s), "must be >= 0");
   };
   kind.default_control_dt = [](const CommandLineFlags&) { return 0.005; };
   return kind;

@@ -9,6 +9,7 @@
 
 #include "../schema.hpp"
 #include "twip/controllers/controller.hpp"
+#include "twip/controllers/lqi.hpp"
 #include "twip/experiment/controller_kinds.hpp"
 #include "twip/experiment/controller_spec.hpp"
 
@@ -97,6 +98,8 @@ GainMatrix place_poles(const PolePlacementOptions& o, const ControllerSpec& spec
 schema::Section<LqrWeights> lqr_weight_keys();
 /// The continuous LQR gain of diagonal weights w on the design model (lqr.cpp).
 GainMatrix lqr_gain(const LqrWeights& w, const LinearModel& design);
+/// The LQI gain of diagonal weights w and integral_weight > 0 on the design model (lqi.cpp).
+LqiGain lqi_gain_of_weights(const LqrWeights& w, double integral_weight, const LinearModel& model);
 /// Throws InputError (source, the spec's Q[i] / R[i]) for a negative or non-finite weight.
 void validate_lqr_weights(const LqrWeights& w, const ControllerSpec& spec,
                           const std::string& source);

@@ -43,13 +43,18 @@ schema::Section<O> lqi_keys() {
 }
 
 LqiGain design(const O& o, const LinearModel& model) {
-  const Eigen::Matrix<double, 6, 1> q = Eigen::Map<const Eigen::VectorXd>(o.lqr.Q.data(), 6);
-  const Eigen::Vector2d r = Eigen::Map<const Eigen::VectorXd>(o.lqr.R.data(), 2);
-  return lqi_gain(model, q.asDiagonal().toDenseMatrix(), o.integral_weight,
-                  r.asDiagonal().toDenseMatrix());
+  return lqi_gain_of_weights(o.lqr, o.integral_weight, model);
 }
 
 }  // namespace
+
+LqiGain lqi_gain_of_weights(const LqrWeights& w, double integral_weight,
+                            const LinearModel& model) {
+  const Eigen::Matrix<double, 6, 1> q = Eigen::Map<const Eigen::VectorXd>(w.Q.data(), 6);
+  const Eigen::Vector2d r = Eigen::Map<const Eigen::VectorXd>(w.R.data(), 2);
+  return lqi_gain(model, q.asDiagonal().toDenseMatrix(), integral_weight,
+                  r.asDiagonal().toDenseMatrix());
+}
 
 ControllerKind lqi_kind() {
   ControllerKind kind = make_kind<O>(
