@@ -14,6 +14,7 @@
 #include "twip/estimation/lqg.hpp"
 #include "twip/estimation/sensor_timing.hpp"
 #include "twip/models/models.hpp"
+#include "twip/sim/metrics.hpp"
 #include "twip/sim/simulate.hpp"
 
 namespace twip {
@@ -250,6 +251,21 @@ TEST(LqgSensorRates, AHeldEncoderReadingDoesNotMoveTheEstimateAFreshOneDoes) {
   m_moved[kEncoderR] = m_moved[kEncoderL] = 0.5;  // a wheel angle the prediction did not expect
   EXPECT_EQ(lqg.filtered(1 * kT, m_moved, z), lqg.filtered(1 * kT, m, z));  // stale at step 1
   EXPECT_GT((lqg.filtered(2 * kT, m_moved, z) - lqg.filtered(2 * kT, m, z)).norm(), 1e-3);
+}
+
+TEST(LqgSensorRates, TheStudyRunnersDemandRecorderForwardsTheFirstReadingStart) {
+  // Without it the runner's LQG started from x = 0 and fell from 0.1 rad at 12 V (the fault
+  // docs/estimation.md "First reading" describes), while `twip simulate` recovered.
+  ControllerOptions options;
+  options.sample_period_s = kT;
+  const LqgController lqg("lqg", lqg_design(noisy_sensors()), noisy_sensors(), options);
+  const DemandRecorder recorder(lqg, Scenario{});
+  Eigen::VectorXd m = Eigen::VectorXd::Zero(kReadingCount);
+  m[kAccelX] = -0.98;  // tilted about 0.1 rad
+  m[kAccelZ] = 9.76;
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(8);
+  EXPECT_EQ(recorder.start_from_readings(m, z), lqg.start_from_readings(m, z));
+  EXPECT_GT(lqg.start_from_readings(m, z).norm(), 0.05);
 }
 
 TEST(LqgSensorRates, RecoversFromATenthOfARadianWithSlowEncodersAndAccelerometer) {

@@ -83,6 +83,10 @@ class DemandRecorder final : public Controller {
                                        double period_s) const override {
     return inner_.update_from_readings(t_s, readings, z, applied_V, period_s);
   }
+  Eigen::VectorXd start_from_readings(const Eigen::VectorXd& readings,
+                                      const Eigen::VectorXd& z) const override {
+    return inner_.start_from_readings(readings, z);
+  }
   double peak_demand_V() const { return peak_demand_V_; }
 
  private:
