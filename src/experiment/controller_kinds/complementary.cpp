@@ -28,8 +28,7 @@ const std::vector<std::string>& motion_terms_names() {
 }
 
 schema::Section<O> complementary_keys() {
-  schema::Section<O> keys = schema::nested<O>(lqr_weight_keys(), &O::lqr);
-  for (auto& key : schema::nested<O>(sensing_keys(), &O::sensing)) keys.push_back(key);
+  schema::Section<O> keys = lqr_and_sensing_keys<O>();
   keys.push_back(schema::number<O>(
       "time_constant", &O::time_constant_s, "s",
       "crossover of the pitch filter: the gyro above 1/tau, the accelerometer below, > 0",
@@ -101,7 +100,8 @@ ControllerKind complementary_kind() {
   kind.design_gain = [](const ControllerSpec& spec, const LinearModel& design,
                         const std::string&) {
     const O& o = spec.kind<O>();
-    return o.integral_weight > 0.0 ? lqi_gain_of_weights(o.lqr, o.integral_weight, design).K : lqr_gain(o.lqr, design);
+    return o.integral_weight > 0.0 ? lqi_gain_of_weights(o.lqr, o.integral_weight, design).K
+                                   : lqr_gain(o.lqr, design);
   };
   kind.build = build;
   kind.parameter = [](ControllerKindOptions& options, const std::string& name) -> double* {
@@ -109,13 +109,11 @@ ControllerKind complementary_kind() {
     if (name == "time_constant") return &o.time_constant_s;
     if (name == "velocity_filter") return &o.velocity_filter_s;
     if (name == "integral_weight") return &o.integral_weight;
-    if (double* sensing = sensing_parameter(o.sensing, name)) return sensing;
-    return indexed_option(name, {{"Q", &o.lqr.Q}, {"R", &o.lqr.R}});
+    return lqr_and_sensing_parameter(o.lqr, o.sensing, name);
   };
   kind.validate = [](const ControllerSpec& spec, const std::string& source) {
     const O& o = spec.kind<O>();
-    validate_lqr_weights(o.lqr, spec, source);
-    validate_sensing(o.sensing, spec, source);
+    validate_lqr_and_sensing(o.lqr, o.sensing, spec, source);
     if (!(o.time_constant_s > 0.0) || !std::isfinite(o.time_constant_s))
       throw input_error(source, key_of(spec, "time_constant"), format_number(o.time_constant_s),
                         "must be > 0");

@@ -17,8 +17,7 @@ struct LqgOptions : KindOptions<LqgOptions> {
 using O = LqgOptions;
 
 schema::Section<O> lqg_keys() {
-  schema::Section<O> keys = schema::nested<O>(lqr_weight_keys(), &O::lqr);
-  for (auto& key : schema::nested<O>(sensing_keys(), &O::sensing)) keys.push_back(key);
+  schema::Section<O> keys = lqr_and_sensing_keys<O>();
   keys.push_back(schema::number<O>(
       "process_noise", &O::process_noise_V, "V",
       "the filter's model noise: a random voltage of this std on each motor per sample, > 0",
@@ -60,13 +59,11 @@ ControllerKind lqg_kind() {
   kind.parameter = [](ControllerKindOptions& options, const std::string& name) -> double* {
     O& o = dynamic_cast<O&>(options);
     if (name == "process_noise") return &o.process_noise_V;
-    if (double* sensing = sensing_parameter(o.sensing, name)) return sensing;
-    return indexed_option(name, {{"Q", &o.lqr.Q}, {"R", &o.lqr.R}});
+    return lqr_and_sensing_parameter(o.lqr, o.sensing, name);
   };
   kind.validate = [](const ControllerSpec& spec, const std::string& source) {
     const O& o = spec.kind<O>();
-    validate_lqr_weights(o.lqr, spec, source);
-    validate_sensing(o.sensing, spec, source);
+    validate_lqr_and_sensing(o.lqr, o.sensing, spec, source);
     if (!(o.process_noise_V > 0.0) || !std::isfinite(o.process_noise_V))
       throw input_error(source, key_of(spec, "process_noise"), format_number(o.process_noise_V),
                         "must be > 0");

@@ -126,6 +126,18 @@ void validate_sensing(const SensingOptions& o, const ControllerSpec& spec,
   }
 }
 
+double* lqr_and_sensing_parameter(LqrWeights& lqr, SensingOptions& sensing,
+                                  const std::string& name) {
+  if (double* number = sensing_parameter(sensing, name)) return number;
+  return indexed_option(name, {{"Q", &lqr.Q}, {"R", &lqr.R}});
+}
+
+void validate_lqr_and_sensing(const LqrWeights& lqr, const SensingOptions& sensing,
+                              const ControllerSpec& spec, const std::string& source) {
+  validate_lqr_weights(lqr, spec, source);
+  validate_sensing(sensing, spec, source);
+}
+
 void require_sampled(const ControllerSpec& spec, const std::string& source) {
   if (!(spec.options.sample_period_s > 0.0))
     throw input_error(source, key_of(spec, "control_dt"), format_number(spec.options.sample_period_s),

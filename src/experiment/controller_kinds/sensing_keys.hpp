@@ -31,6 +31,19 @@ double* sensing_parameter(SensingOptions& o, const std::string& name);
 /// sample period or delay that is not a whole number of the spec's control_dt.
 void validate_sensing(const SensingOptions& o, const ControllerSpec& spec,
                       const std::string& source);
+/// The keys every sensing kind starts with: the lqr weights Q, R, then sensing_keys().
+template <class O>
+schema::Section<O> lqr_and_sensing_keys() {
+  schema::Section<O> keys = schema::nested<O>(lqr_weight_keys(), &O::lqr);
+  for (auto& key : schema::nested<O>(sensing_keys(), &O::sensing)) keys.push_back(key);
+  return keys;
+}
+/// The sweep parameters a sensing kind shares: the sensor numbers, Q[i], R[i]; or nullptr.
+double* lqr_and_sensing_parameter(LqrWeights& lqr, SensingOptions& sensing,
+                                  const std::string& name);
+/// validate_lqr_weights and validate_sensing.
+void validate_lqr_and_sensing(const LqrWeights& lqr, const SensingOptions& sensing,
+                              const ControllerSpec& spec, const std::string& source);
 /// Throws InputError (source, control_dt) unless the spec is sampled: sensors are read at
 /// control instants.
 void require_sampled(const ControllerSpec& spec, const std::string& source);
