@@ -15,6 +15,14 @@ notes: |
   push the accelerometer's motion terms (v' + h pitch'' and the centripetal h pitch'^2) read
   as tilt the linear model does not predict exactly. On the slope LQR and LQG keep a
   position offset that LQI removes (docs/estimation.md).
+  Complementary filter (cf, cf_raw, cf_i; tau 0.5 s, 20 ms velocity low-pass): expected to
+  hold the linear range like lqg (probe at 5 ms on reduced: 0.1 N s push and 0.1 rad tilt
+  recovered by all three, peak pitch on the push 0.044 / 0.049 / 0.066 rad against lqr's
+  0.049). cf_raw reads v' + h pitch'' as tilt: during a recovery that is m/s^2, ~0.1 rad of
+  false tilt per g, low-passed by tau, so it should lose push tolerance and recoverable tilt
+  against cf first (test_complementary: pitch-estimate rms error over the first second from
+  0.1 rad, 10.2 mrad compensated vs 16.1 mrad ignored). On the slope cf keeps lqr's offset
+  (-7.3 cm vs -7.7 cm), cf_i removes it (0.5 mm).
 robot: ../models/paper.yaml
 models: [reduced, full]
 controllers:
