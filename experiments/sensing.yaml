@@ -19,7 +19,7 @@ notes: |
   hold the linear range like lqg (probe at 5 ms on reduced: 0.1 N s push and 0.1 rad tilt
   recovered by all three, peak pitch on the push 0.044 / 0.049 / 0.066 rad against lqr's
   0.049). cf_raw reads v' + h pitch'' as tilt: during a recovery that is m/s^2, ~0.1 rad of
-  false tilt per g, low-passed by tau, so it should lose push tolerance and recoverable tilt
+  false tilt per m/s^2 (1/g), low-passed by tau, so it should lose push tolerance and recoverable tilt
   against cf first (test_complementary: pitch-estimate rms error over the first second from
   0.1 rad, 10.2 mrad compensated vs 16.1 mrad ignored). On the slope cf keeps lqr's offset
   (-7.3 cm vs -7.7 cm), cf_i removes it (0.5 mm).
