@@ -9,13 +9,14 @@
 #include "twip/design/control_design.hpp"
 #include "twip/models/models.hpp"
 #include "twip/sim/simulate.hpp"
+#include "integral_action_support.hpp"
 
 namespace twip {
 namespace {
 
 struct Weights {
-  Eigen::Matrix<double, 6, 6> Q = Eigen::Matrix<double, 6, 1>(400, 4, 100, 1, 100, 1).asDiagonal();
-  Eigen::Matrix2d R = Eigen::Vector2d(1.0 / 144, 1.0 / 144).asDiagonal();
+  Eigen::Matrix<double, 6, 6> Q = testing::bryson_Q();
+  Eigen::Matrix2d R = testing::bryson_R();
 };
 
 /// s at the end of a 20 s continuous run from rest under `scenario`'s constant disturbance.
@@ -34,19 +35,9 @@ TEST(Lqi, HoldsASlopeAndAConstantTorqueWithZeroPositionError) {
   const LqiGain gain = lqi_gain(lin, w.Q, 1000.0, w.R);
   const Lqi lqi("lqi", gain, true, {});
   const StateFeedback plain("lqr", lqr(lin.A, lin.B, w.Q, w.R).K, {});
-  Scenario slope;
-  slope.duration_s = 20.0;
-  slope.output_period_s = 0.1;
-  slope.ground_slope_rad = 0.05;
-  Scenario torque = slope;
-  torque.ground_slope_rad = 0.0;
-  Disturbance step;
-  step.kind = Disturbance::Kind::torque_step;
-  step.torque_Nm = 0.05;
-  torque.disturbances.push_back(step);
-  for (const Scenario* scenario : {&slope, &torque}) {
-    const double lqr_offset = final_position(plain, *scenario, "reduced");
-    const double lqi_offset = final_position(lqi, *scenario, "reduced");
+  for (const Scenario& scenario : testing::constant_disturbances()) {
+    const double lqr_offset = final_position(plain, scenario, "reduced");
+    const double lqi_offset = final_position(lqi, scenario, "reduced");
     // LQR's static offset is centimetres; the integrator's slowest closed-loop mode has
     // decayed by 20 s to e^(-20 |Re p|), checked below to be < 1e-4 of the offset.
     EXPECT_GT(std::abs(lqr_offset), 0.005);
