@@ -8,10 +8,12 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "twip/controllers/lqi.hpp"
 #include "twip/design/control_design.hpp"
 #include "twip/estimation/lqg.hpp"
 #include "twip/models/models.hpp"
 #include "twip/sim/simulate.hpp"
+#include "integral_action_support.hpp"
 
 namespace twip {
 namespace {
@@ -100,6 +102,54 @@ TEST(LqgNonlinear, WithoutNoiseTheEstimateConvergesToTheTrueState) {
     EXPECT_LT(run.max_state_error_after_2s, 1e-5) << model;
     std::printf("%s: noise-free max state error after 2 s %.3g\n", model,
                 run.max_state_error_after_2s);
+  }
+}
+
+/// The true and the estimated s at the end of a run.
+struct FinalPosition {
+  double s_m = 0.0, estimate_m = 0.0;
+};
+
+/// At the end of a 20 s LQG run from rest on reduced, noise-free readings of the noisy
+/// design (the steady state is then deterministic), with or without integral action.
+FinalPosition final_position_lqg(const Scenario& scenario, bool integral) {
+  const double T = 0.005;
+  const auto plant = make_plant("reduced", RobotParams{});
+  const LinearModel model = plant->linearize();
+  const Eigen::Matrix<double, 6, 6> Q = testing::bryson_Q();
+  const Eigen::Matrix2d R = testing::bryson_R();
+  const LqiGain lqi = lqi_gain(model, Q, 1000.0, R);
+  const GainMatrix K = integral ? lqi.K : GainMatrix(lqr(model.A, model.B, Q, R).K);
+  LqgDesign d = design_lqg(model, K, T, noisy_sensors(), EstimatorGeometry{}, ProcessNoise{});
+  if (integral) d.integral = LqgIntegral{lqi.integral_gain, true};
+  SensorSet ideal;
+  ideal.imu_height_m = noisy_sensors().imu_height_m;
+  ControllerOptions options;
+  options.sample_period_s = T;
+  const LqgController controller(integral ? "lqg-i" : "lqg", d, ideal, options);
+  const Trajectory t = simulate(*plant, controller, scenario);
+  EXPECT_EQ(t.status, RunStatus::ok) << t.reason;
+  return {t.samples.back().y[kS], t.samples.back().z[kS]};
+}
+
+TEST(LqgNonlinear, IntegralActionZeroesTheEstimatedOffsetNotTheFiltersBias) {
+  // On a slope (0.05 rad) and under a constant chassis torque (0.05 N m) the LQG-I
+  // integrator drives the *estimate* s_k|k to the reference (at 20 s within 5 % of LQG's
+  // offset: the integrator's slowest mode, as in test_lqi). The filter is designed for flat
+  // ground and no load, so its accelerometer row misreads the disturbed equilibrium
+  // (measured: pitch estimate 0.016 rad for a true 0.088 rad on the slope); s comes from the
+  // encoders' s/r - pitch, so the pitch bias is an s bias the integrator cannot see: the true
+  // offset stays millimetres (measured 2.5 mm and -2.7 mm, LQG 8.3 mm and 11.7 mm). Zero true
+  // error would need the disturbance in the filter's model (not done).
+  for (const Scenario& scenario : testing::constant_disturbances()) {
+    const FinalPosition lqg = final_position_lqg(scenario, false);
+    const FinalPosition lqgi = final_position_lqg(scenario, true);
+    std::printf("LQG s %.4g m; LQG-I s %.4g m, estimate %.4g m\n", lqg.s_m, lqgi.s_m,
+                lqgi.estimate_m);
+    EXPECT_GT(std::abs(lqg.s_m), 0.005);
+    EXPECT_LT(std::abs(lqgi.estimate_m), 0.05 * std::abs(lqg.s_m));
+    EXPECT_LT(std::abs(lqgi.s_m), 0.5 * std::abs(lqg.s_m));
+    EXPECT_GT(std::abs(lqgi.s_m - lqgi.estimate_m), 1e-3);  // the filter's bias, unseen
   }
 }
 

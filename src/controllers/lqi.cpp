@@ -1,5 +1,6 @@
 #include "twip/controllers/lqi.hpp"
 
+#include <cmath>
 #include <utility>
 
 #include "twip/design/control_design.hpp"
@@ -27,17 +28,23 @@ Input Lqi::law(double, const State& error, const Eigen::VectorXd& z) const {
   return -gain_.K * error - gain_.integral_gain * z[0];
 }
 
+double conditional_integration_rate(double error_s, const Input& unsaturated_V,
+                                    const Eigen::Vector2d& integral_gain, double limit_V) {
+  if (!(limit_V > 0.0)) return error_s;
+  for (int j = 0; j < 2; ++j) {
+    const double push = -integral_gain[j] * error_s;  // du_j/dt from integrating
+    if (std::abs(unsaturated_V[j]) >= limit_V && push * unsaturated_V[j] > 0.0) return 0.0;
+  }
+  return error_s;
+}
+
 Eigen::VectorXd Lqi::state_rate(double t_s, const State& error,
                                 const Eigen::VectorXd& z) const {
   Eigen::VectorXd rate(1);
-  rate[0] = error[kS];
-  const double limit = options().saturation_V;
-  if (!anti_windup_ || !(limit > 0.0)) return rate;
-  const Input u = law(t_s, error, z);
-  for (int j = 0; j < 2; ++j) {
-    const double push = -gain_.integral_gain[j] * rate[0];  // du_j/dt from integrating
-    if (std::abs(u[j]) >= limit && push * u[j] > 0.0) rate[0] = 0.0;
-  }
+  rate[0] = anti_windup_ ? conditional_integration_rate(error[kS], law(t_s, error, z),
+                                                        gain_.integral_gain,
+                                                        options().saturation_V)
+                         : error[kS];
   return rate;
 }
 

@@ -1,5 +1,7 @@
 #include "twip/estimation/lqg.hpp"
 
+#include "twip/controllers/lqi.hpp"
+
 #include <utility>
 
 #include <Eigen/Dense>
@@ -53,13 +55,27 @@ State LqgController::filtered(const Eigen::VectorXd& readings, const Eigen::Vect
 Eigen::Matrix<double, 5, 1> LqgController::innovation(const Eigen::VectorXd& readings,
                                                       const Eigen::VectorXd& z) const {
   const State predicted = z.head<6>();
-  const Input previous_u = z.tail<2>();
+  const Input previous_u = z.segment<2>(6);
   return used_channels(readings) - design_.sensors.C * predicted - design_.sensors.D * previous_u;
 }
 
 Input LqgController::law_from_readings(double t_s, const Eigen::VectorXd& readings,
                                        const Eigen::VectorXd& z) const {
-  return -design_.K * (filtered(readings, z) - options().reference.at(t_s));
+  const Input u = -design_.K * (filtered(readings, z) - options().reference.at(t_s));
+  return design_.integral ? Input(u - design_.integral->gain * z[8]) : u;
+}
+
+double LqgController::next_integral(double t_s, const State& filtered_state,
+                                    const Eigen::VectorXd& readings, const Eigen::VectorXd& z,
+                                    double period_s) const {
+  const LqgIntegral& integral = *design_.integral;
+  const double error_s = filtered_state[kS] - options().reference.at(t_s)[kS];
+  const double rate =
+      integral.anti_windup
+          ? conditional_integration_rate(error_s, law_from_readings(t_s, readings, z),
+                                         integral.gain, options().saturation_V)
+          : error_s;
+  return z[8] + period_s * rate;  // the Euler step of the rate, as Lqi sampled
 }
 
 Eigen::VectorXd LqgController::start_from_readings(const Eigen::VectorXd& readings,
@@ -69,12 +85,14 @@ Eigen::VectorXd LqgController::start_from_readings(const Eigen::VectorXd& readin
   return start;
 }
 
-Eigen::VectorXd LqgController::update_from_readings(double, const Eigen::VectorXd& readings,
+Eigen::VectorXd LqgController::update_from_readings(double t_s, const Eigen::VectorXd& readings,
                                                     const Eigen::VectorXd& z,
-                                                    const Input& applied_V, double) const {
-  Eigen::VectorXd next(8);
-  next.head<6>() = design_.plant.Phi * filtered(readings, z) + design_.plant.Gamma * applied_V;
-  next.tail<2>() = applied_V;
+                                                    const Input& applied_V, double period_s) const {
+  Eigen::VectorXd next(state_dim());
+  const State x = filtered(readings, z);
+  next.head<6>() = design_.plant.Phi * x + design_.plant.Gamma * applied_V;
+  next.segment<2>(6) = applied_V;
+  if (design_.integral) next[8] = next_integral(t_s, x, readings, z, period_s);
   return next;
 }
 

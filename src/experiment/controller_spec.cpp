@@ -31,6 +31,7 @@ ControllerSpec::ControllerSpec(const ControllerSpec& other)
       design_point(other.design_point),
       redesign_per_point(other.redesign_per_point),
       key_path(other.key_path),
+      design_robot(other.design_robot),
       kind_options_(other.kind_options_ ? other.kind_options_->clone() : nullptr),
       kind_options_type_(other.kind_options_type_) {}
 

@@ -95,6 +95,7 @@ class DesignPhase {
       DesignedController d;
       d.design_model = spec.design_model.empty() ? model : spec.design_model;
       d.design = linearization(d.design_model);
+      d.robot = e_.robot;
       auto known = gain_by_design_model.find(d.design_model);
       if (known == gain_by_design_model.end())
         known = gain_by_design_model.emplace(d.design_model, design_gain(spec, d.design, e_.source)).first;

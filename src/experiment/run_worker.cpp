@@ -122,6 +122,7 @@ DesignedController linearized_design(const std::string& design_model, const Robo
                                      const std::string& source, const std::string& key) {
   DesignedController d;
   d.design_model = design_model;
+  d.robot = robot;
   const auto plant = make_plant(design_model, robot, options, source);
   if (!point) {
     d.design = plant->linearize();
@@ -188,6 +189,7 @@ DesignedController designed_for(const RunContext& c, const RunGroup& g, int mode
 std::unique_ptr<Controller> run_controller(const RunSetup& setup, const DesignedController& d,
                                            ControllerSpec& spec) {
   spec = setup.controller;
+  spec.design_robot = d.robot;
   if (!d.trim) return build_controller_with_gain(spec, d.K, d.design, "run controller");
   follow_steady_motion(spec, d.point);
   return about_trim(build_controller_with_gain(spec, d.K, d.design, "run controller"), *d.trim);

@@ -23,6 +23,7 @@ namespace twip {
 struct DesignedController {
   std::string design_model;
   LinearModel design;  ///< the design model's linearization (nominal robot; at the trim)
+  RobotParams robot;   ///< the robot it is linearized for (ControllerSpec::design_robot)
   GainMatrix K = GainMatrix::Zero();
   /// With a design point: the design model's trim there and the resolved point.
   std::optional<Trim> trim;

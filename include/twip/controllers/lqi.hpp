@@ -23,6 +23,13 @@ struct LqiGain {
 LqiGain lqi_gain(const LinearModel& model, const Eigen::Matrix<double, 6, 6>& Q,
                  double integral_weight, const Eigen::Matrix2d& R);
 
+/// The conditional-integration rate of xi (docs/estimation.md): e_s (m), unless some motor's
+/// unsaturated command u (V) is at or beyond `limit_V` and integrating would push it further
+/// (the sign of -k_i,j e_s equals that of u_j): then 0. limit_V = 0 (no supply limit): e_s.
+/// Shared by Lqi and the LQG's integral action (twip/estimation/lqg.hpp).
+double conditional_integration_rate(double error_s, const Input& unsaturated_V,
+                                    const Eigen::Vector2d& integral_gain, double limit_V);
+
 class Lqi final : public Controller {
  public:
   /// anti_windup false: plain integration (to show windup).

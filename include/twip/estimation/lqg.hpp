@@ -3,12 +3,18 @@
 /// linearization, reading an IMU and wheel encoders (twip/estimation/sensors.hpp).
 ///
 /// input:  readings m_k (Readings) at control instant t_k = k T, taken under u_{k-1}
-/// output: u_k = -K (x_k|k - reference(t_k)), saturated; z = [x_k+1|k (6), u_k (2)]
+/// output: u_k = -K (x_k|k - reference(t_k)) [- k_i xi_k], saturated;
+///         z = [x_k+1|k (6), u_k (2)] [, xi_k+1 (1) with integral action]
 /// The filter (docs/estimation.md): with the rows of SensorLinearization,
 ///   x_k|k   = x_k|k-1 + M (m_k - C x_k|k-1 - D u_{k-1})
 ///   x_k+1|k = Phi x_k|k + Gamma u_k
 /// so on the linear model the closed loop has the LQR poles eig(Phi - Gamma K), the
 /// estimator poles eig(Phi - L C) and two zeros (the stored u_{k-1}): the separation principle.
+/// With integral action (LqgDesign::integral, the LQI gain of twip/controllers/lqi.hpp) the
+/// controller also integrates the estimate's position error, xi_k+1 = xi_k + T (s_k|k - s_ref)
+/// (conditional integration under saturation as Lqi), and the LQR poles become those of the
+/// sampled augmented loop [Phi 0; T e_s^T 1] - [Gamma; 0] [K k_i].
+#include <optional>
 #include <string>
 
 #include "twip/controllers/controller.hpp"
@@ -35,6 +41,13 @@ struct ProcessNoise {
   State prior = (State() << 0.1, 0.1, 0.3, 1.0, 0.3, 1.0).finished();
 };
 
+/// Integral action on the estimate's position error (LQG-I): the LQI gain's k_i (V / (m s))
+/// on xi = int (s_k|k - s_ref) dt, with conditional-integration anti-windup or none.
+struct LqgIntegral {
+  Eigen::Vector2d gain = Eigen::Vector2d::Zero();
+  bool anti_windup = true;
+};
+
 /// Everything the LQG controller holds: the sampled model, the sensor rows, the filter.
 struct LqgDesign {
   GainMatrix K;
@@ -45,6 +58,8 @@ struct LqgDesign {
   /// steady-state M trusts the model so much that a start 0.1 rad off would decay only with
   /// the slowest estimator pole (~0.2 s at 5 ms), slower than the robot falls.
   Eigen::MatrixXd initial_gain;
+  /// Integral action; unset = plain LQG (K then the LQR gain, with it the LQI gain's K).
+  std::optional<LqgIntegral> integral;
 };
 
 /// (continuous linearization about upright rest, K, T > 0 in s, sensors, geometry, process
@@ -60,7 +75,8 @@ class LqgController final : public Controller {
   LqgController(std::string label, LqgDesign design, SensorSet sensors,
                 ControllerOptions options);
   std::string name() const override { return label_; }
-  int state_dim() const override { return 8; }
+  /// 8: [x_k+1|k, u_k]; 9 with integral action (xi last).
+  int state_dim() const override { return design_.integral ? 9 : 8; }
   /// The full-state law -K e (what the loop never calls while sensors() is set).
   Input law(double t_s, const State& error, const Eigen::VectorXd& z) const override;
   const SensorSet* sensors() const override { return &sensor_set_; }
@@ -79,6 +95,9 @@ class LqgController final : public Controller {
 
  private:
   /// m_k - C x_k|k-1 - D u_{k-1} on the filter's channels.
+  /// xi_k+1 from xi_k = z[8], the filtered position error and the unsaturated command.
+  double next_integral(double t_s, const State& filtered_state, const Eigen::VectorXd& readings,
+                       const Eigen::VectorXd& z, double period_s) const;
   Eigen::Matrix<double, 5, 1> innovation(const Eigen::VectorXd& readings,
                                          const Eigen::VectorXd& z) const;
   std::string label_;

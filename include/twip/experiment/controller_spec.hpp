@@ -21,6 +21,7 @@
 #include "twip/controllers/controller.hpp"
 #include "twip/design/trim.hpp"
 #include "twip/io/gain_file.hpp"  // read_gain_file, used by design_gain
+#include "twip/models/robot_params.hpp"
 #include "twip/types.hpp"
 
 namespace twip {
@@ -56,6 +57,11 @@ struct ControllerSpec {
   bool redesign_per_point = false;
   /// Where the spec came from, prefixed to keys in messages ("controllers[1]"); may be empty.
   std::string key_path;
+  /// The robot the design model is made of, for what a kind needs of it beyond the
+  /// linearization: the estimators' geometry (wheel_radius, wheel_track, gravity). Set by
+  /// whoever designs (the runner: the nominal robot, or the run's with redesign: per_point;
+  /// twip simulate: --params); default the paper's robot.
+  RobotParams design_robot;
 
   ControllerSpec() = default;
   ControllerSpec(const ControllerSpec& other);

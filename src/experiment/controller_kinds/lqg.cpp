@@ -2,6 +2,7 @@
 // wheel encoders (twip/estimation/lqg.hpp).
 #include <stdexcept>
 
+#include "integral_keys.hpp"
 #include "sensing_keys.hpp"
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
@@ -13,6 +14,9 @@ struct LqgOptions : KindOptions<LqgOptions> {
   LqrWeights lqr;
   SensingOptions sensing;
   double process_noise_V = ProcessNoise{}.input_V;  ///< the filter's W (ProcessNoise), V
+  /// q_i of xi = int (s_k|k - s_ref) dt in the LQI design; 0 = no integral action (LQG).
+  double integral_weight = 0.0;
+  std::string anti_windup = "conditional";  ///< of the integral action: "conditional", "none"
 };
 using O = LqgOptions;
 
@@ -25,7 +29,22 @@ schema::Section<O> lqg_keys() {
       [](const schema::Field& f, double v) {
         if (!(v > 0)) f.fail("must be > 0");
       }));
+  keys.push_back(schema::number<O>(
+      "integral_weight", &O::integral_weight, "1/(m s)^2",
+      "integral action (LQG-I): weight of xi = int (s_est - s_ref) dt in the LQI design, "
+      ">= 0; 0 = none (the lqr gain)",
+      [](const schema::Field& f, double v) {
+        if (!(v >= 0)) f.fail("must be >= 0");
+      }));
+  keys.push_back(choice_key<O>("anti_windup", &O::anti_windup, anti_windup_names(),
+                               "of the integral action: \"conditional\" (hold xi while "
+                               "integrating would deepen saturation) or \"none\""));
   return keys;
+}
+
+GainMatrix gain_of(const O& o, const LinearModel& design) {
+  return o.integral_weight > 0.0 ? lqi_gain_of(o.lqr, o.integral_weight, design).K
+                                 : lqr_gain(o.lqr, design);
 }
 
 std::unique_ptr<Controller> build(const ControllerSpec& spec, const GainMatrix& K,
@@ -36,7 +55,10 @@ std::unique_ptr<Controller> build(const ControllerSpec& spec, const GainMatrix& 
   noise.input_V = o.process_noise_V;
   try {
     LqgDesign d = design_lqg(design, K, spec.options.sample_period_s, o.sensing.sensor_set(),
-                             o.sensing.geometry, noise);
+                             estimator_geometry(spec), noise);
+    if (o.integral_weight > 0.0)
+      d.integral = LqgIntegral{lqi_gain_of(o.lqr, o.integral_weight, design).integral_gain,
+                               o.anti_windup == "conditional"};
     return std::make_unique<LqgController>(spec.label, std::move(d), o.sensing.sensor_set(),
                                            spec.options);
   } catch (const std::exception& e) {
@@ -55,11 +77,12 @@ ControllerKind lqg_kind() {
       "encoder_counts: 1024, imu_height: 0.05}",
       lqg_keys());
   kind.design_gain = [](const ControllerSpec& spec, const LinearModel& design,
-                        const std::string&) { return lqr_gain(spec.kind<O>().lqr, design); };
+                        const std::string&) { return gain_of(spec.kind<O>(), design); };
   kind.build = build;
   kind.parameter = [](ControllerKindOptions& options, const std::string& name) -> double* {
     O& o = dynamic_cast<O&>(options);
     if (name == "process_noise") return &o.process_noise_V;
+    if (name == "integral_weight") return &o.integral_weight;
     if (double* sensing = sensing_parameter(o.sensing, name)) return sensing;
     return indexed_option(name, {{"Q", &o.lqr.Q}, {"R", &o.lqr.R}});
   };
@@ -70,6 +93,9 @@ ControllerKind lqg_kind() {
     if (!(o.process_noise_V > 0.0) || !std::isfinite(o.process_noise_V))
       throw input_error(source, key_of(spec, "process_noise"), format_number(o.process_noise_V),
                         "must be > 0");
+    if (!(o.integral_weight >= 0.0) || !std::isfinite(o.integral_weight))
+      throw input_error(source, key_of(spec, "integral_weight"), format_number(o.integral_weight),
+                        "must be >= 0");
   };
   kind.default_control_dt = [](const CommandLineFlags&) { return 0.005; };
   return kind;

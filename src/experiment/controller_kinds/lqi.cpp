@@ -1,7 +1,6 @@
 // Controller kind "lqi": LQR with integral action on s and anti-windup (twip/controllers/lqi.hpp).
 
-#include "sensing_keys.hpp"
-#include "twip/controllers/lqi.hpp"
+#include "integral_keys.hpp"
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
 
@@ -16,10 +15,21 @@ struct LqiOptions : KindOptions<LqiOptions> {
 };
 using O = LqiOptions;
 
+}  // namespace
+
 const std::vector<std::string>& anti_windup_names() {
   static const std::vector<std::string> names{"conditional", "none"};
   return names;
 }
+
+LqiGain lqi_gain_of(const LqrWeights& w, double integral_weight, const LinearModel& model) {
+  const Eigen::Matrix<double, 6, 1> q = Eigen::Map<const Eigen::VectorXd>(w.Q.data(), 6);
+  const Eigen::Vector2d r = Eigen::Map<const Eigen::VectorXd>(w.R.data(), 2);
+  return lqi_gain(model, q.asDiagonal().toDenseMatrix(), integral_weight,
+                  r.asDiagonal().toDenseMatrix());
+}
+
+namespace {
 
 schema::Section<O> lqi_keys() {
   schema::Section<O> keys = schema::nested<O>(lqr_weight_keys(), &O::lqr);
@@ -28,25 +38,14 @@ schema::Section<O> lqi_keys() {
                                    [](const schema::Field& f, double v) {
                                      if (!(v > 0)) f.fail("must be > 0");
                                    }));
-  keys.push_back({"anti_windup", "",
-                  "\"conditional\" (hold xi while integrating would deepen saturation) or "
-                  "\"none\"",
-                  false,
-                  [](const schema::Field& f, O& o) {
-                    o.anti_windup = f.string();
-                    bool known = false;
-                    for (const std::string& name : anti_windup_names()) known |= name == o.anti_windup;
-                    if (!known) f.fail("expected " + one_of(anti_windup_names()));
-                  },
-                  [](const O& o) { return nlohmann::json(o.anti_windup); }});
+  keys.push_back(choice_key<O>("anti_windup", &O::anti_windup, anti_windup_names(),
+                               "\"conditional\" (hold xi while integrating would deepen "
+                               "saturation) or \"none\""));
   return keys;
 }
 
 LqiGain design(const O& o, const LinearModel& model) {
-  const Eigen::Matrix<double, 6, 1> q = Eigen::Map<const Eigen::VectorXd>(o.lqr.Q.data(), 6);
-  const Eigen::Vector2d r = Eigen::Map<const Eigen::VectorXd>(o.lqr.R.data(), 2);
-  return lqi_gain(model, q.asDiagonal().toDenseMatrix(), o.integral_weight,
-                  r.asDiagonal().toDenseMatrix());
+  return lqi_gain_of(o.lqr, o.integral_weight, model);
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
-// Keys of the sensor set and the estimator geometry, shared by the sensing controller kinds.
+// Keys of the sensor set and the estimator geometry from the design robot, shared by the
+// sensing controller kinds.
 #include "sensing_keys.hpp"
 
 #include <cmath>
@@ -21,17 +22,6 @@ schema::Key<O> sensor_number(const std::string& name, double SensorSet::*member,
             o.sensors.*member = v;
           },
           [member](const O& o) { return nlohmann::json(o.sensors.*member); }};
-}
-
-schema::Key<O> geometry_number(const std::string& name, double EstimatorGeometry::*member,
-                               const std::string& unit, const std::string& doc) {
-  return {name, unit, doc, false,
-          [member](const schema::Field& f, O& o) {
-            const double v = f.number();
-            if (!(v > 0)) f.fail("must be > 0");
-            o.geometry.*member = v;
-          },
-          [member](const O& o) { return nlohmann::json(o.geometry.*member); }};
 }
 
 /// The sensor set's numbers by key (each >= 0).
@@ -74,13 +64,12 @@ schema::Section<O> sensing_keys() {
     keys.push_back(sensor_number(n.name, n.member, n.unit, n.doc));
   keys.push_back(schema::whole_number<O>("sensor_seed", &O::sensor_seed, 0, 1L << 53,
                                          "seed of the sensors' noise stream"));
-  keys.push_back(geometry_number("wheel_radius", &EstimatorGeometry::wheel_radius_m, "m",
-                                 "the estimator's nominal r (set it to the robot's), > 0"));
-  keys.push_back(geometry_number("wheel_track", &EstimatorGeometry::wheel_track_m, "m",
-                                 "the estimator's nominal D (set it to the robot's), > 0"));
-  keys.push_back(geometry_number("gravity", &EstimatorGeometry::gravity_mps2, "m/s^2",
-                                 "the estimator's nominal g, > 0"));
   return keys;
+}
+
+EstimatorGeometry estimator_geometry(const ControllerSpec& spec) {
+  const RobotParams& robot = spec.design_robot;
+  return {robot.wheel_radius, robot.wheel_track, robot.gravity};
 }
 
 double* sensing_parameter(SensingOptions& o, const std::string& name) {

@@ -1,6 +1,6 @@
 #pragma once
 // The keys shared by the controller kinds that read sensors (lqg.cpp, complementary.cpp):
-// the sensor set and the estimator's nominal geometry (twip/estimation/).
+// the sensor set, and the estimator's geometry from the design robot (twip/estimation/).
 #include <string>
 
 #include "kind.hpp"
@@ -15,15 +15,17 @@ struct SensingOptions {
   /// per sample) and 1024-count motor encoders.
   SensorSet sensors;
   long sensor_seed = 1;  ///< the sensors' noise stream (SensorSet::seed)
-  EstimatorGeometry geometry;
   SensingOptions();
   /// sensors with seed = sensor_seed.
   SensorSet sensor_set() const;
 };
 
 /// imu_height, gyro_noise, gyro_bias, gyro_bias_walk, accel_noise, encoder_counts,
-/// sensor_seed, wheel_radius, wheel_track, gravity.
+/// sensor_seed.
 schema::Section<SensingOptions> sensing_keys();
+/// The estimator's geometry: r, D and g of the robot the spec is designed on
+/// (ControllerSpec::design_robot), so the filter's model is the design model's robot.
+EstimatorGeometry estimator_geometry(const ControllerSpec& spec);
 /// The sweep parameters among them (the numbers; not the seed), or nullptr.
 double* sensing_parameter(SensingOptions& o, const std::string& name);
 /// Throws InputError (source, the spec's key) for a value out of range (a sweep's).
