@@ -24,6 +24,7 @@ Pismc::Pismc(const PismcDesign& design, ControllerOptions options)
   if (!(cond < 1e12))
     throw std::invalid_argument("pismc: C B is singular (condition number " +
                                 std::to_string(cond) + ")");
+  CB_ = CB;
   CB_inverse_ = CB.inverse();
   integral_gain_ = design.C * (design.A - design.B * design.K);
 }
@@ -42,8 +43,14 @@ Input Pismc::law(double, const State& error, const Eigen::VectorXd& z) const {
   return -design_.K * error - CB_inverse_ * (design_.eta * design_.eta) * switching;
 }
 
-Eigen::VectorXd Pismc::state_rate(double, const State& error, const Eigen::VectorXd&) const {
-  return integral_gain_ * error;
+Eigen::VectorXd Pismc::state_rate(double t_s, const State& error,
+                                  const Eigen::VectorXd& z) const {
+  Eigen::VectorXd rate = integral_gain_ * error;
+  const double limit = options().saturation_V;
+  if (!design_.back_calculation || !(limit > 0.0)) return rate;
+  const Input u = law(t_s, error, z);
+  const Input applied = u.cwiseMax(-limit).cwiseMin(limit);
+  return rate + CB_ * (applied - u);  // keeps sigma' = C B (u + K e) with the applied u
 }
 
 }  // namespace twip

@@ -11,6 +11,10 @@
 /// on sigma = 0, e' = (A - B K) e (3.8). The paper's -(CB)^-1 C f term needs the unknown
 /// nonlinearity f and is omitted: the switching term must dominate C f.
 /// With boundary_layer phi > 0, sgn(sigma) is replaced by sat(sigma / phi) per component.
+/// Anti-windup by back-calculation (docs/control.md, "PISMC anti-windup"): under the supply
+/// limit u_max, z' = C (A - B K) e + C B (sat(u) - u), so that with the applied, saturated
+/// input the nominal sigma' = C B (u + K e) = -eta^2 sgn(sigma) still holds: sigma cannot
+/// grow while the motors saturate, and z follows what the plant did instead of winding up.
 #include "twip/controllers/controller.hpp"
 
 namespace twip {
@@ -22,6 +26,9 @@ struct PismcDesign {
   Eigen::Matrix<double, 2, 6> C;         ///< sliding-surface matrix, C B nonsingular
   double eta = 100.0;                    ///< reaching gain: sigma' = -eta^2 sgn(sigma)
   double boundary_layer = 0.0;           ///< phi >= 0: sat(sigma / phi) instead of sgn; 0 = sgn
+  /// Back-calculation anti-windup under ControllerOptions::saturation_V; false = the paper's
+  /// z' = C (A - B K) e always (it winds up while the motors saturate).
+  bool back_calculation = false;
 };
 
 class Pismc final : public Controller {
@@ -40,6 +47,7 @@ class Pismc final : public Controller {
  private:
   PismcDesign design_;
   Eigen::Matrix<double, 2, 6> integral_gain_;  ///< C (A - B K)
+  Eigen::Matrix2d CB_;
   Eigen::Matrix2d CB_inverse_;
 };
 

@@ -49,6 +49,8 @@ struct PismcOptions : KindOptions<PismcOptions> {
   double eta = 100.0;  ///< reaching gain, > 0
   Eigen::Matrix<double, 2, 6> sliding_surface;
   double boundary_layer = 0.0;  ///< sat(sigma/phi) instead of sgn(sigma); 0 = sgn; >= 0
+  /// Of z under saturation: "none" (the paper's) or "back_calculation" (PismcDesign).
+  std::string anti_windup = "none";
   PismcOptions();
 };
 

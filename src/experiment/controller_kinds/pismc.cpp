@@ -1,7 +1,7 @@
 // Controller kind "pismc": proportional-integral sliding mode control (twip/controllers/pismc.hpp).
 #include <stdexcept>
 
-#include "kind.hpp"
+#include "integral_keys.hpp"
 #include "twip/controllers/pismc.hpp"
 #include "twip/errors.hpp"
 #include "twip/io/results.hpp"
@@ -13,6 +13,11 @@ PismcOptions::PismcOptions() : sliding_surface(paper_sliding_surface()) {}
 namespace {
 
 using O = PismcOptions;
+
+const std::vector<std::string>& pismc_anti_windup_names() {
+  static const std::vector<std::string> names{"none", "back_calculation"};
+  return names;
+}
 
 Eigen::Matrix<double, 2, 6> read_matrix_2x6(const schema::Field& f) {
   f.require_sequence();
@@ -49,13 +54,19 @@ schema::Section<O> pismc_keys() {
                                    [](const schema::Field& f, double v) {
                                      if (v < 0) f.fail("must be >= 0");
                                    }));
+  keys.push_back(choice_key<O>(
+      "anti_windup", &O::anti_windup, pismc_anti_windup_names(),
+      "of z under saturation: \"none\" (the paper's z' = C (A - B K) e) or "
+      "\"back_calculation\" (z' += C B (sat(u) - u), keeps sigma' = -eta^2 sgn(sigma))"));
   return keys;
 }
 
 std::unique_ptr<Controller> build(const ControllerSpec& spec, const GainMatrix& K,
                                   const LinearModel& design, const std::string& source) {
   const O& o = spec.kind<O>();
-  const PismcDesign d{design.A, design.B, K, o.sliding_surface, o.eta, o.boundary_layer};
+  const PismcDesign d{design.A,         design.B,          K,
+                      o.sliding_surface, o.eta,             o.boundary_layer,
+                      o.anti_windup == "back_calculation"};
   try {
     return std::make_unique<Pismc>(d, spec.options);
   } catch (const std::invalid_argument& e) {
