@@ -14,13 +14,18 @@ notes: |
   should cost tolerance is the filter's model: it is linear about upright, so after a large
   push the accelerometer's motion terms (v' + h pitch'' and the centripetal h pitch'^2) read
   as tilt the linear model does not predict exactly. On the slope LQR and LQG keep a
-  position offset that LQI removes (docs/estimation.md).
+  position offset that LQI removes (docs/estimation.md). LQG-I (lqg_i: LQG with integral
+  action) should shrink LQG's slope offset but not remove it: the integrator zeroes the
+  estimate's error, and the flat-ground filter's pitch bias on the slope is an s bias it does
+  not see (about a third of LQG's offset on reduced, tests/test_lqg_nonlinear.cpp); in the
+  push and tilt scenarios it should behave like LQG.
 robot: ../models/paper.yaml
 models: [reduced, full]
 controllers:
   - {name: lqr, type: lqr, saturation: 12, control_dt: 0.005}
   - {name: lqg, type: lqg, saturation: 12, control_dt: 0.005}
   - {name: lqi, type: lqi, saturation: 12, control_dt: 0.005}
+  - {name: lqg_i, type: lqg, integral_weight: 1000, saturation: 12, control_dt: 0.005}
 scenarios:
   - name: push                 # impulse at the COM height at t = 0.5 s
     duration: 4
