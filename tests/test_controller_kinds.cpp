@@ -83,6 +83,18 @@ TEST_F(ControllerKinds, AKeyOfAnotherKindIsRefused) {
                      {"controllers[0].boundary_layer", "not a key of lqr controllers"});
 }
 
+TEST_F(ControllerKinds, IntegralActionKeysAreCheckedWhereRead) {
+  expect_input_error([&] { load("{name: sm, type: pismc, anti_windup: clamp}"); },
+                     {"controllers[0].anti_windup", "clamp", "expected none or back_calculation"});
+  expect_input_error([&] { load("{name: i, type: lqi, anti_windup: back_calculation}"); },
+                     {"controllers[0].anti_windup", "expected conditional or none"});
+  expect_input_error(
+      [&] { load("{name: g, type: lqg, control_dt: 0.005, integral_weight: -1}"); },
+      {"controllers[0].integral_weight", "-1", "must be >= 0"});
+  expect_input_error([&] { load("{name: g, type: lqg, control_dt: 0.005, wheel_radius: 0.05}"); },
+                     {"controllers[0].wheel_radius", "unknown key"});
+}
+
 TEST_F(ControllerKinds, AssigningTheTypeGivesThatKindsDefaults) {
   twip::ControllerSpec spec;
   EXPECT_EQ(spec.kind<twip::PolePlacementOptions>().placement, "decoupled");

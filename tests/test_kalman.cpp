@@ -236,8 +236,10 @@ TEST(Kalman, MonteCarloWithAWrongGainIsOutsideTheBoundTheKalmanGainMeets) {
   // The same Monte-Carlo with the update gain halved (M' = M / 2: the filter trusts its
   // readings half as much as it should). The Kalman gain minimizes every diagonal of the
   // error covariance, so M' must give a larger one: its own covariance S (closed form above)
-  // exceeds P by more than the 18 % bound on some state, and the sample covariance of 1500
-  // runs lands there, not on P. This is the test that turns red with a wrong Kalman gain.
+  // exceeds P by more than the 18 % bound on some state (measured: 1.3 to 8.8 times P), and
+  // the sample covariance lands there, not on P. 600 runs keep it fast: relative standard
+  // deviation sqrt(2/600) = 5.8 %, 5 of them 29 %, still far below S's distance from P.
+  // This is the test that turns red with a wrong Kalman gain.
   const LinearLqg lqg;
   LinearLqg wrong;
   wrong.design.filter.M *= 0.5;
@@ -247,15 +249,14 @@ TEST(Kalman, MonteCarloWithAWrongGainIsOutsideTheBoundTheKalmanGainMeets) {
   ControllerOptions options;
   options.sample_period_s = lqg.T;
   const LqgController controller("lqg wrong gain", wrong.design, wrong.sensors, options);
-  const int runs = 1500, steps = 400;
+  const int runs = 600, steps = 400;
   const Eigen::MatrixXd covariance = monte_carlo_error_covariance(lqg, controller, runs, steps);
   // Optimality of the Kalman gain: S - P is positive semidefinite (rounding 1e-12 relative).
   EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(S - P).eigenvalues().minCoeff(),
             -1e-10 * P.norm());
   int outside = 0;
   for (int i = 0; i < 6; ++i) {
-    // The sample variance has the same 3.7 % relative standard deviation about S(i, i).
-    EXPECT_NEAR(covariance(i, i), S(i, i), 0.18 * S(i, i)) << state_names()[i];
+    EXPECT_NEAR(covariance(i, i), S(i, i), 0.29 * S(i, i)) << state_names()[i];
     if (std::abs(covariance(i, i) - P(i, i)) > 0.18 * P(i, i)) ++outside;
     std::printf("%s: P %.3g, S (M/2) %.3g, Monte-Carlo %.3g\n", state_names()[i].c_str(),
                 P(i, i), S(i, i), covariance(i, i));
