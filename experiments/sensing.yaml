@@ -23,6 +23,11 @@ notes: |
   against cf first (test_complementary: pitch-estimate rms error over the first second from
   0.1 rad, 10.2 mrad compensated vs 16.1 mrad ignored). On the slope cf keeps lqr's offset
   (-7.3 cm vs -7.7 cm), cf_i removes it (0.5 mm).
+  LQG-I (lqg_i: LQG with integral
+  action) should shrink LQG's slope offset but not remove it: the integrator zeroes the
+  estimate's error, and the flat-ground filter's pitch bias on the slope is an s bias it does
+  not see (about a third of LQG's offset on reduced, tests/test_lqg_nonlinear.cpp); in the
+  push and tilt scenarios it should behave like LQG.
 robot: ../models/paper.yaml
 models: [reduced, full]
 controllers:
@@ -35,10 +40,11 @@ controllers:
   - {name: cf, type: complementary, saturation: 12, control_dt: 0.005, motion_terms: compensate}
   - {name: cf_raw, type: complementary, saturation: 12, control_dt: 0.005, motion_terms: ignore}
   - {name: cf_i, type: complementary, saturation: 12, control_dt: 0.005, integral_weight: 1000}
+  - {name: lqg_i, type: lqg, integral_weight: 1000, saturation: 12, control_dt: 0.005}
 scenarios:
-  - name: push                 # impulse at the COM height at t = 0.5 s
+  - name: push                 # a 20 ms push at the COM height from t = 0.5 s (a hand, not a hammer)
     duration: 4
-    disturbances: [{type: impulse, t: 0.5, impulse: 0.1, height: 0.07, width: 0.001}]
+    disturbances: [{type: impulse, t: 0.5, impulse: 0.1, height: 0.07, width: 0.02}]
   - name: tilt
     duration: 4
     x0: {pitch: 0.1}             # nominal runs; the bisection finds the limit

@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "twip/errors.hpp"
+#include "twip/experiment/controller_spec.hpp"
 #include "twip/format.hpp"
 #include "twip/models/models.hpp"
 
@@ -57,7 +58,7 @@ const std::vector<Command>& commands() {
       {"design", design_command, kDesignUsage},
       {"simulate", simulate_command, R"(  twip simulate --model NAME [--params FILE] [--set k=v ...]
                 [--x0 s=..,v=..,pitch=..,pitch_rate=..,heading=..,heading_rate=..]
-                [--controller none|pp|pismc|lqr|gains:FILE] [--design-model NAME]
+                [--controller KIND] [--design-model NAME]
                 [--Q q1,..,q6] [--R r1,r2] [--poles p1,..,p6]
                 [--voltage-offset R=V,L=V,from=T] [--duration T] [--stop-pitch RAD]
                 [--control-dt DT] [--sample-dt DT] [--saturation V] [--boundary-layer PHI]
@@ -66,7 +67,7 @@ const std::vector<Command>& commands() {
                 (pismc without --boundary-layer defaults to --control-dt 0.001; --about: u = u_trim
                  - K (y - y_ref) designed at that trim, s_ref = V t, heading_ref = W t, on slope A;
                  OUT.csv.json beside it says what the trajectory is: robot, controller and K,
-                 scenario, units)
+                 scenario, units; the sensing kinds use their defaults, docs/estimation.md)
 )"},
       {"run", run_command, R"(  twip run EXPERIMENT.yaml [-o DIR] [--set k=v ...] [--jobs N] [--shard I/N] [--run INDEX]
            [--dump] [--quiet] [--no-report] [--resume]
@@ -124,6 +125,13 @@ std::pair<std::vector<char*>, bool> without_quiet(int argc, char** argv) {
   return {kept, quiet};
 }
 
+/// The help's last lines: exit codes, the model and controller names.
+void print_footer() {
+  std::cout << kFooter << "models: " << twip::one_of(twip::model_names())
+            << "\ncontrollers (--controller KIND): " << twip::one_of(twip::controller_kind_flag_forms())
+            << "\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -131,7 +139,7 @@ int main(int argc, char** argv) {
   if (argc < 2 || is_help(argv[1])) {
     std::cout << "usage:\n";
     for (const Command& c : commands()) std::cout << c.usage;
-    std::cout << kFooter << "models: " << one_of(model_names()) << "\n";
+    print_footer();
     return argc < 2 ? 2 : 0;
   }
   const std::string command = argv[1];
@@ -141,7 +149,8 @@ int main(int argc, char** argv) {
       bool help = false;
       for (int i = 2; i < argc; ++i) help = help || is_help(argv[i]);
       if (help) {
-        std::cout << "usage:\n" << c.usage << kFooter << "models: " << one_of(model_names()) << "\n";
+        std::cout << "usage:\n" << c.usage;
+        print_footer();
         return 0;
       }
       auto [args, quiet] = without_quiet(argc, argv);

@@ -2,6 +2,7 @@
 // accelerometer) with wheel odometry (twip/estimation/complementary.hpp).
 #include <stdexcept>
 
+#include "integral_keys.hpp"
 #include "sensing_keys.hpp"
 #include "twip/errors.hpp"
 #include "twip/controllers/lqi.hpp"
@@ -68,7 +69,7 @@ std::shared_ptr<const Controller> state_law(const ControllerSpec& spec, const Ga
                                             const LinearModel& design) {
   const O& o = spec.kind<O>();
   if (!(o.integral_weight > 0.0)) return std::make_shared<StateFeedback>(spec.label, K, spec.options);
-  return std::make_shared<Lqi>(spec.label, lqi_gain_of_weights(o.lqr, o.integral_weight, design), true, spec.options);
+  return std::make_shared<Lqi>(spec.label, lqi_gain_of(o.lqr, o.integral_weight, design), true, spec.options);
 }
 
 std::unique_ptr<Controller> build(const ControllerSpec& spec, const GainMatrix& K,
@@ -79,7 +80,7 @@ std::unique_ptr<Controller> build(const ControllerSpec& spec, const GainMatrix& 
     const ComplementaryTuning tuning{o.time_constant_s, o.motion_terms == "compensate",
                                      o.velocity_filter_s};
     ComplementaryDesign d = design_complementary(design, tuning, o.sensing.sensor_set(),
-                                                 o.sensing.geometry, spec.options.sample_period_s);
+                                                 estimator_geometry(spec), spec.options.sample_period_s);
     return std::make_unique<ComplementaryController>(spec.label, std::move(d),
                                                      state_law(spec, K, design),
                                                      o.sensing.sensor_set(), spec.options);
@@ -100,7 +101,7 @@ ControllerKind complementary_kind() {
   kind.design_gain = [](const ControllerSpec& spec, const LinearModel& design,
                         const std::string&) {
     const O& o = spec.kind<O>();
-    return o.integral_weight > 0.0 ? lqi_gain_of_weights(o.lqr, o.integral_weight, design).K
+    return o.integral_weight > 0.0 ? lqi_gain_of(o.lqr, o.integral_weight, design).K
                                    : lqr_gain(o.lqr, design);
   };
   kind.build = build;

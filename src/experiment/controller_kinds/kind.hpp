@@ -72,8 +72,6 @@ const std::vector<ControllerKind>& controller_kinds();
 /// nullptr when no kind has that name.
 const ControllerKind* find_controller_kind(const std::string& name);
 
-/// How --controller spells each kind ("none", ..., "gains:FILE"), in table order.
-std::vector<std::string> controller_kind_flag_forms();
 
 /// "unknown controller; expected none, pp, pismc, lqr or gains" (key `type`).
 [[noreturn]] void unknown_controller_kind(const ControllerSpec& spec, const std::string& source);
@@ -98,8 +96,6 @@ GainMatrix place_poles(const PolePlacementOptions& o, const ControllerSpec& spec
 schema::Section<LqrWeights> lqr_weight_keys();
 /// The continuous LQR gain of diagonal weights w on the design model (lqr.cpp).
 GainMatrix lqr_gain(const LqrWeights& w, const LinearModel& design);
-/// The LQI gain of diagonal weights w and integral_weight > 0 on the design model (lqi.cpp).
-LqiGain lqi_gain_of_weights(const LqrWeights& w, double integral_weight, const LinearModel& model);
 /// Throws InputError (source, the spec's Q[i] / R[i]) for a negative or non-finite weight.
 void validate_lqr_weights(const LqrWeights& w, const ControllerSpec& spec,
                           const std::string& source);
