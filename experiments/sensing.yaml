@@ -6,28 +6,41 @@ description: >
   The largest push and the largest initial tilt each controller recovers from (bisections
   to 2 %) and the steady state on a 2 deg slope, at 12 V and 1, 5 and 10 ms sampling:
   LQR seeing the exact state, LQG seeing a gyro (0.005 rad/s), an accelerometer 5 cm above
-  the axle (0.05 m/s^2) and 1024-count encoders, and LQI (LQR with integral action on s).
+  the axle (0.05 m/s^2) and 1024-count encoders, LQR on a complementary filter of the same
+  sensors (with and without the accelerometer's motion terms), and integral action on s
+  (LQI on the state, LQG-I, complementary with integral action).
 notes: |
-  Not yet run: what follows is the expectation to check against the tables. LQG's loop is
-  the LQR's with the estimation error fed through K: the steady-state Kalman filter's pitch
-  error std is below 2 mrad here, so the loss in the linear range should be small; what
-  should cost tolerance is the filter's model: it is linear about upright, so after a large
-  push the accelerometer's motion terms (v' + h pitch'' and the centripetal h pitch'^2) read
-  as tilt the linear model does not predict exactly. On the slope LQR and LQG keep a
-  position offset that LQI removes (docs/estimation.md).
-  Complementary filter (cf, cf_raw, cf_i; tau 0.5 s, 20 ms velocity low-pass): expected to
-  hold the linear range like lqg (probe at 5 ms on reduced: 0.1 N s push and 0.1 rad tilt
-  recovered by all three, peak pitch on the push 0.044 / 0.049 / 0.066 rad against lqr's
-  0.049). cf_raw reads v' + h pitch'' as tilt: during a recovery that is m/s^2, ~0.1 rad of
-  false tilt per m/s^2 (1/g), low-passed by tau, so it should lose push tolerance and recoverable tilt
-  against cf first (test_complementary: pitch-estimate rms error over the first second from
-  0.1 rad, 10.2 mrad compensated vs 16.1 mrad ignored). On the slope cf keeps lqr's offset
-  (-7.3 cm vs -7.7 cm), cf_i removes it (0.5 mm).
-  LQG-I (lqg_i: LQG with integral
-  action) should shrink LQG's slope offset but not remove it: the integrator zeroes the
-  estimate's error, and the flat-ground filter's pitch bias on the slope is an s bias it does
-  not see (about a third of LQG's offset on reduced, tests/test_lqg_nonlinear.cpp); in the
-  push and tilt scenarios it should behave like LQG.
+  Measured (twip run experiments/sensing.yaml, --jobs 2, 3.3 min). Reduced and full give the
+  same limits to the bisection's 2 % everywhere (no turning: full = reduced to integrator
+  accuracy), so the numbers below hold for both. At 12 V and 5 ms:
+  - Largest initial tilt: full-state lqr 0.1355 rad; lqg 0.1331 (98 %); lqi 0.1238 (91 %);
+    cf 0.1262 (93 %); cf_raw 0.1308 (97 %); cf_i 0.1111 (82 %); lqg_i 0.1238 (91 %). A tilt
+    is in the filter's state: LQG fixes it from its first reading (docs/estimation.md, "First
+    reading") and then recovers like LQR.
+  - Largest 20 ms push: lqr 0.246 N s; lqg 0.150 (61 %); lqi 0.178 (72 %); cf 0.273 (111 %);
+    cf_raw 0.164 (67 %); cf_i 0.184 (75 %); lqg_i 0.119 (48 %). The push is a force the
+    Kalman filter's model does not have (its process noise is a motor voltage, which moves
+    v' and pitch'' in other proportions); with realistic noise the filter leans on that
+    model, and the push's acceleration, which the accelerometer does measure, ends up as
+    errors of pitch and speed. Probes on reduced at 5 ms (not shipped): near-ideal sensors
+    (gyro 1e-6 rad/s, accel 1e-5 m/s^2, 1e6 counts) let LQG recover 0.39 N s, more than LQR,
+    because the measured push acceleration then acts at once, as in cf (which reads it as
+    tilt: 111 %); 10 or 100 times the process noise does not help (0.145 N s). A force
+    disturbance state in the filter is the design this points to.
+  - Sampling 1 -> 10 ms costs lqr 3 % of its push tolerance (0.250 -> 0.242) and lqg 12 %
+    (0.168 -> 0.148); tilt limits move by at most 2 %, except cf_raw (0.1331 -> 0.1099 on
+    reduced at 10 ms).
+  - The accelerometer's motion terms: cf_raw, which reads v' + h pitch'' as tilt (about
+    0.1 rad of false tilt per m/s^2), keeps 60 % of cf's push tolerance at 5 ms (0.164 vs
+    0.273) and 69 % at 1 ms; for the tilt start it is 4 % better than cf at 1 and 5 ms and
+    14 % worse at 10 ms.
+  - 2 deg slope, final s after 8 s (full, 5 ms): lqr -76.6 mm (the offset K_s s that balances
+    the slope); lqi -0.8 um; lqg +6.5 mm: the flat-ground filter reads the accelerometer's
+    gravity from the true vertical, so its pitch is off by about the slope and the LQR
+    balances at another point; lqg_i +2.4 mm (it zeroes the estimate's s error, not the
+    filter's bias); cf -73 mm, cf_raw -13 mm, cf_i +0.5 mm.
+  - No run lifted a wheel, slipped, or fell in the nominal scenarios (0.1 N s push, 0.1 rad
+    tilt, the slope).
 robot: ../models/paper.yaml
 models: [reduced, full]
 controllers:

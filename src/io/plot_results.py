@@ -248,7 +248,11 @@ def finish_line_plot(out, name, fig, ax, lines, xlabel, ylabel, title):
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=9)
-    ax.legend(fontsize=7)
+    if lines > 6:  # beside the axes: a legend this long would hide the lines
+        fig.set_size_inches(fig.get_size_inches()[0] + 2.5, fig.get_size_inches()[1])
+        ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
+    else:
+        ax.legend(fontsize=7)
     ax.grid(True, alpha=0.3)
     fig.tight_layout()
     describe(name, "lines", ax, lines)
@@ -331,11 +335,19 @@ def bisection_figures(out, rows, experiment):
         x_param, others = axes_params[0], axes_params[1:]
         fig, ax = plt.subplots(figsize=(7, 4))
         lines, ys = 0, []
+        # One colour per controller, one line style per model: many controllers stay legible
+        # (matplotlib's cycle repeats after 10 lines).
+        controllers = unique(r[COL.controller] for r in sel)
+        models = unique(r[COL.model] for r in sel)
+        palette = plt.get_cmap("tab10" if len(controllers) <= 10 else "tab20")
+        styles = [("o", "-"), ("s", "--"), ("^", ":"), ("d", "-.")]
         for key in unique((r[COL.controller], r[COL.model]) + tuple(r[p] for p in others) for r in sel):
             pts = sorted((float(r[x_param]), number(r[COL.largest_recovered])) for r in sel
                          if (r[COL.controller], r[COL.model]) + tuple(r[p] for p in others) == key)
             extra = ", ".join(f"{p} = {v}" for p, v in zip(others, key[2:]))
-            ax.plot([p[0] for p in pts], [math.nan if p[1] is None else p[1] for p in pts], "o-",
+            marker, style = styles[models.index(key[1]) % len(styles)]
+            ax.plot([p[0] for p in pts], [math.nan if p[1] is None else p[1] for p in pts],
+                    marker=marker, linestyle=style, color=palette(controllers.index(key[0]) % palette.N),
                     label=f"{key[0]} / {key[1]}" + (f" ({extra})" if extra else ""))
             ys += [p[1] for p in pts]
             lines += 1
