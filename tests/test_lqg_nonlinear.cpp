@@ -15,19 +15,12 @@
 #include "twip/sim/simulate.hpp"
 #include "integral_action_support.hpp"
 
+#include "sensor_support.hpp"
+
 namespace twip {
 namespace {
 
-/// Realistic IMU noise and 1024-count encoders (the lqg kind's example).
-SensorSet noisy_sensors() {
-  SensorSet sensors;
-  sensors.gyro_noise_radps = 0.005;
-  sensors.accel_noise_mps2 = 0.05;
-  sensors.encoder_counts_per_rev = 1024;
-  sensors.imu_height_m = 0.05;
-  sensors.seed = 7;
-  return sensors;
-}
+SensorSet noisy_sensors() { return testing::noisy_sensors(7); }
 
 /// LQG at T = 5 ms with the lqr kind's Bryson weights on `model`'s linearization.
 LqgDesign lqg_design(const Plant& plant, double T) {

@@ -17,19 +17,14 @@
 #include "twip/sim/metrics.hpp"
 #include "twip/sim/simulate.hpp"
 
+#include "sensor_support.hpp"
+
 namespace twip {
 namespace {
 
 constexpr double kT = 0.005;
 
-SensorSet noisy_sensors() {
-  SensorSet s;
-  s.gyro_noise_radps = 0.005;
-  s.accel_noise_mps2 = 0.05;
-  s.encoder_counts_per_rev = 1024;
-  s.seed = 3;
-  return s;
-}
+SensorSet noisy_sensors() { return testing::noisy_sensors(3); }
 
 TEST(SensorTiming, EachSensorIsFreshEveryNthStepAndThePatternRepeatsWithTheLcm) {
   SensorSet s;
