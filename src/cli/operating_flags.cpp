@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "model_flags.hpp"
 #include "twip/errors.hpp"
 #include "twip/experiment/controller_kinds.hpp"
 #include "twip/format.hpp"
@@ -84,6 +85,7 @@ ControllerSpec controller_from(const Args& a, const std::string& model) {
                                }};
   ControllerSpec spec = controller_from_command_line(a.get("--controller", "none"), flags);
   spec.design_model = a.get("--design-model", model);
+  spec.design_robot = robot_from(a);  // what --params/--set give: the estimators' geometry
   apply_weight_flags(a, spec);
   return spec;
 }

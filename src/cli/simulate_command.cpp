@@ -56,7 +56,6 @@ int simulate_command(int argc, char** argv, std::ostream& info) {
   const ModelOptions options = model_options_from(a, {model, a.get("--design-model", model)});
   Scenario scenario = scenario_from(a);
   ControllerSpec spec = controller_from(a, model);
-  spec.design_robot = robot;
   if (a.has("--about")) {  // the robot runs on the slope it is designed for
     const OperatingPoint about = about_from(a);
     scenario.ground_slope_rad = about.slope_rad;

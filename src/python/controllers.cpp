@@ -190,6 +190,7 @@ std::unique_ptr<Controller> build_for_run(const py::handle& controller, const st
                             ? BuiltInController{spec_of("none", "none", 0.0, 0.0, std::nullopt, py::none(), source), std::nullopt}
                             : controller.cast<BuiltInController>();
   if (control_dt) c.spec.options.sample_period_s = *control_dt;
+  c.spec.design_robot = params;  // the estimators' geometry (as the runner and the CLI)
   const LinearModel design = design_model_of(c, model, params, options);
   py::gil_scoped_release release;
   return c.gain ? build_controller_with_gain(c.spec, *c.gain, design, source)
