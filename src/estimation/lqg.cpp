@@ -83,20 +83,24 @@ Eigen::Matrix<double, 5, 1> LqgController::innovation(const Eigen::VectorXd& rea
   return used_channels(readings) - design_.sensors.C * predicted - design_.sensors.D * previous_u;
 }
 
-Input LqgController::law_from_readings(double t_s, const Eigen::VectorXd& readings,
-                                       const Eigen::VectorXd& z) const {
-  const Input u = -design_.K * (filtered(t_s, readings, z) - options().reference.at(t_s));
+Input LqgController::unsaturated(double t_s, const State& filtered_state,
+                                 const Eigen::VectorXd& z) const {
+  const Input u = -design_.K * (filtered_state - options().reference.at(t_s));
   return design_.integral ? Input(u - design_.integral->gain * z[8]) : u;
 }
 
+Input LqgController::law_from_readings(double t_s, const Eigen::VectorXd& readings,
+                                       const Eigen::VectorXd& z) const {
+  return unsaturated(t_s, filtered(t_s, readings, z), z);
+}
+
 double LqgController::next_integral(double t_s, const State& filtered_state,
-                                    const Eigen::VectorXd& readings, const Eigen::VectorXd& z,
-                                    double period_s) const {
+                                    const Eigen::VectorXd& z, double period_s) const {
   const LqgIntegral& integral = *design_.integral;
   const double error_s = filtered_state[kS] - options().reference.at(t_s)[kS];
   const double rate =
       integral.anti_windup
-          ? conditional_integration_rate(error_s, law_from_readings(t_s, readings, z),
+          ? conditional_integration_rate(error_s, unsaturated(t_s, filtered_state, z),
                                          integral.gain, options().saturation_V)
           : error_s;
   return z[8] + period_s * rate;  // the Euler step of the rate, as Lqi sampled
@@ -116,7 +120,7 @@ Eigen::VectorXd LqgController::update_from_readings(double t_s, const Eigen::Vec
   const State x = filtered(t_s, readings, z);
   next.head<6>() = design_.plant.Phi * x + design_.plant.Gamma * applied_V;
   next.segment<2>(6) = applied_V;
-  if (design_.integral) next[8] = next_integral(t_s, x, readings, z, period_s);
+  if (design_.integral) next[8] = next_integral(t_s, x, z, period_s);
   return next;
 }
 

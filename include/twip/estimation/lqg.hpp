@@ -105,10 +105,12 @@ class LqgController final : public Controller {
                                       const Eigen::VectorXd& z) const override;
 
  private:
-  /// m_k - C x_k|k-1 - D u_{k-1} on the filter's channels.
+  /// The command before saturation from x_k|k: -K (x - reference(t)) [- k_i xi_k].
+  Input unsaturated(double t_s, const State& filtered_state, const Eigen::VectorXd& z) const;
   /// xi_k+1 from xi_k = z[8], the filtered position error and the unsaturated command.
-  double next_integral(double t_s, const State& filtered_state, const Eigen::VectorXd& readings,
-                       const Eigen::VectorXd& z, double period_s) const;
+  double next_integral(double t_s, const State& filtered_state, const Eigen::VectorXd& z,
+                       double period_s) const;
+  /// m_k - C x_k|k-1 - D u_{k-1} on the filter's channels.
   Eigen::Matrix<double, 5, 1> innovation(const Eigen::VectorXd& readings,
                                          const Eigen::VectorXd& z) const;
   std::string label_;

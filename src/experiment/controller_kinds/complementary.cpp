@@ -49,18 +49,9 @@ schema::Section<O> complementary_keys() {
       [](const schema::Field& f, double v) {
         if (!(v >= 0)) f.fail("must be >= 0");
       }));
-  keys.push_back({"motion_terms", "",
-                  "\"compensate\" (subtract the linear model's v' + h pitch'' from accel_x) or "
-                  "\"ignore\" (take accel_x as gravity alone)",
-                  false,
-                  [](const schema::Field& f, O& o) {
-                    o.motion_terms = f.string();
-                    bool known = false;
-                    for (const std::string& name : motion_terms_names())
-                      known |= name == o.motion_terms;
-                    if (!known) f.fail("expected " + one_of(motion_terms_names()));
-                  },
-                  [](const O& o) { return nlohmann::json(o.motion_terms); }});
+  keys.push_back(choice_key<O>("motion_terms", &O::motion_terms, motion_terms_names(),
+                               "\"compensate\" (subtract the linear model's v' + h pitch'' "
+                               "from accel_x) or \"ignore\" (take accel_x as gravity alone)"));
   return keys;
 }
 

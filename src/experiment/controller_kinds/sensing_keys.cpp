@@ -3,7 +3,6 @@
 #include "sensing_keys.hpp"
 
 #include <cmath>
-#include <utility>
 
 #include "twip/errors.hpp"
 #include "twip/estimation/sensor_timing.hpp"
@@ -26,12 +25,14 @@ schema::Key<O> sensor_number(const std::string& name, double SensorSet::*member,
           [member](const O& o) { return nlohmann::json(o.sensors.*member); }};
 }
 
-/// The sensor set's numbers by key (each >= 0).
+/// The sensor set's numbers by key (each >= 0); the timing ones (sensor_timing.hpp) are also
+/// a whole number of control periods.
 struct SensorNumber {
   const char* name;
   double SensorSet::*member;
   const char* unit;
   const char* doc;
+  bool whole_control_periods = false;
 };
 constexpr SensorNumber kSensorNumbers[] = {
     {"imu_height", &SensorSet::imu_height_m, "m",
@@ -47,21 +48,15 @@ constexpr SensorNumber kSensorNumbers[] = {
      "encoder counts per motor revolution; 0 = unquantized"},
     {"gyro_period", &SensorSet::gyro_period_s, "s",
      "gyro sample period: 0 (every control instant) or a whole multiple of control_dt; held "
-     "between samples"},
+     "between samples", true},
     {"accel_period", &SensorSet::accel_period_s, "s",
-     "accelerometer sample period: 0 or a whole multiple of control_dt; held between samples"},
+     "accelerometer sample period: 0 or a whole multiple of control_dt; held between samples",
+     true},
     {"encoder_period", &SensorSet::encoder_period_s, "s",
-     "encoder sample period: 0 or a whole multiple of control_dt; held between samples"},
+     "encoder sample period: 0 or a whole multiple of control_dt; held between samples", true},
     {"sensor_delay", &SensorSet::delay_s, "s",
      "the controller at t sees the readings sampled at t - sensor_delay: a whole multiple of "
-     "control_dt, >= 0 (the filters do not compensate it)"}};
-
-/// The timing keys, each a whole number of control periods (sensor_timing.hpp).
-constexpr std::pair<const char*, double SensorSet::*> kTimingKeys[] = {
-    {"gyro_period", &SensorSet::gyro_period_s},
-    {"accel_period", &SensorSet::accel_period_s},
-    {"encoder_period", &SensorSet::encoder_period_s},
-    {"sensor_delay", &SensorSet::delay_s}};
+     "control_dt, >= 0 (the filters do not compensate it)", true}};
 
 }  // namespace
 
@@ -106,10 +101,10 @@ void validate_sensing(const SensingOptions& o, const ControllerSpec& spec,
   }
   const double T = spec.options.sample_period_s;
   if (!(T > 0.0)) return;  // require_sampled refuses it when built
-  for (const auto& [key, member] : kTimingKeys) {
-    const double v = o.sensors.*member;
-    if (whole_control_periods(v, T) < 0)
-      throw input_error(source, key_of(spec, key), format_number(v),
+  for (const SensorNumber& number : kSensorNumbers) {
+    const double v = o.sensors.*number.member;
+    if (number.whole_control_periods && whole_control_periods(v, T) < 0)
+      throw input_error(source, key_of(spec, number.name), format_number(v),
                         "must be 0 or a whole multiple of control_dt " + format_number(T) +
                             " (sensors are read at control instants)");
   }
