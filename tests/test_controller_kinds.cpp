@@ -6,6 +6,7 @@
 #include "../src/experiment/controller_kinds/kind.hpp"
 #include "test_support.hpp"
 #include "twip/controllers/pismc.hpp"
+#include "twip/design/trim.hpp"
 #include "twip/experiment/experiment.hpp"
 #include "twip/experiment/run_plan.hpp"
 #include "twip/models/models.hpp"
@@ -94,6 +95,86 @@ TEST_F(ControllerKinds, EveryKindRunsTheSameInsideTheDemandRecorder) {
       ASSERT_EQ(alone.samples[i].y, recorded.samples[i].y) << "t = " << alone.samples[i].t_s;
       ASSERT_EQ(alone.samples[i].voltages, recorded.samples[i].voltages);
     }
+  }
+}
+
+/// A plain run of `controller` from pitch 0.09 rad at 12 V, 1 s.
+twip::Trajectory tilt_run(twip::Plant& plant, const twip::Controller& controller) {
+  twip::Scenario scenario;
+  scenario.initial_state[twip::kPitch] = 0.09;
+  scenario.duration_s = 1.0;
+  return twip::simulate(plant, controller, scenario);
+}
+
+TEST_F(ControllerKinds, EveryKindAboutTheRestTrimRunsAsTheBareKind) {
+  // `design_point: {}` at rest wraps the controller in TrimOffset about the rest trim (pitch
+  // 0, 0 V). It must change nothing, bit for bit: TrimOffset once forwarded only the
+  // state-feedback calls, so an LQG with a design point ran the full-state LQR law.
+  const auto plant = twip::make_plant("reduced", twip::paper_robot_params());
+  const twip::LinearModel lin = plant->linearize();
+  twip::TrimRequest request;
+  const twip::Trim rest = twip::find_trim(*plant, request);
+  ASSERT_EQ(rest.y, twip::State::Zero());  // Newton starts at the solution: no step taken
+  ASSERT_EQ(rest.u, twip::Input::Zero());
+  for (const twip::ControllerKind& kind : twip::controller_kinds()) {
+    SCOPED_TRACE(kind.name);
+    twip::ControllerSpec spec = load(kind.example).controllers[0];
+    spec.options.saturation_V = 12;
+    const twip::Trajectory bare = tilt_run(*plant, *twip::build_controller(spec, lin, "test"));
+    const twip::Trajectory about =
+        tilt_run(*plant, *twip::about_trim(twip::build_controller(spec, lin, "test"), rest));
+    ASSERT_EQ(bare.samples.size(), about.samples.size());
+    for (size_t i = 0; i < bare.samples.size(); ++i) {
+      ASSERT_EQ(bare.samples[i].y, about.samples[i].y) << "t = " << bare.samples[i].t_s;
+      ASSERT_EQ(bare.samples[i].voltages, about.samples[i].voltages);
+    }
+  }
+}
+
+TEST_F(ControllerKinds, AnLqgAboutATrimRunsItsFilterNotTheLqrLaw) {
+  // The regression of issue 22: with a design point, lqg's voltages equalled lqr's to 1e-10 V.
+  // The filter's estimate lags the true state by O(T) at 5 ms, so the commands of the first
+  // control instants differ by volts; 0.1 V is far above rounding and far below that.
+  const auto plant = twip::make_plant("reduced", twip::paper_robot_params());
+  const twip::LinearModel lin = plant->linearize();
+  const twip::Trim rest = twip::find_trim(*plant, twip::TrimRequest{});
+  twip::ControllerSpec lqg = load(twip::find_controller_kind("lqg")->example).controllers[0];
+  twip::ControllerSpec lqr = lqg;
+  lqr.type = "lqr";
+  lqg.options.saturation_V = lqr.options.saturation_V = 12;
+  const twip::Trajectory a = tilt_run(*plant, *twip::about_trim(twip::build_controller(lqg, lin, "t"), rest));
+  const twip::Trajectory b = tilt_run(*plant, *twip::about_trim(twip::build_controller(lqr, lin, "t"), rest));
+  double largest_difference_V = 0.0;
+  for (size_t i = 0; i < std::min(a.samples.size(), b.samples.size()); ++i)
+    largest_difference_V = std::max(
+        largest_difference_V, (a.samples[i].voltages - b.samples[i].voltages).cwiseAbs().maxCoeff());
+  EXPECT_GT(largest_difference_V, 0.1);
+}
+
+TEST_F(ControllerKinds, EstimatingKindsAboutAMovingTrimHoldIt) {
+  // Started exactly in the steady motion (0.5 m/s, 2 rad/s on exact), an estimating controller
+  // about that trim must stay in it. Its estimate's prior once had the robot at rest: 0.5 m/s
+  // off, corrected only by the slowest estimator pole (~0.2 s), and the robot fell (|pitch| >
+  // 1.2 rad at 0.36 s). The remaining error is the encoders' quantization (2 pi / 1024 rad
+  // per count) through the filter: below 1e-3 rad in pitch; 0.01 rad bounds it tenfold.
+  const auto plant = twip::make_plant("exact", twip::paper_robot_params());
+  twip::TrimRequest request;
+  request.point.v_mps = 0.5;
+  request.point.heading_rate_radps = 2.0;
+  const twip::Trim trim = twip::find_trim(*plant, request);
+  const twip::LinearModel lin = twip::linearize_at_trim(*plant, trim);
+  for (const char* name : {"lqg", "complementary"}) {
+    SCOPED_TRACE(name);
+    twip::ControllerSpec spec = load(twip::find_controller_kind(name)->example).controllers[0];
+    twip::follow_steady_motion(spec, request.point);
+    twip::Scenario scenario;
+    scenario.initial_state = trim.y;
+    scenario.duration_s = 3.0;
+    const twip::Trajectory run = twip::simulate(
+        *plant, *twip::about_trim(twip::build_controller(spec, lin, "test"), trim), scenario);
+    ASSERT_EQ(run.status, twip::RunStatus::ok);
+    for (const twip::Observation& o : run.samples)
+      ASSERT_LT(std::abs(o.y[twip::kPitch] - trim.y[twip::kPitch]), 0.01) << "t = " << o.t_s;
   }
 }
 

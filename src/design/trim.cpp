@@ -103,6 +103,7 @@ Trim find_trim(const Plant& plant, const TrimRequest& request) {
   Trim trim;
   trim.load = request.point.load;
   trim.load.ground_slope_rad = request.point.slope_rad;
+  trim.gravity_mps2 = plant.params().gravity;
   Unknowns x;
   try {
     x = solve_steady(plant, request, trim.load, trim.iterations);

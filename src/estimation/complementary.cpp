@@ -98,7 +98,7 @@ Eigen::VectorXd ComplementaryController::start_from_readings(const Eigen::Vector
   Eigen::VectorXd start = z;
   start[kZPitch] = accelerometer_pitch(m[kAccelX], m[kAccelZ], 0.0);
   start[kZSampledS] = odometry(m[kEncoderR], m[kEncoderL], start[kZPitch], design_.geometry).s_m;
-  start[kZV] = 0.0;
+  start[kZV] = options().reference.at(0.0)[kV];  // the motion it is told of (LqgController)
   return start;
 }
 

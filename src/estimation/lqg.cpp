@@ -108,8 +108,15 @@ double LqgController::next_integral(double t_s, const State& filtered_state,
 
 Eigen::VectorXd LqgController::start_from_readings(const Eigen::VectorXd& readings,
                                                    const Eigen::VectorXd& z) const {
+  // The prior's mean moves as the controller is told the robot moves: the reference's v and
+  // heading_rate at t = 0 (rest, unless it starts in a steady motion, e.g. about a design
+  // point, where a prior at rest would be 0.5 m/s off and the slow estimator pole would let
+  // the robot fall). Positions come from the readings, as before.
   Eigen::VectorXd start = z;
-  start.head<6>() += design_.initial_gain * innovation(readings, z);
+  const State reference = options().reference.at(0.0);
+  start[kV] += reference[kV];
+  start[kHeadingRate] += reference[kHeadingRate];
+  start.head<6>() += design_.initial_gain * innovation(readings, start);
   return start;
 }
 

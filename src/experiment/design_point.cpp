@@ -5,6 +5,7 @@
 
 #include "controller_kinds/kind.hpp"
 #include "twip/controllers/trim_offset.hpp"
+#include "twip/estimation/sensors.hpp"
 #include "twip/errors.hpp"
 #include "twip/experiment/controller_spec.hpp"
 #include "twip/format.hpp"
@@ -72,8 +73,35 @@ void follow_steady_motion(ControllerSpec& spec, const OperatingPoint& point) {
   spec.options.reference.points = {p};
 }
 
+namespace {
+
+/// What the trim's steady motion adds to the readings an estimator designed about it expects
+/// at its reference (pitch 0, flat, no acceleration: the rows of SensorLinearization read 0
+/// deviation there): the lean in the encoders (phi - pitch) and the gyro's yaw axis, and the
+/// specific force of the leaning chassis on the trim's slope. Exact at the trim itself.
+Eigen::VectorXd trim_readings_offset(const SensorSet& sensors, const Trim& trim) {
+  const double pitch = trim.y[kPitch], w = trim.y[kHeadingRate];
+  State reference = trim.y;
+  reference[kPitch] = 0.0;
+  const State at_rest = State::Zero();  // steady: no acceleration
+  Readings offset = Readings::Zero();
+  offset[kGyroYaw] = w * (std::cos(pitch) - 1.0);
+  offset.segment<3>(kAccelX) =
+      specific_force(trim.y, at_rest, sensors.imu_height_m, trim.gravity_mps2,
+                     trim.load.ground_slope_rad) -
+      specific_force(reference, at_rest, sensors.imu_height_m, trim.gravity_mps2, 0.0);
+  offset[kEncoderR] = offset[kEncoderL] = -pitch;
+  return offset;
+}
+
+}  // namespace
+
 std::unique_ptr<Controller> about_trim(std::unique_ptr<Controller> inner, const Trim& trim) {
-  return std::make_unique<TrimOffset>(std::move(inner), trim.y[kPitch], trim.u);
+  Eigen::VectorXd readings_offset;
+  if (const SensorSet* sensors = inner->sensors())
+    readings_offset = trim_readings_offset(*sensors, trim);
+  return std::make_unique<TrimOffset>(std::move(inner), trim.y[kPitch], trim.u,
+                                      std::move(readings_offset));
 }
 
 bool same_operating_point(const OperatingPoint& a, const OperatingPoint& b) {

@@ -10,12 +10,12 @@
 namespace twip {
 
 Input DemandRecorder::law(double t_s, const State& error, const Eigen::VectorXd& z) const {
-  return recorded(t_s, inner_.law(t_s, error, z));
+  return recorded(t_s, inner().law(t_s, error, z));
 }
 
 Input DemandRecorder::law_from_readings(double t_s, const Eigen::VectorXd& readings,
                                         const Eigen::VectorXd& z) const {
-  return recorded(t_s, inner_.law_from_readings(t_s, readings, z));
+  return recorded(t_s, inner().law_from_readings(t_s, readings, z));
 }
 
 Input DemandRecorder::recorded(double t_s, const Input& u) const {

@@ -27,6 +27,7 @@ struct Trim {
   double residual = 0.0;
   int iterations = 0;       ///< Newton steps taken
   ExternalLoad load;        ///< the load the trim holds against (slope included)
+  double gravity_mps2 = 9.81;  ///< the plant's g (what an estimator about the trim reads)
 };
 
 /// Where a trim is asked for, so a refusal names it: "source: key: value: problem".

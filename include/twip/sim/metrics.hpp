@@ -3,7 +3,7 @@
 #include <optional>
 #include <vector>
 
-#include "twip/controllers/controller.hpp"
+#include "twip/controllers/forwarding_controller.hpp"
 #include "twip/sim/simulate.hpp"
 
 namespace twip {
@@ -62,39 +62,18 @@ const std::vector<MetricColumn>& metric_columns();
 /// One run at a time: the peak is mutable state of this object. Every virtual of Controller
 /// is forwarded (a missed one silently changes the runs of `twip run` against simulate():
 /// ControllerKinds.EveryKindRunsTheSameInsideTheDemandRecorder).
-class DemandRecorder final : public Controller {
+class DemandRecorder final : public ForwardingController {
  public:
   DemandRecorder(const Controller& inner, const Scenario& scenario)
-      : Controller(inner.options()), inner_(inner), scenario_(scenario) {}
-  std::string name() const override { return inner_.name(); }
-  int state_dim() const override { return inner_.state_dim(); }
+      : ForwardingController(inner), scenario_(scenario) {}
   Input law(double t_s, const State& error, const Eigen::VectorXd& z) const override;
-  Eigen::VectorXd state_rate(double t_s, const State& error,
-                             const Eigen::VectorXd& z) const override {
-    return inner_.state_rate(t_s, error, z);
-  }
-  Eigen::VectorXd update(double t_s, const State& error, const Eigen::VectorXd& z,
-                         double period_s) const override {
-    return inner_.update(t_s, error, z, period_s);
-  }
-  const SensorSet* sensors() const override { return inner_.sensors(); }
   Input law_from_readings(double t_s, const Eigen::VectorXd& readings,
                           const Eigen::VectorXd& z) const override;
-  Eigen::VectorXd update_from_readings(double t_s, const Eigen::VectorXd& readings,
-                                       const Eigen::VectorXd& z, const Input& applied_V,
-                                       double period_s) const override {
-    return inner_.update_from_readings(t_s, readings, z, applied_V, period_s);
-  }
-  Eigen::VectorXd start_from_readings(const Eigen::VectorXd& readings,
-                                      const Eigen::VectorXd& z) const override {
-    return inner_.start_from_readings(readings, z);
-  }
   double peak_demand_V() const { return peak_demand_V_; }
 
  private:
   /// u, its peak (offset at t added) recorded.
   Input recorded(double t_s, const Input& u) const;
-  const Controller& inner_;
   const Scenario& scenario_;
   mutable double peak_demand_V_ = 0.0;
 };
