@@ -12,8 +12,27 @@
 
 namespace twip {
 
+const std::vector<ModelKind>& model_kinds() {
+  static const std::vector<ModelKind> kinds{
+      {"paper", "the paper's Newtonian equations (2.1), (2.2), (2.5) as printed (s, pitch, heading)",
+       make_paper_model},
+      {"reduced", "the 3-DOF model (s, pitch, heading) derived anew by Newton-Euler / Lagrange",
+       make_reduced_model},
+      {"exact", "the 3D robot's equations of motion in closed form (exact rolling)",
+       make_exact_model},
+      {"full", "Simbody multibody: chassis, two wheels, rolling constraints, DC motors",
+       make_full_model},
+      {"mujoco", "MuJoCo 2.2.2 soft-contact plant of the same robot", make_mujoco_model},
+  };
+  return kinds;
+}
+
 const std::vector<std::string>& model_names() {
-  static const std::vector<std::string> names{"paper", "reduced", "exact", "full", "mujoco"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const ModelKind& kind : model_kinds()) out.push_back(kind.name);
+    return out;
+  }();
   return names;
 }
 
@@ -56,11 +75,8 @@ std::unique_ptr<Plant> make_plant(const std::string& name, const RobotParams& pa
                                   const ModelOptions& options, const std::string& source) {
   // `params` were validated where they entered (header). The options are checked by each
   // model's factory (validate_model_options), once.
-  if (name == "paper") return make_paper_model(params, options);
-  if (name == "reduced") return make_reduced_model(params, options);
-  if (name == "exact") return make_exact_model(params, options);
-  if (name == "full") return make_full_model(params, options);
-  if (name == "mujoco") return make_mujoco_model(params, options);
+  for (const ModelKind& kind : model_kinds())
+    if (kind.name == name) return kind.make(params, options);
   throw input_error(source, "model", name, "unknown model; expected " + one_of(model_names()));
 }
 

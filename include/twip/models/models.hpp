@@ -63,7 +63,18 @@ void validate_model_options(const ModelOptions& options,
                             const std::string& source = "model options",
                             const std::string& model = "", const ModelOptionKeys& keys = {});
 
-/// "paper", "reduced", "exact", "full", "mujoco".
+/// One row of the model table: a model's name, what it is (one line, for help and docs) and
+/// its factory. Adding a model is its sources plus one row here (models.cpp).
+struct ModelKind {
+  std::string name;
+  std::string doc;
+  std::unique_ptr<Plant> (*make)(const RobotParams& params, const ModelOptions& options);
+};
+
+/// Every model, in the order messages list them: paper, reduced, exact, full, mujoco.
+const std::vector<ModelKind>& model_kinds();
+
+/// The names of model_kinds(), in its order.
 const std::vector<std::string>& model_names();
 
 /// Builds the named plant. Precondition: `params` passed validate_robot_params, as every value
