@@ -7,6 +7,7 @@
 
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
+#include "twip/models/mujoco_model.hpp"
 
 namespace twip {
 namespace {
@@ -91,6 +92,35 @@ void require_steady(const TrimRequest& request, const std::string& model) {
            "slope = 0 or heading_rate = 0");
 }
 
+/// The mujoco plant's own steady motion: its soft contact's roll, height, side slip and creep
+/// are unknowns too (MujocoModel::steady_motion), so the three canonical equations alone would
+/// give the rigid trim. Fills the trim's residual and iterations.
+Unknowns soft_contact_steady(const MujocoModel& plant, const TrimRequest& request, Trim& trim) {
+  try {
+    const MujocoSteadyMotion m = plant.steady_motion(
+        request.point.v_mps, request.point.heading_rate_radps, trim.load);
+    trim.residual = m.residual;
+    trim.iterations = m.iterations;
+    return {m.pitch_rad, m.u[0], m.u[1]};
+  } catch (const SimulationError& e) {
+    const std::string what = e.what(), prefix = "mujoco model: ";
+    refuse(request, plant.name(), what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what);
+  }
+}
+
+/// Newton on the plant's derivative_at; fills the trim's residual and iterations.
+Unknowns canonical_steady(const Plant& plant, const TrimRequest& request, Trim& trim) {
+  try {
+    const Unknowns x = solve_steady(plant, request, trim.load, trim.iterations);
+    trim.residual =
+        steady_residual(plant, request.point, trim.load, x).cwiseAbs().maxCoeff();
+    return x;
+  } catch (const SimulationError& e) {
+    refuse(request, plant.name(), std::string("its state derivative is not available (") +
+                                      e.what() + "), so it has no trim");
+  }
+}
+
 }  // namespace
 
 std::string operating_point_text(const OperatingPoint& point) {
@@ -103,20 +133,15 @@ Trim find_trim(const Plant& plant, const TrimRequest& request) {
   Trim trim;
   trim.load = request.point.load;
   trim.load.ground_slope_rad = request.point.slope_rad;
-  Unknowns x;
-  try {
-    x = solve_steady(plant, request, trim.load, trim.iterations);
-  } catch (const SimulationError& e) {
-    refuse(request, plant.name(), std::string("its state derivative is not available (") +
-                                      e.what() + "), so it has no trim");
-  }
+  const auto* soft = dynamic_cast<const MujocoModel*>(&plant);
+  const Unknowns x =
+      soft ? soft_contact_steady(*soft, request, trim) : canonical_steady(plant, request, trim);
   if (!(std::abs(x[0]) < M_PI / 2))
     refuse(request, plant.name(),
            "the only balance found has the chassis below the axle (pitch " +
                format_number(x[0]) + " rad)");
   trim.y = trim_state(request.point, x[0]);
   trim.u = Input(x[1], x[2]);
-  trim.residual = steady_residual(plant, request.point, trim.load, x).cwiseAbs().maxCoeff();
   const double peak = trim.u.cwiseAbs().maxCoeff();
   const double supply_V = plant.params().motor_supply_voltage;  // 0 = unlimited
   if (supply_V > 0 && peak > supply_V)

@@ -30,6 +30,11 @@
 /// acceleration only partially (impedance d); docs/models.md says how far it is from rigid
 /// rolling.
 ///
+/// Steady motions (steady_motion(), docs/models.md "mujoco: trim"): the soft contact's own
+/// relative equilibrium, with the hidden contact state (roll, axle height, side slip, wheel
+/// creep) solved together with pitch and voltages; find_trim uses it for this plant and
+/// linearize_about() differentiates about that contact state.
+///
 /// Not thread-safe (one mjData); separate plants are independent.
 #include <memory>
 #include <string>
@@ -58,6 +63,27 @@ void validate_mujoco_options(const MujocoOptions& options, const std::string& so
 /// time). Precondition: valid params (wheel_inertia > 0) and options.
 std::string mujoco_mjcf(const RobotParams& params, const MujocoOptions& options);
 
+/// A steady motion of the mujoco plant: every generalized acceleration is that of the motion
+/// (O on a circle, or a line, at speed v with heading rate w; the chassis and the wheels'
+/// rates constant in the turning frame), here with heading 0 and O at (0, 0).
+struct MujocoSteadyMotion {
+  double v_mps = 0.0;
+  double heading_rate_radps = 0.0;
+  ExternalLoad load;
+  double pitch_rad = 0.0;
+  Input u = Input::Zero();         ///< [V_R, V_L], V
+  double roll_rad = 0.0;           ///< chassis roll (about a1; > 0 lowers the left wheel)
+  double axle_height_m = 0.0;      ///< height of O: the wheels' mean penetration below r
+  double lateral_speed_mps = 0.0;  ///< O' . a2: the soft lateral friction's side slip
+  double creep_R_radps = 0.0;      ///< hinge rate minus the rolling one (soft longitudinal
+  double creep_L_radps = 0.0;      ///< friction: the wheel turns faster than it rolls)
+  /// Largest steady-motion equation residual, m/s^2 or rad/s^2 (generalized accelerations).
+  double residual = 0.0;
+  int iterations = 0;              ///< Newton steps
+  double penetration_R_m = 0.0;    ///< each wheel's contact depth (-dist)
+  double penetration_L_m = 0.0;
+};
+
 class MujocoModel final : public Plant {
  public:
   /// Throws InputError for bad options (validate_model_options, model "mujoco"),
@@ -80,6 +106,24 @@ class MujocoModel final : public Plant {
   LinearModel linearize() const override;
   State derivative_at(const State& y, const Input& u,
                       const ExternalLoad& load = {}) const override;
+  /// Central differences about (y_eq, u_eq) with the contact in the steady state of the motion
+  /// (y_eq's v and heading_rate, load): steady_motion()'s roll, height, side slip and creep
+  /// held while y and u are perturbed. At flat, unloaded rest that state is reset()'s and this
+  /// is the default (derivative_at) linearization, bit for bit.
+  /// @throws SimulationError when that motion has no steady state (steady_motion).
+  LinearModel linearize_about(const State& y_eq, const Input& u_eq,
+                              const ExternalLoad& load = {}) const override;
+  /// The plant's own steady motion at speed v_mps and heading rate w under `load` (slope
+  /// included): Newton on the 8 generalized accelerations for (pitch, roll, axle height, side
+  /// slip, the two creeps, V_R, V_L). With the euler integrator it is the exact relative
+  /// equilibrium of the stepped plant at mujoco_timestep (the world velocity turns by w h per
+  /// step), with rk4 that of the continuous dynamics (O(h^4) from rk4's).
+  /// @throws SimulationError saying why when Newton does not converge (no such motion).
+  MujocoSteadyMotion steady_motion(double v_mps, double heading_rate_radps,
+                                   const ExternalLoad& load = {}) const;
+  /// reset() into a steady motion: its full contact state, s = heading = 0, its voltages held
+  /// and its load acting (slope included).
+  void reset_to(const MujocoSteadyMotion& motion);
   long max_steps_per_run() const override { return options_.max_steps_per_run; }
   IntegratorStats stats() const override { return stats_; }
   void set_stop_flag(const std::atomic<bool>* stop) override { stop_ = stop; }

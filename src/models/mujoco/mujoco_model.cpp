@@ -15,32 +15,10 @@ namespace twip {
 namespace {
 
 using mujoco_detail::ChassisMotion;
+using mujoco_detail::apply_load;
 using mujoco_detail::chassis_motion;
 
 using plant_inputs::require_finite;
-
-/// Gravity tilted by the slope (ground rises along +x) and the chassis load as a force and
-/// torque at the chassis COM (MuJoCo's xfrc_applied): the force F a1 acts at O + h b3, the
-/// torque about the horizontal axle direction.
-void apply_load(const RobotParams& p, const ExternalLoad& load, mjModel* m, mjData* d,
-                int chassis) {
-  m->opt.gravity[0] = -p.gravity * std::sin(load.ground_slope_rad);
-  m->opt.gravity[1] = 0.0;
-  m->opt.gravity[2] = -p.gravity * std::cos(load.ground_slope_rad);
-  mjtNum* wrench = d->xfrc_applied + 6 * chassis;
-  for (int i = 0; i < 6; ++i) wrench[i] = 0.0;
-  if (load.force_N == 0.0 && load.pitch_torque_Nm == 0.0) return;
-  const ChassisMotion c = chassis_motion(m, d);
-  const Eigen::Vector3d a1(std::cos(c.heading), std::sin(c.heading), 0.0);
-  const Eigen::Vector3d a2(-std::sin(c.heading), std::cos(c.heading), 0.0);
-  const Eigen::Vector3d force = load.force_N * a1;
-  const Eigen::Vector3d lever = (load.force_height_m - p.com_height) * c.rotation.col(2);
-  const Eigen::Vector3d torque = lever.cross(force) + load.pitch_torque_Nm * a2;
-  for (int i = 0; i < 3; ++i) {
-    wrench[i] = force[i];
-    wrench[3 + i] = torque[i];
-  }
-}
 
 /// (-pi, pi] difference of two angles.
 double wrapped_difference(double a, double b) { return std::remainder(a - b, 2.0 * M_PI); }

@@ -182,6 +182,29 @@ double contact_normal_force(const mjModel* m, const mjData* d) {
   return total;
 }
 
+/// Gravity tilted by the slope (ground rises along +x) and the chassis load as a force and
+/// torque at the chassis COM (MuJoCo's xfrc_applied): the force F a1 acts at O + h b3, the
+/// torque about the horizontal axle direction.
+void apply_load(const RobotParams& p, const ExternalLoad& load, mjModel* m, mjData* d,
+                int chassis) {
+  m->opt.gravity[0] = -p.gravity * std::sin(load.ground_slope_rad);
+  m->opt.gravity[1] = 0.0;
+  m->opt.gravity[2] = -p.gravity * std::cos(load.ground_slope_rad);
+  mjtNum* wrench = d->xfrc_applied + 6 * chassis;
+  for (int i = 0; i < 6; ++i) wrench[i] = 0.0;
+  if (load.force_N == 0.0 && load.pitch_torque_Nm == 0.0) return;
+  const ChassisMotion c = chassis_motion(m, d);
+  const Eigen::Vector3d a1(std::cos(c.heading), std::sin(c.heading), 0.0);
+  const Eigen::Vector3d a2(-std::sin(c.heading), std::cos(c.heading), 0.0);
+  const Eigen::Vector3d force = load.force_N * a1;
+  const Eigen::Vector3d lever = (load.force_height_m - p.com_height) * c.rotation.col(2);
+  const Eigen::Vector3d torque = lever.cross(force) + load.pitch_torque_Nm * a2;
+  for (int i = 0; i < 3; ++i) {
+    wrench[i] = force[i];
+    wrench[3 + i] = torque[i];
+  }
+}
+
 bool went_bad(const mjData* d) {
   return d->warning[mjWARN_BADQPOS].number > 0 || d->warning[mjWARN_BADQVEL].number > 0 ||
          d->warning[mjWARN_BADQACC].number > 0;

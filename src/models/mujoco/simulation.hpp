@@ -11,6 +11,8 @@
 #include <Eigen/Core>
 #include <mujoco/mujoco.h>
 
+#include "twip/models/mujoco_model.hpp"
+#include "twip/models/plant.hpp"
 #include "twip/models/robot_params.hpp"
 #include "twip/types.hpp"
 
@@ -50,6 +52,12 @@ ChassisMotion chassis_motion(const mjModel* m, const mjData* d);
 /// midway between the wheel surface and the plane), roll zero.
 void set_canonical(const RobotParams& p, const State& y, double axle_height_m, mjData* d);
 
+/// set_canonical at the motion's axle height, then its contact state: roll (R = Rz Ry Rx),
+/// side slip (O' = v a1 + lateral a2), angular velocity heading' z + pitch' a2 in the rolled
+/// frame, and the creeps added to the rolling hinge rates.
+void set_contact_state(const RobotParams& p, const MujocoSteadyMotion& motion, const State& y,
+                       mjData* d);
+
 /// Canonical dy/dt from qacc (after mj_forward), with s' = v.
 State canonical_derivative(const mjModel* m, const mjData* d);
 
@@ -62,6 +70,11 @@ double deepest_penetration(const mjData* d);
 
 /// Sum of the contacts' normal forces (after mj_forward), N.
 double contact_normal_force(const mjModel* m, const mjData* d);
+
+/// Gravity tilted by the slope (ground rises along +x) and the chassis load as a force and
+/// torque at the chassis COM (xfrc_applied of `chassis`), from the chassis pose in d.
+void apply_load(const RobotParams& p, const ExternalLoad& load, mjModel* m, mjData* d,
+                int chassis);
 
 /// True once MuJoCo has reported a non-finite or huge qpos/qvel/qacc (it then resets its data).
 bool went_bad(const mjData* d);
