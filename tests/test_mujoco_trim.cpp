@@ -101,6 +101,25 @@ TEST(MujocoTrim, TheTrimIsAFixedPointOfTheSteppedPlant) {
   }
 }
 
+// rk4 follows the continuous dynamics to O(h^4) (h = 1 ms, w = 2 rad/s: (w h)^4 ~ 1e-11
+// relative), so its trim (w x v) is its fixed point to ~1e-9 after the 1300x growth too; the
+// euler trim differs from it by the step's O(h) stretch of the turning velocity (0.016 V).
+TEST(MujocoTrim, Rk4sTrimIsItsFixedPointAndDiffersFromEulersByTheStep) {
+  ModelOptions options;
+  options.mujoco.integrator = "rk4";
+  MujocoModel rk4(RobotParams{}, options), euler(RobotParams{}, ModelOptions{});
+  const MujocoSteadyMotion motion = rk4.steady_motion(0.5, 2.0);
+  const double drift = open_loop_drift(rk4, motion, motion.u).maxCoeff();
+  EXPECT_LT(drift, 1e-6);
+  const MujocoSteadyMotion stepped = euler.steady_motion(0.5, 2.0);
+  const double gap_V = (motion.u - stepped.u).cwiseAbs().maxCoeff();
+  EXPECT_GT(gap_V, 0.005);
+  EXPECT_LT(gap_V, 0.05);
+  print_motion("rk4 turn", motion);
+  std::printf("[ figures  ] rk4 open-loop drift in 1 s %.3g; rk4 - euler trim %.4g V\n", drift,
+              gap_V);
+}
+
 // Straight on flat ground nothing needs a ground force, so the soft contact neither creeps nor
 // slips: the trim is rigid rolling about MuJoCo's contact point, r - penetration/2 below the
 // axle, V = k_e v / (r - p/2) (to rounding, 1e-12 V).

@@ -39,6 +39,8 @@ struct TrimRequest {
 
 /// Newton on (pitch, V_R, V_L) for v' = 0, pitch'' = 0, heading'' = 0 on plant.derivative_at,
 /// its Jacobian from plant.linearize_about; converges to residual <= 1e-12.
+/// The mujoco plant instead gets its own steady motion (MujocoModel::steady_motion: the soft
+/// contact's roll, height, side slip and creep solved too; residual its 8 accelerations').
 /// @throws InputError naming the request when no equilibrium exists: a turn on a slope (the
 ///   slope's pull turns with the heading), the plant has no derivative_at (names the model),
 ///   no convergence, |pitch| >= pi/2, or a voltage beyond the robot's

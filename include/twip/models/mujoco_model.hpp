@@ -28,7 +28,7 @@
 /// mj_forward at that contact state with rolling-consistent velocities (zero slip): the
 /// instantaneous response of the soft contact, in which MuJoCo enforces the contact
 /// acceleration only partially (impedance d); docs/models.md says how far it is from rigid
-/// rolling.
+/// rolling. linearize_about() instead holds the contact state of the steady motion.
 ///
 /// Steady motions (steady_motion(), docs/models.md "mujoco: trim"): the soft contact's own
 /// relative equilibrium, with the hidden contact state (roll, axle height, side slip, wheel

@@ -142,8 +142,10 @@ Matrix8 steady_jacobian(const RobotParams& p, const MujocoOptions& o, mujoco_det
 MujocoSteadyMotion newton_steady(const RobotParams& p, const MujocoOptions& o,
                                  mujoco_detail::Simulation& sim, MujocoSteadyMotion m) {
   constexpr int kMaxIterations = 50;
-  // The residual floor: MuJoCo's accelerations carry rounding of ~1e-13 m/s^2 per unit of
-  // the ~1e4 1/s^2 contact stiffness times the 1e-16 m resolution of the height near 0.05 m.
+  // Stop once the accelerations are this small (m/s^2, rad/s^2): the rounding floor is ~1e-11
+  // (the 0.05 m axle height's 7e-18 m resolution times the ~1.5e4 1/s^2 contact stiffness,
+  // and the constraint solver's own; measured 3.5e-13 at rest, 1.8e-11 in the 2 rad/s turn),
+  // so Newton's quadratic steps reach it or stall on it (then the step halving ends).
   constexpr double kTolerance = 1e-9;
   Vector8 x = unknowns(m), f = steady_equations(p, o, sim, m);
   for (m.iterations = 0; m.iterations < kMaxIterations; ++m.iterations) {
@@ -169,7 +171,9 @@ MujocoSteadyMotion newton_steady(const RobotParams& p, const MujocoOptions& o,
 
 /// Refuses a Newton result that is not a steady motion of this robot.
 void check_steady(const MujocoSteadyMotion& m) {
-  constexpr double kAccepted = 1e-7;  // 100x the floor: still 1e-8 of the pitch's g/l scale
+  // 1e4 times the floor; against the pitch stiffness of ~170 1/s^2 it is a pitch error below
+  // 1e-9 rad, and a non-solution leaves residuals of order 1 (a turn beyond friction: ~6).
+  constexpr double kAccepted = 1e-7;
   if (!(m.residual <= kAccepted))
     no_steady_motion(m, "Newton on its 8 steady-motion equations (pitch, roll, height, side "
                         "slip, creeps, voltages) did not converge (residual " +
