@@ -101,9 +101,10 @@ TEST(MujocoTrim, TheTrimIsAFixedPointOfTheSteppedPlant) {
   }
 }
 
-// rk4 follows the continuous dynamics to O(h^4) (h = 1 ms, w = 2 rad/s: (w h)^4 ~ 1e-11
-// relative), so its trim (w x v) is its fixed point to ~1e-9 after the 1300x growth too; the
-// euler trim differs from it by the step's O(h) stretch of the turning velocity (0.016 V).
+// rk4 follows the continuous dynamics to O(h^4), so its trim (w x v) is its fixed point up to
+// that truncation, which the unstable balance amplifies ~1300x in 1 s: measured 1.6e-7, bound
+// 1e-6. The euler trim differs from it by the step's O(h) stretch of the turning velocity,
+// w^2 h v / 2 = 1e-3 m/s^2 of apparent thrust: 0.016 V (bounds 0.005-0.05 V).
 TEST(MujocoTrim, Rk4sTrimIsItsFixedPointAndDiffersFromEulersByTheStep) {
   ModelOptions options;
   options.mujoco.integrator = "rk4";
