@@ -196,7 +196,8 @@ TEST(MujocoTrim, TheClosedLoopAboutTheTurnsTrimSettlesAtItsVoltages) {
 TEST(MujocoTrim, ATurnBeyondFrictionIsRefused) {
   const auto plant = make_plant("mujoco", RobotParams{});
   const OperatingPoint tight = point_of(2.0, 6.0);
-  expect_input_error([&] { trim_of(*plant, tight); }, {"beyond what friction passes", "mujoco_friction"});
+  expect_input_error([&] { trim_of(*plant, tight); },
+                     {"beyond what friction passes", "mujoco_friction"});
   State y = State::Zero();
   y[kV] = 2.0;
   y[kHeadingRate] = 6.0;

@@ -62,7 +62,8 @@ void set_contact_state(const RobotParams& p, const MujocoSteadyMotion& motion, c
   for (int i = 0; i < 4; ++i) d->qpos[3 + i] = quat[i];
   mjtNum mat[9];
   mju_quat2Mat(mat, d->qpos + 3);
-  const Eigen::Matrix3d rotation = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(mat);
+  const Eigen::Matrix3d rotation =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(mat);
   const double heading = y[kHeading];
   const Eigen::Vector3d a1(std::cos(heading), std::sin(heading), 0.0);
   const Eigen::Vector3d a2(-std::sin(heading), std::cos(heading), 0.0);
@@ -95,8 +96,8 @@ State motion_state(const MujocoSteadyMotion& m) {
 /// velocity must turn by exactly w h per step, v + h a = Rz(w h) v, so a = (Rz(w h) - I) v / h
 /// (w x v would also stretch |v| by sqrt(1 + w^2 h^2) per step: 1e-3 m/s^2 at 0.5 m/s,
 /// 2 rad/s, 1 ms); rk4 follows the continuous dynamics to O(h^4), so a = w x v.
-Vector8 steady_equations(const RobotParams& p, const MujocoOptions& o, mujoco_detail::Simulation& sim,
-                         const MujocoSteadyMotion& m) {
+Vector8 steady_equations(const RobotParams& p, const MujocoOptions& o,
+                         mujoco_detail::Simulation& sim, const MujocoSteadyMotion& m) {
   mjModel* model = sim.model.get();
   mjData* d = sim.scratch.get();
   mj_resetData(model, d);
@@ -110,7 +111,8 @@ Vector8 steady_equations(const RobotParams& p, const MujocoOptions& o, mujoco_de
   Eigen::Vector3d required = w * Eigen::Vector3d::UnitZ().cross(velocity);
   if (o.integrator == "euler") {
     const double c = std::cos(w * h) - 1.0, s = std::sin(w * h);
-    required << (c * velocity.x() - s * velocity.y()) / h, (s * velocity.x() + c * velocity.y()) / h, 0.0;
+    required << (c * velocity.x() - s * velocity.y()) / h,
+        (s * velocity.x() + c * velocity.y()) / h, 0.0;
   }
   Vector8 r;
   for (int i = 0; i < 3; ++i) r[i] = d->qacc[i] - required[i];
@@ -118,8 +120,8 @@ Vector8 steady_equations(const RobotParams& p, const MujocoOptions& o, mujoco_de
   return r;
 }
 
-Matrix8 steady_jacobian(const RobotParams& p, const MujocoOptions& o, mujoco_detail::Simulation& sim,
-                        const MujocoSteadyMotion& m) {
+Matrix8 steady_jacobian(const RobotParams& p, const MujocoOptions& o,
+                        mujoco_detail::Simulation& sim, const MujocoSteadyMotion& m) {
   const Vector8 x = unknowns(m), h = jacobian_steps();
   Matrix8 J;
   for (int j = 0; j < 8; ++j) {
