@@ -157,17 +157,18 @@ TEST_F(ControllerKinds, BoundaryLayerParameterReachesPismcOnly) {
 }
 
 TEST_F(ControllerKinds, CommandLineNamesEveryKind) {
-  const twip::CommandLineFlags none{[](const std::string&) { return false; },
-                                    [](const std::string&, double fallback) { return fallback; }};
-  EXPECT_EQ(twip::controller_from_command_line("pismc", none).options.sample_period_s, 0.001);
-  const twip::ControllerSpec g = twip::controller_from_command_line("gains:K.json", none);
+  EXPECT_EQ(twip::controller_from_command_line("pismc", {}).options.sample_period_s, 0.001);
+  EXPECT_EQ(twip::controller_from_command_line("pismc", {{"--boundary-layer", "0.5"}})
+                .options.sample_period_s, 0.0);
+  write("K.json", R"({"K": [[1, 2, 3, 4, 5, 6], [6, 5, 4, 3, 2, 1]]})");
+  const std::string file = path("K.json").string();
+  const twip::ControllerSpec g = twip::controller_from_command_line("gains:" + file, {});
   EXPECT_EQ(g.type, "gains");
-  EXPECT_EQ(g.label, "gains:K.json");
-  EXPECT_EQ(g.kind<twip::GainFileOptions>().file, "K.json");
-  expect_input_error([&] { twip::controller_from_command_line("pp:x", none); },
+  EXPECT_EQ(g.label, "gains:" + file);
+  EXPECT_EQ(g.kind<twip::GainFileOptions>().file, file);
+  expect_input_error([&] { twip::controller_from_command_line("pp:x", {}); },
                      {"--controller: controller: pp:x: unknown controller; expected none, pp, "
                       "pismc, lqr, gains:FILE, lqg, lqi or complementary"});
-  EXPECT_EQ(twip::controller_kind_flags(), std::vector<std::string>{"--boundary-layer"});
 }
 
 }  // namespace

@@ -76,7 +76,8 @@ TEST(LinearizeCommand, AboutATrimIsInDeviationCoordinatesWithTheTrim) {
 
 TEST(DesignCommand, PrintsGainEigenvaluesRanksAndLyapunovVerdict) {
   const nlohmann::json pp = json_of(twip_cli({"design", "--model", "reduced", "--controller", "pp",
-                                              "--poles", "-1,-9,-50,-80,-100,-150", "--json"}));
+                                              "--balance-poles", "-1,-9,-50,-80",
+                                              "--heading-poles", "-100,-150", "--json"}));
   // Pole placement: the closed-loop eigenvalues are the requested poles (SB01BD is backward
   // stable; the decoupled blocks are well conditioned, so 1e-6 relative).
   std::vector<double> poles;

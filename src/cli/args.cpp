@@ -8,6 +8,7 @@
 
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
+#include "twip/io/input_keys.hpp"
 #include "twip/models/robot_params.hpp"
 
 namespace twip::cli {
@@ -44,9 +45,25 @@ double Args::number(const std::string& flag, double fallback) const {
   return has(flag) ? parse_number(get(flag), flag, flag.substr(2)) : fallback;
 }
 
+namespace {
+
+/// "unknown option; did you mean --integral-weight? (twip simulate --help)": the YAML reader's
+/// suggestion (unknown_key_problem) among the command's own flags.
+std::string unknown_option_problem(const std::string& arg, const std::vector<std::string>& valued,
+                                   const std::vector<std::string>& switches, const char* command) {
+  std::vector<std::string> known = valued;
+  known.insert(known.end(), switches.begin(), switches.end());
+  const std::string problem = unknown_key_problem(arg, known, kExperimentKeyRule);
+  const std::string unknown_key = "unknown key";  // its first words; the rest is the suggestion
+  return "unknown option" + problem.substr(unknown_key.size()) + " (twip " + command + " --help)";
+}
+
+}  // namespace
+
 Args parse_args(int argc, char** argv, const std::vector<std::string>& valued,
                 const std::vector<std::string>& switches) {
   Args a;
+  a.command = argc > 1 ? argv[1] : "";
   for (int i = 2; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg.rfind('-', 0) != 0 || arg == "-") {
@@ -56,7 +73,7 @@ Args parse_args(int argc, char** argv, const std::vector<std::string>& valued,
     const bool is_switch = std::find(switches.begin(), switches.end(), arg) != switches.end();
     if (!is_switch && std::find(valued.begin(), valued.end(), arg) == valued.end())
       throw input_error("command line", shorten_for_message(arg), shorten_for_message(arg),
-                        "unknown option (twip --help)");
+                        unknown_option_problem(arg, valued, switches, argv[1]));
     if (!is_switch && i + 1 >= argc) throw input_error("command line", arg, "", "needs a value");
     const std::string value = is_switch ? "true" : argv[++i];
     if (a.has(arg) && arg != "--set")

@@ -10,6 +10,7 @@ namespace twip::cli {
 
 /// Flags as (name, values) after the sub-command word (argv[1]); a flag may repeat (--set).
 struct Args {
+  std::string command;  ///< the sub-command word (argv[1]), for messages
   std::vector<std::string> positional;
   std::multimap<std::string, std::string> flags;
 

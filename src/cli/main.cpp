@@ -14,19 +14,26 @@
 
 namespace {
 
+/// What a command's --help adds below its usage: the sections of the flags it takes.
+enum HelpSections : unsigned {
+  kNone = 0,
+  kModelOptions = 1,  ///< --accuracy, ..., --mujoco-* (and the models' names)
+  kController = 2,    ///< --controller KIND and the kinds' flags, from the kind table
+};
+
 struct Command {
   const char* name;
   int (*run)(int, char**, std::ostream&);
   const char* usage;
+  unsigned sections = kNone;
 };
 
-constexpr const char* kDesignUsage = R"(  twip design --model NAME --controller pp|lqr|pismc [--params FILE] [--set k=v ...]
-              [--Q q1,..,q6] [--R r1,r2] [--poles p1,..,p6] [--about v=..,heading_rate=..,slope=..]
-              [--control-dt DT [--delay D]] [--boundary-layer PHI] [--format json|npz|mat [-o FILE]] --json
+constexpr const char* kDesignUsage = R"(  twip design --model NAME --controller KIND [KIND'S FLAGS] [--params FILE] [--set k=v ...]
+              [--design-model NAME] [--about v=..,heading_rate=..,slope=..]
+              [--control-dt DT [--delay D]] [--format json|npz|mat [-o FILE]] --json
            (K, the design model's A and B; open- and closed-loop eigenvalues; with --control-dt the sampled loop's, exactly
             discretized with the measurement delay D as simulate runs it; controllability and
-            observability ranks; PISMC's Lyapunov verdict (3.9). --poles: 4 balance then 2
-            heading poles for the decoupled placement. --format npz|mat -o FILE: the same values
+            observability ranks; PISMC's Lyapunov verdict (3.9). --format npz|mat -o FILE: the same values
             as NumPy .npz or MATLAB .mat arrays, docs/io.md)
 )";
 
@@ -49,37 +56,39 @@ const std::vector<Command>& commands() {
            (the equilibrium of a steady motion: v m/s, heading rate W rad/s, straight uphill on a
             slope of A rad; prints state [s, v, pitch, ...] and voltages [V_R, V_L] by name and
             the residual max(|v'|, |pitch''|, |heading''|); exit 2 when none exists)
-)"},
+)", kModelOptions},
       {"linearize", linearize_command, R"(  twip linearize --model NAME [--params FILE] [--set k=v ...]
                  [--about v=..,heading_rate=..,slope=..] [--format json|npz|mat [-o FILE]] --json
            (A, B at upright rest; with --about in deviation coordinates about that trim, the
             trim included in the output)
-)"},
-      {"design", design_command, kDesignUsage},
+)", kModelOptions},
+      {"design", design_command, kDesignUsage, kModelOptions | kController},
       {"simulate", simulate_command, R"(  twip simulate --model NAME [--params FILE] [--set k=v ...]
                 [--x0 s=..,v=..,pitch=..,pitch_rate=..,heading=..,heading_rate=..]
-                [--controller KIND] [--design-model NAME]
-                [--Q q1,..,q6] [--R r1,r2] [--poles p1,..,p6]
+                [--controller KIND [KIND'S FLAGS]] [--design-model NAME]
                 [--voltage-offset R=V,L=V,from=T] [--duration T] [--stop-pitch RAD]
-                [--control-dt DT] [--sample-dt DT] [--saturation V] [--boundary-layer PHI]
+                [--control-dt DT] [--sample-dt DT] [--saturation V]
                 [--accuracy TOL] [--integrator NAME]
                 [--max-steps-per-run N] [--about v=V,heading_rate=W,slope=A] -o OUT.csv
                 (pismc without --boundary-layer defaults to --control-dt 0.001; --about: u = u_trim
                  - K (y - y_ref) designed at that trim, s_ref = V t, heading_ref = W t, on slope A;
                  OUT.csv.json beside it says what the trajectory is: robot, controller and K,
                  scenario, units; the sensing kinds use their defaults, docs/estimation.md)
-)"},
-      {"run", run_command, R"(  twip run EXPERIMENT.yaml [-o DIR] [--set k=v ...] [--jobs N] [--shard I/N] [--run INDEX]
+)", kModelOptions | kController},
+      {"run", run_command, R"(  twip run EXPERIMENT.yaml [-o DIR] [--set KEY=VALUE ...] [--jobs N] [--shard I/N] [--run INDEX]
            [--dump] [--quiet] [--no-report] [--resume]
-           (--jobs: threads, default all cores, same results for any N; --shard: only shard
+           (--set: any key path of the file, set before it is read and checked as the
+            file: controllers[0].Q[0]=100, scenarios[1].duration=2, model_options.accuracy=1e-9,
+            robot.chassis_mass=1.5 or just chassis_mass=1.5 (a robot parameter); the value is
+            YAML: 100, [1, 2], {pitch: 0.1}, a list may drop its brackets;
+            --jobs: threads, default all cores, same results for any N; --shard: only shard
             I of N, for job arrays; --run: only that run's group, trajectories saved;
             --dump: print the resolved experiment as JSON and exit; SIGINT/SIGTERM stop
             within a second keeping every finished run, exit 130/143, and --resume
             then runs only the missing ones)
 )"},
-      {"margins", margins_command, R"(  twip margins --model NAME --controller pp|lqr|pismc|gains:FILE [--params FILE] [--set k=v ...]
-               [--design-model NAME] [--Q ..] [--R ..] [--poles ..] [--control-dt DT] [--delay D]
-               [--boundary-layer PHI] [--bode FILE.csv] [--json]
+      {"margins", margins_command, R"(  twip margins --model NAME --controller KIND [KIND'S FLAGS] [--params FILE] [--set k=v ...]
+               [--design-model NAME] [--control-dt DT] [--delay D] [--bode FILE.csv] [--json]
            (loop analysis at upright rest on the model's linearization: the loop broken at each
             motor input (the other closed) -- gain margins (factors), phase margin (deg), delay
             margin (s), disk margin, |S| and |T| peaks -- and at both inputs: the MIMO
@@ -90,7 +99,7 @@ const std::vector<Command>& commands() {
             measurement delay. pismc: its linear part inside the boundary layer
             (--boundary-layer PHI > 0), else its equivalent control -K e. null: infinite or
             none. --bode writes the frequency responses; docs/control.md, "Loop analysis")
-)"},
+)", kModelOptions | kController},
       {"merge", merge_command, R"(  twip merge -o OUT SHARD_DIR...   (shard folders of one experiment => one run's folder)
 )"},
       {"animate", animate_command, kAnimateUsage},
@@ -98,12 +107,21 @@ const std::vector<Command>& commands() {
   return table;
 }
 
-constexpr const char* kFooter = R"(Model options (trim, linearize, design, simulate, margins; the experiment file's
-model_options keys): [--accuracy TOL] [--integrator NAME] [--max-steps-per-run N]
+constexpr const char* kModelOptionsHelp = R"(Model options (the experiment file's model_options keys): [--accuracy TOL]
+  [--integrator NAME] [--max-steps-per-run N]
   mujoco only: [--mujoco-timestep DT] [--mujoco-integrator euler|rk4]
   [--mujoco-contact sphere|cylinder] [--mujoco-friction MU] [--mujoco-solref T,ZETA]
   [--mujoco-solimp DMIN,DMAX,WIDTH]  (docs/experiment_files.md, model_options)
-Every command takes --quiet: no progress or status messages, only errors (results
+)";
+
+constexpr const char* kControllerHelp = R"(Controller flags: --controller KIND, then the keys of that kind in an experiment
+file as flags, key_name => --key-name, each value the key's YAML value (a list may drop its
+brackets: --Q 400,4,100,1,100,1; a matrix as YAML: --C "[[..6..], [..6..]]"), checked as the
+file checks it (docs/experiment_files.md, Controllers). A flag of another kind is refused.
+Control-dt defaults: pismc 0.001 without --boundary-layer, lqg and complementary 0.005.
+)";
+
+constexpr const char* kFooter = R"(Every command takes --quiet: no progress or status messages, only errors (results
 on stdout and files are unchanged).
 Units: SI, radians. Exit: 0 ok, 2 bad input,
 3 (simulate) the run did not finish ok: fell or diverged, its data is still written;
@@ -125,11 +143,15 @@ std::pair<std::vector<char*>, bool> without_quiet(int argc, char** argv) {
   return {kept, quiet};
 }
 
-/// The help's last lines: exit codes, the model and controller names.
-void print_footer() {
-  std::cout << kFooter << "models: " << twip::one_of(twip::model_names())
-            << "\ncontrollers (--controller KIND): " << twip::one_of(twip::controller_kind_flag_forms())
-            << "\n";
+/// The help's last lines: the sections of the flags the commands take (the kinds' flags from
+/// the kind table), exit codes.
+void print_footer(unsigned sections) {
+  if (sections & kModelOptions)
+    std::cout << kModelOptionsHelp << "models: " << twip::one_of(twip::model_names()) << "\n";
+  if (sections & kController)
+    std::cout << kControllerHelp << "kinds (--controller KIND) and their flags:\n"
+              << twip::controller_flags_help();
+  std::cout << kFooter;
 }
 
 }  // namespace
@@ -138,8 +160,9 @@ int main(int argc, char** argv) {
   using namespace twip;
   if (argc < 2 || is_help(argv[1])) {
     std::cout << "usage:\n";
-    for (const Command& c : commands()) std::cout << c.usage;
-    print_footer();
+    unsigned sections = kNone;
+    for (const Command& c : commands()) std::cout << c.usage, sections |= c.sections;
+    print_footer(sections);
     return argc < 2 ? 2 : 0;
   }
   const std::string command = argv[1];
@@ -150,7 +173,7 @@ int main(int argc, char** argv) {
       for (int i = 2; i < argc; ++i) help = help || is_help(argv[i]);
       if (help) {
         std::cout << "usage:\n" << c.usage;
-        print_footer();
+        print_footer(c.sections);
         return 0;
       }
       auto [args, quiet] = without_quiet(argc, argv);

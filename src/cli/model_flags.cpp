@@ -1,8 +1,10 @@
 #include "model_flags.hpp"
 
 #include <algorithm>
+#include <optional>
 
 #include "twip/errors.hpp"
+#include "twip/experiment/experiment.hpp"
 #include "twip/format.hpp"
 #include "twip/io/robot_file.hpp"
 
@@ -18,7 +20,17 @@ RobotParams robot_from(const Args& args) {
   const RobotParams base = args.has("--params") ? load_robot_params(args.get("--params"))
                                                 : paper_robot_params();
   // Each source is validated where it enters: the file by its loader, --set by the overrides.
-  const std::vector<std::string> sets = args.all("--set");
+  std::vector<std::string> sets;
+  for (const std::string& set : args.all("--set")) {
+    const std::optional<std::string> robot = robot_override(set);
+    if (!robot)
+      throw input_error("--set", shorten_for_message(set.substr(0, set.find('='))),
+                        shorten_for_message(set),
+                        "twip " + std::string(args.command) + " --set takes robot keys "
+                        "(chassis_mass=1.5 or robot.chassis_mass=1.5); the controller's keys "
+                        "are flags (--help)");
+    sets.push_back(*robot);
+  }
   return sets.empty() ? base : apply_param_overrides(base, sets, "--set");
 }
 

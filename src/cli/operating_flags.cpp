@@ -1,10 +1,9 @@
 #include "operating_flags.hpp"
 
-#include <sstream>
+#include <map>
 
 #include "model_flags.hpp"
 #include "twip/errors.hpp"
-#include "twip/experiment/controller_kinds.hpp"
 #include "twip/format.hpp"
 #include "twip/models/robot_params.hpp"
 
@@ -43,57 +42,19 @@ nlohmann::json trim_json(const Trim& trim) {
   return out;
 }
 
-namespace {
-
-
-void require_kind(const Args& args, const std::string& flag, const ControllerSpec& spec,
-                  const std::vector<std::string>& kinds) {
-  for (const std::string& kind : kinds)
-    if (spec.type == kind) return;
-  throw input_error("command line", flag, shorten_for_message(args.get(flag)),
-                    "applies to --controller " + one_of(kinds) + ", not " + spec.type);
-}
-
-}  // namespace
-
-void apply_weight_flags(const Args& args, ControllerSpec& spec) {
-  if (args.has("--Q")) {
-    require_kind(args, "--Q", spec, {"lqr"});
-    spec.kind<LqrWeights>().Q = number_list(
-        args, "--Q", 6, [](double v) { return v >= 0; }, "LQR state weights must be >= 0");
-  }
-  if (args.has("--R")) {
-    require_kind(args, "--R", spec, {"lqr"});
-    spec.kind<LqrWeights>().R = number_list(
-        args, "--R", 2, [](double v) { return v > 0; }, "LQR input weights must be > 0");
-  }
-  if (!args.has("--poles")) return;
-  require_kind(args, "--poles", spec, {"pp", "pismc"});
-  const std::vector<double> poles = number_list(
-      args, "--poles", 6, [](double v) { return v < 0; }, "poles must be negative (real)");
-  PolePlacementOptions& o =
-      spec.type == "pp" ? spec.kind<PolePlacementOptions>() : spec.kind<PismcOptions>().placement;
-  o.poles = poles;
-  o.balance_poles.assign(poles.begin(), poles.begin() + 4);
-  o.heading_poles.assign(poles.begin() + 4, poles.end());
-}
-
 ControllerSpec controller_from(const Args& a, const std::string& model) {
-  const CommandLineFlags flags{[&a](const std::string& flag) { return a.has(flag); },
-                               [&a](const std::string& flag, double fallback) {
-                                 return non_negative(a, flag, fallback);
-                               }};
-  ControllerSpec spec = controller_from_command_line(a.get("--controller", "none"), flags);
-  spec.design_model = a.get("--design-model", model);
+  std::map<std::string, std::string> given;
+  for (const ControllerKeyFlag& flag : controller_key_flags())
+    if (a.has(flag.flag)) given[flag.flag] = a.get(flag.flag);
+  ControllerSpec spec = controller_from_command_line(a.get("--controller", "none"), given);
+  if (spec.design_model.empty()) spec.design_model = model;
   spec.design_robot = robot_from(a);  // what --params/--set give: the estimators' geometry
-  apply_weight_flags(a, spec);
   return spec;
 }
 
 std::vector<std::string> controller_flags() {
-  std::vector<std::string> flags{"--controller", "--design-model", "--control-dt", "--saturation",
-                                 "--Q", "--R", "--poles"};
-  for (const std::string& flag : controller_kind_flags()) flags.push_back(flag);
+  std::vector<std::string> flags{"--controller"};
+  for (const ControllerKeyFlag& flag : controller_key_flags()) flags.push_back(flag.flag);
   return flags;
 }
 

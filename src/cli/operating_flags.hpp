@@ -1,6 +1,7 @@
 #pragma once
-// Flags that name an operating point (--about, or trim's --v/--heading-rate/--slope) and
-// controller weights (--Q, --R, --poles), shared by trim, linearize, design and simulate.
+// Flags that name an operating point (--about, or trim's --v/--heading-rate/--slope) and a
+// controller (--controller and its keys' flags), shared by trim, linearize, design, simulate
+// and margins.
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -20,15 +21,11 @@ Trim trim_from(const Plant& plant, const OperatingPoint& point, const std::strin
 ///  "operating_point": {v, heading_rate, slope}}, every value by its canonical name.
 nlohmann::json trim_json(const Trim& trim);
 
-/// --controller and the kinds' flags (controller_kind_flags()), --design-model (default
-/// `model`), --Q, --R, --poles => a spec.
+/// --controller KIND and a flag per controller key (controller_key_flags(): --design-model,
+/// default `model`; --control-dt, --saturation; every kind's keys, --integral-weight 1000,
+/// --Q 400,4,100,1,100,1), read as the experiment file reads them => a spec.
 ControllerSpec controller_from(const Args& args, const std::string& model);
 /// The flags controller_from() reads, for parse_args.
 std::vector<std::string> controller_flags();
-
-/// --Q and --R (lqr: 6 and 2 comma-separated diagonal weights) and --poles (pp and pismc:
-/// six negative poles, the first four balance, the last two heading with the decoupled
-/// placement) into `spec`; refused on another kind, naming the flag.
-void apply_weight_flags(const Args& args, ControllerSpec& spec);
 
 }  // namespace twip::cli

@@ -10,6 +10,7 @@
 #include "twip/experiment/run_plan.hpp"
 #include "controller_kinds/kind.hpp"
 #include "experiment_schema.hpp"
+#include "key_assignments.hpp"
 #include "twip/io/robot_file.hpp"
 #include "twip/io/strict_yaml.hpp"
 
@@ -393,10 +394,9 @@ void read_outputs(const Field& root, Experiment& e) {
     root.child("report").fail("the paper report needs one scenario and no sweeps");
 }
 
-}  // namespace
-
-Experiment load_experiment(const std::string& path, const std::vector<std::string>& overrides) {
-  const Field root = yaml::load_file(path);
+/// The experiment of the parsed file `root`, `overrides` (robot keys) applied to its robot.
+Experiment read_experiment(const Field& root, const std::string& path,
+                           const std::vector<std::string>& overrides) {
   std::set<std::string> top_level;
   for (const experiment_schema::TopLevelKey& k : experiment_schema::top_level_keys())
     top_level.insert(k.name);
@@ -423,6 +423,25 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
   if (root.has("bisection")) e.bisections = read_bisections(root.child("bisection"), e);
   read_outputs(root, e);
   return e;
+}
+
+}  // namespace
+
+Experiment load_experiment(const std::string& path, const std::vector<std::string>& overrides) {
+  std::vector<std::string> robot_sets;
+  std::vector<KeyAssignment> file_sets;
+  for (const std::string& set : overrides) {
+    if (const std::optional<std::string> robot = robot_override(set)) robot_sets.push_back(*robot);
+    else file_sets.push_back(key_assignment(set));
+  }
+  const Field root = yaml::load_file(path);
+  apply_key_assignments(root, file_sets);
+  try {
+    return read_experiment(root, path, robot_sets);
+  } catch (const InputError& error) {
+    if (file_sets.empty()) throw;
+    throw InputError(with_assignment_named(error.what(), path, file_sets));
+  }
 }
 
 const Bisection* bisection_of(const Experiment& experiment, const std::string& scenario_name) {

@@ -76,6 +76,28 @@ constexpr const char* kParameters = R"(## Parameter names (sweeps, bisection)
 
 A `scale` axis multiplies the nominal value; `range: [low, high]` with `count` spaces values
 evenly. Bisection searches a `scenario.*` or `controller.*` parameter.
+
+## On the command line
+
+`twip run FILE --set KEY=VALUE` (repeatable, applied in order) sets any key path of the file
+before it is read: `controllers[0].Q[0]=100`, `controllers[1].integral_weight=2000`,
+`scenarios[1].duration=2`, `scenario.x0.pitch=0.2`, `model_options.accuracy=1e-9`,
+`payload.mass=0.1`, `seed=7`. VALUE is a YAML value (`100`, `[1, 2]`, `{pitch: 0.1}`; a list
+may drop its brackets: `controllers[0].Q=400,4,100,1,100,1`); the file's checks apply and
+messages name the key path, the value and the `--set`. A missing mapping key on the way is
+added (an unknown one is refused with a did-you-mean); an index names an item of the file's
+list, or of the kind's default list for a controller key the entry does not give
+(`controllers[0].Q[0]=100` on `{type: lqr}`: the default Q with Q[0] = 100). A robot parameter
+is `robot.KEY=VALUE` (the sweeps' spelling) or a bare `KEY=VALUE` (`chassis_mass=1.5`), applied
+after the file's `set:`; `twip simulate`, `trim`, `linearize`, `design`, `margins` and `export`
+take only these.
+
+`twip simulate`, `design` and `margins` take every key of the controller's kind as a flag,
+`key_name` spelled `--key-name` (`--integral-weight 1000`, `--Q 400,4,100,1,100,1`,
+`--anti-windup none`, `--C "[[..6..], [..6..]]"`), and `--control-dt`, `--saturation`,
+`--design-model`. Each value is read as the YAML value of its key by the same reader (same
+checks; messages name the flag); a flag of another kind is refused. `twip COMMAND --help` lists
+each kind's flags.
 )";
 
 }  // namespace

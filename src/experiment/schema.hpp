@@ -32,6 +32,8 @@ struct Key {
   /// Empty for a key the file has but experiment.json does not (it holds the resolved value
   /// under another key, e.g. a sweep's `scale` becomes its `values`).
   std::function<nlohmann::json(const S&)> write;
+  /// The values a text key takes (choice()); empty for any other key. --help lists them.
+  std::vector<std::string> choices = {};
 };
 
 /// A key the part's code reads (it needs other parts of the file) but that is written to
@@ -100,8 +102,23 @@ Section<S> nested(const Section<Part>& part, Part S::*member) {
   for (const Key<Part>& k : part)
     keys.push_back({k.name, k.unit, k.doc, k.required,
                     [read = k.read, member](const Field& f, S& s) { read(f, s.*member); },
-                    [write = k.write, member](const S& s) { return write(s.*member); }});
+                    [write = k.write, member](const S& s) { return write(s.*member); },
+                    k.choices});
   return keys;
+}
+
+/// A text key whose value is one of `names` (refused otherwise, listing them).
+template <class S>
+Key<S> choice(std::string name, std::string S::*member, const std::vector<std::string>& names,
+              std::string doc) {
+  return {std::move(name), "", std::move(doc), false,
+          [member, names](const Field& f, S& s) {
+            s.*member = f.string();
+            for (const std::string& known : names)
+              if (known == s.*member) return;
+            f.fail("expected " + one_of(names));
+          },
+          [member](const S& s) { return nlohmann::json(s.*member); }, names};
 }
 
 template <class S>
@@ -111,12 +128,23 @@ std::set<std::string> names(const Section<S>& section) {
   return out;
 }
 
+/// How a reader names a key of mapping `f` in its messages: the file's key path
+/// ("controllers[1].eta"), or the command line's flag ("--eta").
+using KeyNaming = std::function<std::string(const std::string& key)>;
+
 /// Reads the keys of `section` present in mapping `f` (and the required ones), in declaration
-/// order; unknown keys are the caller's check (only_keys), as a mapping may hold several parts.
+/// order, each named by `naming`; unknown keys are the caller's check (only_keys), as a
+/// mapping may hold several parts.
+template <class S>
+void read(const Field& f, const Section<S>& section, S& s, const KeyNaming& naming) {
+  for (const Key<S>& k : section)
+    if (k.read && (k.required || f.has(k.name))) k.read(Field{f.node[k.name], naming(k.name), f.file}, s);
+}
+
+/// read() naming each key by its path in the file.
 template <class S>
 void read(const Field& f, const Section<S>& section, S& s) {
-  for (const Key<S>& k : section)
-    if (k.read && (k.required || f.has(k.name))) k.read(f.child(k.name), s);
+  read(f, section, s, [&f](const std::string& key) { return f.child(key).path; });
 }
 
 template <class S>

@@ -4,7 +4,8 @@
 /// Controller kinds are rows of one table, controller_kinds() in
 /// src/experiment/controller_kinds/kinds.cpp; each row is made in its own file (none.cpp,
 /// pole_placement.cpp, lqr.cpp, pismc.cpp, gains.cpp) from the kind's options type, its keys
-/// (schema: read, experiment.json, docs), gain design, build and command-line flags.
+/// (schema: read, experiment.json, docs, and the command-line flags derived from the keys),
+/// gain design and build.
 /// Adding a kind touches exactly:
 ///   1. src/experiment/controller_kinds/<kind>.cpp (new): options type, keys, design, build;
 ///   2. src/experiment/controller_kinds/kinds.cpp: its maker's declaration and one table row;
@@ -13,6 +14,7 @@
 /// parsed, written to JSON and built without a new test. Its options type goes into
 /// twip/experiment/controller_kinds.hpp only if code outside its file needs the fields.
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -145,19 +147,29 @@ bool same_design_options(const ControllerSpec& a, const ControllerSpec& b);
 void validate_controller_parameter(const ControllerSpec& spec, const std::string& name,
                                    double value, const std::string& source);
 
-/// The command-line flags as a controller kind reads them.
-struct CommandLineFlags {
-  std::function<bool(const std::string& flag)> given;
-  /// The flag's number, refused unless finite and >= 0 (naming the flag); `fallback` if absent.
-  std::function<double(const std::string& flag, double fallback)> non_negative;
+/// A command-line flag of a controller key: the shared design_model, control_dt and saturation,
+/// then every key of every kind (controller_kinds()), each spelled as_flag(key): integral_weight
+/// is --integral-weight, Q is --Q. A key several kinds have is one flag.
+struct ControllerKeyFlag {
+  std::string flag;                ///< "--integral-weight"
+  std::string key;                 ///< "integral_weight"
+  std::vector<std::string> kinds;  ///< the kinds that have the key; empty: every kind
 };
+const std::vector<ControllerKeyFlag>& controller_key_flags();
 
-/// Every flag a controller kind reads besides --control-dt and --saturation (--boundary-layer).
-std::vector<std::string> controller_kind_flags();
+/// --help's lines of the kinds' flags, one per kind from the table ("  lqi: --Q --R
+/// --integral-weight --anti-windup conditional|none").
+std::string controller_flags_help();
 
-/// The spec of `--controller TEXT` (a kind's name, or gains:FILE) with --control-dt,
-/// --saturation and the kinds' flags; label = TEXT, design_model is the caller's. Throws
-/// InputError("--controller", "controller", TEXT, ...) for an unknown kind.
-ControllerSpec controller_from_command_line(const std::string& text, const CommandLineFlags& flags);
+/// The spec of `--controller TEXT` (a kind's name, or gains:FILE) and the key flags `given`
+/// (flag => its text as written; flags of controller_key_flags() only): each text is the YAML
+/// value of its key (a list may drop its brackets: --Q 400,4,100,1,100,1), read by the
+/// experiment file's reader of the kind's keys, so checks are the file's and messages name the
+/// flag ("command line: --integral-weight: -1: must be > 0"). A flag of another kind is
+/// refused. label = TEXT; design_model stays "" unless given; control_dt defaults to the kind's
+/// command-line default (pismc 0.001 s without --boundary-layer; lqg, complementary 0.005 s).
+/// Throws InputError("--controller", "controller", TEXT, ...) for an unknown kind.
+ControllerSpec controller_from_command_line(const std::string& text,
+                                            const std::map<std::string, std::string>& given);
 
 }  // namespace twip

@@ -82,9 +82,18 @@ struct Experiment {
 /// The search that bisects scenario `scenario_name`, or nullptr when none does.
 const Bisection* bisection_of(const Experiment& experiment, const std::string& scenario_name);
 
-/// Parses and validates the file; `overrides` ("key=value") apply to the robot.
-/// Throws InputError naming the file, the key path (e.g. sweeps[1].values) and the value.
+/// Parses and validates the file with `overrides` (`twip run --set KEY=VALUE`, in order): a
+/// robot parameter (robot_override), or any key path of the file ("controllers[0].Q[0]=100",
+/// "scenarios[1].duration=2", "model_options.accuracy=1e-9") whose VALUE, a YAML value
+/// (command-line form: a list may drop its brackets), is put into the parsed file before it is
+/// read, so the file's checks and messages apply. Throws InputError naming the file, the key
+/// path (e.g. sweeps[1].values) and the value (and the --set it came from).
 Experiment load_experiment(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// "KEY=VALUE" for apply_param_overrides when `assignment` sets a robot parameter:
+/// "robot.KEY=VALUE", or a bare "KEY=VALUE" whose KEY is no top-level key of an experiment
+/// file (chassis_mass=1.5); nullopt for another key path.
+std::optional<std::string> robot_override(const std::string& assignment);
 
 /// The key reference of experiment files (docs/experiment_files.md), generated from the
 /// declarations that drive the reader and dump_experiment.

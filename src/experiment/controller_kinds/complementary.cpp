@@ -49,7 +49,7 @@ schema::Section<O> complementary_keys() {
       [](const schema::Field& f, double v) {
         if (!(v >= 0)) f.fail("must be >= 0");
       }));
-  keys.push_back(choice_key<O>("motion_terms", &O::motion_terms, motion_terms_names(),
+  keys.push_back(schema::choice<O>("motion_terms", &O::motion_terms, motion_terms_names(),
                                "\"compensate\" (subtract the linear model's v' + h pitch'' "
                                "from accel_x) or \"ignore\" (take accel_x as gravity alone)"));
   return keys;
@@ -116,7 +116,7 @@ ControllerKind complementary_kind() {
       throw input_error(source, key_of(spec, "velocity_filter"),
                         format_number(o.velocity_filter_s), "must be >= 0");
   };
-  kind.default_control_dt = [](const CommandLineFlags&) { return 0.005; };
+  kind.default_control_dt = [](const schema::Field&) { return 0.005; };
   return kind;
 }
 

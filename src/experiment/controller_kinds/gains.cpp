@@ -40,9 +40,7 @@ ControllerKind gains_kind() {
     return std::make_unique<StateFeedback>(spec.label, K, spec.options);
   };
   kind.flag_form = "gains:FILE";
-  kind.read_flags = [](const std::string& file, const CommandLineFlags&, ControllerSpec& spec) {
-    spec.kind<GainFileOptions>().file = file;
-  };
+  kind.argument_key = "gains";
   return kind;
 }
 

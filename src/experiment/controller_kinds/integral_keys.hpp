@@ -1,6 +1,6 @@
 #pragma once
-// The integral-action keys shared by the lqi, lqg and pismc kinds: a name among a few choices
-// (anti_windup) and the LQI design on an LQR weight set.
+// The integral-action names and design shared by the lqi, lqg and complementary kinds: the
+// anti_windup choices and the LQI design on an LQR weight set.
 #include <string>
 #include <vector>
 
@@ -9,20 +9,6 @@
 #include "twip/format.hpp"
 
 namespace twip {
-
-/// A key whose value is one of `names` (refused otherwise, listing them).
-template <class O>
-schema::Key<O> choice_key(std::string name, std::string O::*member,
-                          const std::vector<std::string>& names, std::string doc) {
-  return {std::move(name), "", std::move(doc), false,
-          [member, names](const schema::Field& f, O& o) {
-            o.*member = f.string();
-            for (const std::string& known : names)
-              if (known == o.*member) return;
-            f.fail("expected " + one_of(names));
-          },
-          [member](const O& o) { return nlohmann::json(o.*member); }};
-}
 
 /// "conditional", "none": the anti_windup names of lqi and lqg.
 const std::vector<std::string>& anti_windup_names();

@@ -1,6 +1,7 @@
 #pragma once
 // A controller kind: one row of controller_kinds(), made in the kind's own file.
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,8 +22,13 @@ struct ControllerKind {
   std::string example;  ///< an experiment-file entry, tested by test_controller_kinds.cpp
   std::shared_ptr<const ControllerKindOptions> defaults;
   std::vector<std::string> keys;  ///< the kind's own keys, in declaration order
-  /// The kind's keys of a controller entry (a mapping) into options.
+  /// The values of its choice keys (anti_windup, placement), for --help.
+  std::map<std::string, std::vector<std::string>> choices;
+  /// The kind's keys of a controller entry (a mapping) into options, named by their key path.
   std::function<void(const yaml::Field&, ControllerKindOptions&)> read;
+  /// The same read, each key named in messages by `naming` (the command line: its flag).
+  std::function<void(const yaml::Field&, ControllerKindOptions&, const schema::KeyNaming&)>
+      read_named;
   /// The kind's keys into a controller's experiment.json object.
   std::function<void(const ControllerKindOptions&, nlohmann::json&)> write;
   /// Markdown rows of the kind's keys (key, default, unit, meaning).
@@ -36,13 +42,11 @@ struct ControllerKind {
   /// Options of the kind that sweeps may set (`controller.<name>`), checked by `validate`.
   std::function<double*(ControllerKindOptions&, const std::string&)> parameter;
   std::function<void(const ControllerSpec&, const std::string& source)> validate;
-  // ---- command line
-  std::string flag_form;           ///< how --controller spells it ("pp", "gains:FILE")
-  std::vector<std::string> flags;  ///< the kind's own flags ("--boundary-layer")
-  /// `argument`: the text after "name:" (gains:FILE), else "".
-  std::function<void(const std::string& argument, const CommandLineFlags&, ControllerSpec&)>
-      read_flags;
-  std::function<double(const CommandLineFlags&)> default_control_dt;
+  // ---- command line: every key is the flag as_flag(key) (controller_key_flags())
+  std::string flag_form;     ///< how --controller spells it ("pp", "gains:FILE")
+  std::string argument_key;  ///< the key the text after "name:" sets (gains:FILE: "gains")
+  /// control_dt when the command line gives none, from the kind's keys it gives (`keys`).
+  std::function<double(const yaml::Field& keys)> default_control_dt;
 };
 
 /// The row of a kind whose options type is Options and whose keys are `keys`: read, write and
@@ -55,7 +59,14 @@ ControllerKind make_kind(std::string name, std::string doc, std::string example,
   kind.doc = std::move(doc);
   kind.example = std::move(example);
   kind.defaults = std::make_shared<const Options>();
-  for (const auto& key : keys) kind.keys.push_back(key.name);
+  for (const auto& key : keys) {
+    kind.keys.push_back(key.name);
+    if (!key.choices.empty()) kind.choices[key.name] = key.choices;
+  }
+  kind.read_named = [keys](const yaml::Field& f, ControllerKindOptions& options,
+                           const schema::KeyNaming& naming) {
+    schema::read(f, keys, dynamic_cast<Options&>(options), naming);
+  };
   kind.read = [keys](const yaml::Field& f, ControllerKindOptions& options) {
     schema::read(f, keys, dynamic_cast<Options&>(options));
   };
@@ -72,6 +83,12 @@ const std::vector<ControllerKind>& controller_kinds();
 /// nullptr when no kind has that name.
 const ControllerKind* find_controller_kind(const std::string& name);
 
+
+/// A command-line value (a flag's, or --set's after '='), parsed as the YAML value of its key:
+/// "1000", "[1, 2]", "{pitch: 0.1}"; a list may drop its brackets ("1,2,3" is [1, 2, 3]).
+/// Throws InputError(source, key, text, ...) for malformed YAML.
+YAML::Node command_line_value(const std::string& text, const std::string& source,
+                              const std::string& key);
 
 /// "unknown controller; expected none, pp, pismc, lqr or gains" (key `type`).
 [[noreturn]] void unknown_controller_kind(const ControllerSpec& spec, const std::string& source);

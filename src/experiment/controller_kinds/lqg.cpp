@@ -35,7 +35,7 @@ schema::Section<O> lqg_keys() {
       [](const schema::Field& f, double v) {
         if (!(v >= 0)) f.fail("must be >= 0");
       }));
-  keys.push_back(choice_key<O>("anti_windup", &O::anti_windup, anti_windup_names(),
+  keys.push_back(schema::choice<O>("anti_windup", &O::anti_windup, anti_windup_names(),
                                "of the integral action: \"conditional\" (hold xi while "
                                "integrating would deepen saturation) or \"none\""));
   return keys;
@@ -94,7 +94,7 @@ ControllerKind lqg_kind() {
       throw input_error(source, key_of(spec, "integral_weight"), format_number(o.integral_weight),
                         "must be >= 0");
   };
-  kind.default_control_dt = [](const CommandLineFlags&) { return 0.005; };
+  kind.default_control_dt = [](const schema::Field&) { return 0.005; };
   return kind;
 }
 

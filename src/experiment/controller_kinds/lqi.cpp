@@ -38,7 +38,7 @@ schema::Section<O> lqi_keys() {
                                    [](const schema::Field& f, double v) {
                                      if (!(v > 0)) f.fail("must be > 0");
                                    }));
-  keys.push_back(choice_key<O>("anti_windup", &O::anti_windup, anti_windup_names(),
+  keys.push_back(schema::choice<O>("anti_windup", &O::anti_windup, anti_windup_names(),
                                "\"conditional\" (hold xi while integrating would deepen "
                                "saturation) or \"none\""));
   return keys;

@@ -1,9 +1,16 @@
-// What sweeps (controller.<name>) and the command line (--controller ...) reach of a kind.
+// What sweeps (controller.<name>) and the command line (--controller KIND and a flag per key)
+// reach of a kind.
+#include <algorithm>
 #include <optional>
+#include <stdexcept>
 
+#include <yaml-cpp/yaml.h>
+
+#include "../experiment_schema.hpp"
 #include "kind.hpp"
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
+#include "twip/io/input_keys.hpp"
 
 namespace twip {
 
@@ -84,42 +91,151 @@ void validate_controller_parameter(const ControllerSpec& spec, const std::string
   }
 }
 
-std::vector<std::string> controller_kind_flags() {
-  std::vector<std::string> flags;
+namespace {
+
+/// The controller keys every kind takes that the command line gives as flags (the rest:
+/// --controller is name and type, --about the design point; reference and redesign are the
+/// experiment file's).
+constexpr const char* kSharedFlagKeys[] = {"design_model", "control_dt", "saturation"};
+
+std::vector<ControllerKeyFlag> make_controller_key_flags() {
+  std::vector<ControllerKeyFlag> flags;
+  for (const char* key : kSharedFlagKeys) flags.push_back({as_flag(key), key, {}});
   for (const ControllerKind& kind : controller_kinds())
-    flags.insert(flags.end(), kind.flags.begin(), kind.flags.end());
+    for (const std::string& key : kind.keys) {
+      if (key == kind.argument_key) continue;  // given as --controller name:ARGUMENT
+      auto same = std::find_if(flags.begin(), flags.end(),
+                               [&](const ControllerKeyFlag& f) { return f.key == key; });
+      if (same == flags.end()) same = flags.insert(flags.end(), {as_flag(key), key, {}});
+      same->kinds.push_back(kind.name);
+    }
   return flags;
 }
-
-namespace {
 
 /// The kind `--controller text` names and the text after "name:" (gains:FILE); nullptr if none.
 std::pair<const ControllerKind*, std::string> kind_of_flag(const std::string& text) {
   for (const ControllerKind& kind : controller_kinds()) {
     if (text == kind.name) return {&kind, ""};
-    const bool takes_argument = kind.flag_form.find(':') != std::string::npos;
-    if (takes_argument && text.rfind(kind.name + ":", 0) == 0)
+    if (!kind.argument_key.empty() && text.rfind(kind.name + ":", 0) == 0)
       return {&kind, text.substr(kind.name.size() + 1)};
   }
   return {nullptr, ""};
 }
 
+/// The flags given, as the mapping of their keys an experiment file's controller entry would
+/// hold; a flag of another kind is refused (it would do nothing).
+YAML::Node keys_of_flags(const ControllerKind& kind, const std::string& argument,
+                         const std::map<std::string, std::string>& given) {
+  YAML::Node keys(YAML::NodeType::Map);
+  for (const auto& [flag, text] : given) {
+    const auto& all = controller_key_flags();
+    const auto it = std::find_if(all.begin(), all.end(),
+                                 [&](const ControllerKeyFlag& f) { return f.flag == flag; });
+    if (it == all.end()) throw std::invalid_argument("not a controller key flag: " + flag);
+    if (!it->kinds.empty() && std::find(it->kinds.begin(), it->kinds.end(), kind.name) == it->kinds.end())
+      throw input_error("command line", flag, shorten_for_message(text),
+                        "applies to --controller " + one_of(it->kinds) + ", not " + kind.name);
+    keys[it->key] = command_line_value(text, "command line", flag);
+  }
+  if (!kind.argument_key.empty() && !argument.empty()) {
+    YAML::Node value(argument);
+    value.SetTag("?");  // text as given: read as a plain scalar
+    keys[kind.argument_key] = value;
+  }
+  return keys;
+}
+
 }  // namespace
 
-ControllerSpec controller_from_command_line(const std::string& text, const CommandLineFlags& flags) {
+const std::vector<ControllerKeyFlag>& controller_key_flags() {
+  static const std::vector<ControllerKeyFlag> flags = make_controller_key_flags();
+  return flags;
+}
+
+std::string controller_flags_help() {
+  constexpr size_t kWidth = 96;  // the help's line width
+  std::string help;
+  for (const ControllerKind& kind : controller_kinds()) {
+    std::string line = "  " + kind.flag_form + ":";
+    bool any = false;
+    for (const std::string& key : kind.keys) {
+      if (key == kind.argument_key) continue;
+      std::string flag = as_flag(key);
+      const auto choices = kind.choices.find(key);
+      if (choices != kind.choices.end()) {
+        std::string names;
+        for (const std::string& name : choices->second) names += (names.empty() ? "" : "|") + name;
+        flag += " " + names;
+      }
+      if (line.size() + 1 + flag.size() > kWidth) help += line + "\n", line = "     ";
+      line += " " + flag;
+      any = true;
+    }
+    help += line + (any ? "" : " (no key flags)") + "\n";
+  }
+  return help;
+}
+
+namespace {
+
+/// Refuses a key given twice in a mapping of the value ({pitch: 0.1, pitch: 0.2}): yaml-cpp
+/// keeps both and a lookup silently finds the first (the file's reader refuses it the same way).
+void refuse_duplicate_keys(const YAML::Node& node, const std::string& source,
+                           const std::string& key, const std::string& text) {
+  if (node.IsSequence())
+    for (const YAML::Node& item : node) refuse_duplicate_keys(item, source, key, text);
+  if (!node.IsMap()) return;
+  SeenKeys seen;
+  for (const auto& entry : node) {
+    const std::string name = entry.first.IsScalar() ? entry.first.Scalar() : yaml::flow_text(entry.first);
+    if (seen.add(name))
+      throw input_error(source, key, shorten_for_message(text), "key " + name + " given twice");
+    refuse_duplicate_keys(entry.second, source, key, text);
+  }
+}
+
+}  // namespace
+
+YAML::Node command_line_value(const std::string& text, const std::string& source,
+                              const std::string& key) {
+  // A list may drop its brackets on the command line: --Q 400,4,100,1,100,1.
+  const bool bare_list = text.find(',') != std::string::npos &&
+                         std::string("[{\"'").find(text.front()) == std::string::npos;
+  const std::string yaml = bare_list ? "[" + text + "]" : text;
+  std::size_t documents = 0;
+  YAML::Node node;
+  try {
+    documents = yaml::count_documents(yaml, source);  // before Load: it guards a parser loop
+    node = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    throw input_error(source, key, shorten_for_message(text),
+                      "not a YAML value (" + shorten_for_message(e.msg) + ")");
+  } catch (const InputError&) {
+    throw input_error(source, key, shorten_for_message(text), "not a YAML value");
+  }
+  if (documents > 1)
+    throw input_error(source, key, shorten_for_message(text), "expected one YAML value");
+  refuse_duplicate_keys(node, source, key, text);
+  return node;
+}
+
+ControllerSpec controller_from_command_line(const std::string& text,
+                                            const std::map<std::string, std::string>& given) {
   const auto [kind, argument] = kind_of_flag(text);
-  ControllerSpec spec;
-  spec.label = text;
-  const double default_dt = kind && kind->default_control_dt ? kind->default_control_dt(flags) : 0.0;
-  spec.options.sample_period_s = flags.non_negative("--control-dt", default_dt);
-  spec.options.saturation_V = flags.non_negative("--saturation", 0.0);
-  // Every kind's flag is checked whichever kind runs (a bad value is a bad command line).
-  for (const std::string& flag : controller_kind_flags()) flags.non_negative(flag, 0.0);
   if (!kind)
     throw input_error("--controller", "controller", shorten_for_message(text),
                       "unknown controller; expected " + one_of(controller_kind_flag_forms()));
+  const yaml::Field keys{keys_of_flags(*kind, argument, given), "", "command line"};
+  // The file's reader, naming each key by its flag.
+  const schema::KeyNaming naming = [kind = kind](const std::string& key) {
+    return key == kind->argument_key ? "--controller " + kind->flag_form : as_flag(key);
+  };
+  ControllerSpec spec;
+  spec.label = text;
   spec.type = kind->name;
-  if (kind->read_flags) kind->read_flags(argument, flags, spec);
+  kind->read_named(keys, spec.kind_options(), naming);
+  spec.options.sample_period_s = kind->default_control_dt ? kind->default_control_dt(keys) : 0.0;
+  schema::read(keys, experiment_schema::controller_keys(), spec, naming);
   return spec;
 }
 

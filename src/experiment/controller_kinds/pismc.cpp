@@ -54,7 +54,7 @@ schema::Section<O> pismc_keys() {
                                    [](const schema::Field& f, double v) {
                                      if (v < 0) f.fail("must be >= 0");
                                    }));
-  keys.push_back(choice_key<O>(
+  keys.push_back(schema::choice<O>(
       "anti_windup", &O::anti_windup, pismc_anti_windup_names(),
       "of z under saturation: \"none\" (the paper's z' = C (A - B K) e) or "
       "\"back_calculation\" (z' += C B (sat(u) - u), keeps sigma' = -eta^2 sgn(sigma))"));
@@ -102,13 +102,9 @@ ControllerKind pismc_kind() {
     validate_pole_placement(o.placement, spec, source);
   };
   // sgn switching makes a continuous loop's right-hand side discontinuous: unless a boundary
-  // layer smooths it, PISMC runs as a 1 kHz digital controller by default.
-  kind.flags = {"--boundary-layer"};
-  kind.default_control_dt = [](const CommandLineFlags& flags) {
-    return flags.given("--boundary-layer") ? 0.0 : 0.001;
-  };
-  kind.read_flags = [](const std::string&, const CommandLineFlags& flags, ControllerSpec& spec) {
-    spec.kind<O>().boundary_layer = flags.non_negative("--boundary-layer", 0.0);
+  // layer smooths it, PISMC runs on the command line as a 1 kHz digital controller by default.
+  kind.default_control_dt = [](const schema::Field& keys) {
+    return keys.has("boundary_layer") ? 0.0 : 0.001;
   };
   return kind;
 }

@@ -25,25 +25,41 @@ Eigen::VectorXcd as_poles(const std::vector<double>& values, size_t count,
   return poles;
 }
 
+const std::vector<std::string>& placement_names() {
+  static const std::vector<std::string> names{"decoupled", "slicot"};
+  return names;
+}
+
+/// A pole list of one placement (`placement` is read first): given under the other one it
+/// would do nothing, so it is refused.
+schema::Key<PolePlacementOptions> poles_of(const std::string& placement, std::string name,
+                                           std::vector<double> PolePlacementOptions::*member,
+                                           size_t count, std::string doc) {
+  schema::Key<PolePlacementOptions> key =
+      schema::numbers<PolePlacementOptions>(std::move(name), member, count, "1/s", std::move(doc));
+  key.read = [read = key.read, placement](const schema::Field& f, PolePlacementOptions& o) {
+    if (o.placement != placement)
+      f.fail("applies to placement " + placement + ", not " + o.placement +
+             (placement == "slicot" ? " (which takes balance_poles and heading_poles)"
+                                    : " (which takes poles)"));
+    read(f, o);
+  };
+  return key;
+}
+
 }  // namespace
 
 schema::Section<PolePlacementOptions> pole_placement_keys() {
   using O = PolePlacementOptions;
-  schema::Key<O> placement = schema::text<O>(
-      "placement", &O::placement,
-      "`decoupled` (balance and heading poles on the sum and difference voltages) or `slicot` "
-      "(SB01BD multi-input placement of `poles`)");
-  const auto read_text = placement.read;
-  placement.read = [read_text](const schema::Field& f, O& o) {
-    read_text(f, o);
-    if (o.placement != "decoupled" && o.placement != "slicot") f.fail("expected decoupled or slicot");
-  };
-  return {placement,
-          schema::numbers<O>("balance_poles", &O::balance_poles, 4, "1/s",
-                             "decoupled: poles of (s, v, pitch, pitch_rate), negative"),
-          schema::numbers<O>("heading_poles", &O::heading_poles, 2, "1/s",
-                             "decoupled: poles of (heading, heading_rate), negative"),
-          schema::numbers<O>("poles", &O::poles, 6, "1/s", "slicot: the six poles, negative")};
+  return {schema::choice<O>(
+              "placement", &O::placement, placement_names(),
+              "`decoupled` (balance and heading poles on the sum and difference voltages) or "
+              "`slicot` (SB01BD multi-input placement of `poles`)"),
+          poles_of("decoupled", "balance_poles", &O::balance_poles, 4,
+                   "decoupled: poles of (s, v, pitch, pitch_rate), negative"),
+          poles_of("decoupled", "heading_poles", &O::heading_poles, 2,
+                   "decoupled: poles of (heading, heading_rate), negative"),
+          poles_of("slicot", "poles", &O::poles, 6, "slicot: the six poles, negative")};
 }
 
 double* pole_placement_parameter(PolePlacementOptions& o, const std::string& name) {
