@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <filesystem>
 #include <map>
+#include <regex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -276,6 +278,28 @@ TEST_F(CliFlags, HelpListsOnlyTheCommandsOwnFlags) {
   const RunResult trim = run({"trim", "--help"});
   EXPECT_EQ(trim.out.find("--integral-weight"), std::string::npos) << trim.out;
   EXPECT_NE(trim.out.find("--mujoco-timestep"), std::string::npos) << trim.out;
+}
+
+// Every flag a command's --help names is one that command takes: its parser does not call it
+// an unknown option (the help's sections are the command's own).
+TEST_F(CliFlags, EveryFlagInACommandsHelpIsOneItTakes) {
+  const std::regex flag_pattern("--[a-zA-Z][a-zA-Z0-9-]*");
+  for (const std::string command : {"trim", "linearize", "design", "simulate", "run", "margins",
+                                    "merge", "animate", "export"}) {
+    const std::string help = run({command, "--help"}).out;
+    ASSERT_FALSE(help.empty()) << command;
+    std::set<std::string> flags;
+    for (auto it = std::sregex_iterator(help.begin(), help.end(), flag_pattern);
+         it != std::sregex_iterator(); ++it)
+      flags.insert(it->str());
+    flags.erase("--help");
+    EXPECT_GE(flags.size(), 1u) << command;  // every help names --quiet at least
+    for (const std::string& flag : flags) {
+      const RunResult r = run({command, flag, "x"});
+      EXPECT_EQ(r.err.find("unknown option"), std::string::npos)
+          << "twip " << command << " --help names " << flag << ": " << r.err;
+    }
+  }
 }
 
 }  // namespace

@@ -115,10 +115,12 @@ constexpr const char* kModelOptionsHelp = R"(Model options (the experiment file'
 )";
 
 constexpr const char* kControllerHelp = R"(Controller flags: --controller KIND, then the keys of that kind in an experiment
-file as flags, key_name => --key-name, each value the key's YAML value (a list may drop its
-brackets: --Q 400,4,100,1,100,1; a matrix as YAML: --C "[[..6..], [..6..]]"), checked as the
-file checks it (docs/experiment_files.md, Controllers). A flag of another kind is refused.
-Control-dt defaults: pismc 0.001 without --boundary-layer, lqg and complementary 0.005.
+file as flags (integral_weight is --integral-weight), each value the key's YAML value (a
+list may drop its brackets: --Q 400,4,100,1,100,1; a matrix as YAML: --C "[[..6..],
+[..6..]]"), checked as the file checks it (docs/experiment_files.md, "On the command
+line"). A flag of another kind is refused. Every kind takes --control-dt DT, --saturation V
+and --design-model NAME; control-dt defaults: pismc 0.001 without --boundary-layer, lqg and
+complementary 0.005, others 0 (continuous).
 )";
 
 constexpr const char* kFooter = R"(Every command takes --quiet: no progress or status messages, only errors (results

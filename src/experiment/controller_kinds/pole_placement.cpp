@@ -30,19 +30,21 @@ const std::vector<std::string>& placement_names() {
   return names;
 }
 
-/// A pole list of one placement (`placement` is read first): given under the other one it
-/// would do nothing, so it is refused.
+/// A pole list of one placement (`placement` is read first): a value other than the default
+/// under the other placement would do nothing, so it is refused (the default is what
+/// experiment.json writes, and reads back).
 schema::Key<PolePlacementOptions> poles_of(const std::string& placement, std::string name,
                                            std::vector<double> PolePlacementOptions::*member,
                                            size_t count, std::string doc) {
   schema::Key<PolePlacementOptions> key =
       schema::numbers<PolePlacementOptions>(std::move(name), member, count, "1/s", std::move(doc));
-  key.read = [read = key.read, placement](const schema::Field& f, PolePlacementOptions& o) {
-    if (o.placement != placement)
-      f.fail("applies to placement " + placement + ", not " + o.placement +
+  key.read = [read = key.read, placement, member](const schema::Field& f, PolePlacementOptions& o) {
+    const std::string used = o.placement;
+    read(f, o);
+    if (used != placement && o.*member != PolePlacementOptions{}.*member)
+      f.fail("applies to placement " + placement + ", not " + used +
              (placement == "slicot" ? " (which takes balance_poles and heading_poles)"
                                     : " (which takes poles)"));
-    read(f, o);
   };
   return key;
 }
