@@ -161,6 +161,12 @@ TEST_F(CliFlags, BadValuesAreNamedByTheirFlag) {
       [] { twip::controller_from_command_line("lqr", {{"--Q", "[1, 2"}}); },
       {"command line: --Q: [1, 2: not a YAML value"});
   twip::testing::expect_input_error(
+      [] { twip::controller_from_command_line("lqi", {{"--integral-weight", ""}}); },
+      {"command line: --integral-weight: <empty>:"});
+  twip::testing::expect_input_error(
+      [] { twip::controller_from_command_line("lqr", {{"--Q", ""}}); },
+      {"command line: --Q: <empty>: expected a list"});
+  twip::testing::expect_input_error(
       [] { twip::controller_from_command_line("lqr", {{"--control-dt", "-0.01"}}); },
       {"command line: --control-dt: -0.01: must be >= 0 s"});
 }

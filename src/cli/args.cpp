@@ -4,6 +4,8 @@
 #include <cmath>
 #include <filesystem>
 #include <iterator>
+#include <set>
+#include <stdexcept>
 #include <sstream>
 
 #include "twip/errors.hpp"
@@ -62,6 +64,12 @@ std::string unknown_option_problem(const std::string& arg, const std::vector<std
 
 Args parse_args(int argc, char** argv, const std::vector<std::string>& valued,
                 const std::vector<std::string>& switches) {
+  // A flag declared twice (a kind's key named like one of the command's own flags) would have
+  // two meanings: an internal error every run of the command shows.
+  std::set<std::string> declared;
+  for (const auto* list : {&valued, &switches})
+    for (const std::string& flag : *list)
+      if (!declared.insert(flag).second) throw std::logic_error("flag declared twice: " + flag);
   Args a;
   a.command = argc > 1 ? argv[1] : "";
   for (int i = 2; i < argc; ++i) {

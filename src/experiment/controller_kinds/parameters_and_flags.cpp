@@ -198,6 +198,11 @@ void refuse_duplicate_keys(const YAML::Node& node, const std::string& source,
 
 YAML::Node command_line_value(const std::string& text, const std::string& source,
                               const std::string& key) {
+  if (text.empty()) {  // an empty plain scalar, so messages show <empty> (YAML reads null)
+    YAML::Node empty(std::string{});
+    empty.SetTag("?");
+    return empty;
+  }
   // A list may drop its brackets on the command line: --Q 400,4,100,1,100,1.
   const bool bare_list = text.find(',') != std::string::npos &&
                          std::string("[{\"'").find(text.front()) == std::string::npos;
