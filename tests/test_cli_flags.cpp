@@ -53,7 +53,7 @@ std::string flag_text(const json& value) {
   return text;
 }
 
-class CliFlags : public twip::testing::ScratchDirTest {
+class CliKeyFlags : public twip::testing::ScratchDirTest {
  protected:
   /// The experiment of one reduced-model scenario with `controllers` (a YAML list) and `sets`.
   twip::Experiment load(const std::string& controllers, const std::vector<std::string>& sets = {},
@@ -92,7 +92,7 @@ std::vector<json> contexts(const twip::ControllerKind& kind, const std::string& 
 
 // Every key of every kind (enumerated from the table: a new kind or key is covered without a
 // new test) set on the command line gives the kind options the experiment file gives.
-TEST_F(CliFlags, EveryKindKeyFromTheCommandLineEqualsTheFile) {
+TEST_F(CliKeyFlags, EveryKindKeyFromTheCommandLineEqualsTheFile) {
   write("K.json", R"({"K": [[1, 2, 3, 4, 5, 6], [6, 5, 4, 3, 2, 1]]})");
   int keys_checked = 0;
   for (const twip::ControllerKind& kind : twip::controller_kinds()) {
@@ -137,7 +137,7 @@ TEST_F(CliFlags, EveryKindKeyFromTheCommandLineEqualsTheFile) {
 }
 
 // A bad value is refused by the file's own check, the message naming the flag and the value.
-TEST_F(CliFlags, BadValuesAreNamedByTheirFlag) {
+TEST_F(CliKeyFlags, BadValuesAreNamedByTheirFlag) {
   twip::testing::expect_input_error(
       [] { twip::controller_from_command_line("lqi", {{"--integral-weight", "-1"}}); },
       {"command line: --integral-weight: -1: must be > 0"});
@@ -172,7 +172,7 @@ TEST_F(CliFlags, BadValuesAreNamedByTheirFlag) {
 }
 
 // The flags reach the commands: design prints the gain of the flags' weights.
-TEST_F(CliFlags, DesignTakesTheKindsKeys) {
+TEST_F(CliKeyFlags, DesignTakesTheKindsKeys) {
   const auto K = [&](const std::vector<std::string>& extra) {
     std::vector<std::string> args{"design", "--model", "reduced", "--json"};
     args.insert(args.end(), extra.begin(), extra.end());
@@ -192,7 +192,7 @@ TEST_F(CliFlags, DesignTakesTheKindsKeys) {
 
 // --set takes any key path of the file; its value goes where the file's would, so the
 // experiment equals the edited file.
-TEST_F(CliFlags, SetAnyKeyPathEqualsEditingTheFile) {
+TEST_F(CliKeyFlags, SetAnyKeyPathEqualsEditingTheFile) {
   const auto dumped = [](const twip::Experiment& e) {
     json j = json::parse(twip::dump_experiment(e));
     j.erase("source");
@@ -214,7 +214,7 @@ TEST_F(CliFlags, SetAnyKeyPathEqualsEditingTheFile) {
   EXPECT_EQ(scenario, dumped(twip::load_experiment(path("edited.yaml").string())));
 }
 
-TEST_F(CliFlags, BadSetPathsAndValuesExitTwoNamingPathAndValue) {
+TEST_F(CliKeyFlags, BadSetPathsAndValuesExitTwoNamingPathAndValue) {
   write("exp.yaml", "name: flags\nrobot: " + source_file("models/paper.yaml") +
                         "\nmodels: [reduced]\nscenario: {duration: 0.1}\n"
                         "controllers: [{name: a, type: lqr}]\n");
@@ -244,7 +244,7 @@ TEST_F(CliFlags, BadSetPathsAndValuesExitTwoNamingPathAndValue) {
                  {"--set: controllers[0].Q[0]", "takes robot keys"});
 }
 
-TEST_F(CliFlags, SimulateSetTakesTheRobotPrefix) {
+TEST_F(CliKeyFlags, SimulateSetTakesTheRobotPrefix) {
   const auto A = [&](const std::string& set) {
     const RunResult r = run({"linearize", "--model", "reduced", "--set", set, "--json"});
     EXPECT_EQ(r.exit_code, 0) << describe(r);
@@ -254,7 +254,7 @@ TEST_F(CliFlags, SimulateSetTakesTheRobotPrefix) {
   EXPECT_NE(A("robot.chassis_mass=1.5"), A("chassis_mass=1.13"));
 }
 
-TEST_F(CliFlags, UnknownFlagsGetTheFileReadersDidYouMean) {
+TEST_F(CliKeyFlags, UnknownFlagsGetTheFileReadersDidYouMean) {
   expect_refused({"simulate", "--model", "reduced", "--controller", "lqi", "--integral-wieght",
                   "5", "-o", "o.csv"},
                  {"command line: --integral-wieght: --integral-wieght: unknown option; did you "
@@ -266,7 +266,7 @@ TEST_F(CliFlags, UnknownFlagsGetTheFileReadersDidYouMean) {
 
 // Each command's help lists the flags it takes: the kinds' flags from the table where it takes
 // a controller, model options where it builds a model, neither for animate, export and merge.
-TEST_F(CliFlags, HelpListsOnlyTheCommandsOwnFlags) {
+TEST_F(CliKeyFlags, HelpListsOnlyTheCommandsOwnFlags) {
   for (const std::string command : {"animate", "export", "merge", "run"}) {
     const RunResult r = run({command, "--help"});
     EXPECT_EQ(r.exit_code, 0) << describe(r);
@@ -288,7 +288,7 @@ TEST_F(CliFlags, HelpListsOnlyTheCommandsOwnFlags) {
 
 // Every flag a command's --help names is one that command takes: its parser does not call it
 // an unknown option (the help's sections are the command's own).
-TEST_F(CliFlags, EveryFlagInACommandsHelpIsOneItTakes) {
+TEST_F(CliKeyFlags, EveryFlagInACommandsHelpIsOneItTakes) {
   const std::regex flag_pattern("--[a-zA-Z][a-zA-Z0-9-]*");
   for (const std::string command : {"trim", "linearize", "design", "simulate", "run", "margins",
                                     "merge", "animate", "export"}) {
