@@ -11,6 +11,7 @@
 #include "twip/experiment/controller_kinds.hpp"
 #include "twip/experiment/controller_spec.hpp"
 #include "twip/experiment/experiment.hpp"
+#include "twip/experiment/run_pipeline.hpp"
 #include "twip/io/atomic_file.hpp"
 #include "twip/io/results.hpp"
 #include "twip/sim/metrics.hpp"
@@ -67,25 +68,18 @@ int simulate_command(int argc, char** argv, std::ostream& info) {
   {
     AtomicFile probe(a.get("-o"));  // an unwritable -o fails now, not after the simulation
   }
-  auto plant = make_plant(model, robot, options);
-  const auto design_plant =
-      spec.design_model == model ? nullptr : make_plant(spec.design_model, robot, options, "--design-model");
-  const Plant& designer = design_plant ? *design_plant : *plant;
-  std::optional<Trim> trim;
-  if (spec.design_point) {
-    const OperatingPoint point = resolve_design_point(spec, scenario.ground_slope_rad, "command line");
-    trim = trim_from(designer, point, "--about", a.get("--about"));
-    follow_steady_motion(spec, point);
-  }
-  const LinearModel design = trim ? linearize_at_trim(designer, *trim) : designer.linearize();
-  const GainMatrix K = design_gain(spec, design, "command line");
-  std::unique_ptr<Controller> controller = build_controller_with_gain(spec, K, design, "command line");
-  if (trim) controller = about_trim(std::move(controller), *trim);
-  const Trajectory traj = simulate(*plant, *controller, scenario, "command line");
+  RunSpecification run;
+  run.model = model;
+  run.robot = robot;
+  run.options = options;
+  run.controller = spec;
+  run.scenario = NamedScenario{"command line", scenario, std::nullopt};
+  run.site = {"command line", "--about"};
+  const PipelineRun done = run_pipeline(run);
+  const Trajectory& traj = done.run.trajectory;
   write_trajectory_csv(traj, a.get("-o"));
-  write_trajectory_sidecar(describe_trajectory(model, robot, spec, K, {"command line", scenario, std::nullopt}),
-                           traj, a.get("-o"));
-  const RunMetrics m = compute_metrics(traj);
+  write_trajectory_sidecar(done.description, traj, a.get("-o"));
+  const RunMetrics& m = done.run.metrics;
   info << "twip simulate: " << model << " / " << spec.label << ": " << to_string(traj.status)
             << (traj.reason.empty() ? "" : " (" + traj.reason + ")") << "; peak |V| "
             << m.peak_abs_voltage_V << " V; wrote " << a.get("-o") << "\n";

@@ -116,28 +116,6 @@ RunRecord run_record(const RunContext& c, const RunGroup& g, int m, const RunOut
   return r;
 }
 
-DesignedController linearized_design(const std::string& design_model, const RobotParams& robot,
-                                     const ModelOptions& options,
-                                     const std::optional<OperatingPoint>& point,
-                                     const std::string& source, const std::string& key) {
-  DesignedController d;
-  d.design_model = design_model;
-  d.robot = robot;
-  const auto plant = make_plant(design_model, robot, options, source);
-  if (!point) {
-    d.design = plant->linearize();
-    return d;
-  }
-  TrimRequest request;
-  request.point = *point;
-  request.source = source;
-  request.key = key;
-  d.point = *point;
-  d.trim = find_trim(*plant, request);
-  d.design = linearize_at_trim(*plant, *d.trim);
-  return d;
-}
-
 Plant& Worker::plant(const std::string& model, const RobotParams& robot,
                      std::unique_ptr<Plant>& scratch) {
   const Experiment& e = *context_.experiment;
@@ -184,17 +162,6 @@ DesignedController designed_for(const RunContext& c, const RunGroup& g, int mode
   return d;
 }
 
-/// The controller a run uses: the designed gain, about the trim with a design point (its
-/// reference then follows the steady motion unless the scenario gives one).
-std::unique_ptr<Controller> run_controller(const RunSetup& setup, const DesignedController& d,
-                                           ControllerSpec& spec) {
-  spec = setup.controller;
-  spec.design_robot = d.robot;
-  if (!d.trim) return build_controller_with_gain(spec, d.K, d.design, "run controller");
-  follow_steady_motion(spec, d.point);
-  return about_trim(build_controller_with_gain(spec, d.K, d.design, "run controller"), *d.trim);
-}
-
 /// (setup, plant, designed controller) => outcome (status, trajectory, metrics); exceptions
 /// become status error. The linear closed-loop rate is run_group's: bisection attempts do not
 /// need it.
@@ -206,15 +173,14 @@ RunOutcome simulate_one(const RunContext& c, Plant& plant, const RunSetup& setup
     // Building runs control design for some kinds (lqg's Kalman filter, lqi's augmented LQR):
     // SLICOT one call at a time, under the same lock as design_gain.
     std::unique_lock<std::mutex> building(*c.design_lock);
-    const auto controller = run_controller(setup, designed, spec);
+    const auto controller = build_run_controller(setup.controller, designed, spec, "run controller");
     building.unlock();
-    const DemandRecorder recorder(*controller, setup.scenario);
-    out.trajectory = simulate(plant, recorder, setup.scenario, "run scenario", c.stop);
+    MeasuredRun run = run_measured(plant, *controller, setup.scenario, spec.options.reference,
+                                   setup.robot.motor_supply_voltage, "run scenario", c.stop);
+    out.trajectory = std::move(run.trajectory);
+    out.metrics = run.metrics;
     out.status = record_status(out.trajectory.status);
     out.reason = one_line(out.trajectory.reason);
-    out.metrics = compute_metrics(out.trajectory, spec.options.reference);
-    out.metrics.supply_demand_ratio =
-        supply_demand_ratio(recorder.peak_demand_V(), setup.robot.motor_supply_voltage);
   } catch (const Interrupted&) {
     throw;
   } catch (const std::exception& error) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "twip/design/trim.hpp"
+#include "twip/experiment/run_pipeline.hpp"
 #include "twip/experiment/run_plan.hpp"
 #include "twip/experiment/run_record.hpp"
 #include "twip/io/results.hpp"
@@ -18,25 +19,6 @@
 #include "twip/sim/metrics.hpp"
 
 namespace twip {
-
-/// A controller's gain as designed (main thread, SLICOT) for one run model.
-struct DesignedController {
-  std::string design_model;
-  LinearModel design;  ///< the design model's linearization (nominal robot; at the trim)
-  RobotParams robot;   ///< the robot it is linearized for (ControllerSpec::design_robot)
-  GainMatrix K = GainMatrix::Zero();
-  /// With a design point: the design model's trim there and the resolved point.
-  std::optional<Trim> trim;
-  OperatingPoint point;
-};
-
-/// The linearization `design_model` on `robot` gives a controller: at the trim of `point`
-/// (kept in the result, refusals naming source and key) or, without one, at upright rest.
-/// K is left zero for the caller's design_gain.
-DesignedController linearized_design(const std::string& design_model, const RobotParams& robot,
-                                     const ModelOptions& options,
-                                     const std::optional<OperatingPoint>& point,
-                                     const std::string& source, const std::string& key);
 
 struct RunContext {
   const Experiment* experiment = nullptr;

@@ -3,66 +3,98 @@
 #include <cstdio>
 
 #include "twip/io/atomic_file.hpp"
+#include "twip/models/contact.hpp"
 
 namespace twip {
 
-std::string trajectory_csv_header(bool contact_columns) {
-  std::string header;
-  for (const auto& [name, unit] : trajectory_column_units(contact_columns))
-    header += (header.empty() ? "" : ",") + name;
-  return header;
-}
-
 namespace {
 
-/// The contact cells after the existing ones, with their leading commas; friction_required is
-/// -1 while a wheel is lifted (no demand is defined: the cell must stay a finite number).
-std::string contact_cells(const ContactForces& f) {
-  char cells[160];
-  std::snprintf(cells, sizeof cells, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", f.normal_R_N,
-                f.normal_L_N, f.long_R_N, f.long_L_N, f.lateral_N,
-                friction_required(f).value_or(-1.0));
-  return cells;
+/// The contact forces of a row; a row without them (none occurs in a model that has them)
+/// reads as zero forces, so every cell stays a finite number.
+ContactForces contact_of(const Observation& o) { return o.contact.value_or(ContactForces{}); }
+
+std::vector<TrajectoryColumn> make_trajectory_columns() {
+  using G = ColumnGroup;
+  // 12 significant digits: well below every tolerance the project states, and stable text;
+  // the two diagnostics (slip, constraint residual) need fewer, the forces 9.
+  std::vector<TrajectoryColumn> c{{"t", "s", G::core, 12, [](const Observation& o) { return o.t_s; }}};
+  const char* units[] = {"m", "m/s", "rad", "rad/s", "rad", "rad/s"};
+  static double (*const state[])(const Observation&) = {
+      [](const Observation& o) { return o.y[0]; }, [](const Observation& o) { return o.y[1]; },
+      [](const Observation& o) { return o.y[2]; }, [](const Observation& o) { return o.y[3]; },
+      [](const Observation& o) { return o.y[4]; }, [](const Observation& o) { return o.y[5]; }};
+  for (int i = 0; i < 6; ++i) c.push_back({state_names()[i], units[i], G::core, 12, state[i]});
+  const std::vector<TrajectoryColumn> rest{
+      {"x", "m", G::core, 12, [](const Observation& o) { return o.x_m; }},
+      {"y", "m", G::core, 12, [](const Observation& o) { return o.y_m; }},
+      {"V_R", "V", G::core, 12, [](const Observation& o) { return o.voltages[kVR]; }},
+      {"V_L", "V", G::core, 12, [](const Observation& o) { return o.voltages[kVL]; }},
+      {"wheel_angle_R", "rad", G::core, 12, [](const Observation& o) { return o.wheel_angle_R_rad; }},
+      {"wheel_angle_L", "rad", G::core, 12, [](const Observation& o) { return o.wheel_angle_L_rad; }},
+      {"slip_speed", "m/s", G::core, 6, [](const Observation& o) { return o.slip_speed_mps; }},
+      {"constraint_error", "m, m/s (largest rolling-constraint residual)", G::core, 6,
+       [](const Observation& o) { return o.constraint_error; }},
+      {"normal_force_R_N", "N", G::contact, 9, [](const Observation& o) { return contact_of(o).normal_R_N; }},
+      {"normal_force_L_N", "N", G::contact, 9, [](const Observation& o) { return contact_of(o).normal_L_N; }},
+      {"long_force_R_N", "N", G::contact, 9, [](const Observation& o) { return contact_of(o).long_R_N; }},
+      {"long_force_L_N", "N", G::contact, 9, [](const Observation& o) { return contact_of(o).long_L_N; }},
+      {"lateral_force_N", "N (total of both wheels)", G::contact, 9,
+       [](const Observation& o) { return contact_of(o).lateral_N; }},
+      // -1 while a wheel is lifted: no demand is defined, and the cell must stay a number.
+      {"friction_required", "1 (-1 while a wheel is lifted)", G::contact, 9,
+       [](const Observation& o) { return friction_required(contact_of(o)).value_or(-1.0); }},
+      {"penetration", "m (deepest wheel-ground penetration; soft contact: mujoco)",
+       G::soft_contact, 12, [](const Observation& o) { return o.penetration_m; }}};
+  c.insert(c.end(), rest.begin(), rest.end());
+  return c;
 }
 
 }  // namespace
 
+const std::vector<TrajectoryColumn>& trajectory_columns() {
+  static const std::vector<TrajectoryColumn> columns = make_trajectory_columns();
+  return columns;
+}
+
+std::vector<const TrajectoryColumn*> csv_columns(bool contact_columns) {
+  std::vector<const TrajectoryColumn*> out;
+  for (const TrajectoryColumn& c : trajectory_columns())
+    if (c.group == ColumnGroup::core || (contact_columns && c.group == ColumnGroup::contact))
+      out.push_back(&c);
+  return out;
+}
+
+bool has_contact_columns(const Trajectory& trajectory) {
+  return !trajectory.samples.empty() && trajectory.samples.front().contact.has_value();
+}
+
+std::string trajectory_csv_header(bool contact_columns) {
+  std::string header;
+  for (const TrajectoryColumn* c : csv_columns(contact_columns))
+    header += (header.empty() ? "" : ",") + c->name;
+  return header;
+}
+
 void write_trajectory_csv(const Trajectory& trajectory, const std::string& path) {
   AtomicFile file(path);
   std::ostream& out = file.stream();
-  // The contact columns only for a model that computes contact forces (full, exact).
-  const bool contact = !trajectory.samples.empty() && trajectory.samples.front().contact;
-  out << trajectory_csv_header(contact) << '\n';
-  char line[512];
+  const std::vector<const TrajectoryColumn*> columns = csv_columns(has_contact_columns(trajectory));
+  out << trajectory_csv_header(has_contact_columns(trajectory)) << '\n';
+  char cell[40];
   for (const Observation& o : trajectory.samples) {
-    // 12 significant digits: well below every tolerance the project states, and stable text.
-    std::snprintf(line, sizeof line,
-                  "%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,"
-                  "%.12g,%.12g,%.6g,%.6g",
-                  o.t_s, o.y[0], o.y[1], o.y[2], o.y[3], o.y[4], o.y[5], o.x_m, o.y_m,
-                  o.voltages[kVR], o.voltages[kVL], o.wheel_angle_R_rad, o.wheel_angle_L_rad,
-                  o.slip_speed_mps, o.constraint_error);
-    out << line;
-    if (contact) out << contact_cells(o.contact.value_or(ContactForces{}));
+    for (size_t i = 0; i < columns.size(); ++i) {
+      std::snprintf(cell, sizeof cell, i == 0 ? "%.*g" : ",%.*g", columns[i]->digits, columns[i]->value(o));
+      out << cell;
+    }
     out << '\n';
   }
   file.commit();
 }
 
 std::vector<std::pair<std::string, std::string>> trajectory_column_units(bool contact_columns) {
-  std::vector<std::pair<std::string, std::string>> columns{
-      {"t", "s"},           {"s", "m"},          {"v", "m/s"},       {"pitch", "rad"},
-      {"pitch_rate", "rad/s"}, {"heading", "rad"}, {"heading_rate", "rad/s"}, {"x", "m"},
-      {"y", "m"},           {"V_R", "V"},        {"V_L", "V"},       {"wheel_angle_R", "rad"},
-      {"wheel_angle_L", "rad"}, {"slip_speed", "m/s"}, {"constraint_error", "m, m/s (largest rolling-constraint residual)"}};
-  if (contact_columns)
-    columns.insert(columns.end(), {{"normal_force_R_N", "N"},
-                                   {"normal_force_L_N", "N"},
-                                   {"long_force_R_N", "N"},
-                                   {"long_force_L_N", "N"},
-                                   {"lateral_force_N", "N (total of both wheels)"},
-                                   {"friction_required", "1 (-1 while a wheel is lifted)"}});
-  return columns;
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const TrajectoryColumn* c : csv_columns(contact_columns)) out.emplace_back(c->name, c->unit);
+  return out;
 }
 
 std::string trajectory_sidecar_path(const std::string& csv_path) { return csv_path + ".json"; }
@@ -73,8 +105,7 @@ nlohmann::json trajectory_sidecar(const TrajectoryDescription& d, const Trajecto
     robot[f.key] = d.robot.*f.member;
     units[f.key] = f.unit;
   }
-  const bool contact = !trajectory.samples.empty() && trajectory.samples.front().contact;
-  for (const auto& [name, unit] : trajectory_column_units(contact))
+  for (const auto& [name, unit] : trajectory_column_units(has_contact_columns(trajectory)))
     columns.push_back({{"name", name}, {"unit", unit}});
   return {{"twip_version", TWIP_VERSION}, {"model", d.model},      {"robot", robot},
           {"robot_units", units},         {"controller", d.controller}, {"scenario", d.scenario},

@@ -13,6 +13,31 @@
 
 namespace twip {
 
+/// The column groups of the one trajectory-column declaration.
+enum class ColumnGroup {
+  core,          ///< every trajectory CSV
+  contact,       ///< the CSV of a model with contact forces (full, exact)
+  soft_contact,  ///< not in the CSV (docs/conventions.md fixes its columns): Python only
+};
+
+/// One trajectory column: its name, unit ("1" for a pure number), group, the significant digits
+/// of its CSV cells and its value in an Observation.
+struct TrajectoryColumn {
+  std::string name;
+  std::string unit;
+  ColumnGroup group = ColumnGroup::core;
+  int digits = 12;
+  double (*value)(const Observation&) = nullptr;
+};
+
+/// Every trajectory column, declared once, in CSV order: the CSV header and cells, the
+/// sidecar's units and Python's SimulationResult columns are derived from it.
+const std::vector<TrajectoryColumn>& trajectory_columns();
+/// The columns a trajectory's CSV has: core, then contact when `contact_columns`.
+std::vector<const TrajectoryColumn*> csv_columns(bool contact_columns);
+/// True when the trajectory's CSV has the contact columns (its model computes contact forces).
+bool has_contact_columns(const Trajectory& trajectory);
+
 /// CONVENTIONS columns t,s,v,pitch,pitch_rate,heading,heading_rate,x,y,V_R,V_L, then the
 /// extras wheel_angle_R,wheel_angle_L,slip_speed,constraint_error, then with contact_columns
 /// (a model with contact forces: full, exact) normal_force_R_N,normal_force_L_N,
