@@ -55,6 +55,10 @@ void only_keys_of_kind(const Field& f, const ControllerKind& kind) {
                 one_of(std::vector<std::string>(own.begin(), own.end())));
 }
 
+}  // namespace
+
+// Outside the anonymous namespace: twip.Controller reads its keyword arguments with it
+// (controller_entry.hpp), so Python gets the experiment file's checks and messages.
 ControllerSpec read_controller(const Field& f) {
   f.only_keys(every_controller_key());
   ControllerSpec c;
@@ -68,6 +72,8 @@ ControllerSpec read_controller(const Field& f) {
   schema::read(f, controller_keys(), c);
   return c;
 }
+
+namespace {
 
 /// The values of a sweep axis: exactly one of values, scale (times the nominal) or range+count.
 std::vector<double> read_axis_values(const Field& f, const Experiment& e, const std::string& param) {

@@ -1,16 +1,21 @@
-// twip.LQR, PolePlacement, PISMC, Gains: the experiment layer's controller kinds
-// (ControllerSpec, build_controller) with their defaults, checks and messages.
+// twip.Controller(type, **keys): every controller kind of the kind table, its keyword
+// arguments read as an experiment file's controller entry (read_controller: the kind's own
+// reader, then the keys every controller takes), so the checks and messages are the file's.
+// The typed wrappers (twip.LQR, PolePlacement, PISMC, Gains: twip/__init__.py) call the same.
 #include "controllers.hpp"
 
 #include <cmath>
 
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
+#include <yaml-cpp/yaml.h>
 
+#include "../experiment/controller_entry.hpp"
 #include "twip/errors.hpp"
 #include "twip/experiment/controller_kinds.hpp"
+#include "twip/experiment/run_pipeline.hpp"
 #include "twip/format.hpp"
-#include "twip/sim/simulate.hpp"
+#include "yaml_text.hpp"
 
 namespace twip::python {
 namespace {
@@ -39,9 +44,10 @@ ReferencePoint reference_point(const py::dict& entry, const std::string& source,
   return point;
 }
 
-Reference reference_from(const py::object& points, const std::string& source) {
+/// A list of reference points (Python's form; an experiment file's controller takes a
+/// constant {s, heading}, which goes through its reader).
+Reference reference_from(const py::handle& points, const std::string& source) {
   Reference reference;
-  if (points.is_none()) return reference;
   size_t i = 0;
   for (const py::handle entry : points) {
     const std::string key = "reference[" + std::to_string(i++) + "]";
@@ -53,45 +59,14 @@ Reference reference_from(const py::object& points, const std::string& source) {
   return reference;
 }
 
-/// A spec of `type` with the options every kind takes; checked once the kind's are set.
-ControllerSpec spec_of(const std::string& type, const std::string& label, double control_dt,
-                       double saturation, const std::optional<std::string>& design_model,
-                       const py::object& reference, const std::string& source) {
-  ControllerSpec spec;
-  spec.type = type;
-  spec.label = label;
-  spec.design_model = design_model.value_or("");
-  spec.options.sample_period_s = control_dt;
-  spec.options.saturation_V = saturation;
-  spec.options.reference = reference_from(reference, source);
-  return spec;
-}
-
-std::vector<double> numbers_or(const std::optional<std::vector<double>>& given,
-                               const std::vector<double>& fallback, size_t count,
-                               const std::string& source, const std::string& key) {
-  if (!given) return fallback;
-  if (given->size() != count)
-    throw input_error(source, key, std::to_string(given->size()) + " numbers",
-                      "expected " + std::to_string(count));
-  return *given;
-}
-
-void set_placement(PolePlacementOptions& o, const std::string& placement,
-                   const std::optional<std::vector<double>>& balance,
-                   const std::optional<std::vector<double>>& heading,
-                   const std::optional<std::vector<double>>& poles, const std::string& source) {
-  if (placement != "decoupled" && placement != "slicot")
-    throw input_error(source, "placement", placement, "expected " + one_of({"decoupled", "slicot"}));
-  o.placement = placement;
-  o.balance_poles = numbers_or(balance, o.balance_poles, 4, source, "balance_poles");
-  o.heading_poles = numbers_or(heading, o.heading_poles, 2, source, "heading_poles");
-  o.poles = numbers_or(poles, o.poles, 6, source, "poles");
-}
-
 /// A 2x6 matrix (rows V_R, V_L; columns the states) or InputError naming `key`.
-Eigen::Matrix<double, 2, 6> two_by_six(const Eigen::MatrixXd& m, const std::string& source,
-                                       const std::string& key) {
+GainMatrix two_by_six(const py::handle& value, const std::string& source, const std::string& key) {
+  Eigen::MatrixXd m;
+  try {
+    m = value.cast<Eigen::MatrixXd>();
+  } catch (const py::cast_error&) {
+    throw input_error(source, key, repr_for_message(value), "expected a 2x6 matrix of numbers");
+  }
   if (m.rows() != 2 || m.cols() != 6)
     throw input_error(source, key, std::to_string(m.rows()) + "x" + std::to_string(m.cols()),
                       "expected 2 rows (V_R, V_L) of 6 numbers (the states)");
@@ -103,137 +78,118 @@ Eigen::Matrix<double, 2, 6> two_by_six(const Eigen::MatrixXd& m, const std::stri
   return m;
 }
 
-BuiltInController checked(ControllerSpec spec, const std::string& source,
-                          std::optional<GainMatrix> gain = std::nullopt) {
-  validate_controller_options(spec, source);
-  return {std::move(spec), gain};
+/// The keys Python spells its own way, taken out of `keys` before the entry is read: `label`
+/// (the file's `name`), `reference` as a list of points, gains' `K` (a matrix, not a file).
+struct PythonOnlyKeys {
+  py::object reference = py::none();
+  std::optional<GainMatrix> K;
+};
+
+PythonOnlyKeys take_python_keys(const std::string& type, py::dict& keys, const std::string& source) {
+  PythonOnlyKeys out;
+  if (keys.contains("label")) {
+    if (keys.contains("name"))
+      throw input_error(source, "label", repr_for_message(keys["label"]), "give label or name, not both");
+    keys["name"] = keys["label"];
+    PyDict_DelItemString(keys.ptr(), "label");
+  }
+  if (keys.contains("reference") && !py::isinstance<py::dict>(keys["reference"])) {
+    out.reference = keys["reference"];
+    PyDict_DelItemString(keys.ptr(), "reference");
+  }
+  if (type == "gains" && keys.contains("K")) {
+    if (keys.contains("gains")) throw input_error(source, "K", "", "give K or a gains file, not both");
+    out.K = two_by_six(keys["K"], source, "K");
+    PyDict_DelItemString(keys.ptr(), "K");
+  }
+  return out;
 }
 
-BuiltInController make_lqr(std::optional<std::vector<double>> Q, std::optional<std::vector<double>> R,
-                           double control_dt, double saturation,
-                           std::optional<std::string> design_model, py::object reference,
-                           std::string label) {
-  const std::string source = "twip.LQR";
-  ControllerSpec spec = spec_of("lqr", label, control_dt, saturation, design_model, reference, source);
-  LqrWeights& w = spec.kind<LqrWeights>();
-  w.Q = numbers_or(Q, w.Q, 6, source, "Q");
-  w.R = numbers_or(R, w.R, 2, source, "R");
-  return checked(std::move(spec), source);
-}
-
-BuiltInController make_pole_placement(std::optional<std::vector<double>> balance,
-                                      std::optional<std::vector<double>> heading,
-                                      std::optional<std::vector<double>> poles,
-                                      std::string placement, double control_dt, double saturation,
-                                      std::optional<std::string> design_model,
-                                      py::object reference, std::string label) {
-  const std::string source = "twip.PolePlacement";
-  ControllerSpec spec = spec_of("pp", label, control_dt, saturation, design_model, reference, source);
-  set_placement(spec.kind<PolePlacementOptions>(), placement, balance, heading, poles, source);
-  return checked(std::move(spec), source);
-}
-
-BuiltInController make_pismc(double eta, double boundary_layer,
-                             std::optional<Eigen::MatrixXd> C,
-                             std::optional<std::vector<double>> balance,
-                             std::optional<std::vector<double>> heading,
-                             std::optional<double> control_dt, double saturation,
-                             std::optional<std::string> design_model, py::object reference,
-                             std::string label) {
-  const std::string source = "twip.PISMC";
-  // As the CLI: sgn switching runs at 1 kHz unless a boundary layer smooths it.
-  const double period = control_dt.value_or(boundary_layer > 0.0 ? 0.0 : 0.001);
-  ControllerSpec spec = spec_of("pismc", label, period, saturation, design_model, reference, source);
-  PismcOptions& o = spec.kind<PismcOptions>();
-  o.eta = eta;
-  o.boundary_layer = boundary_layer;
-  if (C) o.sliding_surface = two_by_six(*C, source, "C");
-  set_placement(o.placement, "decoupled", balance, heading, std::nullopt, source);
-  return checked(std::move(spec), source);
-}
-
-BuiltInController make_gains(const Eigen::MatrixXd& K, double control_dt, double saturation,
-                             py::object reference, std::string label) {
-  const std::string source = "twip.Gains";
-  const GainMatrix gain = two_by_six(K, source, "K");
-  ControllerSpec spec = spec_of("gains", label, control_dt, saturation, std::nullopt, reference, source);
-  return checked(std::move(spec), source, gain);
-}
-
-LinearModel design_model_of(const BuiltInController& c, const std::string& model,
-                            const RobotParams& params, const ModelOptions& options) {
-  const std::string name = c.spec.design_model.empty() ? model : c.spec.design_model;
-  return make_plant(name, params, options, "design_model")->linearize();
-}
-
-GainMatrix gain_of(const BuiltInController& c, const std::string& model,
-                   const std::optional<RobotParams>& params) {
-  if (c.gain) return *c.gain;
-  const LinearModel design = design_model_of(c, model, params.value_or(paper_robot_params()), {});
-  py::gil_scoped_release release;
-  return design_gain(c.spec, design, "twip." + c.spec.type);
+/// {type, <keys>} as YAML text; None values are left out (the kind's default applies).
+std::string entry_text(const std::string& type, const py::dict& keys, const std::string& source) {
+  std::string text = "{\"type\": " + yaml_text(py::str(type), source, "type");
+  for (const auto& [name, value] : keys) {
+    if (value.is_none()) continue;
+    const std::string key = py::str(name).cast<std::string>();
+    text += ", " + yaml_text(py::str(key), source, key) + ": " +
+            yaml_text(diagonal_if_square(value, source, key), source, key);
+  }
+  return text + "}";
 }
 
 }  // namespace
 
-std::unique_ptr<Controller> build_for_run(const py::handle& controller, const std::string& model,
-                                          const RobotParams& params, const ModelOptions& options,
-                                          std::optional<double> control_dt,
-                                          const std::string& source) {
-  if (py::isinstance<PythonLaw>(controller)) {
-    const PythonLaw& law = controller.cast<const PythonLaw&>();
-    if (control_dt) throw input_error(source, "control_dt", format_number(*control_dt),
-                                      "set it on the PythonController");
-    return std::make_unique<CallbackController>(law);
+BuiltInController make_controller(const std::string& type, py::dict keys, const std::string& source) {
+  keys = py::dict(keys);  // a copy: the caller's dict is not changed
+  const PythonOnlyKeys own = take_python_keys(type, keys, source);
+  // A given K replaces the gains file: the entry is read as kind `none` (the shared keys).
+  const bool given_gain = own.K.has_value();
+  const yaml::Field entry{YAML::Load(entry_text(given_gain ? "none" : type, keys, source)), "", source};
+  ControllerSpec spec = read_controller(entry);
+  if (given_gain) {
+    spec.type = "gains";
+    if (!keys.contains("name")) spec.label = "gains";
   }
-  BuiltInController c = controller.is_none()
-                            ? BuiltInController{spec_of("none", "none", 0.0, 0.0, std::nullopt, py::none(), source), std::nullopt}
-                            : controller.cast<BuiltInController>();
-  if (control_dt) c.spec.options.sample_period_s = *control_dt;
-  c.spec.design_robot = params;  // the estimators' geometry (as the runner and the CLI)
-  const LinearModel design = design_model_of(c, model, params, options);
-  py::gil_scoped_release release;
-  return c.gain ? build_controller_with_gain(c.spec, *c.gain, design, source)
-                : build_controller(c.spec, design, source);
+  if (!own.reference.is_none()) spec.options.reference = reference_from(own.reference, source);
+  validate_controller_options(spec, source);
+  return {std::move(spec), own.K};
 }
+
+DesignedController design_for(const BuiltInController& c, const std::string& model,
+                              const RobotParams& params, const ModelOptions& options,
+                              double slope_rad, const std::string& source) {
+  ControllerSpec spec = c.spec;
+  spec.design_robot = params;  // the estimators' geometry (as the runner and the CLI)
+  py::gil_scoped_release release;
+  return design_controller(spec, model, params, options, slope_rad, c.gain, {source, "design_point"});
+}
+
+namespace {
+
+GainMatrix gain_of(const BuiltInController& c, const std::string& model,
+                   const std::optional<RobotParams>& params, double slope) {
+  return design_for(c, model, params.value_or(paper_robot_params()), {}, slope,
+                    "twip." + c.spec.type).K;
+}
+
+std::string repr_of(const BuiltInController& c) {
+  std::string text = "twip.Controller(\"" + c.spec.type + "\", label=\"" + c.spec.label +
+                     "\", control_dt=" + format_number(c.spec.options.sample_period_s);
+  if (c.spec.options.saturation_V > 0) text += ", saturation=" + format_number(c.spec.options.saturation_V);
+  if (!c.spec.design_model.empty()) text += ", design_model=\"" + c.spec.design_model + "\"";
+  if (c.spec.design_point) text += ", design_point={...}";
+  return text + ")";
+}
+
+}  // namespace
 
 void bind_controllers(py::module_& m) {
   bind_python_controller(m);
-  py::class_<BuiltInController>(m, "Controller", "A built-in controller (an experiment file's kind)")
+  py::class_<BuiltInController>(
+      m, "Controller",
+      "Controller(type, **keys): a built-in controller kind (twip.controller_kinds()) with "
+      "the keys of an experiment file's controller entry (docs/experiment_files.md): the "
+      "kind's own, and name (or label), design_model, control_dt, saturation, reference, "
+      "design_point, redesign. Read and checked by the file's reader. A square diagonal "
+      "matrix is taken for its diagonal (Q, R); gains takes K (2x6) instead of a file.")
+      .def(py::init([](const std::string& type, const py::kwargs& keys) {
+             return make_controller(type, keys, "twip.Controller");
+           }),
+           py::arg("type"))
       .def_property_readonly("type", [](const BuiltInController& c) { return c.spec.type; })
       .def_property_readonly("label", [](const BuiltInController& c) { return c.spec.label; })
       .def_property_readonly("control_dt", [](const BuiltInController& c) { return c.spec.options.sample_period_s; }, "s; 0 = continuous")
       .def_property_readonly("saturation", [](const BuiltInController& c) { return c.spec.options.saturation_V; }, "V; 0 = none")
       .def("gain", &gain_of, py::arg("model") = "paper", py::arg("params") = py::none(),
+           py::arg("slope") = 0.0,
            "The 2x6 state-feedback gain K (u = -K e) designed on `model`'s linearization "
-           "(or design_model's) for `params`, as a run on `model` uses it.")
-      .def("__repr__", [](const BuiltInController& c) {
-        return "twip.Controller(type=" + c.spec.type + ", label=" + c.spec.label +
-               ", control_dt=" + format_number(c.spec.options.sample_period_s) + ")";
-      });
-  m.def("LQR", &make_lqr, py::arg("Q") = py::none(), py::arg("R") = py::none(), py::kw_only(),
-        py::arg("control_dt") = 0.0, py::arg("saturation") = 0.0,
-        py::arg("design_model") = py::none(), py::arg("reference") = py::none(),
-        py::arg("label") = "lqr",
-        "LQR with diagonal weights Q (6, >= 0) and R (2, > 0); defaults Bryson's rule "
-        "(docs/experiment_files.md).");
-  m.def("PolePlacement", &make_pole_placement, py::arg("balance_poles") = py::none(),
-        py::arg("heading_poles") = py::none(), py::kw_only(), py::arg("poles") = py::none(),
-        py::arg("placement") = "decoupled", py::arg("control_dt") = 0.0,
-        py::arg("saturation") = 0.0, py::arg("design_model") = py::none(),
-        py::arg("reference") = py::none(), py::arg("label") = "pp",
-        "Pole placement: decoupled (4 balance + 2 heading poles) or slicot (6 poles).");
-  m.def("PISMC", &make_pismc, py::kw_only(), py::arg("eta") = 100.0,
-        py::arg("boundary_layer") = 0.0, py::arg("C") = py::none(),
-        py::arg("balance_poles") = py::none(), py::arg("heading_poles") = py::none(),
-        py::arg("control_dt") = py::none(), py::arg("saturation") = 0.0,
-        py::arg("design_model") = py::none(), py::arg("reference") = py::none(),
-        py::arg("label") = "pismc",
-        "Proportional-integral sliding mode control; control_dt defaults to 1 ms unless "
-        "boundary_layer > 0 (as the CLI).");
-  m.def("Gains", &make_gains, py::arg("K"), py::kw_only(), py::arg("control_dt") = 0.0,
-        py::arg("saturation") = 0.0, py::arg("reference") = py::none(),
-        py::arg("label") = "gains", "State feedback u = -K e with a given 2x6 K.");
+           "(or design_model's; at the design point's trim, unset keys from a scenario on "
+           "`slope`) for `params`, as a run on `model` uses it.")
+      .def("__repr__", &repr_of);
+  m.def("_make_controller", &make_controller, py::arg("type"), py::arg("keys"), py::arg("source"),
+        "twip.Controller with the messages' source named (the typed wrappers').");
+  m.def("controller_kinds", &controller_kind_names,
+        "The controller kinds twip.Controller(type, ...) takes, in the kind table's order.");
 }
 
 }  // namespace twip::python

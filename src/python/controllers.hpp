@@ -9,6 +9,7 @@
 #include "bindings.hpp"
 #include "twip/controllers/controller.hpp"
 #include "twip/experiment/controller_spec.hpp"
+#include "twip/experiment/run_pipeline.hpp"
 #include "twip/models/models.hpp"
 
 namespace twip::python {
@@ -55,12 +56,14 @@ class CallbackController final : public Controller {
 /// twip.PythonController (python_controller.cpp).
 void bind_python_controller(py::module_& m);
 
-/// The controller a Python object describes (None: zero volts) for a run of `model`:
-/// built-in kinds designed on their design model's linearization (the model itself unless
-/// design_model is set). control_dt, when set, replaces the controller's period.
-std::unique_ptr<Controller> build_for_run(const py::handle& controller, const std::string& model,
-                                          const RobotParams& params, const ModelOptions& options,
-                                          std::optional<double> control_dt,
-                                          const std::string& source);
+/// twip.Controller(type, **keys) (and the typed wrappers, naming `source` in messages): the
+/// keys read as an experiment file's controller entry.
+BuiltInController make_controller(const std::string& type, py::dict keys, const std::string& source);
+
+/// The controller designed for a run of `model` in a scenario on `slope_rad`: on its design
+/// model, at its design point's trim when it has one (run_pipeline's design_controller).
+DesignedController design_for(const BuiltInController& c, const std::string& model,
+                              const RobotParams& params, const ModelOptions& options,
+                              double slope_rad, const std::string& source);
 
 }  // namespace twip::python

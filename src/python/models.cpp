@@ -9,6 +9,11 @@
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
 #include "twip/io/results.hpp"
+#include "yaml_text.hpp"
+#include "../experiment/experiment_schema.hpp"
+
+#include <yaml-cpp/yaml.h>
+#include <Eigen/Eigenvalues>
 
 namespace twip::python {
 
@@ -40,7 +45,25 @@ namespace {
 struct Linearization {
   LinearModel model;
   std::optional<Trim> trim;
+  std::string model_name;
 };
+
+/// What a Linearization holds, in one line: the model, where, and its open-loop poles.
+std::string repr_of(const Linearization& l) {
+  const Eigen::VectorXcd poles = Eigen::MatrixXd(l.model.A).eigenvalues();
+  double fastest_unstable = 0.0;
+  for (Eigen::Index i = 0; i < poles.size(); ++i) fastest_unstable = std::max(fastest_unstable, poles[i].real());
+  const std::string where =
+      l.trim ? "about the trim v=" + format_number(l.trim->y[kV]) + " m/s, heading_rate=" +
+                   format_number(l.trim->y[kHeadingRate]) + " rad/s, slope=" +
+                   format_number(l.trim->load.ground_slope_rad) + " rad (pitch " +
+                   format_number(l.trim->y[kPitch]) + " rad, V_R " + format_number(l.trim->u[kVR]) +
+                   " V, V_L " + format_number(l.trim->u[kVL]) + " V)"
+             : "at upright rest";
+  return "Linearization(" + l.model_name + " " + where + ": A 6x6, B 6x2 over states [" +
+         "s, v, pitch, pitch_rate, heading, heading_rate], inputs [V_R, V_L]; largest open-loop "
+         "pole real part " + format_number(fastest_unstable) + " 1/s)";
+}
 
 Trim trim_of(const Plant& plant, const OperatingPoint& point, const std::string& source,
              const std::string& key) {
@@ -57,7 +80,7 @@ Linearization linearize(const std::string& model, const std::optional<RobotParam
   const auto plant = plant_from(model, params, options, source);
   if (about.is_none()) {
     py::gil_scoped_release release;
-    return {plant->linearize(), std::nullopt};
+    return {plant->linearize(), std::nullopt, model};
   }
   if (!py::isinstance<Trim>(about) && !py::isinstance<py::dict>(about))
     throw input_error(source, "about", repr_for_message(about),
@@ -67,7 +90,7 @@ Linearization linearize(const std::string& model, const std::optional<RobotParam
                         : trim_of(*plant, operating_point_from(about.cast<py::dict>(), source,
                                                                "about"), source, "about");
   py::gil_scoped_release release;
-  return {linearize_at_trim(*plant, trim), trim};
+  return {linearize_at_trim(*plant, trim), trim, model};
 }
 
 Trim trim(const std::string& model, const std::optional<RobotParams>& params, double v,
@@ -80,28 +103,46 @@ Trim trim(const std::string& model, const std::optional<RobotParams>& params, do
   return trim_of(*plant, point, "twip.trim", "operating point");
 }
 
+/// ModelOptions(**keys): the experiment file's model_options keys (mujoco_* included), read
+/// by its reader, so the keys, checks and messages are the file's.
+ModelOptions model_options_of(const py::kwargs& keys) {
+  const std::string source = "twip.ModelOptions";
+  std::string text = "{";
+  for (const auto& [name, value] : keys) {
+    if (value.is_none()) continue;
+    const std::string key = py::str(name).cast<std::string>();
+    text += (text.size() > 1 ? ", " : "") + yaml_text(py::str(key), source, key) + ": " +
+            yaml_text(value, source, key);
+  }
+  const yaml::Field f{YAML::Load(text + "}"), "", source};
+  f.only_keys(schema::names(experiment_schema::model_options_keys()));
+  ModelOptions o;
+  schema::read(f, experiment_schema::model_options_keys(), o);
+  validate_model_options(o, source, "mujoco");  // the mujoco_* keys are checked whatever runs
+  return o;
+}
+
+py::object options_dict(const ModelOptions& o) {
+  const std::string text = schema::to_json(experiment_schema::model_options_keys(), o).dump();
+  return py::module_::import("json").attr("loads")(text);
+}
+
 void bind_model_options(py::module_& m) {
   py::class_<ModelOptions>(m, "ModelOptions",
-                           "Integration options (the experiment file's model_options keys).")
-      .def(py::init([](double accuracy, double constraint_tolerance, double max_step,
-                       std::string integrator, long max_steps_per_run) {
-             ModelOptions o;
-             o.accuracy = accuracy;
-             o.constraint_tolerance = constraint_tolerance;
-             o.max_step_s = max_step;
-             o.integrator = std::move(integrator);
-             o.max_steps_per_run = max_steps_per_run;
-             validate_model_options(o, "twip.ModelOptions");
-             return o;
-           }),
-           py::kw_only(), py::arg("accuracy") = 1e-8, py::arg("constraint_tolerance") = 1e-10,
-           py::arg("max_step") = 0.0, py::arg("integrator") = "",
-           py::arg("max_steps_per_run") = kMaxIntegrationStepsPerRun)
+                           "ModelOptions(**keys): integration and contact options, the experiment "
+                           "file's model_options keys (accuracy, constraint_tolerance, max_step, "
+                           "integrator, max_steps_per_run, mujoco_timestep, mujoco_integrator, "
+                           "mujoco_contact, mujoco_friction, mujoco_solref, mujoco_solimp).")
+      .def(py::init(&model_options_of))
       .def_readonly("accuracy", &ModelOptions::accuracy, "relative local error tolerance")
       .def_readonly("constraint_tolerance", &ModelOptions::constraint_tolerance, "m, rad (full)")
       .def_readonly("max_step", &ModelOptions::max_step_s, "s; 0 = none")
       .def_readonly("integrator", &ModelOptions::integrator, "full model: rk-merson (\"\"), ...")
-      .def_readonly("max_steps_per_run", &ModelOptions::max_steps_per_run, "work budget");
+      .def_readonly("max_steps_per_run", &ModelOptions::max_steps_per_run, "work budget")
+      .def("to_dict", &options_dict, "Every key with its value, as experiment.json writes them.")
+      .def("__repr__", [](const ModelOptions& o) {
+        return "twip.ModelOptions(" + schema::to_json(experiment_schema::model_options_keys(), o).dump() + ")";
+      });
 }
 
 }  // namespace
@@ -140,6 +181,8 @@ void bind_models(py::module_& m) {
         return py::iter(py::make_tuple(Eigen::MatrixXd(l.model.A), Eigen::MatrixXd(l.model.B)));
       })
       .def("__len__", [](const Linearization&) { return 2; })
+      .def_readonly("model", &Linearization::model_name, "the model linearized")
+      .def("__repr__", &repr_of)
       .def("json", [](const Linearization& l, int indent) { return to_json(l.model).dump(indent); },
            py::arg("indent") = -1,
            "{\"states\",\"inputs\",\"A\",\"B\"} as `twip linearize` writes them (--json: indent -1)");

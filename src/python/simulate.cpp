@@ -1,5 +1,6 @@
-// twip.simulate: one closed-loop run (the library's simulate loop, GIL released) and its
-// result as NumPy columns named as the trajectory CSV's (docs/conventions.md).
+// twip.simulate: one closed-loop run through the run pipeline every front end uses
+// (twip/experiment/run_pipeline.hpp; the GIL released) and its result as NumPy columns, named
+// and chosen by the one trajectory-column declaration (trajectory_columns()).
 #include <functional>
 
 #include <pybind11/eigen.h>
@@ -8,6 +9,9 @@
 #include "controllers.hpp"
 #include "models.hpp"
 #include "scenario.hpp"
+#include "twip/errors.hpp"
+#include "twip/experiment/run_pipeline.hpp"
+#include "twip/format.hpp"
 #include "twip/io/results.hpp"
 #include "twip/sim/metrics.hpp"
 
@@ -19,32 +23,118 @@ struct SimulationResult {
   RunMetrics metrics;
 };
 
-using ColumnOf = std::function<double(const Observation&)>;
+/// simulate()'s keyword arguments: the scenario's, control_dt and options.
+struct SimulateArguments {
+  ScenarioArguments scenario;
+  std::optional<double> control_dt;
+  std::optional<ModelOptions> options;
+};
 
-/// The trajectory CSV's columns in its order, then penetration (mujoco's soft contact).
-const std::vector<std::pair<std::string, ColumnOf>>& columns() {
-  static const std::vector<std::pair<std::string, ColumnOf>> table = [] {
-    std::vector<std::pair<std::string, ColumnOf>> out{{"t", [](const Observation& o) { return o.t_s; }}};
-    for (int i = 0; i < 6; ++i)
-      out.emplace_back(state_names()[i], [i](const Observation& o) { return o.y[i]; });
-    out.emplace_back("x", [](const Observation& o) { return o.x_m; });
-    out.emplace_back("y", [](const Observation& o) { return o.y_m; });
-    out.emplace_back("V_R", [](const Observation& o) { return o.voltages[kVR]; });
-    out.emplace_back("V_L", [](const Observation& o) { return o.voltages[kVL]; });
-    out.emplace_back("wheel_angle_R", [](const Observation& o) { return o.wheel_angle_R_rad; });
-    out.emplace_back("wheel_angle_L", [](const Observation& o) { return o.wheel_angle_L_rad; });
-    out.emplace_back("slip_speed", [](const Observation& o) { return o.slip_speed_mps; });
-    out.emplace_back("constraint_error", [](const Observation& o) { return o.constraint_error; });
-    out.emplace_back("penetration", [](const Observation& o) { return o.penetration_m; });
-    return out;
-  }();
-  return table;
+using Setter = std::function<void(SimulateArguments&, const py::handle&, const std::string& source)>;
+
+/// Every keyword simulate() takes, with where it goes (defaults: ScenarioArguments').
+const std::vector<std::pair<std::string, Setter>>& simulate_keywords() {
+  using A = SimulateArguments;
+  const auto number = [](double ScenarioArguments::*member, const char* key) {
+    return [member, key](A& a, const py::handle& v, const std::string& source) {
+      a.scenario.*member = number_from(v, source, key);
+    };
+  };
+  const auto object = [](py::object ScenarioArguments::*member) {
+    return [member](A& a, const py::handle& v, const std::string&) {
+      a.scenario.*member = py::reinterpret_borrow<py::object>(v);
+    };
+  };
+  static const std::vector<std::pair<std::string, Setter>> keywords{
+      {"x0", object(&ScenarioArguments::x0)},
+      {"duration", number(&ScenarioArguments::duration, "duration")},
+      {"sample_dt", number(&ScenarioArguments::sample_dt, "sample_dt")},
+      {"disturbances", object(&ScenarioArguments::disturbances)},
+      {"measurement", object(&ScenarioArguments::measurement)},
+      {"voltage_offset", object(&ScenarioArguments::voltage_offset)},
+      {"slope", number(&ScenarioArguments::slope, "slope")},
+      {"stop_pitch", number(&ScenarioArguments::stop_pitch, "stop_pitch")},
+      {"max_saturated", number(&ScenarioArguments::max_saturated, "max_saturated")},
+      {"divergence_rate_limit", number(&ScenarioArguments::divergence_rate_limit, "divergence_rate_limit")},
+      {"control_dt", [](A& a, const py::handle& v, const std::string& source) {
+         a.control_dt = number_from(v, source, "control_dt");
+       }},
+      {"options", [](A& a, const py::handle& v, const std::string& source) {
+         if (!py::isinstance<ModelOptions>(v))
+           throw input_error(source, "options", repr_for_message(v), "expected a twip.ModelOptions");
+         a.options = v.cast<ModelOptions>();
+       }}};
+  return keywords;
 }
 
-Eigen::VectorXd column(const Trajectory& trajectory, const ColumnOf& value) {
-  Eigen::VectorXd out(static_cast<Eigen::Index>(trajectory.samples.size()));
-  for (size_t k = 0; k < trajectory.samples.size(); ++k) out[k] = value(trajectory.samples[k]);
-  return out;
+SimulateArguments arguments_from(const py::kwargs& given, const std::string& source) {
+  SimulateArguments a;
+  std::vector<std::string> names;
+  for (const auto& entry : simulate_keywords()) names.push_back(entry.first);
+  for (const auto& [name, value] : given) {
+    const std::string key = py::str(name).cast<std::string>();
+    const auto at = std::find(names.begin(), names.end(), key);
+    if (at == names.end())
+      throw input_error(source, key, repr_for_message(value), "unknown keyword; expected " + one_of(names));
+    if (!value.is_none()) simulate_keywords()[at - names.begin()].second(a, value, source);
+  }
+  return a;
+}
+
+/// A Python law (PythonController, or a plain callable taken as PythonController(f)): no
+/// design stage; the same measured run.
+SimulationResult run_python_law(const PythonLaw& law, Plant& plant, const Scenario& scenario,
+                                const RobotParams& params, const std::string& source) {
+  const CallbackController controller(law);
+  MeasuredRun run;
+  {
+    py::gil_scoped_release release;
+    run = run_measured(plant, controller, scenario, law.options.reference,
+                       params.motor_supply_voltage, source);
+  }
+  controller.rethrow_if_failed();
+  return {std::move(run.trajectory), run.metrics};
+}
+
+BuiltInController built_in_of(const py::handle& controller, const std::string& source) {
+  if (controller.is_none()) return make_controller("none", py::dict(), source);
+  if (py::isinstance<BuiltInController>(controller)) return controller.cast<BuiltInController>();
+  throw input_error(source, "controller", repr_for_message(controller),
+                    "expected None, a twip.Controller (twip.Controller(type, ...), twip.LQR, ...), "
+                    "a twip.PythonController or a callable law(t, e, z) -> [V_R, V_L]");
+}
+
+SimulationResult run(const std::string& model, const std::optional<RobotParams>& params_given,
+                     const py::object& controller, const SimulateArguments& arguments) {
+  const std::string source = "twip.simulate";
+  const RobotParams params = params_given.value_or(paper_robot_params());
+  const ModelOptions options = arguments.options.value_or(ModelOptions{});
+  const Scenario scenario = scenario_from(arguments.scenario, source);
+  const bool law = py::isinstance<PythonLaw>(controller);
+  if (law || (!controller.is_none() && !py::isinstance<BuiltInController>(controller) &&
+              PyCallable_Check(controller.ptr()))) {
+    if (arguments.control_dt)
+      throw input_error(source, "control_dt", format_number(*arguments.control_dt),
+                        "set it on the PythonController");
+    PythonLaw wrapped;
+    if (!law) wrapped.law = controller.cast<py::function>();
+    auto plant = plant_from(model, params, options, source);
+    return run_python_law(law ? controller.cast<const PythonLaw&>() : wrapped, *plant, scenario, params, source);
+  }
+  RunSpecification s;
+  s.model = model;
+  s.robot = params;
+  s.options = options;
+  const BuiltInController c = built_in_of(controller, source);
+  s.controller = c.spec;
+  if (arguments.control_dt) s.controller.options.sample_period_s = *arguments.control_dt;
+  s.controller.design_robot = params;  // the estimators' geometry (as the runner and the CLI)
+  s.scenario.scenario = scenario;
+  s.given_K = c.gain;
+  s.site = {source, "design_point"};
+  py::gil_scoped_release release;
+  PipelineRun done = run_pipeline(s);
+  return {std::move(done.run.trajectory), done.run.metrics};
 }
 
 py::dict metrics_dict(const RunMetrics& metrics) {
@@ -57,49 +147,72 @@ py::dict metrics_dict(const RunMetrics& metrics) {
   return out;
 }
 
-SimulationResult run(const std::string& model, const std::optional<RobotParams>& params_given,
-                     const py::object& controller, const ScenarioArguments& arguments,
-                     std::optional<double> control_dt, const std::optional<ModelOptions>& options_given) {
-  const std::string source = "twip.simulate";
-  const RobotParams params = params_given.value_or(paper_robot_params());
-  const ModelOptions options = options_given.value_or(ModelOptions{});
-  const Scenario scenario = scenario_from(arguments, source);
-  auto plant = plant_from(model, params, options, source);
-  const auto law = build_for_run(controller, model, params, options, control_dt, source);
-  // The demand recorder only watches the law (the runs.csv supply_demand_ratio metric).
-  const DemandRecorder recorder(*law, scenario);
-  SimulationResult result;
-  {
-    py::gil_scoped_release release;
-    result.trajectory = simulate(*plant, recorder, scenario, source);
-  }
-  if (const auto* callback = dynamic_cast<const CallbackController*>(law.get()))
-    callback->rethrow_if_failed();
-  result.metrics = compute_metrics(result.trajectory, law->options().reference);
-  result.metrics.supply_demand_ratio =
-      supply_demand_ratio(recorder.peak_demand_V(), params.motor_supply_voltage);
-  return result;
+/// The columns this result has: the CSV's (with the contact columns for full and exact), then
+/// those only Python has (penetration).
+std::vector<const TrajectoryColumn*> columns_of(const SimulationResult& r) {
+  std::vector<const TrajectoryColumn*> out = csv_columns(has_contact_columns(r.trajectory));
+  for (const TrajectoryColumn& c : trajectory_columns())
+    if (c.group == ColumnGroup::soft_contact) out.push_back(&c);
+  return out;
+}
+
+Eigen::VectorXd column(const SimulationResult& r, const TrajectoryColumn& c) {
+  if (c.group == ColumnGroup::contact && !has_contact_columns(r.trajectory))
+    throw py::attribute_error(c.name + ": the " + r.trajectory.model +
+                              " model computes no contact forces (full and exact do)");
+  Eigen::VectorXd out(static_cast<Eigen::Index>(r.trajectory.samples.size()));
+  for (size_t k = 0; k < r.trajectory.samples.size(); ++k) out[k] = c.value(r.trajectory.samples[k]);
+  return out;
 }
 
 py::object to_pandas(const SimulationResult& r) {
   py::dict data;
-  for (const auto& [name, value] : columns()) data[name.c_str()] = column(r.trajectory, value);
+  for (const TrajectoryColumn* c : columns_of(r)) data[c->name.c_str()] = column(r, *c);
   return py::module_::import("pandas").attr("DataFrame")(data);
+}
+
+std::string repr_of(const SimulationResult& r) {
+  const auto& samples = r.trajectory.samples;
+  std::string names;
+  for (const TrajectoryColumn* c : columns_of(r)) names += (names.empty() ? "" : ", ") + c->name;
+  return "SimulationResult(model=" + r.trajectory.model + ", controller=" + r.trajectory.controller +
+         ", status=" + to_string(r.trajectory.status) +
+         (r.trajectory.reason.empty() ? "" : " (" + r.trajectory.reason + ")") + ", " +
+         std::to_string(samples.size()) + " samples" +
+         (samples.empty() ? "" : " over t = " + format_number(samples.front().t_s) + ".." +
+                                     format_number(samples.back().t_s) + " s") +
+         ", peak |V| " + format_number(r.metrics.peak_abs_voltage_V) + " V; columns: " + names + ")";
+}
+
+py::dict stats_of(const SimulationResult& r) {
+  const IntegratorStats& s = r.trajectory.stats;
+  return py::dict(py::arg("steps") = s.steps, py::arg("failed_steps") = s.failed_steps,
+                  py::arg("rhs_evaluations") = s.rhs_evaluations, py::arg("projections") = s.projections);
+}
+
+Eigen::MatrixXd z_of(const SimulationResult& r) {
+  const auto& samples = r.trajectory.samples;
+  const Eigen::Index dim = samples.empty() ? 0 : samples.front().z.size();
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(samples.size()), dim);
+  for (size_t k = 0; k < samples.size(); ++k)
+    if (samples[k].z.size() == dim) out.row(k) = samples[k].z.transpose();
+  return out;
 }
 
 void bind_result(py::module_& m) {
   py::class_<SimulationResult> cls(m, "SimulationResult",
                                    "A run: NumPy columns (res.t, res.pitch, ... as the trajectory "
                                    "CSV), status, reason, metrics, stats.");
-  for (const auto& [name, value] : columns()) {
-    const ColumnOf of = value;
-    cls.def_property_readonly(name.c_str(), [of](const SimulationResult& r) { return column(r.trajectory, of); });
+  for (const TrajectoryColumn& c : trajectory_columns()) {
+    const TrajectoryColumn* of = &c;  // the declaration is static
+    cls.def_property_readonly(c.name.c_str(), [of](const SimulationResult& r) { return column(r, *of); },
+                              (c.unit + (c.group == ColumnGroup::contact ? "; full and exact only" : "")).c_str());
   }
-  cls.def_property_readonly_static("columns", [](const py::object&) {
+  cls.def_property_readonly("columns", [](const SimulationResult& r) {
        std::vector<std::string> names;
-       for (const auto& entry : columns()) names.push_back(entry.first);
+       for (const TrajectoryColumn* c : columns_of(r)) names.push_back(c->name);
        return names;
-     })
+     }, "the column names this result has (the CSV's, then penetration)")
       .def_property_readonly("status", [](const SimulationResult& r) { return std::string(to_string(r.trajectory.status)); },
                              "ok, fell, diverged or saturated")
       .def_property_readonly("reason", [](const SimulationResult& r) { return r.trajectory.reason; },
@@ -108,20 +221,10 @@ void bind_result(py::module_& m) {
       .def_property_readonly("controller", [](const SimulationResult& r) { return r.trajectory.controller; })
       .def_property_readonly("metrics", [](const SimulationResult& r) { return metrics_dict(r.metrics); },
                              "runs.csv's metrics by column name (None = never)")
-      .def_property_readonly("stats", [](const SimulationResult& r) {
-        const IntegratorStats& s = r.trajectory.stats;
-        return py::dict(py::arg("steps") = s.steps, py::arg("failed_steps") = s.failed_steps,
-                        py::arg("rhs_evaluations") = s.rhs_evaluations, py::arg("projections") = s.projections);
-      }, "integrator statistics")
-      .def_property_readonly("z", [](const SimulationResult& r) {
-        const auto& samples = r.trajectory.samples;
-        const Eigen::Index dim = samples.empty() ? 0 : samples.front().z.size();
-        Eigen::MatrixXd out(static_cast<Eigen::Index>(samples.size()), dim);
-        for (size_t k = 0; k < samples.size(); ++k)
-          if (samples[k].z.size() == dim) out.row(k) = samples[k].z.transpose();
-        return out;
-      }, "controller state at each sample (rows), continuous control; empty otherwise")
+      .def_property_readonly("stats", &stats_of, "integrator statistics")
+      .def_property_readonly("z", &z_of, "controller state at each sample (rows), continuous control; empty otherwise")
       .def("__len__", [](const SimulationResult& r) { return r.trajectory.samples.size(); })
+      .def("__repr__", &repr_of)
       .def("to_csv", [](const SimulationResult& r, const std::string& path) { write_trajectory_csv(r.trajectory, path); },
            py::arg("path"), "Writes the trajectory CSV exactly as `twip simulate -o` does.")
       .def("to_pandas", &to_pandas, "A pandas.DataFrame of the columns (needs pandas).");
@@ -131,38 +234,18 @@ void bind_result(py::module_& m) {
 
 void bind_simulate(py::module_& m) {
   bind_result(m);
-
   m.def(
       "simulate",
       [](const std::string& model, const std::optional<RobotParams>& params, const py::object& controller,
-         py::object x0, double duration, std::optional<double> control_dt, double sample_dt,
-         py::object disturbances, py::object measurement, py::object voltage_offset, double slope,
-         double stop_pitch, double max_saturated, double divergence_rate_limit,
-         const std::optional<ModelOptions>& options) {
-        ScenarioArguments a;
-        a.x0 = std::move(x0);
-        a.duration = duration;
-        a.sample_dt = sample_dt;
-        a.disturbances = std::move(disturbances);
-        a.measurement = std::move(measurement);
-        a.voltage_offset = std::move(voltage_offset);
-        a.slope = slope;
-        a.stop_pitch = stop_pitch;
-        a.max_saturated = max_saturated;
-        a.divergence_rate_limit = divergence_rate_limit;
-        return run(model, params, controller, a, control_dt, options);
-      },
+         const py::kwargs& keys) { return run(model, params, controller, arguments_from(keys, "twip.simulate")); },
       py::arg("model"), py::arg("params") = py::none(), py::arg("controller") = py::none(),
-      py::kw_only(), py::arg("x0") = py::none(), py::arg("duration") = 10.0,
-      py::arg("control_dt") = py::none(), py::arg("sample_dt") = 0.01,
-      py::arg("disturbances") = py::none(), py::arg("measurement") = py::none(),
-      py::arg("voltage_offset") = py::none(), py::arg("slope") = 0.0, py::arg("stop_pitch") = 1.2,
-      py::arg("max_saturated") = 1.0, py::arg("divergence_rate_limit") = 1e3,
-      py::arg("options") = py::none(),
-      "One closed-loop run of `model` (docs/python.md). Keys as an experiment file's scenario: "
-      "x0 (6 numbers or {state: value}), duration, sample_dt (output period), disturbances "
-      "[{type, t, ...}], measurement {noise, delay, seed}, voltage_offset {R, L, from}, slope, "
-      "stop_pitch, max_saturated. control_dt replaces a built-in controller's period.");
+      "simulate(model, params=None, controller=None, *, x0, duration=10, sample_dt=0.01, "
+      "disturbances, measurement, voltage_offset, slope=0, stop_pitch=1.2, max_saturated=1, "
+      "divergence_rate_limit=1e3, control_dt, options): one closed-loop run of `model` "
+      "(docs/python.md). Keys as an experiment file's scenario: x0 (6 numbers or {state: "
+      "value}), disturbances [{type, t, ...}], measurement {noise, delay, seed}, "
+      "voltage_offset {R, L, from}. control_dt replaces a built-in controller's period. "
+      "controller: a twip.Controller, a twip.PythonController or a callable law(t, e, z).");
 }
 
 }  // namespace twip::python
