@@ -90,7 +90,7 @@ def test_bad_design_inputs_raise_with_messages():
         twip.linearize("nope")
     with pytest.raises(ValueError, match="about: speed: unknown key"):
         twip.linearize("paper", about={"speed": 1})
-    with pytest.raises(ValueError, match="twip.LQR: Q: 5 numbers: expected 6"):
+    with pytest.raises(ValueError, match=r"twip.LQR: Q: \[1, 1, 1, 1, 1\]: needs 6 numbers"):
         twip.LQR(Q=[1, 1, 1, 1, 1])
     with pytest.raises(ValueError, match=r"twip.LQR: R\[1\]: -1: LQR input weights must be > 0"):
         twip.LQR(R=[1, -1])

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 import twip
-from conftest import run_cli
+from conftest import run_cli, source_path
 
 MODELS = ["reduced", "exact", "full"]
 CONTROL_DT = 0.005
@@ -47,12 +47,14 @@ def yaml_runs(tmp_path_factory, gain_file):
     controllers = [dict(name=kind, type=kind, control_dt=CONTROL_DT, **kind_keys(kind, gain_file))
                    for kind in KINDS]
     experiment = {
-        "name": "equivalence", "models": MODELS, "controllers": controllers,
+        "name": "equivalence", "robot": source_path("models", "paper.yaml"), "models": MODELS, "controllers": controllers,
         "scenario": {"x0": {"pitch": PITCH0}, "duration": DURATION}, "trajectories": "all",
     }
     path = folder / "equivalence.yaml"
     path.write_text(json.dumps(experiment))  # JSON is YAML
-    run_cli("run", str(path), "-o", str(folder / "out"), "--quiet", "--no-report", check=False)
+    done = run_cli("run", str(path), "-o", str(folder / "out"), "--quiet", "--no-report",
+                   check=False)
+    assert done.returncode in (0, 3), done.stderr  # 3: some run did not end ok
     return folder / "out"
 
 

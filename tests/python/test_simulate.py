@@ -111,5 +111,5 @@ def test_bad_scenarios_raise_with_the_experiment_files_keys():
         twip.Gains(np.full((2, 6), [0, 0, np.inf, 0, 0, 0]))
     with pytest.raises(ValueError, match=r"twip.Gains: K: 6x2: expected 2 rows"):
         twip.Gains(np.zeros((6, 2)))
-    with pytest.raises(ValueError, match=r"twip.PISMC: C: 1x6: expected 2 rows"):
+    with pytest.raises(ValueError, match=r"twip.PISMC: C: \[\[1, 1, 1, 1, 1, 1\]\]: expected 2 rows of 6 numbers"):
         twip.PISMC(C=np.ones((1, 6)))
