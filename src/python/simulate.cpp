@@ -128,7 +128,6 @@ SimulationResult run(const std::string& model, const std::optional<RobotParams>&
   const BuiltInController c = built_in_of(controller, source);
   s.controller = c.spec;
   if (arguments.control_dt) s.controller.options.sample_period_s = *arguments.control_dt;
-  s.controller.design_robot = params;  // the estimators' geometry (as the runner and the CLI)
   s.scenario.scenario = scenario;
   s.given_K = c.gain;
   s.site = {source, "design_point"};
