@@ -11,6 +11,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "../experiment/controller_entry.hpp"
+#include "../experiment/controller_kinds/kind.hpp"
 #include "twip/errors.hpp"
 #include "twip/experiment/controller_kinds.hpp"
 #include "twip/experiment/run_pipeline.hpp"
@@ -152,6 +153,18 @@ GainMatrix gain_of(const BuiltInController& c, const std::string& model,
                     "twip." + c.spec.type).K;
 }
 
+/// The kind's own keys with their defaults, as experiment.json writes them (the kind table's
+/// declaration: a new key appears here without an edit).
+py::object kind_keys_of(const std::string& type) {
+  const ControllerKind* kind = find_controller_kind(type);
+  if (!kind)
+    throw input_error("twip.controller_keys", "type", type,
+                      "unknown controller; expected " + one_of(controller_kind_names()));
+  nlohmann::json keys = nlohmann::json::object();
+  kind->write(*kind->defaults, keys);
+  return py::module_::import("json").attr("loads")(keys.dump());
+}
+
 std::string repr_of(const BuiltInController& c) {
   std::string text = "twip.Controller(\"" + c.spec.type + "\", label=\"" + c.spec.label +
                      "\", control_dt=" + format_number(c.spec.options.sample_period_s);
@@ -188,6 +201,9 @@ void bind_controllers(py::module_& m) {
       .def("__repr__", &repr_of);
   m.def("_make_controller", &make_controller, py::arg("type"), py::arg("keys"), py::arg("source"),
         "twip.Controller with the messages' source named (the typed wrappers').");
+  m.def("controller_keys", &kind_keys_of, py::arg("type"),
+        "The keys of controller kind `type` with their defaults (docs/experiment_files.md); "
+        "twip.Controller(type, ...) takes each of them, and the keys every controller takes.");
   m.def("controller_kinds", &controller_kind_names,
         "The controller kinds twip.Controller(type, ...) takes, in the kind table's order.");
 }

@@ -117,3 +117,21 @@ def test_typed_wrappers_go_through_the_generic_controller(gain_file):
         twip.LQR(R=[1, -1])
     with pytest.raises(twip.InputError, match=r"twip.Controller: R\[1\]: -1: LQR input weights"):
         twip.Controller("lqr", R=[1, -1])
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_python_takes_every_key_of_every_kind(kind, gain_file):
+    """Each key of the kind table's declaration (twip.controller_keys) is a keyword of
+    twip.Controller: given its default, the controller is the default one (same gain on
+    reduced, same run). A key Python could not pass, or read differently, fails here by name."""
+    base = dict(control_dt=CONTROL_DT, **kind_keys(kind, gain_file))
+    default = twip.Controller(kind, **base)
+    reference = twip.simulate("reduced", controller=default, x0={"pitch": PITCH0}, duration=0.1)
+    for key, value in twip.controller_keys(kind).items():
+        if key in base:
+            continue
+        given = twip.Controller(kind, **base, **{key: value})
+        assert np.array_equal(given.gain("reduced"), default.gain("reduced")), key
+        run = twip.simulate("reduced", controller=given, x0={"pitch": PITCH0}, duration=0.1)
+        assert np.array_equal(run.V_R, reference.V_R) and np.array_equal(run.V_L, reference.V_L), key
+    assert kind == "none" or twip.controller_keys(kind), f"{kind} declares no keys"

@@ -20,6 +20,7 @@ from ._twip import (
     SimulationError,
     SimulationResult,
     Trim,
+    controller_keys,
     controller_kinds,
     ctrb_rank,
     discretize_zoh,
@@ -43,7 +44,7 @@ __all__ = [
     "Controller", "Gains", "InputError", "Interrupted", "LQR", "Linearization", "LqrResult",
     "LyapunovResult", "ModelOptions", "PISMC", "PolePlacement", "PythonController",
     "RobotParams", "Results", "SimulationError", "SimulationResult", "Table", "Trim",
-    "controller_kinds", "ctrb_rank", "discretize_zoh", "input_names", "linearize",
+    "controller_keys", "controller_kinds", "ctrb_rank", "discretize_zoh", "input_names", "linearize",
     "load_results", "lqr", "lyap", "model_names", "obsv_rank", "place", "place_decoupled",
     "read_csv", "run_experiment", "simulate", "state_names", "trim",
 ]
