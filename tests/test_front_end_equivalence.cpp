@@ -24,7 +24,7 @@ CommandLineFlags flags_with_control_dt() {
   return flags;
 }
 
-class FrontEndEquivalence : public ScratchDirTest {
+class FrontEndEquivalence : public testing::ScratchDirTest {
  protected:
   /// --controller's text for `kind` (gains with a gain file in the scratch directory).
   std::string controller_text(const ControllerKind& kind) {
@@ -57,12 +57,12 @@ TEST_F(FrontEndEquivalence, TwipSimulateIsTheRunPipelineForEveryKind) {
     run.scenario.scenario.duration_s = 0.3;
     const PipelineRun done = run_pipeline(run);
     write_trajectory_csv(done.run.trajectory, path("pipeline.csv").string());
-    const RunResult cli = run_cli({"simulate", "--model", "exact", "--controller", text,
+    const testing::RunResult cli = testing::run_cli({"simulate", "--model", "exact", "--controller", text,
                                    "--control-dt", "0.005", "--x0", "pitch=0.05", "--duration",
                                    "0.3", "-o", path("cli.csv").string()},
                                   dir_);
-    ASSERT_TRUE(cli.exit_code == 0 || cli.exit_code == 3) << describe(cli);
-    EXPECT_EQ(slurp(path("cli.csv")), slurp(path("pipeline.csv"))) << kind.name;
+    ASSERT_TRUE(cli.exit_code == 0 || cli.exit_code == 3) << testing::describe(cli);
+    EXPECT_EQ(testing::slurp(path("cli.csv")), testing::slurp(path("pipeline.csv"))) << kind.name;
     EXPECT_EQ(done.run.trajectory.samples.size(), 31u) << kind.name;  // 0.3 s at 0.01 s
   }
 }
