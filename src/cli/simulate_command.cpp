@@ -68,6 +68,11 @@ int simulate_command(int argc, char** argv, std::ostream& info) {
   {
     AtomicFile probe(a.get("-o"));  // an unwritable -o fails now, not after the simulation
   }
+  // An unknown name is refused naming its flag (the pipeline's messages name the command line).
+  for (const auto& [flag, name] : {std::pair<std::string, std::string>{"--model", model},
+                                   {"--design-model", spec.design_model}})
+    if (std::find(model_names().begin(), model_names().end(), name) == model_names().end())
+      throw input_error(flag, "model", name, "unknown model; expected " + one_of(model_names()));
   RunSpecification run;
   run.model = model;
   run.robot = robot;
