@@ -93,7 +93,7 @@ void fake_shard(const fs::path& dir, const std::string& experiment_json,
   std::ofstream(dir / "runs.csv") << runs_csv;
 }
 
-const std::string kShardJson = R"({"counts": {"runs": 2}, "models": ["reduced"]})" "\n";
+const std::string kShardJson = R"({"format_version": 2, "counts": {"runs": 2}, "models": ["reduced"]})" "\n";
 const std::string kTrajectoryHeader =
     "t,s,v,pitch,pitch_rate,heading,heading_rate,x,y,V_R,V_L,wheel_angle_R,wheel_angle_L,"
     "slip_speed,constraint_error\n";

@@ -1,6 +1,7 @@
 // The resolved experiment as JSON (`twip run --dump`, experiment.json): every default filled in.
-// Each part's keys come from its declaration (experiment_schema.hpp); a controller lists every
-// kind's keys (those of other kinds at their defaults) so the layout is the same for all kinds.
+// Each part's keys come from its declaration (experiment_schema.hpp); a controller lists the
+// shared keys and its own kind's only, so adding a kind changes no other controller's entry.
+// Both experiment.json and the trajectory sidecars carry kOutputFormatVersion.
 #include <nlohmann/json.hpp>
 
 #include "controller_kinds/kind.hpp"
@@ -16,7 +17,6 @@ namespace keys = experiment_schema;
 
 json controller_json(const ControllerSpec& c) {
   json j = schema::to_json(keys::controller_keys(), c);
-  for (const ControllerKind& kind : controller_kinds()) kind.write(*kind.defaults, j);
   find_controller_kind(c.type)->write(c.kind_options(), j);
   return j;
 }
@@ -51,7 +51,8 @@ TrajectoryDescription describe_trajectory(const std::string& model, const RobotP
 std::string dump_experiment(const Experiment& e) {
   json robot;
   for (const ParamField& f : robot_param_fields()) robot[f.key] = e.robot.*f.member;
-  json j = {{"name", e.name},     {"description", e.description}, {"notes", e.notes},
+  json j = {{"format_version", kOutputFormatVersion},
+            {"name", e.name},     {"description", e.description}, {"notes", e.notes},
             {"source", e.source}, {"robot", robot},                {"models", e.models}};
   write_parts(e, j);
   j["sweeps"] = json::array();

@@ -24,7 +24,9 @@ std::string top_level() {
 
 std::string controllers() {
   std::string text = section("Controllers", "Every entry of `controllers:` takes these keys "
-                             "and those of its `type`.", experiment_schema::controller_keys());
+                             "and those of its `type`; its entry in experiment.json holds the "
+                             "same, every default filled in (format version 2, docs/io.md).",
+                             experiment_schema::controller_keys());
   for (const ControllerKind& kind : controller_kinds()) {
     text += "### type: " + kind.name + "\n\n" + kind.doc + ". Example: `" + kind.example + "`\n\n";
     if (!kind.doc_rows.empty()) text += std::string(kTableHead) + kind.doc_rows + "\n";

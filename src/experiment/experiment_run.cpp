@@ -183,13 +183,32 @@ std::vector<Record> previous_records(const std::string& path, const Columns<Reco
   return read_records(columns, t, path);
 }
 
+/// Refuses (InputError, exit 2) an experiment.json of another format version than this twip
+/// writes: its layout differs, so the byte comparison below would only say "another
+/// experiment". A file without the key is version 1 (written before versions were recorded);
+/// one that is not JSON is left to that comparison.
+void check_format_version(const std::string& path, const std::string& text) {
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (!j.is_object()) return;
+  const nlohmann::json found = j.value("format_version", nlohmann::json(1));
+  if (found == nlohmann::json(kOutputFormatVersion)) return;
+  throw input_error(path, "format_version", found.dump(),
+                    "the folder was written in experiment.json format version " + found.dump() +
+                        " and this twip writes format version " +
+                        std::to_string(kOutputFormatVersion) +
+                        ": --resume cannot continue it; run without --resume to replace it "
+                        "(docs/io.md, \"Format version\")");
+}
+
 Previous read_previous(const std::string& out_dir, const std::string& experiment_json,
                        const RunContext& context) {
   Previous p;
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::exists(out_dir + "/experiment.json", ec)) return p;
-  if (read_input_file(out_dir + "/experiment.json", kOutputFile) != experiment_json)
+  const std::string written = read_input_file(out_dir + "/experiment.json", kOutputFile);
+  check_format_version(out_dir + "/experiment.json", written);
+  if (written != experiment_json)
     throw input_error(out_dir + "/experiment.json", "--resume", out_dir,
                       "the folder holds another experiment (or other --set values); run "
                       "without --resume to replace it");

@@ -80,17 +80,26 @@ Shards read_shards(const std::vector<std::string>& dirs) {
   return s;
 }
 
-/// The shards agree on experiment.json; it must still be the file twip run wrote.
+/// The shards agree on experiment.json; it must still be the file twip run wrote, in the
+/// format version this twip reads (its report reads it), checked before anything is written.
 nlohmann::json parse_experiment(const std::string& text, const std::string& path) {
+  nlohmann::json e;
   try {
-    nlohmann::json e = nlohmann::json::parse(text);
+    e = nlohmann::json::parse(text);
     e.at("counts").at("runs").get<long>();
     e.at("models").get<std::vector<std::string>>();
-    return e;
   } catch (const std::exception& error) {
     throw input_error(path, "counts.runs", "",
                       std::string("not an experiment.json written by twip run: ") + error.what());
   }
+  const nlohmann::json version = e.value("format_version", nlohmann::json(1));
+  if (version != nlohmann::json(kOutputFormatVersion))
+    throw input_error(path, "format_version", version.dump(),
+                      "the shards were written in experiment.json format version " +
+                          version.dump() + " and this twip merges format version " +
+                          std::to_string(kOutputFormatVersion) +
+                          ": merge them with the twip that wrote them, or run them again");
+  return e;
 }
 
 /// The rows of `runs` in run order; every run 0..expected-1 exactly once.

@@ -76,7 +76,8 @@ nlohmann::json trajectory_sidecar(const TrajectoryDescription& d, const Trajecto
   const bool contact = !trajectory.samples.empty() && trajectory.samples.front().contact;
   for (const auto& [name, unit] : trajectory_column_units(contact))
     columns.push_back({{"name", name}, {"unit", unit}});
-  return {{"twip_version", TWIP_VERSION}, {"model", d.model},      {"robot", robot},
+  return {{"format_version", kOutputFormatVersion},
+          {"twip_version", TWIP_VERSION}, {"model", d.model},      {"robot", robot},
           {"robot_units", units},         {"controller", d.controller}, {"scenario", d.scenario},
           {"columns", columns},           {"status", to_string(trajectory.status)},
           {"reason", trajectory.reason}};

@@ -21,6 +21,12 @@ std::string trajectory_csv_header(bool contact_columns = false);
 /// Writes the CSV atomically (temporary file, then rename). Throws InputError naming the path.
 void write_trajectory_csv(const Trajectory& trajectory, const std::string& path);
 
+/// The layout version of experiment.json and the trajectory sidecars (their "format_version").
+/// Raise it whenever their keys change meaning or place: `twip run --resume` refuses a folder
+/// written with another version (files without the key are version 1, before the key existed;
+/// version 2: each controller carries only its own kind's keys).
+inline constexpr int kOutputFormatVersion = 2;
+
 /// What a trajectory CSV holds, for its JSON sidecar: the run's model, robot (after any
 /// sweep), controller settings with the gain it ran ("K", 2 x 6, V per state unit in
 /// docs/conventions.md order) and scenario, as experiment.json spells them.
@@ -38,7 +44,7 @@ std::vector<std::pair<std::string, std::string>> trajectory_column_units(bool co
 /// "<csv_path>.json": where a trajectory's sidecar is.
 std::string trajectory_sidecar_path(const std::string& csv_path);
 
-/// The sidecar: {"twip_version", "model", "robot" (key: value), "robot_units", "controller",
+/// The sidecar: {"format_version", "twip_version", "model", "robot" (key: value), "robot_units", "controller",
 /// "scenario", "columns" [{"name", "unit"}], "status", "reason"}. No time stamp or path: the
 /// same run gives the same bytes (studies stay byte-identical under jobs, shards, resume).
 nlohmann::json trajectory_sidecar(const TrajectoryDescription& description, const Trajectory& trajectory);
