@@ -1,5 +1,7 @@
 // The controller-kind table: every kind parses its documented example, round-trips through
 // experiment.json and builds a controller, without a test of its own.
+#include <set>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -57,9 +59,13 @@ TEST_F(ControllerKinds, EveryKindParsesItsExampleRoundTripsAndBuilds) {
     ASSERT_EQ(e.controllers.size(), 1u);
     EXPECT_EQ(e.controllers[0].type, kind.name);
     const json c = controller_json(e);
-    // Every kind's keys are written for every controller: the layout does not depend on kinds.
-    for (const twip::ControllerKind& other : twip::controller_kinds())
-      for (const std::string& key : other.keys) EXPECT_TRUE(c.contains(key)) << key;
+    // Format version 2: the shared keys and the kind's own, nothing of another kind.
+    std::set<std::string> expected{"name", "type", "design_model", "control_dt", "saturation",
+                                   "reference", "design_point", "redesign"};
+    expected.insert(kind.keys.begin(), kind.keys.end());
+    std::set<std::string> written;
+    for (const auto& item : c.items()) written.insert(item.key());
+    EXPECT_EQ(written, expected);
     const twip::Experiment again = load(entry_from_json(c, kind));
     EXPECT_EQ(controller_json(again), c);
     const twip::GainMatrix K = twip::design_gain(e.controllers[0], lin, "test");
@@ -142,8 +148,9 @@ TEST_F(ControllerKinds, BoundaryLayerParameterReachesPismcOnly) {
   twip::Payload payload;
   twip::Scenario scenario;
   twip::ControllerSpec pismc = e.controllers[0], pp = e.controllers[1];
-  twip::apply_parameter("controller.boundary_layer", 0.25, robot, payload, scenario, pismc, "t", "k");
-  twip::apply_parameter("controller.boundary_layer", 0.25, robot, payload, scenario, pp, "t", "k");
+  const twip::Parameter boundary_layer("controller.boundary_layer", "t", "k");
+  boundary_layer.apply(0.25, {robot, payload, scenario, pismc});
+  boundary_layer.apply(0.25, {robot, payload, scenario, pp});
   EXPECT_EQ(pismc.kind<twip::PismcOptions>().boundary_layer, 0.25);
   EXPECT_EQ(twip::dump_experiment(e), twip::dump_experiment(e));
   // The built PISMC carries it in its design.

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <map>
+#include <stdexcept>
 
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
@@ -12,14 +13,17 @@
 namespace twip {
 namespace {
 
-int state_index(const std::string& name) {
-  for (int i = 0; i < 6; ++i)
-    if (state_names()[i] == name) return i;
-  return -1;
-}
+using Slot = Parameter::Slot;
+using Locate = Parameter::Locate;
 
-/// "disturbances[3].impulse" => (3, "impulse") for list "disturbances"; index -1 when the
-/// form does not match.
+/// A family's answer for a name: where its value lives in a target, and its unit.
+struct Resolved {
+  Locate locate;
+  std::string unit;
+  bool kind_parameter = false;
+};
+
+/// "reference[3].t" after "reference" => (3, "t"); index -1 when the form does not match.
 std::pair<long, std::string> indexed_field(const std::string& rest, const std::string& list) {
   const std::string prefix = list + "[";
   if (rest.rfind(prefix, 0) != 0) return {-1, ""};
@@ -32,88 +36,237 @@ std::pair<long, std::string> indexed_field(const std::string& rest, const std::s
   return {std::stol(digits), rest.substr(close + 2)};
 }
 
-/// Where a parameter's value lives: a number, or a flag (0 or 1) such as a reference's ramp.
-struct Slot {
-  double* number = nullptr;
-  bool* flag = nullptr;
-  explicit operator bool() const { return number || flag; }
+/// `text` without `prefix`, or "" when it does not start with it.
+std::string after(const std::string& text, const std::string& prefix) {
+  return text.rfind(prefix, 0) == 0 ? text.substr(prefix.size()) : std::string();
+}
+
+constexpr const char* kStateUnits[6] = {"m", "m/s", "rad", "rad/s", "rad", "rad/s"};
+
+int state_index(const std::string& name) {
+  for (int i = 0; i < 6; ++i)
+    if (state_names()[i] == name) return i;
+  return -1;
+}
+
+/// The sweepable numbers of a scenario besides its indexed lists: `scenario.<key>`.
+struct ScenarioNumber {
+  const char* key;
+  const char* unit;
+  double& (*member)(Scenario&);
 };
-
-/// `reference[i].<field>` of the reference the controller follows. An unset s or heading is
-/// first set to its continuation, so its nominal value is the one the reference had there.
-Slot reference_slot(const std::string& key, Reference& reference) {
-  const auto [index, field] = indexed_field(key, "reference");
-  if (index < 0 || index >= static_cast<long>(reference.points.size())) return {};
-  ReferencePoint& p = reference.points[index];
-  const auto [s, heading] = reference.position_at_point(index);
-  if (field == "t") return {&p.t_s, nullptr};
-  if (field == "v") return {&p.v_mps, nullptr};
-  if (field == "heading_rate") return {&p.heading_rate_radps, nullptr};
-  if (field == "ramp") return {nullptr, &p.ramp};
-  if (field == "s") return {&(p.s_m ? *p.s_m : p.s_m.emplace(s)), nullptr};
-  if (field == "heading") return {&(p.heading_rad ? *p.heading_rad : p.heading_rad.emplace(heading)), nullptr};
-  return {};
+const std::vector<ScenarioNumber>& scenario_numbers() {
+  static const std::vector<ScenarioNumber> numbers{
+      {"measurement.delay", "s", [](Scenario& s) -> double& { return s.measurement.delay_s; }},
+      {"duration", "s", [](Scenario& s) -> double& { return s.duration_s; }},
+      {"slope", "rad", [](Scenario& s) -> double& { return s.ground_slope_rad; }},
+      {"voltage_offset.R", "V", [](Scenario& s) -> double& { return s.voltage_offset_V[kVR]; }},
+      {"voltage_offset.L", "V", [](Scenario& s) -> double& { return s.voltage_offset_V[kVL]; }}};
+  return numbers;
 }
 
-/// `disturbances[i].<field>` of the scenario.
-double* disturbance_slot(const std::string& key, Scenario& scenario) {
-  const auto [index, field] = indexed_field(key, "disturbances");
-  if (index < 0 || index >= static_cast<long>(scenario.disturbances.size())) return nullptr;
-  Disturbance& d = scenario.disturbances[index];
-  if (field == disturbance_start_key().name) return &(d.*disturbance_start_key().member);
-  for (const DisturbanceKey& k : disturbance_kind(d.kind).keys)
-    if (field == k.name) return &(d.*k.member);
-  return nullptr;
+/// The fields of a reference point: `scenario.reference[i].<field>`. An unset s or heading
+/// is first set to its continuation, so its nominal value is the one the reference had there.
+struct ReferenceField {
+  const char* field;
+  const char* unit;
+  Slot (*slot)(Reference&, long index);
+};
+const std::vector<ReferenceField>& reference_fields() {
+  static const std::vector<ReferenceField> fields{
+      {"t", "s", [](Reference& r, long i) { return Slot{&r.points[i].t_s, nullptr}; }},
+      {"s", "m",
+       [](Reference& r, long i) {
+         std::optional<double>& s = r.points[i].s_m;
+         return Slot{&(s ? *s : s.emplace(r.position_at_point(i).first)), nullptr};
+       }},
+      {"v", "m/s", [](Reference& r, long i) { return Slot{&r.points[i].v_mps, nullptr}; }},
+      {"heading", "rad",
+       [](Reference& r, long i) {
+         std::optional<double>& h = r.points[i].heading_rad;
+         return Slot{&(h ? *h : h.emplace(r.position_at_point(i).second)), nullptr};
+       }},
+      {"heading_rate", "rad/s",
+       [](Reference& r, long i) { return Slot{&r.points[i].heading_rate_radps, nullptr}; }},
+      {"ramp", "", [](Reference& r, long i) { return Slot{nullptr, &r.points[i].ramp}; }}};
+  return fields;
 }
 
-/// The double a parameter name designates inside the setup, or nullptr if there is none.
-double* scenario_slot(const std::string& key, Scenario& scenario) {
-  auto after = [&key](const std::string& prefix) -> std::string {
-    return key.rfind(prefix, 0) == 0 ? key.substr(prefix.size()) : std::string();
-  };
-  if (const std::string s = after("x0."); !s.empty())
-    return state_index(s) >= 0 ? &scenario.initial_state[state_index(s)] : nullptr;
-  if (const std::string s = after("measurement.noise."); !s.empty())
-    return state_index(s) >= 0 ? &scenario.measurement.noise_std[state_index(s)] : nullptr;
-  if (key == "measurement.delay") return &scenario.measurement.delay_s;
-  if (key == "duration") return &scenario.duration_s;
-  if (key == "slope") return &scenario.ground_slope_rad;
-  if (key == "voltage_offset.R") return &scenario.voltage_offset_V[kVR];
-  if (key == "voltage_offset.L") return &scenario.voltage_offset_V[kVL];
-  return disturbance_slot(key, scenario);
+std::optional<Resolved> robot_family(const std::string& name) {
+  const ParamField* f = find_robot_param(after(name, "robot."));
+  if (!f) return std::nullopt;
+  return Resolved{[member = f->member](const ParameterTarget& t, double&) {
+                    return Slot{&(t.robot.*member), nullptr};
+                  },
+                  f->unit};
 }
 
-/// The value a parameter name designates inside the setup, or none.
-/// `scratch` holds a controller kind's parameter on a controller of another kind.
-Slot parameter_slot(const std::string& name, RobotParams& robot, Payload& payload,
-                    Scenario& scenario, ControllerSpec& controller, double& scratch) {
-  auto after = [&name](const std::string& prefix) -> std::string {
-    return name.rfind(prefix, 0) == 0 ? name.substr(prefix.size()) : std::string();
-  };
-  if (const std::string key = after("robot."); !key.empty()) {
-    for (const ParamField& f : robot_param_fields())
-      if (key == f.key) return {&(robot.*f.member), nullptr};
-    return {};
+std::optional<Resolved> payload_family(const std::string& name) {
+  if (name == "payload.mass")
+    return Resolved{[](const ParameterTarget& t, double&) { return Slot{&t.payload.mass_kg, nullptr}; }, "kg"};
+  if (name == "payload.height")
+    return Resolved{[](const ParameterTarget& t, double&) { return Slot{&t.payload.height_m, nullptr}; }, "m"};
+  return std::nullopt;
+}
+
+/// scenario.x0.<state>, scenario.measurement.noise.<state>.
+std::optional<Resolved> state_family(const std::string& name) {
+  for (const bool noise : {false, true}) {
+    const int i = state_index(after(name, noise ? "scenario.measurement.noise." : "scenario.x0."));
+    if (i < 0) continue;
+    return Resolved{[i, noise](const ParameterTarget& t, double&) {
+                      return Slot{noise ? &t.scenario.measurement.noise_std[i]
+                                        : &t.scenario.initial_state[i],
+                                  nullptr};
+                    },
+                    kStateUnits[i]};
   }
-  if (name == "payload.mass") return {&payload.mass_kg, nullptr};
-  if (name == "payload.height") return {&payload.height_m, nullptr};
-  if (const std::string key = after("controller."); !key.empty())
-    return {controller_parameter(controller, key, scratch), nullptr};
-  const std::string key = after("scenario.");
-  if (key.empty()) return {};
-  if (key.rfind("reference[", 0) == 0) return reference_slot(key, controller.options.reference);
-  return {scenario_slot(key, scenario), nullptr};
+  return std::nullopt;
 }
 
-const char* kParameterHelp =
-    "unknown parameter; expected robot.<model-file key>, payload.mass|height, "
-    "scenario.x0.<state>, scenario.measurement.noise.<state>, scenario.measurement.delay, scenario.duration|slope|voltage_offset.R|L, "
-    "scenario.disturbances[i].<field of that disturbance>, "
-    "scenario.reference[i].t|s|v|heading|heading_rate|ramp, or controller.control_dt|saturation "
-    "or a parameter of the controllers' kinds (boundary_layer, eta, Q[i], R[i], poles[i], "
-    "balance_poles[i], heading_poles[i]), or controller.design_point.v|heading_rate|slope";
+std::optional<Resolved> scenario_number_family(const std::string& name) {
+  for (const ScenarioNumber& n : scenario_numbers())
+    if (name == std::string("scenario.") + n.key)
+      return Resolved{[member = n.member](const ParameterTarget& t, double&) {
+                        return Slot{&member(t.scenario), nullptr};
+                      },
+                      n.unit};
+  return std::nullopt;
+}
+
+/// scenario.disturbances[i].<field>: `t` or a key of some disturbance kind (the run's
+/// disturbance i must be of a kind that has it).
+std::optional<Resolved> disturbance_family(const std::string& name) {
+  const auto [index, field] = indexed_field(after(name, "scenario."), "disturbances");
+  if (index < 0) return std::nullopt;
+  std::optional<std::string> unit;
+  if (field == disturbance_start_key().name) unit = disturbance_start_key().unit;
+  for (const DisturbanceKind& kind : disturbance_kinds())
+    for (const DisturbanceKey& k : kind.keys)
+      if (!unit && k.name == field) unit = k.unit;
+  if (!unit) return std::nullopt;
+  return Resolved{[index = index, field = field](const ParameterTarget& t, double&) -> Slot {
+                    auto& list = t.scenario.disturbances;
+                    if (index >= static_cast<long>(list.size())) return {};
+                    Disturbance& d = list[index];
+                    if (field == disturbance_start_key().name)
+                      return {&(d.*disturbance_start_key().member), nullptr};
+                    for (const DisturbanceKey& k : disturbance_kind(d.kind).keys)
+                      if (field == k.name) return {&(d.*k.member), nullptr};
+                    return {};
+                  },
+                  *unit};
+}
+
+/// scenario.reference[i].<field> of the reference the controller follows.
+std::optional<Resolved> reference_family(const std::string& name) {
+  const auto [index, field] = indexed_field(after(name, "scenario."), "reference");
+  if (index < 0) return std::nullopt;
+  for (const ReferenceField& f : reference_fields())
+    if (field == f.field)
+      return Resolved{[index = index, slot = f.slot](const ParameterTarget& t, double&) -> Slot {
+                        Reference& r = t.controller.options.reference;
+                        return index < static_cast<long>(r.points.size()) ? slot(r, index) : Slot{};
+                      },
+                      f.unit};
+  return std::nullopt;
+}
+
+/// controller.control_dt|saturation, controller.design_point.*, or a kind's parameter: the
+/// kinds' own declaration (controller_parameter) says which names exist.
+std::optional<Resolved> controller_family(const std::string& name) {
+  const std::string key = after(name, "controller.");
+  ControllerSpec probe;
+  double scratch = 0.0;
+  if (key.empty() || !controller_parameter(probe, key, scratch)) return std::nullopt;
+  const std::map<std::string, std::string> units{
+      {"control_dt", "s"}, {"saturation", "V"}, {"eta", "1/s"}, {"design_point.v", "m/s"},
+      {"design_point.heading_rate", "rad/s"}, {"design_point.slope", "rad"}};
+  const auto unit = units.find(key);
+  const bool kind = key != "control_dt" && key != "saturation" && key.rfind("design_point.", 0) != 0;
+  return Resolved{[key](const ParameterTarget& t, double& scratch) {
+                    return Slot{controller_parameter(t.controller, key, scratch), nullptr};
+                  },
+                  unit != units.end() ? unit->second
+                  : key.find("poles[") != std::string::npos ? "1/s" : "",
+                  kind};
+}
+
+/// Every family of parameter names: its form for messages and its resolver.
+struct Family {
+  const char* form;
+  std::optional<Resolved> (*resolve)(const std::string& name);
+};
+const std::vector<Family>& families() {
+  static const std::vector<Family> all{
+      {"robot.<model-file key>", robot_family},
+      {"payload.mass|height", payload_family},
+      {"scenario.x0.<state>, scenario.measurement.noise.<state>", state_family},
+      {"scenario.measurement.delay|duration|slope|voltage_offset.R|L", scenario_number_family},
+      {"scenario.disturbances[i].<field of that disturbance>", disturbance_family},
+      {"scenario.reference[i].t|s|v|heading|heading_rate|ramp", reference_family},
+      {"controller.control_dt|saturation or a parameter of the controllers' kinds "
+       "(boundary_layer, eta, Q[i], R[i], poles[i], balance_poles[i], heading_poles[i], ...), "
+       "or controller.design_point.v|heading_rate|slope",
+       controller_family}};
+  return all;
+}
 
 }  // namespace
+
+const std::string& parameter_help() {
+  static const std::string help = [] {
+    std::vector<std::string> forms;
+    for (const Family& f : families()) forms.emplace_back(f.form);
+    std::string text = "unknown parameter; expected ";
+    for (size_t i = 0; i < forms.size(); ++i)
+      text += (i == 0 ? "" : i + 1 == forms.size() ? ", or " : ", ") + forms[i];
+    return text;
+  }();
+  return help;
+}
+
+Parameter::Parameter(const std::string& name, const std::string& source, const std::string& key)
+    : name_(name), source_(source), key_(key) {
+  for (const Family& family : families())
+    if (std::optional<Resolved> r = family.resolve(name)) {
+      locate_ = std::move(r->locate);
+      unit_ = std::move(r->unit);
+      kind_parameter_ = r->kind_parameter;
+      return;
+    }
+  throw input_error(source, key, name, parameter_help());
+}
+
+void Parameter::apply(double value, const ParameterTarget& target) const {
+  double scratch = 0.0;
+  const Slot slot = locate_(target, scratch);
+  if (!slot)
+    throw input_error(source_, key_, name_,
+                      "this run has no such element (an index past the list, or a key of "
+                      "another disturbance type)");
+  if (!std::isfinite(value)) throw input_error(source_, key_, format_number(value), "must be finite");
+  if (slot.number) {
+    *slot.number = value;
+  } else {
+    if (value != 0.0 && value != 1.0)
+      throw input_error(source_, key_, format_number(value), "must be 0 (false) or 1 (true)");
+    *slot.flag = value == 1.0;
+  }
+}
+
+std::optional<double> Parameter::value_in(const ParameterTarget& target) const {
+  double scratch = 0.0;
+  const Slot slot = locate_(target, scratch);
+  if (!slot) return std::nullopt;
+  return slot.number ? *slot.number : (*slot.flag ? 1.0 : 0.0);
+}
+
+bool Parameter::reaches(const ParameterTarget& target) const {
+  double scratch = 0.0;
+  const Slot slot = locate_(target, scratch);
+  return slot && slot.number != &scratch;
+}
 
 std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t counter) {
   using noise_detail::splitmix64;  // the noise generator's bijective mixer
@@ -124,22 +277,6 @@ double uniform01(std::uint64_t seed, std::uint64_t counter) {
   return static_cast<double>(mix_seed(seed, counter) >> 11) * 0x1.0p-53;
 }
 
-void apply_parameter(const std::string& name, double value, RobotParams& robot, Payload& payload,
-                     Scenario& scenario, ControllerSpec& controller, const std::string& source,
-                     const std::string& key) {
-  double scratch = 0.0;
-  const Slot slot = parameter_slot(name, robot, payload, scenario, controller, scratch);
-  if (!slot) throw input_error(source, key, name, kParameterHelp);
-  if (!std::isfinite(value)) throw input_error(source, key, format_number(value), "must be finite");
-  if (slot.number) {
-    *slot.number = value;
-  } else {
-    if (value != 0.0 && value != 1.0)
-      throw input_error(source, key, format_number(value), "must be 0 (false) or 1 (true)");
-    *slot.flag = value == 1.0;
-  }
-}
-
 ControllerSpec controller_of(const Experiment& e, int scenario, int controller) {
   ControllerSpec spec = e.controllers[controller];
   if (e.scenarios[scenario].reference) spec.options.reference = *e.scenarios[scenario].reference;
@@ -148,19 +285,28 @@ ControllerSpec controller_of(const Experiment& e, int scenario, int controller) 
 
 namespace {
 
-/// The first controller of `e` whose own kind has parameter `name` (a controller.* name of a
-/// kind), else an InputError naming `key`: a sweep that would change no controller is refused.
-int controller_with(const std::string& name, const Experiment& e, const std::string& key) {
+/// The nominal setup of scenario `scenario` and controller `controller`, as a target.
+struct Nominal {
+  RobotParams robot;
+  Payload payload;
+  Scenario scenario;
+  ControllerSpec controller;
+  Nominal(const Experiment& e, int s, int c)
+      : robot(e.robot), payload(e.payload), scenario(e.scenarios[s].scenario),
+        controller(controller_of(e, s, c)) {}
+  ParameterTarget target() { return {robot, payload, scenario, controller}; }
+};
+
+/// The first controller of `e` whose own kind has parameter `p` (a kind's), else an
+/// InputError naming `key`: a sweep that would change no controller is refused.
+int controller_with(const Parameter& p, const Experiment& e, const std::string& key) {
   std::vector<std::string> kinds;
   for (size_t c = 0; c < e.controllers.size(); ++c) {
-    ControllerSpec spec = e.controllers[c];
-    double scratch = 0.0;
-    const double* slot = controller_parameter(spec, name.substr(11), scratch);
-    if (!slot) return 0;  // unknown everywhere: parameter_value reports it
-    if (slot != &scratch) return static_cast<int>(c);
-    kinds.push_back(spec.type);
+    Nominal n(e, 0, static_cast<int>(c));
+    if (p.reaches(n.target())) return static_cast<int>(c);
+    kinds.push_back(n.controller.type);
   }
-  throw input_error(e.source, key, name,
+  throw input_error(e.source, key, p.name(),
                     "no controller of this experiment has it (their kinds: " + one_of(kinds) +
                         "); it is a parameter of another controller kind, or its index is out "
                         "of range");
@@ -169,65 +315,29 @@ int controller_with(const std::string& name, const Experiment& e, const std::str
 }  // namespace
 
 double parameter_value(const std::string& name, const Experiment& e, const std::string& key) {
-  const bool kind_parameter = name.rfind("controller.", 0) == 0 &&
-                              name != "controller.control_dt" && name != "controller.saturation";
-  const int controller = kind_parameter ? controller_with(name, e, key) : 0;
+  const Parameter p(name, e.source, key);
+  const int controller = p.kind_parameter() ? controller_with(p, e, key) : 0;
   double value = 0.0;
   for (size_t i = e.scenarios.size(); i-- > 0;) {  // every scenario must have it
-    RobotParams robot = e.robot;
-    Payload payload = e.payload;
-    Scenario scenario = e.scenarios[i].scenario;
-    ControllerSpec spec = controller_of(e, static_cast<int>(i), controller);
-    double scratch = 0.0;
-    const Slot slot = parameter_slot(name, robot, payload, scenario, spec, scratch);
-    if (!slot)
+    Nominal n(e, static_cast<int>(i), controller);
+    const std::optional<double> v = p.value_in(n.target());
+    if (!v)
       throw input_error(e.source, key, name,
-                        std::string(kParameterHelp) +
-                            (e.scenarios.size() > 1 ? " (scenario " + e.scenarios[i].name +
-                                                          " has no such parameter)"
-                                                    : ""));
-    value = slot.number ? *slot.number : (*slot.flag ? 1.0 : 0.0);
+                        parameter_help() + (e.scenarios.size() > 1 ? " (scenario " +
+                                                                         e.scenarios[i].name +
+                                                                         " has no such parameter)"
+                                                                   : ""));
+    value = *v;
   }
   return value;
 }
 
 std::string parameter_unit(const std::string& name) {
-  static const char* const state_units[6] = {"m", "m/s", "rad", "rad/s", "rad", "rad/s"};
-  auto after = [&name](const std::string& prefix) -> std::string {
-    return name.rfind(prefix, 0) == 0 ? name.substr(prefix.size()) : std::string();
-  };
-  auto field_of = [](const std::string& key) { return key.substr(key.find("].") + 2); };
-  if (const std::string key = after("robot."); !key.empty()) {
-    const ParamField* f = find_robot_param(key);
-    return f ? f->unit : "";
+  try {
+    return Parameter(name, "", "").unit();
+  } catch (const InputError&) {
+    return "";
   }
-  if (name == "payload.mass") return "kg";
-  if (name == "payload.height") return "m";
-  for (const char* prefix : {"scenario.x0.", "scenario.measurement.noise."})
-    if (const std::string s = after(prefix); !s.empty())
-      return state_index(s) >= 0 ? state_units[state_index(s)] : "";
-  const std::map<std::string, std::string> units{
-      {"scenario.measurement.delay", "s"}, {"scenario.duration", "s"}, {"scenario.slope", "rad"},
-      {"scenario.voltage_offset.R", "V"}, {"scenario.voltage_offset.L", "V"},
-      {"controller.control_dt", "s"}, {"controller.saturation", "V"}, {"controller.eta", "1/s"},
-      {"controller.design_point.v", "m/s"}, {"controller.design_point.heading_rate", "rad/s"},
-      {"controller.design_point.slope", "rad"}};
-  if (const auto it = units.find(name); it != units.end()) return it->second;
-  if (after("scenario.reference[").size()) {
-    const std::map<std::string, std::string> reference{
-        {"t", "s"}, {"s", "m"}, {"v", "m/s"}, {"heading", "rad"}, {"heading_rate", "rad/s"}};
-    const auto it = reference.find(field_of(name));
-    return it != reference.end() ? it->second : "";
-  }
-  if (after("scenario.disturbances[").size()) {
-    const std::string field = field_of(name);
-    if (field == disturbance_start_key().name) return disturbance_start_key().unit;
-    for (const DisturbanceKind& kind : disturbance_kinds())
-      for (const DisturbanceKey& k : kind.keys)
-        if (k.name == field) return k.unit;
-  }
-  if (name.find("poles[") != std::string::npos) return "1/s";
-  return "";
 }
 
 std::string parameter_label(const std::string& name) {
@@ -250,6 +360,10 @@ RobotParams with_payload(const RobotParams& robot, const Payload& payload) {
 }
 
 RunPlan::RunPlan(const Experiment& experiment) : experiment_(&experiment) {
+  for (const SweepAxis& axis : experiment.sweeps)
+    axes_.emplace_back(axis.param, experiment.source, axis.key_path + ".param");
+  for (const Bisection& b : experiment.bisections)
+    bisections_.emplace_back(b.param, experiment.source, "bisection.param");
   if (experiment.random_sampling) {
     point_count_ = experiment.random_count;
   } else {
@@ -299,6 +413,13 @@ std::vector<double> RunPlan::point_values(long point) const {
   return values;
 }
 
+const Parameter& RunPlan::bisection_parameter(const Bisection& b) const {
+  const auto index = static_cast<size_t>(&b - experiment_->bisections.data());
+  if (index >= bisections_.size())
+    throw std::invalid_argument("bisection_parameter: not a bisection of this plan's experiment");
+  return bisections_[index];
+}
+
 RunSetup RunPlan::setup(const RunGroup& group) const {
   const Experiment& e = *experiment_;
   RunSetup s;
@@ -307,9 +428,8 @@ RunSetup RunPlan::setup(const RunGroup& group) const {
   s.controller = controller_of(e, group.scenario, group.controller);
   Payload payload = e.payload;
   const std::vector<double> values = point_values(group.point);
-  for (size_t a = 0; a < values.size(); ++a)
-    apply_parameter(e.sweeps[a].param, values[a], s.robot, payload, s.scenario, s.controller,
-                    e.source, e.sweeps[a].key_path + ".param");
+  const ParameterTarget target{s.robot, payload, s.scenario, s.controller};
+  for (size_t a = 0; a < values.size(); ++a) axes_[a].apply(values[a], target);
   s.robot = with_payload(s.robot, payload);
   validate_robot_params(s.robot, "run robot");
   s.scenario.measurement.seed = group.seed;

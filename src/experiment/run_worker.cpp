@@ -329,8 +329,7 @@ BisectionRecord Worker::bisect(const RunGroup& g, int m) {
     auto attempt = [&](double value, std::string& why) {
       RunSetup s = base;
       Payload unused;
-      apply_parameter(b.param, value, s.robot, unused, s.scenario, s.controller,
-                      e.source, "bisection.param");
+      c.plan->bisection_parameter(b).apply(value, {s.robot, unused, s.scenario, s.controller});
       ++record.iterations;
       const RunOutcome o = simulate_one(c, p, s, designed_for(c, g, m, s));
       why = o.status == RecordStatus::ok ? "ok but not settled within 0.01 rad"

@@ -5,6 +5,8 @@
 // one (point, scenario, controller) form a group: they are simulated together so every model
 // sees the same noise and can be compared with `full`. Shards and workers take whole groups.
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +20,64 @@ struct RunSetup {
   Scenario scenario;
   ControllerSpec controller;  ///< options with the point's controller values and reference
 };
+
+/// The parts of one run's setup a sweep or bisection parameter may set (the payload is
+/// applied to the robot by the caller).
+struct ParameterTarget {
+  RobotParams& robot;
+  Payload& payload;
+  Scenario& scenario;
+  ControllerSpec& controller;
+};
+
+/// A sweep or bisection parameter (docs/experiment_files.md "Parameter names"), resolved once,
+/// where the file is read, to a typed slot: which member of the target it sets, whether it
+/// is a number or a flag (0 or 1), and its unit. The families of names and their units come
+/// from the declarations: robot_param_fields(), the canonical states, the sweepable scenario
+/// numbers (one table in run_plan.cpp), the disturbance kinds' keys, the reference-point
+/// fields and the controller kinds' parameters (controller_parameter); parameter_help() lists
+/// the same families.
+class Parameter {
+ public:
+  /// Where the value lives in one target: a number, a flag, or neither (the target has no
+  /// such element, e.g. an index past its disturbances).
+  struct Slot {
+    double* number = nullptr;
+    bool* flag = nullptr;
+    explicit operator bool() const { return number || flag; }
+  };
+  /// `scratch` receives a controller kind's parameter on a controller of another kind.
+  using Locate = std::function<Slot(const ParameterTarget&, double& scratch)>;
+
+  /// Throws InputError(source, key, name, parameter_help()) for a name of no family.
+  Parameter(const std::string& name, const std::string& source, const std::string& key);
+
+  const std::string& name() const { return name_; }
+  /// SI unit of the values ("kg", "rad", "1/s"); "" for a dimensionless one.
+  const std::string& unit() const { return unit_; }
+  /// controller.<a kind's own parameter> (not control_dt, saturation or design_point.*).
+  bool kind_parameter() const { return kind_parameter_; }
+
+  /// Sets `value` in the target. A kind's parameter changes nothing on a controller of
+  /// another kind. Throws InputError(source, key, ...) when the target has no such element,
+  /// the value is not finite, or a flag's value is neither 0 nor 1.
+  void apply(double value, const ParameterTarget& target) const;
+  /// The value the target holds (a flag as 0 or 1; an unset reference s or heading its
+  /// continuation), or empty when the target has no such element.
+  std::optional<double> value_in(const ParameterTarget& target) const;
+  /// True when `target`'s controller is of a kind that has this parameter itself (always
+  /// true for a parameter that is not a kind's).
+  bool reaches(const ParameterTarget& target) const;
+
+ private:
+  std::string name_, source_, key_, unit_;
+  bool kind_parameter_ = false;
+  Locate locate_;
+};
+
+/// "unknown parameter; expected robot.<model-file key>, payload.mass|height, ...": the
+/// families Parameter resolves, for messages.
+const std::string& parameter_help();
 
 struct RunGroup {
   long index = 0;
@@ -43,20 +103,17 @@ class RunPlan {
   /// Applies the point's values. Throws InputError when they make the robot or scenario
   /// impossible (the run is then recorded as an error).
   RunSetup setup(const RunGroup& group) const;
+  /// The resolved parameter of sweep axis `axis` / of bisection `b` (an element of the
+  /// experiment's bisections).
+  const Parameter& axis_parameter(size_t axis) const { return axes_[axis]; }
+  const Parameter& bisection_parameter(const Bisection& b) const;
 
  private:
   const Experiment* experiment_;
   long point_count_ = 1;
+  std::vector<Parameter> axes_;        ///< one per sweep axis, resolved at construction
+  std::vector<Parameter> bisections_;  ///< one per bisection
 };
-
-/// Sets parameter `name` (docs/experiment_files.md "Parameter names") to `value` in the setup;
-/// the payload is applied to the robot by the caller. A controller kind's parameter
-/// (controller.boundary_layer, Q[i], ...) changes nothing on a controller of another kind; a
-/// flag (scenario.reference[i].ramp) takes 0 or 1. Throws InputError(source, key, ...) for an
-/// unknown name or an index out of range.
-void apply_parameter(const std::string& name, double value, RobotParams& robot, Payload& payload,
-                     Scenario& scenario, ControllerSpec& controller, const std::string& source,
-                     const std::string& key);
 
 /// Controller `controller` as it runs scenario `scenario` (the scenario's reference, if it has
 /// one, replaces the controller's own): what a sweep point's parameters are applied to.
