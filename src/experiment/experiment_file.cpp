@@ -103,7 +103,7 @@ void check_parameter_value(const Experiment& e, const std::string& param, double
       Scenario scenario = named.scenario;
       ControllerSpec controller = controller_of(e, static_cast<int>(si), static_cast<int>(ci));
       try {
-        apply_parameter(param, value, robot, payload, scenario, controller, e.source, where.path);
+        Parameter(param, e.source, where.path).apply(value, {robot, payload, scenario, controller});
         if (payload.mass_kg < 0)
           throw InputError("payload.mass must be >= 0 kg");
         validate_robot_params(with_payload(robot, payload), "robot");
@@ -112,7 +112,14 @@ void check_parameter_value(const Experiment& e, const std::string& param, double
         validate_reference(controller.options.reference, "scenario " + named.name, "reference");
         if (param.rfind("controller.", 0) == 0)
           validate_controller_parameter(controller, param.substr(11), value, "controller");
-        if (scenario.measurement.active() && !(controller.options.sample_period_s > 0))
+        // Only when this parameter makes the pairing unsampled under noise; a pairing that
+        // already is (no control_dt) is refused after the sweeps, naming the controller.
+        const auto unsampled = [](const Scenario& s, const ControllerSpec& c) {
+          return s.measurement.active() && !(c.options.sample_period_s > 0);
+        };
+        if (unsampled(scenario, controller) &&
+            (param == "controller.control_dt" ||
+             !unsampled(named.scenario, controller_of(e, static_cast<int>(si), static_cast<int>(ci)))))
           throw InputError("scenario " + named.name + " with controller " + controller.label +
                            ": sensor noise and delay need a sampled controller (control_dt > 0)");
       } catch (const InputError& error) {
@@ -357,8 +364,9 @@ void check_measurements_have_sampled_controllers(const Field& root, const Experi
       if (!(c.options.sample_period_s > 0))
         (root.has("scenarios") ? root.child("scenarios").item(i) : root.child("scenario"))
             .child("measurement")
-            .fail("sensor noise and delay need a sampled controller (control_dt > 0); " +
-                  c.key_path + " (" + c.label + ") is continuous");
+            .fail("sensor noise and delay need a sampled controller, but " + c.key_path +
+                  " (" + c.label + ", " + c.type + ") has no control_dt (continuous): give " +
+                  c.key_path + " a control_dt > 0 (e.g. 0.005 s) or drop the measurement");
   }
 }
 
