@@ -162,10 +162,10 @@ TEST(ReportSections, OutcomeTableCountsAHandMadeRecordSet) {
              record("full", RecordStatus::diverged, false, -1.0)};
   for (size_t i = 0; i < in.runs.size(); ++i) in.runs[i].run = static_cast<long>(i);
   const std::string table = report::outcome_section(in, {"pp"}, {"reduced", "full"});
-  // runs, recovered, ok, fell, diverged, saturated, lifted, slipped, invalid recoveries, error,
-  // linearly stable
-  EXPECT_NE(table.find("| pp | reduced | 4 | 1 | 2 | 1 | 0 | 0 | 0 | 0 | 0 | 1 | 2 |\n"), std::string::npos) << table;
-  EXPECT_NE(table.find("| pp | full | 2 | 0 | 0 | 0 | 1 | 1 | 0 | 0 | 0 | 0 | 1 |\n"), std::string::npos) << table;
+  // runs, recovered, recovered over supply, ok, fell, diverged, saturated, lifted, slipped,
+  // invalid recoveries, error, linearly stable
+  EXPECT_NE(table.find("| pp | reduced | 4 | 1 | 0 | 2 | 1 | 0 | 0 | 0 | 0 | 0 | 1 | 2 |\n"), std::string::npos) << table;
+  EXPECT_NE(table.find("| pp | full | 2 | 0 | 0 | 0 | 0 | 1 | 1 | 0 | 0 | 0 | 0 | 1 |\n"), std::string::npos) << table;
   const std::string failures = report::failures_section(in);
   EXPECT_NE(failures.find("did not finish ok (4, first 25 listed)"), std::string::npos) << failures;
   EXPECT_NE(failures.find("- run 2 (reduced / pp / tilt, point 0): fell — it fell\n"), std::string::npos)

@@ -58,7 +58,7 @@ std::string row(const Inputs& in, const std::string& scenario, const std::string
 
 std::string design_point_section(const Inputs& in) {
   bool any = false;
-  for (const json& c : in.experiment["controllers"]) any = any || !c["design_point"].is_null();
+  for (const ControllerEntry& c : in.record.controllers) any = any || c.design_point;
   if (!any) return "";
   const std::string axis = in.layout.sweep_params.empty() ? std::string("(no sweep)")
                                                           : parameter_label(in.layout.sweep_params[0]);
@@ -73,10 +73,9 @@ std::string design_point_section(const Inputs& in) {
     << "| scenario | model | controller | designed at | slowest pole (1/s) | status | final s "
        "error (m) | final heading error (rad) | peak abs V (V) | largest ok " << axis << " |\n"
     << "|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const json& s : in.experiment["scenarios"])
-    for (const json& m : in.experiment["models"])
-      for (const json& c : in.experiment["controllers"])
-        o << row(in, s["name"].get<std::string>(), m.get<std::string>(), c["name"].get<std::string>());
+  for (const ScenarioEntry& s : in.record.scenarios)
+    for (const std::string& m : in.record.models)
+      for (const ControllerEntry& c : in.record.controllers) o << row(in, s.name, m, c.name);
   return o.str() + "\n";
 }
 

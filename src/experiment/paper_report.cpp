@@ -5,6 +5,7 @@
 #include <tuple>
 
 #include "report.hpp"
+#include "twip/errors.hpp"
 #include "twip/types.hpp"
 
 namespace twip::report {
@@ -31,10 +32,17 @@ const Run* find_run(const std::vector<Run>& runs, const std::string& model, cons
   return nullptr;
 }
 
+/// A verdict's reason: the run's own status first when it did not finish ok (a claim read
+/// on a run that lifted a wheel or fell says so, whatever the rule gave), then the rule's.
+std::string verdict_reason(const Run& run, const std::string& rule) {
+  if (run.status == "ok") return rule;
+  return "the run " + run.status + (run.reason.empty() ? "" : " (" + run.reason + ")") + "; " + rule;
+}
+
 struct Claim {
   std::string text;
   std::string controller;
-  // (run) => (measured text, reproduced?, reason)
+  // (run) => (measured text, reproduced?, the rule and what it found)
   std::function<std::tuple<std::string, bool, std::string>(const Run&)> check;
 };
 
@@ -73,10 +81,8 @@ std::vector<Claim> paper_claims() {
                    const bool ok = r.status == "ok" && (!t || *t > 8.0);
                    return std::make_tuple("within 1 cm at " + opt(t) + " s, 1 mm at " +
                                               opt(r.metrics.s_settling_1mm_s) + " s",
-                                          ok, r.status != "ok"
-                                                  ? "the run " + r.status + ": nothing returns"
-                                                  : std::string("rule: ok, and s not within 1 cm "
-                                                                "before 8 s"));
+                                          ok, std::string("rule: ok, and s not within 1 cm "
+                                                          "before 8 s"));
                  }});
   for (const char* ctrl : {"pp", "pismc"})
     c.push_back({std::string("upright balancing succeeds (") + ctrl + ")", ctrl,
@@ -84,8 +90,7 @@ std::vector<Claim> paper_claims() {
                    const bool ok = r.status == "ok" && r.metrics.pitch_settling_001rad_s;
                    return std::make_tuple(r.status + ", |pitch| <= 0.01 rad from " +
                                               opt(r.metrics.pitch_settling_001rad_s) + " s",
-                                          ok, r.reason.empty() ? std::string("rule: ok and settled")
-                                                               : r.reason);
+                                          ok, std::string("rule: ok and settled"));
                  }});
   return c;
 }
@@ -103,8 +108,11 @@ std::string metrics_table(const std::vector<Run>& runs) {
       << opt(m.pitch_settling_001rad_s) << " | " << opt(m.pitch_settling_2pct_s) << " | "
       << num(m.peak_abs_s_m) << " | " << opt(m.s_settling_1cm_s) << " | "
       << opt(m.s_settling_1mm_s) << " | " << num(m.peak_abs_voltage_V, 4) << " | "
-      << num(m.chattering_amplitude_V) << " | " << run.steps << " |\n";
+      << (m.chattering_amplitude_V ? num(*m.chattering_amplitude_V) : "–") << " | "
+      << run.steps << " |\n";
   }
+  o << "\nChattering: max |V - mean| over the last second, – for a run not longer than that "
+       "second (its window would hold the transient).\n";
   bool any_reason = false;
   for (const auto& run : runs)
     if (!run.reason.empty()) {
@@ -153,30 +161,31 @@ std::string splits_section(const std::vector<PoleSplitRecord>& splits) {
 }  // namespace
 
 std::string paper_report_markdown(const Inputs& in) {
-  const nlohmann::json& e = in.experiment;
-  const nlohmann::json& scenario = e["scenarios"][0];
+  const ExperimentRecord& e = in.record;
+  if (e.scenarios.empty()) throw InputError("experiment.json: scenarios: the paper report needs one");
+  const ScenarioEntry& scenario = e.scenarios.front();
   const std::vector<Run> runs = runs_of(in.runs);
   std::ostringstream o;
   o << "# Paper reproduction: Nawawi et al., PISMC for a two-wheeled inverted pendulum\n\n"
-    << "Experiment file: `" << e["source"].get<std::string>() << "`. Initial tilt "
-    << num(scenario["x0"]["pitch"].get<double>(), 6) << " rad, all else zero, "
-    << num(scenario["duration"].get<double>()) << " s. Models: ";
-  for (const auto& m : e["models"]) o << "`" << m.get<std::string>() << "` ";
+    << "Experiment file: `" << e.source << "`. Initial tilt " << num(scenario.x0[kPitch], 6)
+    << " rad, all else zero, " << num(scenario.duration_s) << " s. Models: ";
+  for (const auto& m : e.models) o << "`" << m << "` ";
   o << "(docs/models.md). Controllers: ";
-  for (const auto& c : e["controllers"]) {
-    const double dt = c["control_dt"];
-    o << "`" << c["name"].get<std::string>() << "` (" << c["type"].get<std::string>()
+  for (const ControllerEntry& c : e.controllers) {
+    const double dt = c.control_dt_s;
+    o << "`" << c.name << "` (" << c.type
       << (dt > 0 ? ", sampled every " + num(dt) + " s" : std::string(", continuous")) << ") ";
   }
   o << "\n\n## The paper's claims beside the measured figures\n\n"
        "| claim | model | measured | verdict | rule / reason |\n|---|---|---|---|---|\n";
   for (const Claim& claim : paper_claims())
-    for (const auto& model : e["models"]) {
+    for (const std::string& model : e.models) {
       const Run* run = find_run(runs, model, claim.controller);
       if (!run) continue;
       const auto [measured, ok, why] = claim.check(*run);
-      o << "| " << claim.text << " | " << model.get<std::string>() << " | " << measured << " | "
-        << (ok ? "reproduced" : "**not reproduced**") << " | " << why << " |\n";
+      o << "| " << claim.text << " | " << model << " | " << measured << " | "
+        << (ok ? "reproduced" : "**not reproduced**") << " | " << verdict_reason(*run, why)
+        << " |\n";
     }
   o << "\n### Peak voltage against a 12 V supply\n\n";
   for (const auto& run : runs)

@@ -80,16 +80,16 @@ std::vector<std::string> list_files(const std::string& dir, const std::string& e
 std::vector<std::string> make_animations(const Inputs& in, const std::string& out_dir,
                                          std::ostream& log, const std::atomic<bool>* stop) {
   std::vector<std::string> written;
-  for (const auto& a : in.experiment["animations"]) {
+  for (const AnimationEntry& a : in.record.animations) {
     std::vector<std::string> files, labels;
-    for (const auto& model : a["models"])
+    for (const std::string& model : a.models)
       for (const RunRecord& r : in.runs)
-        if (r.point == 0 && r.model == model && r.controller == a["controller"] &&
-            r.scenario == a["scenario"] && !r.trajectory.empty()) {
+        if (r.point == 0 && r.model == model && r.controller == a.controller &&
+            r.scenario == a.scenario && !r.trajectory.empty()) {
           files.push_back(out_dir + "/" + r.trajectory);
-          labels.push_back(model.get<std::string>());
+          labels.push_back(model);
         }
-    const std::string file = a["file"].get<std::string>();
+    const std::string& file = a.file;
     if (files.empty()) {
       log << "twip: warning: no trajectory for animation " << file << "\n";
       continue;
@@ -124,6 +124,7 @@ RunMetrics shown_metrics(const RunRecord& run) { return run.metrics.value_or(Run
 Inputs read_inputs(const std::string& out_dir) {
   Inputs in;
   in.experiment = read_json(out_dir + "/experiment.json");
+  in.record = read_experiment_record(in.experiment, out_dir + "/experiment.json");
   in.linearizations = read_json(out_dir + "/linearizations.json");
   in.runs = read_run_records(out_dir + "/runs.csv", &in.layout);
   std::error_code ec;
@@ -138,10 +139,9 @@ namespace {
 /// The units of the swept and bisected parameters, for the plot script's axis labels.
 nlohmann::json axes_json(const Inputs& in) {
   nlohmann::json units = nlohmann::json::object();
-  for (const auto& axis : in.experiment["sweeps"])
-    units[axis["param"].get<std::string>()] = parameter_unit(axis["param"].get<std::string>());
-  for (const auto& search : in.experiment["bisections"])
-    units[search["param"].get<std::string>()] = parameter_unit(search["param"].get<std::string>());
+  for (const std::string& param : in.record.sweep_params) units[param] = parameter_unit(param);
+  for (const BisectionEntry& search : in.record.bisections)
+    units[search.param] = parameter_unit(search.param);
   return {{"units", units}};
 }
 
@@ -171,8 +171,8 @@ void write_report(const std::string& out_dir, std::ostream& log, const std::atom
   in.figures = list_files(out_dir + "/figures", ".png", "figures/");
   in.skipped_figures = skipped_figures(out_dir + "/figures/figures.json");
   in.animations = make_animations(in, out_dir, log, stop);
-  const std::string markdown = in.experiment["report"] == "paper" ? paper_report_markdown(in)
-                                                                  : study_report_markdown(in);
+  const std::string markdown = in.record.report == "paper" ? paper_report_markdown(in)
+                                                             : study_report_markdown(in);
   write_file_atomically(out_dir + "/report.md", markdown);
   log << "twip: wrote " << out_dir << "/report.md (" << in.runs.size() << " runs)\n";
 }
@@ -256,33 +256,62 @@ std::string sweep_label(const RecordLayout& layout, const std::vector<double>& v
   return label;
 }
 
+std::optional<double> supply_load(const RunRecord& run) {
+  if (!run.metrics) return std::nullopt;
+  if (run.metrics->supply_demand_ratio) return run.metrics->supply_demand_ratio;
+  return run.metrics->peak_abs_voltage_V / kDefaultSupply_V;
+}
+
+bool over_supply(const RunRecord& run) {
+  const std::optional<double> load = supply_load(run);
+  return load && *load > 1.0;
+}
+
+namespace {
+
+/// "- run 12 (full / lqr / tilt, sweep point): demand 3.2 x the supply" (or "x 24 V").
+std::string supply_line(const Inputs& in, const RunRecord& r) {
+  const bool own = r.metrics->supply_demand_ratio.has_value();
+  return "- run " + std::to_string(r.run) + " (" + r.model + " / " + r.controller + " / " +
+         r.scenario + (r.sweep_values.empty() ? "" : ", " + sweep_label(in.layout, r.sweep_values)) +
+         "): " + to_string(r.status) + (r.recovered ? ", recovered" : "") + ", " +
+         (own ? "demand " + num(*supply_load(r)) + " x the supply"
+              : "peak " + num(r.metrics->peak_abs_voltage_V, 4) + " V = " +
+                    num(*supply_load(r)) + " x " + num(kDefaultSupply_V) + " V") +
+         "\n";
+}
+
+}  // namespace
+
 std::string supply_section(const Inputs& in) {
-  std::ostringstream list;
-  long checked = 0, over = 0;
+  std::string list;
+  long own = 0, defaulted = 0, over = 0, over_recovered = 0;
   double worst = 0.0;
   for (const RunRecord& r : in.runs) {
-    if (!r.metrics || !r.metrics->supply_demand_ratio) continue;
-    const std::optional<double>& ratio = r.metrics->supply_demand_ratio;
-    ++checked;
-    worst = std::max(worst, *ratio);
-    if (!(*ratio > 1.0)) continue;
-    if (over++ < 25)
-      list << "- run " << r.run << " (" << r.model << " / " << r.controller << " / " << r.scenario
-           << (r.sweep_values.empty() ? "" : ", " + sweep_label(in.layout, r.sweep_values))
-           << "): demand " << num(*ratio) << " x the supply\n";
+    if (!supply_load(r)) continue;
+    ++(r.metrics->supply_demand_ratio ? own : defaulted);
+    worst = std::max(worst, *supply_load(r));
+    if (!over_supply(r)) continue;
+    over_recovered += r.recovered;
+    if (over++ < 25) list += supply_line(in, r);
   }
   std::ostringstream o;
   o << "## Supply voltage\n\n";
-  if (checked == 0)
-    return o.str() + "The robot file gives no `motor_supply_voltage`: the supply is unlimited "
-                     "and no run is checked against it (the peak voltages are in the metrics).\n\n";
-  o << checked << " runs checked against the robot's `motor_supply_voltage` (runs.csv "
-       "`supply_demand_ratio`: peak unsaturated demand / supply, offset included); largest "
-       "ratio " << num(worst) << ". ";
+  if (own > 0)
+    o << own << " runs checked against the robot's `motor_supply_voltage` (runs.csv "
+         "`supply_demand_ratio`: peak unsaturated demand / supply, offset included). ";
+  if (defaulted > 0)
+    o << defaulted << " runs" << (own > 0 ? " whose robot gives" : "' robot gives")
+      << " no `motor_supply_voltage`, checked against a default " << num(kDefaultSupply_V)
+      << " V (runs.csv `peak_abs_voltage_V`, the peak applied |V|: a lower bound of the "
+         "demand). ";
+  if (own + defaulted == 0) return o.str() + "No run has metrics.\n\n";
+  o << "Largest demand " << num(worst) << " x the supply. ";
   if (over == 0) return o.str() + "No run demanded more than the supply.\n\n";
-  o << "**" << over << " runs demanded more than the supply** (a real robot would saturate "
-       "there; a controller's `saturation` models that)" << (over > 25 ? ", the first 25 listed" : "")
-    << ":\n\n" << list.str();
+  o << "**" << over << " runs demanded more than the supply, " << over_recovered
+    << " of them counted as recovered** (a real robot would saturate there; a controller's "
+       "`saturation` models that; runs.csv keeps their status)"
+    << (over > 25 ? ", the first 25 listed" : "") << ":\n\n" << list;
   return o.str() + "\n";
 }
 

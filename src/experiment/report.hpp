@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "experiment_record.hpp"
 #include "twip/experiment/run_record.hpp"
 
 namespace twip::report {
@@ -17,7 +18,8 @@ namespace twip::report {
 // exception-escape reports the implicit move constructor, noexcept because every member's is:
 // its analysis reaches throwing code inside nlohmann::json's own noexcept move (third party).
 struct Inputs {  // NOLINT(bugprone-exception-escape)
-  nlohmann::json experiment;      ///< experiment.json (dump_experiment)
+  nlohmann::json experiment;      ///< experiment.json (dump_experiment), as parsed
+  ExperimentRecord record;        ///< experiment.json, typed: what the reports read of it
   nlohmann::json linearizations;  ///< linearizations.json: models, designs
   RecordLayout layout;  ///< runs.csv's sweep and diff columns
   std::vector<RunRecord> runs;
@@ -56,9 +58,17 @@ std::string failures_section(const Inputs& inputs);
 /// forces (contact_report.cpp).
 std::string contact_section(const Inputs& inputs, const std::vector<std::string>& controllers,
                             const std::vector<std::string>& models);
-/// The supply check: the runs whose peak unsaturated demand exceeded the robot's
-/// motor_supply_voltage (supply_demand_ratio > 1), the first 25 listed; a one-line note
-/// when no run has a supply (unlimited).
+/// The supply a report checks a run against when its robot gives no motor_supply_voltage, V:
+/// twice the paper robot's 12 V, so only demands no small robot's battery gives are flagged.
+inline constexpr double kDefaultSupply_V = 24.0;
+/// A run's demand over its supply: runs.csv supply_demand_ratio where the robot gives a
+/// supply, else peak_abs_voltage_V / kDefaultSupply_V (the peak applied |V| at the output
+/// samples, a lower bound of the unsaturated demand). Empty for a run without metrics.
+std::optional<double> supply_load(const RunRecord& run);
+/// supply_load > 1: the run needed more than the supply (flagged, never re-classified).
+bool over_supply(const RunRecord& run);
+/// The supply check: the runs whose demand exceeded the robot's motor_supply_voltage
+/// (supply_demand_ratio > 1) or, without one, kDefaultSupply_V; the first 25 listed.
 std::string supply_section(const Inputs& inputs);
 
 /// Shared pieces.

@@ -18,12 +18,6 @@ namespace {
 
 using nlohmann::json;
 
-std::vector<std::string> names_of(const json& list, const char* key = nullptr) {
-  std::vector<std::string> out;
-  for (const auto& item : list) out.push_back(key ? item[key].get<std::string>() : item.get<std::string>());
-  return out;
-}
-
 /// The records grouped by a key (text values of some fields), in one pass: a section looks
 /// each table cell's records up instead of scanning all records per cell (R runs: O(R log R),
 /// not O(R^2) for a map with one cell per sweep point).
@@ -141,7 +135,7 @@ std::string mismatch_section(const Inputs& in, const std::vector<std::string>& s
   });
   for (const auto& s : scenarios)
     for (const auto& c : controllers)
-      for (const auto& m : names_of(in.experiment["models"])) {
+      for (const auto& m : in.record.models) {
         if (m == "full") continue;
         const MismatchRow row = mismatch_row(by_run({s, c, m}), full_ok);
         if (!row.any) continue;
@@ -189,13 +183,13 @@ std::string map_cell(const std::vector<const RunRecord*>& runs) {
 std::string recovery_maps_section(const Inputs& in, const std::vector<std::string>& scenarios,
                                   const std::vector<std::string>& controllers,
                                   const std::vector<std::string>& models) {
-  const json& sweeps = in.experiment["sweeps"];
+  const std::vector<std::string>& sweeps = in.record.sweep_params;
   if (sweeps.empty()) return "";
-  if (in.experiment["sampling"]["mode"] == "random")
+  if (in.record.random_sampling)
     return "## Random sampling\n\nEach sweep axis drawn uniformly in its span; outcomes above, "
            "scatter plots in the figures.\n\n";
-  const std::string a0 = sweeps[0]["param"];
-  const std::string a1 = sweeps.size() > 1 ? sweeps[1]["param"].get<std::string>() : "";
+  const std::string a0 = sweeps[0];
+  const std::string a1 = sweeps.size() > 1 ? sweeps[1] : "";
   const auto [v0, v1] = axis_values(in.runs, !a1.empty());
   const Groups<RunRecord> by_cell(in.runs, [](const RunRecord& r) {
     return Groups<RunRecord>::Key{r.scenario, r.controller, r.model, sweep_text(r, 0), sweep_text(r, 1)};
@@ -225,12 +219,6 @@ std::string recovery_maps_section(const Inputs& in, const std::vector<std::strin
   return o.str();
 }
 
-/// Whether search `b` (an entry of experiment.json "bisections") bisects scenario `name`.
-bool bisects(const json& b, const std::string& name) {
-  const auto scenarios = names_of(b["scenarios"]);
-  return scenarios.empty() || std::find(scenarios.begin(), scenarios.end(), name) != scenarios.end();
-}
-
 /// "87 %": r's limit as a share of the reference controller's in the same scenario, model and
 /// sweep point; "–" when either is not bracketed or the reference limit is 0.
 std::string share_of_reference(const BisectionRecord& r, const Groups<BisectionRecord>& by_cell,
@@ -246,18 +234,18 @@ std::string share_of_reference(const BisectionRecord& r, const Groups<BisectionR
 /// controllers, each limit as a share of the first controller's (the file's reference).
 std::string bisection_section(const Inputs& in) {
   if (!in.bisection) return "";
-  const auto controllers = names_of(in.experiment["controllers"], "name");
+  const auto controllers = in.record.controller_names();
   const bool compare = controllers.size() > 1;
   const Groups<BisectionRecord> by_cell(*in.bisection, [](const BisectionRecord& r) {
     return Groups<BisectionRecord>::Key{r.scenario, r.controller, r.model, sweep_cells(r.sweep_values)};
   });
   const auto [sweep_head, sweep_rule] = sweep_header(in.layout);
   std::ostringstream o;
-  for (const json& b : in.experiment["bisections"]) {
-    const std::string param = b["param"].get<std::string>(), unit = parameter_unit(param);
-    o << "## Largest recoverable `" << param << "`\n\nBisection in [" << num(b["low"].get<double>())
-      << ", " << num(b["high"].get<double>()) << "] to a relative bracket of "
-      << num(b["tolerance"].get<double>())
+  for (const BisectionEntry& b : in.record.bisections) {
+    const std::string& param = b.param;
+    const std::string unit = parameter_unit(param);
+    o << "## Largest recoverable `" << param << "`\n\nBisection in [" << num(b.low)
+      << ", " << num(b.high) << "] to a relative bracket of " << num(b.tolerance)
       << " (recovered = ok and settled within 0.01 rad). `recovers_at_high` means the true "
          "limit is above the searched range.";
     if (compare)
@@ -268,7 +256,7 @@ std::string bisection_section(const Inputs& in) {
       << " | smallest failed | outcome | runs | failure at the smallest failed |\n|---|---|---"
       << sweep_rule << (compare ? "|---" : "") << "|---|---|---|---|---|\n";
     for (const BisectionRecord& r : *in.bisection) {
-      if (!bisects(b, r.scenario)) continue;
+      if (!b.bisects(r.scenario)) continue;
       std::string why = r.failure_at_smallest_failed;
       if (why.size() > 90) why = why.substr(0, 87) + "...";
       o << "| " << r.scenario << " | " << r.controller << " | " << r.model << " "
@@ -337,9 +325,9 @@ std::string bisection_outcomes(const std::vector<BisectionRecord>& records,
 
 /// The outcome table's header (outcome_section).
 constexpr const char* kOutcomeHeader =
-    "| controller | model | runs | recovered | ok | fell | diverged | saturated | lifted | "
-    "slipped | invalid recoveries | error | linearly stable |\n"
-    "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    "| controller | model | runs | recovered | recovered over supply | ok | fell | diverged | "
+    "saturated | lifted | slipped | invalid recoveries | error | linearly stable |\n"
+    "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
 
 /// Lifted or slipped, yet settled within 0.01 rad: a recovery the rolling contact cannot give.
 bool recovered_with_invalid_contact(const RunRecord& r) {
@@ -360,7 +348,9 @@ std::string outcome_section(const Inputs& in, const std::vector<std::string>& co
        "error (the run could not be set up). *Invalid recoveries* are lifted or slipped runs "
        "that settled within 0.01 rad: recoveries that relied on a wheel pulling the ground or "
        "on more friction than given (runs.csv min_normal_force_N, max_friction_required). A run *recovered* when it finished ok with |pitch| inside 0.01 rad for "
-       "good by its end. *Linearly stable* counts runs whose linear closed loop, on the run "
+       "good by its end; *recovered over supply* counts the recoveries that needed more than "
+       "the supply (the robot's motor_supply_voltage, else a default " << num(kDefaultSupply_V)
+    << " V; section Supply voltage): runs.csv counts them as recovered. *Linearly stable* counts runs whose linear closed loop, on the run "
        "model linearized for the run's robot, decays: every real part of eig(A - B K) < 0 for "
        "continuous control, every |eig(Phi - Gamma K)| < 1 of the exact zero-order-hold "
        "discretization for a sampled controller (column closed_loop_max_real_1ps: the slowest "
@@ -372,8 +362,8 @@ std::string outcome_section(const Inputs& in, const std::vector<std::string>& co
   });
   if (in.bisection) {
     std::string params;
-    for (const json& b : in.experiment["bisections"])
-      params += (params.empty() ? "`" : ", `") + b["param"].get<std::string>() + "`";
+    for (const BisectionEntry& b : in.record.bisections)
+      params += (params.empty() ? "`" : ", `") + b.param + "`";
     o << bisection_outcomes(*in.bisection, controllers, models) << "Runs at the nominal value of "
       << params << " (the searches' own runs are in the table above):\n\n" << kOutcomeHeader;
   }
@@ -381,16 +371,17 @@ std::string outcome_section(const Inputs& in, const std::vector<std::string>& co
     for (const auto& m : models) {
       const auto& runs = by_pairing({c, m});
       std::map<RecordStatus, long> count;
-      long stable = 0, recovered = 0, invalid_recoveries = 0;
+      long stable = 0, recovered = 0, invalid_recoveries = 0, over = 0;
       for (const RunRecord* r : runs) {
         ++count[r->status];
         recovered += r->recovered;
+        over += r->recovered && over_supply(*r);
         invalid_recoveries += recovered_with_invalid_contact(*r);
         const auto& re = r->closed_loop_max_real_1ps;
         stable += re && *re < 0;
       }
       o << "| " << c << " | " << m << " | " << runs.size() << " | " << recovered << " | "
-        << count[RecordStatus::ok] << " | " << count[RecordStatus::fell] << " | "
+        << over << " | " << count[RecordStatus::ok] << " | " << count[RecordStatus::fell] << " | "
         << count[RecordStatus::diverged] << " | " << count[RecordStatus::saturated] << " | "
         << count[RecordStatus::lifted] << " | " << count[RecordStatus::slipped] << " | "
         << invalid_recoveries << " | " << count[RecordStatus::error] << " | " << stable << " |\n";
@@ -416,20 +407,18 @@ std::string failures_section(const Inputs& in) {
 }
 
 std::string study_report_markdown(const Inputs& in) {
-  const json& e = in.experiment;
-  const auto scenarios = names_of(e["scenarios"], "name");
-  const auto controllers = names_of(e["controllers"], "name");
-  const auto models = names_of(e["models"]);
+  const ExperimentRecord& e = in.record;
+  const auto scenarios = e.scenario_names();
+  const auto controllers = e.controller_names();
+  const auto& models = e.models;
   std::ostringstream o;
-  o << "# " << e["name"].get<std::string>() << "\n\n";
-  if (!e["description"].get<std::string>().empty()) o << e["description"].get<std::string>() << "\n\n";
-  o << "Experiment file: `" << e["source"].get<std::string>() << "`; " << in.runs.size()
-    << " runs (" << e["counts"]["points"] << " sweep points x " << scenarios.size()
-    << " scenarios x " << controllers.size() << " controllers x " << models.size()
-    << " models), seed " << e["seed"] << ". Every run is reproducible with `twip run FILE --run "
-       "INDEX` (the `run` column).\n\n";
-  if (!e["notes"].get<std::string>().empty())
-    o << "## Study notes\n\n" << e["notes"].get<std::string>() << "\n\n";
+  o << "# " << e.name << "\n\n";
+  if (!e.description.empty()) o << e.description << "\n\n";
+  o << "Experiment file: `" << e.source << "`; " << in.runs.size() << " runs (" << e.points
+    << " sweep points x " << scenarios.size() << " scenarios x " << controllers.size()
+    << " controllers x " << models.size() << " models), seed " << e.seed
+    << ". Every run is reproducible with `twip run FILE --run INDEX` (the `run` column).\n\n";
+  if (!e.notes.empty()) o << "## Study notes\n\n" << e.notes << "\n\n";
   o << outcome_section(in, controllers, models) << contact_section(in, controllers, models)
     << bisection_section(in) << mismatch_section(in, scenarios, controllers)
     << design_point_section(in) << pairing_section(in)

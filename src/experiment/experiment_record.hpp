@@ -1,0 +1,62 @@
+#pragma once
+// experiment.json as the reports read it: every key a report needs, typed, read in one place
+// (experiment_record.cpp) from the layout dump_experiment writes (format version
+// kOutputFormatVersion). The reports use these members instead of string lookups into the
+// raw JSON, so a renamed or retyped key fails here, once, with the file and key named.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace twip::report {
+
+struct ScenarioEntry {
+  std::string name;
+  std::array<double, 6> x0{};  ///< initial state, canonical order
+  double duration_s = 0.0;
+};
+
+struct ControllerEntry {
+  std::string name, type;
+  double control_dt_s = 0.0;
+  bool design_point = false;  ///< the entry has a design_point (not null)
+};
+
+struct BisectionEntry {
+  std::string param;
+  double low = 0.0, high = 0.0, tolerance = 0.0;
+  std::vector<std::string> scenarios;  ///< empty = every scenario
+  /// True when this search bisects scenario `name`.
+  bool bisects(const std::string& name) const;
+};
+
+struct AnimationEntry {
+  std::string scenario, controller, file;
+  std::vector<std::string> models;
+};
+
+struct ExperimentRecord {
+  int format_version = 0;
+  std::string name, description, notes, source;
+  std::string report;  ///< "paper" or "study"
+  std::uint64_t seed = 0;
+  long points = 0;  ///< counts.points
+  std::vector<std::string> models;
+  std::vector<ScenarioEntry> scenarios;
+  std::vector<ControllerEntry> controllers;
+  std::vector<std::string> sweep_params;  ///< one per sweep axis, in order
+  bool random_sampling = false;
+  std::vector<BisectionEntry> bisections;
+  std::vector<AnimationEntry> animations;
+
+  std::vector<std::string> scenario_names() const;
+  std::vector<std::string> controller_names() const;
+};
+
+/// Reads the record from experiment.json's parsed JSON. Throws InputError naming `path` and
+/// the key path (`controllers[1].control_dt`) for a missing or mistyped key.
+ExperimentRecord read_experiment_record(const nlohmann::json& experiment, const std::string& path);
+
+}  // namespace twip::report
