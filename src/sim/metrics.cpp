@@ -60,7 +60,7 @@ const std::vector<MetricColumn>& metric_columns() {
       {"peak_abs_voltage_V", &M::peak_abs_voltage_V, nullptr},
       {"supply_demand_ratio", nullptr, &M::supply_demand_ratio},
       {"rms_voltage_V", &M::rms_voltage_V, nullptr},
-      {"chattering_amplitude_V", &M::chattering_amplitude_V, nullptr},
+      {"chattering_amplitude_V", nullptr, &M::chattering_amplitude_V},
       {"max_slip_mps", &M::max_slip_mps, nullptr},
       {"max_penetration_m", &M::max_penetration_m, nullptr},
       {"max_constraint_error", &M::max_constraint_error, nullptr},
@@ -127,8 +127,11 @@ void whole_run(const Samples& samples, const Reference& reference, RunMetrics& m
 }
 
 /// samples => means over the last second and the command's chattering about its mean there.
+/// Chattering is left empty when that window reaches back to the run's first sample: it would
+/// measure the transient (a smooth 1 s LQR recovery from 0.2 rad read 29.5 V), not an
+/// oscillation about a steady command.
 void last_second(const Samples& samples, RunMetrics& m) {
-  const double window_start = m.final_time_s - 1.0;
+  const double window_start = m.final_time_s - kLastWindow_s;
   Input mean = Input::Zero();
   int count = 0;
   double pitch_sum = 0.0, v_sum = 0.0;
@@ -143,10 +146,12 @@ void last_second(const Samples& samples, RunMetrics& m) {
   m.mean_pitch_last_s_rad = pitch_sum / count;
   m.mean_v_last_s_mps = v_sum / count;
   mean /= count;
+  if (!(window_start > samples.front().t_s)) return;
+  double chattering = 0.0;
   for (const Observation& o : samples)
     if (o.t_s >= window_start)
-      m.chattering_amplitude_V =
-          std::max(m.chattering_amplitude_V, (o.voltages - mean).cwiseAbs().maxCoeff());
+      chattering = std::max(chattering, (o.voltages - mean).cwiseAbs().maxCoeff());
+  m.chattering_amplitude_V = chattering;
 }
 
 }  // namespace

@@ -31,7 +31,8 @@ struct RunMetrics {
   /// for more than the supply (set by the caller from DemandRecorder::peak_demand_V).
   std::optional<double> supply_demand_ratio;
   /// Voltage oscillation about its mean over the last second: max |V - mean| (both motors).
-  double chattering_amplitude_V = 0.0;
+  /// Empty when the run is not longer than that second (the window would hold the start).
+  std::optional<double> chattering_amplitude_V;
   double max_slip_mps = 0.0;
   double max_penetration_m = 0.0;  ///< deepest wheel-ground penetration (0 but for soft contact)
   double max_constraint_error = 0.0;
@@ -44,6 +45,9 @@ struct RunMetrics {
   bool diverged = false;
   double final_time_s = 0.0;
 };
+
+/// The window of the last-second means and the chattering amplitude, s.
+inline constexpr double kLastWindow_s = 1.0;
 
 /// A metric as a table column: exactly one of the two member pointers is set.
 struct MetricColumn {
