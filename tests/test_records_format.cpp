@@ -2,6 +2,7 @@
 // the typed reader the reports use, sweep parameters resolved once to typed slots, the
 // chattering metric's window, the reports' supply flag and the paper verdicts' reasons, and
 // the message for noisy sensors on a continuous controller (the README example's).
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -148,6 +149,36 @@ TEST_F(ExperimentRecords, TheReaderNamesAMissingOrMistypedKeyWithItsPath) {
   j["scenarios"][0]["duration"] = "long";
   expect_input_error([&] { report::read_experiment_record(j, "e.json"); },
                      {"scenarios[0].duration", "wrong type"});
+}
+
+TEST_F(ExperimentRecords, TheLinearizationsRecordHoldsEveryPairingOfTheStudy) {
+  const auto run = testing::run_cli({"run", tiny_study().string(), "-o", "out", "--no-report", "--quiet"}, dir);
+  ASSERT_EQ(run.exit_code, 0) << testing::describe(run);
+  const report::LinearizationsRecord r = report::read_linearizations_record(
+      json::parse(testing::slurp_existing(dir / "out/linearizations.json")), "l.json");
+  ASSERT_EQ(r.models.size(), 1u);
+  EXPECT_EQ(r.models[0].model, "reduced");
+  EXPECT_EQ(r.models[0].A.size(), 6u);
+  EXPECT_EQ(r.models[0].B.at(0).size(), 2u);
+  ASSERT_EQ(r.designs.size(), 2u);  // lqr and pp on reduced, at upright rest
+  for (const report::DesignEntry& d : r.designs) {
+    SCOPED_TRACE(d.controller);
+    EXPECT_EQ(d.model, "reduced");
+    EXPECT_EQ(d.K.size(), 2u);
+    EXPECT_EQ(d.K.at(1).size(), 6u);
+    EXPECT_FALSE(d.design_point.has_value());
+    ASSERT_EQ(d.closed_loop_poles.size(), 6u);
+    // Continuous control: the verdict's rate (closed_loop_rate) and the poles (poles_json)
+    // are two fields of the same loop; the reader must pair them from the same entry. Both
+    // are eig(A - B K), so they agree to rounding (1e-9 relative is generous).
+    double largest = -INFINITY;
+    for (const auto& p : d.closed_loop_poles) largest = std::max(largest, p[0]);
+    ASSERT_TRUE(d.closed_loop_max_real_1ps.has_value());
+    EXPECT_NEAR(*d.closed_loop_max_real_1ps, largest, 1e-9 * std::abs(largest));
+    EXPECT_LT(largest, 0.0);
+  }
+  expect_input_error([] { report::read_linearizations_record(json{{"models", json::object()}}, "l.json"); },
+                     {"l.json", "designs", "missing"});
 }
 
 // ------------------------------------------------------------------ sweep parameters
@@ -314,11 +345,11 @@ TEST(PaperReport, AVerdictOnARunThatDidNotFinishOkSaysWhy) {
   in.linearizations = {{"models", json::object()}, {"designs", json::array()}};
   RunRecord lifted = run_of("full", RecordStatus::lifted, false, 10.0, std::nullopt);
   lifted.metrics->pitch_overshoot_rad = 0.276;
-  lifted.reason = "a wheel lifted at t = 0.12 s";
+  lifted.reason = "a wheel lifted at t = 0.12 s (|N| = 1.5)";  // a bare | would end the cell
   in.runs = {lifted};
   const std::string md = report::paper_report_markdown(in);
   EXPECT_NE(md.find("| pole-placement tilt overshoot about 0.3 rad | full | 0.276 rad | **not reproduced** | "
-                    "the run lifted (a wheel lifted at t = 0.12 s); rule: 0.25-0.35 rad |"),
+                    "the run lifted (a wheel lifted at t = 0.12 s (\\|N\\| = 1.5)); rule: 0.25-0.35 rad |"),
             std::string::npos) << md;
 }
 

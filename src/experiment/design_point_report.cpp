@@ -9,19 +9,17 @@
 namespace twip::report {
 namespace {
 
-using json = nlohmann::json;
 
 /// "v 0.5 m/s, w 2 rad/s, slope 0.052 rad" of the design entry, or "upright rest".
-std::string design_point_text(const json& designs, const std::string& controller,
+std::string design_point_text(const std::vector<DesignEntry>& designs, const std::string& controller,
                               const std::string& model, const std::string& scenario) {
-  for (const json& d : designs) {
-    if (d["controller"] != controller || d["model"] != model) continue;
-    if (!d.contains("design_point")) return "upright rest";
-    if (d["scenario"] != scenario) continue;
-    const json& p = d["design_point"];
-    return "v " + num(p["v"].get<double>()) + " m/s, ω " + num(p["heading_rate"].get<double>()) +
-           " rad/s, slope " + num(p["slope"].get<double>()) + " rad (trim pitch " +
-           num(d["trim"]["pitch"].get<double>(), 4) + " rad)";
+  for (const DesignEntry& d : designs) {
+    if (d.controller != controller || d.model != model) continue;
+    if (!d.design_point) return "upright rest";
+    const DesignPointEntry& p = *d.design_point;
+    if (p.scenario != scenario) continue;
+    return "v " + num(p.v) + " m/s, ω " + num(p.heading_rate) + " rad/s, slope " + num(p.slope) +
+           " rad (trim pitch " + num(p.trim_pitch, 4) + " rad)";
   }
   return "–";
 }
@@ -44,7 +42,7 @@ std::string row(const Inputs& in, const std::string& scenario, const std::string
     if (r.scenario == scenario && r.model == model && r.controller == controller) runs.push_back(&r);
   std::ostringstream o;
   o << "| " << scenario << " | " << model << " | " << controller << " | "
-    << design_point_text(in.linearizations["designs"], controller, model, scenario) << " | ";
+    << design_point_text(in.linearization_record.designs, controller, model, scenario) << " | ";
   if (runs.empty()) return o.str() + "– | – | – | – | – | – |\n";
   const RunRecord& first = *runs.front();
   const RunMetrics m = shown_metrics(first);

@@ -21,8 +21,8 @@ struct Node {
   std::string key_path(const std::string& key) const { return path.empty() ? key : path + "." + key; }
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
     throw input_error(file, key_path(key), "",
-                      what + " (not an experiment.json of format version " +
-                          std::to_string(kOutputFormatVersion) + " written by twip run)");
+                      what + " (not as twip run writes it in format version " +
+                          std::to_string(kOutputFormatVersion) + ")");
   }
   const json& at(const std::string& key) const {
     if (!j.is_object() || !j.contains(key)) fail(key, "missing");
@@ -81,7 +81,39 @@ void read_lists(const Node& top, ExperimentRecord& r) {
   for (const Node& a : top.items("animations")) r.animations.push_back(animation_entry(a));
 }
 
+DesignEntry design_entry(const Node& n) {
+  DesignEntry d;
+  d.controller = n.get<std::string>("controller");
+  d.model = n.get<std::string>("model");
+  d.design_model = n.get<std::string>("design_model");
+  d.K = n.get<Matrix>("K");
+  d.closed_loop_poles = n.get<std::vector<std::array<double, 2>>>("closed_loop_poles");
+  d.control_dt_s = n.get<double>("control_dt_s");
+  if (!n.at("closed_loop_max_real_1ps").is_null())
+    d.closed_loop_max_real_1ps = n.get<double>("closed_loop_max_real_1ps");
+  if (n.j.contains("design_point")) {
+    const Node p = n.child("design_point");
+    d.design_point = DesignPointEntry{n.get<std::string>("scenario"), p.get<double>("v"),
+                                      p.get<double>("heading_rate"), p.get<double>("slope"),
+                                      n.child("trim").get<double>("pitch")};
+  }
+  return d;
+}
+
 }  // namespace
+
+LinearizationsRecord read_linearizations_record(const json& linearizations, const std::string& path) {
+  const Node top{linearizations, "", path};
+  LinearizationsRecord r;
+  const Node models = top.child("models");
+  if (!models.j.is_object()) top.fail("models", "is not an object");
+  for (const auto& [name, lin] : models.j.items()) {
+    const Node m{lin, models.key_path(name), path};
+    r.models.push_back({name, m.get<Matrix>("A"), m.get<Matrix>("B")});
+  }
+  for (const Node& d : top.items("designs")) r.designs.push_back(design_entry(d));
+  return r;
+}
 
 bool BisectionEntry::bisects(const std::string& name) const {
   return scenarios.empty() || std::find(scenarios.begin(), scenarios.end(), name) != scenarios.end();

@@ -1,10 +1,11 @@
 #pragma once
-// experiment.json as the reports read it: every key a report needs, typed, read in one place
-// (experiment_record.cpp) from the layout dump_experiment writes (format version
-// kOutputFormatVersion). The reports use these members instead of string lookups into the
+// experiment.json and linearizations.json as the reports read them: every key a report
+// needs, typed, read in one place (experiment_record.cpp) from the layout dump_experiment and
+// the design phase write (format version kOutputFormatVersion). The reports use these members instead of string lookups into the
 // raw JSON, so a renamed or retyped key fails here, once, with the file and key named.
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,8 +56,39 @@ struct ExperimentRecord {
   std::vector<std::string> controller_names() const;
 };
 
+/// linearizations.json's entries as the reports read them (experiment_run.cpp writes them).
+using Matrix = std::vector<std::vector<double>>;
+
+struct ModelLinearization {
+  std::string model;
+  Matrix A, B;  ///< upright rest, nominal robot
+};
+
+struct DesignPointEntry {
+  std::string scenario;
+  double v = 0.0, heading_rate = 0.0, slope = 0.0, trim_pitch = 0.0;
+};
+
+/// One controller x run-model pairing.
+struct DesignEntry {
+  std::string controller, model, design_model;
+  Matrix K;                                              ///< 2 x 6
+  std::vector<std::array<double, 2>> closed_loop_poles;  ///< (re, im) of eig(A - B K)
+  double control_dt_s = 0.0;
+  std::optional<double> closed_loop_max_real_1ps;  ///< empty where JSON has null (not finite)
+  std::optional<DesignPointEntry> design_point;    ///< a design at a scenario's steady motion
+};
+
+struct LinearizationsRecord {
+  std::vector<ModelLinearization> models;  ///< in the file's (sorted) order
+  std::vector<DesignEntry> designs;
+};
+
 /// Reads the record from experiment.json's parsed JSON. Throws InputError naming `path` and
 /// the key path (`controllers[1].control_dt`) for a missing or mistyped key.
 ExperimentRecord read_experiment_record(const nlohmann::json& experiment, const std::string& path);
+/// The same for linearizations.json.
+LinearizationsRecord read_linearizations_record(const nlohmann::json& linearizations,
+                                                const std::string& path);
 
 }  // namespace twip::report

@@ -34,9 +34,12 @@ const Run* find_run(const std::vector<Run>& runs, const std::string& model, cons
 
 /// A verdict's reason: the run's own status first when it did not finish ok (a claim read
 /// on a run that lifted a wheel or fell says so, whatever the rule gave), then the rule's.
+/// The run's reason may hold "|v|": escaped, as a bare | would end the table cell.
 std::string verdict_reason(const Run& run, const std::string& rule) {
   if (run.status == "ok") return rule;
-  return "the run " + run.status + (run.reason.empty() ? "" : " (" + run.reason + ")") + "; " + rule;
+  std::string reason;
+  for (char c : run.reason) reason += c == '|' ? std::string("\\|") : std::string(1, c);
+  return "the run " + run.status + (reason.empty() ? "" : " (" + reason + ")") + "; " + rule;
 }
 
 struct Claim {

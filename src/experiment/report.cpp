@@ -126,6 +126,8 @@ Inputs read_inputs(const std::string& out_dir) {
   in.experiment = read_json(out_dir + "/experiment.json");
   in.record = read_experiment_record(in.experiment, out_dir + "/experiment.json");
   in.linearizations = read_json(out_dir + "/linearizations.json");
+  in.linearization_record =
+      read_linearizations_record(in.linearizations, out_dir + "/linearizations.json");
   in.runs = read_run_records(out_dir + "/runs.csv", &in.layout);
   std::error_code ec;
   if (fs::exists(out_dir + "/bisection.csv", ec)) in.bisection = read_bisection_records(out_dir + "/bisection.csv");
@@ -181,7 +183,7 @@ std::string linearizations_section(const Inputs& in) {
   std::ostringstream o;
   o << "## Linearizations at upright rest (nominal robot)\n\nx' = A x + B u, x = [s, v, pitch, "
        "pitch_rate, heading, heading_rate], u = [V_R, V_L] (CONVENTIONS).\n\n";
-  auto table = [&o](const nlohmann::json& m, const std::vector<std::string>& cols) {
+  auto table = [&o](const Matrix& m, const std::vector<std::string>& cols) {
     o << "| |";
     for (const auto& c : cols) o << " " << c << " |";
     o << "\n|---|";
@@ -189,15 +191,15 @@ std::string linearizations_section(const Inputs& in) {
     o << "\n";
     for (size_t i = 0; i < m.size(); ++i) {
       o << "| " << state_names()[i] << " |";
-      for (const auto& v : m[i]) o << " " << num(v.get<double>(), 5) << " |";
+      for (double v : m[i]) o << " " << num(v, 5) << " |";
       o << "\n";
     }
   };
-  for (const auto& [model, lin] : in.linearizations["models"].items()) {
-    o << "### " << model << "\n\nA:\n\n";
-    table(lin["A"], {state_names().begin(), state_names().end()});
+  for (const ModelLinearization& lin : in.linearization_record.models) {
+    o << "### " << lin.model << "\n\nA:\n\n";
+    table(lin.A, {state_names().begin(), state_names().end()});
     o << "\nB:\n\n";
-    table(lin["B"], {input_names().begin(), input_names().end()});
+    table(lin.B, {input_names().begin(), input_names().end()});
     o << "\n";
   }
   return o.str();
@@ -208,20 +210,20 @@ std::string gains_section(const Inputs& in) {
   o << "## Gains and closed-loop poles\n\nK (u = -K y; rows V_R, V_L) of each controller as run "
        "on each model; poles are eig(A - B K) of the run model's linearization (nominal "
        "robot).\n\n";
-  for (const auto& d : in.linearizations["designs"]) {
+  for (const DesignEntry& d : in.linearization_record.designs) {
     bool zero = true;
-    for (const auto& row : d["K"])
-      for (const auto& v : row) zero = zero && v.get<double>() == 0.0;
+    for (const auto& row : d.K)
+      for (double v : row) zero = zero && v == 0.0;
     if (zero) continue;
-    o << "**" << d["controller"].get<std::string>() << " on " << d["model"].get<std::string>()
-      << "** (designed on " << d["design_model"].get<std::string>() << "):\n\n```\n";
-    for (int i = 0; i < 2; ++i) {
+    o << "**" << d.controller << " on " << d.model << "** (designed on " << d.design_model
+      << "):\n\n```\n";
+    for (size_t i = 0; i < 2 && i < d.K.size(); ++i) {
       o << (i ? "V_L:" : "V_R:");
-      for (const auto& v : d["K"][i]) o << " " << num(v.get<double>(), 6);
+      for (double v : d.K[i]) o << " " << num(v, 6);
       o << "\n";
     }
     o << "poles:";
-    for (const auto& p : d["closed_loop_poles"]) {
+    for (const auto& p : d.closed_loop_poles) {
       const double re = p[0], im = p[1];
       o << " " << num(re, 4);
       if (std::abs(im) > 1e-9) o << (im > 0 ? "+" : "") << num(im, 4) << "i";

@@ -20,7 +20,8 @@ namespace twip::report {
 struct Inputs {  // NOLINT(bugprone-exception-escape)
   nlohmann::json experiment;      ///< experiment.json (dump_experiment), as parsed
   ExperimentRecord record;        ///< experiment.json, typed: what the reports read of it
-  nlohmann::json linearizations;  ///< linearizations.json: models, designs
+  nlohmann::json linearizations;  ///< linearizations.json: models, designs, as parsed
+  LinearizationsRecord linearization_record;  ///< linearizations.json, typed
   RecordLayout layout;  ///< runs.csv's sweep and diff columns
   std::vector<RunRecord> runs;
   std::optional<std::vector<BisectionRecord>> bisection;

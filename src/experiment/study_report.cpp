@@ -16,7 +16,6 @@
 namespace twip::report {
 namespace {
 
-using nlohmann::json;
 
 /// The records grouped by a key (text values of some fields), in one pass: a section looks
 /// each table cell's records up instead of scanning all records per cell (R runs: O(R log R),
@@ -272,11 +271,10 @@ std::string bisection_section(const Inputs& in) {
 
 /// "yes", "**no**" or "**no** (sampled)" from a design of linearizations.json; "–" when the
 /// rate is not a number (JSON writes a non-finite one as null).
-std::string stability_verdict(const json& design) {
-  const json& rate = design["closed_loop_max_real_1ps"];
-  if (!rate.is_number()) return "–";
-  if (rate.get<double>() < 0) return "yes";
-  return design["control_dt_s"].get<double>() > 0 ? "**no** (sampled)" : "**no**";
+std::string stability_verdict(const DesignEntry& design) {
+  if (!design.closed_loop_max_real_1ps) return "–";
+  if (*design.closed_loop_max_real_1ps < 0) return "yes";
+  return design.control_dt_s > 0 ? "**no** (sampled)" : "**no**";
 }
 
 std::string pairing_section(const Inputs& in) {
@@ -288,13 +286,11 @@ std::string pairing_section(const Inputs& in) {
        "zero-order-hold loop at its control_dt, which the continuous poles can hide.\n\n"
        "| controller | design model | run model | largest real part (1/s) | smallest real part "
        "(1/s) | linearly stable |\n|---|---|---|---|---|---|\n";
-  for (const auto& d : in.linearizations["designs"]) {
+  for (const DesignEntry& d : in.linearization_record.designs) {
     double hi = -std::numeric_limits<double>::infinity(), lo = std::numeric_limits<double>::infinity();
-    for (const auto& p : d["closed_loop_poles"]) hi = std::max(hi, p[0].get<double>()), lo = std::min(lo, p[0].get<double>());
-    o << "| " << d["controller"].get<std::string>() << " | " << d["design_model"].get<std::string>()
-      << " | " << d["model"].get<std::string>() << " | " << num(hi, 4) << " | " << num(lo, 4)
-      << " | "
-      << stability_verdict(d) << " |\n";
+    for (const auto& p : d.closed_loop_poles) hi = std::max(hi, p[0]), lo = std::min(lo, p[0]);
+    o << "| " << d.controller << " | " << d.design_model << " | " << d.model << " | "
+      << num(hi, 4) << " | " << num(lo, 4) << " | " << stability_verdict(d) << " |\n";
   }
   return o.str() + "\n";
 }
