@@ -75,10 +75,11 @@ TEST_F(NumericalFailure, EveryFailureIsRecordedAndTheStudyGoesOn) {
   // At least run, group, point and seed of each of the 12 rows are numbers.
   EXPECT_GE(numeric_cells, 12u * 4) << "the numeric columns were not found";
   const std::string text = twip::testing::slurp_existing(path("out/report.md"));
-  // The outcome table counts them: absurd on reduced = 2 runs, 0 recovered, 2 diverged.
-  EXPECT_NE(text.find("| absurd | reduced | 2 | 0 | 0 | 0 | 2 | 0 | 0 |"), std::string::npos)
+  // The outcome table counts them: absurd on reduced = 2 runs, 0 recovered (0 of them over
+  // the supply), 2 diverged.
+  EXPECT_NE(text.find("| absurd | reduced | 2 | 0 | 0 | 0 | 0 | 2 | 0 | 0 |"), std::string::npos)
       << text.substr(0, 3000);
-  EXPECT_NE(text.find("| starved | full | 2 | 0 | 0 | 1 | 0 | 1 | 0 |"), std::string::npos);
+  EXPECT_NE(text.find("| starved | full | 2 | 0 | 0 | 0 | 1 | 0 | 1 | 0 |"), std::string::npos);
 }
 
 TEST_F(NumericalFailure, AnAbsurdToleranceUnderflowsTheStepAndIsRecorded) {

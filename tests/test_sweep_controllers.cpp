@@ -108,12 +108,19 @@ TEST_F(SweepControllers, TheSupplyRatioIsThePeakDemandOverTheSupplyAndTheReportL
   EXPECT_NEAR(ratio * 1.0, *runs.number(0, "peak_abs_voltage_V"), 1e-12 * ratio);
   EXPECT_GT(ratio, 1.0);
   const std::string report = testing::slurp_existing(path("out/report.md"));
-  EXPECT_NE(report.find("**1 runs demanded more than the supply**"), std::string::npos) << report;
-  // Unlimited supply (no key): the column is empty and the report says nothing is checked.
+  EXPECT_NE(report.find("**1 runs demanded more than the supply, 0 of them counted as recovered**"),
+            std::string::npos) << report;
+  // No supply in the robot file: the column stays empty and the report checks the run's peak
+  // applied voltage against the default 24 V instead.
   ASSERT_EQ(run({"run", study("[{name: lqr, type: lqr}]", ""), "-o", "free", "--quiet"}).exit_code, 0);
   EXPECT_EQ(read_csv_file(path("free/runs.csv")).cell(0, "supply_demand_ratio"), "");
-  EXPECT_NE(testing::slurp_existing(path("free/report.md")).find("no `motor_supply_voltage`"),
-            std::string::npos);
+  const std::string free = testing::slurp_existing(path("free/report.md"));
+  EXPECT_NE(free.find("no `motor_supply_voltage`, checked against a default 24 V"), std::string::npos)
+      << free;
+  const bool over = *read_csv_file(path("free/runs.csv")).number(0, "peak_abs_voltage_V") > 24.0;
+  EXPECT_NE(free.find(over ? "**1 runs demanded more than the supply"
+                           : "No run demanded more than the supply."),
+            std::string::npos) << free;
 }
 
 }  // namespace

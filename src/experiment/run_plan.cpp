@@ -183,7 +183,9 @@ std::optional<Resolved> controller_family(const std::string& name) {
       {"control_dt", "s"}, {"saturation", "V"}, {"eta", "1/s"}, {"design_point.v", "m/s"},
       {"design_point.heading_rate", "rad/s"}, {"design_point.slope", "rad"}};
   const auto unit = units.find(key);
-  const bool kind = key != "control_dt" && key != "saturation" && key.rfind("design_point.", 0) != 0;
+  // Every controller has control_dt and saturation; the rest only some (a kind's own keys,
+  // design_point.* those with a design point).
+  const bool kind = key != "control_dt" && key != "saturation";
   return Resolved{[key](const ParameterTarget& t, double& scratch) {
                     return Slot{controller_parameter(t.controller, key, scratch), nullptr};
                   },

@@ -55,7 +55,8 @@ class Parameter {
   const std::string& name() const { return name_; }
   /// SI unit of the values ("kg", "rad", "1/s"); "" for a dimensionless one.
   const std::string& unit() const { return unit_; }
-  /// controller.<a kind's own parameter> (not control_dt, saturation or design_point.*).
+  /// A controller parameter only some controllers have: a kind's own (boundary_layer, Q[i],
+  /// ...) or design_point.* (those with a design point); not control_dt or saturation.
   bool kind_parameter() const { return kind_parameter_; }
 
   /// Sets `value` in the target. A kind's parameter changes nothing on a controller of
@@ -65,8 +66,8 @@ class Parameter {
   /// The value the target holds (a flag as 0 or 1; an unset reference s or heading its
   /// continuation), or empty when the target has no such element.
   std::optional<double> value_in(const ParameterTarget& target) const;
-  /// True when `target`'s controller is of a kind that has this parameter itself (always
-  /// true for a parameter that is not a kind's).
+  /// True when `target`'s controller has this parameter itself (always true for one that
+  /// is not kind_parameter()).
   bool reaches(const ParameterTarget& target) const;
 
  private:
