@@ -107,7 +107,8 @@ nlohmann::json trajectory_sidecar(const TrajectoryDescription& d, const Trajecto
   }
   for (const auto& [name, unit] : trajectory_column_units(has_contact_columns(trajectory)))
     columns.push_back({{"name", name}, {"unit", unit}});
-  return {{"twip_version", TWIP_VERSION}, {"model", d.model},      {"robot", robot},
+  return {{"format_version", kOutputFormatVersion},
+          {"twip_version", TWIP_VERSION}, {"model", d.model},      {"robot", robot},
           {"robot_units", units},         {"controller", d.controller}, {"scenario", d.scenario},
           {"columns", columns},           {"status", to_string(trajectory.status)},
           {"reason", trajectory.reason}};
