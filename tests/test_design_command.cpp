@@ -1,6 +1,7 @@
 // `twip trim`, `twip linearize --about` and `twip design` as black boxes (TWIP_CLI), and the
 // sampled loop's exact discretization against closed forms.
 #include <cmath>
+#include <algorithm>
 #include <complex>
 
 #include <Eigen/Dense>
@@ -109,7 +110,48 @@ TEST(DesignCommand, LqrAtAnOperatingPointUsesThatLinearization) {
                  {"--R", "must be > 0"});
   expect_refused({"design", "--model", "reduced"}, {"--controller", "required"});
   expect_refused({"design", "--model", "reduced", "--controller", "lqr", "--delay", "0.01"},
-                 {"--delay", "needs --control-dt"});
+                 {"--delay", "needs a sampled controller (--control-dt > 0)"});
+}
+
+/// Whether every eigenvalue of `subset` (JSON [[re, im], ...]) is one of `all`'s, to `tol`.
+void expect_contains(const nlohmann::json& all, const nlohmann::json& subset, double tol) {
+  for (const auto& e : subset) {
+    double nearest = 1e9;
+    for (const auto& a : all)
+      nearest = std::min(nearest, std::hypot(a[0].get<double>() - e[0].get<double>(),
+                                             a[1].get<double>() - e[1].get<double>()));
+    EXPECT_LT(nearest, tol) << e;
+  }
+}
+
+TEST(DesignCommand, LqgPrintsItsKalmanFilterAndTheWholeLoopSeparates) {
+  const nlohmann::json j = json_of(twip_cli({"design", "--model", "reduced", "--controller", "lqg", "--json"}));
+  const nlohmann::json& k = j["kalman"];
+  ASSERT_EQ(k["M"].size(), 6u);
+  EXPECT_EQ(k["M"][0].size(), 5u);  // five reading rows
+  EXPECT_EQ(k["estimator_eigenvalues"].size(), 6u);
+  EXPECT_EQ(k["hyperperiod"], 1);
+  // Separation: the whole loop (plant + sensors + filter + K, analysis code) has the sampled
+  // LQR eigenvalues (design layer's sampled_closed_loop_eigenvalues) and the estimator's
+  // (eig(Phi - L C) here); 1e-8: eigenvalues of a 19-state non-normal matrix.
+  expect_contains(j["loop"]["sampled"], j["sampled"]["closed_loop_eigenvalues"], 1e-8);
+  expect_contains(j["loop"]["sampled"], k["estimator_eigenvalues"], 1e-8);
+  EXPECT_TRUE(j["loop"]["sampled_stable"].get<bool>());
+  EXPECT_TRUE(j["loop"]["continuous"].is_null());  // lqg runs sampled only
+}
+
+TEST(DesignCommand, LqiAndComplementaryPrintWhatTheyDesign) {
+  const nlohmann::json lqi = json_of(twip_cli({"design", "--model", "reduced", "--controller", "lqi", "--json"}));
+  ASSERT_EQ(lqi["integral_gain"].size(), 2u);
+  // LQI's continuous loop has 7 eigenvalues, the augmented design's, all stable.
+  ASSERT_EQ(lqi["loop"]["continuous"].size(), 7u);
+  for (const auto& e : lqi["loop"]["continuous"]) EXPECT_LT(e[0].get<double>(), 0.0);
+  const nlohmann::json c = json_of(twip_cli({"design", "--model", "reduced", "--controller",
+                                             "complementary", "--control-dt", "0.005", "--json"}));
+  // a = tau / (tau + T_a): the default 0.5 s crossover at 5 ms; b = T_e / (20 ms + T_e).
+  EXPECT_NEAR(c["complementary"]["accel_weight_a"].get<double>(), 0.5 / 0.505, 1e-15);
+  EXPECT_NEAR(c["complementary"]["velocity_weight_b"].get<double>(), 0.005 / 0.025, 1e-15);
+  EXPECT_TRUE(c["loop"]["sampled_stable"].get<bool>());
 }
 
 TEST(Cli, EverySubcommandHasItsOwnHelp) {

@@ -261,5 +261,83 @@ TEST(LoopAnalysis, RefusesInconsistentLoops) {
   EXPECT_THROW(loop_margins(loop), std::invalid_argument);
 }
 
+TEST(LoopAnalysis, SkewedDisksShowLqrsHalfToInfinityGuaranteeTheSymmetricDiskHides) {
+  const LinearModel lin = reduced_linearization();
+  const GainMatrix K = default_lqr_gain(lin);
+  const LoopMargins m = loop_margins({lin.A, lin.B, state_feedback_compensator(K)});
+  ASSERT_TRUE(m.stable);
+  EXPECT_EQ(m.skewed_disk_margin[1], m.disk_margin);
+  // sigma = +1 is 1/max mu(S) >= 1/max sigma_max(S) >= 1 (Kalman's inequality); the grid's
+  // peak is refined to ~1e-9, so 1e-9 below 1 is still the guarantee.
+  EXPECT_GE(m.skewed_disk_margin[2], 1.0 - 1e-9);
+  const DiskGuarantee up = disk_guarantee(m.skewed_disk_margin[2], 1.0);
+  EXPECT_LE(up.gain_lower, 0.5 + 1e-9);
+  EXPECT_GT(up.gain_upper, 1e6);
+  // The symmetric disk's gain range is narrow (0.41-2.47) ...
+  const DiskGuarantee symmetric = disk_guarantee(m.disk_margin, 0.0);
+  EXPECT_NEAR(symmetric.gain_upper, 2.47, 0.01);
+  EXPECT_NEAR(symmetric.gain_lower, 1.0 / symmetric.gain_upper, 1e-12);
+  // ... but the loop is not lost just outside it: simultaneous motor gains (1000, 1000) and
+  // (0.55, 1000) keep eig(A - B diag(k1, k2) K) in the left half plane (inside the +1 disk).
+  for (const auto& [k1, k2] : {std::pair{1000.0, 1000.0}, {0.55, 1000.0}, {3.0, 0.6}}) {
+    const Eigen::Matrix2d G = Eigen::Vector2d(k1, k2).asDiagonal();
+    EXPECT_LT(Eigen::MatrixXd(lin.A - lin.B * G * K).eigenvalues().real().maxCoeff(), 0.0) << k1 << " " << k2;
+  }
+}
+
+TEST(LoopAnalysis, DiskGuaranteesHaveTheirClosedForms) {
+  for (double a : {0.3, 0.8, 1.5}) {
+    const DiskGuarantee s0 = disk_guarantee(a, 0.0), sp = disk_guarantee(a, 1.0), sm = disk_guarantee(a, -1.0);
+    // Closed forms of D(alpha, sigma) on the real axis (d = -1, +1) and the unit circle.
+    EXPECT_NEAR(s0.gain_upper, disk_gain_margin(a), 1e-14);
+    EXPECT_NEAR(s0.phase_rad, disk_phase_margin_rad(a), 1e-14);
+    EXPECT_NEAR(sp.gain_lower, 1.0 / (1.0 + a), 1e-14);
+    if (a < 1.0) EXPECT_NEAR(sp.gain_upper, 1.0 / (1.0 - a), 1e-12);
+    else EXPECT_TRUE(std::isinf(sp.gain_upper));
+    EXPECT_NEAR(sm.gain_lower, std::max(0.0, 1.0 - a), 1e-14);
+    EXPECT_NEAR(sm.gain_upper, 1.0 + a, 1e-14);
+    // The phase on the boundary: e^{j phi} with |2 (f - 1) / (a ((1 - s) + (1 + s) f))| = 1.
+    for (const auto& [sigma, g] : {std::pair{1.0, sp}, {-1.0, sm}, {0.0, s0}}) {
+      const std::complex<double> f = std::polar(1.0, g.phase_rad);
+      if (g.phase_rad < kPi - 1e-9)
+        EXPECT_NEAR(std::abs(2.0 * (f - 1.0) / (a * ((1.0 - sigma) + (1.0 + sigma) * f))), 1.0, 1e-12);
+    }
+  }
+}
+
+TEST_F(MarginsCli, AnUnstableLoopHasAVerdictAndNoMargins) {
+  // The 100 Hz LQR loops' critical measurement delay is ~18 ms: 50 ms is beyond it.
+  const auto r = testing::run_cli({"margins", "--model", "reduced", "--controller", "lqr",
+                                   "--control-dt", "0.01", "--delay", "0.05", "--json"},
+                                  dir_);
+  ASSERT_EQ(r.exit_code, 0) << testing::describe(r);
+  const nlohmann::json s = nlohmann::json::parse(r.out)["sampled"];
+  EXPECT_EQ(s["verdict"], "unstable");
+  EXPECT_FALSE(s["stable"].get<bool>());
+  EXPECT_TRUE(s["per_input"].is_null());
+  EXPECT_TRUE(s["mimo"].is_null());
+  EXPECT_TRUE(s["critical_measurement_delay_s"].is_null());  // not the given delay echoed
+  const auto far = testing::run_cli({"margins", "--model", "reduced", "--controller", "lqr",
+                                     "--control-dt", "0.01", "--delay", "1.5"}, dir_);
+  EXPECT_EQ(far.exit_code, 2);
+  EXPECT_NE(far.err.find("--delay: 1.5: must be at most 100 --control-dt"), std::string::npos) << far.err;
+}
+
+TEST_F(MarginsCli, AboutDesignsAndAnalysesAtTheTrim) {
+  // The slope trim of MarginsAtTrim: the gain designed there has MIMO disk margin 0.845
+  // (0.846 at rest), the trim pitch 0.0925 rad.
+  const auto r = testing::run_cli({"margins", "--model", "reduced", "--controller", "lqr",
+                                   "--about", "slope=0.05235987755982988", "--json"},
+                                  dir_);
+  ASSERT_EQ(r.exit_code, 0) << testing::describe(r);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["trim"]["pitch"].get<double>(), 0.0925, 5e-5);
+  EXPECT_NEAR(j["continuous"]["mimo"]["disk_margin"].get<double>(), 0.845, 5e-4);
+  const auto bad = testing::run_cli({"margins", "--model", "reduced", "--controller", "lqr",
+                                     "--about", "speed=1"}, dir_);
+  EXPECT_EQ(bad.exit_code, 2) << testing::describe(bad);
+  EXPECT_NE(bad.err.find("--about"), std::string::npos) << bad.err;
+}
+
 }  // namespace
 }  // namespace twip

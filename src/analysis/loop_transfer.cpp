@@ -68,56 +68,67 @@ void require(bool ok, const std::string& problem) {
 
 }  // namespace
 
-LinearCompensator state_feedback_compensator(const Eigen::MatrixXd& K) {
-  return {Eigen::MatrixXd::Zero(0, 0), Eigen::MatrixXd::Zero(0, K.cols()),
-          Eigen::MatrixXd::Zero(K.rows(), 0), K};
+Eigen::MatrixXd measured_output_matrix(const Loop& loop) {
+  return loop.C_m.size() == 0 ? Eigen::MatrixXd::Identity(loop.A.rows(), loop.A.rows()) : loop.C_m;
 }
 
-LinearCompensator pismc_compensator(const PismcDesign& d, double period_s) {
-  if (!(d.boundary_layer > 0.0)) return state_feedback_compensator(d.K);
-  const Eigen::Matrix2d reaching =
-      Eigen::Matrix2d(d.C * d.B).inverse() * (d.eta * d.eta / d.boundary_layer);
-  const Eigen::Matrix<double, 2, 6> integral_gain = d.C * (d.A - d.B * d.K);
-  LinearCompensator c;
-  c.D = d.K + reaching * d.C;  // u = -K e - R (C e - z) = -(K + R C) e + R z
-  c.C = -reaching;
-  c.A = Eigen::MatrixXd::Identity(2, 2) * (period_s > 0.0 ? 1.0 : 0.0);
-  c.B = period_s > 0.0 ? Eigen::MatrixXd(period_s * integral_gain) : Eigen::MatrixXd(integral_gain);
-  return c;
+Eigen::MatrixXd measured_feedthrough(const Loop& loop) {
+  return loop.D_m.size() == 0 ? Eigen::MatrixXd::Zero(measured_output_matrix(loop).rows(), loop.B.cols())
+                              : loop.D_m;
 }
+
+namespace {
+
+/// (I + D_c D_m)^-1: the continuous loop's algebraic part (identity without feedthrough).
+Eigen::MatrixXd algebraic_inverse(const Loop& loop) {
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(loop.B.cols(), loop.B.cols());
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(I + loop.controller.D * measured_feedthrough(loop));
+  require(lu.isInvertible(), "the continuous loop's algebraic part I + D_c D_m is singular");
+  return lu.inverse();
+}
+
+}  // namespace
 
 void validate_loop(const Loop& loop) {
   const auto n = loop.A.rows(), m = loop.B.cols();
   const LinearCompensator& c = loop.controller;
   const auto nz = c.A.rows();
   require(loop.A.cols() == n && loop.B.rows() == n, "A must be n x n and B n x m");
-  require(c.A.cols() == nz && c.B.rows() == nz && c.B.cols() == n && c.C.rows() == m &&
-              c.C.cols() == nz && c.D.rows() == m && c.D.cols() == n,
-          "the compensator's sizes do not fit the plant");
+  const Eigen::Index p = loop.C_m.size() == 0 ? n : loop.C_m.rows();
+  require(loop.C_m.size() == 0 || loop.C_m.cols() == n, "C_m must be p x n");
+  require(loop.D_m.size() == 0 || (loop.D_m.rows() == p && loop.D_m.cols() == m),
+          "D_m must be p x m");
+  require(c.A.cols() == nz && c.B.rows() == nz && c.B.cols() == p && c.C.rows() == m &&
+              c.C.cols() == nz && c.D.rows() == m && c.D.cols() == p,
+          "the compensator's sizes do not fit the plant's measured outputs");
   require(loop.A.allFinite() && loop.B.allFinite() && c.A.allFinite() && c.B.allFinite() &&
-              c.C.allFinite() && c.D.allFinite(),
+              c.C.allFinite() && c.D.allFinite() && loop.C_m.allFinite() && loop.D_m.allFinite(),
           "non-finite matrix entries");
   require(loop.period_s >= 0.0 && std::isfinite(loop.period_s), "the period must be >= 0");
   require(loop.delay_s >= 0.0 && std::isfinite(loop.delay_s), "the delay must be >= 0");
   require(loop.period_s > 0.0 || loop.delay_s == 0.0,
           "a measurement delay needs sampled control (period > 0)");
+  if (loop.period_s == 0.0) algebraic_inverse(loop);
 }
 
 std::function<Eigen::MatrixXcd(double)> loop_transfer_function(const Loop& loop) {
   validate_loop(loop);
+  const Eigen::MatrixXcd Cm = measured_output_matrix(loop).cast<Complex>();
+  const Eigen::MatrixXcd Dm = measured_feedthrough(loop).cast<Complex>();
   if (loop.period_s == 0.0)
-    return [loop](double w) -> Eigen::MatrixXcd {
+    return [loop, Cm, Dm](double w) -> Eigen::MatrixXcd {
       const Complex s(0.0, w);
-      return compensator_transfer(loop.controller, s) * resolvent_times(s, loop.A, loop.B);
+      return compensator_transfer(loop.controller, s) * (Cm * resolvent_times(s, loop.A, loop.B) + Dm);
     };
   const SampledPlant p = sample(loop);
-  return [loop, p](double w) -> Eigen::MatrixXcd {
+  return [loop, p, Cm, Dm](double w) -> Eigen::MatrixXcd {
     const Complex z = std::exp(Complex(0.0, w * loop.period_s));
-    // P(z) = z^-(l+1) [Phi_a (zI - Phi)^-1 Gamma + Gamma_a] from u to the measured state.
+    // P(z) = z^-(l+1) [C_m (Phi_a (zI - Phi)^-1 Gamma + Gamma_a) + D_m] from u to m.
     const Eigen::MatrixXcd plant =
         std::pow(z, -(p.whole_steps + 1)) *
-        (p.measurement.Phi.cast<Complex>() * resolvent_times(z, p.period.Phi, p.period.Gamma) +
-         p.measurement.Gamma.cast<Complex>());
+        (Cm * (p.measurement.Phi.cast<Complex>() * resolvent_times(z, p.period.Phi, p.period.Gamma) +
+               p.measurement.Gamma.cast<Complex>()) +
+         Dm);
     return compensator_transfer(loop.controller, z) * plant;
   };
 }
@@ -128,32 +139,43 @@ Eigen::MatrixXcd loop_transfer(const Loop& loop, double omega_radps) {
 
 namespace {
 
+/// x' = A x + B u, z' = A_c z + B_c m, m = C_m x + D_m u, u = -(D_c m + C_c z), solved for u:
+/// u = -E (D_c C_m x + C_c z), E = (I + D_c D_m)^-1.
 Eigen::MatrixXd continuous_closed_loop(const Loop& loop) {
   const auto n = loop.A.rows(), nz = loop.controller.A.rows();
   const LinearCompensator& c = loop.controller;
+  const Eigen::MatrixXd Cm = measured_output_matrix(loop), Dm = measured_feedthrough(loop);
+  const Eigen::MatrixXd E = algebraic_inverse(loop);
+  Eigen::MatrixXd input(c.D.rows(), n + nz);  // u = input * [x; z]
+  input << -E * c.D * Cm, -E * c.C;
   Eigen::MatrixXd M(n + nz, n + nz);
-  M << loop.A - loop.B * c.D, -loop.B * c.C, c.B, c.A;
+  M.topRows(n) = loop.B * input;
+  M.topLeftCorner(n, n) += loop.A;
+  M.bottomRows(nz) = c.B * Dm * input;
+  M.bottomLeftCorner(nz, n) += c.B * Cm;
+  M.bottomRightCorner(nz, nz) += c.A;
   return M;
 }
 
-/// State [x_k, q_k, q_{k-1}, ..., q_{k-l}, z_k] with q_j = Phi_a x_{j-1} + Gamma_a u_{j-1} the
-/// measurement that control instant j + l uses; u_k = -(D q_{k-l} + C z_k).
+/// State [x_k, q_k, q_{k-1}, ..., q_{k-l}, z_k] with q_j = C_m (Phi_a x_{j-1} + Gamma_a u_{j-1})
+/// + D_m u_{j-1} the reading that control instant j + l uses; u_k = -(D q_{k-l} + C z_k).
 Eigen::MatrixXd sampled_closed_loop(const Loop& loop) {
   const SampledPlant p = sample(loop);
   const LinearCompensator& c = loop.controller;
-  const Eigen::Index n = loop.A.rows(), nz = c.A.rows(), l = p.whole_steps;
-  const Eigen::Index measured = n * (1 + l), controller = n * (2 + l), size = controller + nz;
+  const Eigen::MatrixXd Cm = measured_output_matrix(loop), Dm = measured_feedthrough(loop);
+  const Eigen::Index n = loop.A.rows(), q = Cm.rows(), nz = c.A.rows(), l = p.whole_steps;
+  const Eigen::Index measured = n + q * l, controller = n + q * (1 + l), size = controller + nz;
   Eigen::MatrixXd input = Eigen::MatrixXd::Zero(c.D.rows(), size);  // u_k = input * state
-  input.middleCols(measured, n) = -c.D;
+  input.middleCols(measured, q) = -c.D;
   input.middleCols(controller, nz) = -c.C;
   Eigen::MatrixXd M = Eigen::MatrixXd::Zero(size, size);
   M.topRows(n) = p.period.Gamma * input;
   M.topLeftCorner(n, n) += p.period.Phi;
-  M.middleRows(n, n) = p.measurement.Gamma * input;
-  M.block(n, 0, n, n) += p.measurement.Phi;
-  for (Eigen::Index i = 1; i <= l; ++i) M.block(n * (1 + i), n * i, n, n).setIdentity();
+  M.middleRows(n, q) = (Cm * p.measurement.Gamma + Dm) * input;
+  M.block(n, 0, q, n) += Cm * p.measurement.Phi;
+  for (Eigen::Index i = 1; i <= l; ++i) M.block(n + q * i, n + q * (i - 1), q, q).setIdentity();
   M.block(controller, controller, nz, nz) = c.A;
-  M.block(controller, measured, nz, n) = c.B;
+  M.block(controller, measured, nz, q) = c.B;
   return M;
 }
 

@@ -1,4 +1,5 @@
 // Gain, phase, delay and disk margins and sensitivity peaks of a loop (loop_analysis.hpp).
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -169,6 +170,14 @@ LoopMargins loop_margins(const Loop& loop, const FrequencyGrid& grid) {
   r.sensitivity_peak = peak([&](double x) { return largest_singular_value(sensitivity(x)); }, w);
   r.complementary_peak = peak([&](double x) { return largest_singular_value(L(x) * sensitivity(x)); }, w);
   r.disk_margin = 1.0 / peak([&](double x) { return mu_diagonal(half(x)); }, w);
+  for (int k = 0; k < 3; ++k) {  // skew sigma = k - 1: 1 / max mu(S + (sigma - 1)/2 I)
+    const double shift = (k - 2) / 2.0;
+    const auto skewed = [&](double x) {
+      const Eigen::MatrixXcd S = sensitivity(x);
+      return mu_diagonal(Eigen::MatrixXcd(S + shift * Eigen::MatrixXcd::Identity(S.rows(), S.cols())));
+    };
+    r.skewed_disk_margin[k] = k == 1 ? r.disk_margin : 1.0 / peak(skewed, w);
+  }
   r.unstructured_disk_margin = 1.0 / peak([&](double x) { return largest_singular_value(half(x)); }, w);
   r.common_delay_margin_s = common_delay_margin(L, w);
   return r;
@@ -178,6 +187,21 @@ double disk_gain_margin(double a) {
   return a >= 2.0 ? std::numeric_limits<double>::infinity() : (2.0 + a) / (2.0 - a);
 }
 double disk_phase_margin_rad(double a) { return 2.0 * std::atan(std::min(a, 2.0) / 2.0); }
+
+DiskGuarantee disk_guarantee(double alpha, double sigma) {
+  DiskGuarantee g;
+  const double inf = std::numeric_limits<double>::infinity();
+  if (!(alpha > 0.0)) return g;
+  g.gain_lower = std::max(0.0, (2.0 - alpha * (1.0 - sigma)) / (2.0 + alpha * (1.0 + sigma)));
+  const double denominator = 2.0 - alpha * (1.0 + sigma);
+  g.gain_upper = denominator > 0.0 ? (2.0 + alpha * (1.0 - sigma)) / denominator : inf;
+  // e^{j phi} = (2 + alpha (1 - sigma) d) / (2 - alpha (1 + sigma) d) with |d| <= 1 exactly when
+  // cos phi >= (4 - alpha^2 (1 + sigma^2)) / (4 + alpha^2 (1 - sigma^2)) (solve for d).
+  const double c = (4.0 - alpha * alpha * (1.0 + sigma * sigma)) /
+                   (4.0 + alpha * alpha * (1.0 - sigma * sigma));
+  g.phase_rad = std::acos(std::clamp(c, -1.0, 1.0));
+  return g;
+}
 
 double critical_measurement_delay_s(const Loop& loop, double max_delay_s) {
   validate_loop(loop);

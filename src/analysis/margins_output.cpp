@@ -7,8 +7,7 @@
 
 #include <Eigen/Dense>
 
-#include "twip/controllers/pismc.hpp"
-#include "twip/controllers/state_feedback.hpp"
+#include "twip/estimation/sensors.hpp"
 #include "twip/format.hpp"
 #include "twip/io/table.hpp"
 #include "twip/types.hpp"
@@ -36,44 +35,125 @@ nlohmann::json scalar_json(const ScalarMargins& m) {
 
 }  // namespace
 
-LinearCompensator linear_compensator(const Controller& controller, double period_s) {
-  if (const auto* pismc = dynamic_cast<const Pismc*>(&controller))
-    return pismc_compensator(pismc->design(), period_s);
-  if (const auto* feedback = dynamic_cast<const StateFeedback*>(&controller))
-    return state_feedback_compensator(Eigen::MatrixXd(feedback->gain()));
-  if (dynamic_cast<const ZeroVoltage*>(&controller))
-    return state_feedback_compensator(Eigen::MatrixXd::Zero(2, 6));
-  throw std::invalid_argument("loop analysis: no linear part known for controller " +
-                              controller.name());
+std::optional<Loop> controller_loop(const Controller& controller, const LinearModel& run,
+                                    const RobotParams& run_robot, double period_s, double delay_s) {
+  std::optional<LinearPart> part = controller.linear_part(period_s);
+  if (!part) return std::nullopt;
+  Loop loop{Eigen::MatrixXd(run.A), Eigen::MatrixXd(run.B), std::move(part->compensator), period_s,
+            period_s > 0.0 ? delay_s + part->delay_s : 0.0};
+  if (part->sensors) {  // the plant's own readings of those sensors (run model, run robot)
+    const SensorLinearization rows = linearize_sensors(run, *part->sensors, run_robot.wheel_radius,
+                                                       run_robot.wheel_track, run_robot.gravity);
+    loop.C_m = rows.C;
+    loop.D_m = rows.D;
+  }
+  return loop;
 }
 
-PairingLoops pairing_loops(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                           const std::function<LinearCompensator(double)>& compensator,
-                           double period_s, double delay_s) {
-  PairingLoops loops{{A, B, compensator(0.0), 0.0, 0.0}, std::nullopt};
-  if (period_s > 0.0) loops.sampled = Loop{A, B, compensator(period_s), period_s, delay_s};
+PairingLoops pairing_loops(const Controller& controller, const LinearModel& run,
+                           const RobotParams& run_robot, double delay_s) {
+  const double T = controller.options().sample_period_s;
+  PairingLoops loops{controller_loop(controller, run, run_robot, 0.0, 0.0), std::nullopt};
+  if (T > 0.0) {
+    loops.sampled = controller_loop(controller, run, run_robot, T, delay_s);
+    if (!loops.sampled)
+      throw std::invalid_argument("loop analysis: no linear part known for controller " +
+                                  controller.name());
+  }
+  if (!loops.continuous && !loops.sampled)
+    throw std::invalid_argument("loop analysis: no linear part known for controller " +
+                                controller.name());
   return loops;
 }
 
+namespace {
+
+nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    rows.push_back(row);
+  }
+  return {{"rows", m.rows()}, {"cols", m.cols()}, {"values", rows}};
+}
+
+Eigen::MatrixXd matrix_from(const nlohmann::json& j) {
+  Eigen::MatrixXd m(j.at("rows").get<Eigen::Index>(), j.at("cols").get<Eigen::Index>());
+  for (Eigen::Index i = 0; i < m.rows(); ++i)
+    for (Eigen::Index k = 0; k < m.cols(); ++k) m(i, k) = j.at("values").at(i).at(k).get<double>();
+  return m;
+}
+
+nlohmann::json loop_json(const std::optional<Loop>& l) {
+  if (!l) return nullptr;
+  const LinearCompensator& c = l->controller;
+  return {{"A", matrix_json(l->A)}, {"B", matrix_json(l->B)}, {"C_m", matrix_json(l->C_m)},
+          {"D_m", matrix_json(l->D_m)}, {"period_s", l->period_s}, {"delay_s", l->delay_s},
+          {"compensator", {{"A", matrix_json(c.A)}, {"B", matrix_json(c.B)},
+                           {"C", matrix_json(c.C)}, {"D", matrix_json(c.D)}}}};
+}
+
+std::optional<Loop> loop_from(const nlohmann::json& j) {
+  if (j.is_null()) return std::nullopt;
+  const nlohmann::json& c = j.at("compensator");
+  return Loop{matrix_from(j.at("A")), matrix_from(j.at("B")),
+              {matrix_from(c.at("A")), matrix_from(c.at("B")), matrix_from(c.at("C")),
+               matrix_from(c.at("D"))},
+              j.at("period_s").get<double>(), j.at("delay_s").get<double>(),
+              matrix_from(j.at("C_m")), matrix_from(j.at("D_m"))};
+}
+
+}  // namespace
+
+nlohmann::json loops_json(const PairingLoops& loops) {
+  return {{"continuous", loop_json(loops.continuous)}, {"sampled", loop_json(loops.sampled)}};
+}
+
+PairingLoops loops_from_json(const nlohmann::json& j) {
+  return {loop_from(j.at("continuous")), loop_from(j.at("sampled"))};
+}
+
+namespace {
+
+nlohmann::json disk_json(double alpha, double sigma) {
+  const DiskGuarantee g = disk_guarantee(alpha, sigma);
+  return {{"sigma", sigma}, {"alpha", number_or_null(alpha)}, {"gain_lower", g.gain_lower},
+          {"gain_upper", number_or_null(g.gain_upper)}, {"phase_deg", g.phase_rad * kDegreesPerRadian}};
+}
+
+nlohmann::json mimo_json(const LoopMargins& m) {
+  nlohmann::json skewed = nlohmann::json::array();
+  for (int k = 0; k < 3; ++k) skewed.push_back(disk_json(m.skewed_disk_margin[k], k - 1.0));
+  return {{"disk_margin", number_or_null(m.disk_margin)},
+          {"disk_gain_margin", number_or_null(disk_gain_margin(m.disk_margin))},
+          {"disk_phase_margin_deg", disk_phase_margin_rad(m.disk_margin) * kDegreesPerRadian},
+          {"skewed_disks", skewed},
+          {"unstructured_disk_margin", number_or_null(m.unstructured_disk_margin)},
+          {"sensitivity_peak", number_or_null(m.sensitivity_peak)},
+          {"complementary_peak", number_or_null(m.complementary_peak)},
+          {"common_delay_margin_s", number_or_null(m.common_delay_margin_s)}};
+}
+
+}  // namespace
+
 nlohmann::json margins_json(const LoopMargins& m) {
+  nlohmann::json j = {{"stable", m.stable}, {"verdict", m.stable ? "stable" : "unstable"},
+                      {"closed_loop_rate_1ps", number_or_null(m.closed_loop_rate)},
+                      {"per_input", nullptr}, {"mimo", nullptr}};
+  if (!m.stable) return j;  // margins of an unstable loop mean nothing
   nlohmann::json per_input = nlohmann::json::object();
   for (size_t i = 0; i < m.per_input.size(); ++i)
     per_input[i < 2 ? input_names()[i] : "u" + std::to_string(i)] = scalar_json(m.per_input[i]);
-  return {{"stable", m.stable},
-          {"closed_loop_rate_1ps", number_or_null(m.closed_loop_rate)},
-          {"per_input", per_input},
-          {"mimo",
-           {{"disk_margin", number_or_null(m.disk_margin)},
-            {"disk_gain_margin", number_or_null(disk_gain_margin(m.disk_margin))},
-            {"disk_phase_margin_deg", disk_phase_margin_rad(m.disk_margin) * kDegreesPerRadian},
-            {"unstructured_disk_margin", number_or_null(m.unstructured_disk_margin)},
-            {"sensitivity_peak", number_or_null(m.sensitivity_peak)},
-            {"complementary_peak", number_or_null(m.complementary_peak)},
-            {"common_delay_margin_s", number_or_null(m.common_delay_margin_s)}}}};
+  j["per_input"] = per_input;
+  j["mimo"] = mimo_json(m);
+  return j;
 }
 
 nlohmann::json pairing_margins_json(const PairingLoops& loops, bool with_critical_delay) {
-  nlohmann::json j = {{"continuous", margins_json(loop_margins(loops.continuous))}};
+  nlohmann::json j = {{"continuous", loops.continuous
+                                          ? margins_json(loop_margins(*loops.continuous))
+                                          : nlohmann::json(nullptr)}};
   if (!loops.sampled) return j;
   const Loop& s = *loops.sampled;
   const LoopMargins m = loop_margins(s);
@@ -82,9 +162,13 @@ nlohmann::json pairing_margins_json(const PairingLoops& loops, bool with_critica
   j["sampled"]["delay_s"] = s.delay_s;
   if (!with_critical_delay) return j;
   const double guess = std::isfinite(m.common_delay_margin_s) ? 2.0 * m.common_delay_margin_s : 0.0;
-  const double limit = s.delay_s + std::min(guess + 2.0 * s.period_s, 200.0 * s.period_s);
+  // Work bound: each step of the scan is one eigen-decomposition of the closed loop, whose
+  // size grows by one reading per period of delay; 40 periods beyond the loop's delay keep
+  // it under a second for every shipped kind (and every period: the cost is in periods).
+  const double limit = s.delay_s + std::min(guess + 2.0 * s.period_s, 40.0 * s.period_s);
+  j["sampled"]["critical_delay_searched_to_s"] = limit;
   j["sampled"]["critical_measurement_delay_s"] =
-      number_or_null(m.stable ? critical_measurement_delay_s(s, limit) : s.delay_s);
+      m.stable ? number_or_null(critical_measurement_delay_s(s, limit)) : nlohmann::json(nullptr);
   return j;
 }
 
@@ -113,7 +197,7 @@ std::string frequency_response_csv(const PairingLoops& loops, int points_per_dec
       o << csv_line(cells) << "\n";
     }
   };
-  write(loops.continuous, "continuous");
+  if (loops.continuous) write(*loops.continuous, "continuous");
   if (loops.sampled) write(*loops.sampled, "sampled");
   return o.str();
 }

@@ -2,10 +2,13 @@
 #include <algorithm>
 #include <complex>
 #include <iostream>
+#include <stdexcept>
 
 #include <Eigen/Dense>
 
 #include "array_output.hpp"
+#include "design_report.hpp"
+#include "loop_flags.hpp"
 #include "commands.hpp"
 #include "model_flags.hpp"
 #include "operating_flags.hpp"
@@ -20,17 +23,6 @@
 namespace twip::cli {
 namespace {
 
-/// [[re, im], ...] by ascending real part (then imaginary), so the output is reproducible.
-nlohmann::json eigenvalues_json(Eigen::VectorXcd values) {
-  std::vector<std::complex<double>> sorted(values.data(), values.data() + values.size());
-  std::sort(sorted.begin(), sorted.end(), [](auto a, auto b) {
-    return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag();
-  });
-  nlohmann::json out = nlohmann::json::array();
-  for (const auto& z : sorted) out.push_back({z.real(), z.imag()});
-  return out;
-}
-
 /// The output the design's loop is judged through: LQR's Q^(1/2) (detectability of (Q, A)
 /// is what its Riccati equation needs), PISMC's sliding surface C, else the full state.
 Eigen::MatrixXd judged_output(const ControllerSpec& spec) {
@@ -42,17 +34,24 @@ Eigen::MatrixXd judged_output(const ControllerSpec& spec) {
   return Eigen::MatrixXd::Identity(6, 6);
 }
 
-/// Sampled-loop eigenvalues at --control-dt with --delay (the runner's exact discretization).
-nlohmann::json sampled_json(const Args& a, const LinearModel& lin, const GainMatrix& K, double T) {
-  const double delay = non_negative(a, "--delay", 0.0);
-  if (delay > 1000 * T)
-    throw input_error("command line", "--delay", a.get("--delay"), "must be at most 1000 --control-dt");
+/// Sampled-loop eigenvalues of u = -K x at --control-dt with --delay (the runner's exact
+/// discretization of static state feedback; a dynamic kind's whole loop is in "loop").
+nlohmann::json sampled_json(const LinearModel& lin, const GainMatrix& K, double T, double delay) {
   const Eigen::VectorXcd z = sampled_closed_loop_eigenvalues(lin.A, lin.B, K, T, delay);
   return {{"control_dt", T},
           {"delay", delay},
           {"closed_loop_eigenvalues", eigenvalues_json(z)},
           {"spectral_radius", z.cwiseAbs().maxCoeff()},
           {"stable", z.cwiseAbs().maxCoeff() < 1.0}};
+}
+
+/// PISMC's Lyapunov verdict, paper (3.9): on sigma = 0 the error obeys e' = (A - B K) e; P > 0
+/// for Q = I proves it.
+nlohmann::json lyapunov_json(const Eigen::MatrixXd& closed) {
+  const LyapunovResult l = lyap(closed, Eigen::MatrixXd::Identity(6, 6));
+  return {{"Q", "identity"}, {"P_positive_definite", l.positive_definite},
+          {"P_eigenvalues", std::vector<double>(l.eigenvalues.data(), l.eigenvalues.data() + 6)},
+          {"relative_residual", l.relative_residual}};
 }
 
 }  // namespace
@@ -67,11 +66,12 @@ int design_command(int argc, char** argv, std::ostream&) {
   check_array_output(a);
   const std::string model = require_model(a);
   if (!a.has("--controller"))
-    throw input_error("command line", "--controller", "", "required (pp, lqr or pismc)");
-  if (a.has("--delay") && !a.has("--control-dt"))
-    throw input_error("command line", "--delay", a.get("--delay"), "needs --control-dt (a sampled loop)");
+    throw input_error("command line", "--controller", "",
+                      "required: " + one_of(controller_kind_flag_forms()));
   const ControllerSpec spec = controller_from(a, model);
-  auto plant = make_plant(spec.design_model, robot_from(a), model_options_from(a, {spec.design_model}),
+  const double T = spec.options.sample_period_s, delay = measurement_delay_from(a, T);
+  const RobotParams robot = robot_from(a);
+  auto plant = make_plant(spec.design_model, robot, model_options_from(a, {spec.design_model}),
                           "--design-model");
   nlohmann::json out{{"model", spec.design_model}, {"controller", spec.label}};
   LinearModel lin = plant->linearize();
@@ -81,7 +81,7 @@ int design_command(int argc, char** argv, std::ostream&) {
     out["trim"] = trim_json(trim);
   }
   const GainMatrix K = design_gain(spec, lin, "command line");
-  build_controller_with_gain(spec, K, lin, "command line");  // refuses e.g. a singular C B
+  const auto controller = build_controller_with_gain(spec, K, lin, "command line");  // refuses e.g. a singular C B
   const Eigen::MatrixXd closed = lin.A - lin.B * K;
   out["A"] = to_json(Eigen::MatrixXd(lin.A));  // the loop's model, for --format npz|mat users
   out["B"] = to_json(Eigen::MatrixXd(lin.B));
@@ -92,14 +92,14 @@ int design_command(int argc, char** argv, std::ostream&) {
   out["closed_loop_eigenvalues"] = eigenvalues_json(closed.eigenvalues());
   out["controllability_rank"] = controllability_rank(lin.A, lin.B);
   out["observability_rank"] = observability_rank(lin.A, judged_output(spec));
-  if (spec.type == "pismc") {
-    // Paper (3.9): on sigma = 0 the error obeys e' = (A - B K) e; P > 0 for Q = I proves it.
-    const LyapunovResult l = lyap(closed, Eigen::MatrixXd::Identity(6, 6));
-    out["lyapunov"] = {{"Q", "identity"}, {"P_positive_definite", l.positive_definite},
-                       {"P_eigenvalues", std::vector<double>(l.eigenvalues.data(), l.eigenvalues.data() + 6)},
-                       {"relative_residual", l.relative_residual}};
+  out.update(kind_design_json(*controller));
+  if (spec.type == "pismc") out["lyapunov"] = lyapunov_json(closed);
+  if (T > 0) out["sampled"] = sampled_json(lin, K, T, delay);
+  try {
+    out["loop"] = whole_loop_json(*controller, lin, robot, delay);
+  } catch (const std::invalid_argument& e) {
+    out["loop"] = {{"note", e.what()}};  // e.g. sensors at different rates: a periodic loop
   }
-  if (spec.options.sample_period_s > 0) out["sampled"] = sampled_json(a, lin, K, spec.options.sample_period_s);
   write_array_output(a, out);
   return 0;
 }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <map>
+#include <stdexcept>
 #include <thread>
 
 #include <Eigen/Eigenvalues>
@@ -16,6 +17,7 @@
 #include "pole_split_phase.hpp"
 #include "run_units.hpp"
 #include "run_worker.hpp"
+#include "twip/analysis/margins_output.hpp"
 #include "twip/design/control_design.hpp"
 #include "twip/errors.hpp"
 #include "twip/input_file.hpp"
@@ -100,8 +102,9 @@ class DesignPhase {
       if (known == gain_by_design_model.end())
         known = gain_by_design_model.emplace(d.design_model, design_gain(spec, d.design, e_.source)).first;
       d.K = known->second;
-      build_controller_with_gain(spec, d.K, d.design, e_.source);  // refuses a singular C B now
+      const auto built = build_controller_with_gain(spec, d.K, d.design, e_.source);  // refuses a singular C B now
       json_["designs"].push_back(design_json(spec, model, d, linearization(model)));
+      json_["designs"].back().update(stored_loops(*built, linearization(model), e_.robot));
       per_model.push_back(d);
     }
     return per_model;
@@ -127,7 +130,7 @@ class DesignPhase {
         known = by_design_model.emplace(design_model, d).first;
       }
       const DesignedController& d = known->second;
-      build_controller_with_gain(spec, d.K, d.design, e_.source);  // refuses a singular C B now
+      const auto built = build_controller_with_gain(spec, d.K, d.design, e_.source);  // refuses a singular C B now
       const LinearModel run =
           linearized_design(model, e_.robot, e_.model_options, point, e_.source, key).design;
       nlohmann::json j = design_json(spec, model, d, run);
@@ -141,10 +144,22 @@ class DesignPhase {
       j["B"] = to_json(Eigen::MatrixXd(run.B));
       j["design_A"] = to_json(Eigen::MatrixXd(d.design.A));
       j["design_B"] = to_json(Eigen::MatrixXd(d.design.B));
+      j.update(stored_loops(*built, run, e_.robot));
       json_["designs"].push_back(j);
       per_model.push_back(d);
     }
     return per_model;
+  }
+
+  /// {"loops": the pairing's loops for the report's margins (loops_json)}, or {"loops": null,
+  /// "loops_note": why} for a controller whose loop is not time invariant.
+  static nlohmann::json stored_loops(const Controller& c, const LinearModel& run,
+                                     const RobotParams& robot) {
+    try {
+      return {{"loops", loops_json(pairing_loops(c, run, robot, 0.0))}};
+    } catch (const std::invalid_argument& e) {
+      return {{"loops", nullptr}, {"loops_note", e.what()}};
+    }
   }
 
   /// The verdict uses the same rate as runs.csv's closed_loop_max_real_1ps (exact ZOH for a

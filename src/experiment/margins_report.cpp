@@ -22,12 +22,6 @@ Eigen::MatrixXd matrix_of(const json& rows) {
   return m;
 }
 
-const json* controller_entry(const Inputs& in, const std::string& name) {
-  for (const json& c : in.experiment["controllers"])
-    if (c["name"] == name) return &c;
-  return nullptr;
-}
-
 /// A design entry of linearizations.json, analysed on the run model's linearization `at`: its
 /// own (a design-point entry's trims), or another entry's trims (a rest design at an operating
 /// point), or, when null, at upright rest.
@@ -36,26 +30,26 @@ struct Pairing {
   const json* at;
 };
 
-/// A pairing's loops.
-PairingLoops loops_of(const Inputs& in, const Pairing& pairing) {
-  const json& design = *pairing.design;
-  const json& models = in.linearizations["models"];
-  const json& run = pairing.at ? *pairing.at : models[design["model"].get<std::string>()];
-  const Eigen::MatrixXd K = matrix_of(design["K"]);
-  const json* c = controller_entry(in, design["controller"].get<std::string>());
-  std::function<LinearCompensator(double)> compensator = [K](double) {
-    return state_feedback_compensator(K);
-  };
-  if (c && (*c)["type"] == "pismc") {
-    const json& d = models[design["design_model"].get<std::string>()];
-    const bool own = design.contains("design_A");
-    const PismcDesign p{matrix_of(own ? design["design_A"] : d["A"]),
-                        matrix_of(own ? design["design_B"] : d["B"]), K, matrix_of((*c)["C"]),
-                        (*c)["eta"].get<double>(), (*c)["boundary_layer"].get<double>()};
-    compensator = [p](double T) { return pismc_compensator(p, T); };
-  }
-  return pairing_loops(matrix_of(run["A"]), matrix_of(run["B"]), compensator,
-                       design["control_dt_s"].get<double>(), 0.0);
+/// A pairing's loops: those the design phase stored (the controller's linear part on the run
+/// model, analyse_pairing's loops), or for a rest design analysed at another entry's trims,
+/// its loops with that entry's plant A, B (state-feedback loops only: a sensor loop's readings
+/// would need the sensor rows at that trim; such pairings are not listed).
+PairingLoops loops_of(const Pairing& pairing) {
+  PairingLoops loops = loops_from_json((*pairing.design)["loops"]);
+  if (!pairing.at || pairing.at == pairing.design) return loops;
+  for (std::optional<Loop>* loop : {&loops.continuous, &loops.sampled})
+    if (*loop) {
+      (*loop)->A = matrix_of((*pairing.at)["A"]);
+      (*loop)->B = matrix_of((*pairing.at)["B"]);
+    }
+  return loops;
+}
+
+/// Whether the stored loops read sensors (their measured outputs are not the state).
+bool reads_sensors(const json& design) {
+  const PairingLoops loops = loops_from_json(design["loops"]);
+  const std::optional<Loop>& l = loops.sampled ? loops.sampled : loops.continuous;
+  return l && l->C_m.size() > 0;
 }
 
 /// The pairings worth analysing: every design with a nonzero K ("none" has no loop) where it
@@ -66,10 +60,11 @@ std::vector<Pairing> analysed_pairings(const Inputs& in) {
   std::vector<Pairing> pairings;
   const json& designs = in.linearizations["designs"];
   for (const json& d : designs) {
-    if (matrix_of(d["K"]).cwiseAbs().maxCoeff() == 0.0) continue;
+    if (matrix_of(d["K"]).cwiseAbs().maxCoeff() == 0.0 || !d.contains("loops") || d["loops"].is_null())
+      continue;
     const bool at_point = d.contains("A");
     pairings.push_back({&d, at_point ? &d : nullptr});
-    if (at_point) continue;
+    if (at_point || reads_sensors(d)) continue;
     std::vector<std::string> scenarios;
     for (const json& p : designs) {
       if (!p.contains("A") || p["model"] != d["model"]) continue;
@@ -95,10 +90,25 @@ std::string cell(const json& v, double scale = 1.0, int digits = 3) {
   return v.is_null() ? "∞" : num(v.get<double>() * scale, digits);
 }
 
-/// "| loop | stable | GM V_R | PM V_R | DM V_R | GM V_L | ... | disk | |S| | |T| | common DM |".
+/// The disk of skew sigma as "alpha (gain lower–upper)".
+std::string skewed_cell(const json& disk) {
+  return cell(disk["alpha"]) + " (" + num(disk["gain_lower"].get<double>()) + "–" +
+         cell(disk["gain_upper"]) + ")";
+}
+
+/// "| pairing | loop | stable | GM V_R | PM V_R | DM V_R | GM V_L | ... | disk | skewed | |S| |
+/// |T| | common DM |"; a loop that does not exist (a sampled-only controller's continuous
+/// loop) or is unstable has no margins: dashes.
 std::string margins_row(const std::string& pairing, const std::string& loop, const json& m) {
   std::ostringstream o;
-  o << "| " << pairing << " | " << loop << " | " << (m["stable"].get<bool>() ? "yes" : "**no**");
+  o << "| " << pairing << " | " << loop << " | ";
+  if (m.is_null() || !m["stable"].get<bool>()) {
+    o << (m.is_null() ? "– (runs sampled only)" : "**no**");
+    for (int i = 0; i < 11; ++i) o << " | –";
+    o << " |\n";
+    return o.str();
+  }
+  o << "yes";
   for (const char* input : {"V_R", "V_L"}) {
     const json& l = m["per_input"][input];
     o << " | " << num(l["gain_margin_lower"].get<double>()) << "–" << cell(l["gain_margin_upper"])
@@ -106,9 +116,10 @@ std::string margins_row(const std::string& pairing, const std::string& loop, con
   }
   const json& mimo = m["mimo"];
   o << " | " << cell(mimo["disk_margin"]) << " (×" << cell(mimo["disk_gain_margin"]) << ", "
-    << num(mimo["disk_phase_margin_deg"].get<double>()) << "°) | " << cell(mimo["sensitivity_peak"])
-    << " | " << cell(mimo["complementary_peak"]) << " | " << cell(mimo["common_delay_margin_s"], 1e3)
-    << " |\n";
+    << num(mimo["disk_phase_margin_deg"].get<double>()) << "°) | "
+    << skewed_cell(mimo["skewed_disks"][0]) << " / " << skewed_cell(mimo["skewed_disks"][2])
+    << " | " << cell(mimo["sensitivity_peak"]) << " | " << cell(mimo["complementary_peak"])
+    << " | " << cell(mimo["common_delay_margin_s"], 1e3) << " |\n";
   return o.str();
 }
 
@@ -121,7 +132,7 @@ void write_margin_data(const Inputs& in, const std::string& out_dir, std::ostrea
   const std::vector<Pairing> pairings = analysed_pairings(in);
   for (size_t i = 0; i < pairings.size(); ++i) {
     const std::string file = "margins/pairing_" + std::to_string(i) + ".csv";
-    write_file_atomically(out_dir + "/" + file, frequency_response_csv(loops_of(in, pairings[i])));
+    write_file_atomically(out_dir + "/" + file, frequency_response_csv(loops_of(pairings[i])));
     index.push_back({{"file", file}, {"figure", "figures/margins_" + std::to_string(i) + ".png"},
                      {"controller", (*pairings[i].design)["controller"]},
                      {"model", (*pairings[i].design)["model"]}, {"label", pairing_label(pairings[i])}});
@@ -136,21 +147,27 @@ std::string margins_section(const Inputs& in) {
   if (pairings.empty()) return "";
   std::ostringstream o;
   o << "## Loop analysis (margins)\n\nNominal robot at upright rest (a design-point "
-       "controller at its scenario's trim, and each rest design also at those trims, labelled), "
-       "the run model's linearization under the designed controller (PISMC: its linear part inside the boundary "
-       "layer, or its equivalent control -K e when phi = 0), broken at each motor input with the "
+       "controller at its scenario's trim, and each state-feedback rest design also at those "
+       "trims, labelled), the run model's linearization under the controller's linear part "
+       "(Controller::linear_part: pp, lqr, gains static; lqi with its integrator; lqg its Kalman "
+       "filter and complementary its filter, odometry and velocity filter, reading the run "
+       "model's linearized sensors; PISMC its linear part inside the boundary layer, or its "
+       "equivalent control -K e when phi = 0), broken at each motor input with the "
        "other loop closed: gain margin as the factor range [lower–upper] keeping the loop "
        "stable, phase margin (deg), delay margin (ms); MIMO, both inputs at once: the symmetric "
-       "disk margin alpha (its guaranteed simultaneous gain factor and phase), the peaks of "
+       "disk margin alpha (its guaranteed simultaneous gain factor and phase), the skewed disks "
+       "sigma = -1 (gains 1 - alpha .. 1 + alpha) and +1 (gains 1/(1 + alpha) .. 1/(1 - alpha)) "
+       "with their gain ranges, the peaks of "
        "sigma_max(S) and sigma_max(T), and the delay margin for a delay common to both channels "
-       "(ms). The sampled loop is the exact zero-order-hold discretization up to pi/T, without "
-       "measurement delay. ∞: no crossover. Definitions: docs/control.md, \"Loop analysis\"; "
-       "the same with a delay: `twip margins`.\n\n"
+       "(ms). The sampled loop is the exact zero-order-hold discretization up to pi/T, with the "
+       "sensors' own delay only. ∞: no crossover; –: no margins (an unstable loop, or the "
+       "continuous loop of a kind that runs sampled only). Definitions: docs/control.md, \"Loop "
+       "analysis\"; the same with a delay: `twip margins`.\n\n"
        "| controller / model | loop | stable | GM V_R | PM V_R | DM V_R | GM V_L | PM V_L | "
-       "DM V_L | disk (gain ×, phase) | peak S | peak T | common DM |\n"
-       "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       "DM V_L | disk (gain ×, phase) | skewed disk σ −1 / +1 (gains) | peak S | peak T | common DM |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Pairing& p : pairings) {
-    const json m = pairing_margins_json(loops_of(in, p), false);
+    const json m = pairing_margins_json(loops_of(p), false);
     const std::string pairing = pairing_label(p);
     o << margins_row(pairing, "continuous", m["continuous"]);
     if (m.contains("sampled"))

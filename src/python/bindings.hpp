@@ -18,6 +18,7 @@ void bind_design(py::module_& m);
 void bind_controllers(py::module_& m);
 void bind_simulate(py::module_& m);
 void bind_experiments(py::module_& m);
+void bind_analysis(py::module_& m);  ///< analysis.cpp: margins, bode
 
 /// A state given as 6 numbers in canonical order or a dict by state name (absent: 0).
 /// Throws InputError(source, key, value, problem) for a wrong length, name or non-number.

@@ -67,6 +67,7 @@ PYBIND11_MODULE(_twip, m) {
   bind_controllers(m);
   bind_simulate(m);
   bind_experiments(m);
+  bind_analysis(m);
 }
 
 }  // namespace twip::python

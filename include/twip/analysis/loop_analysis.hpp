@@ -17,41 +17,34 @@
 
 #include <Eigen/Core>
 
+#include "twip/controllers/linear_part.hpp"
 #include "twip/controllers/pismc.hpp"
 
 namespace twip {
 
-/// A linear controller from e (dim n) to u (dim m): u = -(D e + C z), with its own state z
-/// (dim nz >= 0): z' = A z + B e (continuous) or z[k+1] = A z[k] + B e[k] (sampled).
-struct LinearCompensator {
-  Eigen::MatrixXd A;  ///< nz x nz
-  Eigen::MatrixXd B;  ///< nz x n
-  Eigen::MatrixXd C;  ///< m x nz
-  Eigen::MatrixXd D;  ///< m x n
-};
+/// The linear part of PISMC: pismc_compensator (twip/controllers/pismc.hpp).
 
-/// u = -K e: no state. @param[in] K gain (dim m x n).
-LinearCompensator state_feedback_compensator(const Eigen::MatrixXd& K);
-
-/// The linear part of PISMC (twip/controllers/pismc.hpp) as a dynamic compensator, z = the
-/// integral state (dim 2): inside the boundary layer phi > 0, sat(sigma/phi) = sigma/phi, so
-/// u = -K e - (C B)^-1 (eta^2/phi) (C e - z), z' = C (A - B K) e; sampled with period T > 0,
-/// z[k+1] = z[k] + T C (A - B K) e[k] (the runner's explicit Euler update). For phi = 0 the
-/// switching term sgn(sigma) has no linearization; its equivalent control on the sliding
-/// surface is u = -K e, which is returned (margins of K). (A, B, C B) are the design model's.
-LinearCompensator pismc_compensator(const PismcDesign& design, double period_s);
-
-/// A plant and its controller, continuous (period_s = 0) or sampled.
+/// A plant, its measured outputs and its controller, continuous (period_s = 0) or sampled.
+/// The controller reads m = C_m x + D_m u (dim p): with C_m empty (0 x 0) m is the state x
+/// (state feedback), else e.g. the sensors' SensorLinearization rows. Sampled, the reading
+/// used at t_k is taken at t_k - d with the input then held: m_k = C_m x(t_k - d) +
+/// D_m u[k - l - 1] (d = l T + tau, 0 <= tau < T), as the runner's sensors are read.
 struct Loop {
   Eigen::MatrixXd A;  ///< plant, n x n
   Eigen::MatrixXd B;  ///< plant, n x m
-  LinearCompensator controller;
+  LinearCompensator controller;  ///< from m (dim p) to u
   double period_s = 0.0;  ///< zero-order-hold period T (s); 0 = continuous
   double delay_s = 0.0;   ///< measurement delay d (s), sampled loops only; >= 0
+  Eigen::MatrixXd C_m;    ///< measured outputs, p x n; empty = the state (p = n)
+  Eigen::MatrixXd D_m;    ///< p x m, or empty = 0
 };
 
-/// Throws std::invalid_argument on inconsistent sizes, non-finite entries, T < 0, d < 0 or a
-/// delay with continuous control.
+/// The loop's C_m (identity for the state) and D_m (zero when empty).
+Eigen::MatrixXd measured_output_matrix(const Loop& loop);
+Eigen::MatrixXd measured_feedthrough(const Loop& loop);
+
+/// Throws std::invalid_argument on inconsistent sizes, non-finite entries, T < 0, d < 0, a
+/// delay with continuous control, or a continuous algebraic loop I + D_c D_m singular.
 void validate_loop(const Loop& loop);
 
 /// L(jw) (continuous) or L(e^{jwT}) (sampled), broken at the inputs (dim m x m);
@@ -123,6 +116,11 @@ struct LoopMargins {
   /// D-scaled upper bound, in closed form). Its gain interval is [(2 - a)/(2 + a),
   /// (2 + a)/(2 - a)] and its phase margin 2 atan(a/2) (disk_gain_margin, disk_phase_margin).
   double disk_margin = 0.0;
+  /// Skewed MIMO disk margins (Seiler, Packard, Gahinet 2020, eq. for D(alpha, sigma)):
+  /// alpha_sigma = 1 / max_w mu(S + (sigma - 1)/2 I) for sigma = -1, 0, +1 (index 0, 1, 2;
+  /// sigma = 0 is disk_margin). sigma = +1 is 1/||S||_mu: for LQR, sigma_max(S) <= 1, so
+  /// alpha >= 1 and its gain interval [1/(1 + alpha), 1/(1 - alpha)] contains [0.5, inf).
+  std::array<double, 3> skewed_disk_margin{0.0, 0.0, 0.0};
   /// 1 / max_w sigma_max(S - I/2): the same for a full (coupling) perturbation; <= disk_margin.
   double unstructured_disk_margin = 0.0;
   double sensitivity_peak = 0.0;   ///< max_w sigma_max((I + L)^-1)
@@ -143,6 +141,20 @@ LoopMargins loop_margins(const Loop& loop, const FrequencyGrid& grid);
 double disk_gain_margin(double disk_margin);
 /// 2 atan(a / 2), rad (pi/2 at a = 2, the limit for larger a).
 double disk_phase_margin_rad(double disk_margin);
+
+/// What a disk margin alpha of skew sigma guarantees: stability for every simultaneous
+/// perturbation of the loops by factors f in the disk D(alpha, sigma) =
+/// {(2 + alpha (1 - sigma) d) / (2 - alpha (1 + sigma) d) : |d| <= 1} (one independent f per
+/// input for the MIMO mu-margin): the real gains [gain_lower, gain_upper] (upper inf when
+/// alpha (1 + sigma) >= 2) and the pure phases |phi| <= phase_rad, each alone. Nothing
+/// outside the disk is guaranteed, and nothing is said against a gain and a phase change
+/// that leave the disk together.
+struct DiskGuarantee {
+  double gain_lower = 1.0;
+  double gain_upper = 1.0;
+  double phase_rad = 0.0;
+};
+DiskGuarantee disk_guarantee(double alpha, double skew);
 
 /// For a sampled loop: the smallest total measurement delay (s) at which the exact
 /// discretization becomes unstable, by scanning in steps of T/4 from loop.delay_s up to

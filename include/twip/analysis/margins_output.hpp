@@ -10,34 +10,51 @@
 
 #include "twip/analysis/loop_analysis.hpp"
 #include "twip/controllers/controller.hpp"
+#include "twip/models/robot_params.hpp"
 
 namespace twip {
 
-/// The linear part of a built controller for a period T (0 = continuous): StateFeedback's K,
-/// Pismc's pismc_compensator(design, T), zero for ZeroVoltage.
-/// @throws std::invalid_argument for another kind of controller.
-LinearCompensator linear_compensator(const Controller& controller, double period_s);
-
-/// A pairing's loops: continuous control always; the sampled loop (period T, measurement
+/// A pairing's loops: continuous control when the controller has a continuous linear part
+/// (kinds that read sensors run only sampled: none), the sampled loop (period T, measurement
 /// delay d) when T > 0.
 struct PairingLoops {
-  Loop continuous;
+  std::optional<Loop> continuous;
   std::optional<Loop> sampled;
 };
 
-/// `compensator(T)` gives the controller's linear part for period T (0 = continuous).
-PairingLoops pairing_loops(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                           const std::function<LinearCompensator(double)>& compensator,
-                           double period_s, double delay_s);
+/// The loop of `controller` on the run model `run` (its linearization, dims 6 x 6 and 6 x 2)
+/// for period T (0 = continuous), broken at the motor inputs: the controller's linear part
+/// (Controller::linear_part), the plant's measured outputs (the state, or the rows of the
+/// controller's sensors on `run` with the run robot's wheel radius, track and gravity:
+/// linearize_sensors), measurement delay `delay_s` plus the sensors' own. Unset when the
+/// controller has no linear part for T. Throws std::invalid_argument (its reason) for a
+/// controller whose loop is not time invariant (sensors at different rates).
+std::optional<Loop> controller_loop(const Controller& controller, const LinearModel& run,
+                                    const RobotParams& run_robot, double period_s, double delay_s);
 
-/// {"stable", "closed_loop_rate_1ps", "per_input": {"V_R": {...}, "V_L": {...}}, "mimo":
-/// {...}}: gain margins as factors, phase margins in degrees, delays in s, frequencies in
-/// rad/s; an infinite margin (no crossing) or an absent crossover is null.
+/// Both loops of a pairing: continuous, and at the controller's own sample period
+/// (options().sample_period_s > 0) with `delay_s` of extra measurement delay.
+PairingLoops pairing_loops(const Controller& controller, const LinearModel& run,
+                           const RobotParams& run_robot, double delay_s);
+
+/// Loops as JSON (plant, measured outputs, compensator, period, delay) and back: how a study
+/// folder keeps each pairing's loops for its report (linearizations.json), bit for bit
+/// (doubles round-trip through nlohmann::json).
+nlohmann::json loops_json(const PairingLoops& loops);
+PairingLoops loops_from_json(const nlohmann::json& j);
+
+/// {"stable", "verdict": "stable" | "unstable", "closed_loop_rate_1ps", "per_input": {"V_R":
+/// {...}, "V_L": {...}}, "mimo": {..., "skewed_disks": [{sigma, alpha, gain_lower,
+/// gain_upper, phase_deg}, ...]}}: gain margins as factors, phase margins in degrees, delays
+/// in s, frequencies in rad/s; an infinite margin (no crossing) or an absent crossover is
+/// null. An unstable loop has no margins: per_input and mimo are null.
 nlohmann::json margins_json(const LoopMargins& margins);
 
-/// {"continuous": margins_json, "sampled": margins_json + "critical_measurement_delay_s"}
-/// ("sampled" only for a sampled pairing). The critical delay is searched up to the loop's
-/// delay + 2 x its common delay margin + 2 T, at most 200 periods (null beyond); it costs one
+/// {"continuous": margins_json or null (no continuous linear part), "sampled": margins_json +
+/// "period_s", "delay_s", "critical_measurement_delay_s"} ("sampled" only for a sampled
+/// pairing; the critical delay null for an unstable loop). The critical delay is searched up to the loop's
+/// delay + 2 x its common delay margin + 2 T, at most 40 periods beyond the loop's delay
+/// (null beyond; "critical_delay_searched_to_s" says how far); it costs one
 /// eigen-decomposition per T/4 of delay, so `with_critical_delay = false` skips it.
 nlohmann::json pairing_margins_json(const PairingLoops& loops, bool with_critical_delay = true);
 

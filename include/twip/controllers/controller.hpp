@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "twip/controllers/linear_part.hpp"
 #include "twip/types.hpp"
 
 namespace twip {
@@ -105,6 +106,17 @@ class Controller {
   /// saturate(law_from_readings(t, m, z) + offset_V), as voltages() for the state.
   Input voltages_from_readings(double t_s, const Eigen::VectorXd& readings,
                                const Eigen::VectorXd& z, const Input& offset_V = Input::Zero()) const;
+
+  // ---- Loop analysis (twip/analysis/loop_analysis.hpp).
+  /// The linearized compensator from the measured outputs to the voltages for control period
+  /// period_s (0 = continuous; a sampled controller is asked for its own period), about the
+  /// operating point it was designed at; unset when there is none (a kind that runs only
+  /// sampled asked for the continuous one, or one with no linearization). Saturation and
+  /// anti-windup are inactive on it. Default: unset.
+  virtual std::optional<LinearPart> linear_part(double period_s) const {
+    (void)period_s;
+    return std::nullopt;
+  }
 
   const ControllerOptions& options() const { return options_; }
 

@@ -40,6 +40,8 @@ class Lqi final : public Controller {
   Eigen::VectorXd state_rate(double t_s, const State& error,
                              const Eigen::VectorXd& z) const override;
   const LqiGain& gain() const { return gain_; }
+  /// u = -K e - k_i xi with its integrator (continuous, or the Euler step of period T).
+  std::optional<LinearPart> linear_part(double period_s) const override;
 
  private:
   std::string label_;

@@ -43,6 +43,8 @@ class Pismc final : public Controller {
   /// sigma = C e - z (2).
   Eigen::Vector2d sliding_variable(const State& error, const Eigen::VectorXd& z) const;
   const PismcDesign& design() const { return design_; }
+  /// pismc_compensator(design(), period_s).
+  std::optional<LinearPart> linear_part(double period_s) const override;
 
  private:
   PismcDesign design_;
@@ -50,6 +52,14 @@ class Pismc final : public Controller {
   Eigen::Matrix2d CB_;
   Eigen::Matrix2d CB_inverse_;
 };
+
+/// The linear part of PISMC as a dynamic compensator from e, z = the integral state (dim 2):
+/// inside the boundary layer phi > 0, sat(sigma/phi) = sigma/phi, so
+/// u = -K e - (C B)^-1 (eta^2/phi) (C e - z), z' = C (A - B K) e; sampled with period T > 0,
+/// z[k+1] = z[k] + T C (A - B K) e[k] (the runner's explicit Euler update). For phi = 0 the
+/// switching term sgn(sigma) has no linearization; its equivalent control on the sliding
+/// surface is u = -K e, which is returned (margins of K). (A, B, C B) are the design model's.
+LinearCompensator pismc_compensator(const PismcDesign& design, double period_s);
 
 /// The paper's sliding-surface matrix C (Sec. III.B).
 Eigen::Matrix<double, 2, 6> paper_sliding_surface();

@@ -12,6 +12,8 @@ class StateFeedback final : public Controller {
   std::string name() const override { return label_; }
   Input law(double t_s, const State& error, const Eigen::VectorXd& z) const override;
   const GainMatrix& gain() const { return K_; }
+  /// u = -K e (any period).
+  std::optional<LinearPart> linear_part(double period_s) const override;
 
  private:
   std::string label_;
@@ -24,6 +26,7 @@ class ZeroVoltage final : public Controller {
   explicit ZeroVoltage(ControllerOptions options = {}) : Controller(std::move(options)) {}
   std::string name() const override { return "none"; }
   Input law(double, const State&, const Eigen::VectorXd&) const override { return Input::Zero(); }
+  std::optional<LinearPart> linear_part(double period_s) const override;
 };
 
 }  // namespace twip

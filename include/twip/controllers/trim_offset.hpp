@@ -23,6 +23,8 @@ class TrimOffset final : public Controller {
   Eigen::VectorXd update(double t_s, const State& error, const Eigen::VectorXd& z,
                          double period_s) const override;
   const Controller& inner() const { return *inner_; }
+  /// The inner controller's (the trim offsets are constants).
+  std::optional<LinearPart> linear_part(double period_s) const override;
 
  private:
   State deviation(State error) const;

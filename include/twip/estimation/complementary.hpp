@@ -90,6 +90,12 @@ class ComplementaryController final : public Controller {
   /// The estimate x_k from readings m_k and z_k at control instant t_k.
   State estimate(double t_s, const Eigen::VectorXd& readings, const Eigen::VectorXd& z) const;
   const ComplementaryDesign& design() const { return design_; }
+  /// The full-state law fed the estimate (StateFeedback or Lqi).
+  const Controller& state_law() const { return *state_law_; }
+  /// Filter, odometry, velocity filter and the state law's own linear part, as a compensator
+  /// from the 5 linearized readings at the design's period (unset otherwise); throws
+  /// std::invalid_argument for sensors at different rates, as LqgController's.
+  std::optional<LinearPart> linear_part(double period_s) const override;
 
  private:
   /// The modelled v' + h pitch'' at estimate x and u_{k-1} (0 when not compensating).

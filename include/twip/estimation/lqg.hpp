@@ -94,6 +94,11 @@ class LqgController final : public Controller {
                                        const Eigen::VectorXd& z, const Input& applied_V,
                                        double period_s) const override;
   const LqgDesign& design() const { return design_; }
+  /// The filter and law as a compensator from the 5 linearized readings at the design's
+  /// period (unset for another period or continuous); z as the controller's. Throws
+  /// std::invalid_argument when the sensors run at different rates (periodic gains: the loop
+  /// is periodic, not covered).
+  std::optional<LinearPart> linear_part(double period_s) const override;
   /// x_k|k from readings m_k and z_k = [x_k|k-1, u_{k-1}] at t_k: the update with the gain of
   /// phase k mod hyperperiod, so a held (stale) reading does not enter.
   State filtered(double t_s, const Eigen::VectorXd& readings, const Eigen::VectorXd& z) const;
