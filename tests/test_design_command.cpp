@@ -134,18 +134,18 @@ TEST(DesignCommand, LqgPrintsItsKalmanFilterAndTheWholeLoopSeparates) {
   // Separation: the whole loop (plant + sensors + filter + K, analysis code) has the sampled
   // LQR eigenvalues (design layer's sampled_closed_loop_eigenvalues) and the estimator's
   // (eig(Phi - L C) here); 1e-8: eigenvalues of a 19-state non-normal matrix.
-  expect_contains(j["loop"]["sampled"], j["sampled"]["closed_loop_eigenvalues"], 1e-8);
-  expect_contains(j["loop"]["sampled"], k["estimator_eigenvalues"], 1e-8);
+  expect_contains(j["loop"]["sampled_eigenvalues"], j["sampled"]["closed_loop_eigenvalues"], 1e-8);
+  expect_contains(j["loop"]["sampled_eigenvalues"], k["estimator_eigenvalues"], 1e-8);
   EXPECT_TRUE(j["loop"]["sampled_stable"].get<bool>());
-  EXPECT_TRUE(j["loop"]["continuous"].is_null());  // lqg runs sampled only
+  EXPECT_TRUE(j["loop"]["continuous_eigenvalues"].is_null());  // lqg runs sampled only
 }
 
 TEST(DesignCommand, LqiAndComplementaryPrintWhatTheyDesign) {
   const nlohmann::json lqi = json_of(twip_cli({"design", "--model", "reduced", "--controller", "lqi", "--json"}));
   ASSERT_EQ(lqi["integral_gain"].size(), 2u);
   // LQI's continuous loop has 7 eigenvalues, the augmented design's, all stable.
-  ASSERT_EQ(lqi["loop"]["continuous"].size(), 7u);
-  for (const auto& e : lqi["loop"]["continuous"]) EXPECT_LT(e[0].get<double>(), 0.0);
+  ASSERT_EQ(lqi["loop"]["continuous_eigenvalues"].size(), 7u);
+  for (const auto& e : lqi["loop"]["continuous_eigenvalues"]) EXPECT_LT(e[0].get<double>(), 0.0);
   const nlohmann::json c = json_of(twip_cli({"design", "--model", "reduced", "--controller",
                                              "complementary", "--control-dt", "0.005", "--json"}));
   // a = tau / (tau + T_a): the default 0.5 s crossover at 5 ms; b = T_e / (20 ms + T_e).

@@ -11,7 +11,7 @@
 
 #include "twip/analysis/margins_output.hpp"
 #include "twip/controllers/lqi.hpp"
-#include "twip/controllers/trim_offset.hpp"
+#include "twip/controllers/forwarding_controller.hpp"
 #include "twip/estimation/complementary.hpp"
 #include "twip/estimation/lqg.hpp"
 #include "twip/io/results.hpp"
@@ -70,8 +70,8 @@ nlohmann::json eigenvalues_json(Eigen::VectorXcd values) {
 }
 
 nlohmann::json kind_design_json(const Controller& controller) {
-  if (const auto* offset = dynamic_cast<const TrimOffset*>(&controller))
-    return kind_design_json(offset->inner());
+  if (const auto* wrapper = dynamic_cast<const ForwardingController*>(&controller))
+    return kind_design_json(wrapper->inner());  // TrimOffset: the inner controller's design
   nlohmann::json out = nlohmann::json::object();
   if (const auto* lqi = dynamic_cast<const Lqi*>(&controller))
     out["integral_gain"] = vector_json(lqi->gain().integral_gain);
@@ -89,11 +89,12 @@ nlohmann::json kind_design_json(const Controller& controller) {
 nlohmann::json whole_loop_json(const Controller& controller, const LinearModel& lin,
                                const RobotParams& robot, double delay_s) {
   const PairingLoops loops = pairing_loops(controller, lin, robot, delay_s);
-  nlohmann::json out = {{"continuous", nullptr}, {"sampled", nullptr}};
-  if (loops.continuous) out["continuous"] = eigenvalues_json(closed_loop_matrix(*loops.continuous).eigenvalues());
+  // Keys ending in "eigenvalues": npz/mat write them as complex arrays.
+  nlohmann::json out = {{"continuous_eigenvalues", nullptr}, {"sampled_eigenvalues", nullptr}};
+  if (loops.continuous) out["continuous_eigenvalues"] = eigenvalues_json(closed_loop_matrix(*loops.continuous).eigenvalues());
   if (loops.sampled) {
     const Eigen::VectorXcd z = closed_loop_matrix(*loops.sampled).eigenvalues();
-    out["sampled"] = eigenvalues_json(z);
+    out["sampled_eigenvalues"] = eigenvalues_json(z);
     out["sampled_spectral_radius"] = z.cwiseAbs().maxCoeff();
     out["sampled_stable"] = z.cwiseAbs().maxCoeff() < 1.0;
   }

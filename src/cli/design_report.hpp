@@ -19,7 +19,7 @@ nlohmann::json eigenvalues_json(Eigen::VectorXcd values);
 /// A TrimOffset is looked through (its inner controller's design).
 nlohmann::json kind_design_json(const Controller& controller);
 
-/// {"continuous": eigenvalues | null, "sampled": eigenvalues | null, "sampled_spectral_radius",
+/// {"continuous_eigenvalues": [..] | null, "sampled_eigenvalues": [..] | null, "sampled_spectral_radius",
 ///  "sampled_stable"} of the closed loop of `controller`'s linear part on `lin` (measured
 /// outputs of its sensors with `robot`'s geometry), the sampled one with `delay_s` extra.
 nlohmann::json whole_loop_json(const Controller& controller, const LinearModel& lin,

@@ -6,7 +6,6 @@
 #include "twip/controllers/lqi.hpp"
 #include "twip/controllers/pismc.hpp"
 #include "twip/controllers/state_feedback.hpp"
-#include "twip/controllers/trim_offset.hpp"
 
 namespace twip {
 
@@ -50,11 +49,6 @@ std::optional<LinearPart> Lqi::linear_part(double period_s) const {
   c.B = Eigen::MatrixXd::Zero(1, 6);
   c.B(0, kS) = period_s > 0.0 ? period_s : 1.0;
   return LinearPart{c, std::nullopt, 0.0};
-}
-
-/// The trim offsets are constants: the deviation's linear part is the inner's.
-std::optional<LinearPart> TrimOffset::linear_part(double period_s) const {
-  return inner_->linear_part(period_s);
 }
 
 }  // namespace twip
