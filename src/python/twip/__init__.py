@@ -54,6 +54,8 @@ __all__ = [
     "model_names", "obsv_rank", "place", "place_decoupled", "read_csv", "run_experiment",
     "simulate", "state_names", "trim",
 ]
+from ._twip import bode, margins  # noqa: E402  (loop analysis: src/python/analysis.cpp)
+__all__ += ["bode", "margins"]
 
 
 def _cell(text):
