@@ -48,6 +48,12 @@ class Probe final : public Controller {
   VectorXd start_from_readings(const VectorXd&, const VectorXd&) const override {
     return note("start_from_readings"), VectorXd::Constant(3, 9.0);
   }
+  std::optional<twip::LinearPart> linear_part(double period_s) const override {
+    note("linear_part");
+    twip::LinearPart part{twip::state_feedback_compensator(Eigen::MatrixXd::Constant(2, 6, 10.0)),
+                          std::nullopt, period_s};
+    return part;
+  }
   const twip::SensorSet* sensor_set() const { return &sensors_; }
 
  private:
@@ -69,11 +75,15 @@ void drive_every_virtual(const Controller& c, const Probe& probe) {
   EXPECT_EQ(c.law_from_readings(0.0, m, z), Input(6, 7));
   EXPECT_EQ(c.update_from_readings(0.0, m, z, Input::Zero(), 0.01), VectorXd::Constant(3, 8.0));
   EXPECT_EQ(c.start_from_readings(m, z), VectorXd::Constant(3, 9.0));
+  const std::optional<twip::LinearPart> part = c.linear_part(0.25);
+  ASSERT_TRUE(part);
+  EXPECT_EQ(part->compensator.D, Eigen::MatrixXd::Constant(2, 6, 10.0));
+  EXPECT_EQ(part->delay_s, 0.25);
 }
 
 const std::set<std::string> kEveryVirtual{
     "name", "state_dim", "law", "state_rate", "update", "sensors", "law_from_readings",
-    "update_from_readings", "start_from_readings"};
+    "update_from_readings", "start_from_readings", "linear_part"};
 
 /// Each wrapper of the code base, made around a probe (TrimOffset about the rest trim, whose
 /// offsets are zero, so its answers are the probe's).

@@ -47,6 +47,10 @@ class ForwardingController : public Controller {
                                       const Eigen::VectorXd& z) const override {
     return inner_.start_from_readings(readings, z);
   }
+  /// A trim offset or a recorder is constant or passive: the linear part is the inner's.
+  std::optional<LinearPart> linear_part(double period_s) const override {
+    return inner_.linear_part(period_s);
+  }
 
   const Controller& inner() const { return inner_; }
 
