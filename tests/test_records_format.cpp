@@ -10,8 +10,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "../src/experiment/experiment_record.hpp"
-#include "../src/experiment/report.hpp"
+#include "../src/experiment/records/experiment_record.hpp"
+#include "../src/experiment/reports/report.hpp"
 #include "test_support.hpp"
 #include "twip/experiment/experiment.hpp"
 #include "twip/experiment/run_plan.hpp"

@@ -6,9 +6,9 @@
 
 #include <gtest/gtest.h>
 
-#include "../src/experiment/pole_split_phase.hpp"
-#include "../src/experiment/report.hpp"
-#include "../src/experiment/run_worker.hpp"
+#include "../src/experiment/runner/pole_split_phase.hpp"
+#include "../src/experiment/reports/report.hpp"
+#include "../src/experiment/runner/run_worker.hpp"
 #include "test_support.hpp"
 #include "twip/design/control_design.hpp"
 #include "twip/experiment/experiment.hpp"

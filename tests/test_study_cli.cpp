@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "test_support.hpp"
-#include "../src/experiment/report.hpp"
+#include "../src/experiment/reports/report.hpp"
 #include "twip/controllers/state_feedback.hpp"
 #include "twip/io/table.hpp"
 #include "twip/models/models.hpp"

@@ -4,13 +4,13 @@
 `tools/column_literals.py RUN_FOLDER [FILE...]`: the column names are read from the headers of
 RUN_FOLDER's runs.csv, bisection.csv and pole_splits.csv; every quoted occurrence ("name" or
 'name', or a literal prefix of a concatenated name such as "max_diff_vs_full_") in the given
-files (default: src/experiment/*.cpp, src/experiment/*.hpp, src/io/*.py) is listed and counted.
+files (default: src/experiment/**/*.cpp and *.hpp, src/io/*.py) is listed and counted.
 Issue 10 asks for the count before and after the typed run record.
 """
 import csv, glob, os, re, sys
 
 folder = sys.argv[1]
-files = sys.argv[2:] or sorted(glob.glob("src/experiment/*.[ch]pp") + glob.glob("src/io/*.py"))
+files = sys.argv[2:] or sorted(glob.glob("src/experiment/**/*.[ch]pp", recursive=True) + glob.glob("src/io/*.py"))
 names = set()
 for table in ("runs.csv", "bisection.csv", "pole_splits.csv"):
     p = os.path.join(folder, table)

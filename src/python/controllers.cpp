@@ -10,7 +10,7 @@
 #include <pybind11/stl.h>
 #include <yaml-cpp/yaml.h>
 
-#include "../experiment/controller_entry.hpp"
+#include "../experiment/file/controller_entry.hpp"
 #include "../experiment/controller_kinds/kind.hpp"
 #include "twip/errors.hpp"
 #include "twip/experiment/controller_kinds.hpp"

@@ -10,7 +10,7 @@
 #include "twip/format.hpp"
 #include "twip/io/results.hpp"
 #include "yaml_text.hpp"
-#include "../experiment/experiment_schema.hpp"
+#include "../experiment/file/experiment_schema.hpp"
 
 #include <yaml-cpp/yaml.h>
 #include <Eigen/Eigenvalues>

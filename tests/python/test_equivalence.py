@@ -1,7 +1,7 @@
 """The equivalence matrix: every controller kind of the kind table on reduced, exact and full,
 the same specification through YAML (`twip run` of a generated experiment file), the CLI
 (`twip simulate`) and Python (`twip.simulate`). The three trajectories must be the same bytes:
-the three front ends feed one run pipeline (src/experiment/run_pipeline.cpp), so any
+the three front ends feed one run pipeline (src/experiment/runner/run_pipeline.cpp), so any
 difference is a front end reading a key differently (a default, a unit, a dropped key), not
 round-off: no tolerance is justified.
 

@@ -2,16 +2,18 @@
 /// @file A controller as a user describes it (CLI flag or experiment file), and its build.
 ///
 /// Controller kinds are rows of one table, controller_kinds() in
-/// src/experiment/controller_kinds/kinds.cpp; each row is made in its own file (none.cpp,
-/// pole_placement.cpp, lqr.cpp, pismc.cpp, gains.cpp) from the kind's options type, its keys
-/// (schema: read, experiment.json, docs, and the command-line flags derived from the keys),
-/// gain design and build.
-/// Adding a kind touches exactly:
-///   1. src/experiment/controller_kinds/<kind>.cpp (new): options type, keys, design, build;
-///   2. src/experiment/controller_kinds/kinds.cpp: its maker's declaration and one table row;
-///   3. docs/experiment_files.md, regenerated (tests/test_experiment_schema.cpp says how).
-/// tests/test_controller_kinds.cpp iterates the table, so the kind's documented example is
-/// parsed, written to JSON and built without a new test. Its options type goes into
+/// src/experiment/controller_kinds/kinds.cpp; each row is made in its own file of that folder
+/// (one per kind: none, pp, pismc, lqr, gains, lqg, lqi, complementary) from the kind's
+/// options type, its keys (schema: read, experiment.json, docs, the command-line flags and
+/// Python's twip.Controller keywords derived from the keys), gain design and build.
+/// Adding a kind touches (docs/architecture.md, "How to add"):
+///   1. its controller class, with linear_part() for loop analysis, unless it reuses one;
+///   2. src/experiment/controller_kinds/<kind>.cpp (new): options type, keys, design, build;
+///   3. src/experiment/controller_kinds/kinds.cpp: its maker's declaration and one table row;
+///   4. docs/experiment_files.md, regenerated (tests/test_experiment_schema.cpp says how).
+/// tests/test_controller_kinds.cpp, test_cli_flags.cpp and tests/python/test_equivalence.py
+/// iterate the table, so the kind's documented example is parsed, written to JSON, built and
+/// run through every front end without a new test. Its options type goes into
 /// twip/experiment/controller_kinds.hpp only if code outside its file needs the fields.
 #include <functional>
 #include <map>
@@ -87,7 +89,7 @@ struct ControllerSpec {
   std::string kind_options_type_;  ///< the type kind_options_ belongs to
 };
 
-/// The controller kinds' names in table order ("none", "pp", "pismc", "lqr", "gains").
+/// The controller kinds' names in table order ("none", "pp", "pismc", "lqr", "gains", ...).
 std::vector<std::string> controller_kind_names();
 /// How --controller spells each kind ("none", ..., "gains:FILE", ...), in table order.
 std::vector<std::string> controller_kind_flag_forms();

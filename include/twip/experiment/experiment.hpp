@@ -3,7 +3,7 @@
 ///
 /// Format (YAML; paths relative to the file): docs/experiment_files.md lists every key with
 /// its default, unit and meaning. It is generated from the declarations that drive the reader
-/// and the experiment.json writer (src/experiment/experiment_schema*.cpp, the controller-kind
+/// and the experiment.json writer (src/experiment/file/experiment_schema*.cpp, the controller-kind
 /// table in src/experiment/controller_kinds/, twip/experiment/disturbance_kinds.hpp), so it
 /// cannot drift; README.md has a worked example.
 #include <atomic>

@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "../schema.hpp"
+#include "../file/schema.hpp"
 #include "twip/controllers/controller.hpp"
 #include "twip/controllers/lqi.hpp"
 #include "twip/experiment/controller_kinds.hpp"
@@ -90,7 +90,7 @@ const ControllerKind* find_controller_kind(const std::string& name);
 YAML::Node command_line_value(const std::string& text, const std::string& source,
                               const std::string& key);
 
-/// "unknown controller; expected none, pp, pismc, lqr or gains" (key `type`).
+/// "unknown controller; expected none, pp, ... or complementary" (key `type`; every kind).
 [[noreturn]] void unknown_controller_kind(const ControllerSpec& spec, const std::string& source);
 
 /// `source: <key path>.key: ...` prefix of a spec's messages.

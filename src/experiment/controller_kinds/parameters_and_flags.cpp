@@ -6,7 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "../experiment_schema.hpp"
+#include "../file/experiment_schema.hpp"
 #include "kind.hpp"
 #include "twip/errors.hpp"
 #include "twip/format.hpp"

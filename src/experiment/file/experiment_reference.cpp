@@ -1,6 +1,6 @@
 // docs/experiment_files.md, generated from the declarations of experiment_schema.hpp, the
 // controller-kind table and the disturbance table (tests/test_experiment_schema.cpp compares).
-#include "controller_kinds/kind.hpp"
+#include "../controller_kinds/kind.hpp"
 #include "experiment_schema.hpp"
 #include "twip/experiment/disturbance_kinds.hpp"
 
@@ -107,9 +107,9 @@ each kind's flags.
 std::string experiment_file_reference() {
   namespace keys = experiment_schema;
   return "# Experiment file keys\n\n"
-         "Generated from the schema declarations (src/experiment/experiment_schema*.cpp, "
-         "controller_kinds/, disturbance_kinds.cpp); tests/test_experiment_schema.cpp fails "
-         "when this file differs. README.md has a worked example; every key is optional unless "
+         "Generated from the schema declarations (src/experiment/file/experiment_schema*.cpp, "
+         "src/experiment/controller_kinds/, src/experiment/file/disturbance_kinds.cpp); "
+         "tests/test_experiment_schema.cpp fails when this file differs. README.md has a worked example; every key is optional unless "
          "marked required.\n\n" +
          top_level() +
          section("Scenario", "`scenario:` or each item of `scenarios:`.", keys::scenario_keys()) +

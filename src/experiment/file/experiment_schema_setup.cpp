@@ -3,7 +3,7 @@
 #include <cmath>
 #include <optional>
 
-#include "controller_kinds/kind.hpp"
+#include "../controller_kinds/kind.hpp"
 #include "experiment_schema.hpp"
 #include "twip/models/models.hpp"
 

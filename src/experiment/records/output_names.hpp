@@ -2,7 +2,7 @@
 // The names an experiment will write, checked before anything is written.
 #include <string>
 
-#include "run_worker.hpp"
+#include "../runner/run_worker.hpp"
 
 namespace twip {
 

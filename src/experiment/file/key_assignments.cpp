@@ -3,7 +3,7 @@
 
 #include <cctype>
 
-#include "controller_kinds/kind.hpp"
+#include "../controller_kinds/kind.hpp"
 #include "experiment_schema.hpp"
 #include "twip/errors.hpp"
 #include "twip/experiment/experiment.hpp"

@@ -4,7 +4,7 @@
 // Both experiment.json and the trajectory sidecars carry kOutputFormatVersion.
 #include <nlohmann/json.hpp>
 
-#include "controller_kinds/kind.hpp"
+#include "../controller_kinds/kind.hpp"
 #include "experiment_schema.hpp"
 #include "twip/experiment/experiment.hpp"
 #include "twip/experiment/run_plan.hpp"

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "controller_kinds/kind.hpp"
+#include "../controller_kinds/kind.hpp"
 #include "twip/experiment/disturbance_kinds.hpp"
 
 namespace twip::experiment_schema {

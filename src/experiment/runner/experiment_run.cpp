@@ -12,8 +12,8 @@
 #include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
-#include "output_names.hpp"
-#include "report.hpp"
+#include "../records/output_names.hpp"
+#include "../reports/report.hpp"
 #include "pole_split_phase.hpp"
 #include "run_units.hpp"
 #include "run_worker.hpp"

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <memory>
 
-#include "controller_kinds/kind.hpp"
+#include "kind.hpp"
 #include "twip/controllers/trim_offset.hpp"
 #include "twip/estimation/sensors.hpp"
 #include "twip/errors.hpp"

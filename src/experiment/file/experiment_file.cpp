@@ -8,7 +8,7 @@
 #include "twip/io/table.hpp"
 #include "twip/experiment/experiment.hpp"
 #include "twip/experiment/run_plan.hpp"
-#include "controller_kinds/kind.hpp"
+#include "../controller_kinds/kind.hpp"
 #include "experiment_schema.hpp"
 #include "key_assignments.hpp"
 #include "twip/io/robot_file.hpp"

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "controller_kinds/kind.hpp"
+#include "kind.hpp"
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
 #include "twip/input_file.hpp"

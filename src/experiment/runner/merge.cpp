@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "report.hpp"
+#include "../reports/report.hpp"
 #include "twip/errors.hpp"
 #include "twip/input_file.hpp"
 #include "twip/experiment/experiment.hpp"

@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "experiment_record.hpp"
+#include "../records/experiment_record.hpp"
 #include "twip/experiment/run_record.hpp"
 
 namespace twip::report {
