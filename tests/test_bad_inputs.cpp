@@ -425,7 +425,7 @@ std::vector<Case> gain_cases() {
                   [](const fs::path& d) { garbage_file(d / "garbage.bin"); }));
   c.push_back(cli("gains_path_is_directory", sim_gains("adir"), {"adir", "is a directory"}));
   c.push_back(cli("gains_nonexistent", sim_gains("nope.json"), {"nope.json", "No such file"}));
-  c.push_back(cli("gains_empty_path", sim_gains(""), {"gain file path is empty"}));
+  c.push_back(cli("gains_empty_path", sim_gains(""), {"--controller gains:FILE", "path", "is empty"}));
   c.push_back(cli("gains_dev_zero", sim_gains("/dev/zero"), {"/dev/zero", "larger than 65536"}));
   c.push_back(cli("gains_huge_50mb", sim_gains("huge.json"), {"huge.json", "larger than 65536"},
                   [](const fs::path& d) {

@@ -2,6 +2,9 @@
 // the kind table has a command-line form, and `twip simulate` of it writes the bytes
 // run_pipeline gives the same specification in process; the study worker's stages are the
 // pipeline's (the whole YAML x CLI x Python matrix: tests/python/test_equivalence.py).
+#include <map>
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "test_support.hpp"
@@ -14,15 +17,8 @@ namespace {
 
 constexpr double kControlDt = 0.005;  // every kind takes it (lqg, complementary need a sampled law)
 
-/// The command line's flags: --control-dt given, the rest absent (their defaults).
-CommandLineFlags flags_with_control_dt() {
-  CommandLineFlags flags;
-  flags.given = [](const std::string& flag) { return flag == "--control-dt"; };
-  flags.non_negative = [](const std::string& flag, double fallback) {
-    return flag == "--control-dt" ? kControlDt : fallback;
-  };
-  return flags;
-}
+/// The command line's key flags: --control-dt given, the rest absent (their defaults).
+std::map<std::string, std::string> flags_with_control_dt() { return {{"--control-dt", "0.005"}}; }
 
 class FrontEndEquivalence : public testing::ScratchDirTest {
  protected:

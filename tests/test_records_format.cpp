@@ -362,7 +362,7 @@ TEST_F(ExperimentRecords, NoisySensorsOnAContinuousControllerNameTheControllerNo
       "noisy.yaml", "name: noisy\nrobot: " + source_file("models/paper.yaml") +
                         "\nmodels: [reduced]\ncontrollers:\n"
                         "  - {name: fast, type: pismc, control_dt: 0.001}\n"
-                        "  - {name: pp, type: pp}\n"
+                        "  - {name: balance, type: pp}\n"
                         "scenarios:\n  - {name: tilt}\n"
                         "  - {name: push, measurement: {noise: {pitch: 0.002}, delay: 0.005}}\n"
                         "sweeps: [{param: payload.mass, values: [0, 0.5]}]\n");
@@ -372,7 +372,7 @@ TEST_F(ExperimentRecords, NoisySensorsOnAContinuousControllerNameTheControllerNo
   } catch (const InputError& e) {
     const std::string message = e.what();
     std::cout << "[  message ] " << message << "\n";
-    for (const char* fragment : {"noisy.yaml", "scenarios[1].measurement", "controllers[1] (pp, pp)",
+    for (const char* fragment : {"noisy.yaml", "scenarios[1].measurement", "controllers[1] (balance, type pp)",
                                  "has no control_dt", "give controllers[1] a control_dt > 0"})
       EXPECT_NE(message.find(fragment), std::string::npos) << fragment << ": " << message;
     EXPECT_EQ(message.find("payload.mass"), std::string::npos) << message;

@@ -92,7 +92,7 @@ int design_command(int argc, char** argv, std::ostream&) {
   out["closed_loop_eigenvalues"] = eigenvalues_json(closed.eigenvalues());
   out["controllability_rank"] = controllability_rank(lin.A, lin.B);
   out["observability_rank"] = observability_rank(lin.A, judged_output(spec));
-  out.update(kind_design_json(*controller));
+  out.update(kind_design_json(spec, *controller));
   if (spec.type == "pismc") out["lyapunov"] = lyapunov_json(closed);
   if (T > 0) out["sampled"] = sampled_json(lin, K, T, delay);
   try {

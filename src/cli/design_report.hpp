@@ -5,19 +5,16 @@
 #include <nlohmann/json.hpp>
 
 #include "twip/controllers/controller.hpp"
+#include "twip/experiment/controller_spec.hpp"
 #include "twip/models/robot_params.hpp"
 #include "twip/types.hpp"
 
 namespace twip::cli {
 
-/// [[re, im], ...] by ascending real part (then imaginary), so the output is reproducible.
-nlohmann::json eigenvalues_json(Eigen::VectorXcd values);
-
-/// {"integral_gain"} (lqi, LQG-I, complementary on LQI), {"kalman": {M, L, P,
-/// estimator_eigenvalues, hyperperiod, phase_gains, initial_gain}} (lqg),
-/// {"complementary": {...}} (complementary): the kind's design besides K; {} for the others.
-/// A TrimOffset is looked through (its inner controller's design).
-nlohmann::json kind_design_json(const Controller& controller);
+/// What the spec's kind designs besides K (ControllerKind::design_json: {"integral_gain"} of
+/// lqi, LQG-I and complementary on LQI; {"kalman": {...}} of lqg; {"complementary": {...}});
+/// {} for the others. A wrapper (TrimOffset) is looked through.
+nlohmann::json kind_design_json(const ControllerSpec& spec, const Controller& controller);
 
 /// {"continuous_eigenvalues": [..] | null, "sampled_eigenvalues": [..] | null, "sampled_spectral_radius",
 ///  "sampled_stable"} of the closed loop of `controller`'s linear part on `lin` (measured

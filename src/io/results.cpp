@@ -1,5 +1,7 @@
 #include "twip/io/results.hpp"
 
+#include <algorithm>
+#include <complex>
 #include <cstdio>
 
 #include "twip/io/atomic_file.hpp"
@@ -118,6 +120,16 @@ void write_trajectory_sidecar(const TrajectoryDescription& description, const Tr
                               const std::string& csv_path) {
   write_file_atomically(trajectory_sidecar_path(csv_path),
                         trajectory_sidecar(description, trajectory).dump(1) + "\n");
+}
+
+nlohmann::json eigenvalues_json(const Eigen::VectorXcd& values) {
+  std::vector<std::complex<double>> sorted(values.data(), values.data() + values.size());
+  std::sort(sorted.begin(), sorted.end(), [](auto a, auto b) {
+    return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag();
+  });
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& z : sorted) out.push_back({z.real(), z.imag()});
+  return out;
 }
 
 nlohmann::json to_json(const Eigen::MatrixXd& matrix) {

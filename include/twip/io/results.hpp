@@ -80,5 +80,7 @@ void write_trajectory_sidecar(const TrajectoryDescription& description, const Tr
 
 nlohmann::json to_json(const LinearModel& model);  ///< {"states","inputs","A","B"}
 nlohmann::json to_json(const Eigen::MatrixXd& matrix);  ///< rows of numbers
+/// [[re, im], ...] by ascending real part (then imaginary), so the output is reproducible.
+nlohmann::json eigenvalues_json(const Eigen::VectorXcd& values);
 
 }  // namespace twip

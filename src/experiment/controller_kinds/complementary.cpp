@@ -82,6 +82,34 @@ std::unique_ptr<Controller> build(const ControllerSpec& spec, const GainMatrix& 
 
 }  // namespace
 
+namespace {
+
+/// The filter constants as `twip design` prints them (docs/estimation.md): tau and the
+/// accelerometer's weight a = tau / (tau + T_a), the velocity filter and b = T_e / (filter +
+/// T_e), the motion terms, the geometry; and the LQI gain of an integrating state law.
+nlohmann::json complementary_design_json(const Controller& controller) {
+  const auto& c = dynamic_cast<const ComplementaryController&>(controller);
+  const ComplementaryDesign& d = c.design();
+  const double T = c.options().sample_period_s;
+  const double Ta = T * static_cast<double>(d.schedule.accel);
+  const double Te = T * static_cast<double>(d.schedule.encoder);
+  nlohmann::json out = integral_design_json(c.state_law());
+  out["complementary"] = {
+      {"time_constant_s", d.tuning.time_constant_s},
+      {"accel_weight_a", d.tuning.time_constant_s / (d.tuning.time_constant_s + Ta)},
+      {"accel_period_s", Ta},
+      {"velocity_filter_s", d.tuning.velocity_filter_s},
+      {"velocity_weight_b", Te / (d.tuning.velocity_filter_s + Te)},
+      {"encoder_period_s", Te},
+      {"motion_terms", d.tuning.compensate_motion ? "compensate" : "ignore"},
+      {"geometry", {{"wheel_radius", d.geometry.wheel_radius_m},
+                    {"wheel_track", d.geometry.wheel_track_m},
+                    {"gravity", d.geometry.gravity_mps2}}}};
+  return out;
+}
+
+}  // namespace
+
 ControllerKind complementary_kind() {
   ControllerKind kind = make_kind<O>(
       "complementary",
@@ -96,6 +124,7 @@ ControllerKind complementary_kind() {
                                    : lqr_gain(o.lqr, design);
   };
   kind.build = build;
+  kind.design_json = complementary_design_json;
   kind.parameter = [](ControllerKindOptions& options, const std::string& name) -> double* {
     O& o = dynamic_cast<O&>(options);
     if (name == "time_constant") return &o.time_constant_s;

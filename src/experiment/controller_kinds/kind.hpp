@@ -39,6 +39,10 @@ struct ControllerKind {
   std::function<std::unique_ptr<Controller>(const ControllerSpec&, const GainMatrix&,
                                             const LinearModel&, const std::string&)>
       build;
+  /// What the kind designs besides K, for `twip design` (LQI's integral gain, the Kalman
+  /// filter, the complementary filter's constants), from the controller `build` made (a
+  /// wrapper already looked through); unset = nothing besides K.
+  std::function<nlohmann::json(const Controller&)> design_json;
   /// Options of the kind that sweeps may set (`controller.<name>`), checked by `validate`.
   std::function<double*(ControllerKindOptions&, const std::string&)> parameter;
   std::function<void(const ControllerSpec&, const std::string& source)> validate;

@@ -2,10 +2,14 @@
 // wheel encoders (twip/estimation/lqg.hpp).
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
+
 #include "integral_keys.hpp"
 #include "sensing_keys.hpp"
 #include "twip/errors.hpp"
+#include "twip/estimation/lqg.hpp"
 #include "twip/format.hpp"
+#include "twip/io/results.hpp"
 
 namespace twip {
 namespace {
@@ -69,6 +73,45 @@ std::unique_ptr<Controller> build(const ControllerSpec& spec, const GainMatrix& 
 
 }  // namespace
 
+namespace {
+
+/// The Kalman filter as `twip design` prints it: the reading rows C, D, the update gain M
+/// (6 x 5), L = Phi M, the a-priori covariance P, the estimator eigenvalues eig(Phi - L C), the
+/// hyperperiod's phase gains and the eigenvalues of the error's map over one hyperperiod, the
+/// first reading's initial gain.
+nlohmann::json kalman_json(const LqgDesign& d) {
+  const Eigen::MatrixXd L = d.plant.Phi * d.filter.M;
+  nlohmann::json phases = nlohmann::json::object();  // matrices by name (npz/mat: one array each)
+  for (size_t p = 0; p < d.phase_gains.size(); ++p)
+    phases["phase_" + std::to_string(p)] = to_json(d.phase_gains[p]);
+  // The estimator's error e_k+1 = (Phi - L C) e_k with every row fresh; with sensors at
+  // different rates, the hyperperiod's product of (Phi - Phi M_p C) (eigenvalues per N steps).
+  Eigen::MatrixXd error = Eigen::MatrixXd::Identity(6, 6);
+  for (const Eigen::MatrixXd& M : d.phase_gains)
+    error = (d.plant.Phi - d.plant.Phi * M * d.sensors.C) * error;
+  const Eigen::MatrixXd estimator = d.plant.Phi - L * d.sensors.C;
+  return {{"rows", {"gyro_pitch", "gyro_yaw", "accel_x", "encoder_R", "encoder_L"}},
+          {"C", to_json(Eigen::MatrixXd(d.sensors.C))},
+          {"D", to_json(Eigen::MatrixXd(d.sensors.D))},
+          {"M", to_json(d.filter.M)},
+          {"L", to_json(L)},
+          {"P", to_json(d.filter.P)},
+          {"estimator_eigenvalues", eigenvalues_json(estimator.eigenvalues())},
+          {"hyperperiod", d.schedule.hyperperiod()},
+          {"phase_gains", phases},
+          {"hyperperiod_error_eigenvalues", eigenvalues_json(error.eigenvalues())},
+          {"initial_gain", to_json(d.initial_gain)}};
+}
+
+nlohmann::json lqg_design_json(const Controller& controller) {
+  const LqgDesign& d = dynamic_cast<const LqgController&>(controller).design();
+  nlohmann::json out = {{"kalman", kalman_json(d)}};
+  if (d.integral) out["integral_gain"] = {d.integral->gain[0], d.integral->gain[1]};
+  return out;
+}
+
+}  // namespace
+
 ControllerKind lqg_kind() {
   ControllerKind kind = make_kind<O>(
       "lqg", "the lqr gain on a steady-state Kalman filter of an IMU and two wheel encoders",
@@ -78,6 +121,7 @@ ControllerKind lqg_kind() {
   kind.design_gain = [](const ControllerSpec& spec, const LinearModel& design,
                         const std::string&) { return gain_of(spec.kind<O>(), design); };
   kind.build = build;
+  kind.design_json = lqg_design_json;
   kind.parameter = [](ControllerKindOptions& options, const std::string& name) -> double* {
     O& o = dynamic_cast<O&>(options);
     if (name == "process_noise") return &o.process_noise_V;

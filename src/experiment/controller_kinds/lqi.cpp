@@ -22,6 +22,13 @@ const std::vector<std::string>& anti_windup_names() {
   return names;
 }
 
+nlohmann::json integral_design_json(const Controller& state_law) {
+  const auto* lqi = dynamic_cast<const Lqi*>(&state_law);
+  if (!lqi) return nlohmann::json::object();
+  const Eigen::Vector2d& k = lqi->gain().integral_gain;
+  return {{"integral_gain", {k[0], k[1]}}};
+}
+
 LqiGain lqi_gain_of(const LqrWeights& w, double integral_weight, const LinearModel& model) {
   const Eigen::Matrix<double, 6, 1> q = Eigen::Map<const Eigen::VectorXd>(w.Q.data(), 6);
   const Eigen::Vector2d r = Eigen::Map<const Eigen::VectorXd>(w.R.data(), 2);
@@ -62,6 +69,7 @@ ControllerKind lqi_kind() {
     return std::make_unique<Lqi>(spec.label, design(o, model), o.anti_windup == "conditional",
                                  spec.options);
   };
+  kind.design_json = integral_design_json;
   kind.parameter = [](ControllerKindOptions& options, const std::string& name) -> double* {
     O& o = dynamic_cast<O&>(options);
     if (name == "integral_weight") return &o.integral_weight;

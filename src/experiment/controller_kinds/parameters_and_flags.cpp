@@ -230,6 +230,10 @@ ControllerSpec controller_from_command_line(const std::string& text,
   if (!kind)
     throw input_error("--controller", "controller", shorten_for_message(text),
                       "unknown controller; expected " + one_of(controller_kind_flag_forms()));
+  if (!kind->argument_key.empty() && argument.empty())  // "gains:" names no file
+    throw input_error("command line", "--controller " + kind->flag_form, text,
+                      "the " + kind->argument_key + " path after '" + kind->name +
+                          ":' is empty: give " + kind->flag_form);
   const yaml::Field keys{keys_of_flags(*kind, argument, given), "", "command line"};
   // The file's reader, naming each key by its flag.
   const schema::KeyNaming naming = [kind = kind](const std::string& key) {

@@ -372,7 +372,8 @@ void check_measurements_have_sampled_controllers(const Field& root, const Experi
         (root.has("scenarios") ? root.child("scenarios").item(i) : root.child("scenario"))
             .child("measurement")
             .fail("sensor noise and delay need a sampled controller, but " + c.key_path +
-                  " (" + c.label + ", " + c.type + ") has no control_dt (continuous): give " +
+                  " (" + c.label + (c.label == c.type ? "" : ", type " + c.type) +
+                  ") has no control_dt (continuous): give " +
                   c.key_path + " a control_dt > 0 (e.g. 0.005 s) or drop the measurement");
   }
 }
