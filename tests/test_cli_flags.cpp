@@ -230,6 +230,9 @@ TEST_F(CliKeyFlags, BadSetPathsAndValuesExitTwoNamingPathAndValue) {
       {"controllers[0].integral_weigth: 5: unknown key; did you mean integral_weight?"});
   set("controllers[0].integral_weight=5",
       {"controllers[0].integral_weight: 5: not a key of lqr controllers"});
+  set("controllers[0].poles[0]=-3",
+      {"--set: controllers[0].poles[0]: -3: controllers[0].poles is not in the file, and poles "
+       "is no list key of lqr controllers"});
   set("scenario.duration=abc", {"exp.yaml: scenario.duration: abc"});
   set("model_options.accuracy=2", {"model_options", "accuracy", "2"});
   set("sceanrio.duration=1", {"sceanrio", "did you mean scenario?"});

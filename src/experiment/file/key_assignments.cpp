@@ -71,6 +71,9 @@ YAML::Node key_child(YAML::Node node, const PathStep& step, const PathStep* next
   if (!next) return node[step.key];  // the key to set
   if (next->index < 0) return node[step.key] = YAML::Node(YAML::NodeType::Map);
   const YAML::Node list = in_controller ? kind_default(node, step.key) : YAML::Node();
+  if (!list.IsDefined() && in_controller && lookup["type"].IsScalar())  // e.g. Q of a pp entry
+    bad_path(a, child_key_path(at, step.key) + " is not in the file, and " + step.key +
+                    " is no list key of " + lookup["type"].Scalar() + " controllers");
   if (!list.IsDefined())
     bad_path(a, child_key_path(at, step.key) + " is not in the file: give the whole list");
   return node[step.key] = list;
