@@ -141,6 +141,19 @@ TEST_F(ExperimentFile, SmallValidFileLoads) {
   EXPECT_FALSE(e.pole_split_study);
 }
 
+TEST_F(ExperimentFile, InitialStateAsAListInCanonicalOrderEqualsTheMapping) {
+  // Python's x0=[...] is read by this reader (src/python/scenario.cpp): both forms, one state.
+  const auto x0_of = [&](const std::string& x0) {
+    const std::string path =
+        write("exp.yaml", replace_line(valid_experiment(), "scenario:", "scenario: {x0: " + x0 + "}"));
+    return twip::load_experiment(path).scenarios.front().scenario.initial_state;
+  };
+  const twip::State listed = x0_of("[0.5, -0.25, 0.1, 2, 3, -1]");
+  const twip::State mapped = x0_of("{s: 0.5, v: -0.25, pitch: 0.1, pitch_rate: 2, heading: 3, heading_rate: -1}");
+  EXPECT_EQ(listed, mapped);
+  EXPECT_EQ(listed[twip::kPitch], 0.1);
+}
+
 struct BadExperiment {
   std::string name;
   std::string line_start;   ///< line of valid_experiment() to replace ("" = whole text)
@@ -220,6 +233,10 @@ INSTANTIATE_TEST_SUITE_P(
                       {"scenario.duraton", "did you mean duration"}},
         BadExperiment{"UnknownInitialState", "scenario:", "scenario: {x0: {tilt: 0.1}}",
                       {"scenario.x0.tilt", "0.1"}},
+        BadExperiment{"InitialStateListOfFive", "scenario:", "scenario: {x0: [0, 0, 0.1, 0, 0]}",
+                      {"scenario.x0", "expected 6 numbers", "got 5"}},
+        BadExperiment{"InitialStateListNotNumbers", "scenario:",
+                      "scenario: {x0: [0, 0, tilt, 0, 0, 0]}", {"scenario.x0[2]", "tilt"}},
         BadExperiment{"SetTypo", "models:", "models: [reduced]\nset: {chasis_mass: 1.5}",
                       {"set", "chasis_mass", "1.5", "did you mean chassis_mass"}},
         BadExperiment{"MalformedYaml", "", "name: [unclosed\nmodels: {\n", {"yaml", "line"}},

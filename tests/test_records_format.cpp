@@ -342,7 +342,6 @@ TEST(PaperReport, AVerdictOnARunThatDidNotFinishOkSaysWhy) {
   in.record.models = {"full"};
   in.record.scenarios = {{"tilt", {0, 0, 0.2, 0, 0, 0}, 10.0}};
   in.record.controllers = {{"pp", "pp", 0.0, false}};
-  in.linearizations = {{"models", json::object()}, {"designs", json::array()}};
   RunRecord lifted = run_of("full", RecordStatus::lifted, false, 10.0, std::nullopt);
   lifted.metrics->pitch_overshoot_rad = 0.276;
   lifted.reason = "a wheel lifted at t = 0.12 s (|N| = 1.5)";  // a bare | would end the cell

@@ -10,7 +10,8 @@
 #include <pybind11/stl.h>
 #include <yaml-cpp/yaml.h>
 
-#include "../experiment/file/controller_entry.hpp"
+#include "../experiment/file/entries.hpp"
+#include "../experiment/file/experiment_schema.hpp"
 #include "../experiment/controller_kinds/kind.hpp"
 #include "twip/errors.hpp"
 #include "twip/experiment/controller_kinds.hpp"
@@ -21,41 +22,11 @@
 namespace twip::python {
 namespace {
 
-/// One reference point from {t, s, v, heading, heading_rate, ramp} (ReferencePoint's meaning).
-ReferencePoint reference_point(const py::dict& entry, const std::string& source,
-                               const std::string& key) {
-  ReferencePoint point;
-  for (const auto& [name, value] : entry) {
-    const std::string field = py::str(name).cast<std::string>();
-    const std::string item = key + "." + field;
-    try {
-      if (field == "t") point.t_s = value.cast<double>();
-      else if (field == "s") point.s_m = value.cast<double>();
-      else if (field == "v") point.v_mps = value.cast<double>();
-      else if (field == "heading") point.heading_rad = value.cast<double>();
-      else if (field == "heading_rate") point.heading_rate_radps = value.cast<double>();
-      else if (field == "ramp") point.ramp = value.cast<bool>();
-      else
-        throw input_error(source, key, field,
-                          "unknown key; expected " + one_of({"t", "s", "v", "heading", "heading_rate", "ramp"}));
-    } catch (const py::cast_error&) {
-      throw input_error(source, item, repr_for_message(value), field == "ramp" ? "not a bool" : "not a number");
-    }
-  }
-  return point;
-}
-
-/// A list of reference points (Python's form; an experiment file's controller takes a
-/// constant {s, heading}, which goes through its reader).
+/// A list of reference points (Python's form, read as a scenario's `reference`; an
+/// experiment file's controller takes a constant {s, heading}, which goes through its reader).
 Reference reference_from(const py::handle& points, const std::string& source) {
-  Reference reference;
-  size_t i = 0;
-  for (const py::handle entry : points) {
-    const std::string key = "reference[" + std::to_string(i++) + "]";
-    if (!py::isinstance<py::dict>(entry))
-      throw input_error(source, key, repr_for_message(entry), "expected a dict {t, s, v, heading, heading_rate, ramp}");
-    reference.points.push_back(reference_point(entry.cast<py::dict>(), source, key));
-  }
+  const yaml::Field f{YAML::Load(yaml_text(points, source, "reference")), "reference", source};
+  Reference reference = experiment_schema::read_reference(f);
   validate_reference(reference, source, "reference");
   return reference;
 }

@@ -3,8 +3,10 @@
 // tell plain scalars (numbers) from quoted ones (strings) by the tag a parser gives them.
 #include "yaml_text.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include <pybind11/numpy.h>
 
@@ -16,13 +18,33 @@ namespace {
 std::string number_text(double x) {
   if (std::isnan(x)) return ".nan";
   if (std::isinf(x)) return x > 0 ? ".inf" : "-.inf";
+  // The shortest form that reads back as x (17 digits round-trip every double): messages
+  // echo the value as the user wrote it (0.1, not 0.10000000000000001).
   char text[32];
-  std::snprintf(text, sizeof text, "%.17g", x);  // round-trips every double
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(text, sizeof text, "%.*g", digits, x);
+    if (std::strtod(text, nullptr) == x) break;
+  }
   return text;
 }
 
-/// A double-quoted YAML scalar (its escapes are JSON's).
+/// A name a YAML parser reads back as that string when written plain: letters, digits and _
+/// starting with a letter, and no word YAML 1.1 reads as a bool or null.
+bool plain_name(const std::string& s) {
+  if (s.empty() || !std::isalpha(static_cast<unsigned char>(s[0]))) return false;
+  for (const char c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return false;
+  std::string lower;
+  for (const char c : s) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const char* word : {"y", "n", "yes", "no", "true", "false", "on", "off", "null"})
+    if (lower == word) return false;
+  return true;
+}
+
+/// A YAML scalar for `s`: plain for a name (messages then echo it as a file would show it),
+/// else double-quoted (its escapes are JSON's).
 std::string quoted(const std::string& s) {
+  if (plain_name(s)) return s;
   std::string out = "\"";
   for (const char c : s) {
     if (c == '"' || c == '\\') out += '\\';

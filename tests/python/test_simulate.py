@@ -95,16 +95,22 @@ def test_scenario_metrics_and_status():
 def test_bad_scenarios_raise_with_the_experiment_files_keys():
     cases = [
         (dict(duration=-1), r"twip.simulate: duration: -1: "),
-        (dict(x0={"tilt": 0.1}), r"twip.simulate: x0: tilt: unknown state; expected s, v"),
+        (dict(x0={"tilt": 0.1}), r"twip.simulate: x0.tilt: 0.1: unknown key"),
         (dict(x0=[0, 1]), r"x0: \[0, 1\]: expected 6 numbers"),
         (dict(disturbances=[{"type": "kick", "t": 1}]), r"disturbances\[0\].type: kick: unknown disturbance"),
-        (dict(disturbances=[{"type": "impulse"}]), r"disturbances\[0\].t: <empty>: required"),
+        (dict(disturbances=[{"type": "impulse"}]), r"disturbances\[0\].t: <missing>: required number is missing"),
         (dict(measurement={"delay": 0.01}), r"measurement: .*need a sampled controller"),
-        (dict(voltage_offset={"X": 1}), r"voltage_offset: X: unknown key"),
+        (dict(voltage_offset={"X": 1}), r"voltage_offset.X: 1: unknown key; did you mean L"),
+        (dict(measurement={"seed": 1.5}), r"measurement.seed: 1.5: expected an integer >= 0"),
     ]
     for kwargs, message in cases:
         with pytest.raises(ValueError, match=message):
             twip.simulate("paper", controller=twip.LQR(), **kwargs)
+    # A controller's reference list is read as a scenario's `reference` (the file's keys).
+    with pytest.raises(ValueError, match=r"twip.LQR: reference\[0\].w: 1: unknown key"):
+        twip.LQR(reference=[{"t": 0, "w": 1}])
+    with pytest.raises(ValueError, match=r"twip.LQR: reference\[1\].t: 0.5: reference times must increase"):
+        twip.LQR(reference=[{"t": 1, "v": 0.1}, {"t": 0.5, "v": 0.2}])
     with pytest.raises(ValueError, match=r"PythonController: state_rate: None: a controller state"):
         twip.PythonController(lambda t, e, z: [0, 0], state_dim=2)
     with pytest.raises(ValueError, match=r"twip.Gains: K\[V_R\]\[pitch\]: inf: must be finite"):

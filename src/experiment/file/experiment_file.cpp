@@ -9,6 +9,7 @@
 #include "twip/experiment/experiment.hpp"
 #include "twip/experiment/run_plan.hpp"
 #include "../controller_kinds/kind.hpp"
+#include "entries.hpp"
 #include "experiment_schema.hpp"
 #include "key_assignments.hpp"
 #include "twip/io/robot_file.hpp"
@@ -28,15 +29,6 @@ constexpr const char* kTooManyRuns =
 
 using experiment_schema::controller_keys;
 
-NamedScenario read_scenario(const Field& f, const std::string& default_name) {
-  NamedScenario named;
-  named.name = default_name;
-  if (!f.node.IsDefined()) return named;
-  f.only_keys(schema::names(experiment_schema::scenario_keys()));
-  schema::read(f, experiment_schema::scenario_keys(), named);
-  validate_scenario(named.scenario, f.file, f.path + ".");
-  return named;
-}
 
 /// Every key some controller takes (a typo is named against all of them).
 std::set<std::string> every_controller_key() {
@@ -58,8 +50,18 @@ void only_keys_of_kind(const Field& f, const ControllerKind& kind) {
 
 }  // namespace
 
+NamedScenario read_scenario(const Field& f, const std::string& default_name) {
+  NamedScenario named;
+  named.name = default_name;
+  if (!f.node.IsDefined()) return named;
+  f.only_keys(schema::names(experiment_schema::scenario_keys()));
+  schema::read(f, experiment_schema::scenario_keys(), named);
+  validate_scenario(named.scenario, f.file, f.path.empty() ? "" : f.path + ".");
+  return named;
+}
+
 // Outside the anonymous namespace: twip.Controller reads its keyword arguments with it
-// (controller_entry.hpp), so Python gets the experiment file's checks and messages.
+// (entries.hpp), so Python gets the experiment file's checks and messages.
 ControllerSpec read_controller(const Field& f) {
   f.only_keys(every_controller_key());
   ControllerSpec c;

@@ -18,10 +18,18 @@ json state_json(const State& y) {
   return j;
 }
 
-/// A mapping of canonical state names to numbers; absent states are 0.
+/// A mapping of canonical state names to numbers (absent states are 0), or the list of all
+/// six in canonical order.
 State read_state(const Field& f) {
-  f.only_keys(std::set<std::string>(state_names().begin(), state_names().end()));
   State y = State::Zero();
+  if (f.node.IsSequence()) {
+    if (f.node.size() != 6)
+      f.fail("expected 6 numbers [s, v, pitch, pitch_rate, heading, heading_rate] or a mapping "
+             "by state name, got " + std::to_string(f.node.size()));
+    for (int i = 0; i < 6; ++i) y[i] = f.item(static_cast<size_t>(i)).number();
+    return y;
+  }
+  f.only_keys(std::set<std::string>(state_names().begin(), state_names().end()));
   for (int i = 0; i < 6; ++i) y[i] = f.number_or(state_names()[i], 0.0);
   return y;
 }
@@ -32,22 +40,6 @@ Key<S> custom(std::string name, std::string unit, std::string doc,
   return {std::move(name), std::move(unit), std::move(doc), false, std::move(read), std::move(write)};
 }
 
-Reference read_reference(const Field& f) {
-  f.require_sequence();
-  if (f.node.size() == 0) f.fail("needs at least one point");
-  Reference ref;
-  for (size_t i = 0; i < f.node.size(); ++i) {
-    const Field p = f.item(i);
-    p.only_keys(schema::names(reference_point_keys()));
-    ReferencePoint r;
-    schema::read(p, reference_point_keys(), r);
-    if (!(r.t_s >= 0.0)) p.child("t").fail("must be >= 0 s");
-    if (i > 0 && !(r.t_s > ref.points.back().t_s))
-      p.child("t").fail("reference times must increase");
-    ref.points.push_back(r);
-  }
-  return ref;
-}
 
 Key<NamedScenario> voltage_offset_key() {
   return custom<NamedScenario>(
@@ -98,7 +90,7 @@ schema::Section<NamedScenario> make_scenario_keys() {
                     f.fail("needs a name without spaces, commas, quotes or slashes");
                 },
                 [](const N& n) { return json(n.name); }),
-      custom<N>("x0", "m, rad", "initial state by canonical state name (absent: 0)",
+      custom<N>("x0", "m, rad", "initial state by canonical state name (absent: 0), or all six as a list in canonical order",
                 [](const Field& f, N& n) { n.scenario.initial_state = read_state(f); },
                 [](const N& n) { return state_json(n.scenario.initial_state); }),
       scenario_number("duration", &Scenario::duration_s, "s", "simulated time"),
@@ -176,6 +168,23 @@ json reference_json(const Reference& r) {
   json points = json::array();
   for (const ReferencePoint& p : r.points) points.push_back(schema::to_json(reference_point_keys(), p));
   return points;
+}
+
+Reference read_reference(const Field& f) {
+  f.require_sequence();
+  if (f.node.size() == 0) f.fail("needs at least one point");
+  Reference ref;
+  for (size_t i = 0; i < f.node.size(); ++i) {
+    const Field p = f.item(i);
+    p.only_keys(schema::names(reference_point_keys()));
+    ReferencePoint r;
+    schema::read(p, reference_point_keys(), r);
+    if (!(r.t_s >= 0.0)) p.child("t").fail("must be >= 0 s");
+    if (i > 0 && !(r.t_s > ref.points.back().t_s))
+      p.child("t").fail("reference times must increase");
+    ref.points.push_back(r);
+  }
+  return ref;
 }
 
 Disturbance read_disturbance(const Field& f) {

@@ -43,5 +43,7 @@ const schema::Section<Animation>& animation_keys();
 Disturbance read_disturbance(const schema::Field& f);
 nlohmann::json disturbance_json(const Disturbance& d);
 nlohmann::json reference_json(const Reference& r);
+/// A list of reference points (reference_point_keys), at least one.
+Reference read_reference(const schema::Field& f);
 
 }  // namespace twip::experiment_schema

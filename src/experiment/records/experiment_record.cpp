@@ -95,8 +95,14 @@ DesignEntry design_entry(const Node& n) {
     const Node p = n.child("design_point");
     d.design_point = DesignPointEntry{n.get<std::string>("scenario"), p.get<double>("v"),
                                       p.get<double>("heading_rate"), p.get<double>("slope"),
-                                      n.child("trim").get<double>("pitch")};
+                                      n.child("trim").get<double>("pitch"),
+                                      n.get<Matrix>("A"), n.get<Matrix>("B")};
   }
+  if (n.j.contains("loops") && !n.j.at("loops").is_null()) try {
+      d.loops = loops_from_json(n.j.at("loops"));
+    } catch (const std::exception&) {
+      n.fail("loops", "has the wrong layout");
+    }
   return d;
 }
 

@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "twip/analysis/margins_output.hpp"
+
 namespace twip::report {
 
 struct ScenarioEntry {
@@ -67,6 +69,7 @@ struct ModelLinearization {
 struct DesignPointEntry {
   std::string scenario;
   double v = 0.0, heading_rate = 0.0, slope = 0.0, trim_pitch = 0.0;
+  Matrix A, B;  ///< the run model linearized at its own trim there
 };
 
 /// One controller x run-model pairing.
@@ -77,6 +80,9 @@ struct DesignEntry {
   double control_dt_s = 0.0;
   std::optional<double> closed_loop_max_real_1ps;  ///< empty where JSON has null (not finite)
   std::optional<DesignPointEntry> design_point;    ///< a design at a scenario's steady motion
+  /// The pairing's loops for the report's margins; empty where the file has null (a loop
+  /// the analysis does not cover; "loops_note" says why).
+  std::optional<PairingLoops> loops;
 };
 
 struct LinearizationsRecord {

@@ -15,19 +15,19 @@ namespace {
 
 using json = nlohmann::json;
 
-Eigen::MatrixXd matrix_of(const json& rows) {
+Eigen::MatrixXd matrix_of(const Matrix& rows) {
   Eigen::MatrixXd m(rows.size(), rows.empty() ? 0 : rows[0].size());
   for (Eigen::Index i = 0; i < m.rows(); ++i)
-    for (Eigen::Index j = 0; j < m.cols(); ++j) m(i, j) = rows[i][j].get<double>();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) m(i, j) = rows[i][j];
   return m;
 }
 
-/// A design entry of linearizations.json, analysed on the run model's linearization `at`: its
-/// own (a design-point entry's trims), or another entry's trims (a rest design at an operating
-/// point), or, when null, at upright rest.
+/// A design entry of linearizations.json, analysed on the run model's linearization at the
+/// design point of `at`: its own (a design-point entry's trims), or another entry's (a rest
+/// design at an operating point), or, when null, at upright rest.
 struct Pairing {
-  const json* design;
-  const json* at;
+  const DesignEntry* design;
+  const DesignEntry* at;
 };
 
 /// A pairing's loops: those the design phase stored (the controller's linear part on the run
@@ -35,21 +35,25 @@ struct Pairing {
 /// its loops with that entry's plant A, B (state-feedback loops only: a sensor loop's readings
 /// would need the sensor rows at that trim; such pairings are not listed).
 PairingLoops loops_of(const Pairing& pairing) {
-  PairingLoops loops = loops_from_json((*pairing.design)["loops"]);
+  PairingLoops loops = *pairing.design->loops;
   if (!pairing.at || pairing.at == pairing.design) return loops;
   for (std::optional<Loop>* loop : {&loops.continuous, &loops.sampled})
     if (*loop) {
-      (*loop)->A = matrix_of((*pairing.at)["A"]);
-      (*loop)->B = matrix_of((*pairing.at)["B"]);
+      (*loop)->A = matrix_of(pairing.at->design_point->A);
+      (*loop)->B = matrix_of(pairing.at->design_point->B);
     }
   return loops;
 }
 
 /// Whether the stored loops read sensors (their measured outputs are not the state).
-bool reads_sensors(const json& design) {
-  const PairingLoops loops = loops_from_json(design["loops"]);
+bool reads_sensors(const DesignEntry& design) {
+  const PairingLoops& loops = *design.loops;
   const std::optional<Loop>& l = loops.sampled ? loops.sampled : loops.continuous;
   return l && l->C_m.size() > 0;
+}
+
+bool has_loop(const DesignEntry& d) {
+  return d.loops && matrix_of(d.K).cwiseAbs().maxCoeff() != 0.0;
 }
 
 /// The pairings worth analysing: every design with a nonzero K ("none" has no loop) where it
@@ -58,17 +62,15 @@ bool reads_sensors(const json& design) {
 /// linearized (once per scenario), so fixed and re-designed gains compare at the same point.
 std::vector<Pairing> analysed_pairings(const Inputs& in) {
   std::vector<Pairing> pairings;
-  const json& designs = in.linearizations["designs"];
-  for (const json& d : designs) {
-    if (matrix_of(d["K"]).cwiseAbs().maxCoeff() == 0.0 || !d.contains("loops") || d["loops"].is_null())
-      continue;
-    const bool at_point = d.contains("A");
-    pairings.push_back({&d, at_point ? &d : nullptr});
-    if (at_point || reads_sensors(d)) continue;
+  const std::vector<DesignEntry>& designs = in.linearization_record.designs;
+  for (const DesignEntry& d : designs) {
+    if (!has_loop(d)) continue;
+    pairings.push_back({&d, d.design_point ? &d : nullptr});
+    if (d.design_point || reads_sensors(d)) continue;
     std::vector<std::string> scenarios;
-    for (const json& p : designs) {
-      if (!p.contains("A") || p["model"] != d["model"]) continue;
-      const std::string scenario = p["scenario"].get<std::string>();
+    for (const DesignEntry& p : designs) {
+      if (!p.design_point || p.model != d.model) continue;
+      const std::string& scenario = p.design_point->scenario;
       if (std::find(scenarios.begin(), scenarios.end(), scenario) != scenarios.end()) continue;
       scenarios.push_back(scenario);
       pairings.push_back({&d, &p});
@@ -79,10 +81,10 @@ std::vector<Pairing> analysed_pairings(const Inputs& in) {
 
 /// "lqr / full", with the operating point's scenario when analysed at one.
 std::string pairing_label(const Pairing& p) {
-  const json& d = *p.design;
-  std::string label = d["controller"].get<std::string>() + " / " + d["model"].get<std::string>();
+  const DesignEntry& d = *p.design;
+  std::string label = d.controller + " / " + d.model;
   if (!p.at) return label;
-  const std::string scenario = (*p.at)["scenario"].get<std::string>();
+  const std::string& scenario = p.at->design_point->scenario;
   return label + (p.at == p.design ? " (" + scenario + ")" : " (rest design at " + scenario + "'s trim)");
 }
 
@@ -126,7 +128,7 @@ std::string margins_row(const std::string& pairing, const std::string& loop, con
 }  // namespace
 
 void write_margin_data(const Inputs& in, const std::string& out_dir, std::ostream& log) try {
-  if (in.experiment["report"] == "paper") return;
+  if (in.record.report == "paper") return;
   ensure_directory(out_dir + "/margins");
   json index = json::array();
   const std::vector<Pairing> pairings = analysed_pairings(in);
@@ -134,8 +136,8 @@ void write_margin_data(const Inputs& in, const std::string& out_dir, std::ostrea
     const std::string file = "margins/pairing_" + std::to_string(i) + ".csv";
     write_file_atomically(out_dir + "/" + file, frequency_response_csv(loops_of(pairings[i])));
     index.push_back({{"file", file}, {"figure", "figures/margins_" + std::to_string(i) + ".png"},
-                     {"controller", (*pairings[i].design)["controller"]},
-                     {"model", (*pairings[i].design)["model"]}, {"label", pairing_label(pairings[i])}});
+                     {"controller", pairings[i].design->controller},
+                     {"model", pairings[i].design->model}, {"label", pairing_label(pairings[i])}});
   }
   write_file_atomically(out_dir + "/margins/index.json", index.dump(2) + "\n");
 } catch (const InputError& e) {
@@ -171,7 +173,7 @@ std::string margins_section(const Inputs& in) {
     const std::string pairing = pairing_label(p);
     o << margins_row(pairing, "continuous", m["continuous"]);
     if (m.contains("sampled"))
-      o << margins_row(pairing, "T = " + num((*p.design)["control_dt_s"].get<double>() * 1e3) + " ms",
+      o << margins_row(pairing, "T = " + num(p.design->control_dt_s * 1e3) + " ms",
                        m["sampled"]);
   }
   o << "\nBode (loop at each input) and Nyquist figures, one per pairing in the order above:";

@@ -123,11 +123,9 @@ RunMetrics shown_metrics(const RunRecord& run) { return run.metrics.value_or(Run
 
 Inputs read_inputs(const std::string& out_dir) {
   Inputs in;
-  in.experiment = read_json(out_dir + "/experiment.json");
-  in.record = read_experiment_record(in.experiment, out_dir + "/experiment.json");
-  in.linearizations = read_json(out_dir + "/linearizations.json");
-  in.linearization_record =
-      read_linearizations_record(in.linearizations, out_dir + "/linearizations.json");
+  in.record = read_experiment_record(read_json(out_dir + "/experiment.json"), out_dir + "/experiment.json");
+  in.linearization_record = read_linearizations_record(read_json(out_dir + "/linearizations.json"),
+                                                       out_dir + "/linearizations.json");
   in.runs = read_run_records(out_dir + "/runs.csv", &in.layout);
   std::error_code ec;
   if (fs::exists(out_dir + "/bisection.csv", ec)) in.bisection = read_bisection_records(out_dir + "/bisection.csv");

@@ -15,12 +15,9 @@
 
 namespace twip::report {
 
-// exception-escape reports the implicit move constructor, noexcept because every member's is:
-// its analysis reaches throwing code inside nlohmann::json's own noexcept move (third party).
-struct Inputs {  // NOLINT(bugprone-exception-escape)
-  nlohmann::json experiment;      ///< experiment.json (dump_experiment), as parsed
-  ExperimentRecord record;        ///< experiment.json, typed: what the reports read of it
-  nlohmann::json linearizations;  ///< linearizations.json: models, designs, as parsed
+/// The reports read the folder's JSON files only through the typed records.
+struct Inputs {
+  ExperimentRecord record;                    ///< experiment.json (dump_experiment), typed
   LinearizationsRecord linearization_record;  ///< linearizations.json, typed
   RecordLayout layout;  ///< runs.csv's sweep and diff columns
   std::vector<RunRecord> runs;

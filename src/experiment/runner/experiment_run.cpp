@@ -89,19 +89,18 @@ class DesignPhase {
     return it->second;
   }
 
-  /// One controller's gain per run model: one design (or gain file read) per design model.
+  /// One controller's gain per run model: one design (or gain file read) per design model
+  /// (design_controller at upright rest; its linearization also logged and recorded).
   std::vector<DesignedController> design(const ControllerSpec& spec) {
     std::vector<DesignedController> per_model;
-    std::map<std::string, GainMatrix> gain_by_design_model;
+    std::map<std::string, DesignedController> by_design_model;
     for (const std::string& model : e_.models) {
-      DesignedController d;
-      d.design_model = spec.design_model.empty() ? model : spec.design_model;
-      d.design = linearization(d.design_model);
-      d.robot = e_.robot;
-      auto known = gain_by_design_model.find(d.design_model);
-      if (known == gain_by_design_model.end())
-        known = gain_by_design_model.emplace(d.design_model, design_gain(spec, d.design, e_.source)).first;
-      d.K = known->second;
+      const std::string design_model = spec.design_model.empty() ? model : spec.design_model;
+      linearization(design_model);
+      auto known = by_design_model.find(design_model);
+      if (known == by_design_model.end())
+        known = by_design_model.emplace(design_model, designed(spec, model, 0.0, "design_point")).first;
+      const DesignedController& d = known->second;
       const auto built = build_controller_with_gain(spec, d.K, d.design, e_.source);  // refuses a singular C B now
       json_["designs"].push_back(design_json(spec, model, d, linearization(model)));
       json_["designs"].back().update(stored_loops(*built, linearization(model), e_.robot));
@@ -124,10 +123,7 @@ class DesignPhase {
       auto known = by_design_model.find(design_model);
       if (known == by_design_model.end()) {
         log_ << "twip: trimming " << design_model << " at " << operating_point_text(point) << "\n";
-        DesignedController d =
-            linearized_design(design_model, e_.robot, e_.model_options, point, e_.source, key);
-        d.K = design_gain(spec, d.design, e_.source);
-        known = by_design_model.emplace(design_model, d).first;
+        known = by_design_model.emplace(design_model, designed(spec, model, scenario.ground_slope_rad, key)).first;
       }
       const DesignedController& d = known->second;
       const auto built = build_controller_with_gain(spec, d.K, d.design, e_.source);  // refuses a singular C B now
@@ -149,6 +145,13 @@ class DesignPhase {
       per_model.push_back(d);
     }
     return per_model;
+  }
+
+  /// `spec` designed for run model `model` on the nominal robot (design_controller).
+  DesignedController designed(const ControllerSpec& spec, const std::string& model,
+                              double slope_rad, const std::string& key) const {
+    return design_controller(spec, model, e_.robot, e_.model_options, slope_rad, std::nullopt,
+                             DesignSite{e_.source, key});
   }
 
   /// {"loops": the pairing's loops for the report's margins (loops_json)}, or {"loops": null,

@@ -154,12 +154,11 @@ DesignedController designed_for(const RunContext& c, const RunGroup& g, int mode
   if (!moved && !own_robot &&
       same_design_options(e.controllers[g.controller], setup.controller))
     return d;
-  if (moved || own_robot)
-    d = linearized_design(d.design_model, own_robot ? setup.robot : e.robot, e.model_options,
-                          point, "run controller", "design_point");
+  // Re-linearizing costs well under a millisecond beside the design; one path designs.
   const std::lock_guard<std::mutex> lock(*c.design_lock);
-  d.K = design_gain(setup.controller, d.design, "run controller");
-  return d;
+  return design_controller(setup.controller, e.models[model], own_robot ? setup.robot : e.robot,
+                           e.model_options, setup.scenario.ground_slope_rad, std::nullopt,
+                           DesignSite{"run controller", "design_point"});
 }
 
 /// (setup, plant, designed controller) => outcome (status, trajectory, metrics); exceptions
