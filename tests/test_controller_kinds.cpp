@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../src/experiment/controller_kinds/kind.hpp"
+#include "../src/experiment/controller_kinds/sensing_keys.hpp"
 #include "test_support.hpp"
 #include "twip/controllers/pismc.hpp"
 #include "twip/design/trim.hpp"
@@ -257,6 +258,64 @@ TEST_F(ControllerKinds, CommandLineNamesEveryKind) {
   expect_input_error([&] { twip::controller_from_command_line("pp:x", {}); },
                      {"--controller: controller: pp:x: unknown controller; expected none, pp, "
                       "pismc, lqr, gains:FILE, lqg, lqi or complementary"});
+}
+
+}  // namespace
+
+namespace {
+
+// Sweep parameters come from the kinds' key declarations (schema slots), their names parsed
+// once: every declared name writes its own key (read back through the kind's experiment.json
+// writer, an independent path), units are the keys', and malformed or out-of-range names
+// resolve to nothing.
+TEST(ControllerParameters, EveryDeclaredNameSetsItsOwnKeyWithTheKeysUnit) {
+  int checked = 0;
+  for (const twip::ControllerKind& kind : twip::controller_kinds())
+    for (std::string name : kind.parameter_names) {
+      const bool listed = name.size() > 3 && name.compare(name.size() - 3, 3, "[i]") == 0;
+      const std::string key = listed ? name.substr(0, name.size() - 3) : name;
+      if (listed) name = key + "[0]";
+      const std::optional<twip::KindParameter> p = kind.parameter(name);
+      ASSERT_TRUE(p) << kind.name << " " << name;
+      const std::unique_ptr<twip::ControllerKindOptions> options = kind.defaults->clone();
+      *p->locate(*options) = 123.5;
+      json written;
+      kind.write(*options, written);
+      EXPECT_EQ(listed ? written[key][0].get<double>() : written[key].get<double>(), 123.5)
+          << kind.name << " " << name;
+      ++checked;
+    }
+  EXPECT_GE(checked, 40);  // 3 pp + 5 pismc + 2 lqr + 14 lqg + 3 lqi + 15 complementary
+  const twip::ControllerKind& lqr = *twip::find_controller_kind("lqr");
+  for (const char* bad : {"Q", "Q[6]", "Q[-1]", "Q[]", "Q[1", "Q[x]", "R[2]", "eta"})
+    EXPECT_FALSE(lqr.parameter(bad)) << bad;
+  EXPECT_EQ(twip::find_controller_kind("pismc")->parameter("eta")->unit, "1/s");
+  EXPECT_EQ(twip::find_controller_kind("lqg")->parameter("gyro_noise")->unit, "rad/s");
+  EXPECT_EQ(twip::resolve_controller_parameter("control_dt")->unit, "s");
+  EXPECT_EQ(twip::resolve_controller_parameter("design_point.heading_rate")->unit, "rad/s");
+  EXPECT_FALSE(twip::resolve_controller_parameter("design_point.w"));
+  EXPECT_FALSE(twip::resolve_controller_parameter("nonsense"));
+}
+
+TEST(ControllerParameters, AnotherKindsParameterLeavesASpecUnchanged) {
+  const auto gyro = twip::resolve_controller_parameter("gyro_noise");
+  ASSERT_TRUE(gyro && gyro->of_some_kinds);
+  twip::ControllerSpec lqg, lqr;
+  lqg.type = "lqg";
+  lqr.type = "lqr";
+  double scratch = -1.0;
+  *gyro->locate(lqg, scratch) = 0.02;
+  json lqg_keys;
+  twip::find_controller_kind("lqg")->write(lqg.kind_options(), lqg_keys);
+  EXPECT_EQ(lqg_keys["gyro_noise"].get<double>(), 0.02);
+  const json before = [&] { json j; twip::find_controller_kind("lqr")->write(lqr.kind_options(), j); return j; }();
+  double* slot = gyro->locate(lqr, scratch);
+  EXPECT_EQ(slot, &scratch);
+  EXPECT_EQ(scratch, twip::SensingOptions().sensors.gyro_noise_radps);  // the declaring kind's default
+  *slot = 7.0;
+  json after;
+  twip::find_controller_kind("lqr")->write(lqr.kind_options(), after);
+  EXPECT_EQ(before, after);
 }
 
 }  // namespace

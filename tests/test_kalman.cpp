@@ -291,7 +291,7 @@ TEST(Kalman, TheLqgKindTakesTheFiltersGeometryFromTheDesignRobotAndBuildsLqgI) {
   // integral_weight > 0: LQG-I, the LQI gain and one more state.
   spec.kind_options();  // the lqg defaults, then the integral weight
   double scratch = 0.0;
-  *controller_parameter(spec, "integral_weight", scratch) = 1000.0;
+  *resolve_controller_parameter("integral_weight")->locate(spec, scratch) = 1000.0;
   const auto integral = build_controller(spec, lin, "test");
   const auto& lqgi = dynamic_cast<const LqgController&>(*integral);
   EXPECT_EQ(lqgi.state_dim(), 9);

@@ -536,14 +536,13 @@ TEST(RobotParamsValidateOnce, FullModelKeepsItsCheckAgainstSimbodyAborts) {
 
 // ------------------------------------------------------------------ model option keys
 
-TEST(ModelOptionKeys, MessagesNameTheKeysTheCallerGives) {
+TEST(ModelOptionNaming, MessagesNameTheKeysTheCallerGives) {
   twip::ModelOptions o;
   o.max_step_s = -1;
   // Default: the experiment-file keys.
   expect_input_error([&] { twip::validate_model_options(o, "exp.yaml: model_options"); },
                      {"exp.yaml: model_options: max_step: -1: must be >= 0 s (0 = unlimited)"});
-  const twip::ModelOptionKeys flags{"--accuracy", "--constraint-tolerance", "--max-step",
-                                    "--integrator"};
+  const twip::KeyNamer flags = [](const std::string& key) { return twip::as_flag(key); };
   expect_input_error([&] { twip::validate_model_options(o, "command line", "", flags); },
                      {"command line: --max-step: -1: must be >= 0 s (0 = unlimited)"});
   o = twip::ModelOptions{};

@@ -1,9 +1,18 @@
 #pragma once
 /// @file The one exception type for bad user input.
+#include <functional>
 #include <stdexcept>
 #include <string>
 
 namespace twip {
+
+/// How a validator names a field in its messages: the experiment file's key (`accuracy`,
+/// prefixed with its key path) or the command line's flag (`--accuracy`). Empty: the key itself.
+using KeyNamer = std::function<std::string(const std::string& field)>;
+/// `field` as `key_of` names it.
+inline std::string key_name(const KeyNamer& key_of, const std::string& field) {
+  return key_of ? key_of(field) : field;
+}
 
 /// Thrown for any invalid input a user can give (model file, flag, experiment file).
 /// The message always names the source (file or flag), the key path and the offending value,

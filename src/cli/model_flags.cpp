@@ -70,22 +70,14 @@ std::vector<std::string> model_option_flags() {
 
 ModelOptions model_options_from(const Args& args, const std::vector<std::string>& models) {
   // constraint_tolerance and max_step have no flag: their defaults are valid, but a message
-  // would name these.
-  ModelOptionKeys flags{as_flag("accuracy"), as_flag("constraint_tolerance"),
-                        as_flag("max_step"), as_flag("integrator"), as_flag("max_steps_per_run")};
-  flags.mujoco_timestep = as_flag(flags.mujoco_timestep);
-  flags.mujoco_integrator = as_flag(flags.mujoco_integrator);
-  flags.mujoco_contact = as_flag(flags.mujoco_contact);
-  flags.mujoco_friction = as_flag(flags.mujoco_friction);
-  flags.mujoco_solref = as_flag(flags.mujoco_solref);
-  flags.mujoco_solimp = as_flag(flags.mujoco_solimp);
+  // would name them as flags too.
   ModelOptions o;
   o.accuracy = args.number("--accuracy", o.accuracy);
   o.integrator = args.get("--integrator", o.integrator);
   o.max_steps_per_run =
       whole_number(args, "--max-steps-per-run", o.max_steps_per_run, 1, 1'000'000'000'000);
   o.mujoco = mujoco_options_from(args, models);
-  for (const std::string& model : models) validate_model_options(o, "command line", model, flags);
+  for (const std::string& model : models) validate_model_options(o, "command line", model, as_flag);
   return o;
 }
 

@@ -37,19 +37,19 @@ const std::vector<std::string>& model_names() {
 }
 
 void validate_model_options(const ModelOptions& o, const std::string& source,
-                            const std::string& model, const ModelOptionKeys& keys) {
+                            const std::string& model, const KeyNamer& key_of) {
   if (!(o.accuracy > 0.0 && o.accuracy < 1.0))
-    throw input_error(source, keys.accuracy, format_number(o.accuracy), "must be in (0, 1)");
+    throw input_error(source, key_name(key_of, "accuracy"), format_number(o.accuracy), "must be in (0, 1)");
   if (!(o.max_step_s >= 0.0 && std::isfinite(o.max_step_s)))
-    throw input_error(source, keys.max_step, format_number(o.max_step_s),
+    throw input_error(source, key_name(key_of, "max_step"), format_number(o.max_step_s),
                       "must be >= 0 s (0 = unlimited)");
   if (!(o.constraint_tolerance > 0.0 && o.constraint_tolerance < 1.0))
-    throw input_error(source, keys.constraint_tolerance, format_number(o.constraint_tolerance),
+    throw input_error(source, key_name(key_of, "constraint_tolerance"), format_number(o.constraint_tolerance),
                       "must be in (0, 1)");
   if (!(o.max_steps_per_run >= 1))
-    throw input_error(source, keys.max_steps_per_run, std::to_string(o.max_steps_per_run),
+    throw input_error(source, key_name(key_of, "max_steps_per_run"), std::to_string(o.max_steps_per_run),
                       "must be >= 1");
-  if (model == "mujoco") validate_mujoco_options(o.mujoco, source, keys);
+  if (model == "mujoco") validate_mujoco_options(o.mujoco, source, key_of);
   if (model != "full") return;
   // The full model's limits, here only (FullModel's constructor calls this). Simbody asserts
   // (aborts) on some out-of-range values, and below ~1e-14 its tolerances ask for less than
@@ -59,15 +59,15 @@ void validate_model_options(const ModelOptions& o, const std::string& source,
   const std::string range =
       "must be in [" + format_number(kFinestTolerance) + ", 1) for the full model";
   if (!(o.accuracy >= kFinestTolerance))
-    throw input_error(source, keys.accuracy, format_number(o.accuracy), range);
+    throw input_error(source, key_name(key_of, "accuracy"), format_number(o.accuracy), range);
   if (!(o.constraint_tolerance >= kFinestTolerance))
-    throw input_error(source, keys.constraint_tolerance, format_number(o.constraint_tolerance),
+    throw input_error(source, key_name(key_of, "constraint_tolerance"), format_number(o.constraint_tolerance),
                       range);
   const std::vector<std::string>& names = full_model_integrators();
   if (!o.integrator.empty() && std::find(names.begin(), names.end(), o.integrator) == names.end()) {
     std::string list;
     for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-    throw input_error(source, keys.integrator, o.integrator, "unknown; expected one of " + list);
+    throw input_error(source, key_name(key_of, "integrator"), o.integrator, "unknown; expected one of " + list);
   }
 }
 

@@ -134,10 +134,18 @@ void validate_controller_options(const ControllerSpec& spec, const std::string& 
 GainMatrix design_gain(const ControllerSpec& spec, const LinearModel& design,
                        const std::string& source);
 
-/// The sweep/bisection parameter `controller.<name>` of the spec (control_dt, saturation, or a
-/// kind's: boundary_layer, eta, Q[i], R[i], poles[i], balance_poles[i], heading_poles[i]), or nullptr when no kind has it. A kind's parameter on a spec
-/// of another kind designates a scratch value (it changes nothing there, as it never did).
-double* controller_parameter(ControllerSpec& spec, const std::string& name, double& scratch);
+/// A sweep/bisection parameter `controller.<name>`, its name resolved once: control_dt,
+/// saturation, design_point.v|heading_rate|slope, or a kind's (boundary_layer, eta, Q[i],
+/// R[i], poles[i], ...: the kinds' key declarations say which names exist and their units).
+struct ControllerParameter {
+  /// The number in `spec`; for a spec without it (another kind's parameter, no design
+  /// point) `scratch` holding its default, which changes nothing there.
+  std::function<double*(ControllerSpec& spec, double& scratch)> locate;
+  std::string unit;
+  bool of_some_kinds = false;  ///< not every controller has it (a kind's, design_point.*)
+};
+/// Empty when no controller has parameter `name`.
+std::optional<ControllerParameter> resolve_controller_parameter(const std::string& name);
 
 /// True when the two specs design the same gain: same kind and kind options (a sweep point
 /// that changes Q, R, poles or eta re-designs its controller; shared options do not count).

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "twip/errors.hpp"
 #include "twip/models/plant.hpp"
 
 namespace twip {
@@ -39,29 +40,13 @@ struct ModelOptions {
   MujocoOptions mujoco;
 };
 
-/// The names the options go by where the user gave them, for messages. The defaults are the
-/// experiment-file keys (model_options:); the CLI passes its flags ("--accuracy", ...).
-struct ModelOptionKeys {
-  std::string accuracy = "accuracy";
-  std::string constraint_tolerance = "constraint_tolerance";
-  std::string max_step = "max_step";
-  std::string integrator = "integrator";
-  std::string max_steps_per_run = "max_steps_per_run";
-  std::string mujoco_timestep = "mujoco_timestep";
-  std::string mujoco_integrator = "mujoco_integrator";
-  std::string mujoco_contact = "mujoco_contact";
-  std::string mujoco_friction = "mujoco_friction";
-  std::string mujoco_solref = "mujoco_solref";
-  std::string mujoco_solimp = "mujoco_solimp";
-};
-
-/// Throws InputError(source, key, value, problem), `key` taken from `keys`, when an option is
+/// Throws InputError(source, key_of(key), value, problem) when an option is
 /// out of range; with model "full" also the full model's limits (tolerances >= 1e-14, a known
 /// integrator), which live only here; with model "mujoco" the MujocoOptions
 /// (validate_mujoco_options). Every model's factory calls this.
 void validate_model_options(const ModelOptions& options,
                             const std::string& source = "model options",
-                            const std::string& model = "", const ModelOptionKeys& keys = {});
+                            const std::string& model = "", const KeyNamer& key_of = {});
 
 /// One row of the model table: a model's name, what it is (one line, for help and docs) and
 /// its factory. Adding a model is its sources plus one row here (models.cpp).

@@ -54,10 +54,10 @@ const std::vector<std::string>& mujoco_integrators();
 /// "sphere" (default), "cylinder".
 const std::vector<std::string>& mujoco_contact_shapes();
 
-/// Throws InputError(source, key, value, problem) for an out-of-range MujocoOptions value,
-/// keys from `keys` (mujoco_*).
+/// Throws InputError(source, key_of(key), value, problem) for an out-of-range MujocoOptions
+/// value (keys mujoco_*).
 void validate_mujoco_options(const MujocoOptions& options, const std::string& source,
-                             const ModelOptionKeys& keys = {});
+                             const KeyNamer& key_of = {});
 
 /// The MJCF document of the robot with these options (gravity -g z; slopes tilt it at run
 /// time). Precondition: valid params (wheel_inertia > 0) and options.

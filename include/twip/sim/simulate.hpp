@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "twip/controllers/controller.hpp"
+#include "twip/errors.hpp"
 #include "twip/models/plant.hpp"
 
 namespace twip {
@@ -151,8 +152,7 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
 /// slope, disturbances[i].type|t|duration|width|force|impulse|height|torque (`width` is the
 /// duration of an impulse), measurement.delay and measurement.noise.<state name>
 /// (measurement.noise.pitch_rate). A file reader prefixes its key path; the command line
-/// spells its flags.
-using KeyNamer = std::function<std::string(const std::string& field)>;
+/// spells its flags (KeyNamer: twip/errors.hpp).
 
 /// Throws InputError(source, key_of(field), value, problem) for the first invalid field.
 void validate_scenario(const Scenario& scenario, const std::string& source,

@@ -125,13 +125,7 @@ ControllerKind complementary_kind() {
   };
   kind.build = build;
   kind.design_json = complementary_design_json;
-  kind.parameter = [](ControllerKindOptions& options, const std::string& name) -> double* {
-    O& o = dynamic_cast<O&>(options);
-    if (name == "time_constant") return &o.time_constant_s;
-    if (name == "velocity_filter") return &o.velocity_filter_s;
-    if (name == "integral_weight") return &o.integral_weight;
-    return lqr_and_sensing_parameter(o.lqr, o.sensing, name);
-  };
+
   kind.validate = [](const ControllerSpec& spec, const std::string& source) {
     const O& o = spec.kind<O>();
     validate_lqr_and_sensing(o.lqr, o.sensing, spec, source);

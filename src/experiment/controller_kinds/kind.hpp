@@ -3,6 +3,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,12 @@
 #include "twip/experiment/controller_spec.hpp"
 
 namespace twip {
+
+/// A kind's sweep parameter: where its number lives in the kind's options, and its unit.
+struct KindParameter {
+  std::function<double*(ControllerKindOptions&)> locate;
+  std::string unit;
+};
 
 struct ControllerKind {
   std::string name;     ///< the `type:` of an experiment file
@@ -43,8 +50,12 @@ struct ControllerKind {
   /// filter, the complementary filter's constants), from the controller `build` made (a
   /// wrapper already looked through); unset = nothing besides K.
   std::function<nlohmann::json(const Controller&)> design_json;
-  /// Options of the kind that sweeps may set (`controller.<name>`), checked by `validate`.
-  std::function<double*(ControllerKindOptions&, const std::string&)> parameter;
+  /// A sweep parameter `controller.<name>` of the kind ("eta", "Q[3]"), resolved once from
+  /// the keys' declaration (schema::resolve_parameter: the key's slot and unit); empty when
+  /// the kind has none of that name. Values are checked by `validate`.
+  std::function<std::optional<KindParameter>(const std::string& name)> parameter;
+  /// The names `parameter` resolves, for the key reference: "eta", "Q[i]" (a list key).
+  std::vector<std::string> parameter_names;
   std::function<void(const ControllerSpec&, const std::string& source)> validate;
   // ---- command line: every key is the flag as_flag(key) (controller_key_flags())
   std::string flag_form;     ///< how --controller spells it ("pp", "gains:FILE")
@@ -66,6 +77,9 @@ ControllerKind make_kind(std::string name, std::string doc, std::string example,
   for (const auto& key : keys) {
     kind.keys.push_back(key.name);
     if (!key.choices.empty()) kind.choices[key.name] = key.choices;
+    Options probe{};
+    if (key.slot && key.slot(probe, -1)) kind.parameter_names.push_back(key.name);
+    else if (key.slot && key.slot(probe, 0)) kind.parameter_names.push_back(key.name + "[i]");
   }
   kind.read_named = [keys](const yaml::Field& f, ControllerKindOptions& options,
                            const schema::KeyNaming& naming) {
@@ -78,6 +92,14 @@ ControllerKind make_kind(std::string name, std::string doc, std::string example,
     schema::write(keys, dynamic_cast<const Options&>(options), out);
   };
   kind.doc_rows = schema::doc_rows(keys);
+  kind.parameter = [keys](const std::string& name) -> std::optional<KindParameter> {
+    const auto p = schema::resolve_parameter(keys, name);
+    if (!p) return std::nullopt;
+    return KindParameter{[locate = p->locate](ControllerKindOptions& o) {
+                           return locate(dynamic_cast<Options&>(o));
+                         },
+                         p->unit};
+  };
   kind.flag_form = kind.name;
   return kind;
 }
@@ -100,12 +122,6 @@ YAML::Node command_line_value(const std::string& text, const std::string& source
 /// `source: <key path>.key: ...` prefix of a spec's messages.
 std::string key_of(const ControllerSpec& spec, const std::string& key);
 
-/// The element `name` designates in one of `lists` ("Q[3]" => &Q[3] of the list named "Q"),
-/// or nullptr when no list has that name or the index is out of range.
-double* indexed_option(const std::string& name,
-                       const std::vector<std::pair<std::string, std::vector<double>*>>& lists);
-/// The sweep parameters of pole placement: poles[i], balance_poles[i], heading_poles[i].
-double* pole_placement_parameter(PolePlacementOptions& o, const std::string& name);
 /// Throws InputError (source, the spec's key) unless every pole of `o` is finite and negative.
 void validate_pole_placement(const PolePlacementOptions& o, const ControllerSpec& spec,
                              const std::string& source);

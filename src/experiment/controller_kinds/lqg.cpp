@@ -122,12 +122,7 @@ ControllerKind lqg_kind() {
                         const std::string&) { return gain_of(spec.kind<O>(), design); };
   kind.build = build;
   kind.design_json = lqg_design_json;
-  kind.parameter = [](ControllerKindOptions& options, const std::string& name) -> double* {
-    O& o = dynamic_cast<O&>(options);
-    if (name == "process_noise") return &o.process_noise_V;
-    if (name == "integral_weight") return &o.integral_weight;
-    return lqr_and_sensing_parameter(o.lqr, o.sensing, name);
-  };
+
   kind.validate = [](const ControllerSpec& spec, const std::string& source) {
     const O& o = spec.kind<O>();
     validate_lqr_and_sensing(o.lqr, o.sensing, spec, source);

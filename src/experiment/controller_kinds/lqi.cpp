@@ -70,11 +70,7 @@ ControllerKind lqi_kind() {
                                  spec.options);
   };
   kind.design_json = integral_design_json;
-  kind.parameter = [](ControllerKindOptions& options, const std::string& name) -> double* {
-    O& o = dynamic_cast<O&>(options);
-    if (name == "integral_weight") return &o.integral_weight;
-    return indexed_option(name, {{"Q", &o.lqr.Q}, {"R", &o.lqr.R}});
-  };
+
   kind.validate = [](const ControllerSpec& spec, const std::string& source) {
     const O& o = spec.kind<O>();
     validate_lqr_weights(o.lqr, spec, source);

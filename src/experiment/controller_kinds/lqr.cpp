@@ -71,10 +71,7 @@ ControllerKind lqr_kind() {
                   const std::string&) -> std::unique_ptr<Controller> {
     return std::make_unique<StateFeedback>(spec.label, K, spec.options);
   };
-  kind.parameter = [](ControllerKindOptions& options, const std::string& name) {
-    LqrWeights& w = dynamic_cast<LqrWeights&>(options);
-    return indexed_option(name, {{"Q", &w.Q}, {"R", &w.R}});
-  };
+
   kind.validate = [](const ControllerSpec& spec, const std::string& source) {
     validate_lqr_weights(spec.kind<LqrWeights>(), spec, source);
   };

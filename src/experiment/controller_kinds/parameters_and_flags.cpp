@@ -1,6 +1,7 @@
 // What sweeps (controller.<name>) and the command line (--controller KIND and a flag per key)
 // reach of a kind.
 #include <algorithm>
+#include <map>
 #include <optional>
 #include <stdexcept>
 
@@ -14,21 +15,6 @@
 
 namespace twip {
 
-double* indexed_option(const std::string& name,
-                       const std::vector<std::pair<std::string, std::vector<double>*>>& lists) {
-  for (const auto& [list, values] : lists) {
-    const std::string prefix = list + "[";
-    if (name.size() < prefix.size() + 2 || name.rfind(prefix, 0) != 0 || name.back() != ']')
-      continue;
-    const std::string digits = name.substr(prefix.size(), name.size() - prefix.size() - 1);
-    if (digits.empty() || digits.size() > 6 || digits.find_first_not_of("0123456789") != std::string::npos)
-      return nullptr;
-    const size_t index = std::stoul(digits);
-    return index < values->size() ? &(*values)[index] : nullptr;
-  }
-  return nullptr;
-}
-
 bool same_design_options(const ControllerSpec& a, const ControllerSpec& b) {
   if (a.type != b.type) return false;
   const ControllerKind* kind = find_controller_kind(a.type);
@@ -41,53 +27,76 @@ bool same_design_options(const ControllerSpec& a, const ControllerSpec& b) {
 
 namespace {
 
-/// design_point.v|heading_rate|slope of the spec (an unset key starts from 0), scratch when the
-/// spec has no design point, nullptr for another name.
-double* design_point_parameter(ControllerSpec& spec, const std::string& name, double& scratch) {
-  const std::string prefix = "design_point.";
-  if (name.rfind(prefix, 0) != 0) return nullptr;
-  const std::string key = name.substr(prefix.size());
-  if (key != "v" && key != "heading_rate" && key != "slope") return nullptr;
-  if (!spec.design_point) return &(scratch = 0.0);
-  DesignPoint& p = *spec.design_point;
-  std::optional<double>& slot = key == "v"              ? p.v_mps
-                                : key == "heading_rate" ? p.heading_rate_radps
-                                                        : p.slope_rad;
-  if (!slot) slot = 0.0;
-  return &*slot;
+/// design_point.v|heading_rate|slope (units from its key's declaration, in that order): the
+/// spec's (an unset key starts from 0), scratch when the spec has no design point.
+std::optional<ControllerParameter> design_point_parameter(const std::string& key) {
+  using Member = std::optional<double> DesignPoint::*;
+  const std::pair<const char*, Member> members[] = {{"v", &DesignPoint::v_mps},
+                                                    {"heading_rate", &DesignPoint::heading_rate_radps},
+                                                    {"slope", &DesignPoint::slope_rad}};
+  const char* units[] = {"m/s", "rad/s", "rad"};
+  for (int i = 0; i < 3; ++i) {
+    if (key != members[i].first) continue;
+    const Member member = members[i].second;
+    return ControllerParameter{[member](ControllerSpec& spec, double& scratch) -> double* {
+                                 if (!spec.design_point) return &(scratch = 0.0);
+                                 std::optional<double>& slot = (*spec.design_point).*member;
+                                 if (!slot) slot = 0.0;
+                                 return &*slot;
+                               },
+                               units[i], true};
+  }
+  return std::nullopt;
+}
+
+/// A kind's parameter on every spec: the spec's own when its kind declares it, else scratch
+/// holding the first declaring kind's default (changing nothing there, as it never did).
+std::optional<ControllerParameter> kind_parameter(const std::string& name) {
+  std::map<std::string, KindParameter> by_kind;
+  std::optional<double> fallback;
+  std::string unit;
+  for (const ControllerKind& kind : controller_kinds()) {
+    std::optional<KindParameter> p = kind.parameter ? kind.parameter(name) : std::nullopt;
+    if (!p) continue;
+    if (!fallback) {
+      const std::unique_ptr<ControllerKindOptions> defaults = kind.defaults->clone();
+      fallback = *p->locate(*defaults);
+      unit = p->unit;
+    }
+    by_kind.emplace(kind.name, std::move(*p));
+  }
+  if (!fallback) return std::nullopt;
+  return ControllerParameter{[by_kind, value = *fallback](ControllerSpec& spec, double& scratch) {
+                               const auto own = by_kind.find(spec.type);
+                               return own != by_kind.end() ? own->second.locate(spec.kind_options())
+                                                           : &(scratch = value);
+                             },
+                             unit, true};
 }
 
 }  // namespace
 
-double* controller_parameter(ControllerSpec& spec, const std::string& name, double& scratch) {
-  if (name == "control_dt") return &spec.options.sample_period_s;
-  if (name == "saturation") return &spec.options.saturation_V;
-  if (name.rfind("design_point.", 0) == 0) return design_point_parameter(spec, name, scratch);
-  const ControllerKind* own = find_controller_kind(spec.type);
-  if (own && own->parameter)
-    if (double* slot = own->parameter(spec.kind_options(), name)) return slot;
-  for (const ControllerKind& kind : controller_kinds()) {
-    if (!kind.parameter) continue;
-    // Another kind's parameter: its default, changing nothing on this spec.
-    const std::unique_ptr<ControllerKindOptions> defaults = kind.defaults->clone();
-    if (const double* slot = kind.parameter(*defaults, name)) {
-      scratch = *slot;
-      return &scratch;
-    }
-  }
-  return nullptr;
+std::optional<ControllerParameter> resolve_controller_parameter(const std::string& name) {
+  const std::string prefix = "design_point.";
+  if (name.rfind(prefix, 0) == 0) return design_point_parameter(name.substr(prefix.size()));
+  if (const auto shared = schema::resolve_parameter(experiment_schema::controller_keys(), name))
+    return ControllerParameter{[locate = shared->locate](ControllerSpec& spec, double&) {
+                                 return locate(spec);
+                               },
+                               shared->unit, false};
+  return kind_parameter(name);
 }
 
 void validate_controller_parameter(const ControllerSpec& spec, const std::string& name,
                                    double value, const std::string& source) {
   for (const ControllerKind& kind : controller_kinds()) {
     if (!kind.parameter || !kind.validate) continue;
+    const std::optional<KindParameter> p = kind.parameter(name);
+    if (!p) continue;
     ControllerSpec as_kind = spec;
     as_kind.type = kind.name;
-    if (double* slot = kind.parameter(as_kind.kind_options(), name)) {
-      *slot = value;
-      kind.validate(as_kind, source);
-    }
+    *p->locate(as_kind.kind_options()) = value;
+    kind.validate(as_kind, source);
   }
 }
 

@@ -86,12 +86,7 @@ ControllerKind pismc_kind() {
     return place_poles(spec.kind<O>().placement, spec, design, source);
   };
   kind.build = build;
-  kind.parameter = [](ControllerKindOptions& options, const std::string& name) -> double* {
-    O& o = dynamic_cast<O&>(options);
-    if (name == "boundary_layer") return &o.boundary_layer;
-    if (name == "eta") return &o.eta;
-    return pole_placement_parameter(o.placement, name);
-  };
+
   kind.validate = [](const ControllerSpec& spec, const std::string& source) {
     const O& o = spec.kind<O>();
     if (!(o.boundary_layer >= 0.0) || !std::isfinite(o.boundary_layer))

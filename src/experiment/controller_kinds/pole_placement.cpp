@@ -64,12 +64,6 @@ schema::Section<PolePlacementOptions> pole_placement_keys() {
           poles_of("slicot", "poles", &O::poles, 6, "slicot: the six poles, negative")};
 }
 
-double* pole_placement_parameter(PolePlacementOptions& o, const std::string& name) {
-  return indexed_option(name, {{"poles", &o.poles},
-                               {"balance_poles", &o.balance_poles},
-                               {"heading_poles", &o.heading_poles}});
-}
-
 void validate_pole_placement(const PolePlacementOptions& o, const ControllerSpec& spec,
                              const std::string& source) {
   as_poles(o.poles, 6, source, key_of(spec, "poles"));
@@ -102,9 +96,7 @@ ControllerKind pole_placement_kind() {
                   const std::string&) -> std::unique_ptr<Controller> {
     return std::make_unique<StateFeedback>(spec.label, K, spec.options);
   };
-  kind.parameter = [](ControllerKindOptions& options, const std::string& name) {
-    return pole_placement_parameter(dynamic_cast<PolePlacementOptions&>(options), name);
-  };
+
   kind.validate = [](const ControllerSpec& spec, const std::string& source) {
     validate_pole_placement(spec.kind<PolePlacementOptions>(), spec, source);
   };

@@ -22,7 +22,8 @@ schema::Key<O> sensor_number(const std::string& name, double SensorSet::*member,
             if (!(v >= 0)) f.fail("must be >= 0");
             o.sensors.*member = v;
           },
-          [member](const O& o) { return nlohmann::json(o.sensors.*member); }};
+          [member](const O& o) { return nlohmann::json(o.sensors.*member); }, {},
+          [member](O& o, long index) { return index < 0 ? &(o.sensors.*member) : nullptr; }};
 }
 
 /// The sensor set's numbers by key (each >= 0); the timing ones (sensor_timing.hpp) are also
@@ -86,12 +87,6 @@ EstimatorGeometry estimator_geometry(const ControllerSpec& spec) {
   return {robot.wheel_radius, robot.wheel_track, robot.gravity};
 }
 
-double* sensing_parameter(SensingOptions& o, const std::string& name) {
-  for (const SensorNumber& number : kSensorNumbers)
-    if (name == number.name) return &(o.sensors.*number.member);
-  return nullptr;
-}
-
 void validate_sensing(const SensingOptions& o, const ControllerSpec& spec,
                       const std::string& source) {
   for (const SensorNumber& number : kSensorNumbers) {
@@ -108,12 +103,6 @@ void validate_sensing(const SensingOptions& o, const ControllerSpec& spec,
                         "must be 0 or a whole multiple of control_dt " + format_number(T) +
                             " (sensors are read at control instants)");
   }
-}
-
-double* lqr_and_sensing_parameter(LqrWeights& lqr, SensingOptions& sensing,
-                                  const std::string& name) {
-  if (double* number = sensing_parameter(sensing, name)) return number;
-  return indexed_option(name, {{"Q", &lqr.Q}, {"R", &lqr.R}});
 }
 
 void validate_lqr_and_sensing(const LqrWeights& lqr, const SensingOptions& sensing,

@@ -26,8 +26,6 @@ schema::Section<SensingOptions> sensing_keys();
 /// The estimator's geometry: r, D and g of the robot the spec is designed on
 /// (ControllerSpec::design_robot), so the filter's model is the design model's robot.
 EstimatorGeometry estimator_geometry(const ControllerSpec& spec);
-/// The sweep parameters among them (the numbers; not the seed), or nullptr.
-double* sensing_parameter(SensingOptions& o, const std::string& name);
 /// Throws InputError (source, the spec's key) for a value out of range (a sweep's), and for a
 /// sample period or delay that is not a whole number of the spec's control_dt.
 void validate_sensing(const SensingOptions& o, const ControllerSpec& spec,
@@ -39,9 +37,6 @@ schema::Section<O> lqr_and_sensing_keys() {
   for (auto& key : schema::nested<O>(sensing_keys(), &O::sensing)) keys.push_back(key);
   return keys;
 }
-/// The sweep parameters a sensing kind shares: the sensor numbers, Q[i], R[i]; or nullptr.
-double* lqr_and_sensing_parameter(LqrWeights& lqr, SensingOptions& sensing,
-                                  const std::string& name);
 /// validate_lqr_weights and validate_sensing.
 void validate_lqr_and_sensing(const LqrWeights& lqr, const SensingOptions& sensing,
                               const ControllerSpec& spec, const std::string& source);

@@ -67,13 +67,13 @@ constexpr const char* kParameters = R"(## Parameter names (sweeps, bisection)
 - `scenario.measurement.noise.<state>`, `scenario.measurement.delay`
 - `scenario.reference[i].t|s|v|heading|heading_rate|ramp` (of the reference the controllers follow;
   `ramp` takes 0 or 1; an unset `s` or `heading` has its continuation as nominal value)
-- `controller.control_dt`, `controller.saturation` (every controller); the kinds' own:
-  `controller.boundary_layer`, `controller.eta` (pismc), `controller.Q[i]`, `controller.R[i]` (lqr),
-  `controller.poles[i]`, `controller.balance_poles[i]`, `controller.heading_poles[i]` (pp, pismc).
-  A kind's parameter changes only the controllers of that kind (at least one must have it); a
-  point that changes Q, R, poles or eta re-designs that controller there (on its design model,
-  nominal robot; each point's robot with `redesign: per_point`)
-- `controller.design_point.v|heading_rate|slope` (controllers with a `design_point`; an unset
+- `controller.control_dt`, `controller.saturation` (every controller); the kinds' own (their
+  numeric keys; `[i]`: an item of a list key) change only the controllers of that kind (at least
+  one must have it), and a point that changes one re-designs that controller there (on its
+  design model, nominal robot; each point's robot with `redesign: per_point`):
+)";
+
+constexpr const char* kParametersAfterKinds = R"(- `controller.design_point.v|heading_rate|slope` (controllers with a `design_point`; an unset
   key swept starts from 0): each point re-trims and re-designs the controller there
 
 A `scale` axis multiplies the nominal value; `range: [low, high]` with `count` spaces values
@@ -101,6 +101,19 @@ take only these.
 checks; messages name the flag); a flag of another kind is refused. `twip COMMAND --help` lists
 each kind's flags.
 )";
+
+/// "  - pismc: `controller.balance_poles[i]`, ..." per kind with sweep parameters, from the kind table.
+std::string kind_parameters() {
+  std::string text;
+  for (const ControllerKind& kind : controller_kinds()) {
+    if (kind.parameter_names.empty()) continue;
+    text += "  - " + kind.name + ":";
+    for (size_t i = 0; i < kind.parameter_names.size(); ++i)
+      text += std::string(i ? ", " : " ") + "`controller." + kind.parameter_names[i] + "`";
+    text += "\n";
+  }
+  return text;
+}
 
 }  // namespace
 
@@ -130,7 +143,7 @@ std::string experiment_file_reference() {
          section("Sampling", "`sampling:`.", keys::sampling_keys()) +
          section("Animations", "Each item of `animations:` (needs `trajectories: all`).",
                  keys::animation_keys()) +
-         kParameters;
+         kParameters + kind_parameters() + kParametersAfterKinds;
 }
 
 }  // namespace twip

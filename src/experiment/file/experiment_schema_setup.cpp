@@ -22,7 +22,8 @@ Key<ControllerSpec> option_number(std::string name, double ControllerOptions::*m
             c.options.*member = f.number();
             if (c.options.*member < 0) f.fail(problem);
           },
-          [member](const ControllerSpec& c) { return json(c.options.*member); }};
+          [member](const ControllerSpec& c) { return json(c.options.*member); }, {},
+          [member](ControllerSpec& c, long index) { return index < 0 ? &(c.options.*member) : nullptr; }};
 }
 
 void read_design_point(const Field& f, ControllerSpec& c) {

@@ -6,6 +6,7 @@
 // writer and the key reference docs/experiment_files.md (a test regenerates it).
 // Cross-field checks (sweep values possible, names unique, ...) stay code after the read.
 #include <functional>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -34,6 +35,10 @@ struct Key {
   std::function<nlohmann::json(const S&)> write;
   /// The values a text key takes (choice()); empty for any other key. --help lists them.
   std::vector<std::string> choices = {};
+  /// The number a sweep or bisection sets: the key's own (index -1) or item `index` of its
+  /// list; nullptr for another index. Empty for a key sweeps cannot set (set by number(),
+  /// numbers() and the callers' own numeric keys; resolve_parameter reads it).
+  std::function<double*(S&, long index)> slot = {};
 };
 
 /// A key the part's code reads (it needs other parts of the file) but that is written to
@@ -57,6 +62,12 @@ using Section = std::vector<Key<S>>;
 /// A fail-on-bad-value check of a number read from `field`.
 using NumberCheck = std::function<void(const Field& field, double value)>;
 
+/// The slot of a number member (a sweep sets it as a whole: no index).
+template <class S, class Member>
+std::function<double*(S&, long)> number_slot(Member member) {
+  return [member](S& s, long index) { return index < 0 ? &(s.*member) : nullptr; };
+}
+
 template <class S>
 Key<S> number(std::string name, double S::*member, std::string unit, std::string doc,
               NumberCheck check = nullptr) {
@@ -65,7 +76,8 @@ Key<S> number(std::string name, double S::*member, std::string unit, std::string
             s.*member = f.number();
             if (check) check(f, s.*member);
           },
-          [member](const S& s) { return nlohmann::json(s.*member); }};
+          [member](const S& s) { return nlohmann::json(s.*member); }, {},
+          number_slot<S>(member)};
 }
 
 /// A whole number in [min, max].
@@ -85,7 +97,11 @@ Key<S> numbers(std::string name, std::vector<double> S::*member, size_t count, s
             s.*member = f.numbers();
             if ((s.*member).size() != count) f.fail("needs " + std::to_string(count) + " numbers");
           },
-          [member](const S& s) { return nlohmann::json(s.*member); }};
+          [member](const S& s) { return nlohmann::json(s.*member); }, {},
+          [member](S& s, long index) -> double* {
+            std::vector<double>& list = s.*member;
+            return index >= 0 && static_cast<size_t>(index) < list.size() ? &list[index] : nullptr;
+          }};
 }
 
 template <class S>
@@ -103,8 +119,44 @@ Section<S> nested(const Section<Part>& part, Part S::*member) {
     keys.push_back({k.name, k.unit, k.doc, k.required,
                     [read = k.read, member](const Field& f, S& s) { read(f, s.*member); },
                     [write = k.write, member](const S& s) { return write(s.*member); },
-                    k.choices});
+                    k.choices,
+                    k.slot ? std::function<double*(S&, long)>(
+                                 [slot = k.slot, member](S& s, long i) { return slot(s.*member, i); })
+                           : nullptr});
   return keys;
+}
+
+/// A sweep parameter of a section, its name parsed once: where its number lives in an S, and
+/// the key's unit.
+template <class S>
+struct ResolvedParameter {
+  std::function<double*(S&)> locate;
+  std::string unit;
+};
+
+/// "eta" (a number key) or "Q[3]" (item 3 of a list key) against `section`; empty when no
+/// key with a slot has that name or the index is past the defaults' list (an S{}).
+template <class S>
+std::optional<ResolvedParameter<S>> resolve_parameter(const Section<S>& section,
+                                                      const std::string& name) {
+  std::string base = name;
+  long index = -1;
+  const size_t open = name.find('[');
+  if (open != std::string::npos) {
+    if (name.back() != ']' || open + 2 >= name.size()) return std::nullopt;
+    const std::string digits = name.substr(open + 1, name.size() - open - 2);
+    if (digits.size() > 6 || digits.find_first_not_of("0123456789") != std::string::npos)
+      return std::nullopt;
+    base = name.substr(0, open);
+    index = std::stol(digits);
+  }
+  for (const Key<S>& k : section) {
+    if (k.name != base || !k.slot) continue;
+    S defaults{};
+    if (!k.slot(defaults, index)) return std::nullopt;
+    return ResolvedParameter<S>{[slot = k.slot, index](S& s) { return slot(s, index); }, k.unit};
+  }
+  return std::nullopt;
 }
 
 /// A text key whose value is one of `names` (refused otherwise, listing them).

@@ -173,25 +173,16 @@ std::optional<Resolved> reference_family(const std::string& name) {
 }
 
 /// controller.control_dt|saturation, controller.design_point.*, or a kind's parameter: the
-/// kinds' own declaration (controller_parameter) says which names exist.
+/// declarations (resolve_controller_parameter) say which names exist and their units.
 std::optional<Resolved> controller_family(const std::string& name) {
   const std::string key = after(name, "controller.");
-  ControllerSpec probe;
-  double scratch = 0.0;
-  if (key.empty() || !controller_parameter(probe, key, scratch)) return std::nullopt;
-  const std::map<std::string, std::string> units{
-      {"control_dt", "s"}, {"saturation", "V"}, {"eta", "1/s"}, {"design_point.v", "m/s"},
-      {"design_point.heading_rate", "rad/s"}, {"design_point.slope", "rad"}};
-  const auto unit = units.find(key);
-  // Every controller has control_dt and saturation; the rest only some (a kind's own keys,
-  // design_point.* those with a design point).
-  const bool kind = key != "control_dt" && key != "saturation";
-  return Resolved{[key](const ParameterTarget& t, double& scratch) {
-                    return Slot{controller_parameter(t.controller, key, scratch), nullptr};
+  if (key.empty()) return std::nullopt;
+  std::optional<ControllerParameter> p = resolve_controller_parameter(key);
+  if (!p) return std::nullopt;
+  return Resolved{[locate = std::move(p->locate)](const ParameterTarget& t, double& scratch) {
+                    return Slot{locate(t.controller, scratch), nullptr};
                   },
-                  unit != units.end() ? unit->second
-                  : key.find("poles[") != std::string::npos ? "1/s" : "",
-                  kind};
+                  p->unit, p->of_some_kinds};
 }
 
 /// Every family of parameter names: its form for messages and its resolver.

@@ -76,31 +76,31 @@ const std::vector<std::string>& mujoco_contact_shapes() {
 }
 
 void validate_mujoco_options(const MujocoOptions& o, const std::string& source,
-                             const ModelOptionKeys& keys) {
+                             const KeyNamer& key_of) {
   if (!(o.timestep_s > 0.0 && o.timestep_s <= 0.01))
-    throw input_error(source, keys.mujoco_timestep, format_number(o.timestep_s),
+    throw input_error(source, key_name(key_of, "mujoco_timestep"), format_number(o.timestep_s),
                       "must be in (0, 0.01] s");
   if (!known(mujoco_integrators(), o.integrator))
-    throw input_error(source, keys.mujoco_integrator, o.integrator,
+    throw input_error(source, key_name(key_of, "mujoco_integrator"), o.integrator,
                       "unknown; expected " + one_of(mujoco_integrators()));
   if (!known(mujoco_contact_shapes(), o.contact))
-    throw input_error(source, keys.mujoco_contact, o.contact,
+    throw input_error(source, key_name(key_of, "mujoco_contact"), o.contact,
                       "unknown; expected " + one_of(mujoco_contact_shapes()));
   if (!(o.friction > 0.0 && o.friction <= 100.0))
-    throw input_error(source, keys.mujoco_friction, format_number(o.friction),
+    throw input_error(source, key_name(key_of, "mujoco_friction"), format_number(o.friction),
                       "must be in (0, 100]");
   const std::vector<double>& ref = o.solref;
   // MuJoCo silently raises a time constant below 2 steps to 2 steps: refused instead, so the
   // contact used is the one asked for.
   if (ref.size() != 2 || !(ref[0] >= 2.0 * o.timestep_s && ref[0] <= 1.0) ||
       !(ref[1] > 0.0 && ref[1] <= 100.0))
-    throw input_error(source, keys.mujoco_solref, list_text(ref),
+    throw input_error(source, key_name(key_of, "mujoco_solref"), list_text(ref),
                       "needs [time constant in [2 timesteps = " +
                           format_number(2.0 * o.timestep_s) + ", 1] s, damping ratio in (0, 100]]");
   const std::vector<double>& imp = o.solimp;
   if (imp.size() != 3 || !(imp[0] > 0.0 && imp[0] <= imp[1] && imp[1] < 1.0) ||
       !(imp[2] > 0.0 && imp[2] <= 1.0))
-    throw input_error(source, keys.mujoco_solimp, list_text(imp),
+    throw input_error(source, key_name(key_of, "mujoco_solimp"), list_text(imp),
                       "needs [d_min, d_max, width] with 0 < d_min <= d_max < 1 and width in (0, 1] m");
 }
 
