@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "twip/analysis/loop_analysis.hpp"
+#include "twip/analysis/periodic_loop.hpp"
 #include "twip/design/control_design.hpp"
 
 namespace twip {
@@ -109,10 +110,20 @@ void validate_loop(const Loop& loop) {
   require(loop.period_s > 0.0 || loop.delay_s == 0.0,
           "a measurement delay needs sampled control (period > 0)");
   if (loop.period_s == 0.0) algebraic_inverse(loop);
+  require(loop.phases.empty() || loop.period_s > 0.0, "a periodic compensator needs sampling");
+  for (const LinearCompensator& ph : loop.phases)
+    require(ph.A.rows() == nz && ph.A.cols() == nz && ph.B.rows() == nz && ph.B.cols() == p &&
+                ph.C.rows() == m && ph.C.cols() == nz && ph.D.rows() == m && ph.D.cols() == p &&
+                ph.A.allFinite() && ph.B.allFinite() && ph.C.allFinite() && ph.D.allFinite(),
+            "every phase of a periodic compensator must have the sizes of the first, finite");
 }
 
 std::function<Eigen::MatrixXcd(double)> loop_transfer_function(const Loop& loop) {
   validate_loop(loop);
+  require(!is_periodic(loop),
+          "an N-periodic loop (N = " + std::to_string(loop.phases.size()) +
+              ") has no transfer function in z: its frequency response is the lifted loop's "
+              "(periodic_loop.hpp)");
   const Eigen::MatrixXcd Cm = measured_output_matrix(loop).cast<Complex>();
   const Eigen::MatrixXcd Dm = measured_feedthrough(loop).cast<Complex>();
   if (loop.period_s == 0.0)
@@ -159,37 +170,57 @@ Eigen::MatrixXd continuous_closed_loop(const Loop& loop) {
 
 /// State [x_k, q_k, q_{k-1}, ..., q_{k-l}, z_k] with q_j = C_m (Phi_a x_{j-1} + Gamma_a u_{j-1})
 /// + D_m u_{j-1} the reading that control instant j + l uses; u_k = -(D q_{k-l} + C z_k).
-Eigen::MatrixXd sampled_closed_loop(const Loop& loop) {
-  const SampledPlant p = sample(loop);
-  const LinearCompensator& c = loop.controller;
+/// Open at the inputs: the plant's rows take the applied input w, the command is U state.
+LoopStep sampled_step(const Loop& loop, const SampledPlant& p, const LinearCompensator& c) {
   const Eigen::MatrixXd Cm = measured_output_matrix(loop), Dm = measured_feedthrough(loop);
   const Eigen::Index n = loop.A.rows(), q = Cm.rows(), nz = c.A.rows(), l = p.whole_steps;
   const Eigen::Index measured = n + q * l, controller = n + q * (1 + l), size = controller + nz;
-  Eigen::MatrixXd input = Eigen::MatrixXd::Zero(c.D.rows(), size);  // u_k = input * state
-  input.middleCols(measured, q) = -c.D;
-  input.middleCols(controller, nz) = -c.C;
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(size, size);
-  M.topRows(n) = p.period.Gamma * input;
-  M.topLeftCorner(n, n) += p.period.Phi;
-  M.middleRows(n, q) = (Cm * p.measurement.Gamma + Dm) * input;
-  M.block(n, 0, q, n) += Cm * p.measurement.Phi;
-  for (Eigen::Index i = 1; i <= l; ++i) M.block(n + q * i, n + q * (i - 1), q, q).setIdentity();
-  M.block(controller, controller, nz, nz) = c.A;
-  M.block(controller, measured, nz, q) = c.B;
-  return M;
+  LoopStep step{Eigen::MatrixXd::Zero(size, size), Eigen::MatrixXd::Zero(size, loop.B.cols()),
+                Eigen::MatrixXd::Zero(c.D.rows(), size)};
+  step.U.middleCols(measured, q) = -c.D;
+  step.U.middleCols(controller, nz) = -c.C;
+  step.B.topRows(n) = p.period.Gamma;
+  step.B.middleRows(n, q) = Cm * p.measurement.Gamma + Dm;
+  step.A.topLeftCorner(n, n) = p.period.Phi;
+  step.A.block(n, 0, q, n) = Cm * p.measurement.Phi;
+  for (Eigen::Index i = 1; i <= l; ++i) step.A.block(n + q * i, n + q * (i - 1), q, q).setIdentity();
+  step.A.block(controller, controller, nz, nz) = c.A;
+  step.A.block(controller, measured, nz, q) = c.B;
+  return step;
 }
 
 }  // namespace
 
-Eigen::MatrixXd closed_loop_matrix(const Loop& loop) {
+bool is_periodic(const Loop& loop) { return loop.phases.size() > 1; }
+
+std::vector<LoopStep> loop_steps(const Loop& loop) {
   validate_loop(loop);
-  return loop.period_s == 0.0 ? continuous_closed_loop(loop) : sampled_closed_loop(loop);
+  require(loop.period_s > 0.0, "a continuous loop has no steps");
+  const SampledPlant p = sample(loop);
+  if (!is_periodic(loop)) return {sampled_step(loop, p, loop.controller)};
+  std::vector<LoopStep> steps;
+  for (const LinearCompensator& c : loop.phases) steps.push_back(sampled_step(loop, p, c));
+  return steps;
+}
+
+Eigen::MatrixXd closed_loop_matrix(const Loop& loop) {
+  if (loop.period_s == 0.0) {
+    validate_loop(loop);
+    return continuous_closed_loop(loop);
+  }
+  Eigen::MatrixXd product;  // the monodromy: phase N-1 ... phase 0
+  for (const LoopStep& s : loop_steps(loop)) {
+    const Eigen::MatrixXd step = s.A + s.B * s.U;
+    product = product.size() == 0 ? step : Eigen::MatrixXd(step * product);
+  }
+  return product;
 }
 
 double closed_loop_rate(const Loop& loop) {
   const Eigen::VectorXcd eig = closed_loop_matrix(loop).eigenvalues();
   if (loop.period_s == 0.0) return eig.real().maxCoeff();
-  return std::log(eig.cwiseAbs().maxCoeff()) / loop.period_s;
+  const double steps = is_periodic(loop) ? static_cast<double>(loop.phases.size()) : 1.0;
+  return std::log(eig.cwiseAbs().maxCoeff()) / (steps * loop.period_s);
 }
 
 }  // namespace twip

@@ -7,6 +7,8 @@
 
 #include <Eigen/Dense>
 
+#include "periodic_output.hpp"
+#include "twip/estimation/periodic_linear_part.hpp"
 #include "twip/estimation/sensors.hpp"
 #include "twip/format.hpp"
 #include "twip/io/table.hpp"
@@ -20,6 +22,14 @@ constexpr double kDegreesPerRadian = 57.29577951308232;
 /// A finite number, or null (an infinite margin, an absent crossover).
 nlohmann::json number_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+/// Why --bode refuses a periodic loop.
+std::string periodic_bode_reason(const Loop& loop) {
+  return "its compensator is " + std::to_string(loop.phases.size()) +
+         "-periodic (sensors at different rates), so it has no transfer function in z; its "
+         "margins come from the monodromy and the lifted loop (docs/control.md, \"Periodic "
+         "loops\")";
 }
 
 nlohmann::json scalar_json(const ScalarMargins& m) {
@@ -36,14 +46,22 @@ nlohmann::json scalar_json(const ScalarMargins& m) {
 }  // namespace
 
 std::optional<Loop> controller_loop(const Controller& controller, const LinearModel& run,
-                                    const RobotParams& run_robot, double period_s, double delay_s) {
-  std::optional<LinearPart> part = controller.linear_part(period_s);
+                                    const RobotParams& run_robot, double period_s, double delay_s,
+                                    const SensorOperatingPoint& at) {
+  std::vector<LinearCompensator> phases = periodic_linear_part(controller, period_s);
+  std::optional<LinearPart> part;
+  if (!phases.empty())  // N-periodic: its sensors and their delay as linear_part's would be
+    part = LinearPart{phases.front(), *controller.sensors(), controller.sensors()->delay_s};
+  else
+    part = controller.linear_part(period_s);
   if (!part) return std::nullopt;
   Loop loop{Eigen::MatrixXd(run.A), Eigen::MatrixXd(run.B), std::move(part->compensator), period_s,
             period_s > 0.0 ? delay_s + part->delay_s : 0.0};
-  if (part->sensors) {  // the plant's own readings of those sensors (run model, run robot)
-    const SensorLinearization rows = linearize_sensors(run, *part->sensors, run_robot.wheel_radius,
-                                                       run_robot.wheel_track, run_robot.gravity);
+  loop.phases = std::move(phases);
+  if (part->sensors) {  // the plant's own readings of those sensors (run model, run robot, trim)
+    const SensorLinearization rows =
+        linearize_sensors_at(run, *part->sensors, run_robot.wheel_radius, run_robot.wheel_track,
+                             run_robot.gravity, at);
     loop.C_m = rows.C;
     loop.D_m = rows.D;
   }
@@ -51,11 +69,12 @@ std::optional<Loop> controller_loop(const Controller& controller, const LinearMo
 }
 
 PairingLoops pairing_loops(const Controller& controller, const LinearModel& run,
-                           const RobotParams& run_robot, double delay_s) {
+                           const RobotParams& run_robot, double delay_s,
+                           const SensorOperatingPoint& at) {
   const double T = controller.options().sample_period_s;
-  PairingLoops loops{controller_loop(controller, run, run_robot, 0.0, 0.0), std::nullopt};
+  PairingLoops loops{controller_loop(controller, run, run_robot, 0.0, 0.0, at), std::nullopt};
   if (T > 0.0) {
-    loops.sampled = controller_loop(controller, run, run_robot, T, delay_s);
+    loops.sampled = controller_loop(controller, run, run_robot, T, delay_s, at);
     if (!loops.sampled)
       throw std::invalid_argument("loop analysis: no linear part known for controller " +
                                   controller.name());
@@ -85,23 +104,36 @@ Eigen::MatrixXd matrix_from(const nlohmann::json& j) {
   return m;
 }
 
+nlohmann::json compensator_json(const LinearCompensator& c) {
+  return {{"A", matrix_json(c.A)}, {"B", matrix_json(c.B)}, {"C", matrix_json(c.C)},
+          {"D", matrix_json(c.D)}};
+}
+
+LinearCompensator compensator_from(const nlohmann::json& c) {
+  return {matrix_from(c.at("A")), matrix_from(c.at("B")), matrix_from(c.at("C")),
+          matrix_from(c.at("D"))};
+}
+
 nlohmann::json loop_json(const std::optional<Loop>& l) {
   if (!l) return nullptr;
-  const LinearCompensator& c = l->controller;
-  return {{"A", matrix_json(l->A)}, {"B", matrix_json(l->B)}, {"C_m", matrix_json(l->C_m)},
-          {"D_m", matrix_json(l->D_m)}, {"period_s", l->period_s}, {"delay_s", l->delay_s},
-          {"compensator", {{"A", matrix_json(c.A)}, {"B", matrix_json(c.B)},
-                           {"C", matrix_json(c.C)}, {"D", matrix_json(c.D)}}}};
+  nlohmann::json j = {{"A", matrix_json(l->A)}, {"B", matrix_json(l->B)},
+                      {"C_m", matrix_json(l->C_m)}, {"D_m", matrix_json(l->D_m)},
+                      {"period_s", l->period_s}, {"delay_s", l->delay_s},
+                      {"compensator", compensator_json(l->controller)}};
+  if (!is_periodic(*l)) return j;
+  j["phases"] = nlohmann::json::array();  // one compensator per phase of the hyperperiod
+  for (const LinearCompensator& c : l->phases) j["phases"].push_back(compensator_json(c));
+  return j;
 }
 
 std::optional<Loop> loop_from(const nlohmann::json& j) {
   if (j.is_null()) return std::nullopt;
-  const nlohmann::json& c = j.at("compensator");
-  return Loop{matrix_from(j.at("A")), matrix_from(j.at("B")),
-              {matrix_from(c.at("A")), matrix_from(c.at("B")), matrix_from(c.at("C")),
-               matrix_from(c.at("D"))},
-              j.at("period_s").get<double>(), j.at("delay_s").get<double>(),
-              matrix_from(j.at("C_m")), matrix_from(j.at("D_m"))};
+  Loop loop{matrix_from(j.at("A")), matrix_from(j.at("B")), compensator_from(j.at("compensator")),
+            j.at("period_s").get<double>(), j.at("delay_s").get<double>(),
+            matrix_from(j.at("C_m")), matrix_from(j.at("D_m"))};
+  if (j.contains("phases"))
+    for (const nlohmann::json& c : j.at("phases")) loop.phases.push_back(compensator_from(c));
+  return loop;
 }
 
 }  // namespace
@@ -156,19 +188,23 @@ nlohmann::json pairing_margins_json(const PairingLoops& loops, bool with_critica
                                           : nlohmann::json(nullptr)}};
   if (!loops.sampled) return j;
   const Loop& s = *loops.sampled;
-  const LoopMargins m = loop_margins(s);
-  j["sampled"] = margins_json(m);
+  const bool periodic = is_periodic(s);
+  const LoopMargins m = periodic ? LoopMargins{} : loop_margins(s);
+  j["sampled"] = periodic ? analysis_detail::periodic_margins_json(s) : margins_json(m);
   j["sampled"]["period_s"] = s.period_s;
   j["sampled"]["delay_s"] = s.delay_s;
   if (!with_critical_delay) return j;
-  const double guess = std::isfinite(m.common_delay_margin_s) ? 2.0 * m.common_delay_margin_s : 0.0;
+  const bool stable = j["sampled"]["stable"].get<bool>();
+  // A periodic loop has no common delay margin to guess from: the whole work bound.
+  const double guess = !periodic && std::isfinite(m.common_delay_margin_s)
+                           ? 2.0 * m.common_delay_margin_s : periodic ? 40.0 * s.period_s : 0.0;
   // Work bound: each step of the scan is one eigen-decomposition of the closed loop, whose
   // size grows by one reading per period of delay; 40 periods beyond the loop's delay keep
   // it under a second for every shipped kind (and every period: the cost is in periods).
   const double limit = s.delay_s + std::min(guess + 2.0 * s.period_s, 40.0 * s.period_s);
   j["sampled"]["critical_delay_searched_to_s"] = limit;
   j["sampled"]["critical_measurement_delay_s"] =
-      m.stable ? number_or_null(critical_measurement_delay_s(s, limit)) : nlohmann::json(nullptr);
+      stable ? number_or_null(critical_measurement_delay_s(s, limit)) : nlohmann::json(nullptr);
   return j;
 }
 
@@ -178,6 +214,9 @@ std::string frequency_response_csv(const PairingLoops& loops, int points_per_dec
                  "sigma_max_T"})
     << "\n";
   const auto write = [&](const Loop& loop, const char* name) {
+    if (is_periodic(loop))
+      throw std::invalid_argument(std::string("loop analysis: no frequency response for the ") +
+                                  name + " loop: " + periodic_bode_reason(loop));
     FrequencyGrid grid = default_grid(loop);
     grid.points_per_decade = points_per_decade;
     const FrequencyResponse r = frequency_response(loop, grid);

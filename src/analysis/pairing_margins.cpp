@@ -44,7 +44,10 @@ PairingAnalysis analyse_pairing(const PairingRequest& request, bool with_margins
   if (design_trim) controller = about_trim(std::move(controller), *design_trim);
   PairingAnalysis out;
   try {
-    out.loops = pairing_loops(*controller, run, request.robot, request.delay_s);
+    // The sensor rows at the run model's trim (its lean, turn and slope), as its A, B.
+    SensorOperatingPoint at;
+    if (run_trim) at = {run_trim->y, run_trim->load.ground_slope_rad};
+    out.loops = pairing_loops(*controller, run, request.robot, request.delay_s, at);
   } catch (const std::invalid_argument& e) {
     throw input_error(request.source, "controller", spec.label, e.what());
   }

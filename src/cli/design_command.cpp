@@ -75,9 +75,11 @@ int design_command(int argc, char** argv, std::ostream&) {
                           "--design-model");
   nlohmann::json out{{"model", spec.design_model}, {"controller", spec.label}};
   LinearModel lin = plant->linearize();
+  SensorOperatingPoint at;  // where the loop's sensor rows are taken
   if (a.has("--about")) {
     const Trim trim = trim_from(*plant, about_from(a), "--about", a.get("--about"));
     lin = linearize_at_trim(*plant, trim);
+    at = {trim.y, trim.load.ground_slope_rad};
     out["trim"] = trim_json(trim);
   }
   const GainMatrix K = design_gain(spec, lin, "command line");
@@ -96,7 +98,7 @@ int design_command(int argc, char** argv, std::ostream&) {
   if (spec.type == "pismc") out["lyapunov"] = lyapunov_json(closed);
   if (T > 0) out["sampled"] = sampled_json(lin, K, T, delay);
   try {
-    out["loop"] = whole_loop_json(*controller, lin, robot, delay);
+    out["loop"] = whole_loop_json(*controller, lin, robot, delay, at);
   } catch (const std::invalid_argument& e) {
     out["loop"] = {{"note", e.what()}};  // e.g. sensors at different rates: a periodic loop
   }

@@ -2,6 +2,8 @@
 // `twip design` (design_report.hpp).
 #include "design_report.hpp"
 
+#include <algorithm>
+
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 
@@ -20,8 +22,9 @@ nlohmann::json kind_design_json(const ControllerSpec& spec, const Controller& co
 }
 
 nlohmann::json whole_loop_json(const Controller& controller, const LinearModel& lin,
-                               const RobotParams& robot, double delay_s) {
-  const PairingLoops loops = pairing_loops(controller, lin, robot, delay_s);
+                               const RobotParams& robot, double delay_s,
+                               const SensorOperatingPoint& at) {
+  const PairingLoops loops = pairing_loops(controller, lin, robot, delay_s, at);
   // Keys ending in "eigenvalues": npz/mat write them as complex arrays.
   nlohmann::json out = {{"continuous_eigenvalues", nullptr}, {"sampled_eigenvalues", nullptr}};
   if (loops.continuous) out["continuous_eigenvalues"] = eigenvalues_json(closed_loop_matrix(*loops.continuous).eigenvalues());
@@ -30,6 +33,8 @@ nlohmann::json whole_loop_json(const Controller& controller, const LinearModel& 
     out["sampled_eigenvalues"] = eigenvalues_json(z);
     out["sampled_spectral_radius"] = z.cwiseAbs().maxCoeff();
     out["sampled_stable"] = z.cwiseAbs().maxCoeff() < 1.0;
+    // N-periodic (sensors at different rates): the eigenvalues are the monodromy's, per N T.
+    out["sampled_hyperperiod_steps"] = std::max<size_t>(1, loops.sampled->phases.size());
   }
   return out;
 }

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "twip/controllers/controller.hpp"
+#include "twip/estimation/sensor_rows_at_trim.hpp"
 #include "twip/experiment/controller_spec.hpp"
 #include "twip/models/robot_params.hpp"
 #include "twip/types.hpp"
@@ -20,6 +21,7 @@ nlohmann::json kind_design_json(const ControllerSpec& spec, const Controller& co
 ///  "sampled_stable"} of the closed loop of `controller`'s linear part on `lin` (measured
 /// outputs of its sensors with `robot`'s geometry), the sampled one with `delay_s` extra.
 nlohmann::json whole_loop_json(const Controller& controller, const LinearModel& lin,
-                               const RobotParams& robot, double delay_s);
+                               const RobotParams& robot, double delay_s,
+                               const SensorOperatingPoint& at = {});
 
 }  // namespace twip::cli

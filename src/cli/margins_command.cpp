@@ -2,6 +2,7 @@
 // trims of --about: margins per motor input and MIMO, continuous and (for a sampled
 // controller) the sampled loop, through the one pairing analysis (analyse_pairing).
 #include <iostream>
+#include <stdexcept>
 
 #include "commands.hpp"
 #include "loop_flags.hpp"
@@ -38,7 +39,15 @@ int margins_command(int argc, char** argv, std::ostream&) {
                                                          ? request.spec.kind<GainFileOptions>().file
                                                          : ""}});
   const PairingAnalysis analysis = analyse_pairing(request);
-  if (a.has("--bode")) write_file_atomically(a.get("--bode"), frequency_response_csv(analysis.loops));
+  if (a.has("--bode")) {
+    std::string csv;
+    try {  // a periodic loop has none: refused with the reason, before any output
+      csv = frequency_response_csv(analysis.loops);
+    } catch (const std::invalid_argument& e) {
+      throw input_error("command line", "--bode", a.get("--bode"), e.what());
+    }
+    write_file_atomically(a.get("--bode"), csv);
+  }
   std::cout << analysis.json.dump(a.has("--json") ? -1 : 2) << "\n";
   return 0;
 }

@@ -1,5 +1,7 @@
 #include "twip/estimation/sensors.hpp"
 
+#include "twip/estimation/sensor_rows_at_trim.hpp"
+
 #include <cmath>
 
 #include "twip/sim/noise.hpp"
@@ -95,6 +97,26 @@ SensorLinearization linearize_sensors(const LinearModel& model, const SensorSet&
     lin.C(row, kHeading) = side * 0.5 * D / r;
     lin.C(row, kPitch) = -1.0;
   }
+  return lin;
+}
+
+SensorLinearization linearize_sensors_at(const LinearModel& model, const SensorSet& sensors,
+                                         double r, double D, double g,
+                                         const SensorOperatingPoint& at) {
+  // At a steady motion v' = pitch'' = heading'' = 0 and pitch' = 0; the rows are the partial
+  // derivatives of gyro_yaw = w cos th and of specific_force's a_x there, the accelerations
+  // through the model's rows (docs/estimation.md, "Readings about a trim").
+  SensorLinearization lin = linearize_sensors(model, sensors, r, D, g);
+  const double th = at.y[kPitch], w = at.y[kHeadingRate], de = at.y[kHeading];
+  const double h = sensors.imu_height_m, al = at.slope_rad, c = std::cos(th), s = std::sin(th);
+  lin.C(1, kHeadingRate) = c;
+  lin.C(1, kPitch) = -w * s;
+  lin.C.row(2) = c * model.A.row(kV) + h * model.A.row(kPitchRate);
+  lin.D.row(2) = c * model.B.row(kV) + h * model.B.row(kPitchRate);
+  lin.C(2, kPitch) += -h * w * w * std::cos(2.0 * th) -
+                      g * (std::sin(al) * std::cos(de) * s + std::cos(al) * c);
+  lin.C(2, kHeadingRate) += -2.0 * h * w * s * c;
+  lin.C(2, kHeading) += -g * std::sin(al) * std::sin(de) * c;
   return lin;
 }
 

@@ -37,7 +37,13 @@ struct Loop {
   double delay_s = 0.0;   ///< measurement delay d (s), sampled loops only; >= 0
   Eigen::MatrixXd C_m;    ///< measured outputs, p x n; empty = the state (p = n)
   Eigen::MatrixXd D_m;    ///< p x m, or empty = 0
+  /// Sampled only: an N-periodic compensator (LinearPart::phases; `controller` = phases[0]).
+  /// Empty = time invariant. A periodic loop has no transfer function: periodic_loop.hpp.
+  std::vector<LinearCompensator> phases;
 };
+
+/// True for a sampled loop whose compensator has N >= 2 phases.
+bool is_periodic(const Loop& loop);
 
 /// The loop's C_m (identity for the state) and D_m (zero when empty).
 Eigen::MatrixXd measured_output_matrix(const Loop& loop);
@@ -56,10 +62,12 @@ Eigen::MatrixXcd loop_transfer(const Loop& loop, double omega_radps);
 std::function<Eigen::MatrixXcd(double)> loop_transfer_function(const Loop& loop);
 
 /// The closed loop's state matrix: continuous [[A - B D, -B C], [B_c, A_c]]; sampled, the
-/// exact discretization with the delay chain (its eigenvalues decide stability: |lambda| < 1).
+/// exact discretization with the delay chain (its eigenvalues decide stability: |lambda| < 1);
+/// an N-periodic loop's monodromy, the product of its N step matrices (eigenvalues per N T).
 Eigen::MatrixXd closed_loop_matrix(const Loop& loop);
 
-/// Slowest closed-loop rate (1/s): max Re eig (continuous), max log|eig| / T (sampled);
+/// Slowest closed-loop rate (1/s): max Re eig (continuous), max log|eig| / T (sampled;
+/// periodic: log of the monodromy's spectral radius / (N T));
 /// < 0 means stable.
 double closed_loop_rate(const Loop& loop);
 

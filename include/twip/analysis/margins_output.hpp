@@ -10,6 +10,7 @@
 
 #include "twip/analysis/loop_analysis.hpp"
 #include "twip/controllers/controller.hpp"
+#include "twip/estimation/sensor_rows_at_trim.hpp"
 #include "twip/models/robot_params.hpp"
 
 namespace twip {
@@ -29,13 +30,16 @@ struct PairingLoops {
 /// linearize_sensors), measurement delay `delay_s` plus the sensors' own. Unset when the
 /// controller has no linear part for T. Throws std::invalid_argument (its reason) for a
 /// controller whose loop is not time invariant (sensors at different rates).
+/// `at`: where the run model was linearized (its trim), for the sensor rows.
 std::optional<Loop> controller_loop(const Controller& controller, const LinearModel& run,
-                                    const RobotParams& run_robot, double period_s, double delay_s);
+                                    const RobotParams& run_robot, double period_s, double delay_s,
+                                    const SensorOperatingPoint& at = {});
 
 /// Both loops of a pairing: continuous, and at the controller's own sample period
 /// (options().sample_period_s > 0) with `delay_s` of extra measurement delay.
 PairingLoops pairing_loops(const Controller& controller, const LinearModel& run,
-                           const RobotParams& run_robot, double delay_s);
+                           const RobotParams& run_robot, double delay_s,
+                           const SensorOperatingPoint& at = {});
 
 /// Loops as JSON (plant, measured outputs, compensator, period, delay) and back: how a study
 /// folder keeps each pairing's loops for its report (linearizations.json), bit for bit

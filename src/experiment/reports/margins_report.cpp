@@ -86,8 +86,8 @@ std::string pairing_label(const Pairing& p) {
   return label + (p.at == p.design ? " (" + scenario + ")" : " (rest design at " + scenario + "'s trim)");
 }
 
-std::string cell(const json& v, double scale = 1.0, int digits = 3) {
-  return v.is_null() ? "∞" : num(v.get<double>() * scale, digits);
+std::string cell(const json& v, double scale = 1.0, int digits = 3, const char* null = "∞") {
+  return v.is_null() ? null : num(v.get<double>() * scale, digits);
 }
 
 /// The disk of skew sigma as "alpha (gain lower–upper)".
@@ -108,18 +108,23 @@ std::string margins_row(const std::string& pairing, const std::string& loop, con
     o << " |\n";
     return o.str();
   }
-  o << "yes";
+  // A periodic loop's nulls are "not computed" (its "periodic" note says why), not infinite.
+  const char* none = m.contains("periodic") ? "n/a" : "∞";
+  o << (m.contains("periodic") ? "yes (N = " + m["periodic"]["hyperperiod_steps"].dump() +
+                                     "-periodic; disks: lower bounds)"
+                               : std::string("yes"));
   for (const char* input : {"V_R", "V_L"}) {
     const json& l = m["per_input"][input];
-    o << " | " << num(l["gain_margin_lower"].get<double>()) << "–" << cell(l["gain_margin_upper"])
-      << " | " << cell(l["phase_margin_deg"], 1.0, 3) << " | " << cell(l["delay_margin_s"], 1e3);
+    o << " | " << cell(l["gain_margin_lower"], 1.0, 3, none) << "–"
+      << cell(l["gain_margin_upper"], 1.0, 3, none) << " | " << cell(l["phase_margin_deg"], 1.0, 3)
+      << " | " << cell(l["delay_margin_s"], 1e3, 3, none);
   }
   const json& mimo = m["mimo"];
   o << " | " << cell(mimo["disk_margin"]) << " (×" << cell(mimo["disk_gain_margin"]) << ", "
     << num(mimo["disk_phase_margin_deg"].get<double>()) << "°) | "
     << skewed_cell(mimo["skewed_disks"][0]) << " / " << skewed_cell(mimo["skewed_disks"][2])
     << " | " << cell(mimo["sensitivity_peak"]) << " | " << cell(mimo["complementary_peak"])
-    << " | " << cell(mimo["common_delay_margin_s"], 1e3) << " |\n";
+    << " | " << cell(mimo["common_delay_margin_s"], 1e3, 3, none) << " |\n";
   return o.str();
 }
 
@@ -131,8 +136,10 @@ void write_margin_data(const Inputs& in, const std::string& out_dir, std::ostrea
   json index = json::array();
   const std::vector<Pairing> pairings = analysed_pairings(in);
   for (size_t i = 0; i < pairings.size(); ++i) {
+    const PairingLoops loops = loops_of(pairings[i]);
+    if (loops.sampled && is_periodic(*loops.sampled)) continue;  // no transfer function: no Bode
     const std::string file = "margins/pairing_" + std::to_string(i) + ".csv";
-    write_file_atomically(out_dir + "/" + file, frequency_response_csv(loops_of(pairings[i])));
+    write_file_atomically(out_dir + "/" + file, frequency_response_csv(loops));
     index.push_back({{"file", file}, {"figure", "figures/margins_" + std::to_string(i) + ".png"},
                      {"controller", (*pairings[i].design)["controller"]},
                      {"model", (*pairings[i].design)["model"]}, {"label", pairing_label(pairings[i])}});

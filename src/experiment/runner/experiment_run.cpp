@@ -144,7 +144,7 @@ class DesignPhase {
       j["B"] = to_json(Eigen::MatrixXd(run.B));
       j["design_A"] = to_json(Eigen::MatrixXd(d.design.A));
       j["design_B"] = to_json(Eigen::MatrixXd(d.design.B));
-      j.update(stored_loops(*built, run, e_.robot));
+      j.update(stored_loops(*built, run, e_.robot, {d.trim->y, d.trim->load.ground_slope_rad}));
       json_["designs"].push_back(j);
       per_model.push_back(d);
     }
@@ -152,11 +152,12 @@ class DesignPhase {
   }
 
   /// {"loops": the pairing's loops for the report's margins (loops_json)}, or {"loops": null,
-  /// "loops_note": why} for a controller whose loop is not time invariant.
+  /// "loops_note": why} for a controller whose loop cannot be analysed. `at`: the trim the
+  /// sensor rows are taken at (upright rest by default).
   static nlohmann::json stored_loops(const Controller& c, const LinearModel& run,
-                                     const RobotParams& robot) {
+                                     const RobotParams& robot, const SensorOperatingPoint& at = {}) {
     try {
-      return {{"loops", loops_json(pairing_loops(c, run, robot, 0.0))}};
+      return {{"loops", loops_json(pairing_loops(c, run, robot, 0.0, at))}};
     } catch (const std::invalid_argument& e) {
       return {{"loops", nullptr}, {"loops_note", e.what()}};
     }
