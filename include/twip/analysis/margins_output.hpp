@@ -27,9 +27,10 @@ struct PairingLoops {
 /// for period T (0 = continuous), broken at the motor inputs: the controller's linear part
 /// (Controller::linear_part), the plant's measured outputs (the state, or the rows of the
 /// controller's sensors on `run` with the run robot's wheel radius, track and gravity:
-/// linearize_sensors), measurement delay `delay_s` plus the sensors' own. Unset when the
-/// controller has no linear part for T. Throws std::invalid_argument (its reason) for a
-/// controller whose loop is not time invariant (sensors at different rates).
+/// linearize_sensors_at `at`), measurement delay `delay_s` plus the sensors' own; with sensors
+/// at different rates the N phases of periodic_linear_part (Loop::phases). Unset when the
+/// controller has no linear part for T. Throws std::invalid_argument (its reason) for a loop
+/// that cannot be analysed (a sensor delay that is not a whole number of hyperperiods).
 /// `at`: where the run model was linearized (its trim), for the sensor rows.
 std::optional<Loop> controller_loop(const Controller& controller, const LinearModel& run,
                                     const RobotParams& run_robot, double period_s, double delay_s,
@@ -59,9 +60,13 @@ nlohmann::json margins_json(const LoopMargins& margins);
 /// pairing; the critical delay null for an unstable loop). The critical delay is searched up to the loop's
 /// delay + 2 x its common delay margin + 2 T, at most 40 periods beyond the loop's delay
 /// (null beyond; "critical_delay_searched_to_s" says how far); it costs one
-/// eigen-decomposition per T/4 of delay, so `with_critical_delay = false` skips it.
+/// eigen-decomposition per T/4 of delay, so `with_critical_delay = false` skips it. A periodic
+/// sampled loop (Loop::phases) gets periodic_margins' figures under the same names (nulls where
+/// it has none), a "periodic" note saying what is computed, and a critical delay searched up to
+/// 40 periods.
 nlohmann::json pairing_margins_json(const PairingLoops& loops, bool with_critical_delay = true);
 
+/// Throws std::invalid_argument naming the reason for a periodic loop (no transfer function).
 /// CSV header `loop,omega_radps,re_V_R,im_V_R,re_V_L,im_V_L,sigma_max_S,sigma_max_T`, one row
 /// per frequency of each loop's default grid (loop = continuous or sampled): the loop broken
 /// at each input (the other closed) and the MIMO sensitivity peaks' integrands.

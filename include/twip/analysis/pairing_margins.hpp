@@ -47,7 +47,7 @@ struct PairingAnalysis {
 
 /// Designs the controller (at the trim when `about`), builds its loops and analyses them.
 /// Throws InputError (naming request.source) for an impossible design, a controller with no
-/// linear part, or a loop that is not time invariant (the reason in the message).
+/// linear part, or a loop that cannot be analysed (the reason in the message).
 /// `with_margins = false` only builds the loops (json without margins).
 PairingAnalysis analyse_pairing(const PairingRequest& request, bool with_margins = true);
 
