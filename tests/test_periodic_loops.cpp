@@ -6,8 +6,8 @@
 #include <cmath>
 #include <memory>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
 #include "sensor_support.hpp"
@@ -42,7 +42,8 @@ std::unique_ptr<LqgController> lqg(const LinearModel& lin, const SensorSet& sens
       sensors, sampled());
 }
 
-std::unique_ptr<ComplementaryController> complementary(const LinearModel& lin, const SensorSet& sensors) {
+std::unique_ptr<ComplementaryController> complementary(const LinearModel& lin,
+                                                       const SensorSet& sensors) {
   auto law = std::make_shared<StateFeedback>("lqr", testing::default_lqr_gain(lin), sampled());
   return std::make_unique<ComplementaryController>(
       "complementary", design_complementary(lin, ComplementaryTuning{}, sensors, {}, kT), law,
@@ -76,7 +77,8 @@ Readings held(const Readings& previous, const Eigen::Matrix<double, 5, 1>& fresh
 void expect_phases_match(const Controller& c, const SensorSchedule& schedule, double tolerance) {
   const std::vector<LinearCompensator> phases = periodic_linear_part(c, kT);
   ASSERT_EQ(static_cast<long>(phases.size()), schedule.hyperperiod());
-  Eigen::VectorXd z = Eigen::VectorXd::Zero(c.state_dim()), zc = Eigen::VectorXd::Zero(phases[0].A.rows());
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(c.state_dim()),
+                  zc = Eigen::VectorXd::Zero(phases[0].A.rows());
   Readings r = Readings::Zero();
   for (long k = 0; k < 200; ++k) {
     const double t = k * kT;
@@ -209,11 +211,14 @@ TEST(PeriodicLoops, SensorRowsAtATrimAreTheNonlinearReadingsDerivatives) {
   SensorSet s;
   s.imu_height_m = 0.05;
   const LinearModel rest = plant->linearize();
-  const SensorLinearization a = linearize_sensors(rest, s, robot.wheel_radius, robot.wheel_track, robot.gravity);
-  const SensorLinearization b = linearize_sensors_at(rest, s, robot.wheel_radius, robot.wheel_track, robot.gravity, {});
+  const SensorLinearization a =
+      linearize_sensors(rest, s, robot.wheel_radius, robot.wheel_track, robot.gravity);
+  const SensorLinearization b =
+      linearize_sensors_at(rest, s, robot.wheel_radius, robot.wheel_track, robot.gravity, {});
   EXPECT_EQ(a.C, b.C);  // at rest: today's rows exactly
   EXPECT_EQ(a.D, b.D);
-  for (const OperatingPoint& point : {OperatingPoint{0.5, 2.0, 0.0}, OperatingPoint{0.3, 0.0, 0.05}}) {
+  for (const OperatingPoint& point :
+       {OperatingPoint{0.5, 2.0, 0.0}, OperatingPoint{0.3, 0.0, 0.05}}) {
     TrimRequest request;
     request.point = point;
     const Trim trim = find_trim(*plant, request);
@@ -230,7 +235,8 @@ TEST(PeriodicLoops, SensorRowsAtATrimAreTheNonlinearReadingsDerivatives) {
       Input du = Input::Zero();
       (j < 6 ? dy[j] : du[j - 6]) = h;
       const Readings d = (readings_at(*plant, trim.y + dy, trim.u + du, s, point.slope_rad) -
-                          readings_at(*plant, trim.y - dy, trim.u - du, s, point.slope_rad)) / (2 * h);
+                          readings_at(*plant, trim.y - dy, trim.u - du, s, point.slope_rad)) /
+                         (2 * h);
       for (int row = 0; row < 5; ++row) {
         const double got = j < 6 ? rows.C(row, j) : rows.D(row, j - 6);
         // Central difference: O(h^2) = 1e-10 truncation times the readings' third derivatives
@@ -250,8 +256,9 @@ namespace twip {
 namespace {
 
 TEST(PeriodicLoops, MarginsCliPrintsThePeriodicAnalysisAndRefusesBode) {
-  const std::vector<std::string> args{"margins", "--model", "reduced", "--controller", "lqg",
-                                      "--control-dt", "0.005", "--accel-period", "0.01", "--json"};
+  const std::vector<std::string> args{"margins", "--model",      "reduced", "--controller",
+                                      "lqg",     "--control-dt", "0.005",   "--accel-period",
+                                      "0.01",    "--json"};
   const testing::RunResult r = testing::run_cli(args, std::filesystem::temp_directory_path());
   ASSERT_EQ(r.exit_code, 0) << testing::describe(r);
   const nlohmann::json j = nlohmann::json::parse(r.out)["sampled"];
@@ -266,6 +273,15 @@ TEST(PeriodicLoops, MarginsCliPrintsThePeriodicAnalysisAndRefusesBode) {
   const testing::RunResult b = testing::run_cli(bode, std::filesystem::temp_directory_path());
   EXPECT_EQ(b.exit_code, 2) << testing::describe(b);
   EXPECT_NE(b.err.find("periodic"), std::string::npos) << b.err;
+  // Beyond the critical delay (18.7 ms) the periodic loop is unstable: a verdict, no margins.
+  std::vector<std::string> late = args;
+  late.insert(late.end(), {"--delay", "0.05"});
+  const testing::RunResult u = testing::run_cli(late, std::filesystem::temp_directory_path());
+  ASSERT_EQ(u.exit_code, 0) << testing::describe(u);
+  const nlohmann::json k = nlohmann::json::parse(u.out)["sampled"];
+  EXPECT_EQ(k["verdict"], "unstable");
+  EXPECT_TRUE(k["per_input"].is_null() && k["mimo"].is_null());
+  EXPECT_TRUE(k["critical_measurement_delay_s"].is_null());
 }
 
 }  // namespace

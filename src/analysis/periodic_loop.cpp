@@ -73,8 +73,9 @@ Eigen::MatrixXcd monodromy(const std::vector<LoopStep>& steps, const Eigen::Vect
   const Eigen::Index size = steps.front().A.rows();
   Eigen::MatrixXcd product = Eigen::MatrixXcd::Identity(size, size);
   for (const LoopStep& s : steps)
-    product = (s.A.cast<Complex>() + s.B.cast<Complex>() * factors.asDiagonal() *
-                                         s.U.cast<Complex>()) * product;
+    product =
+        (s.A.cast<Complex>() + s.B.cast<Complex>() * factors.asDiagonal() * s.U.cast<Complex>()) *
+        product;
   return product;
 }
 
@@ -102,8 +103,8 @@ double mu_scalar_upper_bound(const Eigen::MatrixXcd& M) {
     }
     if (change < 1e-14) break;
   }
-  const Eigen::MatrixXcd scaled = d.cast<Complex>().asDiagonal() * M *
-                                  d.cwiseInverse().cast<Complex>().asDiagonal();
+  const Eigen::MatrixXcd scaled =
+      d.cast<Complex>().asDiagonal() * M * d.cwiseInverse().cast<Complex>().asDiagonal();
   return std::min(sigma(M), sigma(scaled));
 }
 
@@ -112,7 +113,8 @@ std::function<Eigen::MatrixXcd(double)> lifted_loop_transfer(const Loop& loop) {
   const Eigen::Index N = static_cast<Eigen::Index>(steps.size()), m = steps[0].B.cols();
   const Eigen::Index size = steps[0].A.rows();
   // Lambda w = -u (the commands), u_i = U_i xi_i, xi_i = A_{i-1}..A_0 xi_0 + sum_j<i ...
-  Eigen::MatrixXd Phi = Eigen::MatrixXd::Identity(size, size), Bl = Eigen::MatrixXd::Zero(size, m * N);
+  Eigen::MatrixXd Phi = Eigen::MatrixXd::Identity(size, size),
+                  Bl = Eigen::MatrixXd::Zero(size, m * N);
   Eigen::MatrixXd Cl(m * N, size), Dl = Eigen::MatrixXd::Zero(m * N, m * N);
   for (Eigen::Index i = 0; i < N; ++i) {
     const LoopStep& s = steps[i];
@@ -127,7 +129,8 @@ std::function<Eigen::MatrixXcd(double)> lifted_loop_transfer(const Loop& loop) {
     const Complex lambda = std::exp(Complex(0.0, w * hyperperiod_s));
     const Eigen::MatrixXcd shifted =
         lambda * Eigen::MatrixXcd::Identity(Phi.rows(), Phi.rows()) - Phi.cast<Complex>();
-    return Dl.cast<Complex>() + Cl.cast<Complex>() * shifted.partialPivLu().solve(Bl.cast<Complex>());
+    return Dl.cast<Complex>() +
+           Cl.cast<Complex>() * shifted.partialPivLu().solve(Bl.cast<Complex>());
   };
 }
 
@@ -138,8 +141,7 @@ Eigen::MatrixXcd lifted_at_input(const Eigen::MatrixXcd& L, Eigen::Index i, Eige
   std::vector<Eigen::Index> in, out;
   for (Eigen::Index r = 0; r < L.rows(); ++r) (r % m == i ? in : out).push_back(r);
   if (out.empty()) return L;
-  const Eigen::MatrixXcd closed =
-      Eigen::MatrixXcd::Identity(out.size(), out.size()) + L(out, out);
+  const Eigen::MatrixXcd closed = Eigen::MatrixXcd::Identity(out.size(), out.size()) + L(out, out);
   return L(in, in) - L(in, out) * closed.partialPivLu().solve(L(out, in));
 }
 
@@ -187,7 +189,8 @@ void lifted_mimo_figures(const Lifted& L, const std::vector<double>& w, Periodic
     r.skewed_disk_margin_lower_bound[k] =
         1.0 / grid_peak([&](double x) { return mu_scalar_upper_bound(shifted(x, shift)); }, w);
   }
-  r.unstructured_disk_margin = 1.0 / grid_peak([&](double x) { return sigma_max(shifted(x, -0.5)); }, w);
+  r.unstructured_disk_margin =
+      1.0 / grid_peak([&](double x) { return sigma_max(shifted(x, -0.5)); }, w);
   r.sensitivity_peak = grid_peak([&](double x) { return sigma_max(shifted(x, 0.0)); }, w);
   r.complementary_peak = grid_peak([&](double x) { return sigma_max(shifted(x, -1.0)); }, w);
 }
@@ -208,10 +211,13 @@ PeriodicMargins periodic_margins(const Loop& loop, const PeriodicSearch& search)
   const Lifted L = lifted_loop_transfer(loop);
   for (Eigen::Index i = 0; i < m; ++i) {
     PeriodicInputMargins in;
-    const auto unstable = [&](Complex f) { return spectral_radius(monodromy(steps, factor_on(m, i, f))) >= 1.0; };
+    const auto unstable = [&](Complex f) {
+      return spectral_radius(monodromy(steps, factor_on(m, i, f))) >= 1.0;
+    };
     const auto real_gain = [&](double k) { return unstable(Complex(k, 0.0)); };
     in.gain_margin_upper = first_unstable(real_gain, 1.0, search.gain_ratio, search.gain_max);
-    in.gain_margin_lower = first_unstable(real_gain, 1.0, 1.0 / search.gain_ratio, 1.0 / search.gain_max);
+    in.gain_margin_lower =
+        first_unstable(real_gain, 1.0, 1.0 / search.gain_ratio, 1.0 / search.gain_max);
     in.phase_margin_rad = first_unstable_phase(
         [&](double phi) { return unstable(std::exp(Complex(0.0, phi))); }, search.phase_step_rad);
     lifted_input_figures(L, i, m, w, in);

@@ -29,13 +29,17 @@ nlohmann::json input_json(const PeriodicInputMargins& m) {
 
 nlohmann::json disk_json(double alpha, double sigma) {
   const DiskGuarantee g = disk_guarantee(alpha, sigma);
-  return {{"sigma", sigma}, {"alpha", number_or_null(alpha)}, {"gain_lower", g.gain_lower},
-          {"gain_upper", number_or_null(g.gain_upper)}, {"phase_deg", g.phase_rad * kDegreesPerRadian}};
+  return {{"sigma", sigma},
+          {"alpha", number_or_null(alpha)},
+          {"gain_lower", g.gain_lower},
+          {"gain_upper", number_or_null(g.gain_upper)},
+          {"phase_deg", g.phase_rad * kDegreesPerRadian}};
 }
 
 nlohmann::json mimo_json(const PeriodicMargins& m) {
   nlohmann::json skewed = nlohmann::json::array();
-  for (int k = 0; k < 3; ++k) skewed.push_back(disk_json(m.skewed_disk_margin_lower_bound[k], k - 1.0));
+  for (int k = 0; k < 3; ++k)
+    skewed.push_back(disk_json(m.skewed_disk_margin_lower_bound[k], k - 1.0));
   const double disk = m.skewed_disk_margin_lower_bound[1];
   return {{"disk_margin", number_or_null(disk)},
           {"disk_gain_margin", number_or_null(disk_gain_margin(disk))},
@@ -54,14 +58,16 @@ nlohmann::json periodic_note(const PeriodicMargins& m, const Loop& loop, const P
       {"hyperperiod_s", m.hyperperiod * loop.period_s},
       {"monodromy_spectral_radius", m.spectral_radius},
       {"stability", "spectral radius of the monodromy (product of the N closed-loop steps) < 1"},
-      {"gain_margins", "real factor on the broken input (the other closed), scanned in steps of x" +
-                           format_number(s.gain_ratio) + " within [1/" + format_number(s.gain_max) +
-                           ", " + format_number(s.gain_max) +
-                           "] on the monodromy's spectral radius, bisected; null: none found there"},
+      {"gain_margins",
+       "real factor on the broken input (the other closed), scanned in steps of x" +
+           format_number(s.gain_ratio) + " within [1/" + format_number(s.gain_max) + ", " +
+           format_number(s.gain_max) +
+           "] on the monodromy's spectral radius, bisected; null: none found there"},
       {"gain_search_max", s.gain_max},
-      {"phase_margins", "smallest |phi| of a factor e^{j phi} on the broken input at which the "
-                        "complex monodromy's spectral radius reaches 1 (scan step " +
-                            format_number(s.phase_step_rad * kDegreesPerRadian) + " deg, bisected)"},
+      {"phase_margins",
+       "smallest |phi| of a factor e^{j phi} on the broken input at which the "
+       "complex monodromy's spectral radius reaches 1 (scan step " +
+           format_number(s.phase_step_rad * kDegreesPerRadian) + " deg, bisected)"},
       {"disk_margins",
        "lower bounds: the lifted loop at the hyperperiod (LTI in z^N, inputs u_0..u_{N-1}) with "
        "one independent complex factor per motor and per phase (unstructured over phases), "
@@ -70,8 +76,9 @@ nlohmann::json periodic_note(const PeriodicMargins& m, const Loop& loop, const P
       {"peaks", "sigma_max of the lifted S and T: the l2 gains of the periodic loop's maps"},
       {"null_fields",
        {{"crossover_radps", "a periodic loop has no frequency response of its own, no crossover"},
-        {"delay_margin_s", "a lag on one input is not a frequency-domain phase here; see "
-                           "critical_measurement_delay_s (exact, both channels)"},
+        {"delay_margin_s",
+         "a lag on one input is not a frequency-domain phase here; see "
+         "critical_measurement_delay_s (exact, both channels)"},
         {"common_delay_margin_s", "same; critical_measurement_delay_s is exact"}}}};
 }
 
@@ -80,9 +87,11 @@ nlohmann::json periodic_note(const PeriodicMargins& m, const Loop& loop, const P
 nlohmann::json periodic_margins_json(const Loop& loop) {
   const PeriodicSearch search;
   const PeriodicMargins m = periodic_margins(loop, search);
-  nlohmann::json j = {{"stable", m.stable}, {"verdict", m.stable ? "stable" : "unstable"},
+  nlohmann::json j = {{"stable", m.stable},
+                      {"verdict", m.stable ? "stable" : "unstable"},
                       {"closed_loop_rate_1ps", number_or_null(m.closed_loop_rate)},
-                      {"per_input", nullptr}, {"mimo", nullptr},
+                      {"per_input", nullptr},
+                      {"mimo", nullptr},
                       {"periodic", periodic_note(m, loop, search)}};
   if (!m.stable) return j;
   nlohmann::json per_input = nlohmann::json::object();

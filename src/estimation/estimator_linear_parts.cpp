@@ -151,7 +151,8 @@ LinearCompensator complementary_phase(const ComplementaryDesign& d, const Comple
   next.row(2) = x.row(kV);
   next.middleRows(3, 2) = u;
   next.middleRows(5, z.nl) = l.B * x + l.A * law_z;
-  for (int row = 0; row < 2 && z.gyro_hold >= 0; ++row) next.row(z.gyro_hold + row) = z.reading(row, fresh);
+  for (int row = 0; row < 2 && z.gyro_hold >= 0; ++row)
+    next.row(z.gyro_hold + row) = z.reading(row, fresh);
   for (int row = 3; row < 5 && z.encoder_hold >= 0; ++row)
     next.row(z.encoder_hold + row - 3) = z.reading(row, fresh);
   return {next.leftCols(z.nz), next.rightCols(kRows), -u.leftCols(z.nz), -u.rightCols(kRows)};
@@ -173,12 +174,13 @@ ComplementaryLayout complementary_layout(const SensorSchedule& schedule, int nl)
 
 /// Phase k's update of ComplementaryController::estimate and update_from_readings for
 /// k = 0..N-1 (N the hyperperiod), or unset when the state law has no linear part.
-std::optional<std::vector<LinearCompensator>> complementary_phases(
-    const ComplementaryController& c, double period_s) {
+std::optional<std::vector<LinearCompensator>> complementary_phases(const ComplementaryController& c,
+                                                                   double period_s) {
   const std::optional<LinearPart> law = c.state_law().linear_part(period_s);
   if (!law || law->sensors) return std::nullopt;
   const ComplementaryDesign& d = c.design();
-  const ComplementaryLayout z = complementary_layout(d.schedule, static_cast<int>(law->compensator.A.rows()));
+  const ComplementaryLayout z =
+      complementary_layout(d.schedule, static_cast<int>(law->compensator.A.rows()));
   std::vector<LinearCompensator> phases;
   for (long k = 0; k < d.schedule.hyperperiod(); ++k)
     phases.push_back(complementary_phase(d, z, law->compensator, d.schedule.fresh(k), period_s));

@@ -39,8 +39,8 @@ Eigen::MatrixXcd monodromy(const std::vector<LoopStep>& steps, const Eigen::Vect
 
 /// Search bounds, all finite: every loop here is bounded work.
 struct PeriodicSearch {
-  double gain_ratio = 1.01;   ///< scan step of the real factor (geometric)
-  double gain_max = 1e3;      ///< scan up to this factor and down to 1 / gain_max
+  double gain_ratio = 1.01;  ///< scan step of the real factor (geometric)
+  double gain_max = 1e3;     ///< scan up to this factor and down to 1 / gain_max
   double phase_step_rad = 0.25 * 3.14159265358979323846 / 180.0;  ///< scan step of phi
   int points_per_decade = 200;  ///< frequency grid of the lifted loop (as the LTI loop's)
 };
@@ -61,10 +61,10 @@ struct PeriodicInputMargins {
 };
 
 struct PeriodicMargins {
-  int hyperperiod = 1;              ///< N, control steps
-  double spectral_radius = 0.0;     ///< of the nominal monodromy
-  bool stable = false;              ///< spectral_radius < 1
-  double closed_loop_rate = 0.0;    ///< log(spectral_radius) / (N T), 1/s
+  int hyperperiod = 1;            ///< N, control steps
+  double spectral_radius = 0.0;   ///< of the nominal monodromy
+  bool stable = false;            ///< spectral_radius < 1
+  double closed_loop_rate = 0.0;  ///< log(spectral_radius) / (N T), 1/s
   std::vector<PeriodicInputMargins> per_input;
   /// Lower bounds of the skewed MIMO disk margins (sigma = -1, 0, +1): one independent
   /// factor per motor and phase (2N scalar blocks), 1 / max over the circle of a D-scaled
