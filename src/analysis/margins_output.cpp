@@ -130,7 +130,7 @@ std::optional<Loop> loop_from(const nlohmann::json& j) {
   if (j.is_null()) return std::nullopt;
   Loop loop{matrix_from(j.at("A")), matrix_from(j.at("B")), compensator_from(j.at("compensator")),
             j.at("period_s").get<double>(), j.at("delay_s").get<double>(),
-            matrix_from(j.at("C_m")), matrix_from(j.at("D_m"))};
+            matrix_from(j.at("C_m")), matrix_from(j.at("D_m")), {}};
   if (j.contains("phases"))
     for (const nlohmann::json& c : j.at("phases")) loop.phases.push_back(compensator_from(c));
   return loop;
