@@ -185,8 +185,8 @@ TEST(PeriodicLoops, MultiRateLqgGainMarginIsWhereItsOwnCodeStopsConverging) {
   ASSERT_TRUE(m.stable);
   const PeriodicInputMargins& g = m.per_input[kVR];
   ASSERT_TRUE(std::isfinite(g.gain_margin_lower) && std::isfinite(g.gain_margin_upper));
-  // 2 % inside / outside each margin; near the lower margin the slowest mode moves only
-  // ~1e-4 per hyperperiod off the circle, so 200 s (40000 steps) to leave the transient.
+  // 2 % inside / outside each margin; near the lower margin the slowest mode stays close to
+  // the circle (8000 steps left a factor 0.48 at 1.02 x), so 200 s (40000 steps).
   EXPECT_LT(growth(*c, lin, 1.02 * g.gain_margin_lower, 40000), 0.1);
   EXPECT_GT(growth(*c, lin, 0.98 * g.gain_margin_lower, 40000), 10.0);
   EXPECT_LT(growth(*c, lin, 0.98 * g.gain_margin_upper, 40000), 0.1);
