@@ -88,8 +88,8 @@ std::string pairing_label(const Pairing& p) {
   return label + (p.at == p.design ? " (" + scenario + ")" : " (rest design at " + scenario + "'s trim)");
 }
 
-std::string cell(const json& v, double scale = 1.0, int digits = 3) {
-  return v.is_null() ? "∞" : num(v.get<double>() * scale, digits);
+std::string cell(const json& v, double scale = 1.0, int digits = 3, const char* null = "∞") {
+  return v.is_null() ? null : num(v.get<double>() * scale, digits);
 }
 
 /// The disk of skew sigma as "alpha (gain lower–upper)".
@@ -110,18 +110,23 @@ std::string margins_row(const std::string& pairing, const std::string& loop, con
     o << " |\n";
     return o.str();
   }
-  o << "yes";
+  // A periodic loop's nulls are "not computed" (its "periodic" note says why), not infinite.
+  const char* none = m.contains("periodic") ? "n/a" : "∞";
+  o << (m.contains("periodic") ? "yes (N = " + m["periodic"]["hyperperiod_steps"].dump() +
+                                     "-periodic; disks: lower bounds)"
+                               : std::string("yes"));
   for (const char* input : {"V_R", "V_L"}) {
     const json& l = m["per_input"][input];
-    o << " | " << num(l["gain_margin_lower"].get<double>()) << "–" << cell(l["gain_margin_upper"])
-      << " | " << cell(l["phase_margin_deg"], 1.0, 3) << " | " << cell(l["delay_margin_s"], 1e3);
+    o << " | " << cell(l["gain_margin_lower"], 1.0, 3, none) << "–"
+      << cell(l["gain_margin_upper"], 1.0, 3, none) << " | " << cell(l["phase_margin_deg"], 1.0, 3)
+      << " | " << cell(l["delay_margin_s"], 1e3, 3, none);
   }
   const json& mimo = m["mimo"];
   o << " | " << cell(mimo["disk_margin"]) << " (×" << cell(mimo["disk_gain_margin"]) << ", "
     << num(mimo["disk_phase_margin_deg"].get<double>()) << "°) | "
     << skewed_cell(mimo["skewed_disks"][0]) << " / " << skewed_cell(mimo["skewed_disks"][2])
     << " | " << cell(mimo["sensitivity_peak"]) << " | " << cell(mimo["complementary_peak"])
-    << " | " << cell(mimo["common_delay_margin_s"], 1e3) << " |\n";
+    << " | " << cell(mimo["common_delay_margin_s"], 1e3, 3, none) << " |\n";
   return o.str();
 }
 
@@ -133,8 +138,10 @@ void write_margin_data(const Inputs& in, const std::string& out_dir, std::ostrea
   json index = json::array();
   const std::vector<Pairing> pairings = analysed_pairings(in);
   for (size_t i = 0; i < pairings.size(); ++i) {
+    const PairingLoops loops = loops_of(pairings[i]);
+    if (loops.sampled && is_periodic(*loops.sampled)) continue;  // no transfer function: no Bode
     const std::string file = "margins/pairing_" + std::to_string(i) + ".csv";
-    write_file_atomically(out_dir + "/" + file, frequency_response_csv(loops_of(pairings[i])));
+    write_file_atomically(out_dir + "/" + file, frequency_response_csv(loops));
     index.push_back({{"file", file}, {"figure", "figures/margins_" + std::to_string(i) + ".png"},
                      {"controller", pairings[i].design->controller},
                      {"model", pairings[i].design->model}, {"label", pairing_label(pairings[i])}});
@@ -163,7 +170,9 @@ std::string margins_section(const Inputs& in) {
        "sigma_max(S) and sigma_max(T), and the delay margin for a delay common to both channels "
        "(ms). The sampled loop is the exact zero-order-hold discretization up to pi/T, with the "
        "sensors' own delay only. ∞: no crossover; –: no margins (an unstable loop, or the "
-       "continuous loop of a kind that runs sampled only). Definitions: docs/control.md, \"Loop "
+       "continuous loop of a kind that runs sampled only); n/a: not computed for an N-periodic "
+       "loop (sensors at different rates: monodromy margins, lifted-loop disks as lower bounds, "
+       "no Bode figure). Definitions: docs/control.md, \"Loop "
        "analysis\"; the same with a delay: `twip margins`.\n\n"
        "| controller / model | loop | stable | GM V_R | PM V_R | DM V_R | GM V_L | PM V_L | "
        "DM V_L | disk (gain ×, phase) | skewed disk σ −1 / +1 (gains) | peak S | peak T | common DM |\n"
