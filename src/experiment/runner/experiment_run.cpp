@@ -127,8 +127,10 @@ class DesignPhase {
       }
       const DesignedController& d = known->second;
       const auto built = build_controller_with_gain(spec, d.K, d.design, e_.source);  // refuses a singular C B now
-      const LinearModel run =
-          linearized_design(model, e_.robot, e_.model_options, point, e_.source, key).design;
+      // The run model at its own trim there: its A, B and the sensor rows of the loops.
+      const DesignedController at_point =
+          linearized_design(model, e_.robot, e_.model_options, point, e_.source, key);
+      const LinearModel& run = at_point.design;
       nlohmann::json j = design_json(spec, model, d, run);
       j["scenario"] = e_.scenarios[s].name;
       j["design_point"] = {{"v", point.v_mps}, {"heading_rate", point.heading_rate_radps},
@@ -140,7 +142,8 @@ class DesignPhase {
       j["B"] = to_json(Eigen::MatrixXd(run.B));
       j["design_A"] = to_json(Eigen::MatrixXd(d.design.A));
       j["design_B"] = to_json(Eigen::MatrixXd(d.design.B));
-      j.update(stored_loops(*built, run, e_.robot, {d.trim->y, d.trim->load.ground_slope_rad}));
+      j.update(stored_loops(*built, run, e_.robot,
+                            {at_point.trim->y, at_point.trim->load.ground_slope_rad}));
       json_["designs"].push_back(j);
       per_model.push_back(d);
     }
