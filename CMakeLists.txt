@@ -57,23 +57,39 @@ find_package(ZLIB REQUIRED)
 find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)
 
 # ---------------------------------------------------------------- library
+include(GNUInstallDirs)
+# The version, derived once (cmake/twip_version.cmake: git describe, else PROJECT_VERSION) into
+# one generated source defining twip::version(), refreshed before every build.
+set(TWIP_VERSION_SOURCE ${PROJECT_BINARY_DIR}/generated/twip_version.cpp)
+set(_twip_version_command ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DFALLBACK=${PROJECT_VERSION} -DOUTPUT=${TWIP_VERSION_SOURCE}
+    -P ${PROJECT_SOURCE_DIR}/cmake/twip_version.cmake)
+execute_process(COMMAND ${_twip_version_command})
+add_custom_target(twip_version COMMAND ${_twip_version_command}
+                  BYPRODUCTS ${TWIP_VERSION_SOURCE} COMMENT "twip version (git describe)")
+file(STRINGS ${TWIP_VERSION_SOURCE} _twip_version_line REGEX "return \"")
+string(REGEX REPLACE ".*return \"([^\"]*)\".*" "\\1" TWIP_FULL_VERSION "${_twip_version_line}")
+
 file(GLOB_RECURSE TWIP_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER TWIP_SOURCES EXCLUDE REGEX "src/(cli|python)/.*")
-add_library(twip_lib ${TWIP_SOURCES})
-set_target_properties(twip_lib PROPERTIES OUTPUT_NAME twip)
+add_library(twip_lib ${TWIP_SOURCES} ${TWIP_VERSION_SOURCE})
+add_dependencies(twip_lib twip_version)
+# EXPORT_NAME: installed as twip::twip (twipConfig.cmake), the name the ALIAS gives in-tree.
+set_target_properties(twip_lib PROPERTIES OUTPUT_NAME twip EXPORT_NAME twip
+                      POSITION_INDEPENDENT_CODE ON)
 add_library(twip::twip ALIAS twip_lib)
-target_include_directories(twip_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(twip_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_options(twip_lib PRIVATE -Wall -Wextra -Wpedantic)
-target_compile_definitions(twip_lib PRIVATE
-  TWIP_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/src/io/plot_results.py"
-  TWIP_ANIMATE_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/src/io/animate.py")
-# The version the trajectory sidecars record (only results.cpp needs it).
-set_source_files_properties(src/io/results.cpp PROPERTIES COMPILE_DEFINITIONS TWIP_VERSION="${PROJECT_VERSION}")
+# The helper scripts (plot_results.py, animate.py, ...) in the source tree; an installed twip
+# finds its own copy first (twip/io/script_path.hpp).
+set_source_files_properties(src/io/script_path.cpp PROPERTIES
+  COMPILE_DEFINITIONS TWIP_SOURCE_SCRIPT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/src/io")
 target_link_libraries(twip_lib
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE ${Simbody_LIBRARIES} yaml-cpp Boost::boost
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json yaml-cpp
+  PRIVATE ${Simbody_LIBRARIES} Boost::boost
           ${SLICOT_LIBRARY} LAPACK::LAPACK BLAS::BLAS gfortran Threads::Threads
-          ${MUJOCO_LIBRARY} ${MATIO_LIBRARY} ZLIB::ZLIB)
+          ${MUJOCO_LIBRARY} ${MATIO_LIBRARY} ZLIB::ZLIB ${CMAKE_DL_LIBS})
 target_include_directories(twip_lib PRIVATE ${Simbody_INCLUDE_DIR} ${MUJOCO_INCLUDE_DIR})
 
 # Debian's Simbody is built without NDEBUG and StateImpl.h changes layout under
@@ -88,8 +104,40 @@ endif()
 file(GLOB TWIP_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(twip ${TWIP_CLI_SOURCES})
 target_link_libraries(twip PRIVATE twip_lib nlohmann_json::nlohmann_json)
-target_compile_definitions(twip PRIVATE TWIP_ANIMATE_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/src/io/animate.py")
 target_compile_options(twip PRIVATE -Wall -Wextra)
+
+# ---------------------------------------------------------------- install (docs/packaging.md)
+# cmake --install build --prefix P: P/bin/twip, P/lib/libtwip.a, P/include/twip/,
+# P/lib/cmake/twip/ (twipConfig.cmake: find_package(twip) -> twip::twip), P/lib/pkgconfig/twip.pc,
+# P/share/twip/scripts/ (the report's and animate's helper scripts), P/share/doc/twip/, and the
+# Python module (src/python/CMakeLists.txt). Components: runtime (the command, the Python
+# module, the scripts) and dev (library, headers, CMake and pkg-config files): the two Debian
+# packages twip and libtwip-dev (cpack -G DEB).
+install(TARGETS twip RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+install(TARGETS twip_lib EXPORT twipTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/twip DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
+install(FILES src/io/plot_results.py src/io/plot_margins.py src/io/animate.py src/io/script_exit.py
+              src/io/run_columns.json
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/twip/scripts COMPONENT runtime)
+install(FILES LICENSE README.md CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT runtime)
+install(DIRECTORY models experiments DESTINATION ${CMAKE_INSTALL_DATADIR}/twip COMPONENT runtime)
+set(TWIP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/twip)
+install(EXPORT twipTargets NAMESPACE twip:: DESTINATION ${TWIP_CMAKE_DIR} COMPONENT dev)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/twipConfig.cmake.in ${PROJECT_BINARY_DIR}/twipConfig.cmake
+                              INSTALL_DESTINATION ${TWIP_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/twipConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/twipConfig.cmake ${PROJECT_BINARY_DIR}/twipConfigVersion.cmake
+        DESTINATION ${TWIP_CMAKE_DIR} COMPONENT dev)
+file(RELATIVE_PATH TWIP_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
+configure_file(cmake/twip.pc.in ${PROJECT_BINARY_DIR}/twip.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/twip.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig
+        COMPONENT dev)
+include(cmake/twip_cpack.cmake)
 
 # ---------------------------------------------------------------- tests
 include(CTest)
@@ -108,8 +156,6 @@ if(BUILD_TESTING)
   find_library(URDFDOM_MODEL_LIBRARY NAMES urdfdom_model REQUIRED)
   find_path(URDFDOM_INCLUDE_DIR NAMES urdf_parser/urdf_parser.h REQUIRED)  # /usr/include
   target_link_libraries(twip_tests PRIVATE ${URDFDOM_MODEL_LIBRARY} ${MUJOCO_LIBRARY})
-  set_source_files_properties(tests/test_exports.cpp PROPERTIES
-    COMPILE_DEFINITIONS TWIP_EXPECTED_VERSION="${PROJECT_VERSION}")
   # Sanitized code runs several times slower (the CLI study tests spawn it): a longer limit
   # there, so a timeout means a hang rather than instrumentation cost.
   if(TWIP_SANITIZE)
@@ -128,6 +174,10 @@ if(BUILD_TESTING)
                    ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(slurm.JobArrayMergesToTheUnshardedBytes PROPERTIES
     LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT ${TWIP_TEST_TIMEOUT} RESOURCE_LOCK slurm)
+  # tools/slurm/run_study.sbatch's array-to-shard mapping and environment checks, no daemons.
+  add_test(NAME slurm.ArrayTasksMapToShards
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm/array_mapping.sh ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(slurm.ArrayTasksMapToShards PROPERTIES LABELS slurm TIMEOUT 60)
 endif()
 
 # ---------------------------------------------------------------- Python module (src/python)
@@ -162,4 +212,12 @@ if(TWIP_FUZZ)
     target_compile_definitions(${target} PRIVATE TWIP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)
   endforeach()
+endif()
+
+# ---------------------------------------------------------------- package tests
+# The install, find_package(twip) and pkg-config from a downstream project (examples/cmake,
+# built in-tree too for comparison), pip and the wheel, the Debian packages (label package;
+# docs/packaging.md). Not under sanitizers: their consumers are uninstrumented.
+if(BUILD_TESTING AND (NOT TWIP_SANITIZE OR TWIP_SANITIZE STREQUAL "OFF"))
+  include(cmake/twip_package_tests.cmake)
 endif()

@@ -15,6 +15,7 @@
 #include "twip/io/results.hpp"
 #include "twip/models/mujoco_model.hpp"
 #include "twip/models/robot_params.hpp"
+#include "twip/version.hpp"
 
 namespace {
 
@@ -191,7 +192,7 @@ TEST_F(Exports, SimulateWritesASidecarNamingRobotControllerGainScenarioAndColumn
                                 "--set", "chassis_mass=1.4", "--json"});
   ASSERT_EQ(design.exit_code, 0) << describe(design);
   EXPECT_EQ(side["controller"]["K"], nlohmann::json::parse(design.out)["K"]);
-  EXPECT_EQ(side["twip_version"], TWIP_EXPECTED_VERSION);
+  EXPECT_EQ(side["twip_version"], twip::version());  // twip --version: test_version.cpp
 }
 
 TEST_F(Exports, StudySidecarsCarryThePointsRobotAndMergeCopiesThem) {

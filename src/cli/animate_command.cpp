@@ -17,9 +17,10 @@
 #include "commands.hpp"
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
+#include "twip/io/script_path.hpp"
 #include "twip/models/robot_params.hpp"
 
-// TWIP_ANIMATE_SCRIPT: the script's path in the source tree, from CMake (as for report.cpp).
+// twip::script_path: animate.py in the source tree or the installed package (as for report.cpp).
 
 namespace fs = std::filesystem;
 
@@ -99,7 +100,7 @@ AnimateRequest read_request(int argc, char** argv) {
 /// printed the message), 1 (internal error), 0 (the GIF exists).
 int run_script(const AnimateRequest& r) {
   std::error_code ec;
-  const std::string script = TWIP_ANIMATE_SCRIPT;
+  const std::string script = twip::script_path("animate.py");
   if (!fs::exists(script, ec))
     throw std::runtime_error("animation script " + script + " not found");
   std::vector<std::string> args{kPython, script, "-o", r.out, "--fps", r.fps, "--speed", r.speed,

@@ -11,6 +11,7 @@
 #include "twip/experiment/controller_spec.hpp"
 #include "twip/format.hpp"
 #include "twip/models/models.hpp"
+#include "twip/version.hpp"
 
 namespace {
 
@@ -128,6 +129,7 @@ on stdout and files are unchanged).
 Units: SI, radians. Exit: 0 ok, 2 bad input,
 3 (simulate) the run did not finish ok: fell or diverged, its data is still written;
 run records such runs in its report and exits 0. 1 internal error.
+twip --version prints the version (git describe at build time).
 )";
 
 bool is_help(const char* arg) { return !std::strcmp(arg, "--help") || !std::strcmp(arg, "-h"); }
@@ -166,6 +168,10 @@ int main(int argc, char** argv) {
     for (const Command& c : commands()) std::cout << c.usage, sections |= c.sections;
     print_footer(sections);
     return argc < 2 ? 2 : 0;
+  }
+  if (!std::strcmp(argv[1], "--version")) {  // the one version string (twip/version.hpp)
+    std::cout << "twip " << version() << "\n";
+    return 0;
   }
   const std::string command = argv[1];
   try {

@@ -6,6 +6,7 @@
 
 #include "twip/io/atomic_file.hpp"
 #include "twip/models/contact.hpp"
+#include "twip/version.hpp"
 
 namespace twip {
 
@@ -110,7 +111,7 @@ nlohmann::json trajectory_sidecar(const TrajectoryDescription& d, const Trajecto
   for (const auto& [name, unit] : trajectory_column_units(has_contact_columns(trajectory)))
     columns.push_back({{"name", name}, {"unit", unit}});
   return {{"format_version", kOutputFormatVersion},
-          {"twip_version", TWIP_VERSION}, {"model", d.model},      {"robot", robot},
+          {"twip_version", version()}, {"model", d.model},      {"robot", robot},
           {"robot_units", units},         {"controller", d.controller}, {"scenario", d.scenario},
           {"columns", columns},           {"status", to_string(trajectory.status)},
           {"reason", trajectory.reason}};

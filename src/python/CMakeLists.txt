@@ -1,14 +1,11 @@
 # The Python module `twip`: the compiled extension twip._twip (these sources) plus the pure
 # Python package in twip/, assembled in build/python/twip/ and installed by `cmake --install`.
-# Always Debian's /usr/bin/python3 (its numpy, scipy, pytest, matplotlib), never a pyenv
-# python3 found first on PATH.
+# Debian's /usr/bin/python3 (its numpy, scipy, pytest, matplotlib) unless given: never a pyenv
+# python3 found first on PATH. `pip install .` (setup.py) passes the interpreter it runs under.
 set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python the twip module is built for")
 set(PYBIND11_FINDPYTHON ON)
 find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.6 CONFIG REQUIRED)
-
-# The extension links the static library: its objects must be position independent.
-set_target_properties(twip_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 set(TWIP_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/twip)
 file(GLOB TWIP_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
@@ -30,8 +27,9 @@ endforeach()
 set(TWIP_PYTHON_INSTALL_DIR
     "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages"
     CACHE STRING "Install directory of the twip package, relative to CMAKE_INSTALL_PREFIX")
-install(TARGETS twip_python_module LIBRARY DESTINATION ${TWIP_PYTHON_INSTALL_DIR}/twip)
-install(FILES ${TWIP_PYTHON_FILES} DESTINATION ${TWIP_PYTHON_INSTALL_DIR}/twip)
+install(TARGETS twip_python_module LIBRARY DESTINATION ${TWIP_PYTHON_INSTALL_DIR}/twip
+        COMPONENT runtime)
+install(FILES ${TWIP_PYTHON_FILES} DESTINATION ${TWIP_PYTHON_INSTALL_DIR}/twip COMPONENT runtime)
 
 if(BUILD_TESTING)
   # The pytest suite: one ctest entry per tests/python/test_*.py file (they run in parallel).

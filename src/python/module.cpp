@@ -7,6 +7,7 @@
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
 #include "twip/models/plant.hpp"
+#include "twip/version.hpp"
 
 namespace twip::python {
 
@@ -68,6 +69,7 @@ PYBIND11_MODULE(_twip, m) {
   bind_simulate(m);
   bind_experiments(m);
   bind_analysis(m);
+  m.attr("__version__") = version();  // twip --version's string (twip/version.hpp)
 }
 
 }  // namespace twip::python

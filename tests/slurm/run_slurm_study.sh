@@ -5,9 +5,10 @@
 #
 # As root: writes a single-node slurm.conf in a fresh temporary folder, starts a private munged
 # (its own key and socket, so a system munged is not touched), slurmctld and slurmd, submits a
-# tiny study as `sbatch --array=0-3 --wait` with tools/slurm/run_study.sbatch (the README's
-# shard line), runs `twip merge`, and compares the merged folder byte for byte with an
-# unsharded run. It stops exactly the daemons it started (by process id) and removes the
+# tiny study with tools/slurm/submit_study.sh --array 1-8:2 --wait (a stepped array: shards
+# 1..4 of 4, and the merge job it submits with --dependency=afterok), checks the merge started
+# after the array ended, and compares the merge job's folder byte for byte with an unsharded
+# run. It stops exactly the daemons it started (by process id) and removes the
 # folder. Exit 0: identical; 1: failed; 77 (ctest SKIP_RETURN_CODE): Slurm cannot run here,
 # with the reason printed. Every wait has a timeout, so it cannot hang.
 set -uo pipefail
@@ -62,6 +63,8 @@ host=$(hostname -s)
 # Ports from this process id: two runs at once (or a system Slurm) do not collide.
 port=$((20000 + ($$ % 10000) * 2))
 mkdir -p "$work/state" "$work/spool"
+# The node's memory (MB, as slurmd measures it, less a margin): jobs ask for --mem.
+mem_mb=$(awk '/^MemTotal:/ { printf "%d", $2 / 1024 * 0.9 }' /proc/meminfo)
 cat >"$work/slurm.conf" <<CONF
 ClusterName=twiptest
 SlurmctldHost=$host
@@ -90,7 +93,7 @@ SlurmctldLogFile=$work/slurmctld.log
 SlurmdLogFile=$work/slurmd.log
 SlurmctldDebug=info
 SlurmdDebug=info
-NodeName=$host NodeAddr=127.0.0.1 CPUs=2 State=UNKNOWN
+NodeName=$host NodeAddr=127.0.0.1 CPUs=2 RealMemory=$mem_mb State=UNKNOWN
 PartitionName=twip Nodes=$host Default=YES MaxTime=10 State=UP
 CONF
 export SLURM_CONF="$work/slurm.conf"
@@ -128,15 +131,30 @@ sweeps:
 trajectories: all
 STUDY
 
-submitted=$(cd "$work" && timeout 240 sbatch --wait --array=0-3 --parsable --output="$work/task-%A_%a.out" \
-  "$src/tools/slurm/run_study.sbatch" "$work/study.yaml" "$work/out" "$twip")
+# tools/slurm/submit_study.sh: a stepped array (ids 1 3 5 7 = shards 1..4 of 4) and the merge
+# job it makes dependent on the array (afterok); --wait returns when the merge has finished.
+# Resources override the scripts' defaults (the test partition's MaxTime is 10 min).
+ids=$(cd "$work" && timeout 300 "$src/tools/slurm/submit_study.sh" --array 1-8:2 --wait \
+  --time 00:05:00 --mem 200M --cpus-per-task 1 --merge-time 00:05:00 --merge-mem 200M \
+  --twip "$twip" "$work/study.yaml" "$work/out")
 status=$?
-for f in "$work"/task-*.out; do [ -s "$f" ] && { echo "--- $f"; cat "$f"; }; done
-[ $status -eq 0 ] || { daemon_log "$work/slurmctld.log"; daemon_log "$work/slurmd.log"; fail "sbatch --wait exit $status"; }
-log "job array $submitted finished: $(ls "$work/out/shards" | tr '\n' ' ')"
+for f in "$work"/out/twip-*.out; do [ -s "$f" ] && { echo "--- $f"; cat "$f"; }; done
+[ $status -eq 0 ] || { daemon_log "$work/slurmctld.log"; daemon_log "$work/slurmd.log"; fail "submit_study.sh --wait exit $status"; }
+read -r array_job merge_job <<<"$ids"
+log "array job $array_job and merge job $merge_job finished: shards $(ls "$work/out/shards" | tr '\n' ' ')"
+[ "$(ls "$work/out/shards" | sort | tr '\n' ' ')" = "1 2 3 4 " ] || fail "shards $(ls "$work/out/shards"), want 1 2 3 4"
+for shard in 1 2 3 4; do
+  grep -q "shard $shard/4" "$work"/out/twip-study-*.out || fail "no array task ran shard $shard/4"
+done
+# The merge job waited for the array: it started after every array task ended.
+merge_start=$(scontrol -o show job "$merge_job" | grep -o 'StartTime=[^ ]*' | cut -d= -f2)
+array_end=$(scontrol -o show job "$array_job" | grep -o 'EndTime=[^ ]*' | cut -d= -f2 | sort | tail -n 1)
+log "merge job: start $merge_start, last array task end $array_end"
+[ -n "$merge_start" ] && [ -n "$array_end" ] && [[ ! $merge_start < $array_end ]] ||
+  fail "the merge job started ($merge_start) before the array ended ($array_end)"
+[ -s "$work/out/merged/runs.csv" ] || fail "the merge job wrote no merged/runs.csv"
 
-timeout 120 "$twip" merge -o "$work/out/merged" "$work"/out/shards/* || fail "twip merge"
 timeout 120 "$twip" run "$work/study.yaml" -o "$work/whole" --jobs 2 --quiet || fail "unsharded twip run"
-diff -r "$work/whole" "$work/out/merged" || fail "merged shards differ from the unsharded run"
+diff -r "$work/whole" "$work/out/merged" || fail "the merge job's folder differs from the unsharded run"
 log "cmp: $(find "$work/whole" -type f | wc -l) files of the merged job array identical to the unsharded run"
 log "wall time $(awk -v a="$t_start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }') s"

@@ -8,6 +8,7 @@
 #include "experiment_schema.hpp"
 #include "twip/experiment/experiment.hpp"
 #include "twip/experiment/run_plan.hpp"
+#include "twip/version.hpp"
 
 namespace twip {
 namespace {
@@ -51,7 +52,7 @@ TrajectoryDescription describe_trajectory(const std::string& model, const RobotP
 std::string dump_experiment(const Experiment& e) {
   json robot;
   for (const ParamField& f : robot_param_fields()) robot[f.key] = e.robot.*f.member;
-  json j = {{"format_version", kOutputFormatVersion},
+  json j = {{"format_version", kOutputFormatVersion}, {"twip_version", version()},
             {"name", e.name},     {"description", e.description}, {"notes", e.notes},
             {"source", e.source}, {"robot", robot},                {"models", e.models}};
   write_parts(e, j);

@@ -15,6 +15,7 @@
 #include "twip/experiment/run_plan.hpp"
 #include "twip/input_file.hpp"
 #include "twip/io/atomic_file.hpp"
+#include "twip/io/script_path.hpp"
 #include "twip/sim/simulate.hpp"
 #include "twip/types.hpp"
 
@@ -95,7 +96,7 @@ std::vector<std::string> make_animations(const Inputs& in, const std::string& ou
       continue;
     }
     std::string command = "/usr/bin/python3 ";
-    command += quoted(TWIP_ANIMATE_SCRIPT);
+    command += quoted(script_path("animate.py"));
     command += " -o ";
     command += quoted((fs::path(out_dir) / file).string());
     command += " --max-frames 300 --labels ";
@@ -164,10 +165,10 @@ void write_report(const std::string& out_dir, std::ostream& log, const std::atom
   Inputs in = read_inputs(out_dir);
   ensure_directory(out_dir + "/figures");
   write_file_atomically(out_dir + "/figures/axes.json", axes_json(in).dump(1) + "\n");
-  run_script(std::string("/usr/bin/python3 ") + quoted(TWIP_PLOT_SCRIPT) + " " + quoted(out_dir),
+  run_script("/usr/bin/python3 " + quoted(script_path("plot_results.py")) + " " + quoted(out_dir),
              out_dir + "/figures.log", log, stop);
   write_margin_data(in, out_dir, log);  // loop analysis: margins/*.csv => figures/margins_*.png
-  const fs::path margins_script = fs::path(TWIP_PLOT_SCRIPT).parent_path() / "plot_margins.py";
+  const fs::path margins_script = script_path("plot_margins.py");
   run_script("/usr/bin/python3 " + quoted(margins_script.string()) + " " + quoted(out_dir),
              out_dir + "/margins.log", log, stop);
   in.figures = list_files(out_dir + "/figures", ".png", "figures/");

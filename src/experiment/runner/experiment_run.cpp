@@ -18,6 +18,7 @@
 #include "run_units.hpp"
 #include "run_worker.hpp"
 #include "twip/analysis/margins_output.hpp"
+#include "twip/cpu_count.hpp"
 #include "twip/design/control_design.hpp"
 #include "twip/errors.hpp"
 #include "twip/input_file.hpp"
@@ -215,6 +216,19 @@ void check_format_version(const std::string& path, const std::string& text) {
                         "(docs/io.md, \"Format version\")");
 }
 
+/// Refuses --resume of a folder another twip version wrote (docs/cluster.md): one folder, one
+/// version, as for twip merge.
+void check_twip_version(const std::string& path, const std::string& written,
+                        const std::string& experiment_json) {
+  const nlohmann::json j = nlohmann::json::parse(written, nullptr, false);
+  const nlohmann::json mine = nlohmann::json::parse(experiment_json)["twip_version"];
+  if (!j.is_object() || j.value("twip_version", nlohmann::json()) == mine) return;
+  throw input_error(path, "twip_version", j.value("twip_version", nlohmann::json()).dump(),
+                    "the folder was written by another twip version than this one (" +
+                        mine.dump() + "): --resume cannot continue it; run without --resume "
+                        "to replace it");
+}
+
 Previous read_previous(const std::string& out_dir, const std::string& experiment_json,
                        const RunContext& context) {
   Previous p;
@@ -223,6 +237,7 @@ Previous read_previous(const std::string& out_dir, const std::string& experiment
   if (!fs::exists(out_dir + "/experiment.json", ec)) return p;
   const std::string written = read_input_file(out_dir + "/experiment.json", kOutputFile);
   check_format_version(out_dir + "/experiment.json", written);
+  check_twip_version(out_dir + "/experiment.json", written, experiment_json);
   if (written != experiment_json)
     throw input_error(out_dir + "/experiment.json", "--resume", out_dir,
                       "the folder holds another experiment (or other --set values); run "
@@ -416,8 +431,7 @@ int run_experiment(const Experiment& e, const std::string& out_dir, std::ostream
   remove_stale_temporaries(out_dir);
 
   Phases phases{e, plan, context, options, out_dir, log, {}};
-  phases.jobs = options.jobs > 0 ? options.jobs
-                                 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  phases.jobs = options.jobs > 0 ? options.jobs : usable_cpus();  // affinity, cgroup quota
   const std::string experiment_json = dump_experiment(e);
   if (options.resume) phases.previous = read_previous(out_dir, experiment_json, context);
   write_preamble(phases, experiment_json, lin);

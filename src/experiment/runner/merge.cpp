@@ -57,8 +57,30 @@ struct Shards {
   bool any_bisection = false;
 };
 
+/// The twip version an experiment.json names ("" when none: written before versions were).
+std::string twip_version_of(const std::string& experiment_json) {
+  const nlohmann::json j = nlohmann::json::parse(experiment_json, nullptr, false);
+  return j.is_object() && j.contains("twip_version") && j["twip_version"].is_string()
+             ? j["twip_version"].get<std::string>()
+             : std::string();
+}
+
+/// Shards written by different twip versions are refused (docs/cluster.md): the merged folder
+/// would claim one version for results another computed, and the runs need not agree.
+void check_same_twip_version(const std::string& dir, const std::string& text,
+                             const std::string& first, const std::string& first_text) {
+  const std::string mine = twip_version_of(text), theirs = twip_version_of(first_text);
+  if (mine != theirs)
+    throw input_error(dir + "/experiment.json", "twip_version", mine.empty() ? "<none>" : mine,
+                      "written by another twip version than " + first + " (" +
+                          (theirs.empty() ? "<none>" : theirs) +
+                          "): rerun the shards with one twip, then merge");
+}
+
 void read_shard(const std::string& dir, const std::string& first, Shards& s) {
-  if (read_text(dir + "/experiment.json") != s.experiment)
+  const std::string experiment = read_text(dir + "/experiment.json");
+  check_same_twip_version(dir, experiment, first, s.experiment);
+  if (experiment != s.experiment)
     throw input_error(dir + "/experiment.json", "experiment", dir,
                       "a different experiment (or other options) than " + first);
   if (read_text(dir + "/linearizations.json") != s.linearizations)

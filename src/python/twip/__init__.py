@@ -7,6 +7,7 @@ experiment files. twip._results reads an experiment's output folder back (load_r
 Conventions (state order, signs, units, CSV columns): docs/conventions.md; the API:
 docs/python.md. The namespace holds twip's names only (__all__).
 """
+from ._twip import __version__  # twip --version's string
 from ._twip import (
     Controller,
     InputError,
@@ -43,6 +44,7 @@ from ._controllers import LQR, Gains, PISMC, PolePlacement
 from ._results import Results, Table, load_results, read_csv
 
 __all__ = [
+    "__version__",
     "Controller", "Gains", "InputError", "Interrupted", "LQR", "Linearization", "LqrResult",
     "LyapunovResult", "ModelOptions", "PISMC", "PolePlacement", "PythonController",
     "RobotParams", "Results", "SimulationError", "SimulationResult", "Table", "Trim",
