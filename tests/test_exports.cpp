@@ -115,7 +115,13 @@ TEST(RobotDescription, UrdfParsesWithUrdfdomAndMassesAndInertiasRoundTripExactly
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(twip::robot_urdf(p));
   ASSERT_TRUE(model) << "liburdfdom refused the URDF";
   EXPECT_EQ(model->getName(), "twip");
-  EXPECT_EQ(model->getRoot()->name, "chassis");
+  // A floating base: world -> chassis by a floating joint at the axle height.
+  EXPECT_EQ(model->getRoot()->name, "world");
+  const urdf::JointConstSharedPtr base = model->getJoint("base");
+  ASSERT_TRUE(base);
+  EXPECT_EQ(base->type, urdf::Joint::FLOATING);
+  EXPECT_EQ(base->child_link_name, "chassis");
+  EXPECT_EQ(base->parent_to_joint_origin_transform.position.z, p.wheel_radius);
   const urdf::InertialSharedPtr chassis = model->getLink("chassis")->inertial;
   // Exact equality: the file prints 17 significant digits, which read back as the same double.
   EXPECT_EQ(chassis->mass, p.chassis_mass);
@@ -140,6 +146,39 @@ TEST(RobotDescription, UrdfParsesWithUrdfdomAndMassesAndInertiasRoundTripExactly
     EXPECT_EQ(joint->axis.y, 1.0);  // about +y = a2, the axle
     EXPECT_EQ(joint->parent_to_joint_origin_transform.position.y, y);  // R at -D/2 (conventions)
   }
+}
+
+TEST_F(Exports, UrdfLoadsInMujocoWithAFreeChassisAndEveryMass) {
+  const twip::RobotParams p = twip::paper_robot_params();
+  write("robot.urdf", twip::robot_urdf(p));
+  char error[1000] = "";
+  mjModel* m = mj_loadXML(path("robot.urdf").c_str(), nullptr, error, sizeof error);
+  ASSERT_NE(m, nullptr) << error;
+  // The chassis is not welded to the world: a free joint (7 position coordinates) and the two
+  // wheel hinges, and the whole robot's mass (not only the wheels').
+  EXPECT_EQ(m->nq, 9);
+  EXPECT_EQ(m->nv, 8);
+  EXPECT_EQ(m->jnt_type[0], mjJNT_FREE);
+  EXPECT_NEAR(mj_getTotalmass(m), p.chassis_mass + 2 * p.wheel_mass, 1e-12);
+  mj_deleteModel(m);
+}
+
+TEST_F(Exports, MjcfGivesTheChassisAVisualGeomAndShortestNumbers) {
+  const twip::RobotParams p = twip::paper_robot_params();
+  const std::string mjcf = twip::mujoco_mjcf(p, twip::MujocoOptions{});
+  EXPECT_NE(mjcf.find("<geom name=\"chassis\" type=\"box\""), std::string::npos) << mjcf;
+  // 0.1 prints as 0.1, not 0.10000000000000001.
+  EXPECT_EQ(mjcf.find("00000000000"), std::string::npos) << mjcf;
+  write("robot.xml", mjcf);
+  char error[1000] = "";
+  mjModel* m = mj_loadXML(path("robot.xml").c_str(), nullptr, error, sizeof error);
+  ASSERT_NE(m, nullptr) << error;
+  const int chassis = mj_name2id(m, mjOBJ_GEOM, "chassis");
+  ASSERT_GE(chassis, 0);
+  EXPECT_EQ(m->geom_contype[chassis], 0);  // visual only
+  EXPECT_EQ(m->geom_conaffinity[chassis], 0);
+  EXPECT_EQ(m->body_mass[m->geom_bodyid[chassis]], p.chassis_mass);  // mass from <inertial>
+  mj_deleteModel(m);
 }
 
 TEST_F(Exports, MjcfIsTheMujocoPlantsDocumentAndLoadsWithTheSameMasses) {

@@ -26,6 +26,16 @@ NamedArray real_array(const std::string& name, std::vector<std::size_t> shape, s
   return a;
 }
 
+NamedArray integer_array(const std::string& name, std::vector<std::size_t> shape,
+                         std::vector<std::int64_t> values) {
+  NamedArray a;
+  a.name = name;
+  a.kind = NamedArray::Kind::integer;
+  a.shape = std::move(shape);
+  a.integer = std::move(values);
+  return a;
+}
+
 /// [[re, im], ...] => complex 1-D.
 NamedArray complex_array(const std::string& name, const json& pairs) {
   NamedArray a;
@@ -59,6 +69,8 @@ NamedArray matrix_array(const std::string& name, const json& rows) {
 
 void add_list(const std::string& name, const json& list, std::vector<NamedArray>& out) {
   if (ends_with(name, "eigenvalues") && all_of(list, &json::is_array)) out.push_back(complex_array(name, list));
+  else if (!list.empty() && all_of(list, &json::is_number_integer))
+    out.push_back(integer_array(name, {list.size()}, list.get<std::vector<std::int64_t>>()));
   else if (all_of(list, &json::is_number)) out.push_back(real_array(name, {list.size()}, list.get<std::vector<double>>()));
   else if (all_of(list, &json::is_string)) out.push_back(text_array(name, {list.size()}, list.get<std::vector<std::string>>()));
   else if (!list.empty() && all_of(list, &json::is_array)) out.push_back(matrix_array(name, list));
@@ -75,6 +87,8 @@ void add(const std::string& name, const json& value, std::vector<NamedArray>& ou
     out.push_back(text_array(name, {}, {value.get<std::string>()}));
   } else if (value.is_boolean()) {
     out.push_back(real_array(name, {}, {value.get<bool>() ? 1.0 : 0.0}));
+  } else if (value.is_number_integer()) {  // a rank or a count: int64, not float64
+    out.push_back(integer_array(name, {}, {value.get<std::int64_t>()}));
   } else {
     out.push_back(real_array(name, {}, {value.get<double>()}));
   }

@@ -49,6 +49,10 @@ Var variable(const NamedArray& a) {
     std::vector<double> data = column_major(a.real, a.shape);
     return Var(Mat_VarCreate(a.name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims.data(), data.data(), 0));
   }
+  if (a.kind == NamedArray::Kind::integer) {
+    std::vector<std::int64_t> data = column_major(a.integer, a.shape);
+    return Var(Mat_VarCreate(a.name.c_str(), MAT_C_INT64, MAT_T_INT64, 2, dims.data(), data.data(), 0));
+  }
   if (a.kind == NamedArray::Kind::complex) {
     std::vector<double> re, im;
     for (const std::complex<double>& z : column_major(a.complex, a.shape)) re.push_back(z.real()), im.push_back(z.imag());

@@ -49,10 +49,11 @@ std::size_t text_width(const NamedArray& a) {
   return longest;
 }
 
-/// "'<f8'", "'<c16'", "'<U<n>'".
+/// "'<f8'", "'<c16'", "'<i8'", "'<U<n>'".
 std::string descr(const NamedArray& a) {
   if (a.kind == NamedArray::Kind::real) return "'<f8'";
   if (a.kind == NamedArray::Kind::complex) return "'<c16'";
+  if (a.kind == NamedArray::Kind::integer) return "'<i8'";
   return "'<U" + std::to_string(text_width(a)) + "'";
 }
 
@@ -65,6 +66,11 @@ std::string shape_text(const std::vector<std::size_t>& shape) {
 
 void put_data(std::string& out, const NamedArray& a) {
   for (double x : a.real) put_double(out, x);
+  for (const std::int64_t i : a.integer) {
+    const auto bits = static_cast<std::uint64_t>(i);  // two's complement, little-endian
+    put32(out, static_cast<std::uint32_t>(bits));
+    put32(out, static_cast<std::uint32_t>(bits >> 32));
+  }
   for (const std::complex<double>& z : a.complex) put_double(out, z.real()), put_double(out, z.imag());
   const std::size_t width = text_width(a);
   for (const std::string& t : a.text) {

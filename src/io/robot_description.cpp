@@ -47,6 +47,12 @@ std::string robot_urdf(const RobotParams& p) {
          " V s/rad,\n     R = " + format_number(p.motor_resistance) + " ohm, between chassis and wheel. g = " +
          format_number(p.gravity) + " m/s^2. -->\n"
          "<robot name=\"twip\">\n"
+         "  <!-- A floating base: the chassis moves freely above the world (MuJoCo's URDF import\n"
+         "       makes the joint a freejoint; without it the root link is welded in place). -->\n"
+         "  <link name=\"world\"/>\n"
+         "  <joint name=\"base\" type=\"floating\">\n    <parent link=\"world\"/>\n"
+         "    <child link=\"chassis\"/>\n    <origin xyz=\"0 0 " + format_number(p.wheel_radius) +
+         "\" rpy=\"0 0 0\"/>\n  </joint>\n"
          "  <link name=\"chassis\">\n" +
          inertial(p.chassis_mass, "0 0 " + format_number(p.com_height), p.chassis_roll_inertia,
                   p.chassis_pitch_inertia, p.chassis_yaw_inertia) +

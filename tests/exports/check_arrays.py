@@ -38,6 +38,10 @@ def check(name, npz, mat, value):
         if got != value:
             sys.exit("%s: mat %r != JSON %r" % (key, got, value))
         name = key
+    elif isinstance(value, int) and not isinstance(value, bool):  # a rank: int64 in both
+        for kind, got in (("npz", npz[name]), ("mat", mat[name])):
+            if got.dtype != np.int64 or got.ravel().tolist() != [value]:
+                sys.exit("%s (%s): %r (%s) != JSON integer %r" % (name, kind, got, got.dtype, value))
     elif isinstance(value, list):  # a matrix: the same shape in both files
         same(name + " (npz)", npz[name], np.array(value))
         same(name + " (mat)", mat[name], np.array(value))

@@ -1,5 +1,4 @@
 // MJCF generation for the mujoco plant, and the checks of its options.
-#include <cstdio>
 #include <string>
 
 #include "twip/errors.hpp"
@@ -9,12 +8,8 @@
 namespace twip {
 namespace {
 
-/// Shortest text that reads back as the same double (MJCF is text).
-std::string exact(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.17g", value);
-  return text;
-}
+/// Shortest text that reads back as the same double (MJCF is text): format_number.
+std::string exact(double value) { return format_number(value); }
 
 bool known(const std::vector<std::string>& names, const std::string& name) {
   for (const std::string& n : names)
@@ -119,6 +114,12 @@ std::string mujoco_mjcf(const RobotParams& p, const MujocoOptions& o) {
          "      <inertial pos=\"0 0 " + exact(p.com_height) + "\" mass=\"" + exact(p.chassis_mass) +
          "\" diaginertia=\"" + exact(p.chassis_roll_inertia) + " " +
          exact(p.chassis_pitch_inertia) + " " + exact(p.chassis_yaw_inertia) + "\"/>\n" +
+         // What a viewer shows of the chassis: the URDF export's box, no contact and (with
+         // inertiafromgeom false) no mass, so the dynamics are the inertial line's alone.
+         "      <geom name=\"chassis\" type=\"box\" pos=\"0 0 " + exact(p.com_height) +
+         "\" size=\"" + exact(0.25 * p.wheel_radius) + " " + exact(0.4 * p.wheel_track) + " " +
+         exact(p.com_height) + "\" contype=\"0\" conaffinity=\"0\" group=\"1\" " +
+         "rgba=\"0.6 0.6 0.7 1\"/>\n" +
          wheel_body(p, o, "R", -half_track) + wheel_body(p, o, "L", half_track) +
          "    </body>\n"
          "  </worldbody>\n"

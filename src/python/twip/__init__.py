@@ -44,7 +44,6 @@ from ._controllers import LQR, Gains, PISMC, PolePlacement
 from ._results import Results, Table, load_results, read_csv
 
 __all__ = [
-    "__version__",
     "Controller", "Gains", "InputError", "Interrupted", "LQR", "Linearization", "LqrResult",
     "LyapunovResult", "ModelOptions", "PISMC", "PolePlacement", "PythonController",
     "RobotParams", "Results", "SimulationError", "SimulationResult", "Table", "Trim",
