@@ -12,6 +12,7 @@
 
 #include "test_support.hpp"
 #include "twip/io/robot_description.hpp"
+#include "twip/format.hpp"
 #include "twip/io/results.hpp"
 #include "twip/models/mujoco_model.hpp"
 #include "twip/models/robot_params.hpp"
@@ -167,8 +168,11 @@ TEST_F(Exports, MjcfGivesTheChassisAVisualGeomAndShortestNumbers) {
   const twip::RobotParams p = twip::paper_robot_params();
   const std::string mjcf = twip::mujoco_mjcf(p, twip::MujocoOptions{});
   EXPECT_NE(mjcf.find("<geom name=\"chassis\" type=\"box\""), std::string::npos) << mjcf;
-  // 0.1 prints as 0.1, not 0.10000000000000001.
-  EXPECT_EQ(mjcf.find("00000000000"), std::string::npos) << mjcf;
+  // The shortest round-trip form: the paper's 0.03 kg wheel prints as 0.03, not with %.17g's
+  // 0.029999999999999999.
+  EXPECT_EQ(twip::format_number(p.wheel_mass), "0.03");
+  EXPECT_NE(mjcf.find("mass=\"0.03\""), std::string::npos) << mjcf;
+  EXPECT_EQ(mjcf.find("0.0299999"), std::string::npos) << mjcf;
   write("robot.xml", mjcf);
   char error[1000] = "";
   mjModel* m = mj_loadXML(path("robot.xml").c_str(), nullptr, error, sizeof error);

@@ -39,8 +39,11 @@ log "libtwip-dev Depends: $(dpkg-deb -f "$dev" Depends)"
 for need in libsimbody python3-numpy python3-matplotlib libyaml-cpp libmujoco libslicot libc6; do
   [[ $depends == *"$need"* ]] || fail "twip's Depends lack $need"
 done
-dpkg-deb -c "$deb" | grep -q '\./usr/bin/twip$' || fail "no /usr/bin/twip in the package"
-dpkg-deb -c "$dev" | grep -q 'usr/lib/.*cmake/twip/twipConfig.cmake$' || fail "no twipConfig.cmake in libtwip-dev"
+dpkg-deb -c "$deb" >"$work/twip.contents" && dpkg-deb -c "$dev" >"$work/dev.contents" || fail "dpkg-deb -c"
+grep -q '\./usr/bin/twip$' "$work/twip.contents" || fail "no /usr/bin/twip in the package"
+grep -q 'usr/share/twip/scripts/plot_results.py$' "$work/twip.contents" || fail "no helper scripts in the package"
+grep -q 'usr/lib/.*cmake/twip/twipConfig.cmake$' "$work/dev.contents" || fail "no twipConfig.cmake in libtwip-dev"
+grep -q 'usr/include/twip/version.hpp$' "$work/dev.contents" || fail "no headers in libtwip-dev"
 
 if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
   apt-get install --simulate -o Debug::NoLocking=1 "$deb" "$dev" >"$work/apt.log" 2>&1 ||

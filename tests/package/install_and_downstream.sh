@@ -37,7 +37,9 @@ got=$("$prefix/bin/twip" --version) || fail "installed twip --version"
 log "installed: $got"
 
 # The installed report scripts are the ones used: a marker line in the installed copy only.
-echo "open('installed_scripts_used', 'w').close()" >>"$prefix/share/twip/scripts/plot_results.py"
+# (plot_results.py OUT_DIR: the marker goes into OUT_DIR.)
+sed -i "1a import os as _o, sys as _s; open(_o.path.join(_s.argv[1], 'installed_scripts_used'), 'w').close()" \
+  "$prefix/share/twip/scripts/plot_results.py"
 cat >"$work/tiny.yaml" <<STUDY
 name: tiny
 robot: $src/models/paper.yaml
