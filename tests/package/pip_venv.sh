@@ -7,7 +7,7 @@
 #   Debian) from /usr/bin/python3: `import twip` works outside the source tree without
 #   PYTHONPATH, even with another python3 (pyenv) later on PATH, twip.__version__ and the
 #   venv's `twip --version` equal the build tree's `twip --version`, and the venv's `twip
-#   simulate` writes the build tree's bytes;
+#   simulate` writes the build tree's bytes (the version: the sources' git describe now);
 # - `python3 -m build --no-isolation --wheel`: a cp3X linux wheel holding the extension, the
 #   executable and the scripts, requiring numpy, licensed BSD-3-Clause; installed into a second
 #   venv (no build) it imports and runs.
@@ -22,7 +22,13 @@ log() { echo "twip pip test: [$(date +%T)] $*"; }
 /usr/bin/python3 -c "import build" 2>/dev/null || { echo "SKIPPED: python3-build missing"; exit 77; }
 work=$(mktemp -d /tmp/twip-pip.XXXXXX)
 trap 'rm -rf "$work"' EXIT
-want=$("$build/twip" --version) || fail "build tree twip --version"
+# The version pip builds: the source tree's now (cmake/twip_version.cmake), which is the build
+# tree's when that was built from the same commit and changes.
+cmake -DSOURCE_DIR="$src" -DFALLBACK="$(sed -n 's/^project(twip VERSION \([0-9.]*\).*/\1/p' "$src/CMakeLists.txt")" \
+  -DOUTPUT="$work/version.cpp" -P "$src/cmake/twip_version.cmake" >/dev/null || fail "cmake/twip_version.cmake"
+want="twip $(sed -n 's/.*return "\([^"]*\)".*/\1/p' "$work/version.cpp")"
+[ "$want" = "$("$build/twip" --version)" ] ||
+  echo "twip pip test: note: the build tree ($("$build/twip" --version)) is older than the sources ($want)"
 export PIP_NO_INDEX=1 PIP_DISABLE_PIP_VERSION_CHECK=1 PIP_NO_CACHE_DIR=1  # offline, as CI is
 unset PYTHONPATH
 
@@ -56,15 +62,17 @@ wheel=$(ls "$work"/dist/twip-*.whl) || fail "no wheel"
 log "wheel: $(basename "$wheel")"
 case $(basename "$wheel") in *-cp3*-cp3*-linux_*.whl) ;; *) fail "not a CPython linux wheel: $wheel";; esac
 /usr/bin/python3 - "$wheel" <<'PY' || fail "wheel contents"
-import sys, zipfile
+import re, sys, zipfile
 names = zipfile.ZipFile(sys.argv[1]).namelist()
 need = ["twip/__init__.py", "twip/bin/twip", "twip/share/twip/scripts/plot_results.py", "twip/LICENSE"]
 for n in need:
     assert n in names, n
 assert any(n.startswith("twip/_twip") and n.endswith(".so") for n in names), names
 meta = zipfile.ZipFile(sys.argv[1]).read([n for n in names if n.endswith("/METADATA")][0]).decode()
-assert "Requires-Dist: numpy>=1.21" in meta, meta
-assert "License :: OSI Approved :: BSD License" in meta, meta
+lines = meta.splitlines()
+assert any(re.fullmatch(r"Requires-Dist: numpy ?\(?>=1\.21\)?", l) for l in lines), lines
+assert "License: BSD-3-Clause" in lines and "Classifier: License :: OSI Approved :: BSD License" in lines, lines
+assert any(n.endswith(".dist-info/LICENSE") for n in names), names
 entry = zipfile.ZipFile(sys.argv[1]).read([n for n in names if n.endswith("/entry_points.txt")][0]).decode()
 assert "twip = twip._cli:main" in entry, entry
 PY
