@@ -129,7 +129,6 @@ on stdout and files are unchanged).
 Units: SI, radians. Exit: 0 ok, 2 bad input,
 3 (simulate) the run did not finish ok: fell or diverged, its data is still written;
 run records such runs in its report and exits 0. 1 internal error.
-twip --version prints the version (git describe at build time).
 )";
 
 bool is_help(const char* arg) { return !std::strcmp(arg, "--help") || !std::strcmp(arg, "-h"); }
@@ -166,6 +165,7 @@ int main(int argc, char** argv) {
     std::cout << "usage:\n";
     unsigned sections = kNone;
     for (const Command& c : commands()) std::cout << c.usage, sections |= c.sections;
+    std::cout << "  twip --version                  (the version: git describe at build time)\n";
     print_footer(sections);
     return argc < 2 ? 2 : 0;
   }
