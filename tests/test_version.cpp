@@ -68,7 +68,9 @@ TEST_F(Version, MergeRefusesShardsOfAnotherTwipVersionNamingBoth) {
   write_study();
   for (const char* shard : {"1/2", "2/2"})
     ASSERT_EQ(run({"run", "tiny.yaml", "--shard", shard, "-o", std::string("s") + shard[0],
-                   "--quiet", "--no-report"}).exit_code, 0);
+                   "--quiet", "--no-report"})
+                  .exit_code,
+              0);
   pretend_other_version("s2");
   const RunResult r = run({"merge", "-o", "m2", "s1", "s2", "--quiet"});
   EXPECT_EQ(r.exit_code, 2) << describe(r);
@@ -98,7 +100,8 @@ TEST(UsableCpus, IsTheAffinityMaskAtMost) {
 TEST_F(Version, RunWithoutJobsUsesTheCpusTasksetAllows) {
   if (std::system("command -v taskset >/dev/null 2>&1") != 0) GTEST_SKIP() << "no taskset";
   write_study();
-  const std::string command = "cd '" + dir_.string() + "' && taskset -c 0 '" TWIP_CLI
+  const std::string command = "cd '" + dir_.string() +
+                              "' && taskset -c 0 '" TWIP_CLI
                               "' run tiny.yaml -o out --no-report 2> log.txt";
   ASSERT_EQ(std::system(command.c_str()), 0) << twip::testing::slurp(path("log.txt"));
   const std::string log = twip::testing::slurp(path("log.txt"));

@@ -39,8 +39,8 @@ int main() {
   Eigen::VectorXd q(6), r(2);
   q << 400, 4, 100, 1, 100, 1;
   r << 0.00694, 0.00694;
-  const twip::LqrResult design = twip::lqr(lin.A, lin.B, q.asDiagonal().toDenseMatrix(),
-                                           r.asDiagonal().toDenseMatrix());
+  const twip::LqrResult design =
+      twip::lqr(lin.A, lin.B, q.asDiagonal().toDenseMatrix(), r.asDiagonal().toDenseMatrix());
   const ScheduledLqr controller(design.K);
   twip::Scenario scenario;
   scenario.initial_state[2] = 0.2;  // pitch, rad

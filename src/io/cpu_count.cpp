@@ -29,7 +29,8 @@ std::string cgroup_path(const std::string& controller) {
     const size_t first = line.find(':'), second = line.find(':', first + 1);
     if (first == std::string::npos || second == std::string::npos) continue;
     const std::string list = line.substr(first + 1, second - first - 1);
-    if (controller.empty() ? list.empty() : ("," + list + ",").find("," + controller + ",") != std::string::npos)
+    if (controller.empty() ? list.empty()
+                           : ("," + list + ",").find("," + controller + ",") != std::string::npos)
       return line.substr(second + 1);
   }
   return "";

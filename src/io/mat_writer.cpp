@@ -51,7 +51,8 @@ Var variable(const NamedArray& a) {
   }
   if (a.kind == NamedArray::Kind::integer) {
     std::vector<std::int64_t> data = column_major(a.integer, a.shape);
-    return Var(Mat_VarCreate(a.name.c_str(), MAT_C_INT64, MAT_T_INT64, 2, dims.data(), data.data(), 0));
+    return Var(Mat_VarCreate(a.name.c_str(), MAT_C_INT64, MAT_T_INT64, 2, dims.data(),
+                             data.data(), 0));
   }
   if (a.kind == NamedArray::Kind::complex) {
     std::vector<double> re, im;

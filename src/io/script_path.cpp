@@ -32,15 +32,16 @@ std::string script_path(const std::string& name) {
   if (const char* dir = std::getenv("TWIP_SCRIPT_DIR"); dir && *dir) folders.emplace_back(dir);
   const fs::path object_dir = this_object().parent_path();
   if (!object_dir.empty()) {
-    folders.push_back(object_dir / "share/twip/scripts");     // twip/ of a wheel
-    folders.push_back(object_dir / "../share/twip/scripts");  // PREFIX/bin/twip
+    folders.push_back(object_dir / "share/twip/scripts");              // twip/ of a wheel
+    folders.push_back(object_dir / "../share/twip/scripts");           // PREFIX/bin/twip
     folders.push_back(object_dir / "../../../../share/twip/scripts");  // PREFIX/lib/pythonX.Y/...
   }
   folders.emplace_back(TWIP_SOURCE_SCRIPT_DIR);  // the build tree
   std::error_code ec;
   for (const fs::path& folder : folders)
     if (fs::is_regular_file(folder / name, ec)) return (folder / name).lexically_normal().string();
-  return (fs::path(TWIP_SOURCE_SCRIPT_DIR) / name).string();  // its absence is reported by the caller
+  // None has it: the source tree's path, whose absence the caller reports.
+  return (fs::path(TWIP_SOURCE_SCRIPT_DIR) / name).string();
 }
 
 }  // namespace twip

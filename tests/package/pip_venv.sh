@@ -54,7 +54,21 @@ import twip
 r = twip.simulate("reduced", None, twip.LQR(), x0={"pitch": 0.1}, duration=0.5)
 assert r.status == "ok", r.status
 PY
-log "venv: import twip ($version), twip console script, same simulate bytes"
+# The venv's twip draws its report with the package's own helper scripts (a marker line in
+# the installed copy only; plot_results.py OUT_DIR).
+scripts=$("$work/venv/bin/python3" -c "import os, twip; print(os.path.join(os.path.dirname(twip.__file__), 'share/twip/scripts'))")
+sed -i "1a import os as _o, sys as _s; open(_o.path.join(_s.argv[1], 'packaged_scripts_used'), 'w').close()" \
+  "$scripts/plot_results.py" || fail "no plot_results.py in $scripts"
+cat >tiny.yaml <<STUDY
+name: tiny
+robot: $src/models/paper.yaml
+models: [reduced]
+controllers: [{name: lqr, type: lqr, control_dt: 0.002}]
+scenarios: [{name: tilt, x0: {pitch: 0.1}, duration: 0.2, sample_dt: 0.01}]
+STUDY
+"$work/venv/bin/twip" run tiny.yaml -o study --quiet || fail "venv twip run"
+[ -e study/packaged_scripts_used ] || fail "the venv's twip ran another plot script than its package's"
+log "venv: import twip ($version), twip console script, same simulate bytes, packaged scripts"
 
 python3_build() { (cd "$src" && /usr/bin/python3 -m build --no-isolation --wheel --outdir "$work/dist" .); }
 python3_build >"$work/build.log" 2>&1 || { tail -n 40 "$work/build.log"; fail "python3 -m build --no-isolation --wheel"; }
