@@ -97,6 +97,31 @@ TEST(UsableCpus, IsTheAffinityMaskAtMost) {
   EXPECT_LE(twip::usable_cpus(), CPU_COUNT(&set));
 }
 
+TEST_F(Version, CgroupQuotaIsTheTightestOfTheCgroupAndItsAncestors) {
+  namespace fs = std::filesystem;
+  // v2: /proc/self/cgroup "0::/job/step", cpu.max in the step and in the job.
+  write("v2.cgroup", "0::/job/step\n");
+  fs::create_directories(path("v2/job/step"));
+  write("v2/job/step/cpu.max", "250000 100000\n");  // 2.5 CPUs -> 3
+  EXPECT_EQ(twip::cgroup_cpu_quota(path("v2.cgroup"), path("v2")), 3);
+  write("v2/job/cpu.max", "100000 100000\n");  // the job's 1 CPU is tighter
+  EXPECT_EQ(twip::cgroup_cpu_quota(path("v2.cgroup"), path("v2")), 1);
+  write("v2/job/cpu.max", "max 100000\n");
+  write("v2/job/step/cpu.max", "max 100000\n");
+  EXPECT_EQ(twip::cgroup_cpu_quota(path("v2.cgroup"), path("v2")), 0);  // no limit
+  // v1: the cpu controller's cgroup, cfs quota / period; -1 = none; garbage is no limit.
+  write("v1.cgroup", "5:memory:/x\n4:cpu,cpuacct:/slurm/job7\n0::/\n");
+  fs::create_directories(path("v1/cpu,cpuacct/slurm/job7"));
+  write("v1/cpu,cpuacct/slurm/job7/cpu.cfs_quota_us", "400000\n");
+  write("v1/cpu,cpuacct/slurm/job7/cpu.cfs_period_us", "100000\n");
+  EXPECT_EQ(twip::cgroup_cpu_quota(path("v1.cgroup"), path("v1")), 4);
+  write("v1/cpu,cpuacct/slurm/job7/cpu.cfs_quota_us", "-1\n");
+  EXPECT_EQ(twip::cgroup_cpu_quota(path("v1.cgroup"), path("v1")), 0);
+  write("v1/cpu,cpuacct/slurm/job7/cpu.cfs_quota_us", "lots\n");
+  EXPECT_EQ(twip::cgroup_cpu_quota(path("v1.cgroup"), path("v1")), 0);
+  EXPECT_EQ(twip::cgroup_cpu_quota(path("missing"), path("v1")), 0);
+}
+
 TEST_F(Version, RunWithoutJobsUsesTheCpusTasksetAllows) {
   if (std::system("command -v taskset >/dev/null 2>&1") != 0) GTEST_SKIP() << "no taskset";
   write_study();

@@ -21,9 +21,10 @@ int affinity_cpus() {
   return CPU_COUNT(&set);
 }
 
-/// This process's cgroup path below the hierarchy root (v2: the "0::" line).
-std::string cgroup_path(const std::string& controller) {
-  std::ifstream in("/proc/self/cgroup");
+/// The process's cgroup path below the hierarchy root (v2: the "0::" line) from a
+/// /proc/PID/cgroup file.
+std::string cgroup_path(const std::string& proc_cgroup, const std::string& controller) {
+  std::ifstream in(proc_cgroup);
   std::string line;
   while (std::getline(in, line)) {
     const size_t first = line.find(':'), second = line.find(':', first + 1);
@@ -36,9 +37,17 @@ std::string cgroup_path(const std::string& controller) {
   return "";
 }
 
-/// ceil(quota / period) of a cgroup's CPU limit, 0 for none (or unreadable). Looks at the
-/// process's own cgroup and its ancestors, as the kernel applies each of them.
-int quota_cpus() {
+/// A number from a cgroup file (false for "max", garbage or none).
+bool read_number(std::istream& in, double& value) {
+  std::string word;
+  if (!(in >> word)) return false;
+  std::istringstream text(word);
+  return static_cast<bool>(text >> value) && text.eof();
+}
+
+}  // namespace
+
+int cgroup_cpu_quota(const std::string& proc_cgroup, const std::string& cgroup_mount) {
   int limit = 0;
   auto consider = [&limit](double quota, double period) {
     if (quota > 0 && period > 0) {
@@ -46,19 +55,20 @@ int quota_cpus() {
       limit = limit == 0 ? cpus : std::min(limit, cpus);
     }
   };
-  for (std::string path = cgroup_path(""); !path.empty();) {  // v2
-    std::ifstream in("/sys/fs/cgroup" + path + (path.back() == '/' ? "" : "/") + "cpu.max");
-    std::string quota;
-    double period = 0;
-    if (in >> quota >> period && quota != "max") consider(std::stod(quota), period);
+  // v2: cpu.max "QUOTA PERIOD" (or "max PERIOD") of the cgroup and each ancestor.
+  for (std::string path = cgroup_path(proc_cgroup, ""); !path.empty();) {
+    std::ifstream in(cgroup_mount + path + (path.back() == '/' ? "" : "/") + "cpu.max");
+    double quota = 0, period = 0;
+    if (read_number(in, quota) && read_number(in, period)) consider(quota, period);
     if (path == "/") break;
     path = path.substr(0, std::max<size_t>(1, path.rfind('/')));
   }
-  const std::string v1 = cgroup_path("cpu");
-  for (const std::string root : {"/sys/fs/cgroup/cpu,cpuacct", "/sys/fs/cgroup/cpu"}) {
+  // v1: cpu.cfs_quota_us (-1 = none) and cpu.cfs_period_us of the cpu controller's cgroup.
+  const std::string v1 = cgroup_path(proc_cgroup, "cpu");
+  for (const std::string root : {cgroup_mount + "/cpu,cpuacct", cgroup_mount + "/cpu"}) {
     std::ifstream quota(root + v1 + "/cpu.cfs_quota_us"), period(root + v1 + "/cpu.cfs_period_us");
     double q = 0, p = 0;
-    if (quota >> q && period >> p) {
+    if (read_number(quota, q) && read_number(period, p)) {
       consider(q, p);
       break;
     }
@@ -66,12 +76,10 @@ int quota_cpus() {
   return limit;
 }
 
-}  // namespace
-
 int usable_cpus() {
   int cpus = affinity_cpus();
   if (cpus <= 0) cpus = static_cast<int>(std::thread::hardware_concurrency());
-  const int quota = quota_cpus();
+  const int quota = cgroup_cpu_quota();
   if (quota > 0) cpus = cpus > 0 ? std::min(cpus, quota) : quota;
   return std::max(1, cpus);
 }
