@@ -123,6 +123,10 @@ install(FILES src/io/plot_results.py src/io/plot_margins.py src/io/animate.py sr
               src/io/run_columns.json
         DESTINATION ${CMAKE_INSTALL_DATADIR}/twip/scripts COMPONENT runtime)
 install(FILES LICENSE README.md CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT runtime)
+# Debian's place for the licence of each package (/usr/share/doc/PACKAGE/copyright).
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR} RENAME copyright COMPONENT runtime)
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATAROOTDIR}/doc/libtwip-dev RENAME copyright
+        COMPONENT dev)
 install(DIRECTORY models experiments DESTINATION ${CMAKE_INSTALL_DATADIR}/twip COMPONENT runtime)
 set(TWIP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/twip)
 install(EXPORT twipTargets NAMESPACE twip:: DESTINATION ${TWIP_CMAKE_DIR} COMPONENT dev)

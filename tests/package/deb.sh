@@ -44,6 +44,8 @@ grep -q '\./usr/bin/twip$' "$work/twip.contents" || fail "no /usr/bin/twip in th
 grep -q 'usr/share/twip/scripts/plot_results.py$' "$work/twip.contents" || fail "no helper scripts in the package"
 grep -q 'usr/lib/.*cmake/twip/twipConfig.cmake$' "$work/dev.contents" || fail "no twipConfig.cmake in libtwip-dev"
 grep -q 'usr/include/twip/version.hpp$' "$work/dev.contents" || fail "no headers in libtwip-dev"
+grep -q 'usr/share/doc/twip/copyright$' "$work/twip.contents" || fail "no /usr/share/doc/twip/copyright"
+grep -q 'usr/share/doc/libtwip-dev/copyright$' "$work/dev.contents" || fail "no libtwip-dev copyright"
 
 if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
   apt-get install --simulate -o Debug::NoLocking=1 "$deb" "$dev" >"$work/apt.log" 2>&1 ||
