@@ -82,8 +82,9 @@ const std::vector<Command>& commands() {
             file: controllers[0].Q[0]=100, scenarios[1].duration=2, model_options.accuracy=1e-9,
             robot.chassis_mass=1.5 or just chassis_mass=1.5 (a robot parameter); the value is
             YAML: 100, [1, 2], {pitch: 0.1}, a list may drop its brackets;
-            --jobs: threads, default all cores, same results for any N; --shard: only shard
-            I of N, for job arrays; --run: only that run's group, trajectories saved;
+            --jobs: threads, default the CPUs it may run on (affinity, cgroup quota),
+            same results for any N; --shard: only shard I of N, for job arrays (Slurm:
+            tools/slurm/submit_study.sh); --run: only that run's group, trajectories saved;
             --dump: print the resolved experiment as JSON and exit; SIGINT/SIGTERM stop
             within a second keeping every finished run, exit 130/143, and --resume
             then runs only the missing ones)

@@ -49,7 +49,8 @@ void bind_experiments(py::module_& m) {
         py::arg("shard") = py::none(), py::arg("resume") = false, py::arg("report") = true,
         py::arg("progress") = false,
         "Runs an experiment file into the folder `out` as `twip run FILE -o OUT` does (jobs: "
-        "worker threads, 0 = all cores; overrides: robot 'key=value' as --set; shard (I, N)). "
+        "worker threads, 0 = the CPUs this process may run on: affinity, cgroup quota; "
+        "overrides: robot 'key=value' as --set; shard (I, N)). "
         "Returns the number of runs that did not finish ok; read the folder with load_results.");
 }
 
