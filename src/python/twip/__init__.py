@@ -7,6 +7,7 @@ experiment files. twip._results reads an experiment's output folder back (load_r
 Conventions (state order, signs, units, CSV columns): docs/conventions.md; the API:
 docs/python.md. The namespace holds twip's names only (__all__).
 """
+from ._twip import __version__  # twip --version's string
 from ._twip import (
     Controller,
     InputError,
