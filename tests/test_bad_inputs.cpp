@@ -27,6 +27,8 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 
 #include "test_support.hpp"
 
@@ -199,7 +201,7 @@ std::vector<Case> model_cases() {
                   [](const fs::path& d) { garbage_file(d / "garbage.bin"); }));
   c.push_back(cli("model_path_is_directory", with("adir"), {"adir", "is a directory, not a model file"}));
   c.push_back(cli("model_nonexistent", with("nope.yaml"), {"nope.yaml", "No such file"}));
-  c.push_back(cli("model_dev_zero", with("/dev/zero"), {"/dev/zero", "larger than 1048576 bytes"}));
+  c.push_back(cli("model_dev_zero", with("/dev/zero"), {"/dev/zero", "not a regular file (a character device)"}));
   c.push_back(cli("model_huge_50mb", with("huge.yaml"), {"huge.yaml", "larger than 1048576 bytes"},
                   [](const fs::path& d) {
                     big_file(d / "huge.yaml", slurp(source_file("models/paper.yaml")),
@@ -390,7 +392,7 @@ std::vector<Case> experiment_cases() {
   c.push_back(cli("experiment_path_is_directory", run_file("adir"), {"adir", "is a directory"}));
   c.push_back(cli("experiment_nonexistent", run_file("nope.yaml"), {"nope.yaml", "No such file"}));
   c.push_back(cli("experiment_dev_zero", run_file("/dev/zero"),
-                  {"/dev/zero", "larger than 1048576 bytes"}));
+                  {"/dev/zero", "not a regular file (a character device)"}));
   c.push_back(cli("experiment_huge_50mb", run_file("huge.yaml"),
                   {"huge.yaml", "larger than 1048576 bytes"}, [](const fs::path& d) {
                     big_file(d / "huge.yaml", slurp(d / "ok_experiment.yaml") + "notes: |\n",
@@ -426,7 +428,7 @@ std::vector<Case> gain_cases() {
   c.push_back(cli("gains_path_is_directory", sim_gains("adir"), {"adir", "is a directory"}));
   c.push_back(cli("gains_nonexistent", sim_gains("nope.json"), {"nope.json", "No such file"}));
   c.push_back(cli("gains_empty_path", sim_gains(""), {"--controller gains:FILE", "path", "is empty"}));
-  c.push_back(cli("gains_dev_zero", sim_gains("/dev/zero"), {"/dev/zero", "larger than 65536"}));
+  c.push_back(cli("gains_dev_zero", sim_gains("/dev/zero"), {"/dev/zero", "not a regular file (a character device)"}));
   c.push_back(cli("gains_huge_50mb", sim_gains("huge.json"), {"huge.json", "larger than 65536"},
                   [](const fs::path& d) {
                     big_file(d / "huge.json", "{\"K\": [[1, 2, 3, 4, 5, 6], [1, 2, 3, 4, 5, 6]], \"pad\": [",
@@ -465,7 +467,7 @@ std::vector<Case> animate_cases() {
   c.push_back(cli("csv_nonexistent", animate({"nope.csv", "-o", "out.gif"}),
                   {"nope.csv", "no such file"}));
   c.push_back(cli("csv_dev_zero", animate({"/dev/zero", "-o", "out.gif"}),
-                  {"/dev/zero", "row 1", "line longer than 65536 characters"}));
+                  {"/dev/zero", "not a regular file (a character device)"}));
   // 50 MB without a line break: refused at the first 64 KiB, and not echoed back.
   c.push_back(cli("csv_huge_50mb_one_line", animate({"huge.csv", "-o", "out.gif"}),
                   {"huge.csv", "row 1", "line longer than 65536 characters"},
@@ -681,9 +683,178 @@ std::vector<Case> flag_cases() {
   };
 }
 
+// ------------------------------------------------------------------ issue 23 (round three)
+
+/// A FIFO named `name` in the scratch directory: opening it for reading would block forever.
+Make fifo(const std::string& name) {
+  return [name](const fs::path& d) { ASSERT_EQ(::mkfifo((d / name).c_str(), 0666), 0); };
+}
+/// A character device with /dev/null's numbers (needs root, as CI runs).
+void char_device(const fs::path& p) { ASSERT_EQ(::mknod(p.c_str(), S_IFCHR | 0666, makedev(1, 3)), 0); }
+
+/// Two shard folders of one two-run study with trajectories (made by the built twip), then
+/// `damage` applied to shard 2.
+Make shards(std::function<void(const fs::path& shard2)> damage) {
+  return [damage](const fs::path& d) {
+    std::ofstream(d / "study.yaml")
+        << "name: study\nrobot: robot.yaml\nmodels: [reduced]\ncontrollers: [{name: lqr, type: lqr}]\n"
+           "trajectories: all\nscenarios:\n  - {name: a, x0: {pitch: 0.1}, duration: 0.2}\n"
+           "  - {name: b, x0: {pitch: 0.05}, duration: 0.2}\n";
+    for (const char* shard : {"1/2", "2/2"}) {
+      const std::string out = std::string("s") + shard[0];
+      const auto r = run_cli({"run", "study.yaml", "-o", out, "--shard", shard, "--quiet"}, d);
+      ASSERT_EQ(r.exit_code, 0) << describe(r);
+    }
+    fs::remove(d / "study.yaml");
+    damage(d / "s2");
+  };
+}
+fs::path only_trajectory(const fs::path& shard) {
+  for (const auto& e : fs::directory_iterator(shard / "trajectories"))
+    if (e.path().extension() == ".csv") return e.path();
+  return {};
+}
+
+std::vector<Case> round_three_cases() {
+  const std::string huge(300, 'x');
+  std::vector<Case> c = {
+      // 3: every input path opened by the one opener: a FIFO refused at once.
+      cli("experiment_fifo", {"run", "in.fifo", "-o", "out", "--quiet"},
+          {"in.fifo", "not a regular file (a FIFO)"}, fifo("in.fifo")),
+      cli("model_params_fifo", {"linearize", "--model", "reduced", "--params", "in.fifo", "--json"},
+          {"in.fifo", "not a regular file (a FIFO)"}, fifo("in.fifo")),
+      cli("gains_fifo", simulate({"--controller", "gains:in.fifo", "-o", "out.csv"}),
+          {"in.fifo", "not a regular file (a FIFO)"}, fifo("in.fifo")),
+      cli("animate_csv_fifo", {"animate", "in.fifo", "-o", "out.gif"},
+          {"in.fifo", "not a regular file (a FIFO)"}, fifo("in.fifo")),
+      cli("animate_params_fifo", {"animate", "ok_trajectory.csv", "--params", "in.fifo", "-o", "out.gif"},
+          {"in.fifo", "not a regular file (a FIFO)"}, fifo("in.fifo")),
+      // 4, 12: animate through the one output-path check.
+      cli("animate_output_char_device", {"animate", "ok_trajectory.csv", "-o", "node.gif"},
+          {"node.gif", "cannot write: a character device"},
+          [](const fs::path& d) { char_device(d / "node.gif"); }),
+      cli("animate_output_symlink_to_dev_null", {"animate", "ok_trajectory.csv", "-o", "null.gif"},
+          {"null.gif", "its target /dev/null is a character device"},
+          [](const fs::path& d) { fs::create_symlink("/dev/null", d / "null.gif"); }),
+      cli("animate_output_fifo", {"animate", "ok_trajectory.csv", "-o", "f.gif"},
+          {"f.gif", "cannot write: a FIFO"}, fifo("f.gif")),
+      // 7: the folder lock never deletes or writes through what it did not create.
+      cli("run_lock_is_fifo", run_ok({"-o", "out"}), {"out", ".twip.lock", "is a FIFO", "not twip's lock file"},
+          [](const fs::path& d) {
+            fs::create_directory(d / "out");
+            ASSERT_EQ(::mkfifo((d / "out/.twip.lock").c_str(), 0666), 0);
+          }),
+      cli("run_lock_is_char_device", run_ok({"-o", "out"}), {"out", ".twip.lock", "is a character device"},
+          [](const fs::path& d) {
+            fs::create_directory(d / "out");
+            char_device(d / "out/.twip.lock");
+          }),
+      cli("run_lock_is_symlink", run_ok({"-o", "out"}), {"out", ".twip.lock", "is a symlink"},
+          [](const fs::path& d) {
+            fs::create_directory(d / "out");
+            fs::create_symlink("../file.txt", d / "out/.twip.lock");
+          }),
+      // 5: one character rule for every name that becomes a file name.
+      cli("experiment_scenario_name_nul", {"run", "nul.yaml", "-o", "out", "--quiet"},
+          {"nul.yaml", "scenarios[0].name", "A-Z a-z 0-9 . _ - + = @ only"},
+          [](const fs::path& d) {
+            std::ofstream(d / "nul.yaml")
+                << "name: n\nrobot: robot.yaml\nmodels: [reduced]\ncontrollers: [{type: lqr}]\n"
+                   "scenarios:\n  - {name: \"a\\x00b\", duration: 0.1}\n";
+          }),
+      cli("experiment_controller_name_newline", {"run", "nl.yaml", "-o", "out", "--quiet"},
+          {"nl.yaml", "controllers[0].name", "A-Z a-z 0-9 . _ - + = @ only"},
+          [](const fs::path& d) {
+            std::ofstream(d / "nl.yaml")
+                << "name: n\nrobot: robot.yaml\nmodels: [reduced]\ncontrollers: [{name: \"a\\nb\", type: lqr}]\n"
+                   "scenarios:\n  - {name: s, duration: 0.1}\n";
+          }),
+      cli("experiment_scenario_name_dotdot", {"run", "dot.yaml", "-o", "out", "--quiet"},
+          {"dot.yaml", "scenarios[0].name", "not starting with '.'"},
+          [](const fs::path& d) {
+            std::ofstream(d / "dot.yaml")
+                << "name: n\nrobot: robot.yaml\nmodels: [reduced]\ncontrollers: [{type: lqr}]\n"
+                   "scenarios:\n  - {name: \"..\", duration: 0.1}\n";
+          }),
+      // 6: merge verifies what it copies.
+      cli("merge_truncated_trajectory", {"merge", "-o", "out", "s1", "s2"},
+          {"s2/trajectories/", ".csv", "truncated"}, shards([](const fs::path& s2) {
+            const fs::path t = only_trajectory(s2);
+            const std::string text = slurp(t);
+            std::ofstream(t, std::ios::trunc) << text.substr(0, text.size() - 7);
+          })),
+      cli("merge_trajectory_ragged_row", {"merge", "-o", "out", "s1", "s2"},
+          {"s2/trajectories/", "line 3", "not a complete row"}, shards([](const fs::path& s2) {
+            const fs::path t = only_trajectory(s2);
+            std::string text = slurp(t);
+            const size_t second = text.find('\n', text.find('\n') + 1);
+            text.replace(text.find(',', second), 1, "");
+            std::ofstream(t, std::ios::trunc) << text;
+          })),
+      cli("merge_sidecar_malformed", {"merge", "-o", "out", "s1", "s2"},
+          {"s2/trajectories/", ".csv.json", "not a sidecar written by twip run"},
+          shards([](const fs::path& s2) { std::ofstream(only_trajectory(s2).string() + ".json") << "{\"x\":"; })),
+      cli("merge_sidecar_other_run", {"merge", "-o", "out", "s1", "s2"},
+          {"s2/trajectories/", ".csv.json", "scenario", "does not describe run 1"},
+          shards([](const fs::path& s2) {
+            const fs::path sidecar = only_trajectory(s2).string() + ".json";
+            std::string text = slurp(sidecar);
+            const size_t at = text.find("\"name\": \"b\"");
+            ASSERT_NE(at, std::string::npos) << text.substr(0, 2000);
+            text.replace(at, 11, "\"name\": \"a\"");
+            std::ofstream(sidecar, std::ios::trunc) << text;
+          })),
+      cli("merge_trajectory_fifo", {"merge", "-o", "out", "s1", "s2"},
+          {"s2/trajectories/", "not a regular file (a FIFO)"}, shards([](const fs::path& s2) {
+            const fs::path t = only_trajectory(s2);
+            fs::remove(t);
+            ASSERT_EQ(::mkfifo(t.c_str(), 0666), 0);
+          })),
+      // 2: a robot MuJoCo cannot compile, refused before any work, on every command.
+      cli("linearize_mujoco_uncompilable", {"linearize", "--model", "mujoco", "--set", "wheel_inertia=1e-15", "--json"},
+          {"wheel_inertia", "1e-15", "mjMINVAL"}),
+      cli("simulate_mujoco_uncompilable",
+          simulate({"--model", "mujoco", "--set", "chassis_mass=1e-16", "--controller", "lqr", "-o", "out.csv"}),
+          {"chassis_mass", "1e-16", "mjMINVAL"}),
+      cli("trim_mujoco_uncompilable", {"trim", "--model", "mujoco", "--set", "wheel_mass=1e-20", "--json"},
+          {"wheel_mass", "1e-20", "mjMINVAL"}),
+      cli("margins_mujoco_uncompilable",
+          {"margins", "--model", "mujoco", "--set", "wheel_inertia=1e-15", "--controller", "lqr", "--json"},
+          {"wheel_inertia", "mjMINVAL"}),
+      cli("run_mujoco_uncompilable", {"run", "mj.yaml", "-o", "out", "--quiet"}, {"wheel_inertia", "mjMINVAL"},
+          [](const fs::path& d) {
+            std::ofstream(d / "mj.yaml")
+                << "name: n\nrobot: robot.yaml\nset: {wheel_inertia: 1e-15}\nmodels: [mujoco]\n"
+                   "controllers: [{type: lqr}]\nscenarios:\n  - {name: s, duration: 0.1}\n";
+          }),
+      // 1: one --delay validation for design and margins.
+      cli("margins_delay_too_long",
+          {"margins", "--model", "paper", "--controller", "lqr", "--control-dt", "0.01", "--delay", "1e9", "--json"},
+          {"--delay", "1e9", "at most 100 --control-dt"}),
+      cli("margins_pismc_delay_too_long",
+          {"margins", "--model", "paper", "--controller", "pismc", "--control-dt", "0.01", "--delay", "1e6", "--json"},
+          {"--delay", "1e6", "at most 100 --control-dt"}),
+      // minors
+      cli("simulate_gyro_period_below_control_dt",
+          simulate({"--controller", "lqg", "--control-dt", "0.001", "--gyro-period", "1e-12", "-o", "out.csv"}),
+          {"gyro_period", "1e-12", "whole multiple of control_dt"}),
+      cli("simulate_encoder_counts_fraction",
+          simulate({"--controller", "lqg", "--control-dt", "0.001", "--encoder-counts", "0.5", "-o", "out.csv"}),
+          {"encoder_counts", "0.5", "whole number of counts"}),
+      cli("simulate_encoder_counts_tiny",
+          simulate({"--controller", "lqg", "--control-dt", "0.001", "--encoder-counts", "1e-300", "-o", "out.csv"}),
+          {"encoder_counts", "1e-300", "whole number of counts"}),
+      cli("design_q_overflow",
+          {"design", "--model", "reduced", "--controller", "lqr", "--Q", "1e308,1e308,1,1,1,1", "--json"},
+          {"Q", "too large"}),
+  };
+  return c;
+}
+
 std::vector<Case> corpus() {
   std::vector<Case> all;
-  for (auto part : {model_cases(), experiment_cases(), gain_cases(), animate_cases(), flag_cases()})
+  for (auto part : {model_cases(), experiment_cases(), gain_cases(), animate_cases(), flag_cases(),
+                    round_three_cases()})
     all.insert(all.end(), part.begin(), part.end());
   return all;
 }

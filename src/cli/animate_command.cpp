@@ -17,6 +17,8 @@
 #include "commands.hpp"
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
+#include "twip/input_file.hpp"
+#include "twip/io/atomic_file.hpp"
 #include "twip/models/robot_params.hpp"
 
 // TWIP_ANIMATE_SCRIPT: the script's path in the source tree, from CMake (as for report.cpp).
@@ -28,11 +30,12 @@ namespace {
 constexpr int kMaxFrames = 5000;
 constexpr const char* kPython = "/usr/bin/python3";
 
-void require_readable_file(const std::string& path, const std::string& what) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw twip::InputError(path + ": " + what + ": no such file");
-  if (fs::is_directory(path, ec)) throw twip::InputError(path + ": " + what + ": is a directory");
-}
+/// What the script reads, checked by the one input opener (a FIFO refused, not blocking the
+/// script's open()).
+constexpr twip::InputFileKind kTrajectoryFile{"trajectory CSV", std::size_t{1} << 31,
+                                              "a trajectory has at most 1e6 samples"};
+constexpr twip::InputFileKind kParamsFile{"model file", std::size_t{1} << 20,
+                                          "a model file is a few dozen lines"};
 
 double positive(const std::string& text, const std::string& flag) {
   const double v = twip::parse_number(text, "command line", flag);
@@ -80,17 +83,16 @@ AnimateRequest read_request(int argc, char** argv) {
                         "need " + std::to_string(inputs.size()) +
                             " comma-separated label(s), one per trajectory");
   }
-  for (const std::string& in : inputs) require_readable_file(in, "trajectory");
-  if (!params.empty()) require_readable_file(params, "--params");
+  for (const std::string& in : inputs) twip::check_input_file(in, kTrajectoryFile);
+  if (!params.empty()) twip::check_input_file(params, kParamsFile);
   std::error_code ec;
-  // The one check of the output path (animate.py relies on it and only reserves its file).
-  const fs::path out_dir = fs::absolute(out, ec).parent_path();
+  // The one output-path check of every writer (animate.py relies on it and only reserves
+  // its file): the script writes the regular file it names (a symlink's target).
+  r.out = twip::check_output_path(out);
+  const fs::path out_dir = fs::absolute(r.out, ec).parent_path();
   if (!fs::is_directory(out_dir, ec))
     throw twip::InputError(out + ": output directory " + out_dir.string() +
                            (fs::exists(out_dir, ec) ? " is not a directory" : " does not exist"));
-
-  if (fs::is_directory(out, ec))
-    throw twip::InputError(out + ": output: is a directory");
   r.max_frames = static_cast<int>(frames);
   return r;
 }

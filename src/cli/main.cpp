@@ -156,6 +156,24 @@ void print_footer(unsigned sections) {
   std::cout << kFooter;
 }
 
+/// An error message as one short line, whatever the layers below quoted: every ": "-separated
+/// part longer than 200 characters (a pasted 100 KB --model or --set key) is shortened as
+/// shorten_for_message does, control characters become '?'.
+std::string message_line(const std::string& message) {
+  std::string out;
+  for (std::size_t at = 0; at <= message.size();) {
+    const std::size_t end = std::min(message.find(": ", at), message.size());
+    const std::string part = message.substr(at, end - at);
+    out += part.size() > 200 ? twip::shorten_for_message(part) : part;
+    if (end >= message.size()) break;
+    out += ": ";
+    at = end + 2;
+  }
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -185,10 +203,10 @@ int main(int argc, char** argv) {
     throw input_error("command line", "command", shorten_for_message(command),
                       "unknown command (twip --help)");
   } catch (const InputError& e) {
-    std::cerr << "twip: error: " << e.what() << "\n";
+    std::cerr << "twip: error: " << message_line(e.what()) << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "twip: internal error: " << e.what() << "\n";
+    std::cerr << "twip: internal error: " << message_line(e.what()) << "\n";
     return 1;
   }
 }

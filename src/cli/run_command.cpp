@@ -8,6 +8,8 @@
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
 #include "twip/experiment/experiment.hpp"
+#include "twip/experiment/run_checks.hpp"
+#include "twip/io/atomic_file.hpp"
 
 namespace twip::cli {
 namespace {
@@ -51,14 +53,11 @@ void read_shard(const Args& a, RunOptions& options) {
 }
 
 /// An empty -o would put the folder's files at "/experiment.json", "/runs.csv", ...
-void require_output_folder(const std::string& out) {
-  if (out.empty())
-    throw input_error("command line", "-o", "", "the output folder must not be empty");
-}
+void require_output_folder(const std::string& out) { check_output_folder(out, "command line", "-o"); }
 
 RunOptions run_options_from(const Args& a, const std::ostream& info) {
   RunOptions options;
-  options.jobs = static_cast<int>(whole_number(a, "--jobs", 0, 1, 1024));
+  options.jobs = static_cast<int>(whole_number(a, "--jobs", 0, 1, kMaxJobs));
   options.only_run = whole_number(a, "--run", -1, 0, 1L << 40);
   options.progress = static_cast<bool>(info);  // false under --quiet (commands.hpp)
   options.write_report = !a.has("--no-report");

@@ -62,6 +62,10 @@ std::pair<int, int> require_state_input_pair(const std::string& function, const 
 
 void require_symmetric(const std::string& function, const std::string& name,
                        const Eigen::MatrixXd& matrix) {
+  if (matrix.size() == 0) return;  // 0 x 0: symmetric (maxCoeff of nothing is undefined)
+  // Halved first: X + X^T of entries near DBL_MAX would overflow to inf (then nan eigenvalues).
+  require((0.5 * matrix).allFinite() && (0.5 * matrix + 0.5 * matrix.transpose()).allFinite(), function,
+          name + " has entries too large (their symmetric part overflows)");
   const double scale = matrix.cwiseAbs().maxCoeff();
   const double asymmetry = (matrix - matrix.transpose()).cwiseAbs().maxCoeff();
   require(asymmetry <= kSymmetryTolerance * scale, function,
@@ -207,6 +211,9 @@ Discretization discretize_zoh(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B
   M.topLeftCorner(n, n) = A * T;
   M.topRightCorner(n, m) = B * T;
   const Eigen::MatrixXd E = M.exp();
+  if (!E.allFinite())
+    throw std::invalid_argument("discretize_zoh: exp([A B; 0 0] T) overflows for T = " + design_detail::number(T) +
+                                " (the hold period is too long for these dynamics)");
   return {E.topLeftCorner(n, n), E.topRightCorner(n, m)};
 }
 

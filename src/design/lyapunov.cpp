@@ -31,7 +31,7 @@ LyapunovResult lyap(const Eigen::MatrixXd& M, const Eigen::MatrixXd& Q) {
   const int n = static_cast<int>(M.rows());
   require_square(function, "Q", Q, n);
   require_symmetric(function, "Q", Q);
-  const Eigen::MatrixXd Q_symmetric = 0.5 * (Q + Q.transpose());
+  const Eigen::MatrixXd Q_symmetric = 0.5 * Q + 0.5 * Q.transpose();
 
   LyapunovResult result;
   result.P = Eigen::MatrixXd::Zero(n, n);

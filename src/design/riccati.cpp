@@ -112,8 +112,8 @@ std::pair<Eigen::MatrixXd, Eigen::MatrixXd> checked_weights(const std::string& f
   require_square(function, "R", R, m);
   require_symmetric(function, "Q", Q);
   require_symmetric(function, "R", R);
-  Eigen::MatrixXd Q_work = 0.5 * (Q + Q.transpose());  // SB02OD scales it and restores it
-  Eigen::MatrixXd R_work = 0.5 * (R + R.transpose());
+  Eigen::MatrixXd Q_work = 0.5 * Q + 0.5 * Q.transpose();  // SB02OD scales it and restores it
+  Eigen::MatrixXd R_work = 0.5 * R + 0.5 * R.transpose();
   const SymmetricSpectrum q_spectrum = spectrum_of(Q_work);
   require(n == 0 || q_spectrum.eigenvalues.minCoeff() >= -q_spectrum.rounding_level, function,
           "Q must be positive semi-definite, smallest eigenvalue " +

@@ -26,6 +26,7 @@ long whole_control_periods(double value_s, double control_period_s) {
   const double ratio = value_s / control_period_s;
   if (ratio > 1e9) return -1;
   const double whole = std::round(ratio);
+  if (value_s > 0.0 && whole == 0.0) return -1;  // e.g. 1e-12 s: not 0 (every instant), no multiple
   if (std::abs(ratio - whole) > 1e-9 * std::max(1.0, whole)) return -1;
   return static_cast<long>(whole);
 }

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "twip/errors.hpp"
+#include "twip/format.hpp"
 
 namespace twip {
 namespace {
@@ -97,7 +98,9 @@ const char* file_kind(mode_t mode) {
 /// before any data is streamed (rename() would only fail at the very end, or silently put a
 /// regular file where a device node, FIFO or socket was): an empty path, a directory, any
 /// file that is not a regular one, a symlink whose target is missing.
-std::string resolve_destination(const std::string& path) {
+}  // namespace
+
+std::string check_output_path(const std::string& path) {
   if (path.empty()) throw InputError("<empty>: cannot write: the output path is empty");
   struct stat info {};
   if (::lstat(path.c_str(), &info) != 0) return path;  // a new file (or a missing directory)
@@ -115,13 +118,17 @@ std::string resolve_destination(const std::string& path) {
   return target;
 }
 
-}  // namespace
+void check_output_folder(const std::string& dir, const std::string& source, const std::string& key) {
+  if (dir.empty()) throw input_error(source, key, "", "the output folder must not be empty");
+  if (dir.find('\0') != std::string::npos)
+    throw input_error(source, key, shorten_for_message(dir), "the folder name holds a NUL character");
+}
 
 struct AtomicFile::Impl {
   enum class State { open, committed, failed };
 
   explicit Impl(const std::string& destination)
-      : path(destination), target(resolve_destination(destination)), stream(&buf) {
+      : path(destination), target(check_output_path(destination)), stream(&buf) {
     fd = create_temp_file(target, temp_path);
     buf.attach(fd);
   }

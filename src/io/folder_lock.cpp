@@ -41,13 +41,46 @@ bool is_digits(const std::string& s) {
 
 bool process_is_dead(long pid) { return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH; }
 
+/// What stands at `path` when it is not a regular file (lstat, not following a symlink), or
+/// "" for a regular file or nothing.
+std::string foreign_kind(const std::string& path) {
+  struct stat info {};
+  if (::lstat(path.c_str(), &info) != 0 || S_ISREG(info.st_mode)) return "";
+  if (S_ISLNK(info.st_mode)) return "a symlink";
+  if (S_ISDIR(info.st_mode)) return "a directory";
+  if (S_ISCHR(info.st_mode)) return "a character device";
+  if (S_ISBLK(info.st_mode)) return "a block device";
+  if (S_ISFIFO(info.st_mode)) return "a FIFO";
+  if (S_ISSOCK(info.st_mode)) return "a socket";
+  return "not a regular file";
+}
+
+[[noreturn]] void refuse_foreign(const std::string& dir, const std::string& path, const std::string& kind) {
+  throw input_error(dir, "lock", ".twip.lock",
+                    "is " + kind + ", not twip's lock file (a regular file); twip neither uses nor "
+                    "removes it: remove " + path + " yourself or use another -o");
+}
+
 }  // namespace
 
 FolderLock::FolderLock(const std::string& dir) : path_((dir.empty() ? "." : dir) + "/.twip.lock") {
   ensure_directory(dir);
   for (int attempt = 0; attempt < 100; ++attempt) {
-    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0666);
-    if (fd_ < 0) throw InputError(path_ + ": cannot create the folder lock: " + std::strerror(errno));
+    // Never through anything but a regular file: checked before opening (O_NOFOLLOW refuses
+    // a symlink, O_NONBLOCK keeps a FIFO from blocking) and again on what was opened.
+    if (const std::string kind = foreign_kind(path_); !kind.empty()) refuse_foreign(dir, path_, kind);
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK | O_NOCTTY, 0666);
+    if (fd_ < 0) {
+      const int error = errno;
+      if (const std::string kind = foreign_kind(path_); !kind.empty()) refuse_foreign(dir, path_, kind);
+      throw InputError(path_ + ": cannot create the folder lock: " + std::strerror(error));
+    }
+    struct stat opened {};
+    if (::fstat(fd_, &opened) != 0 || !S_ISREG(opened.st_mode)) {
+      ::close(fd_);
+      fd_ = -1;
+      refuse_foreign(dir, path_, foreign_kind(path_).empty() ? "not a regular file" : foreign_kind(path_));
+    }
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       const int error = errno;
       const std::string holder = read_holder(fd_);
@@ -63,17 +96,19 @@ FolderLock::FolderLock(const std::string& dir) : path_((dir.empty() ? "." : dir)
     fd_ = -1;
   }
   if (fd_ < 0) throw InputError(path_ + ": cannot lock: the lock file keeps changing");
+  // The regular file is ours now (locked, still linked): the pid for a refused second writer.
   const std::string pid = std::to_string(::getpid()) + "\n";
   if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
     const int error = errno;
-    ::unlink(path_.c_str());
+    if (still_linked(fd_, path_)) ::unlink(path_.c_str());
     ::close(fd_);
     throw InputError(path_ + ": cannot write the folder lock: " + std::strerror(error));
   }
 }
 
 FolderLock::~FolderLock() {
-  ::unlink(path_.c_str());  // before the unlock: a waiting writer then re-creates it
+  // Before the unlock (a waiting writer then re-creates it), and only the file this lock holds.
+  if (still_linked(fd_, path_)) ::unlink(path_.c_str());
   ::close(fd_);
 }
 

@@ -28,6 +28,11 @@ State state_from(const py::handle& value, const std::string& source, const std::
 /// (source, key, repr, "not a number") otherwise.
 double number_from(const py::handle& value, const std::string& source, const std::string& key);
 
+/// A Python int (not a bool, not a float) in [min, max]; InputError(source, key, repr, "expected
+/// a whole number from min to max") otherwise — never pybind's generic TypeError or overflow.
+long whole_from(const py::handle& value, const std::string& source, const std::string& key, long min,
+                long max);
+
 /// The value as the user wrote it, for messages: repr(), shortened.
 std::string repr_for_message(const py::handle& value);
 

@@ -5,16 +5,22 @@
 
 #include "bindings.hpp"
 #include "twip/errors.hpp"
+#include "twip/input_file.hpp"
 #include "twip/experiment/experiment.hpp"
+#include "twip/experiment/run_checks.hpp"
+#include "twip/io/atomic_file.hpp"
 
 namespace twip::python {
 namespace {
 
-int run(const std::string& path, const std::string& out, int jobs,
+int run(const std::string& path, const std::string& out, const py::object& jobs,
         const std::vector<std::string>& overrides, std::optional<std::pair<int, int>> shard,
         bool resume, bool report, bool progress) {
+  const std::string source = "twip.run_experiment";
+  // The checks `twip run` makes, shared: the output folder (never "" = the root), the jobs.
+  check_output_folder(out, source, "out");
   RunOptions options;
-  options.jobs = jobs;
+  options.jobs = static_cast<int>(whole_from(jobs, source, "jobs", 0, kMaxJobs));
   if (shard) {
     const auto [index, count] = *shard;
     if (count < 1 || index < 1 || index > count)
@@ -44,8 +50,14 @@ int run(const std::string& path, const std::string& out, int jobs,
 }  // namespace
 
 void bind_experiments(py::module_& m) {
+  // The one input opener (twip/input_file.hpp) for the pure-Python readers (load_results,
+  // read_csv): regular files only, bounded, a FIFO refused at once; InputError (ValueError).
+  m.def("_read_input_file", [](const std::string& path) {
+          std::string text = read_input_file(path, kOutputFile);
+          return py::bytes(text);
+        }, py::arg("path"), "The bytes of a twip output file, read by twip's one input opener.");
   m.def("run_experiment", &run, py::arg("path"), py::arg("out"), py::kw_only(),
-        py::arg("jobs") = 0, py::arg("overrides") = std::vector<std::string>{},
+        py::arg("jobs") = py::int_(0), py::arg("overrides") = std::vector<std::string>{},
         py::arg("shard") = py::none(), py::arg("resume") = false, py::arg("report") = true,
         py::arg("progress") = false,
         "Runs an experiment file into the folder `out` as `twip run FILE -o OUT` does (jobs: "

@@ -32,6 +32,17 @@ double number_from(const py::handle& value, const std::string& source, const std
   throw input_error(source, key, repr_for_message(value), "not a number");
 }
 
+long whole_from(const py::handle& value, const std::string& source, const std::string& key, long min,
+                long max) {
+  const std::string expected = "expected a whole number from " + std::to_string(min) + " to " + std::to_string(max);
+  if (py::isinstance<py::bool_>(value) || !py::isinstance<py::int_>(value))
+    throw input_error(source, key, repr_for_message(value), expected);
+  int overflow = 0;
+  const long long v = PyLong_AsLongLongAndOverflow(value.ptr(), &overflow);
+  if (overflow != 0 || v < min || v > max) throw input_error(source, key, repr_for_message(value), expected);
+  return static_cast<long>(v);
+}
+
 State state_from(const py::handle& value, const std::string& source, const std::string& key) {
   State state = State::Zero();
   if (py::isinstance<py::dict>(value)) {
@@ -58,6 +69,30 @@ State state_from(const py::handle& value, const std::string& source, const std::
   return state;
 }
 
+namespace {
+
+/// pybind11 allocates the C++ value of an instance lazily, uninitialized, when a method meets
+/// an instance whose __init__ never ran (`twip.X.__new__(twip.X)`), through the type's
+/// operator_new hook: this refuses instead, so no method ever reads an object that was never
+/// constructed (the dispatcher raises the TypeError; constructors never take this path).
+void* refuse_uninitialized(std::size_t) {
+  throw py::type_error(
+      "this twip object was never initialized (made by __new__ without __init__): construct it by "
+      "calling its class, e.g. twip.Controller('lqr')");
+}
+
+/// Every class of the module gets the guard above.
+void guard_uninitialized_instances(py::module_& m) {
+  for (const auto& item : m.attr("__dict__").cast<py::dict>()) {
+    if (!PyType_Check(item.second.ptr())) continue;
+    if (py::detail::type_info* info =
+            py::detail::get_type_info(reinterpret_cast<PyTypeObject*>(item.second.ptr())))
+      info->operator_new = &refuse_uninitialized;
+  }
+}
+
+}  // namespace
+
 PYBIND11_MODULE(_twip, m) {
   m.doc() = "twip's library from Python: parameters, models, design, controllers, simulation";
   bind_errors(m);
@@ -68,6 +103,7 @@ PYBIND11_MODULE(_twip, m) {
   bind_simulate(m);
   bind_experiments(m);
   bind_analysis(m);
+  guard_uninitialized_instances(m);
 }
 
 }  // namespace twip::python

@@ -15,6 +15,17 @@
 
 namespace twip {
 
+/// The one output-path check of every writer (AtomicFile, `twip animate`'s script, Python):
+/// the regular file that writing `path` replaces — `path` itself, or the regular file a
+/// symlink at `path` names. Throws InputError for an empty path, a directory, a device node,
+/// FIFO or socket (or a symlink to one) and a dangling symlink; a new file is fine.
+std::string check_output_path(const std::string& path);
+
+/// The output folder of `twip run`, `twip merge` and twip.run_experiment: refused (InputError
+/// "source: key: <empty>: ...") when empty — an empty folder would put the study's files at
+/// "/experiment.json", "/runs.csv", ... — or holding a NUL.
+void check_output_folder(const std::string& dir, const std::string& source, const std::string& key);
+
 /// Writes `content` to `path` atomically. Throws InputError naming the path and the system's
 /// reason (missing or unwritable directory, path is a directory, disk full, ...); on failure
 /// no temporary file is left behind and an existing `path` is untouched.

@@ -9,6 +9,10 @@ namespace twip {
 /// The file holds the holder's pid for the refusal message; it is removed on destruction, so
 /// a finished folder holds exactly the results. A SIGKILLed holder leaves the file, but the
 /// kernel drops its flock: the next writer takes the lock and rewrites the pid.
+/// A regular file named .twip.lock is twip's lock file (taken over, rewritten and removed).
+/// Anything else at that path — a symlink, directory, device node, FIFO or socket — is not:
+/// the folder is refused (InputError naming what stands there) and it is left exactly as it
+/// was, never opened for writing, truncated, written through or deleted.
 class FolderLock {
  public:
   /// Creates `dir` if needed and locks it. Throws InputError "<dir>: lock: .twip.lock: held

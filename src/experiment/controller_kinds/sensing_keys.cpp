@@ -99,6 +99,11 @@ void validate_sensing(const SensingOptions& o, const ControllerSpec& spec,
     if (!std::isfinite(v) || !(v >= 0))
       throw input_error(source, key_of(spec, number.name), format_number(v), "must be >= 0");
   }
+  // A fraction of a count (0.5, 1e-300) is no encoder: its quantum would exceed a revolution.
+  const double counts = o.sensors.encoder_counts_per_rev;
+  if (counts != 0.0 && !(counts >= 1.0 && counts <= 1e9 && std::floor(counts) == counts))
+    throw input_error(source, key_of(spec, "encoder_counts"), format_number(counts),
+                      "must be 0 (unquantized) or a whole number of counts per revolution from 1 to 1e9");
   const double T = spec.options.sample_period_s;
   if (!(T > 0.0)) return;  // require_sampled refuses it when built
   for (const SensorNumber& number : kSensorNumbers) {

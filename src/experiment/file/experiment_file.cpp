@@ -11,6 +11,7 @@
 #include "../controller_kinds/kind.hpp"
 #include "experiment_schema.hpp"
 #include "key_assignments.hpp"
+#include "twip/io/file_names.hpp"
 #include "twip/io/robot_file.hpp"
 #include "twip/io/strict_yaml.hpp"
 
@@ -245,8 +246,9 @@ std::vector<Animation> read_animations(const Field& f, const Experiment& e) {
     }
     anim.file = a.child("file").string();
     if (anim.file.size() < 5 || anim.file.substr(anim.file.size() - 4) != ".gif" ||
-        anim.file.find('/') != std::string::npos)
-      a.child("file").fail("expected a file name ending in .gif (written in the output folder)");
+        !file_name_problem(anim.file).empty())
+      a.child("file").fail(std::string("expected a file name ending in .gif (written in the output "
+                                       "folder; characters ") + kFileNameCharacters + ")");
     out.push_back(anim);
   }
   return out;
@@ -338,8 +340,8 @@ void read_controllers(const Field& root, Experiment& e) {
   for (size_t i = 0; i < controllers.node.size(); ++i) {
     e.controllers.push_back(read_controller(controllers.item(i)));
     const std::string& label = e.controllers[i].label;
-    if (label.find_first_of("/\\ ,\"") != std::string::npos)
-      controllers.item(i).child("name").fail("needs a name without spaces, commas, quotes or slashes");
+    if (const std::string problem = file_name_problem(label); !problem.empty())
+      controllers.item(i).child("name").fail(problem);
     for (size_t j = 0; j < i; ++j)
       if (e.controllers[j].label == label)
         controllers.item(i).child("name").fail("duplicate controller name");

@@ -4,6 +4,7 @@
 
 #include "../controller_kinds/kind.hpp"
 #include "twip/experiment/disturbance_kinds.hpp"
+#include "twip/io/file_names.hpp"
 
 namespace twip::experiment_schema {
 namespace {
@@ -91,11 +92,11 @@ Key<NamedScenario> scenario_number(std::string name, double Scenario::*member, s
 schema::Section<NamedScenario> make_scenario_keys() {
   using N = NamedScenario;
   return {
-      custom<N>("name", "", "unique among the scenarios; no spaces, commas, quotes or slashes",
+      custom<N>("name", "", "unique among the scenarios; A-Z a-z 0-9 . _ - + = @ only, not starting with '.'",
                 [](const Field& f, N& n) {
                   n.name = f.string();
-                  if (n.name.empty() || n.name.find_first_of("/\\ ,\"") != std::string::npos)
-                    f.fail("needs a name without spaces, commas, quotes or slashes");
+                  if (const std::string problem = file_name_problem(n.name); !problem.empty())
+                    f.fail(problem);
                 },
                 [](const N& n) { return json(n.name); }),
       custom<N>("x0", "m, rad", "initial state by canonical state name (absent: 0)",

@@ -22,6 +22,7 @@
 #include "twip/errors.hpp"
 #include "twip/input_file.hpp"
 #include "twip/experiment/experiment.hpp"
+#include "twip/experiment/run_checks.hpp"
 #include "twip/io/atomic_file.hpp"
 #include "twip/io/folder_lock.hpp"
 #include "twip/io/results.hpp"
@@ -39,6 +40,16 @@ void check_shard(const RunOptions& options) {
                       std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count),
                       "expected I/N with 1 <= I <= N");
 }
+
+}  // namespace
+
+void check_jobs(long jobs, const std::string& source, const std::string& key) {
+  if (jobs < 0 || jobs > kMaxJobs)
+    throw input_error(source, key, std::to_string(jobs),
+                      "expected a whole number from 1 to " + std::to_string(kMaxJobs) + " (0: all cores)");
+}
+
+namespace {
 
 void check_only_run(const RunOptions& options, const RunPlan& plan) {
   if (options.only_run >= plan.run_count())
@@ -399,6 +410,8 @@ void later_phases(const Phases& p) {
 
 int run_experiment(const Experiment& e, const std::string& out_dir, std::ostream& log,
                    const RunOptions& options) {
+  check_output_folder(out_dir, "command line", "-o");
+  check_jobs(options.jobs, "command line", "--jobs");
   check_shard(options);
   const RunPlan plan(e);
   check_only_run(options, plan);

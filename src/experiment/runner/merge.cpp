@@ -7,6 +7,7 @@
 
 #include "../reports/report.hpp"
 #include "twip/errors.hpp"
+#include "twip/format.hpp"
 #include "twip/input_file.hpp"
 #include "twip/experiment/experiment.hpp"
 #include "twip/experiment/run_record.hpp"
@@ -132,6 +133,47 @@ struct TrajectoryCopy {
   fs::path from, name;
 };
 
+/// A shard's trajectory CSV as twip run writes it: a header starting with t, then complete
+/// rows of as many cells (the last one ended by its newline). InputError naming
+/// the shard file and the line otherwise (a truncated or damaged file is not published).
+void verify_trajectory_csv(const std::string& path) {
+  const std::string text = read_input_file(path, kOutputFile);
+  if (text.empty() || text.back() != '\n')
+    throw input_error(path, "trajectory", "", "truncated: the last row is incomplete (no final newline)");
+  const size_t header_end = text.find('\n');
+  const std::string header = text.substr(0, header_end);
+  if (header.rfind("t,", 0) != 0)
+    throw input_error(path, "header", shorten_for_message(header), "not a trajectory written by twip run");
+  const long cells = std::count(header.begin(), header.end(), ',');
+  long line = 1;
+  for (size_t at = header_end + 1; at < text.size(); ++line) {
+    const size_t end = text.find('\n', at);
+    const std::string row = text.substr(at, end - at);
+    if (row.empty() || std::count(row.begin(), row.end(), ',') != cells)
+      throw input_error(path, "line " + std::to_string(line + 1), shorten_for_message(row),
+                        "not a complete row of " + std::to_string(cells + 1) + " cells");
+    at = end + 1;
+  }
+}
+
+/// A shard's sidecar: valid JSON, an object naming the run's model and scenario.
+void verify_sidecar(const std::string& path, const RunRecord& run) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(read_input_file(path, kOutputFile));
+  } catch (const nlohmann::json::exception& error) {
+    throw input_error(path, "sidecar", "", std::string("not a sidecar written by twip run: ") + error.what());
+  }
+  const auto text = [&](const nlohmann::json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); };
+  if (!j.is_object() || !j.contains("model") || text(j["model"]) != run.model)
+    throw input_error(path, "model", j.is_object() && j.contains("model") ? shorten_for_message(text(j["model"])) : "",
+                      "the sidecar does not describe run " + std::to_string(run.run) + " (model " + run.model + ")");
+  if (!j.contains("scenario") || !j["scenario"].is_object() || !j["scenario"].contains("name") ||
+      text(j["scenario"]["name"]) != run.scenario)
+    throw input_error(path, "scenario", "", "the sidecar does not describe run " + std::to_string(run.run) +
+                                               " (scenario " + run.scenario + ")");
+}
+
 /// runs.csv in run order, every row read (validated) as a record and written back, and the
 /// trajectory files those rows name (only those: a shard's stray or temporary files in
 /// trajectories/ are not results).
@@ -151,10 +193,15 @@ std::pair<std::string, std::vector<TrajectoryCopy>> merged_runs(
       throw input_error(runs.sources[r], "trajectory", name,
                         "run " + std::to_string(records.back().run) +
                             " names this file but the shard has none (" + from.string() + ")");
+    // Verified before anything is written: merge publishes only what twip run wrote whole.
+    verify_trajectory_csv(from.string());
     copies.push_back({from, name});
     // Its sidecar (twip/io/results.hpp) travels with it; shards of older twips have none.
     const fs::path sidecar = trajectory_sidecar_path(from.string());
-    if (fs::is_regular_file(sidecar, ec)) copies.push_back({sidecar, trajectory_sidecar_path(name)});
+    if (fs::exists(fs::symlink_status(sidecar, ec))) {
+      verify_sidecar(sidecar.string(), records.back());
+      copies.push_back({sidecar, trajectory_sidecar_path(name)});
+    }
   }
   return {records_csv(columns, records), copies};
 }
@@ -195,14 +242,16 @@ void copy_trajectories(const std::vector<TrajectoryCopy>& copies, const std::str
 
 void merge_shards(const std::vector<std::string>& dirs, const std::string& out_dir,
                   std::ostream& log, const std::atomic<bool>* stop) {
+  check_output_folder(out_dir, "command line", "-o");
   if (dirs.empty()) throw input_error("command line", "DIR", "", "give the shard folders to merge");
   const Shards s = read_shards(dirs);
   const nlohmann::json e = parse_experiment(s.experiment, dirs.front() + "/experiment.json");
   const std::vector<size_t> order = run_order(s.runs, e["counts"]["runs"].get<long>(), dirs.front());
+  // Read (and so validated, trajectories and sidecars too) before anything is written, the
+  // folder included: a damaged row or file leaves no merged folder.
+  const auto [runs, trajectories] = merged_runs(s.runs, order);
   const FolderLock lock(out_dir);  // creates the folder; one writer at a time
   remove_stale_temporaries(out_dir);
-  // Read (and so validated) before anything is written: a damaged row leaves no merged table.
-  const auto [runs, trajectories] = merged_runs(s.runs, order);
   const std::string bisection =
       s.any_bisection ? merged_bisections(s.bisection, e["models"].get<std::vector<std::string>>()) : "";
   write_file_atomically(out_dir + "/experiment.json", s.experiment);

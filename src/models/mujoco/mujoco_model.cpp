@@ -29,6 +29,28 @@ double wrapped_difference(double a, double b) { return std::remainder(a - b, 2.0
 
 }  // namespace
 
+namespace {
+
+/// MuJoCo refuses to compile a moving body whose mass or any principal inertia is below
+/// mjMINVAL (1e-15): refused here, before any work, naming the key and its limit (the wheel's
+/// MJCF inertias are wheel_inertia / 2 about the diameters, wheel_inertia about the axle).
+void check_compilable(const RobotParams& p) {
+  const std::pair<const char*, std::pair<double, double>> values[] = {
+      {"chassis_mass", {p.chassis_mass, 1.0}},           {"wheel_mass", {p.wheel_mass, 1.0}},
+      {"wheel_inertia", {p.wheel_inertia, 0.5}},         {"chassis_roll_inertia", {p.chassis_roll_inertia, 1.0}},
+      {"chassis_pitch_inertia", {p.chassis_pitch_inertia, 1.0}}, {"chassis_yaw_inertia", {p.chassis_yaw_inertia, 1.0}}};
+  for (const auto& [key, value] : values) {
+    const auto [given, factor] = value;
+    if (!(given * factor > mjMINVAL))
+      throw input_error("mujoco model", key, format_number(given),
+                        "must be > " + format_number(mjMINVAL / factor) +
+                            " for the mujoco model (MuJoCo compiles no body mass or inertia below "
+                            "mjMINVAL = 1e-15)");
+  }
+}
+
+}  // namespace
+
 MujocoModel::MujocoModel(const RobotParams& params, const ModelOptions& options)
     : params_(params), options_(options) {
   validate_model_options(options, "mujoco model", "mujoco");
@@ -39,10 +61,11 @@ MujocoModel::MujocoModel(const RobotParams& params, const ModelOptions& options)
   if (!(params.wheel_inertia > 0.0))  // the hinge's mass matrix entry would be singular
     throw input_error("mujoco model", "wheel_inertia", format_number(params.wheel_inertia),
                       "must be > 0 for the mujoco model");
+  check_compilable(params);
   try {
     sim_ = mujoco_detail::load_simulation(mujoco_mjcf(params, options.mujoco));
-  } catch (const std::runtime_error& e) {
-    throw SimulationError(std::string("mujoco model: ") + e.what());
+  } catch (const std::runtime_error& e) {  // what the check above does not foresee: still the robot's
+    throw InputError(std::string("mujoco model: this robot cannot be compiled by MuJoCo: ") + e.what());
   }
   static_penetration_m_ = find_static_penetration();
   reset(State::Zero());

@@ -1,10 +1,23 @@
 """Reading an experiment's output folder back: Table, read_csv, Results, load_results."""
 import csv
+import io
 import json
 import math
 import os
 
 import numpy as np
+
+from ._twip import _read_input_file
+
+
+def _read_text(path):
+    """The text of one of twip's files, by twip's one input opener (a FIFO, device or huge
+    file is refused as ValueError naming it); text that is not UTF-8 is refused naming it."""
+    data = _read_input_file(os.fspath(path))
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise ValueError(f"{path}: not a text file written by twip: {e}") from None
 
 
 def _cell(text):
@@ -53,10 +66,16 @@ class Table:
 
 def read_csv(path):
     """Reads one of twip's CSV files (runs.csv, a trajectory, ...) as a Table."""
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
+    try:
+        rows = list(csv.reader(io.StringIO(_read_text(path), newline="")))
+    except csv.Error as e:
+        raise ValueError(f"{path}: not a CSV file written by twip: {e}") from None
     if not rows:
         raise ValueError(f"{path}: empty file: expected a header line")
+    for line, row in enumerate(rows[1:], start=2):
+        if len(row) != len(rows[0]):
+            raise ValueError(f"{path}: line {line}: {len(row)} cells, the header has "
+                             f"{len(rows[0])}: not a complete table written by twip")
     return Table(rows[0], rows[1:])
 
 
@@ -79,7 +98,7 @@ class Results:
     def __init__(self, folder):
         if not os.path.isdir(folder):
             raise ValueError(f"{folder}: not a folder: expected the output folder of twip run")
-        if not os.path.isfile(os.path.join(folder, "runs.csv")):
+        if not os.path.lexists(os.path.join(folder, "runs.csv")):
             raise ValueError(f"{folder}: runs.csv: missing: not an output folder of twip run")
         self.folder = folder
         self.runs = read_csv(os.path.join(folder, "runs.csv"))
@@ -94,14 +113,16 @@ class Results:
 
     def _optional_table(self, name):
         path = os.path.join(self.folder, name)
-        return read_csv(path) if os.path.isfile(path) else None
+        return read_csv(path) if os.path.lexists(path) else None
 
     def _optional_json(self, name):
         path = os.path.join(self.folder, name)
-        if not os.path.isfile(path):
+        if not os.path.lexists(path):
             return None
-        with open(path) as f:
-            return json.load(f)
+        try:
+            return json.loads(_read_text(path))
+        except json.JSONDecodeError as e:
+            raise ValueError(f"{path}: not a JSON file written by twip: {e}") from None
 
     def trajectory(self, name):
         """trajectories/NAME.csv (NAME as in runs.csv's trajectory column, with or without .csv)."""
