@@ -2,6 +2,7 @@
 // whole into an error line.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <string>
 
@@ -38,12 +39,36 @@ TEST(CliHardening, AHugeArgumentIsShortenedInItsErrorLine) {
        {std::vector<std::string>{"simulate", "--" + huge, "1"},
         {"simulate", "--model", "reduced", "--controller", huge, "-o", "/tmp/twip_never.csv"},
         {"simulate", "--model", "reduced", "--x0", huge + "=1", "-o", "/tmp/twip_never.csv"},
+        // issue 23, item 12: --model and a --set key went whole into the line (100 / 200 KB)
+        {"linearize", "--model", huge, "--json"},
+        {"linearize", "--model", "reduced", "--set", huge + "=1", "--json"},
+        {"simulate", "--model", "reduced", "--set", "chassis_mass=" + huge, "-o", "/tmp/twip_never.csv"},
         {huge}}) {
     const auto r = run_cli(args, kHere);
     EXPECT_EQ(r.exit_code, 2) << describe(r).substr(0, 400);
     EXPECT_LT(r.err.size(), 400u) << r.err.substr(0, 400);
     EXPECT_NE(r.err.find(" characters)"), std::string::npos) << r.err.substr(0, 400);  // "... (N characters)"
   }
+}
+
+// Issue 23, item 1: the frequency search and the critical-delay scan are bounded in work,
+// not in seconds of delay: a tiny --control-dt costs about what 1e-3 costs.
+TEST(CliHardening, MarginsWorkIsBoundedForATinyControlPeriod) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"margins", "--model", "paper", "--controller", "lqr", "--control-dt", "1e-5", "--json"},
+        {"margins", "--model", "paper", "--controller", "pismc", "--control-dt", "1e-9", "--json"},
+        {"margins", "--model", "paper", "--controller", "lqr", "--control-dt", "1e-6", "--bode",
+         (kHere / "twip_margins_bode_never_kept.csv").string(), "--json"}}) {
+    const auto start = std::chrono::steady_clock::now();
+    const auto r = run_cli(args, kHere);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_EQ(r.exit_code, 0) << describe(r).substr(0, 2000);
+    EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+    // Before: past 60 s (1e-5) or std::bad_alloc; now about 3 s. 45 s leaves room for a
+    // loaded machine while still catching a scan that grows with 1 / control_dt.
+    EXPECT_LT(seconds, 45.0) << args[5];
+  }
+  std::filesystem::remove(kHere / "twip_margins_bode_never_kept.csv");
 }
 
 }  // namespace

@@ -84,7 +84,13 @@ AnimateRequest read_request(int argc, char** argv) {
                             " comma-separated label(s), one per trajectory");
   }
   for (const std::string& in : inputs) twip::check_input_file(in, kTrajectoryFile);
-  if (!params.empty()) twip::check_input_file(params, kParamsFile);
+  if (!params.empty()) {
+    try {
+      twip::check_input_file(params, kParamsFile);
+    } catch (const twip::InputError& e) {
+      throw twip::InputError(std::string("command line: --params: ") + e.what());
+    }
+  }
   std::error_code ec;
   // The one output-path check of every writer (animate.py relies on it and only reserves
   // its file): the script writes the regular file it names (a symlink's target).

@@ -5,6 +5,7 @@
 
 #include "bindings.hpp"
 #include "twip/design/control_design.hpp"
+#include "twip/format.hpp"
 
 namespace twip::python {
 
@@ -15,12 +16,22 @@ void bind_design(py::module_& m) {
       .def_readonly("K", &LqrResult::K)
       .def_readonly("P", &LqrResult::P)
       .def_readonly("closed_loop_poles", &LqrResult::closed_loop_poles)
-      .def("__iter__", [](const LqrResult& r) { return py::iter(py::make_tuple(r.K, r.P, r.closed_loop_poles)); });
+      .def("__iter__", [](const LqrResult& r) { return py::iter(py::make_tuple(r.K, r.P, r.closed_loop_poles)); })
+      .def("__repr__", [](const LqrResult& r) {
+        return "twip.LqrResult(K " + std::to_string(r.K.rows()) + "x" + std::to_string(r.K.cols()) +
+               ", P " + std::to_string(r.P.rows()) + "x" + std::to_string(r.P.cols()) + ", " +
+               std::to_string(r.closed_loop_poles.size()) + " closed-loop poles)";
+      });
   py::class_<LyapunovResult>(m, "LyapunovResult", "P of M^T P + P M = -Q and its verdict")
       .def_readonly("P", &LyapunovResult::P)
       .def_readonly("positive_definite", &LyapunovResult::positive_definite)
       .def_readonly("relative_residual", &LyapunovResult::relative_residual)
-      .def_readonly("eigenvalues", &LyapunovResult::eigenvalues);
+      .def_readonly("eigenvalues", &LyapunovResult::eigenvalues)
+      .def("__repr__", [](const LyapunovResult& r) {
+        return "twip.LyapunovResult(P " + std::to_string(r.P.rows()) + "x" + std::to_string(r.P.cols()) +
+               ", positive_definite=" + (r.positive_definite ? "True" : "False") +
+               ", relative_residual=" + format_number(r.relative_residual) + ")";
+      });
 
   const py::call_guard<py::gil_scoped_release> no_gil;
   m.def("place", &place, py::arg("A"), py::arg("B"), py::arg("poles"), no_gil,

@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "interruptible.hpp"
 #include "twip/errors.hpp"
 #include "twip/input_file.hpp"
 #include "twip/experiment/experiment.hpp"
@@ -35,11 +36,13 @@ int run(const std::string& path, const std::string& out, const py::object& jobs,
   options.write_report = report;
   options.progress = progress;
   std::ostringstream log;
-  int failed = 0;
-  {
-    py::gil_scoped_release release;
-    failed = run_experiment(experiment, out, log, options);
-  }
+  // Ctrl-C (and a SIGTERM handler that raises) stops the runs as in the CLI: the finished
+  // ones are kept, interrupted.json says what is missing, resume=True finishes the study.
+  const int failed = run_interruptibly([&](const std::atomic<bool>* stop) {
+    RunOptions with_stop = options;
+    with_stop.stop = stop;
+    return run_experiment(experiment, out, log, with_stop);
+  });
   // The log (warnings, progress) goes to Python's stderr, where a notebook shows it.
   if (!log.str().empty())
     py::print(log.str(), py::arg("file") = py::module_::import("sys").attr("stderr"),

@@ -122,7 +122,13 @@ void bind_python_controller(py::module_& m) {
            py::arg("label") = "python")
       .def_readonly("state_dim", &PythonLaw::state_dim)
       .def_readonly("label", &PythonLaw::label)
-      .def_property_readonly("control_dt", [](const PythonLaw& l) { return l.options.sample_period_s; });
+      .def_property_readonly("control_dt", [](const PythonLaw& l) { return l.options.sample_period_s; })
+      .def("__repr__", [](const PythonLaw& l) {
+        return "twip.PythonController(" + repr_for_message(l.law) + ", label=\"" + l.label +
+               "\", state_dim=" + std::to_string(l.state_dim) +
+               ", control_dt=" + format_number(l.options.sample_period_s) +
+               ", saturation=" + format_number(l.options.saturation_V) + ")";
+      });
 }
 
 }  // namespace twip::python

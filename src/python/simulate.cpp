@@ -7,6 +7,7 @@
 #include <pybind11/stl.h>
 
 #include "controllers.hpp"
+#include "interruptible.hpp"
 #include "models.hpp"
 #include "scenario.hpp"
 #include "twip/errors.hpp"
@@ -131,9 +132,11 @@ SimulationResult run(const std::string& model, const std::optional<RobotParams>&
   s.scenario.scenario = scenario;
   s.given_K = c.gain;
   s.site = {source, "design_point"};
-  py::gil_scoped_release release;
-  PipelineRun done = run_pipeline(s);
-  return {std::move(done.run.trajectory), done.run.metrics};
+  // Ctrl-C stops the plant within its polling interval (interruptible.hpp), as in the CLI.
+  return run_interruptibly([&s](const std::atomic<bool>* stop) {
+    PipelineRun done = run_pipeline(s, stop);
+    return SimulationResult{std::move(done.run.trajectory), done.run.metrics};
+  });
 }
 
 py::dict metrics_dict(const RunMetrics& metrics) {

@@ -107,7 +107,15 @@ void validate_disturbance(const Disturbance& d, const std::string& name, const F
     throw error(name + width, format_number(d.duration_s), "must be > 0 s");
 }
 
+/// The most disturbances a scenario and reference points a reference hold (every front end:
+/// the file's 1 MB holds about this many; the overlap check and the load are per pair/step).
+constexpr size_t kMaxDisturbances = 1000;
+constexpr size_t kMaxReferencePoints = 10000;
+
 void validate_disturbances(const std::vector<Disturbance>& disturbances, const FieldError& error) {
+  if (disturbances.size() > kMaxDisturbances)
+    throw error("disturbances", std::to_string(disturbances.size()) + " entries",
+                "at most " + std::to_string(kMaxDisturbances) + " disturbances per scenario");
   for (size_t i = 0; i < disturbances.size(); ++i) {
     const Disturbance& d = disturbances[i];
     const std::string name = "disturbances[" + std::to_string(i) + "].";
@@ -153,6 +161,9 @@ void validate_scenario(const Scenario& scenario, const std::string& source,
 
 void validate_reference(const Reference& reference, const std::string& source,
                         const std::string& key_prefix) {
+  if (reference.points.size() > kMaxReferencePoints)
+    throw input_error(source, key_prefix, std::to_string(reference.points.size()) + " points",
+                      "at most " + std::to_string(kMaxReferencePoints) + " reference points");
   for (size_t i = 0; i < reference.points.size(); ++i) {
     const ReferencePoint& p = reference.points[i];
     const std::string key = key_prefix + "[" + std::to_string(i) + "].";

@@ -177,3 +177,95 @@ def test_tampered_folder_names_the_file(tmp_path):
     runs = (tmp_path / "out" / "runs.csv").read_text().splitlines()
     (tmp_path / "out" / "runs.csv").write_text("\n".join([runs[0], "0,1"]) + "\n")
     expect_exception("twip.load_results('out')", tmp_path, "ValueError", "runs.csv", "line 2")
+
+
+# ------------------------------------------------------------------ 10: Ctrl-C in Python
+
+def start_python(code, cwd):
+    script = "import twip, numpy as np, sys\n" + textwrap.dedent(code)
+    return subprocess.Popen([PYTHON, "-c", script], cwd=cwd, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, env=dict(os.environ))
+
+
+def interrupt_after_start(process, marker_file, signal_number=signal.SIGINT):
+    """Waits until the child wrote `marker_file` (it is inside the C++ call), sends the
+    signal; the seconds until it exited, and its (stdout, stderr)."""
+    deadline = time.monotonic() + 60
+    while not marker_file.exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(0.5)
+    sent = time.monotonic()
+    process.send_signal(signal_number)
+    try:
+        out, err = process.communicate(timeout=60)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        out, err = process.communicate()
+        pytest.fail("the child ignored the signal for 60 s")
+    return time.monotonic() - sent, out, err
+
+
+def test_ctrl_c_stops_a_long_simulate_within_seconds(tmp_path):
+    process = start_python("""
+        open("started", "w").close()
+        try:
+            twip.simulate("full", controller=twip.Controller("pismc"), duration=300, x0={"pitch": 0.05})
+        except KeyboardInterrupt:
+            print("INTERRUPTED")
+        """, tmp_path)
+    seconds, out, err = interrupt_after_start(process, tmp_path / "started")
+    assert "INTERRUPTED" in out, err[-2000:]
+    assert seconds < 10, f"took {seconds:.1f} s after SIGINT (before: 26 s)"
+
+
+def test_ctrl_c_stops_run_experiment_and_resume_finishes(tmp_path):
+    (tmp_path / "sweep.yaml").write_text(
+        f"name: sweep\nrobot: {source_path('models', 'paper.yaml')}\nmodels: [full]\n"
+        "controllers: [{type: pismc}]\nscenarios:\n  - {name: tilt, x0: {pitch: 0.05}, duration: 20}\n"
+        "sweeps:\n  - {param: scenario.x0.pitch, range: [0.01, 0.1], count: 40}\n")
+    process = start_python("""
+        open("started", "w").close()
+        try:
+            twip.run_experiment("sweep.yaml", "out", jobs=1, report=False)
+        except KeyboardInterrupt:
+            print("INTERRUPTED")
+        """, tmp_path)
+    seconds, out, err = interrupt_after_start(process, tmp_path / "started")
+    assert "INTERRUPTED" in out, err[-2000:]
+    assert seconds < 15, f"took {seconds:.1f} s after SIGINT"
+    assert (tmp_path / "out" / "interrupted.json").exists(), os.listdir(tmp_path / "out")
+    assert not (tmp_path / "out" / ".twip.lock").exists()
+
+
+# ------------------------------------------------------------------ 11: bounded lists
+
+def test_a_hundred_thousand_disturbances_are_refused_at_once(tmp_path):
+    start = time.monotonic()
+    expect_exception("""
+        twip.simulate("reduced", controller=twip.Controller("lqr"), duration=1,
+                      disturbances=[{"type": "impulse", "t": 0.5, "impulse": 0.001, "width": 0.01}] * 10**5)
+        """, tmp_path, "ValueError", "disturbances", "at most 1000")
+    assert time.monotonic() - start < 30
+
+
+def test_a_hundred_thousand_reference_points_are_refused_at_once(tmp_path):
+    start = time.monotonic()
+    expect_exception("""
+        twip.Controller("lqr", reference=[{"t": k * 1e-3, "v": 0.0} for k in range(10**5)])
+        """, tmp_path, "ValueError", "reference", "at most 10000")
+    assert time.monotonic() - start < 30
+
+
+def test_every_class_has_its_own_repr(tmp_path):
+    rc, out, err = run_python("""
+        import twip._twip as m
+        missing = [n for n in dir(m) if isinstance(getattr(m, n), type)
+                   and not issubclass(getattr(m, n), BaseException)
+                   and "__repr__" not in getattr(m, n).__dict__]
+        print("MISSING", missing)
+        print(repr(twip.lqr(np.zeros((2, 2)), np.eye(2), np.eye(2), np.eye(2))))
+        print(repr(twip.PythonController(lambda t, e, z: [0, 0])))
+        """, tmp_path)
+    assert rc == 0, err
+    assert "MISSING []" in out, out
+    assert "twip.LqrResult(K 2x2" in out and "twip.PythonController(" in out, out

@@ -101,6 +101,7 @@ struct PipelineRun {
 /// design_controller -> build_run_controller -> run_measured -> describe_trajectory.
 /// Throws InputError for impossible specs (a trim that does not exist, unstabilizable poles)
 /// and SimulationError as simulate() does; a run that fails physically is a status.
-PipelineRun run_pipeline(const RunSpecification& spec);
+/// `stop`: simulate()'s cancel flag (twip.simulate's Ctrl-C).
+PipelineRun run_pipeline(const RunSpecification& spec, const std::atomic<bool>* stop = nullptr);
 
 }  // namespace twip

@@ -65,9 +65,14 @@ std::unique_ptr<Controller> build(const ControllerSpec& spec, const GainMatrix& 
     return std::make_unique<LqgController>(spec.label, std::move(d), o.sensing.sensor_set(),
                                            spec.options);
   } catch (const std::exception& e) {
+    const SensorSet& s = o.sensing.sensors;
+    const bool silent_channel =
+        s.gyro_noise_radps == 0.0 || s.accel_noise_mps2 == 0.0 || s.encoder_counts_per_rev == 0.0;
     throw input_error(source, key_of(spec, "type"), spec.type,
                       std::string("no Kalman filter for these sensors: ") + e.what() +
-                          " (every gyro, accelerometer and encoder channel needs noise > 0)");
+                          (silent_channel ? " (every gyro, accelerometer and encoder channel needs noise > 0)"
+                                          : " (a noise this large or small leaves the filter's Riccati "
+                                            "equation without a solution in double precision)"));
   }
 }
 

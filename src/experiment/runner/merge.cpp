@@ -1,6 +1,8 @@
 // twip merge: shard folders => one folder, identical to an unsharded run's.
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
@@ -189,7 +191,7 @@ std::pair<std::string, std::vector<TrajectoryCopy>> merged_runs(
     if (name.empty()) continue;
     const fs::path from = fs::path(runs.sources[r]).parent_path() / name;
     std::error_code ec;
-    if (!fs::is_regular_file(from, ec))
+    if (!fs::exists(fs::symlink_status(from, ec)))  // anything else: the opener names it
       throw input_error(runs.sources[r], "trajectory", name,
                         "run " + std::to_string(records.back().run) +
                             " names this file but the shard has none (" + from.string() + ")");
@@ -220,6 +222,21 @@ std::string merged_bisections(const GatheredTable& bisection, const std::vector<
   return records_csv(columns, records);
 }
 
+/// Refuses a folder that cannot be created (a file in its place or on its path) without
+/// creating anything: the first existing ancestor must be a directory.
+void check_creatable_directory(const std::string& dir) {
+  std::error_code ec;
+  for (fs::path p = fs::path(dir); !p.empty(); p = p.parent_path()) {
+    const fs::file_status status = fs::status(p, ec);
+    if (fs::exists(status)) {
+      if (!fs::is_directory(status))
+        throw InputError(dir + ": cannot create directory: " + std::strerror(ENOTDIR));
+      return;
+    }
+    if (p == p.parent_path()) return;
+  }
+}
+
 /// Throws Interrupted once `stop` is set (SIGINT/SIGTERM to merge): the lock is released by
 /// its destructor and every file written so far is complete; rerunning the merge finishes.
 void check_stop(const std::atomic<bool>* stop) {
@@ -248,7 +265,9 @@ void merge_shards(const std::vector<std::string>& dirs, const std::string& out_d
   const nlohmann::json e = parse_experiment(s.experiment, dirs.front() + "/experiment.json");
   const std::vector<size_t> order = run_order(s.runs, e["counts"]["runs"].get<long>(), dirs.front());
   // Read (and so validated, trajectories and sidecars too) before anything is written, the
-  // folder included: a damaged row or file leaves no merged folder.
+  // folder included: a damaged row or file leaves no merged folder. A folder that cannot be
+  // made is refused first.
+  check_creatable_directory(out_dir);
   const auto [runs, trajectories] = merged_runs(s.runs, order);
   const FolderLock lock(out_dir);  // creates the folder; one writer at a time
   remove_stale_temporaries(out_dir);

@@ -60,7 +60,7 @@ MeasuredRun run_measured(Plant& plant, const Controller& controller, const Scena
   return out;
 }
 
-PipelineRun run_pipeline(const RunSpecification& s) {
+PipelineRun run_pipeline(const RunSpecification& s, const std::atomic<bool>* stop) {
   PipelineRun out;
   const Scenario& scenario = s.scenario.scenario;
   out.designed = design_controller(s.controller, s.model, s.robot, s.options,
@@ -68,7 +68,7 @@ PipelineRun run_pipeline(const RunSpecification& s) {
   const auto controller = build_run_controller(s.controller, out.designed, out.controller, s.site.source);
   const auto plant = make_plant(s.model, s.robot, s.options, s.site.source);
   out.run = run_measured(*plant, *controller, scenario, out.controller.options.reference,
-                         s.robot.motor_supply_voltage, s.site.source);
+                         s.robot.motor_supply_voltage, s.site.source, stop);
   out.description = describe_trajectory(s.model, s.robot, s.controller, out.designed.K, s.scenario);
   return out;
 }
