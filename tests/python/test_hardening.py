@@ -269,3 +269,13 @@ def test_every_class_has_its_own_repr(tmp_path):
     assert rc == 0, err
     assert "MISSING []" in out, out
     assert "twip.LqrResult(K 2x2" in out and "twip.PythonController(" in out, out
+
+
+@pytest.mark.parametrize("expression", [
+    "twip.lqr(np.eye(2) * 1j, np.eye(2), np.eye(2), np.eye(2))",
+    "twip.lyap(np.eye(2).astype(complex), np.eye(2))",
+    "twip.discretize_zoh(np.eye(2), np.ones((2, 1)) + 0.5j, 0.01)",
+    "twip.ctrb_rank(np.eye(2), np.array([[1j], [0]]))",
+])
+def test_complex_matrices_are_refused_not_cast(tmp_path, expression):
+    expect_exception(expression, tmp_path, "ValueError", "complex entries")
