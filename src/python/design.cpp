@@ -30,7 +30,8 @@ Eigen::MatrixXd real_matrix(const py::object& value, const std::string& source, 
 
 }  // namespace
 
-void bind_design(py::module_& m) {
+/// LqrResult and LyapunovResult.
+void bind_design_results(py::module_& m) {
   // Wrong sizes, asymmetric weights, uncontrollable pairs: std::invalid_argument, which
   // pybind11 raises as ValueError; a failing SLICOT routine: RuntimeError naming it.
   py::class_<LqrResult>(m, "LqrResult", "K (u = -K x), the Riccati solution P, eig(A - B K)")
@@ -54,6 +55,10 @@ void bind_design(py::module_& m) {
                ", relative_residual=" + format_number(r.relative_residual) + ")";
       });
 
+}
+
+void bind_design(py::module_& m) {
+  bind_design_results(m);
   // Every matrix argument is read by real_matrix: a complex array is refused (NumPy would
   // drop its imaginary part with only a warning), then the work runs without the GIL.
   m.def("place", [](const py::object& A, const py::object& B, const Eigen::VectorXcd& poles) {
