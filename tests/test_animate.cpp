@@ -204,7 +204,7 @@ TEST_F(CliAnimate, BadTrajectoriesExitTwoAndLeaveNoGif) {
     expect_refused({"animate", c.name, "-o", "out.gif"}, c.fragments, files);
   }
   SCOPED_TRACE("missing file");
-  expect_refused({"animate", "nope.csv", "-o", "out.gif"}, {"nope.csv", "no such file"}, files);
+  expect_refused({"animate", "nope.csv", "-o", "out.gif"}, {"nope.csv", "No such file"}, files);
 }
 
 TEST_F(CliAnimate, BadOptionsExitTwo) {

@@ -173,9 +173,10 @@ TEST_F(RobotParamsFiles, LongNonNumericValueIsRefusedInLinearTime) {
 }
 
 TEST_F(RobotParamsFiles, HugeFileIsRefusedWithoutReadingItAll) {
-  // /dev/zero as a robot file would otherwise be read until memory runs out.
+  // /dev/zero as a robot file would otherwise be read until memory runs out: the one input
+  // opener takes regular files only.
   expect_input_error([] { twip::load_robot_params("/dev/zero"); },
-                     {"/dev/zero", "larger than 1048576 bytes"});
+                     {"/dev/zero", "not a regular file (a character device)"});
   const std::string path = write("big.yaml", std::string(std::size_t{1} << 21, '#'));
   expect_input_error([&] { twip::load_robot_params(path); }, {path, "larger than 1048576 bytes"});
 }
