@@ -14,6 +14,7 @@
 #include "test_support.hpp"
 #include "twip/errors.hpp"
 #include "twip/io/atomic_file.hpp"
+#include "twip/io/folder_lock.hpp"
 
 namespace {
 
@@ -113,6 +114,39 @@ TEST_F(OutputPath, AnEmptyOutputFolderIsRefusedByRunAndMerge) {
     EXPECT_NE(r.err.find("-o: <empty>: the output folder must not be empty"), std::string::npos) << r.err;
   }
   EXPECT_FALSE(fs::exists("/runs.csv"));
+}
+
+// Issue 23, items 4 and 7: a study's animation goes through the same check (the script's
+// rename would replace a FIFO), and the folder lock leaves a non-regular .twip.lock alone.
+TEST_F(OutputPath, AStudyAnimationOntoAFifoIsRefusedAndTheFifoKept) {
+  write("e.yaml", "name: e\nrobot: " + twip::testing::source_file("models/paper.yaml") +
+                      "\nmodels: [reduced]\ncontrollers: [{name: lqr, type: lqr}]\ntrajectories: all\n"
+                      "scenarios:\n  - {name: s, x0: {pitch: 0.1}, duration: 0.2}\n"
+                      "animations:\n  - {controller: lqr, models: [reduced], file: a.gif}\n");
+  fs::create_directory(path("out"));
+  ASSERT_EQ(::mkfifo(path("out/a.gif").c_str(), 0666), 0);
+  const auto r = run_cli({"run", "e.yaml", "-o", "out", "--quiet"}, dir_);
+  EXPECT_EQ(r.exit_code, 2) << describe(r);
+  EXPECT_NE(r.err.find("a.gif: cannot write: a FIFO"), std::string::npos) << r.err;
+  EXPECT_EQ(kind(path("out/a.gif")), S_IFIFO);
+  EXPECT_FALSE(fs::exists(path("out/.twip.lock")));
+}
+
+TEST_F(OutputPath, TheFolderLockNeverRemovesWhatItDidNotCreate) {
+  fs::create_directory(path("out"));
+  ASSERT_EQ(::mkfifo(path("out/.twip.lock").c_str(), 0666), 0);
+  expect_input_error([&] { twip::FolderLock lock(path("out").string()); },
+                     {".twip.lock", "is a FIFO", "not twip's lock file"});
+  EXPECT_EQ(kind(path("out/.twip.lock")), S_IFIFO);
+  fs::remove(path("out/.twip.lock"));
+  write("target", "keep");
+  fs::create_symlink(path("target"), path("out/.twip.lock"));
+  expect_input_error([&] { twip::FolderLock lock(path("out").string()); }, {"is a symlink"});
+  EXPECT_EQ(slurp_existing(path("target")), "keep");
+  EXPECT_EQ(kind(path("out/.twip.lock")), S_IFLNK);
+  fs::remove(path("out/.twip.lock"));
+  { twip::FolderLock lock(path("out").string()); }  // a regular lock file: taken and removed
+  EXPECT_FALSE(fs::exists(path("out/.twip.lock")));
 }
 
 }  // namespace

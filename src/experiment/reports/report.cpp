@@ -97,7 +97,9 @@ std::vector<std::string> make_animations(const Inputs& in, const std::string& ou
     std::string command = "/usr/bin/python3 ";
     command += quoted(TWIP_ANIMATE_SCRIPT);
     command += " -o ";
-    command += quoted((fs::path(out_dir) / file).string());
+    // The one output-path check, as for every writer: a FIFO or device node named like the
+    // animation is refused (InputError), never replaced by the script's rename.
+    command += quoted(check_output_path((fs::path(out_dir) / file).string()));
     command += " --max-frames 300 --labels ";
     for (size_t i = 0; i < labels.size(); ++i) command += (i ? "," : "") + labels[i];
     command += " --";

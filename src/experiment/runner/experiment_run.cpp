@@ -426,7 +426,9 @@ int run_experiment(const Experiment& e, const std::string& out_dir, std::ostream
   const nlohmann::json lin = DesignPhase(e, context, log).run();
   context.stop = options.stop;
   const FolderLock lock(out_dir);  // one writer; a killed one's temporaries go now
-  remove_stale_temporaries(out_dir);
+  if (const int removed = remove_stale_temporaries(out_dir))  // said, never silent
+    log << "twip: removed " << removed << " temporary file(s) of writers that no longer run from "
+        << out_dir << "\n";
 
   Phases phases{e, plan, context, options, out_dir, log, {}};
   phases.jobs = options.jobs > 0 ? options.jobs

@@ -270,7 +270,9 @@ void merge_shards(const std::vector<std::string>& dirs, const std::string& out_d
   check_creatable_directory(out_dir);
   const auto [runs, trajectories] = merged_runs(s.runs, order);
   const FolderLock lock(out_dir);  // creates the folder; one writer at a time
-  remove_stale_temporaries(out_dir);
+  if (const int removed = remove_stale_temporaries(out_dir))  // said, never silent
+    log << "twip: removed " << removed << " temporary file(s) of writers that no longer run from "
+        << out_dir << "\n";
   const std::string bisection =
       s.any_bisection ? merged_bisections(s.bisection, e["models"].get<std::vector<std::string>>()) : "";
   write_file_atomically(out_dir + "/experiment.json", s.experiment);
