@@ -149,4 +149,26 @@ TEST_F(OutputPath, TheFolderLockNeverRemovesWhatItDidNotCreate) {
   EXPECT_FALSE(fs::exists(path("out/.twip.lock")));
 }
 
+// Issue 23 (minor): `run -o` and `merge -o` into another study's folder say that its
+// trajectories stay (they were kept silently).
+TEST_F(OutputPath, AnotherStudysTrajectoriesInTheFolderAreNamedNotSilentlyKept) {
+  const std::string robot = twip::testing::source_file("models/paper.yaml");
+  const auto study = [&](const std::string& controller) {
+    return "name: e\nrobot: " + robot + "\nmodels: [reduced]\ncontrollers: [{name: " + controller +
+           ", type: lqr}]\ntrajectories: all\nscenarios:\n  - {name: s, duration: 0.1}\n";
+  };
+  write("a.yaml", study("first"));
+  write("b.yaml", study("second"));
+  ASSERT_EQ(run_cli({"run", "a.yaml", "-o", "out", "--quiet", "--no-report"}, dir_).exit_code, 0);
+  const auto r = run_cli({"run", "b.yaml", "-o", "out", "--no-report"}, dir_);
+  EXPECT_EQ(r.exit_code, 0) << describe(r);
+  EXPECT_NE(r.err.find("twip: warning: out holds 2 trajectory file(s) this study does not write"),
+            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("trajectories/reduced_first.csv"), std::string::npos) << r.err;
+  ASSERT_EQ(run_cli({"run", "a.yaml", "-o", "shard", "--quiet", "--no-report"}, dir_).exit_code, 0);
+  const auto m = run_cli({"merge", "-o", "out", "shard"}, dir_);
+  EXPECT_EQ(m.exit_code, 0) << describe(m);
+  EXPECT_NE(m.err.find("trajectories/reduced_second.csv"), std::string::npos) << m.err;
+}
+
 }  // namespace

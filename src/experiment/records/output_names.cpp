@@ -5,10 +5,14 @@
 
 #include <climits>
 #include <filesystem>
+#include <algorithm>
 #include <map>
+#include <set>
 
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
+#include "twip/io/folder_lock.hpp"
+#include "twip/io/results.hpp"
 
 namespace twip {
 namespace {
@@ -80,6 +84,39 @@ void check_output_names(const RunContext& context, const std::string& out_dir) {
     check_length(context.experiment->source, "animations.file", fs::path(a.file).filename().string(),
                  out_dir + "/" + a.file, limits);
   if (context.save_trajectories) check_trajectory_names(context, out_dir, limits);
+}
+
+std::vector<std::string> trajectory_names(const RunContext& c) {
+  std::vector<std::string> names;
+  if (!c.save_trajectories) return names;
+  for (long k = 0; k < c.plan->group_count(); ++k)
+    for (int m = 0; m < c.plan->models(); ++m) names.push_back(trajectory_path(c, c.plan->group(k), m));
+  return names;
+}
+
+std::vector<std::string> foreign_trajectories(const std::string& out_dir, const std::vector<std::string>& names) {
+  std::set<std::string> own;
+  for (const std::string& n : names) own.insert(n), own.insert(trajectory_sidecar_path(n));
+  std::vector<std::string> foreign;
+  std::error_code ec;
+  const fs::path folder = fs::path(out_dir.empty() ? "." : out_dir) / "trajectories";
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = "trajectories/" + it->path().filename().string();
+    const bool trajectory = name.size() > 4 && (name.compare(name.size() - 4, 4, ".csv") == 0 ||
+                                                name.compare(name.size() - 9, 9, ".csv.json") == 0);
+    if (trajectory && temporary_file_pid(it->path().filename().string()) < 0 && !own.count(name))
+      foreign.push_back(name);
+  }
+  std::sort(foreign.begin(), foreign.end());
+  return foreign;
+}
+
+void warn_foreign_trajectories(const std::vector<std::string>& foreign, const std::string& out_dir,
+                               std::ostream& log) {
+  if (foreign.empty()) return;
+  log << "twip: warning: " << (out_dir.empty() ? "." : out_dir) << " holds " << foreign.size()
+      << " trajectory file(s) this study does not write (another study's?), kept as they are: "
+      << shorten_for_message(foreign.front()) << (foreign.size() > 1 ? ", ..." : "") << "\n";
 }
 
 }  // namespace twip

@@ -429,6 +429,7 @@ int run_experiment(const Experiment& e, const std::string& out_dir, std::ostream
   if (const int removed = remove_stale_temporaries(out_dir))  // said, never silent
     log << "twip: removed " << removed << " temporary file(s) of writers that no longer run from "
         << out_dir << "\n";
+  warn_foreign_trajectories(foreign_trajectories(out_dir, trajectory_names(context)), out_dir, log);
 
   Phases phases{e, plan, context, options, out_dir, log, {}};
   phases.jobs = options.jobs > 0 ? options.jobs

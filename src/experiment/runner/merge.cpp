@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../records/output_names.hpp"
 #include "../reports/report.hpp"
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
@@ -273,6 +274,11 @@ void merge_shards(const std::vector<std::string>& dirs, const std::string& out_d
   if (const int removed = remove_stale_temporaries(out_dir))  // said, never silent
     log << "twip: removed " << removed << " temporary file(s) of writers that no longer run from "
         << out_dir << "\n";
+  {
+    std::vector<std::string> names;
+    for (const TrajectoryCopy& copy : trajectories) names.push_back(copy.name.string());
+    warn_foreign_trajectories(foreign_trajectories(out_dir, names), out_dir, log);
+  }
   const std::string bisection =
       s.any_bisection ? merged_bisections(s.bisection, e["models"].get<std::vector<std::string>>()) : "";
   write_file_atomically(out_dir + "/experiment.json", s.experiment);
