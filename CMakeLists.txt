@@ -113,6 +113,10 @@ target_compile_options(twip PRIVATE -Wall -Wextra)
 # Python module (src/python/CMakeLists.txt). Components: runtime (the command, the Python
 # module, the scripts) and dev (library, headers, CMake and pkg-config files): the two Debian
 # packages twip and libtwip-dev (cpack -G DEB).
+# Installing (make install, cpack) does not build first: it installs what was built. cpack in
+# the package tests would otherwise rebuild (and relink) the tree under the tests running
+# beside it whenever a source changed since the build.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 install(TARGETS twip RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 install(TARGETS twip_lib EXPORT twipTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../src/experiment/controller_kinds/kind.hpp"
+#include "../src/experiment/file/experiment_schema.hpp"
 #include "test_support.hpp"
 #include "twip/errors.hpp"
 #include "twip/experiment/experiment.hpp"
@@ -285,6 +286,13 @@ TEST_F(CliKeyFlags, HelpListsOnlyTheCommandsOwnFlags) {
     EXPECT_NE(r.out.find("--mujoco-timestep"), std::string::npos) << r.out;
   }
   const RunResult trim = run({"trim", "--help"});
+  // The model options' help is their experiment-file declaration (key doc), flag by flag;
+  // constraint_tolerance and max_step have no flag (their defaults suit every command).
+  for (const auto& key : twip::experiment_schema::model_options_keys()) {
+    if (key.name == "constraint_tolerance" || key.name == "max_step") continue;
+    EXPECT_NE(trim.out.find(twip::as_flag(key.name)), std::string::npos) << key.name;
+    EXPECT_NE(trim.out.find(key.doc), std::string::npos) << key.name << "\n" << trim.out;
+  }
   EXPECT_EQ(trim.out.find("--integral-weight"), std::string::npos) << trim.out;
   EXPECT_NE(trim.out.find("--mujoco-timestep"), std::string::npos) << trim.out;
 }

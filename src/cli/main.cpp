@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "model_flags.hpp"
 #include "twip/errors.hpp"
 #include "twip/experiment/controller_spec.hpp"
 #include "twip/format.hpp"
@@ -109,12 +110,8 @@ const std::vector<Command>& commands() {
   return table;
 }
 
-constexpr const char* kModelOptionsHelp = R"(Model options (the experiment file's model_options keys): [--accuracy TOL]
-  [--integrator NAME] [--max-steps-per-run N]
-  mujoco only: [--mujoco-timestep DT] [--mujoco-integrator euler|rk4]
-  [--mujoco-contact sphere|cylinder] [--mujoco-friction MU] [--mujoco-solref T,ZETA]
-  [--mujoco-solimp DMIN,DMAX,WIDTH]  (docs/experiment_files.md, model_options)
-)";
+constexpr const char* kModelOptionsHelp =
+    "Model options (the experiment file's model_options keys, docs/experiment_files.md):\n";
 
 constexpr const char* kControllerHelp = R"(Controller flags: --controller KIND, then the keys of that kind in an experiment
 file as flags (integral_weight is --integral-weight), each value the key's YAML value (a
@@ -151,7 +148,8 @@ std::pair<std::vector<char*>, bool> without_quiet(int argc, char** argv) {
 /// the kind table), exit codes.
 void print_footer(unsigned sections) {
   if (sections & kModelOptions)
-    std::cout << kModelOptionsHelp << "models: " << twip::one_of(twip::model_names()) << "\n";
+    std::cout << kModelOptionsHelp << twip::cli::model_option_flags_help()
+              << "models: " << twip::one_of(twip::model_names()) << "\n";
   if (sections & kController)
     std::cout << kControllerHelp << "kinds (--controller KIND) and their flags:\n"
               << twip::controller_flags_help();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <optional>
 
+#include "../experiment/file/experiment_schema.hpp"
 #include "twip/errors.hpp"
 #include "twip/experiment/experiment.hpp"
 #include "twip/format.hpp"
@@ -66,6 +67,17 @@ std::vector<std::string> model_option_flags() {
   std::vector<std::string> flags{"--accuracy", "--integrator", "--max-steps-per-run"};
   flags.insert(flags.end(), kMujocoFlags.begin(), kMujocoFlags.end());
   return flags;
+}
+
+std::string model_option_flags_help() {
+  const std::vector<std::string> flags = model_option_flags();
+  std::string help;
+  for (const auto& key : experiment_schema::model_options_keys()) {
+    const std::string flag = as_flag(key.name);
+    if (std::find(flags.begin(), flags.end(), flag) == flags.end()) continue;
+    help += "  " + flag + (key.unit.empty() ? "" : " (" + key.unit + ")") + ": " + key.doc + "\n";
+  }
+  return help;
 }
 
 ModelOptions model_options_from(const Args& args, const std::vector<std::string>& models) {

@@ -18,6 +18,9 @@ RobotParams robot_from(const Args& args);
 /// --mujoco-integrator, --mujoco-contact, --mujoco-friction, --mujoco-solref T,ZETA,
 /// --mujoco-solimp DMIN,DMAX,WIDTH (the experiment file's model_options keys).
 std::vector<std::string> model_option_flags();
+/// One line per flag above: the flag, its unit and the model_options key's doc (the experiment
+/// file's declaration, experiment_schema::model_options_keys()).
+std::string model_option_flags_help();
 /// Those flags, checked for each model that will be built (the plant and the design model),
 /// naming the flag; a --mujoco-* flag is refused unless one of `models` is "mujoco".
 ModelOptions model_options_from(const Args& args, const std::vector<std::string>& models);

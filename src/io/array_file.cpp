@@ -18,39 +18,37 @@ bool all_of(const json& list, bool (json::*test)() const) {
   return true;
 }
 
-NamedArray real_array(const std::string& name, std::vector<std::size_t> shape, std::vector<double> values) {
+/// An array's name, kind and shape; the caller fills the values of its kind.
+NamedArray array_of(const std::string& name, NamedArray::Kind kind, std::vector<std::size_t> shape) {
   NamedArray a;
   a.name = name;
+  a.kind = kind;
   a.shape = std::move(shape);
+  return a;
+}
+
+NamedArray real_array(const std::string& name, std::vector<std::size_t> shape, std::vector<double> values) {
+  NamedArray a = array_of(name, NamedArray::Kind::real, std::move(shape));
   a.real = std::move(values);
   return a;
 }
 
 NamedArray integer_array(const std::string& name, std::vector<std::size_t> shape,
                          std::vector<std::int64_t> values) {
-  NamedArray a;
-  a.name = name;
-  a.kind = NamedArray::Kind::integer;
-  a.shape = std::move(shape);
+  NamedArray a = array_of(name, NamedArray::Kind::integer, std::move(shape));
   a.integer = std::move(values);
   return a;
 }
 
 /// [[re, im], ...] => complex 1-D.
 NamedArray complex_array(const std::string& name, const json& pairs) {
-  NamedArray a;
-  a.name = name;
-  a.kind = NamedArray::Kind::complex;
-  a.shape = {pairs.size()};
+  NamedArray a = array_of(name, NamedArray::Kind::complex, {pairs.size()});
   for (const json& z : pairs) a.complex.emplace_back(z.at(0).get<double>(), z.at(1).get<double>());
   return a;
 }
 
 NamedArray text_array(const std::string& name, std::vector<std::size_t> shape, std::vector<std::string> text) {
-  NamedArray a;
-  a.name = name;
-  a.kind = NamedArray::Kind::text;
-  a.shape = std::move(shape);
+  NamedArray a = array_of(name, NamedArray::Kind::text, std::move(shape));
   a.text = std::move(text);
   return a;
 }

@@ -11,6 +11,7 @@
 # - the same source built with `pkg-config --cflags --libs --static twip` prints it too.
 # Exit 0: all of it; 1: a failure (what differed is printed).
 set -uo pipefail
+. "$(dirname "$0")/tiny_study.sh"
 build=$(realpath "$1")
 src=$(realpath "$2")
 in_tree_example=$(realpath "$3")
@@ -40,13 +41,7 @@ log "installed: $got"
 # (plot_results.py OUT_DIR: the marker goes into OUT_DIR.)
 sed -i "1a import os as _o, sys as _s; open(_o.path.join(_s.argv[1], 'installed_scripts_used'), 'w').close()" \
   "$prefix/share/twip/scripts/plot_results.py"
-cat >"$work/tiny.yaml" <<STUDY
-name: tiny
-robot: $src/models/paper.yaml
-models: [reduced]
-controllers: [{name: lqr, type: lqr, control_dt: 0.002}]
-scenarios: [{name: tilt, x0: {pitch: 0.1}, duration: 0.2, sample_dt: 0.01}]
-STUDY
+write_tiny_study "$work/tiny.yaml" "$src"
 (cd "$work" && "$prefix/bin/twip" run tiny.yaml -o out --quiet) || fail "installed twip run"
 [ -e "$work/out/installed_scripts_used" ] || fail "the installed twip ran the source tree's plot script"
 [ -s "$work/out/report.md" ] || fail "no report.md from the installed twip"

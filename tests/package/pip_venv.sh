@@ -14,6 +14,7 @@
 # The CMake build is in SOURCE_DIR/build-pip (ccache shares build/'s objects). Exit 0 / 1;
 # 77 when python3 -m venv or python3-build is missing.
 set -uo pipefail
+. "$(dirname "$0")/tiny_study.sh"
 src=$(realpath "$1")
 build=$(realpath "$2")
 fail() { echo "twip pip test: FAILED: $*"; exit 1; }
@@ -59,13 +60,7 @@ PY
 scripts=$("$work/venv/bin/python3" -c "import os, twip; print(os.path.join(os.path.dirname(twip.__file__), 'share/twip/scripts'))")
 sed -i "1a import os as _o, sys as _s; open(_o.path.join(_s.argv[1], 'packaged_scripts_used'), 'w').close()" \
   "$scripts/plot_results.py" || fail "no plot_results.py in $scripts"
-cat >tiny.yaml <<STUDY
-name: tiny
-robot: $src/models/paper.yaml
-models: [reduced]
-controllers: [{name: lqr, type: lqr, control_dt: 0.002}]
-scenarios: [{name: tilt, x0: {pitch: 0.1}, duration: 0.2, sample_dt: 0.01}]
-STUDY
+write_tiny_study tiny.yaml "$src"
 "$work/venv/bin/twip" run tiny.yaml -o study --quiet || fail "venv twip run"
 [ -e study/packaged_scripts_used ] || fail "the venv's twip ran another plot script than its package's"
 log "venv: import twip ($version), twip console script, same simulate bytes, packaged scripts"
