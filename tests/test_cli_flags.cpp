@@ -299,11 +299,20 @@ TEST_F(CliKeyFlags, HelpListsOnlyTheCommandsOwnFlags) {
 
 // Every flag a command's --help names is one that command takes: its parser does not call it
 // an unknown option (the help's sections are the command's own).
+// The commands come from `twip --help` (the command table), so a new command is covered: its
+// help prints its declared flags (command_flags.cpp), and each must be one its parser takes.
 TEST_F(CliKeyFlags, EveryFlagInACommandsHelpIsOneItTakes) {
   const std::regex flag_pattern("--[a-zA-Z][a-zA-Z0-9-]*");
-  for (const std::string command : {"trim", "linearize", "design", "simulate", "run", "margins",
-                                    "merge", "animate", "export"}) {
+  const std::string usage = run({"--help"}).out;
+  const std::regex command_pattern("\n  twip ([a-z]+) ");
+  std::vector<std::string> commands;
+  for (auto it = std::sregex_iterator(usage.begin(), usage.end(), command_pattern);
+       it != std::sregex_iterator(); ++it)
+    commands.push_back((*it)[1]);
+  EXPECT_EQ(commands.size(), 9u) << usage;
+  for (const std::string& command : commands) {
     const std::string help = run({command, "--help"}).out;
+    EXPECT_NE(help.find("\nflags:\n"), std::string::npos) << command << help;
     ASSERT_FALSE(help.empty()) << command;
     std::set<std::string> flags;
     for (auto it = std::sregex_iterator(help.begin(), help.end(), flag_pattern);

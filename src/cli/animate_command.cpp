@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "args.hpp"
+#include "command_flags.hpp"
 #include "commands.hpp"
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
@@ -57,8 +58,7 @@ struct AnimateRequest {
 /// Checks every flag and path before the script runs (animate.py only reserves its file).
 AnimateRequest read_request(int argc, char** argv) {
   using twip::input_error;
-  const twip::cli::Args a = twip::cli::parse_args(
-      argc, argv, {"-o", "--params", "--fps", "--speed", "--max-frames", "--labels"}, {});
+  const twip::cli::Args a = twip::cli::parse_command(argc, argv, "animate");
   AnimateRequest r{a.positional, a.get("-o"), a.get("--params"), a.get("--labels"),
                    a.get("--fps", "25"), a.get("--speed", "1"), a.has("--labels")};
   const std::vector<std::string>& inputs = r.inputs;

@@ -10,8 +10,6 @@
 
 namespace twip::cli {
 
-std::vector<std::string> array_output_flags() { return {"--format", "-o"}; }
-
 void check_array_output(const Args& a) {
   const std::vector<std::string>& formats = array_file_formats();
   const std::string format = a.get("--format", "json");

@@ -9,8 +9,6 @@
 
 namespace twip::cli {
 
-/// The valued flags this adds to a command: --format, -o.
-std::vector<std::string> array_output_flags();
 
 /// Refuses a bad --format, and npz/mat without -o (binary data is no terminal output). Call
 /// before the work, so bad flags fail at once.

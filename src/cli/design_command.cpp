@@ -9,6 +9,7 @@
 #include "array_output.hpp"
 #include "design_report.hpp"
 #include "loop_flags.hpp"
+#include "command_flags.hpp"
 #include "commands.hpp"
 #include "model_flags.hpp"
 #include "operating_flags.hpp"
@@ -57,11 +58,7 @@ nlohmann::json lyapunov_json(const Eigen::MatrixXd& closed) {
 }  // namespace
 
 int design_command(int argc, char** argv, std::ostream&) {
-  std::vector<std::string> valued{"--model", "--params", "--set", "--about", "--delay"};
-  for (const std::string& flag : controller_flags()) valued.push_back(flag);
-  for (const std::string& flag : model_option_flags()) valued.push_back(flag);
-  for (const std::string& flag : array_output_flags()) valued.push_back(flag);
-  const Args a = parse_args(argc, argv, valued, {"--json"});
+  const Args a = parse_command(argc, argv, "design");
   require_no_positional(a);
   check_array_output(a);
   const std::string model = require_model(a);

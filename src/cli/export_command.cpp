@@ -1,6 +1,7 @@
 // `twip export`: the robot as URDF or MJCF (twip/io/robot_description.hpp).
 #include <algorithm>
 
+#include "command_flags.hpp"
 #include "commands.hpp"
 #include "model_flags.hpp"
 #include "twip/errors.hpp"
@@ -11,7 +12,7 @@
 namespace twip::cli {
 
 int export_command(int argc, char** argv, std::ostream& info) {
-  const Args a = parse_args(argc, argv, {"--format", "--params", "--set", "-o"}, {});
+  const Args a = parse_command(argc, argv, "export");
   require_no_positional(a);
   const std::vector<std::string>& formats = robot_description_formats();
   const std::string format = a.get("--format");

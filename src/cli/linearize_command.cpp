@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "array_output.hpp"
+#include "command_flags.hpp"
 #include "commands.hpp"
 #include "model_flags.hpp"
 #include "operating_flags.hpp"
@@ -34,10 +35,7 @@ void require_finite(const LinearModel& lin, const std::string& model) {
 }  // namespace
 
 int linearize_command(int argc, char** argv, std::ostream&) {
-  std::vector<std::string> valued{"--model", "--params", "--set", "--about"};
-  for (const std::string& flag : model_option_flags()) valued.push_back(flag);
-  for (const std::string& flag : array_output_flags()) valued.push_back(flag);
-  const Args a = parse_args(argc, argv, valued, {"--json"});
+  const Args a = parse_command(argc, argv, "linearize");
   require_no_positional(a);
   check_array_output(a);
   const std::string model = require_model(a);

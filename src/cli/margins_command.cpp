@@ -4,6 +4,7 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "command_flags.hpp"
 #include "commands.hpp"
 #include "loop_flags.hpp"
 #include "model_flags.hpp"
@@ -17,10 +18,7 @@
 namespace twip::cli {
 
 int margins_command(int argc, char** argv, std::ostream&) {
-  std::vector<std::string> valued{"--model", "--params", "--set", "--delay", "--bode", "--about"};
-  for (const std::string& flag : controller_flags()) valued.push_back(flag);
-  for (const std::string& flag : model_option_flags()) valued.push_back(flag);
-  const Args a = parse_args(argc, argv, valued, {"--json"});
+  const Args a = parse_command(argc, argv, "margins");
   require_no_positional(a);
   PairingRequest request;
   request.model = require_model(a);

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "args.hpp"
+#include "command_flags.hpp"
 #include "commands.hpp"
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
@@ -71,8 +72,7 @@ RunOptions run_options_from(const Args& a, const std::ostream& info) {
 
 int run_command(int argc, char** argv, std::ostream& info) {
   install_stop_handlers();  // first: a signal during loading or design also ends cleanly
-  const Args a = parse_args(argc, argv, {"-o", "--set", "--jobs", "--shard", "--run"},
-                            {"--dump", "--no-report", "--resume"});
+  const Args a = parse_command(argc, argv, "run");
   if (a.positional.size() != 1)
     throw input_error("command line", "run", std::to_string(a.positional.size()) + " files",
                       "expected exactly one experiment file");
@@ -97,7 +97,7 @@ int run_command(int argc, char** argv, std::ostream& info) {
 
 int merge_command(int argc, char** argv, std::ostream& info) {
   install_stop_handlers();
-  const Args a = parse_args(argc, argv, {"-o"}, {});
+  const Args a = parse_command(argc, argv, "merge");
   if (!a.has("-o")) throw input_error("command line", "-o", "", "required: the merged folder");
   require_output_folder(a.get("-o"));
   if (a.positional.empty()) throw input_error("command line", "DIR", "", "give the shard folders");

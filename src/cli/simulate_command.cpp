@@ -3,6 +3,7 @@
 #include <iostream>
 #include <optional>
 
+#include "command_flags.hpp"
 #include "commands.hpp"
 #include "model_flags.hpp"
 #include "operating_flags.hpp"
@@ -43,13 +44,7 @@ Scenario scenario_from(const Args& a) {
 }  // namespace
 
 int simulate_command(int argc, char** argv, std::ostream& info) {
-  std::vector<std::string> valued{"--model",    "--params",     "--set",        "--x0",
-                                  "--voltage-offset", "--duration", "--stop-pitch", "--sample-dt",
-                                  "--about",
-                                  "-o"};
-  for (const std::string& flag : controller_flags()) valued.push_back(flag);
-  for (const std::string& flag : model_option_flags()) valued.push_back(flag);
-  const Args a = parse_args(argc, argv, valued, {});
+  const Args a = parse_command(argc, argv, "simulate");
   require_no_positional(a);
   if (!a.has("-o")) throw input_error("command line", "-o", "", "required: the output CSV path");
   const std::string model = require_model(a);

@@ -1,6 +1,7 @@
 // `twip trim`: the equilibrium state and voltages of a model at a steady motion, as JSON.
 #include <iostream>
 
+#include "command_flags.hpp"
 #include "commands.hpp"
 #include "model_flags.hpp"
 #include "operating_flags.hpp"
@@ -8,9 +9,7 @@
 namespace twip::cli {
 
 int trim_command(int argc, char** argv, std::ostream&) {
-  std::vector<std::string> valued{"--model", "--params", "--set", "--v", "--heading-rate", "--slope"};
-  for (const std::string& flag : model_option_flags()) valued.push_back(flag);
-  const Args a = parse_args(argc, argv, valued, {"--json"});
+  const Args a = parse_command(argc, argv, "trim");
   require_no_positional(a);
   const std::string model = require_model(a);
   auto plant = make_plant(model, robot_from(a), model_options_from(a, {model}));

@@ -1,0 +1,102 @@
+// Every command's own flags (command_flags.hpp), one table.
+#include "command_flags.hpp"
+
+#include <algorithm>
+#include <map>
+#include <stdexcept>
+
+#include "model_flags.hpp"
+#include "operating_flags.hpp"
+#include "twip/format.hpp"
+#include "twip/models/models.hpp"
+
+namespace twip::cli {
+namespace {
+
+// Flags several commands take, each declared once.
+Flag model_flag() { return {"--model", "NAME", "the model: " + one_of(model_names()) + " (required)"}; }
+const Flag kParams{"--params", "FILE", "robot parameter file (default: the paper's robot, models/paper.yaml)"};
+const Flag kSet{"--set", "KEY=VALUE", "a robot parameter (chassis_mass=1.5 or robot.chassis_mass=1.5), repeatable"};
+const Flag kAbout{"--about", "v=..,heading_rate=..,slope=..",
+                  "about the trim of this steady motion (each key optional, default 0)"};
+const Flag kJson{"--json", "", "compact JSON on one line (default: indented)"};
+const Flag kFormat{"--format", "json|npz|mat", "output format (default json); npz and mat need -o"};
+const Flag kArrayOut{"-o", "FILE", "write the output here (atomically) instead of stdout"};
+const Flag kDelay{"--delay", "D", "extra measurement delay of the sampled loop, s (at most 100 control periods)"};
+
+std::map<std::string, CommandFlags> make_table() {
+  std::map<std::string, CommandFlags> t;
+  t["trim"] = {{model_flag(), kParams, kSet,
+                {"--v", "V", "speed of the steady motion, m/s (default 0)"},
+                {"--heading-rate", "W", "heading rate, rad/s (default 0)"},
+                {"--slope", "A", "straight uphill on a slope of A rad (default 0)"}, kJson},
+               kModelOptionFlags};
+  t["linearize"] = {{model_flag(), kParams, kSet, kAbout, kFormat, kArrayOut, kJson}, kModelOptionFlags};
+  t["design"] = {{model_flag(), kParams, kSet, kAbout, kDelay, kFormat, kArrayOut, kJson},
+                 kModelOptionFlags | kControllerFlags};
+  t["simulate"] = {
+      {model_flag(), kParams, kSet,
+       {"--x0", "s=..,v=..,pitch=..,pitch_rate=..,heading=..,heading_rate=..", "initial state by name (default 0)"},
+       {"--voltage-offset", "R=V,L=V,from=T", "volts added to each motor's command from t = from"},
+       {"--duration", "T", "simulated time, s (default 10)"},
+       {"--stop-pitch", "RAD", "beyond this tilt the robot fell: the run stops (default 1.2)"},
+       {"--sample-dt", "DT", "output sample period, s (default 0.01)"},
+       {"--about", "v=V,heading_rate=W,slope=A",
+        "u = u_trim - K (y - y_ref) designed at that trim, s_ref = V t, heading_ref = W t, on slope A"},
+       {"-o", "OUT.csv", "the trajectory (required); OUT.csv.json beside it says what it is"}},
+      kModelOptionFlags | kControllerFlags};
+  t["run"] = {{{"-o", "DIR", "the output folder (default results/<name>)"},
+               {"--set", "KEY=VALUE", "any key path of the file, set before it is read, repeatable"},
+               {"--jobs", "N", "threads (default: the CPUs this process may use); same results for any N"},
+               {"--shard", "I/N", "only shard I of N, for job arrays"},
+               {"--run", "INDEX", "only that run's group, trajectories saved"},
+               {"--dump", "", "print the resolved experiment as JSON and exit"},
+               {"--no-report", "", "no figures or report.md"},
+               {"--resume", "", "run only the runs an interrupted run of the same folder lacks"}}};
+  t["margins"] = {{model_flag(), kParams, kSet, kAbout, kDelay,
+                   {"--bode", "FILE.csv", "write the loops' frequency responses"}, kJson},
+                  kModelOptionFlags | kControllerFlags};
+  t["merge"] = {{{"-o", "OUT", "the merged folder (required)"}}};
+  t["animate"] = {{kParams,
+                   {"--labels", "A,B", "labels of the two trajectories"},
+                   {"--fps", "N", "frames per second (default 25)"},
+                   {"--speed", "X", "playback speed (default 1)"},
+                   {"--max-frames", "N", "at most this many frames (default 400)"},
+                   {"-o", "OUT.gif", "the animation (required)"}}};
+  t["export"] = {{{"--format", "urdf|mjcf", "the description format (required)"}, kParams, kSet,
+                  {"-o", "OUT", "the file written (required)"}}};
+  return t;
+}
+
+}  // namespace
+
+const CommandFlags& command_flags(const std::string& command) {
+  static const std::map<std::string, CommandFlags> table = make_table();
+  const auto it = table.find(command);
+  if (it == table.end()) throw std::logic_error("no flags declared for command " + command);
+  return it->second;
+}
+
+Args parse_command(int argc, char** argv, const std::string& command) {
+  const CommandFlags& flags = command_flags(command);
+  std::vector<std::string> valued, switches;
+  for (const Flag& f : flags.own) (f.value.empty() ? switches : valued).push_back(f.name);
+  if (flags.groups & kModelOptionFlags)
+    for (const std::string& flag : model_option_flags()) valued.push_back(flag);
+  if (flags.groups & kControllerFlags)
+    for (const std::string& flag : controller_flags()) valued.push_back(flag);
+  return parse_args(argc, argv, valued, switches);
+}
+
+std::string own_flags_help(const CommandFlags& flags) {
+  constexpr size_t kColumn = 24;  // where the help text starts when the flag is short
+  std::string help;
+  for (const Flag& f : flags.own) {
+    std::string head = "  " + f.name + (f.value.empty() ? "" : " " + f.value);
+    head += head.size() < kColumn ? std::string(kColumn - head.size(), ' ') : "\n" + std::string(kColumn, ' ');
+    help += head + f.doc + "\n";
+  }
+  return help;
+}
+
+}  // namespace twip::cli
