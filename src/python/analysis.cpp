@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -107,7 +108,12 @@ void bind_analysis(py::module_& m) {
         std::string csv;
         {
           py::gil_scoped_release release;
-          csv = frequency_response_csv(analyse_pairing(r, false).loops, points_per_decade);
+          const PairingLoops loops = analyse_pairing(r, false).loops;
+          try {  // a periodic loop has no transfer function: refused by name, as the CLI's --bode
+            csv = frequency_response_csv(loops, points_per_decade);
+          } catch (const std::invalid_argument& e) {
+            throw input_error("twip.bode", "controller", r.spec.label, e.what());
+          }
         }
         return bode_of(csv);
       },

@@ -40,3 +40,15 @@ def test_bad_arguments_are_value_errors():
         twip.margins("reduced", twip.LQR(), delay=0.01)  # continuous: no delay
     with pytest.raises(ValueError, match="about"):
         twip.margins("reduced", twip.LQR(), about={"speed": 1})
+
+
+def test_periodic_loop_margins_equal_the_clis_and_bode_is_refused_by_name():
+    # Sensors at different rates: an N-periodic loop (docs/control.md "Periodic loops").
+    lqg = twip.Controller("lqg", control_dt=0.005, accel_period=0.01)
+    ours = twip.margins("reduced", lqg)
+    cli = json.loads(run_cli("margins", "--model", "reduced", "--controller", "lqg",
+                             "--control-dt", "0.005", "--accel-period", "0.01", "--json").stdout)
+    assert ours["sampled"] == cli["sampled"]
+    assert ours["sampled"]["periodic"]["hyperperiod_steps"] == 2
+    with pytest.raises(twip.InputError, match=r"twip.bode: controller: lqg: .*periodic"):
+        twip.bode("reduced", lqg)
