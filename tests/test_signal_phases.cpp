@@ -163,6 +163,25 @@ TEST_F(SignalPhases, CtrlCDuringTheMergesFiguresExits130AndARerunCompletes) {
   EXPECT_TRUE(fs::exists(path("merged/report.md")));
 }
 
+TEST_F(SignalPhases, SigintToTheMergeAloneStopsItsPlotScriptAndExits130) {
+  // SIGINT to merge's process only (a scheduler's or `kill -INT`): before, std::system ignored
+  // SIGINT in merge while its plot script ran, so the signal waited for the script to end. Now
+  // merge stops the script's process group and exits 130 at once; a rerun completes.
+  ASSERT_EQ(run({"run", "small.yaml", "-o", "s1", "--quiet", "--no-report"}).exit_code, 0);
+  GroupChild child({"merge", "s1", "-o", "merged"}, dir_);
+  const bool started = child.wait_for([&] { return fs::exists(path("merged/figures.log")); });
+  child.signal_process(SIGINT);
+  const RunResult r = child.finish();
+  ASSERT_TRUE(started) << describe(r);
+  EXPECT_EQ(r.exit_code, 128 + SIGINT) << describe(r);
+  EXPECT_NE(r.err.find("rerun the merge to finish"), std::string::npos) << describe(r);
+  EXPECT_FALSE(fs::exists(path("merged/report.md")));
+  EXPECT_FALSE(fs::exists(path("merged/.twip.lock")));
+  const RunResult again = run({"merge", "s1", "-o", "merged"});
+  ASSERT_EQ(again.exit_code, 0) << describe(again);
+  EXPECT_TRUE(fs::exists(path("merged/report.md")));
+}
+
 TEST_F(SignalPhases, SigtermToTheMergeAloneEndsItWith143AndARerunCompletes) {
   // A scheduler's SIGTERM reaches merge, not its plot script: before, merge had no handler
   // and died at once, leaving its lock file. Now it stops after the script, writes no report.

@@ -3,7 +3,14 @@
 
 #include "margins_report.hpp"
 
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <thread>
 
 #include <csignal>
 #include <cstdio>
@@ -39,7 +46,7 @@ std::string quoted(const std::string& s) {
   return q + "'";
 }
 
-/// True when a script's wait status (from std::system, through sh) says it was stopped by
+/// True when a script's wait status (through sh) says it was stopped by
 /// SIGINT or SIGTERM: killed by it, or sh's 128 + signal for a child killed by it.
 bool stopped_by_signal(int status) {
   const int signal = WIFSIGNALED(status) ? WTERMSIG(status)
@@ -48,9 +55,36 @@ bool stopped_by_signal(int status) {
   return signal == SIGINT || signal == SIGTERM;
 }
 
+/// `sh -c command` in its own process group, waited for while `stop` is polled: on a stop
+/// (SIGINT/SIGTERM to twip alone, as a scheduler sends it, or a terminal's Ctrl-C) the script's
+/// group gets SIGTERM. (std::system ignored SIGINT in twip while the script ran, so a SIGINT
+/// to twip alone waited for the script to end.) Returns the wait status, or -1 if it could
+/// not start.
+int run_shell(const std::string& command, const std::atomic<bool>* stop) {
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
+  const char* argv[] = {"sh", "-c", command.c_str(), nullptr};
+  pid_t pid = 0;
+  const int failed = posix_spawn(&pid, "/bin/sh", nullptr, &attributes, const_cast<char**>(argv), environ);
+  posix_spawnattr_destroy(&attributes);
+  if (failed) return -1;
+  bool signalled = false;
+  for (int status = 0;;) {
+    const pid_t done = ::waitpid(pid, &status, WNOHANG);
+    if (done == pid) return status;
+    if (done < 0 && errno != EINTR) return -1;
+    if (stop && stop->load() && !signalled) {
+      ::kill(-pid, SIGTERM);  // the whole group: sh and the script it runs
+      signalled = true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
 /// Runs a script; its output goes to `log_file`. Plots are optional output: failure warns.
-/// std::system ignores SIGINT in this process while the script runs, so a Ctrl-C is seen
-/// only in how the script ended: that (or the stop flag) throws Interrupted, never a report
+/// A script stopped by SIGINT/SIGTERM, or the stop flag, throws Interrupted, never a report
 /// that silently lacks figures.
 bool run_script(const std::string& command, const std::string& log_file, std::ostream& log,
                 const std::atomic<bool>* stop) {
@@ -58,7 +92,7 @@ bool run_script(const std::string& command, const std::string& log_file, std::os
     return Interrupted("the report was interrupted at " + command.substr(0, 60) + "...");
   };
   if (stop && stop->load()) throw interrupted();
-  const int status = std::system((command + " > " + quoted(log_file) + " 2>&1").c_str());
+  const int status = run_shell(command + " > " + quoted(log_file) + " 2>&1", stop);
   if (stopped_by_signal(status) || (stop && stop->load())) throw interrupted();
   if (status == 0) return true;
   log << "twip: warning: " << command.substr(0, 60) << "... failed, see " << log_file << "\n";
