@@ -133,6 +133,25 @@ class SignalPhases : public twip::testing::ScratchDirTest {
     EXPECT_FALSE(fs::exists(path(out + "/.twip.lock")));
     return r;
   }
+
+  /// `signal` to merge's process alone (a scheduler's, or `kill`) while its plot script runs,
+  /// merging the shard folder s1: exit 128 + signal, no report, no lock, no temporaries; a
+  /// rerun completes.
+  void expect_merge_alone_stopped_by(int signal) {
+    GroupChild child({"merge", "s1", "-o", "merged"}, dir_);
+    const bool started = child.wait_for([&] { return fs::exists(path("merged/figures.log")); });
+    child.signal_process(signal);
+    const RunResult r = child.finish();
+    ASSERT_TRUE(started) << describe(r);
+    EXPECT_EQ(r.exit_code, 128 + signal) << describe(r);
+    EXPECT_NE(r.err.find("rerun the merge to finish"), std::string::npos) << describe(r);
+    EXPECT_FALSE(fs::exists(path("merged/report.md")));
+    EXPECT_FALSE(fs::exists(path("merged/.twip.lock")));
+    EXPECT_TRUE(temporaries_gone(path("merged")));
+    const RunResult again = run({"merge", "s1", "-o", "merged"});
+    ASSERT_EQ(again.exit_code, 0) << describe(again);
+    EXPECT_TRUE(fs::exists(path("merged/report.md")));
+  }
 };
 
 TEST_F(SignalPhases, CtrlCDuringTheFiguresExits130AndResumeWritesTheSameReport) {
@@ -164,40 +183,16 @@ TEST_F(SignalPhases, CtrlCDuringTheMergesFiguresExits130AndARerunCompletes) {
 }
 
 TEST_F(SignalPhases, SigintToTheMergeAloneStopsItsPlotScriptAndExits130) {
-  // SIGINT to merge's process only (a scheduler's or `kill -INT`): before, std::system ignored
-  // SIGINT in merge while its plot script ran, so the signal waited for the script to end. Now
-  // merge stops the script's process group and exits 130 at once; a rerun completes.
+  // Before, std::system ignored SIGINT in merge while its plot script ran: the merge went on
+  // and wrote its report, exit 0. Now merge stops the script's process group at once.
   ASSERT_EQ(run({"run", "small.yaml", "-o", "s1", "--quiet", "--no-report"}).exit_code, 0);
-  GroupChild child({"merge", "s1", "-o", "merged"}, dir_);
-  const bool started = child.wait_for([&] { return fs::exists(path("merged/figures.log")); });
-  child.signal_process(SIGINT);
-  const RunResult r = child.finish();
-  ASSERT_TRUE(started) << describe(r);
-  EXPECT_EQ(r.exit_code, 128 + SIGINT) << describe(r);
-  EXPECT_NE(r.err.find("rerun the merge to finish"), std::string::npos) << describe(r);
-  EXPECT_FALSE(fs::exists(path("merged/report.md")));
-  EXPECT_FALSE(fs::exists(path("merged/.twip.lock")));
-  const RunResult again = run({"merge", "s1", "-o", "merged"});
-  ASSERT_EQ(again.exit_code, 0) << describe(again);
-  EXPECT_TRUE(fs::exists(path("merged/report.md")));
+  expect_merge_alone_stopped_by(SIGINT);
 }
 
 TEST_F(SignalPhases, SigtermToTheMergeAloneEndsItWith143AndARerunCompletes) {
-  // A scheduler's SIGTERM reaches merge, not its plot script: before, merge had no handler
-  // and died at once, leaving its lock file. Now it stops after the script, writes no report.
+  // Before, merge had no SIGTERM handler and died at once, leaving its lock file.
   ASSERT_EQ(run({"run", "small.yaml", "-o", "s1", "--quiet", "--no-report"}).exit_code, 0);
-  GroupChild child({"merge", "s1", "-o", "merged"}, dir_);
-  const bool started = child.wait_for([&] { return fs::exists(path("merged/figures.log")); });
-  child.signal_process(SIGTERM);
-  const RunResult r = child.finish();
-  ASSERT_TRUE(started) << describe(r);
-  EXPECT_EQ(r.exit_code, 128 + SIGTERM) << describe(r);
-  EXPECT_NE(r.err.find("rerun the merge to finish"), std::string::npos) << describe(r);
-  EXPECT_FALSE(fs::exists(path("merged/report.md")));
-  EXPECT_FALSE(fs::exists(path("merged/.twip.lock")));
-  EXPECT_TRUE(temporaries_gone(path("merged")));
-  ASSERT_EQ(run({"merge", "s1", "-o", "merged"}).exit_code, 0);
-  EXPECT_TRUE(fs::exists(path("merged/report.md")));
+  expect_merge_alone_stopped_by(SIGTERM);
 }
 
 TEST_F(SignalPhases, CtrlCDuringTheBisectionsKeepsTheRunsAndResumeFinishesByteIdentical) {
