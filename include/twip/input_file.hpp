@@ -8,6 +8,11 @@
 
 namespace twip {
 
+/// What a file that is not a regular one is, for messages: "a symlink", "a directory", "a
+/// character device", "a block device", "a FIFO", "a socket" (st_mode of stat or lstat), else
+/// "not a regular file". Used by the input opener, the output-path check and the folder lock.
+const char* file_type_name(unsigned mode);
+
 /// What an input file is, for the messages of read_input_file.
 struct InputFileKind {
   const char* name;       ///< "model file", "experiment file", "gain file"

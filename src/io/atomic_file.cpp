@@ -1,6 +1,8 @@
 /// @file Atomic file output: temp file in the same directory, fsync, rename.
 #include "twip/io/atomic_file.hpp"
 
+#include "twip/input_file.hpp"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -84,13 +86,6 @@ int create_temp_file(const std::string& path, std::string& temp_path) {
   throw InputError(path + ": cannot create temporary file " + temp_path + ": " + reason(errno));
 }
 
-const char* file_kind(mode_t mode) {
-  if (S_ISCHR(mode)) return "a character device";
-  if (S_ISBLK(mode)) return "a block device";
-  if (S_ISFIFO(mode)) return "a FIFO";
-  if (S_ISSOCK(mode)) return "a socket";
-  return "not a regular file";
-}
 
 /// The file the data is written to: `path` itself, or for a symlink the regular file it
 /// points to (written through: the link stays, its target is replaced atomically, and the
@@ -114,7 +109,7 @@ std::string check_output_path(const std::string& path) {
   if (S_ISDIR(info.st_mode)) throw InputError(path + ": cannot write: " + reason(EISDIR));
   if (!S_ISREG(info.st_mode))
     throw InputError(path + ": cannot write: " + (target == path ? "" : "its target " + target + " is ") +
-                     file_kind(info.st_mode) + "; twip writes only regular files");
+                     file_type_name(info.st_mode) + "; twip writes only regular files");
   return target;
 }
 

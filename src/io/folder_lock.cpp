@@ -13,6 +13,7 @@
 #include <string>
 
 #include "twip/errors.hpp"
+#include "twip/input_file.hpp"
 #include "twip/io/atomic_file.hpp"
 
 namespace twip {
@@ -46,13 +47,7 @@ bool process_is_dead(long pid) { return ::kill(static_cast<pid_t>(pid), 0) != 0 
 std::string foreign_kind(const std::string& path) {
   struct stat info {};
   if (::lstat(path.c_str(), &info) != 0 || S_ISREG(info.st_mode)) return "";
-  if (S_ISLNK(info.st_mode)) return "a symlink";
-  if (S_ISDIR(info.st_mode)) return "a directory";
-  if (S_ISCHR(info.st_mode)) return "a character device";
-  if (S_ISBLK(info.st_mode)) return "a block device";
-  if (S_ISFIFO(info.st_mode)) return "a FIFO";
-  if (S_ISSOCK(info.st_mode)) return "a socket";
-  return "not a regular file";
+  return file_type_name(info.st_mode);
 }
 
 [[noreturn]] void refuse_foreign(const std::string& dir, const std::string& path, const std::string& kind) {

@@ -13,13 +13,6 @@
 namespace twip {
 namespace {
 
-const char* kind_of(mode_t mode) {
-  if (S_ISCHR(mode)) return "a character device";
-  if (S_ISBLK(mode)) return "a block device";
-  if (S_ISFIFO(mode)) return "a FIFO";
-  if (S_ISSOCK(mode)) return "a socket";
-  return "not a regular file";
-}
 
 /// A path as messages show it: whole unless absurdly long (a pasted megabyte).
 std::string shown_path(const std::string& path) {
@@ -55,7 +48,7 @@ int open_checked(const std::string& path, const InputFileKind& kind) {
   if (S_ISDIR(info.st_mode)) throw input_error(shown, "file", shown, "is a directory, not a " + kind_name);
   if (!S_ISREG(info.st_mode))
     throw input_error(shown, "file", shown,
-                      std::string("not a regular file (") + kind_of(info.st_mode) + "); twip reads a " + kind_name +
+                      std::string("not a regular file (") + file_type_name(info.st_mode) + "); twip reads a " + kind_name +
                           " only from a regular file");
   if (static_cast<std::size_t>(info.st_size) > kind.max_bytes)
     throw input_error(shown, "file", shown,
@@ -67,6 +60,16 @@ int open_checked(const std::string& path, const InputFileKind& kind) {
 }
 
 }  // namespace
+
+const char* file_type_name(unsigned mode) {
+  if (S_ISLNK(mode)) return "a symlink";
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
 
 void check_input_file(const std::string& path, const InputFileKind& kind) {
   Fd file{open_checked(path, kind)};
