@@ -205,8 +205,15 @@ endif()
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   file(GLOB TWIP_BENCH CONFIGURE_DEPENDS bench/*.cpp)
+  # bench/raw/: MuJoCo with no twip layer, the baseline of the ratios (docs/performance.md);
+  # also a process of its own, twip_raw_mujoco, for whole-process timings.
+  add_library(twip_raw_mujoco_loop STATIC bench/raw/raw_mujoco.cpp)
+  target_link_libraries(twip_raw_mujoco_loop PUBLIC twip_lib ${MUJOCO_LIBRARY})
+  target_include_directories(twip_raw_mujoco_loop PRIVATE ${MUJOCO_INCLUDE_DIR})
+  add_executable(twip_raw_mujoco bench/raw/main.cpp)
+  target_link_libraries(twip_raw_mujoco PRIVATE twip_raw_mujoco_loop)
   add_executable(twip_bench ${TWIP_BENCH})
-  target_link_libraries(twip_bench PRIVATE twip_lib benchmark::benchmark)
+  target_link_libraries(twip_bench PRIVATE twip_lib twip_raw_mujoco_loop benchmark::benchmark)
   target_compile_definitions(twip_bench PRIVATE
     TWIP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" TWIP_CLI="$<TARGET_FILE:twip>")
   add_dependencies(twip_bench twip)

@@ -2,8 +2,10 @@
 // 10 s closed loop (LQR from a 0.1 rad tilt, 10 ms output) in each control mode (continuous;
 // 1 kHz zero-order hold). Runs: build/twip_bench --benchmark_filter=SideBySide
 //
-// The models come from model_names(), so models registered later (exact, mujoco) join by
-// themselves. Every model runs the same gain (the project's default LQR designed on
+// The models come from model_names(), so models registered later join by themselves. The
+// reference of every ratio is `mujoco_raw`: MuJoCo at its fastest for the same robot and law
+// (bench/raw/raw_mujoco.hpp: mj_step1, the law, mj_step2, no twip layer; issue 28), so the
+// `mujoco` row is twip's plant against the engine under it. Every model runs the same gain (the project's default LQR designed on
 // `reduced`'s linearization: a soft-contact plant need not have a linearization of its own).
 // Rounds interleave all (model, mode) pairs, so a load change on the shared machine hits all
 // of them alike; each figure is the median over the rounds of the process CPU time per run.
@@ -11,18 +13,19 @@
 // Printed per (model, mode): CPU per run, integrator steps and right-hand-side evaluations
 // (Simbody realizations for `full`), evaluations per simulated second, CPU per evaluation,
 // the largest wheel contact-point speed (slip) at the output samples, and each figure's ratio
-// to the same mode's run of the reference model: `mujoco` when registered, else `full` (the
-// table says which).
+// to the same mode's run of `mujoco_raw`.
 #include <benchmark/benchmark.h>
 
 #include <time.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "raw/raw_mujoco.hpp"
 #include "twip/experiment/controller_spec.hpp"
 #include "twip/models/models.hpp"
 #include "twip/sim/simulate.hpp"
@@ -39,11 +42,7 @@ double process_cpu_s() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-/// The reference of the ratios: "mujoco" when registered, else "full".
-std::string reference_model() {
-  const std::vector<std::string>& names = model_names();
-  return std::find(names.begin(), names.end(), "mujoco") != names.end() ? "mujoco" : "full";
-}
+constexpr const char* kReference = "mujoco_raw";
 
 Scenario closed_loop_scenario() {
   Scenario scenario;
@@ -55,7 +54,7 @@ Scenario closed_loop_scenario() {
 
 /// One (model, control mode) pair and what its runs measured.
 struct Pair {
-  std::string model;
+  std::string model;           ///< a registered model, or kReference
   double control_dt_s = 0.0;  ///< 0 = continuous
   std::unique_ptr<Plant> plant;
   std::unique_ptr<Controller> controller;
@@ -75,13 +74,15 @@ struct Pair {
 std::vector<Pair> make_pairs() {
   const RobotParams params;
   const LinearModel design = make_plant("reduced", params)->linearize();
+  std::vector<std::string> names = model_names();
+  names.push_back(kReference);
   std::vector<Pair> pairs;
-  for (const std::string& name : model_names())
+  for (const std::string& name : names)
     for (const double control_dt_s : {0.0, 1e-3}) {
       Pair pair;
       pair.model = name;
       pair.control_dt_s = control_dt_s;
-      pair.plant = make_plant(name, params);
+      if (name != kReference) pair.plant = make_plant(name, params);
       ControllerSpec spec;
       spec.type = "lqr";  // the default Bryson weights
       spec.options.sample_period_s = control_dt_s;
@@ -91,7 +92,22 @@ std::vector<Pair> make_pairs() {
   return pairs;
 }
 
+/// The reference: the same law (K of the pair's controller) in the raw loop, 1 ms steps.
+void run_raw(Pair& pair, const Scenario& scenario) {
+  bench::RawMujocoSpec spec;
+  spec.K = pair.controller->linear_part(0.0)->compensator.D;
+  spec.initial_state = scenario.initial_state;
+  spec.duration_s = scenario.duration_s;
+  spec.control_dt_s = pair.control_dt_s;
+  spec.output_dt_s = scenario.output_period_s;
+  const bench::RawMujocoRun run = bench::run_raw_mujoco(spec);
+  pair.cpu_s.push_back(run.cpu_s);
+  pair.stats.steps = pair.stats.rhs_evaluations = run.steps;
+  pair.status = std::abs(run.y.back()[kPitch]) < 1e-3 ? "ok" : "did not settle";
+}
+
 void run_once(Pair& pair, const Scenario& scenario) {
+  if (pair.model == kReference) return run_raw(pair, scenario);
   const double start = process_cpu_s();
   const Trajectory traj = simulate(*pair.plant, *pair.controller, scenario);
   pair.cpu_s.push_back(process_cpu_s() - start);
@@ -109,9 +125,8 @@ void print_table(const std::vector<Pair>& pairs, const std::string& reference) {
   for (const Pair& pair : pairs)
     if (pair.model == reference) reference_run[pair.mode()] = &pair;
   std::printf("\nSide by side, 10 s LQR from 0.1 rad, 10 ms output, median of %d interleaved "
-              "rounds; ratios (x) to `%s` in the same mode%s\n",
-              kRounds, reference.c_str(),
-              reference == "mujoco" ? "" : " (no `mujoco` model registered)");
+              "rounds; ratios (x) to `%s` in the same mode\n",
+              kRounds, reference.c_str());
   std::printf("%-8s %-10s %10s %7s %8s %8s %9s %10s %9s %8s %8s %8s %s\n", "model", "mode",
               "CPU_ms", "steps", "evals", "evals/s", "us/eval", "slip_mps", "CPU_x", "evals_x",
               "eval_x", "slip_x", "status");
@@ -137,8 +152,7 @@ void BM_SideBySide(benchmark::State& state) {
   for (auto _ : state)
     for (int round = 0; round < kRounds; ++round)
       for (Pair& pair : pairs) run_once(pair, scenario);
-  const std::string reference = reference_model();
-  print_table(pairs, reference);
+  print_table(pairs, kReference);
   for (const Pair& p : pairs) {
     const std::string key = p.model + (p.control_dt_s > 0 ? "_zoh" : "_cont");
     state.counters[key + "_ms"] = 1e3 * p.median_cpu_s();

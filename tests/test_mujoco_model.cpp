@@ -93,6 +93,50 @@ TEST(MujocoModel, FreeRollKeepsItsSpeedAndIntegratesThePath) {
   EXPECT_LT(std::abs(o.y[kPitch]), 1e-9);
 }
 
+// An observation computes MuJoCo's position and velocity stages, and the next Euler step
+// continues from them (mj_step1 + mj_step2) instead of repeating them: observing must not
+// change the run. The slope changes after an observation, so a step that continued from
+// stages of the old gravity would differ by ~g sin(0.1) h^2 = 1e-6 m per step. Tolerance:
+// the two runs differ only in how often MuJoCo renormalizes the chassis quaternion (once per
+// observation), a rounding change of ~1e-16 in the orientation that the unstable upright
+// (pole ~8 1/s) grows to at most ~1e-14 in 0.2 s; 1e-12 is far below the 1e-6 of the bug.
+TEST(MujocoModel, ObservingDoesNotChangeTheRunEvenWhenTheSlopeChangesBetween) {
+  for (const std::string integrator : {"euler", "rk4"}) {
+    ModelOptions o;
+    o.mujoco.integrator = integrator;
+    MujocoModel observed(RobotParams{}, o), unobserved(RobotParams{}, o);
+    State y0 = State::Zero();
+    y0[kPitch] = 0.05;
+    y0[kHeadingRate] = 0.5;
+    for (MujocoModel* m : {&observed, &unobserved}) {
+      m->reset(y0);
+      m->set_voltages(Input(1.0, -0.5));
+    }
+    for (int k = 1; k <= 200; ++k) {
+      const double t = 1e-3 * k;
+      if (k == 50 || k == 120) {  // a new slope right after an observation at the same instant
+        (void)observed.observe();
+        for (MujocoModel* m : {&observed, &unobserved}) {
+          ExternalLoad load;
+          load.ground_slope_rad = k == 50 ? 0.1 : -0.05;
+          m->set_external_load(load);
+        }
+      }
+      (void)observed.observe();
+      observed.advance_to(t);
+      unobserved.advance_to(t);
+    }
+    const State a = observed.observe().y, b = unobserved.observe().y;
+    for (int i = 0; i < 6; ++i) EXPECT_NEAR(a[i], b[i], 1e-12) << integrator << " " << state_names()[i];
+    // The slope acted: a run on the flat ends elsewhere by far more than the tolerance.
+    MujocoModel flat(RobotParams{}, o);
+    flat.reset(y0);
+    flat.set_voltages(Input(1.0, -0.5));
+    flat.advance_to(0.2);
+    EXPECT_GT(std::abs(flat.observe().y[kV] - b[kV]), 1e-4) << integrator;
+  }
+}
+
 TEST(MujocoModel, LqrDesignedOnReducedRecoversWithSmallNonzeroSlipAndPenetration) {
   for (const double control_dt : {0.0, 1e-3}) {
     const Trajectory run = tilt_recovery("mujoco", control_dt);

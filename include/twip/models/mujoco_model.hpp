@@ -138,6 +138,8 @@ class MujocoModel final : public Plant {
   State canonical() const;
   Input voltages(const State& y) const;
   void step_once(double h);
+  /// Whether a step is MuJoCo's mj_step1 + mj_step2 (Euler) rather than mj_step (RK4).
+  bool split_steps() const;
 
   RobotParams params_;
   ModelOptions options_;

@@ -116,6 +116,7 @@ void MujocoModel::reset(const State& y0, double t0_s, const Eigen::VectorXd& z0)
   mjData* d = sim_->data.get();
   mj_resetData(sim_->model.get(), d);
   mujoco_detail::set_canonical(params_, y0, params_.wheel_radius - static_penetration_m_, d);
+  sim_->state_changed();
   d->time = t0_s;
   t_ = t0_s;
   s_m_ = y0[kS];
@@ -124,6 +125,7 @@ void MujocoModel::reset(const State& y0, double t0_s, const Eigen::VectorXd& z0)
   held_ = Input::Zero();
   feedback_ = FeedbackLaw{};
   load_ = ExternalLoad{};
+  apply_load(params_, load_, sim_->model.get(), d, sim_->chassis_body);  // gravity of the flat
   stats_ = IntegratorStats{};
 }
 
@@ -150,10 +152,14 @@ void MujocoModel::set_feedback(FeedbackLaw law) {
 void MujocoModel::set_external_load(const ExternalLoad& load) {
   plant_inputs::require_finite_load("set_external_load", load);
   load_ = load;
+  // The slope tilts the gravity, which the velocity stage (the bias forces) reads: set now,
+  // and an observation's stages of the old gravity are not continued from.
+  apply_load(params_, load_, sim_->model.get(), sim_->data.get(), sim_->chassis_body);
+  sim_->stage1_current = false;
 }
 
 State MujocoModel::canonical() const {
-  const ChassisMotion c = chassis_motion(sim_->model.get(), sim_->data.get());
+  const ChassisMotion& c = sim_->current_motion();
   State y;
   y << s_m_, c.velocity.dot(Eigen::Vector3d(std::cos(c.heading), std::sin(c.heading), 0.0)),
       c.pitch, c.pitch_rate, heading_rad_, c.heading_rate;
@@ -168,10 +174,15 @@ Input MujocoModel::voltages(const State& y) const {
   return u;
 }
 
+bool MujocoModel::split_steps() const { return options_.mujoco.integrator == "euler"; }
+
 void MujocoModel::step_once(double h) {
   mjModel* m = sim_->model.get();
   mjData* d = sim_->data.get();
+  // The law, the load and `before` read the state as the step starts, before MuJoCo's
+  // pipeline renormalizes its quaternion (as for mj_step).
   const State y = canonical();
+  const ChassisMotion before = sim_->current_motion();
   const Input u = voltages(y);
   d->ctrl[0] = u[0];
   d->ctrl[1] = u[1];
@@ -179,14 +190,18 @@ void MujocoModel::step_once(double h) {
   const Eigen::VectorXd z_rate = feedback_.state_rate && z_.size() > 0
                                      ? feedback_.state_rate(t_, y, z_)
                                      : Eigen::VectorXd::Zero(z_.size());
-  const ChassisMotion before = chassis_motion(m, d);
+  // Euler: mj_step1 (position, velocity stages), mj_step2 (forces, acceleration, Euler), as
+  // mj_step, the first stages of an observation at this state reused. RK4 (mj_step2 has no
+  // RK4) evaluates the whole pipeline at each of its stages: mj_step.
+  if (split_steps() && !sim_->stage1_current) sim_->run_pipeline(false);
   m->opt.timestep = h;
-  mj_step(m, d);
+  split_steps() ? mj_step2(m, d) : mj_step(m, d);
+  sim_->state_changed();
   ++stats_.steps;
   stats_.rhs_evaluations += options_.mujoco.integrator == "rk4" ? 4 : 1;
   if (mujoco_detail::went_bad(d)) fail(t_, "MuJoCo reported a bad (non-finite or huge) state");
   z_ += h * z_rate;
-  const ChassisMotion after = chassis_motion(m, d);
+  const ChassisMotion& after = sim_->current_motion();
   const double heading_step = wrapped_difference(after.heading, before.heading);
   // s advances by O's displacement along the heading at mid-step (exact on straight lines).
   const double mid = before.heading + 0.5 * heading_step;
@@ -221,7 +236,11 @@ void MujocoModel::advance_to(double t_s) {
 Observation MujocoModel::observe() const {
   mjModel* m = sim_->model.get();
   mjData* d = sim_->data.get();
-  mj_forward(m, d);  // contacts of the current state (mj_step leaves those of the last one)
+  // The contacts of the current state (a step leaves those of the state before it).
+  if (!split_steps() || !sim_->stage1_current) {
+    sim_->run_pipeline(!split_steps());
+    if (mujoco_detail::went_bad(d)) fail(t_, "MuJoCo reported a bad (non-finite or huge) state");
+  }
   Observation o;
   o.t_s = t_;
   o.y = canonical();
@@ -255,7 +274,7 @@ State MujocoModel::derivative_at(const State& y, const Input& u, const ExternalL
 LinearModel MujocoModel::linearize() const { return linearize_about(State::Zero(), Input::Zero()); }
 
 double MujocoModel::contact_normal_force_N() const {
-  mj_forward(sim_->model.get(), sim_->data.get());
+  sim_->run_pipeline(true);
   return mujoco_detail::contact_normal_force(sim_->model.get(), sim_->data.get());
 }
 

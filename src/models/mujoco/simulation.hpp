@@ -6,6 +6,7 @@
 // chassis angular velocity (3, chassis frame), hinge rates (2)]. A hinge coordinate is the motor
 // angle phi_i - pitch. Chassis orientation R = Rz(heading) Ry(pitch) Rx(roll).
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <Eigen/Core>
@@ -25,16 +26,6 @@ struct DataDeleter {
   void operator()(mjData* d) const { mj_deleteData(d); }
 };
 
-struct Simulation {
-  std::unique_ptr<mjModel, ModelDeleter> model;
-  std::unique_ptr<mjData, DataDeleter> data;     ///< the plant's state
-  std::unique_ptr<mjData, DataDeleter> scratch;  ///< derivative_at's evaluations
-  int chassis_body = -1;
-};
-
-/// Compiles the MJCF text (from memory). Throws std::runtime_error with MuJoCo's message.
-std::unique_ptr<Simulation> load_simulation(const std::string& mjcf);
-
 /// Chassis orientation angles (rad) and their rates (rad/s) from qpos/qvel; heading in
 /// (-pi, pi].
 struct ChassisMotion {
@@ -45,6 +36,36 @@ struct ChassisMotion {
   Eigen::Vector3d angular_velocity;    ///< world frame
 };
 ChassisMotion chassis_motion(const mjModel* m, const mjData* d);
+
+struct Simulation {
+  std::unique_ptr<mjModel, ModelDeleter> model;
+  std::unique_ptr<mjData, DataDeleter> data;     ///< the plant's state
+  std::unique_ptr<mjData, DataDeleter> scratch;  ///< derivative_at's evaluations
+  int chassis_body = -1;
+  // What is already computed for data's current qpos/qvel; whoever changes them (or the
+  // gravity) clears it. An observation computes the position and velocity stages for the
+  // contacts, and the next Euler step (mj_step2) continues from them instead of repeating them.
+  bool stage1_current = false;          ///< mj_step1's stages are those of qpos/qvel
+  std::optional<ChassisMotion> motion;  ///< chassis_motion(model, data)
+  void state_changed() {
+    stage1_current = false;
+    motion.reset();
+  }
+  /// MuJoCo's pipeline on data: it renormalizes the chassis quaternion in qpos (rounding), so
+  /// the motion is read again afterwards. `full` = mj_forward, else mj_step1.
+  void run_pipeline(bool full) {
+    full ? mj_forward(model.get(), data.get()) : mj_step1(model.get(), data.get());
+    stage1_current = true;
+    motion.reset();
+  }
+  const ChassisMotion& current_motion() {
+    if (!motion) motion = chassis_motion(model.get(), data.get());
+    return *motion;
+  }
+};
+
+/// Compiles the MJCF text (from memory). Throws std::runtime_error with MuJoCo's message.
+std::unique_ptr<Simulation> load_simulation(const std::string& mjcf);
 
 /// qpos/qvel from canonical y with O at height `axle_height_m` above (x, y) = 0, the wheels
 /// rolling without slip about their contact on the plane (hinge rates from v and

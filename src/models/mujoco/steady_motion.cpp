@@ -286,6 +286,7 @@ void MujocoModel::reset_to(const MujocoSteadyMotion& motion) {
   y[kHeadingRate] = motion.heading_rate_radps;
   reset(y);
   mujoco_detail::set_contact_state(params_, motion, y, sim_->data.get());
+  sim_->state_changed();
   set_voltages(motion.u);
   set_external_load(motion.load);
 }
