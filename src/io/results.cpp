@@ -1,6 +1,7 @@
 #include "twip/io/results.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <complex>
 #include <cstdio>
 
@@ -83,13 +84,21 @@ void write_trajectory_csv(const Trajectory& trajectory, const std::string& path)
   std::ostream& out = file.stream();
   const std::vector<const TrajectoryColumn*> columns = csv_columns(has_contact_columns(trajectory));
   out << trajectory_csv_header(has_contact_columns(trajectory)) << '\n';
-  char cell[40];
+  // std::to_chars with a precision prints as printf's %.*g does (the same bytes), without
+  // printf's format parsing: it was 40 % of a long `exact` run's CPU time.
+  std::string line;
   for (const Observation& o : trajectory.samples) {
+    line.clear();
     for (size_t i = 0; i < columns.size(); ++i) {
-      std::snprintf(cell, sizeof cell, i == 0 ? "%.*g" : ",%.*g", columns[i]->digits, columns[i]->value(o));
-      out << cell;
+      char cell[40];
+      char* end = cell;
+      if (i > 0) *end++ = ',';
+      end = std::to_chars(end, cell + sizeof cell, columns[i]->value(o), std::chars_format::general,
+                          columns[i]->digits).ptr;
+      line.append(cell, end);
     }
-    out << '\n';
+    line += '\n';
+    out.write(line.data(), static_cast<std::streamsize>(line.size()));
   }
   file.commit();
 }
