@@ -215,7 +215,8 @@ if(benchmark_FOUND)
   add_executable(twip_bench ${TWIP_BENCH})
   target_link_libraries(twip_bench PRIVATE twip_lib twip_raw_mujoco_loop benchmark::benchmark)
   target_compile_definitions(twip_bench PRIVATE
-    TWIP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" TWIP_CLI="$<TARGET_FILE:twip>")
+    TWIP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" TWIP_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+    TWIP_CLI="$<TARGET_FILE:twip>")
   add_dependencies(twip_bench twip)
 endif()
 

@@ -12,8 +12,11 @@ GeneralizedLoad generalized_load(const RobotParams& p, const State& y, const Ext
   GeneralizedLoad q;
   // Horizontal force F a1 at the chassis point O + h b3 (b3 = sin(pitch) a1 + cos(pitch) a3):
   // its point moves by ds a1 + h cos(pitch) dpitch a1 + h sin(pitch) dheading a2.
-  q.forward_N += load.force_N;
-  q.pitch_Nm += load.force_N * load.force_height_m * std::cos(pitch);
+  // (Skipped when absent: the cosine was a fifth of an unloaded right-hand side's cost.)
+  if (load.force_N != 0.0) {
+    q.forward_N += load.force_N;
+    q.pitch_Nm += load.force_N * load.force_height_m * std::cos(pitch);
+  }
   // A pure torque about a2 on the chassis does virtual work only through dpitch.
   q.pitch_Nm += load.pitch_torque_Nm;
   // Slope: gravity g(-sin(a) X - cos(a) Z) instead of g(-Z); the surplus over nominal gravity,
