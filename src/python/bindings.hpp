@@ -17,6 +17,7 @@ void bind_models(py::module_& m);
 void bind_design(py::module_& m);
 void bind_controllers(py::module_& m);
 void bind_simulate(py::module_& m);
+void bind_simulate_many(py::module_& m);
 void bind_experiments(py::module_& m);
 void bind_analysis(py::module_& m);  ///< analysis.cpp: margins, bode
 

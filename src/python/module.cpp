@@ -102,6 +102,7 @@ PYBIND11_MODULE(_twip, m) {
   bind_design(m);
   bind_controllers(m);
   bind_simulate(m);
+  bind_simulate_many(m);
   bind_experiments(m);
   bind_analysis(m);
   m.attr("__version__") = version();  // twip --version's string (twip/version.hpp)

@@ -6,10 +6,11 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include "simulate.hpp"
+
 #include "controllers.hpp"
 #include "interruptible.hpp"
 #include "models.hpp"
-#include "scenario.hpp"
 #include "twip/errors.hpp"
 #include "twip/experiment/run_pipeline.hpp"
 #include "twip/format.hpp"
@@ -22,13 +23,6 @@ namespace {
 struct SimulationResult {
   Trajectory trajectory;
   RunMetrics metrics;
-};
-
-/// simulate()'s keyword arguments: the scenario's, control_dt and options.
-struct SimulateArguments {
-  ScenarioArguments scenario;
-  std::optional<double> control_dt;
-  std::optional<ModelOptions> options;
 };
 
 using Setter = std::function<void(SimulateArguments&, const py::handle&, const std::string& source)>;
@@ -68,6 +62,8 @@ const std::vector<std::pair<std::string, Setter>>& simulate_keywords() {
   return keywords;
 }
 
+}  // namespace
+
 SimulateArguments arguments_from(const py::kwargs& given, const std::string& source) {
   SimulateArguments a;
   std::vector<std::string> names;
@@ -81,6 +77,8 @@ SimulateArguments arguments_from(const py::kwargs& given, const std::string& sou
   }
   return a;
 }
+
+namespace {
 
 /// A Python law (PythonController, or a plain callable taken as PythonController(f)): no
 /// design stage; the same measured run.
@@ -105,6 +103,26 @@ BuiltInController built_in_of(const py::handle& controller, const std::string& s
                     "a twip.PythonController or a callable law(t, e, z) -> [V_R, V_L]");
 }
 
+}  // namespace
+
+RunSpecification built_in_specification(const std::string& model, const RobotParams& params,
+                                        const py::handle& controller, const SimulateArguments& arguments,
+                                        const std::string& source) {
+  RunSpecification s;
+  s.model = model;
+  s.robot = params;
+  s.options = arguments.options.value_or(ModelOptions{});
+  const BuiltInController c = built_in_of(controller, source);
+  s.controller = c.spec;
+  if (arguments.control_dt) s.controller.options.sample_period_s = *arguments.control_dt;
+  s.scenario.scenario = scenario_from(arguments.scenario, source);
+  s.given_K = c.gain;
+  s.site = {source, "design_point"};
+  return s;
+}
+
+namespace {
+
 SimulationResult run(const std::string& model, const std::optional<RobotParams>& params_given,
                      const py::object& controller, const SimulateArguments& arguments) {
   const std::string source = "twip.simulate";
@@ -122,16 +140,7 @@ SimulationResult run(const std::string& model, const std::optional<RobotParams>&
     auto plant = plant_from(model, params, options, source);
     return run_python_law(law ? controller.cast<const PythonLaw&>() : wrapped, *plant, scenario, params, source);
   }
-  RunSpecification s;
-  s.model = model;
-  s.robot = params;
-  s.options = options;
-  const BuiltInController c = built_in_of(controller, source);
-  s.controller = c.spec;
-  if (arguments.control_dt) s.controller.options.sample_period_s = *arguments.control_dt;
-  s.scenario.scenario = scenario;
-  s.given_K = c.gain;
-  s.site = {source, "design_point"};
+  const RunSpecification s = built_in_specification(model, params, controller, arguments, source);
   // Ctrl-C stops the plant within its polling interval (interruptible.hpp), as in the CLI.
   return run_interruptibly([&s](const std::atomic<bool>* stop) {
     PipelineRun done = run_pipeline(s, stop);

@@ -18,6 +18,7 @@ from ._twip import (
     ModelOptions,
     PythonController,
     RobotParams,
+    BatchResult,
     SimulationError,
     SimulationResult,
     Trim,
@@ -37,6 +38,7 @@ from ._twip import (
     place_decoupled,
     run_experiment,
     simulate,
+    simulate_many,
     state_names,
     trim,
 )
@@ -44,10 +46,10 @@ from ._controllers import LQR, Gains, PISMC, PolePlacement
 from ._results import Results, Table, load_results, read_csv
 
 __all__ = [
-    "Controller", "Gains", "InputError", "Interrupted", "LQR", "Linearization", "LqrResult",
+    "BatchResult", "Controller", "Gains", "InputError", "Interrupted", "LQR", "Linearization", "LqrResult",
     "LyapunovResult", "ModelOptions", "PISMC", "PolePlacement", "PythonController",
     "RobotParams", "Results", "SimulationError", "SimulationResult", "Table", "Trim",
     "bode", "controller_keys", "controller_kinds", "ctrb_rank", "discretize_zoh", "input_names", "linearize",
     "load_results", "lqr", "lyap", "margins", "model_names", "obsv_rank", "place", "place_decoupled",
-    "read_csv", "run_experiment", "simulate", "state_names", "trim",
+    "read_csv", "run_experiment", "simulate", "simulate_many", "state_names", "trim",
 ]
