@@ -213,7 +213,11 @@ if(benchmark_FOUND)
   add_executable(twip_raw_mujoco bench/raw/main.cpp)
   target_link_libraries(twip_raw_mujoco PRIVATE twip_raw_mujoco_loop)
   add_executable(twip_bench ${TWIP_BENCH})
-  target_link_libraries(twip_bench PRIVATE twip_lib twip_raw_mujoco_loop benchmark::benchmark)
+  target_link_libraries(twip_bench PRIVATE twip_lib twip_raw_mujoco_loop benchmark::benchmark
+                        ${Simbody_LIBRARIES})
+  # bench_simbody_builtin.cpp builds the robot from Simbody's stock elements: the -UNDEBUG rule.
+  target_include_directories(twip_bench PRIVATE ${Simbody_INCLUDE_DIR})
+  set_source_files_properties(bench/bench_simbody_builtin.cpp PROPERTIES COMPILE_OPTIONS "-UNDEBUG")
   target_compile_definitions(twip_bench PRIVATE
     TWIP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" TWIP_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
     TWIP_CLI="$<TARGET_FILE:twip>")
