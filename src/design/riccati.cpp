@@ -125,6 +125,15 @@ std::pair<Eigen::MatrixXd, Eigen::MatrixXd> checked_weights(const std::string& f
   return {Q_work, R_work};
 }
 
+/// Weights near the overflow limit (Q = 1e308) make SB02OD fail with an INFO code under the
+/// reference LAPACK, but return an overflowed X under others (ATLAS, which libceres pulls in):
+/// refused here either way, before a gain or eigenvalue is computed from it.
+void require_finite_solution(const std::string& function, const Eigen::MatrixXd& X) {
+  if (!X.allFinite())
+    throw std::runtime_error(function + ": SB02OD returned a non-finite Riccati solution (the "
+                             "weights overflow in double precision; scale them down)");
+}
+
 }  // namespace
 
 LqrResult lqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
@@ -141,6 +150,7 @@ LqrResult lqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::M
   if (n == 0) return result;
 
   const RiccatiSolution solution = solve_riccati("C", A, B, Q_work, R_work);
+  require_finite_solution(function, solution.X);
   const Eigen::MatrixXd& X = solution.X;
   result.P = 0.5 * (X + X.transpose());
   // K = R^-1 B^T P by a Cholesky solve (R is symmetric positive definite, checked above).
@@ -170,6 +180,7 @@ KalmanResult discrete_kalman(const Eigen::MatrixXd& Phi, const Eigen::MatrixXd& 
   const auto [n, p] = require_state_input_pair(function, A, B);
   auto [W_work, V_work] = checked_weights(function, W, V, n, p);
   const RiccatiSolution solution = solve_riccati("D", A, B, W_work, V_work);
+  require_finite_solution(function, solution.X);
   KalmanResult result;
   result.P = 0.5 * (solution.X + solution.X.transpose());
   const Eigen::MatrixXd innovation = C * result.P * C.transpose() + V_work;
