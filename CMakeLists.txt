@@ -70,9 +70,34 @@ add_custom_target(twip_version COMMAND ${_twip_version_command}
 file(STRINGS ${TWIP_VERSION_SOURCE} _twip_version_line REGEX "return \"")
 string(REGEX REPLACE ".*return \"([^\"]*)\".*" "\\1" TWIP_FULL_VERSION "${_twip_version_line}")
 
+# The viewer's and report.html's front end (docs/viewer.md): three.js and uPlot from the npm
+# registry (web/package-lock.json, installed by .ci/setup's `npm ci` in web/) and web/viewer/,
+# web/report/, compiled into the library as one generated source.
+set(TWIP_WEB_DIR ${PROJECT_SOURCE_DIR}/web)
+set(TWIP_WEB_LIBS ${TWIP_WEB_DIR}/node_modules/three/build/three.module.min.js
+    ${TWIP_WEB_DIR}/node_modules/uplot/dist/uPlot.iife.min.js ${TWIP_WEB_DIR}/node_modules/uplot/dist/uPlot.min.css)
+foreach(_lib ${TWIP_WEB_LIBS})
+  if(NOT EXISTS ${_lib})
+    message(FATAL_ERROR "twip: ${_lib} is missing: the viewer's libraries are not installed. "
+                        "Run .ci/setup, or `npm ci` in ${TWIP_WEB_DIR}.")
+  endif()
+endforeach()
+file(GLOB _twip_web_own CONFIGURE_DEPENDS web/viewer/* web/report/*)
+set(TWIP_WEB_SOURCE ${PROJECT_BINARY_DIR}/generated/viewer_assets.cpp)
+list(GET TWIP_WEB_LIBS 0 _three)
+list(GET TWIP_WEB_LIBS 1 _uplot_js)
+list(GET TWIP_WEB_LIBS 2 _uplot_css)
+add_custom_command(OUTPUT ${TWIP_WEB_SOURCE}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${TWIP_WEB_SOURCE} -DTHREE=${_three} -DUPLOT_JS=${_uplot_js}
+          -DUPLOT_CSS=${_uplot_css} -DWEB_DIR=${TWIP_WEB_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/twip_web_assets.cmake
+  DEPENDS ${TWIP_WEB_LIBS} ${_twip_web_own} ${PROJECT_SOURCE_DIR}/cmake/twip_web_assets.cmake
+  COMMENT "twip: embedding the viewer's web assets")
+
 file(GLOB_RECURSE TWIP_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER TWIP_SOURCES EXCLUDE REGEX "src/(cli|python)/.*")
-add_library(twip_lib ${TWIP_SOURCES} ${TWIP_VERSION_SOURCE})
+add_library(twip_lib ${TWIP_SOURCES} ${TWIP_VERSION_SOURCE} ${TWIP_WEB_SOURCE})
+# The generated source includes src/io/viewer_assets.hpp.
+set_source_files_properties(${TWIP_WEB_SOURCE} PROPERTIES INCLUDE_DIRECTORIES ${PROJECT_SOURCE_DIR}/src/io)
 add_dependencies(twip_lib twip_version)
 # EXPORT_NAME: installed as twip::twip (twipConfig.cmake), the name the ALIAS gives in-tree.
 set_target_properties(twip_lib PROPERTIES OUTPUT_NAME twip EXPORT_NAME twip
@@ -182,6 +207,16 @@ if(BUILD_TESTING)
                    ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(slurm.JobArrayMergesToTheUnshardedBytes PROPERTIES
     LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT ${TWIP_TEST_TIMEOUT} RESOURCE_LOCK slurm)
+  # The viewer and report.html in a real browser (web/tests/, docs/viewer.md "Tests"): Debian's
+  # headless chromium driven by playwright-core (web/node_modules); skipped (77) with the reason
+  # where chromium cannot start. Also under sanitizers: the pages are made by the instrumented
+  # twip, the browser is not instrumented.
+  find_program(TWIP_NODE node REQUIRED)
+  add_test(NAME browser.Viewer
+           COMMAND ${TWIP_NODE} ${TWIP_WEB_DIR}/tests/viewer_browser_test.mjs $<TARGET_FILE:twip>
+                   ${PROJECT_BINARY_DIR}/browser/viewer)
+  set_tests_properties(browser.Viewer PROPERTIES LABELS browser SKIP_RETURN_CODE 77
+                       TIMEOUT ${TWIP_TEST_TIMEOUT})
   # tools/slurm/run_study.sbatch's array-to-shard mapping and environment checks, no daemons.
   add_test(NAME slurm.ArrayTasksMapToShards
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm/array_mapping.sh ${CMAKE_CURRENT_SOURCE_DIR})

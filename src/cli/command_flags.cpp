@@ -63,6 +63,7 @@ std::map<std::string, CommandFlags> make_table() {
                    {"--speed", "X", "playback speed (default 1)"},
                    {"--max-frames", "N", "at most this many frames (default 400)"},
                    {"-o", "OUT.gif", "the animation (required)"}}};
+  t["view"] = {{{"-o", "VIEW.html", "the viewer page (required), one self-contained file"}}};
   t["export"] = {{{"--format", "urdf|mjcf", "the description format (required)"}, kParams, kSet,
                   {"-o", "OUT", "the file written (required)"}}};
   return t;

@@ -24,5 +24,7 @@ int margins_command(int argc, char** argv, std::ostream& info);    ///< margins_
 int animate_command(int argc, char** argv, std::ostream& info);
 /// `twip export --format urdf|mjcf --params FILE -o OUT` (export_command.cpp).
 int export_command(int argc, char** argv, std::ostream& info);
+/// `twip view TRAJ.csv [TRAJ2.csv ...] -o VIEW.html` (view_command.cpp, docs/viewer.md).
+int view_command(int argc, char** argv, std::ostream& info);
 
 }  // namespace twip::cli

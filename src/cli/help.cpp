@@ -81,6 +81,10 @@ const std::vector<Command>& commands() {
        R"(           (the robot's geometry: --params, else the trajectory's sidecar TRAJ.csv.json, else
             the paper robot)
 )"},
+      {"view", view_command, "TRAJ.csv [TRAJ2.csv ...] -o VIEW.html",
+       R"(           (the robot in 3-D with linked plots, up to 8 trajectories overlaid, each with its
+            sidecar TRAJ.csv.json; one HTML file that opens offline in a browser, docs/viewer.md)
+)"},
       {"export", export_command, "--format urdf|mjcf [FLAGS] -o OUT",
        R"(           (the robot for ROS/RViz, Drake, Pinocchio (URDF: a floating chassis and two
             continuous wheel joints, inertias from the parameters) or MuJoCo (MJCF: the mujoco
