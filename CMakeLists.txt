@@ -70,12 +70,13 @@ add_custom_target(twip_version COMMAND ${_twip_version_command}
 file(STRINGS ${TWIP_VERSION_SOURCE} _twip_version_line REGEX "return \"")
 string(REGEX REPLACE ".*return \"([^\"]*)\".*" "\\1" TWIP_FULL_VERSION "${_twip_version_line}")
 
-# The viewer's and report.html's front end (docs/viewer.md): three.js and uPlot from the npm
+# The viewer's and report.html's front end (docs/viewer.md): three.js, uPlot, marked from the npm
 # registry (web/package-lock.json, installed by .ci/setup's `npm ci` in web/) and web/viewer/,
 # web/report/, compiled into the library as one generated source.
 set(TWIP_WEB_DIR ${PROJECT_SOURCE_DIR}/web)
 set(TWIP_WEB_LIBS ${TWIP_WEB_DIR}/node_modules/three/build/three.module.min.js
-    ${TWIP_WEB_DIR}/node_modules/uplot/dist/uPlot.iife.min.js ${TWIP_WEB_DIR}/node_modules/uplot/dist/uPlot.min.css)
+    ${TWIP_WEB_DIR}/node_modules/uplot/dist/uPlot.iife.min.js ${TWIP_WEB_DIR}/node_modules/uplot/dist/uPlot.min.css
+    ${TWIP_WEB_DIR}/node_modules/marked/marked.min.js)
 foreach(_lib ${TWIP_WEB_LIBS})
   if(NOT EXISTS ${_lib})
     message(FATAL_ERROR "twip: ${_lib} is missing: the viewer's libraries are not installed. "
@@ -87,9 +88,10 @@ set(TWIP_WEB_SOURCE ${PROJECT_BINARY_DIR}/generated/viewer_assets.cpp)
 list(GET TWIP_WEB_LIBS 0 _three)
 list(GET TWIP_WEB_LIBS 1 _uplot_js)
 list(GET TWIP_WEB_LIBS 2 _uplot_css)
+list(GET TWIP_WEB_LIBS 3 _marked)
 add_custom_command(OUTPUT ${TWIP_WEB_SOURCE}
   COMMAND ${CMAKE_COMMAND} -DOUTPUT=${TWIP_WEB_SOURCE} -DTHREE=${_three} -DUPLOT_JS=${_uplot_js}
-          -DUPLOT_CSS=${_uplot_css} -DWEB_DIR=${TWIP_WEB_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/twip_web_assets.cmake
+          -DUPLOT_CSS=${_uplot_css} -DMARKED_JS=${_marked} -DWEB_DIR=${TWIP_WEB_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/twip_web_assets.cmake
   DEPENDS ${TWIP_WEB_LIBS} ${_twip_web_own} ${PROJECT_SOURCE_DIR}/cmake/twip_web_assets.cmake
   COMMENT "twip: embedding the viewer's web assets")
 

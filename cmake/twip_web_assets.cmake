@@ -2,7 +2,8 @@
 # viewer's and report's front-end files (web/, docs/viewer.md) as string literals, so `twip
 # view` and report.html need no file beside the binary. Run at build time by the custom command
 # in CMakeLists.txt whenever one of the files changes.
-#   -DOUTPUT=...cpp -DTHREE=three.module.min.js -DUPLOT_JS=... -DUPLOT_CSS=... -DWEB_DIR=web
+#   -DOUTPUT=...cpp -DTHREE=three.module.min.js -DUPLOT_JS=... -DUPLOT_CSS=... -DMARKED_JS=...
+#   -DWEB_DIR=web
 # three.js ships as an ES module only (its UMD build warns in the console and is deprecated):
 # its final `export{a as B,...}` is turned into `return{B:a,...}` inside a function, giving
 # the global THREE of a classic <script>, which a page opened from file:// can run inline.
@@ -37,8 +38,10 @@ file(READ "${UPLOT_JS}" text)
 add_asset(uplot_js "${text}")
 file(READ "${UPLOT_CSS}" text)
 add_asset(uplot_css "${text}")
+file(READ "${MARKED_JS}" text)
+add_asset(marked_js "${text}")
 foreach(pair viewer_html:viewer/viewer.html viewer_js:viewer/viewer.js viewer_css:viewer/viewer.css
-             report_js:report/report.js report_css:report/report.css)
+             report_html:report/report.html report_js:report/report.js report_css:report/report.css)
   string(REPLACE ":" ";" pair "${pair}")
   list(GET pair 0 name)
   list(GET pair 1 path)

@@ -1,7 +1,11 @@
-// twip report.html (docs/viewer.md): every table sortable by a click on its header (numbers
-// by value, text alphabetically; a second click reverses), wide tables scroll in their own box.
+// twip report.html (docs/viewer.md): report.md's text (#twip-markdown, the same string the
+// report wrote to report.md) rendered by marked; every table sortable by a click on its header
+// (numbers by value, text alphabetically; a second click reverses); a wide table scrolls in
+// its own box, so the page never scrolls sideways.
 (function () {
   'use strict';
+  const markdown = JSON.parse(document.getElementById('twip-markdown').textContent);
+  document.getElementById('report').innerHTML = marked.parse(markdown, { gfm: true });
   const number = (text) => {
     const v = Number(text.replace(/[−–]/g, '-').replace(/[^0-9eE.+-]/g, ''));
     return text.trim() === '' || !/[0-9]/.test(text) || Number.isNaN(v) ? null : v;

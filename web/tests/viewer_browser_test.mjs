@@ -27,6 +27,18 @@ twip(twipBinary, ['simulate', '--model', 'exact', '--controller', 'lqr', '--x0',
 twip(twipBinary, ['view', out('reduced.csv'), out('full.csv'), '-o', out('overlay.html')]);
 twip(twipBinary, ['view', out('lift.csv'), '-o', out('lift.html')]);
 
+// A study whose report the test opens: 4 runs, every trajectory saved (no sweep).
+const STUDY = `name: tiny
+description: reduced and full under LQR, a tilt and a turn (the browser test's study)
+robot: ${path.resolve(path.dirname(new URL(import.meta.url).pathname), '../../models/paper.yaml')}
+models: [reduced, full]
+controllers:
+  - {name: lqr, type: lqr}
+scenarios:
+  - {name: tilt, x0: {pitch: 0.2}, duration: 1}
+  - {name: turn, x0: {pitch: 0.1, heading_rate: 2}, duration: 1, reference: [{t: 0, heading_rate: 2}]}
+`;
+
 const browser = await launch();
 let failed = 0, passed = 0;
 async function check(name, body) {
@@ -115,6 +127,37 @@ await check('the lift-off highlight appears at the sample the run reported', asy
   assert.match(await lift.page.locator('#alert-lift-0-L').textContent(), /left wheel lifted/);
   assert.equal(await lift.page.locator('#readout td.lifted[data-col="normal_force_L_N"]').count(), 1);
   await lift.page.close();
+});
+
+await check('report.html: the report rendered, tables sort, every run with a trajectory links to a viewer that opens', async () => {
+  const dir = out('study');
+  fs.writeFileSync(out('study.yaml'), STUDY);
+  twip(twipBinary, ['run', out('study.yaml'), '-o', dir]);
+  const report = await openPage(browser, pathToFileURL(path.join(dir, 'report.html')).href);
+  const rp = report.page;
+  assert.deepEqual(report.errors, []);
+  assert.deepEqual(report.requests.filter((u) => !u.startsWith('file:')), [], 'a network request');
+  // The same text as report.md: every heading of the Markdown is a heading of the page.
+  const headings = fs.readFileSync(path.join(dir, 'report.md'), 'utf8').split('\n').filter((l) => /^#{1,3} /.test(l)).map((l) => l.replace(/^#+ /, '').replace(/`/g, ''));
+  assert.deepEqual(await rp.$$eval('h1, h2, h3', (hs) => hs.map((h) => h.textContent)), headings);
+  assert.ok(await rp.evaluate(() => document.documentElement.scrollWidth <= document.documentElement.clientWidth), 'the page scrolls sideways');
+  // Sorting: the viewers table by run, descending on the second click.
+  const table = rp.locator('table', { has: rp.locator('th', { hasText: 'viewer' }) });
+  const runs = () => table.locator('tbody tr td:first-child').allTextContents();
+  await table.locator('th', { hasText: 'run' }).first().click();
+  await table.locator('th', { hasText: 'run' }).first().click();
+  const descending = (await runs()).map(Number);
+  assert.deepEqual(descending, [...descending].sort((a, b) => b - a));
+  assert.ok(descending.length === 4, `${descending.length} runs listed`);
+  const links = await table.locator('a').evaluateAll((as) => as.map((a) => a.href));
+  assert.equal(links.length, 4);
+  for (const href of new Set(links)) {
+    const v = await openPage(browser, href);
+    assert.deepEqual(v.errors, [], href);
+    assert.equal(await v.page.locator('#legend li').count(), 2, 'reduced and full overlaid');
+    await v.page.close();
+  }
+  await rp.close();
 });
 
 await browser.close();

@@ -22,6 +22,7 @@
 #include "twip/experiment/run_plan.hpp"
 #include "twip/input_file.hpp"
 #include "twip/io/atomic_file.hpp"
+#include "twip/io/viewer_report.hpp"
 #include "twip/io/script_path.hpp"
 #include "twip/sim/simulate.hpp"
 #include "twip/types.hpp"
@@ -208,10 +209,13 @@ void write_report(const std::string& out_dir, std::ostream& log, const std::atom
   in.figures = list_files(out_dir + "/figures", ".png", "figures/");
   in.skipped_figures = skipped_figures(out_dir + "/figures/figures.json");
   in.animations = make_animations(in, out_dir, log, stop);
-  const std::string markdown = in.record.report == "paper" ? paper_report_markdown(in)
-                                                             : study_report_markdown(in);
+  const std::string markdown = (in.record.report == "paper" ? paper_report_markdown(in)
+                                                              : study_report_markdown(in)) +
+                               write_views(in, out_dir, log);
   write_file_atomically(out_dir + "/report.md", markdown);
   log << "twip: wrote " << out_dir << "/report.md (" << in.runs.size() << " runs)\n";
+  // The same text rendered in the browser (docs/viewer.md): one source, never two contents.
+  write_file_atomically(out_dir + "/report.html", report_html(markdown, in.record.name + ": report"));
 }
 
 std::string linearizations_section(const Inputs& in) {

@@ -77,5 +77,9 @@ std::string opt(const std::optional<double>& v, int digits = 3);
 std::string linearizations_section(const Inputs& inputs);
 std::string gains_section(const Inputs& inputs);
 std::string figures_section(const Inputs& inputs);
+/// The runs' 3-D viewers (views_report.cpp, docs/viewer.md): writes views/twip_viewer.js and
+/// one views/<scenario>_<controller>[_p<point>].html per run group with saved trajectories;
+/// returns the section linking each run to its view ("" when no trajectory was saved).
+std::string write_views(const Inputs& inputs, const std::string& out_dir, std::ostream& log);
 
 }  // namespace twip::report
