@@ -6,7 +6,6 @@
 #include "command_flags.hpp"
 #include "commands.hpp"
 #include "twip/errors.hpp"
-#include "twip/format.hpp"
 #include "twip/io/results.hpp"
 #include "twip/io/viewer_page.hpp"
 
@@ -19,8 +18,7 @@ int view_command(int argc, char** argv, std::ostream& info) {
     throw input_error("command line", "trajectories", std::to_string(a.positional.size()) + " given",
                       "give 1 to " + std::to_string(kMaxViewerTrajectories) + " trajectory CSV files");
   if (out.empty()) throw input_error("command line", "-o", "", "the output HTML file is required");
-  if (std::filesystem::path(out).extension() != ".html")
-    throw input_error("command line", "-o", shorten_for_message(out), "the output must end in .html");
+  check_viewer_output(out, "command line", "-o");
   std::vector<std::pair<std::string, std::string>> inputs;
   for (const std::string& in : a.positional) {
     inputs.emplace_back("trajectory", in);

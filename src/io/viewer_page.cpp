@@ -4,6 +4,7 @@
 
 
 #include "twip/errors.hpp"
+#include "twip/format.hpp"
 #include "twip/io/atomic_file.hpp"
 #include "viewer_assets.hpp"
 #include "viewer_html.hpp"
@@ -56,6 +57,12 @@ std::string viewer_page(const std::vector<std::string>& csv_paths, const ViewerP
   nlohmann::json trajectories = nlohmann::json::array();
   for (const std::string& path : csv_paths) trajectories.push_back(viewer_trajectory(path));
   return viewer_page(trajectories, options);
+}
+
+void check_viewer_output(const std::string& out_path, const std::string& source, const std::string& key) {
+  const std::size_t n = out_path.size();
+  if (n < 5 || out_path.compare(n - 5, 5, ".html") != 0)
+    throw input_error(source, key, shorten_for_message(out_path), "the output must end in .html");
 }
 
 void write_viewer_page(const std::vector<std::string>& csv_paths, const std::string& out_path) {

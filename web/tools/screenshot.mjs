@@ -11,5 +11,6 @@ const { page, errors, interactiveMs } = await openPage(browser, pathToFileURL(pa
 await page.setViewportSize({ width: Number(width), height: Number(height) });
 if (step !== undefined) await moveSlider(page, Number(step));
 await page.screenshot({ path: out, fullPage: false });
-console.log(`interactive at ${interactiveMs.toFixed(0)} ms; console errors: ${errors.length ? errors.join('; ') : 'none'}`);
+const start = await page.evaluate(() => (window.twipViewer ? window.twipViewer.scriptStartMs : NaN));
+console.log(`interactive at ${interactiveMs.toFixed(0)} ms (viewer script started at ${start.toFixed(0)} ms); console errors: ${errors.length ? errors.join('; ') : 'none'}`);
 await browser.close();

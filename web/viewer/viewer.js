@@ -5,6 +5,7 @@
 // the slope's frame. The page's data (#twip-data) is what viewer_trajectory() (C++) wrote.
 (function () {
   'use strict';
+  const scriptStartMs = performance.now();  // the libraries are parsed by now
   const COLORS = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#17becf', '#8c564b', '#e377c2'];
   const trajs = JSON.parse(document.getElementById('twip-data').textContent);
   const $ = (id) => document.getElementById(id);
@@ -470,7 +471,7 @@
   seekIndex(0);
   // For tests and scripts: what is drawn, and when the page became interactive.
   window.twipViewer = {
-    interactiveMs: performance.now(), times, seekIndex, seekTime, plots,
+    scriptStartMs, interactiveMs: performance.now(), times, seekIndex, seekTime, plots,
     index: () => state.i,
     showRobot: (k, on) => { robots[k].body.visible = on; robots[k].tracks.forEach((l) => { l.visible = on; }); render(); },
     poses: () => robots.map((r) => ({ index: r.index, x: r.body.position.x, y: r.body.position.y,

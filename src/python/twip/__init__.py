@@ -39,6 +39,7 @@ from ._twip import (
     simulate,
     state_names,
     trim,
+    view,
 )
 from ._controllers import LQR, Gains, PISMC, PolePlacement
 from ._results import Results, Table, load_results, read_csv
@@ -49,5 +50,5 @@ __all__ = [
     "RobotParams", "Results", "SimulationError", "SimulationResult", "Table", "Trim",
     "bode", "controller_keys", "controller_kinds", "ctrb_rank", "discretize_zoh", "input_names", "linearize",
     "load_results", "lqr", "lyap", "margins", "model_names", "obsv_rank", "place", "place_decoupled",
-    "read_csv", "run_experiment", "simulate", "state_names", "trim",
+    "read_csv", "run_experiment", "simulate", "state_names", "trim", "view",
 ]
