@@ -24,18 +24,20 @@ twip(twipBinary, ['simulate', '--model', 'full', ...turn, '-o', out('full.csv')]
 twip(twipBinary, ['simulate', '--model', 'exact', '--controller', 'lqr', '--x0', 'v=1.9,heading_rate=4',
   '--about', 'v=1.9,heading_rate=4', '--voltage-offset', 'R=8,L=-8,from=0.5', '--duration', '1',
   '-o', out('lift.csv')], [3]);
-twip(twipBinary, ['view', out('reduced.csv'), out('full.csv'), '-o', out('overlay.html')]);
-twip(twipBinary, ['view', out('lift.csv'), '-o', out('lift.html')]);
+// One page overlays all three (each page costs a WebGL context: seconds on SwiftShader), so
+// the lift-off run (1 s) also checks a shorter trajectory on the common time base (2 s).
+twip(twipBinary, ['view', out('reduced.csv'), out('full.csv'), out('lift.csv'), '-o', out('overlay.html')]);
+const started = Date.now();
+const phase = (name) => console.log(`[ measured ] ${name} at ${((Date.now() - started) / 1000).toFixed(1)} s`);
 
-// A study whose report the test opens: 4 runs, every trajectory saved (no sweep).
+// A study whose report the test opens: 2 runs, every trajectory saved (no sweep).
 const STUDY = `name: tiny
-description: reduced and full under LQR, a tilt and a turn (the browser test's study)
+description: reduced and full under LQR in a turn (the browser test's study)
 robot: ${path.resolve(path.dirname(new URL(import.meta.url).pathname), '../../models/paper.yaml')}
 models: [reduced, full]
 controllers:
   - {name: lqr, type: lqr}
 scenarios:
-  - {name: tilt, x0: {pitch: 0.2}, duration: 1}
   - {name: turn, x0: {pitch: 0.1, heading_rate: 2}, duration: 1, reference: [{t: 0, heading_rate: 2}]}
 `;
 
@@ -88,9 +90,9 @@ await check('moving the slider to t changes the drawn pose; readouts equal the C
   for (const [name, value] of cells) assert.equal(Number(value), row[name], `readout ${name}`);
 });
 
-await check('two overlaid trajectories both draw', async () => {
+await check('overlaid trajectories all draw', async () => {
   const both = await canvasPixels(page);
-  for (const k of [0, 1]) {
+  for (const k of [0, 1, 2]) {
     await page.evaluate((k) => window.twipViewer.showRobot(k, false), k);
     const without = await canvasPixels(page);
     await page.evaluate((k) => window.twipViewer.showRobot(k, true), k);
@@ -113,21 +115,20 @@ await check('a screenshot is kept', async () => {
 });
 
 await check('the lift-off highlight appears at the sample the run reported', async () => {
-  const lift = await openPage(browser, pathToFileURL(out('lift.html')).href);
-  assert.deepEqual(lift.errors, []);
   const reason = JSON.parse(fs.readFileSync(out('lift.csv.json'), 'utf8')).reason;
   const m = /left wheel lifted at t = ([0-9.e+-]+) s/.exec(reason);
   assert.ok(m, reason);
   const tLift = Number(m[1]);
-  const k = readCsv(out('lift.csv')).rows.findIndex((r) => r.t === tLift);
+  const k = await page.evaluate((t) => Array.from(window.twipViewer.times).indexOf(t), tLift);
   assert.ok(k > 0, `no sample at t = ${tLift}`);
-  await moveSlider(lift.page, k - 1);
-  assert.equal(await lift.page.locator('#alerts .alert.lift').count(), 0, 'highlighted before the lift-off');
-  await moveSlider(lift.page, k);
-  assert.match(await lift.page.locator('#alert-lift-0-L').textContent(), /left wheel lifted/);
-  assert.equal(await lift.page.locator('#readout td.lifted[data-col="normal_force_L_N"]').count(), 1);
-  await lift.page.close();
+  await moveSlider(page, k - 1);
+  assert.equal(await page.locator('#alerts .alert.lift').count(), 0, 'highlighted before the lift-off');
+  await moveSlider(page, k);
+  assert.match(await page.locator('#alert-lift-2-L').textContent(), /left wheel lifted/);
+  assert.equal(await page.locator('#readout tr[data-traj="2"] td.lifted[data-col="normal_force_L_N"]').count(), 1);
+  assert.equal(await page.locator('#alerts .alert.lift').count(), 1, 'only the lifted wheel');
 });
+phase('viewer checks done');
 
 await check('report.html: the report rendered, tables sort, every run with a trajectory links to a viewer that opens', async () => {
   const dir = out('study');
@@ -148,18 +149,21 @@ await check('report.html: the report rendered, tables sort, every run with a tra
   await table.locator('th', { hasText: 'run' }).first().click();
   const descending = (await runs()).map(Number);
   assert.deepEqual(descending, [...descending].sort((a, b) => b - a));
-  assert.ok(descending.length === 4, `${descending.length} runs listed`);
+  assert.ok(descending.length === 2, `${descending.length} runs listed`);
   const links = await table.locator('a').evaluateAll((as) => as.map((a) => a.href));
-  assert.equal(links.length, 4);
+  assert.equal(links.length, 2);
+  assert.equal(new Set(links).size, 1, 'both models of the group share one view');
   for (const href of new Set(links)) {
     const v = await openPage(browser, href);
     assert.deepEqual(v.errors, [], href);
     assert.equal(await v.page.locator('#legend li').count(), 2, 'reduced and full overlaid');
+    assert.ok((await canvasPixels(v.page)).distinct > 50, 'a blank canvas');
     await v.page.close();
   }
   await rp.close();
 });
 
+phase('report checks done');
 await browser.close();
 console.log(`${passed} passed, ${failed} failed`);
 process.exit(failed ? 1 : 0);

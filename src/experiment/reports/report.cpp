@@ -194,6 +194,17 @@ std::vector<std::string> skipped_figures(const std::string& figures_json) {
   return out;
 }
 
+/// The viewers and their section, or (optional output, as the figures: a full disk costs
+/// the viewers, not the report) a section saying why there are none.
+std::string views_or_why_not(const Inputs& in, const std::string& out_dir, std::ostream& log) {
+  try {
+    return write_views(in, out_dir, log);
+  } catch (const InputError& e) {
+    log << "twip: warning: trajectory viewers not written: " << e.what() << "\n";
+    return std::string("## Trajectory viewers\n\nNot written: ") + e.what() + "\n\n";
+  }
+}
+
 }  // namespace
 
 void write_report(const std::string& out_dir, std::ostream& log, const std::atomic<bool>* stop) {
@@ -211,11 +222,18 @@ void write_report(const std::string& out_dir, std::ostream& log, const std::atom
   in.animations = make_animations(in, out_dir, log, stop);
   const std::string markdown = (in.record.report == "paper" ? paper_report_markdown(in)
                                                               : study_report_markdown(in)) +
-                               write_views(in, out_dir, log);
+                               views_or_why_not(in, out_dir, log);
   write_file_atomically(out_dir + "/report.md", markdown);
   log << "twip: wrote " << out_dir << "/report.md (" << in.runs.size() << " runs)\n";
   // The same text rendered in the browser (docs/viewer.md): one source, never two contents.
-  write_file_atomically(out_dir + "/report.html", report_html(markdown, in.record.name + ": report"));
+  // Optional output, as the figures: a full disk costs the rendering, not the report.
+  try {
+    write_file_atomically(out_dir + "/report.html", report_html(markdown, in.record.name + ": report"));
+  } catch (const InputError& e) {
+    log << "twip: warning: report.html not written: " << e.what() << "\n";
+    std::error_code ec;
+    fs::remove(out_dir + "/report.html", ec);  // never an older report beside the new report.md
+  }
 }
 
 std::string linearizations_section(const Inputs& in) {
