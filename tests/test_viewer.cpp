@@ -30,7 +30,8 @@ namespace {
 class Viewer : public twip::testing::ScratchDirTest {
  protected:
   /// A `twip simulate` trajectory (with its sidecar) named `name` in the scratch folder.
-  std::string simulate(const std::string& model, const std::string& name, const std::string& duration = "1") {
+  std::string simulate(const std::string& model, const std::string& name,
+                       const std::string& duration = "1") {
     const auto r = run_cli({"simulate", "--quiet", "--model", model, "--controller", "lqr", "--x0",
                             "pitch=0.2,heading_rate=2", "--duration", duration, "-o", name},
                            dir_);
@@ -44,7 +45,8 @@ class Viewer : public twip::testing::ScratchDirTest {
     all.insert(all.end(), {"-o", "v.html"});
     const auto r = run_cli(all, dir_);
     EXPECT_EQ(r.exit_code, 2) << describe(r);
-    EXPECT_NE(r.err.find(expected), std::string::npos) << "expected: " << expected << "\n" << describe(r);
+    EXPECT_NE(r.err.find(expected), std::string::npos) << "expected: " << expected << "\n"
+                                                       << describe(r);
     EXPECT_FALSE(fs::exists(path("v.html")));
   }
 };
@@ -73,7 +75,8 @@ TEST_F(Viewer, ThePageHoldsTheCsvNumbersByDeclaredNameWithTheSidecarsUnits) {
   const twip::Table table = twip::read_csv_file(csv);
   const json sidecar = json::parse(slurp(csv + ".json"));
   ASSERT_EQ(t.at("columns").size(), table.header.size());
-  for (const json& c : sidecar.at("columns")) EXPECT_EQ(t.at("units").at(c.at("name").get<std::string>()), c.at("unit"));
+  for (const json& c : sidecar.at("columns"))
+    EXPECT_EQ(t.at("units").at(c.at("name").get<std::string>()), c.at("unit"));
   // Every cell: the page's number is the double the CSV's text reads as (strtod), exactly.
   for (std::size_t c = 0; c < table.header.size(); ++c) {
     const json& values = t.at("columns").at(table.header[c]);
@@ -85,7 +88,8 @@ TEST_F(Viewer, ThePageHoldsTheCsvNumbersByDeclaredNameWithTheSidecarsUnits) {
   // Only declared names: the contact columns of the full model, none invented.
   for (const auto& [name, values] : t.at("columns").items()) {
     bool declared = false;
-    for (const twip::TrajectoryColumn& c : twip::trajectory_columns()) declared = declared || c.name == name;
+    for (const twip::TrajectoryColumn& c : twip::trajectory_columns())
+      declared = declared || c.name == name;
     EXPECT_TRUE(declared) << name;
   }
 }
@@ -114,7 +118,8 @@ TEST_F(Viewer, BadInputExits2NamingTheFileAndFieldAndWritesNothing) {
   sidecar["columns"][3]["name"] = "tilt";
   write("unknown.csv", slurp(path("a.csv")));
   write("unknown.csv.json", sidecar.dump());
-  expect_refused({"unknown.csv"}, "unknown.csv.json: columns[3].name: tilt: not a trajectory column");
+  expect_refused({"unknown.csv"},
+                 "unknown.csv.json: columns[3].name: tilt: not a trajectory column");
   sidecar = json::parse(slurp(path("a.csv.json")));
   sidecar["robot"].erase("wheel_radius");
   write("norobot.csv", slurp(path("a.csv")));
@@ -132,7 +137,8 @@ TEST_F(Viewer, BadInputExits2NamingTheFileAndFieldAndWritesNothing) {
   expect_refused({"cell.csv"}, "cell.csv: line 2: t: x: expected a finite number");
   const auto r = run_cli({"view", "a.csv", "-o", "v.txt"}, dir_);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("-o: v.txt: the output must end in .html"), std::string::npos) << describe(r);
+  EXPECT_NE(r.err.find("-o: v.txt: the output must end in .html"), std::string::npos)
+      << describe(r);
 }
 
 TEST_F(Viewer, ARefusedInputLeavesTheOldPageUntouched) {

@@ -15,8 +15,9 @@ int view_command(int argc, char** argv, std::ostream& info) {
   const Args a = parse_command(argc, argv, "view");
   const std::string out = a.get("-o");
   if (a.positional.empty() || a.positional.size() > kMaxViewerTrajectories)
-    throw input_error("command line", "trajectories", std::to_string(a.positional.size()) + " given",
-                      "give 1 to " + std::to_string(kMaxViewerTrajectories) + " trajectory CSV files");
+    throw input_error(
+        "command line", "trajectories", std::to_string(a.positional.size()) + " given",
+        "give 1 to " + std::to_string(kMaxViewerTrajectories) + " trajectory CSV files");
   if (out.empty()) throw input_error("command line", "-o", "", "the output HTML file is required");
   check_viewer_output(out, "command line", "-o");
   std::vector<std::pair<std::string, std::string>> inputs;

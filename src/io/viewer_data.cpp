@@ -29,12 +29,14 @@ constexpr const char* kGeometry[] = {"wheel_radius", "wheel_track", "com_height"
 /// Member `key` of the sidecar's object `parent` (at key path `where`), of the JSON type
 /// `is` checks; InputError "sidecar: where.key: ..." otherwise.
 const json& member(const json& parent, const std::string& where, const std::string& key,
-                   bool (json::*is)() const noexcept, const char* expected, const std::string& path) {
+                   bool (json::*is)() const noexcept, const char* expected,
+                   const std::string& path) {
   const std::string name = where.empty() ? key : where + "." + key;
   if (!parent.contains(key)) throw input_error(path, name, "", "missing");
   const json& value = parent.at(key);
   if (!(value.*is)())
-    throw input_error(path, name, shorten_for_message(value.dump()), std::string("expected ") + expected);
+    throw input_error(path, name, shorten_for_message(value.dump()),
+                      std::string("expected ") + expected);
   return value;
 }
 
@@ -47,7 +49,8 @@ json read_sidecar(const std::string& csv_path) {
     throw InputError(path + ": not JSON: " + e.what());
   }
   if (!sidecar.is_object()) throw input_error(path, "(top level)", "", "expected a JSON object");
-  const int version = member(sidecar, "", "format_version", &json::is_number_integer, "an integer", path);
+  const int version =
+      member(sidecar, "", "format_version", &json::is_number_integer, "an integer", path);
   if (version != kOutputFormatVersion)
     throw input_error(path, "format_version", std::to_string(version),
                       "this twip reads version " + std::to_string(kOutputFormatVersion) +
@@ -83,7 +86,8 @@ json column_units(const json& sidecar, const std::vector<std::string>& header,
     const std::string name = member(columns[i], where, "name", &json::is_string, "a string", path);
     member(columns[i], where, "unit", &json::is_string, "a string", path);
     if (!declared.count(name))
-      throw input_error(path, where + ".name", shorten_for_message(name), "not a trajectory column");
+      throw input_error(path, where + ".name", shorten_for_message(name),
+                        "not a trajectory column");
     units[name] = columns[i].at("unit");
   }
   std::vector<std::string> names;
@@ -119,8 +123,8 @@ json column_values(const Table& table, const std::string& csv_path) {
   const json& t = columns.at("t");
   for (std::size_t r = 1; r < t.size(); ++r)
     if (!(t[r].get<double>() > t[r - 1].get<double>()))
-      throw input_error(csv_path, "line " + std::to_string(r + 2) + ": t", format_number(t[r].get<double>()),
-                        "times must increase");
+      throw input_error(csv_path, "line " + std::to_string(r + 2) + ": t",
+                        format_number(t[r].get<double>()), "times must increase");
   return columns;
 }
 

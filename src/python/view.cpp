@@ -17,7 +17,8 @@ std::string path_from(const py::handle& value, const std::string& key) {
     if (py::isinstance<py::str>(path)) return path.cast<std::string>();
   } catch (const py::error_already_set&) {
   }
-  throw input_error("twip.view", key, repr_for_message(value), "expected a path (str or os.PathLike)");
+  throw input_error("twip.view", key, repr_for_message(value),
+                    "expected a path (str or os.PathLike)");
 }
 
 std::string view(const py::object& trajectories, const py::object& out) {

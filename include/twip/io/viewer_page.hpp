@@ -34,10 +34,12 @@ struct ViewerPageOptions {
 /// The page for trajectories already read by viewer_trajectory (1 to kMaxViewerTrajectories).
 std::string viewer_page(const nlohmann::json& trajectories, const ViewerPageOptions& options = {});
 /// The page for these CSV files (each with its sidecar): reads, checks, renders.
-std::string viewer_page(const std::vector<std::string>& csv_paths, const ViewerPageOptions& options = {});
+std::string viewer_page(const std::vector<std::string>& csv_paths,
+                        const ViewerPageOptions& options = {});
 /// The output rule of `twip view -o` and twip.view(out=): the path ends in .html; InputError
 /// "source: key: path: the output must end in .html" otherwise.
-void check_viewer_output(const std::string& out_path, const std::string& source, const std::string& key);
+void check_viewer_output(const std::string& out_path, const std::string& source,
+                         const std::string& key);
 /// viewer_page(csv_paths) written atomically to out_path (InputError for a bad output path).
 void write_viewer_page(const std::vector<std::string>& csv_paths, const std::string& out_path);
 

@@ -36,16 +36,19 @@ std::string section(const Inputs& in, const std::map<std::string, std::string>& 
   std::ostringstream o;
   o << "## Trajectory viewers\n\nEach run with a saved trajectory opens in the 3-D viewer of its "
        "group (docs/viewer.md): the robot, its contact forces and plots, every model of the same "
-       "scenario and controller" << (points ? " and sweep point" : "")
-    << " overlaid; the pages load their code from views/" << kViewerScript << ".\n\n"
-    << "| run | scenario | controller |" << (points ? " point |" : "") << " model | status | viewer |\n"
+       "scenario and controller"
+    << (points ? " and sweep point" : "") << " overlaid; the pages load their code from views/"
+    << kViewerScript << ".\n\n"
+    << "| run | scenario | controller |" << (points ? " point |" : "")
+    << " model | status | viewer |\n"
     << "|---|---|---|" << (points ? "---|" : "") << "---|---|---|\n";
   for (const RunRecord& r : in.runs) {
     if (r.trajectory.empty()) continue;
     const std::string& view = view_of.at(r.trajectory);
     o << "| " << r.run << " | " << r.scenario << " | " << r.controller << " |"
       << (points ? " " + std::to_string(r.point) + " |" : "") << " " << r.model << " | "
-      << to_string(r.status) << " | [" << view.substr(6, view.size() - 11) << "](" << view << ") |\n";
+      << to_string(r.status) << " | [" << view.substr(6, view.size() - 11) << "](" << view
+      << ") |\n";
   }
   return o.str() + "\n";
 }
@@ -64,7 +67,8 @@ std::string write_views(const Inputs& in, const std::string& out_dir, std::ostre
       csvs.push_back(out_dir + "/" + r->trajectory);
       view_of[r->trajectory] = view;
     }
-    const std::string title = in.record.name + ": " + runs.front()->scenario + " / " + runs.front()->controller;
+    const std::string title =
+        in.record.name + ": " + runs.front()->scenario + " / " + runs.front()->controller;
     write_file_atomically(out_dir + "/" + view, viewer_page(csvs, {title, kViewerScript}));
   }
   log << "twip: wrote " << groups.size() << " trajectory viewers in " << out_dir << "/views/\n";
