@@ -432,7 +432,7 @@
     }));
     if (title === 'voltages') supplyLimits(data, series);
     return new uPlot({ width, height: 190, series, cursor: { sync: { key: 'twip' }, drag: { x: false, y: false } },
-      scales: { x: { time: false } }, axes: [{ label: 't (s)' }, { label: unit }], legend: { live: true } }, data, box);
+      scales: { x: { time: false } }, axes: [{ label: 't (s)' }, { label: unit, size: 64, values: (u, ticks) => ticks.map(fmt) }], legend: { live: true } }, data, box);
   }
   /// The supply limits +-motor_supply_voltage of each robot that declares one (> 0).
   function supplyLimits(data, series) {
