@@ -41,6 +41,7 @@ from ._twip import (
     simulate_many,
     state_names,
     trim,
+    view,
 )
 from ._controllers import LQR, Gains, PISMC, PolePlacement
 from ._results import Results, Table, load_results, read_csv
@@ -51,5 +52,5 @@ __all__ = [
     "RobotParams", "Results", "SimulationError", "SimulationResult", "Table", "Trim",
     "bode", "controller_keys", "controller_kinds", "ctrb_rank", "discretize_zoh", "input_names", "linearize",
     "load_results", "lqr", "lyap", "margins", "model_names", "obsv_rank", "place", "place_decoupled",
-    "read_csv", "run_experiment", "simulate", "simulate_many", "state_names", "trim",
+    "read_csv", "run_experiment", "simulate", "simulate_many", "state_names", "trim", "view",
 ]
