@@ -84,10 +84,10 @@ Args parse_args(int argc, char** argv, const std::vector<std::string>& valued,
                         unknown_option_problem(arg, valued, switches, argv[1]));
     if (!is_switch && i + 1 >= argc) throw input_error("command line", arg, "", "needs a value");
     const std::string value = is_switch ? "true" : argv[++i];
-    if (a.has(arg) && arg != "--set")
+    if (a.has(arg) && arg != "--set" && arg != "--ray")
       throw input_error("command line", arg,
                         shorten_for_message(a.get(arg)) + " then " + shorten_for_message(value),
-                        "given twice; give each flag once (only --set repeats)");
+                        "given twice; give each flag once (only --set and roa's --ray repeat)");
     a.flags.emplace(arg, value);
   }
   return a;

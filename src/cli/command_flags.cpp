@@ -56,6 +56,22 @@ std::map<std::string, CommandFlags> make_table() {
   t["margins"] = {{model_flag(), kParams, kSet, kAbout, kDelay,
                    {"--bode", "FILE.csv", "write the loops' frequency responses"}, kJson},
                   kModelOptionFlags | kControllerFlags};
+  t["roa"] = {{model_flag(), kParams, kSet,
+               {"--ray", "KEY=VALUE,...", "a ray of initial states a*(direction by state name), repeatable (default: pitch; pitch,pitch_rate = 1,-3; v; pitch,v = 1,-2)"},
+               {"--slice", "X,Y", "a 2-D recovery map over two states (pitch,pitch_rate), boundary traced by rays"},
+               {"--slice-box", "XMIN,XMAX,YMIN,YMAX", "the map's ranges (default: per state, pitch +-0.3 rad, pitch_rate +-3 rad/s, v +-2 m/s ...)"},
+               {"--slice-grid", "N", "N x N initial states in the map (default 21)"},
+               {"--slice-rays", "N", "boundary rays of the map at equal angles (default 16)"},
+               {"--box", "KEY=HALF,...", "Monte-Carlo volume inside the box |x_i| <= HALF_i (states not named are 0)"},
+               {"--samples", "N", "Monte-Carlo samples (default 200)"},
+               {"--seed", "S", "Monte-Carlo seed (default 1)"},
+               {"--settle", "pitch=..,pitch_rate=..,v=..,heading_rate=..", "recovered: |state| at the end within these (default 1e-3 rad, 1e-2 rad/s, 1e-2 m/s, 1e-2 rad/s)"},
+               {"--duration", "T", "each run's length, s (default 10)"},
+               {"--stop-pitch", "RAD", "the fall limit: past it a run failed (default 1.2)"},
+               {"--tolerance", "REL", "relative bisection tolerance of the ray limits (default 1e-3)"},
+               {"--jobs", "N", "threads (default: the CPUs this process may use); same results for any N"},
+               kJson},
+              kModelOptionFlags | kControllerFlags};
   t["merge"] = {{{"-o", "OUT", "the merged folder (required)"}}};
   t["animate"] = {{kParams,
                    {"--labels", "A,B", "labels of the two trajectories"},

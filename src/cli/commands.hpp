@@ -19,6 +19,8 @@ int design_command(int argc, char** argv, std::ostream& info);     ///< design_c
 int run_command(int argc, char** argv, std::ostream& info);        ///< run_command.cpp
 int merge_command(int argc, char** argv, std::ostream& info);      ///< run_command.cpp
 int margins_command(int argc, char** argv, std::ostream& info);    ///< margins_command.cpp
+int roa_command(int argc, char** argv, std::ostream& info);        ///< roa_command.cpp
+int robustness_command(int argc, char** argv, std::ostream& info); ///< robustness_command.cpp
 /// `twip animate TRAJ.csv [TRAJ2.csv] -o OUT.gif ...` (animate_command.cpp): 2 when the
 /// script refused its input (it printed the message), 1 an internal error.
 int animate_command(int argc, char** argv, std::ostream& info);

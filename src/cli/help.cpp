@@ -75,6 +75,12 @@ const std::vector<Command>& commands() {
             monodromy margins. An unstable loop: verdict unstable, no margins. null: infinite or
             none; docs/control.md, "Loop analysis")
 )"},
+      {"roa", roa_command, "--model NAME --controller KIND [KIND'S FLAGS] [FLAGS]",
+       R"(           (the region of attraction of the saturated loop, by simulation through the run
+            pipeline: the limit along each --ray (bisection), a --slice recovery map with its
+            boundary, a Monte-Carlo --box volume with a 95% Wilson interval; recovered = ran to
+            the end ok and back within --settle; docs/robustness.md)
+)"},
       {"merge", merge_command, "-o OUT SHARD_DIR...",
        "           (shard folders of one experiment => one run's folder)\n"},
       {"animate", animate_command, "TRAJ.csv [TRAJ2.csv] [FLAGS] -o OUT.gif",

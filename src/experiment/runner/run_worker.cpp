@@ -6,6 +6,7 @@
 
 #include "twip/design/control_design.hpp"
 #include "twip/errors.hpp"
+#include "twip/experiment/bisect.hpp"
 #include "twip/io/results.hpp"
 #include "twip/sim/metrics.hpp"
 
@@ -207,19 +208,16 @@ void bisection_search(const Bisection& b, const std::function<bool(double, std::
     return;
   }
   record.failure_at_smallest_failed = why;
-  record.outcome = BisectionOutcome::max_iterations;
-  while (record.iterations < b.max_iterations + 2) {
-    if (hi - lo <= b.relative_tolerance * std::abs(hi)) {
-      record.outcome = BisectionOutcome::converged;
-      break;
-    }
-    const double mid = 0.5 * (lo + hi);
-    std::string mid_why;
-    if (attempt(mid, mid_why)) lo = mid;
-    else hi = mid, record.failure_at_smallest_failed = mid_why;
-  }
-  record.largest_recovered = lo;
-  record.smallest_failed = hi;
+  const BisectionBracket bracket =
+      bisect_bracket(lo, hi, b.relative_tolerance, b.max_iterations, [&](double mid) {
+        std::string mid_why;
+        const bool ok = attempt(mid, mid_why);
+        if (!ok) record.failure_at_smallest_failed = mid_why;
+        return ok;
+      });
+  record.outcome = bracket.converged ? BisectionOutcome::converged : BisectionOutcome::max_iterations;
+  record.largest_recovered = bracket.largest_ok;
+  record.smallest_failed = bracket.smallest_failed;
 }
 
 }  // namespace
