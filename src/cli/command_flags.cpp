@@ -72,6 +72,11 @@ std::map<std::string, CommandFlags> make_table() {
                {"--jobs", "N", "threads (default: the CPUs this process may use); same results for any N"},
                kJson},
               kModelOptionFlags | kControllerFlags};
+  t["robustness"] = {{model_flag(), kParams, kSet,
+                      {"--vary", "KEY=±X%,KEY=±X,KEY=LO..HI", "the box of robot parameters (robot parameter keys; required)"},
+                      {"--max-boxes", "N", "branch-and-bound budget of the lower bound (default 400000)"},
+                      kJson},
+                     kModelOptionFlags | kControllerFlags};
   t["merge"] = {{{"-o", "OUT", "the merged folder (required)"}}};
   t["animate"] = {{kParams,
                    {"--labels", "A,B", "labels of the two trajectories"},

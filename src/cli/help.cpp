@@ -81,6 +81,13 @@ const std::vector<Command>& commands() {
             boundary, a Monte-Carlo --box volume with a 95% Wilson interval; recovered = ran to
             the end ok and back within --settle; docs/robustness.md)
 )"},
+      {"robustness", robustness_command, "--model exact --controller KIND [KIND'S FLAGS] --vary KEY=±X%,... [FLAGS]",
+       R"(           (the robust stability margin k* of the linearized loop u = -K x over the box of
+            robot parameters scaled by k: an upper bound from a found destabilising point
+            (reported) and, for the continuous loop, a lower bound proven by interval branch and
+            bound on the characteristic polynomial (Routh), gap <= 1%; with --control-dt the
+            sampled loop's upper bound too; docs/robustness.md)
+)"},
       {"merge", merge_command, "-o OUT SHARD_DIR...",
        "           (shard folders of one experiment => one run's folder)\n"},
       {"animate", animate_command, "TRAJ.csv [TRAJ2.csv] [FLAGS] -o OUT.gif",

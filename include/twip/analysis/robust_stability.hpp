@@ -1,0 +1,76 @@
+#pragma once
+/// @file Parametric robust stability of the linearized closed loop u = -K x on the `exact`
+/// model at upright rest (docs/robustness.md, "Parametric robust stability").
+///
+/// A box of robot parameters p = p0 + k (plus_i w_i for w_i >= 0, minus_i w_i for w_i < 0),
+/// w in [-1, 1]^n, scaled by k >= 0. The margin k* is the largest k for which the loop is
+/// stable at every p of the box. Two bounds:
+///  - upper: a found destabilising point (the loop's slowest rate >= 0 there), the smallest
+///    scale over the box's vertices and a local search on its faces, by bisection per
+///    direction on the run model's own linearization (Plant::linearize);
+///  - lower (continuous loop only): a proof by branch and bound over sub-boxes of w that every
+///    point is stable: the characteristic polynomial's coefficients are enclosed by
+///    outward-rounded interval arithmetic on exact's closed-form upright linearization
+///    (exact_upright_linearization), and its Routh array's first column is positive.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "twip/models/robot_params.hpp"
+#include "twip/models/plant.hpp"
+
+namespace twip {
+
+/// One uncertain parameter: a robot_param_fields() key and its deviations at scale 1 (>= 0,
+/// not both 0), in the key's unit.
+struct ParameterRange {
+  std::string key;
+  double minus = 0.0, plus = 0.0;
+};
+
+/// "chassis_mass=±20%,com_height=+-0.01,motor_resistance=2.5..4" => ranges about `nominal`:
+/// ±X% (or +-X%) relative, ±X absolute, LO..HI an absolute interval holding the nominal.
+/// InputError(source, flag, text) for an unknown key, a key that does not enter the upright
+/// linearization, a bad number or a range without the nominal.
+std::vector<ParameterRange> parse_parameter_ranges(const std::string& text, const RobotParams& nominal,
+                                                   const std::string& source, const std::string& flag);
+
+/// exact's upright linearization in closed form (the formulas of src/models/ode/
+/// exact_dynamics.cpp at y = 0, u = 0, no load), in double: the cross-check against
+/// ExactDynamics::linearization that ties the interval enclosure to the model.
+LinearModel exact_upright_linearization(const RobotParams& p);
+
+struct RobustRequest {
+  RobotParams nominal;
+  std::vector<ParameterRange> ranges;
+  Eigen::Matrix<double, 2, 6> K = Eigen::Matrix<double, 2, 6>::Zero();
+  double sample_period_s = 0.0;  ///< 0: the continuous loop; > 0: zero-order hold (no lower bound)
+  double relative_gap = 0.01;    ///< (upper - lower) / upper the lower bound aims for
+  long max_boxes = 400000;       ///< branch-and-bound budget per attempted lower bound
+  double max_scale = 20.0;       ///< the search stops here (and where a parameter reaches 0)
+};
+
+struct RobustMargin {
+  double upper = 0.0;  ///< the destabilising point's scale (max_scale_reached: no point found)
+  bool max_scale_reached = false;
+  std::vector<double> point;  ///< the destabilising parameter values, in ranges' order
+  double rate_at_point = 0.0; ///< the loop's slowest rate there, 1/s (>= 0)
+  double lower = 0.0;         ///< proven stable on the whole box scaled by it (0: none proven)
+  bool lower_certified = false;
+  long boxes = 0;             ///< sub-boxes the accepted proof took
+  double scale_limit = 0.0;   ///< the largest scale keeping every parameter > 0 (capped)
+};
+
+/// The bounds; std::invalid_argument for an empty box; InputError for a loop unstable at
+/// the nominal point.
+RobustMargin robust_margin(const RobustRequest& request);
+
+/// The robot at box coordinates w (|w_i| <= 1) scaled by k.
+RobotParams robot_at(const RobustRequest& request, const std::vector<double>& w, double k);
+
+/// The slowest closed-loop rate (1/s) at robot p: closed_loop_rate on make_plant("exact", p)'s
+/// linearization.
+double loop_rate_at(const RobustRequest& request, const RobotParams& p);
+
+}  // namespace twip

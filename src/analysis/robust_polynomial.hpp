@@ -1,0 +1,159 @@
+#pragma once
+// exact's upright linearization, its closed loop's characteristic polynomial and the Routh
+// test, written once over the scalar type: double for points, interval::Interval for the
+// enclosures of the certified lower bound (robust_stability.cpp).
+#include <array>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "interval.hpp"
+#include "twip/models/robot_params.hpp"
+#include "twip/types.hpp"
+
+namespace twip::robust {
+
+using interval::sqr;
+inline double sqr(double x) { return x * x; }
+
+/// The robot parameters that enter the upright linearization.
+template <class T>
+struct UprightParams {
+  T Mp, Ip, Iyaw, l, Mw, Iw, r, D, km, ke, R, g;
+};
+
+/// The slot of a robot_param_fields() key, or nullptr when the key does not enter.
+template <class T>
+T* upright_slot(UprightParams<T>& p, const std::string& key) {
+  const std::pair<const char*, T UprightParams<T>::*> table[] = {
+      {"chassis_mass", &UprightParams<T>::Mp},         {"chassis_pitch_inertia", &UprightParams<T>::Ip},
+      {"chassis_yaw_inertia", &UprightParams<T>::Iyaw}, {"com_height", &UprightParams<T>::l},
+      {"wheel_mass", &UprightParams<T>::Mw},           {"wheel_inertia", &UprightParams<T>::Iw},
+      {"wheel_radius", &UprightParams<T>::r},          {"wheel_track", &UprightParams<T>::D},
+      {"motor_torque_constant", &UprightParams<T>::km}, {"motor_back_emf_constant", &UprightParams<T>::ke},
+      {"motor_resistance", &UprightParams<T>::R},      {"gravity", &UprightParams<T>::g}};
+  for (const auto& [name, member] : table)
+    if (key == name) return &(p.*member);
+  return nullptr;
+}
+
+template <class T>
+UprightParams<T> upright_params(const RobotParams& p) {
+  return {p.chassis_mass, p.chassis_pitch_inertia, p.chassis_yaw_inertia, p.com_height,
+          p.wheel_mass,   p.wheel_inertia,         p.wheel_radius,        p.wheel_track,
+          p.motor_torque_constant, p.motor_back_emf_constant, p.motor_resistance, p.gravity};
+}
+
+/// Polynomial coefficients c[0] + c[1] s + ... + c[6] s^6.
+template <class T>
+using Poly = std::array<T, 7>;
+
+template <class T>
+Poly<T> poly_mul(const Poly<T>& a, const Poly<T>& b) {
+  Poly<T> c;
+  c.fill(T(0.0));
+  for (int i = 0; i < 7; ++i)
+    for (int j = 0; i + j < 7; ++j)
+      c[i + j] += a[i] * b[j];
+  return c;
+}
+
+/// The rows of the equations before the mass matrix is inverted: mass (v', pitch'',
+/// heading'') = force(x) + input u, with exact's upright coefficients (exact_dynamics.cpp).
+template <class T>
+struct UprightEquations {
+  std::array<std::array<T, 3>, 3> mass{};    ///< rows (F_s, F_pitch, heading torque) by (v', pitch'', heading'')
+  std::array<std::array<T, 6>, 3> force{};   ///< by state
+  std::array<std::array<T, 2>, 3> input{};   ///< by volt
+};
+
+template <class T>
+UprightEquations<T> upright_equations(const UprightParams<T>& p) {
+  const T two(2.0), zero(0.0);
+  UprightEquations<T> e;
+  for (auto& row : e.mass) row.fill(zero);
+  for (auto& row : e.force) row.fill(zero);
+  for (auto& row : e.input) row.fill(zero);
+  const T b = p.km / p.R, k = p.km * p.ke / p.R, arm = p.D / (two * p.r);
+  e.mass[0][0] = p.Mp + two * p.Mw + two * p.Iw / sqr(p.r);
+  e.mass[0][1] = e.mass[1][0] = p.Mp * p.l;
+  e.mass[1][1] = p.Ip + p.Mp * sqr(p.l);
+  e.mass[2][2] = p.Iyaw + p.Mw * sqr(p.D) / two + p.Iw + p.Iw * sqr(p.D) / (two * sqr(p.r));
+  e.force[0][kV] = -two * k / sqr(p.r);
+  e.force[0][kPitchRate] = two * k / p.r;
+  e.force[1][kV] = two * k / p.r;
+  e.force[1][kPitch] = p.Mp * p.l * p.g;
+  e.force[1][kPitchRate] = -two * k;
+  e.force[2][kHeadingRate] = -(arm * k * p.D / p.r);
+  e.input[0] = {b / p.r, b / p.r};
+  e.input[1] = {-b, -b};
+  e.input[2] = {arm * b, -(arm * b)};
+  return e;
+}
+
+/// det(mass) det(s I - (A - B K)) = det(mass s^2 - s N1 - N0), N0, N1 the closed-loop force
+/// rows (force - input K) on q = (s, pitch, heading) and on their rates: the 3x3 determinant
+/// of quadratics, expanded by permutations. det(mass) > 0 (a mass matrix), so the roots and
+/// the Hurwitz property are those of the closed loop; no division by the mass matrix keeps
+/// interval enclosures tight.
+template <class T>
+Poly<T> characteristic_polynomial(const UprightEquations<T>& eq, const Eigen::Matrix<double, 2, 6>& K) {
+  const int q[3] = {kS, kPitch, kHeading}, qd[3] = {kV, kPitchRate, kHeadingRate};
+  auto closed = [&](int row, int col) { return eq.force[row][col] - (eq.input[row][0] * T(K(0, col)) + eq.input[row][1] * T(K(1, col))); };
+  std::array<std::array<Poly<T>, 3>, 3> e;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      e[i][j].fill(T(0.0));
+      e[i][j][0] = -closed(i, q[j]);
+      e[i][j][1] = -closed(i, qd[j]);
+      e[i][j][2] = eq.mass[i][j];
+    }
+  const int perms[6][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1}, {0, 2, 1}, {2, 1, 0}, {1, 0, 2}};
+  Poly<T> det;
+  det.fill(T(0.0));
+  for (int p = 0; p < 6; ++p) {
+    const Poly<T> term = poly_mul(poly_mul(e[0][perms[p][0]], e[1][perms[p][1]]), e[2][perms[p][2]]);
+    for (int i = 0; i < 7; ++i) det[i] = p < 3 ? det[i] + term[i] : det[i] - term[i];
+  }
+  return det;
+}
+
+inline bool is_positive(double v) { return v > 0.0; }
+inline bool is_positive(const interval::Interval& v) { return v.positive(); }
+
+/// Routh-Hurwitz: every root of c has a negative real part iff the first column of the Routh
+/// array is positive (c[6] > 0). For intervals: proven for every polynomial inside when each
+/// enclosed entry is positive; false means "not proven".
+template <class T>
+bool routh_stable(const Poly<T>& c) {
+  std::array<T, 4> upper{c[6], c[4], c[2], c[0]}, lower{c[5], c[3], c[1], T(0.0)};
+  if (!is_positive(upper[0])) return false;
+  for (int row = 1; row <= 6; ++row) {
+    if (!is_positive(lower[0])) return false;
+    std::array<T, 4> next;
+    next.fill(T(0.0));
+    for (int j = 0; j < 3; ++j) next[j] = (lower[0] * upper[j + 1] - upper[0] * lower[j + 1]) / lower[0];
+    upper = lower;
+    lower = next;
+  }
+  return true;
+}
+
+/// Kharitonov's theorem: every polynomial with coefficients c_i in [l_i, u_i] (c_6 > 0) is
+/// Hurwitz iff its four Kharitonov polynomials are; each is tested by the interval Routh
+/// array on its point coefficients, so the rounding of the test itself is enclosed too.
+/// Sufficient for the enclosed family: the true coefficients (correlated) are a subset.
+inline bool kharitonov_stable(const Poly<interval::Interval>& c) {
+  if (!c[6].positive()) return false;
+  // Patterns by i mod 4: K1 (l, l, u, u), K2 (u, u, l, l), K3 (l, u, u, l), K4 (u, l, l, u).
+  const bool use_upper[4][4] = {{false, false, true, true}, {true, true, false, false},
+                                {false, true, true, false}, {true, false, false, true}};
+  for (const auto& pattern : use_upper) {
+    Poly<interval::Interval> k;
+    for (int i = 0; i < 7; ++i) k[i] = interval::Interval(pattern[i % 4] ? c[i].hi : c[i].lo);
+    if (!routh_stable(k)) return false;
+  }
+  return true;
+}
+
+}  // namespace twip::robust

@@ -1,0 +1,203 @@
+// The two bounds of the robust stability margin (twip/analysis/robust_stability.hpp): the
+// destabilising point by search over the box's vertices and faces, the proof by interval
+// branch and bound on the characteristic polynomial's Routh array.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "robust_polynomial.hpp"
+#include "twip/analysis/robust_stability.hpp"
+#include "twip/design/control_design.hpp"
+#include "twip/errors.hpp"
+#include "twip/experiment/bisect.hpp"
+#include "twip/format.hpp"
+
+namespace twip {
+namespace {
+
+using interval::Interval;
+using Coords = std::vector<double>;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double inf_norm(const Coords& w) {
+  double n = 0.0;
+  for (const double x : w) n = std::max(n, std::abs(x));
+  return n;
+}
+
+/// The largest scale keeping every varied parameter > 0, capped at max_scale.
+double scale_limit(const RobustRequest& r) {
+  double limit = r.max_scale;
+  for (const ParameterRange& p : r.ranges)
+    if (p.minus > 0) limit = std::min(limit, (1.0 - 1e-9) * (r.nominal.*(find_robot_param(p.key)->member)) / p.minus);
+  return limit;
+}
+
+/// The scale of the first unstable point along box direction w (rate >= 0), or +inf when none
+/// below `limit`: 16 even steps, then bisection to 1e-6 relative; the unstable end is returned.
+double critical_scale(const RobustRequest& r, const Coords& w, double limit) {
+  auto stable = [&](double k) { return loop_rate_at(r, robot_at(r, w, k)) < 0.0; };
+  constexpr int kSteps = 16;
+  double ok = 0.0;
+  for (int i = 1; i <= kSteps; ++i) {
+    const double k = limit * i / kSteps;
+    if (!stable(k)) return bisect_bracket(ok, k, 1e-6, 60, stable).smallest_failed;
+    ok = k;
+  }
+  return kInf;
+}
+
+struct Found {
+  double scale = kInf;  ///< the point's scale: critical scale times ||w||_inf
+  Coords w;             ///< the direction; the point is robot_at(w, scale / ||w||_inf)
+};
+
+void consider(const RobustRequest& r, const Coords& w, double limit, Found& best) {
+  const double n = inf_norm(w);
+  if (n == 0.0) return;
+  const double s = critical_scale(r, w, limit) * n;
+  if (s < best.scale) best = {s, w};
+}
+
+/// Every vertex of the box, then coordinate descent on the faces around the best one.
+Found destabilising_point(const RobustRequest& r, double limit) {
+  const size_t n = r.ranges.size();
+  Found best;
+  for (unsigned long v = 0; v < (1UL << n); ++v) {
+    Coords w(n);
+    for (size_t i = 0; i < n; ++i) w[i] = (v >> i) & 1 ? 1.0 : -1.0;
+    consider(r, w, limit, best);
+  }
+  if (!std::isfinite(best.scale)) return best;
+  for (double step = 0.5; step >= 1.0 / 64; step /= 2)
+    for (bool improved = true; improved;) {
+      improved = false;
+      for (size_t i = 0; i < n; ++i)
+        for (const double sign : {-1.0, 1.0}) {
+          Coords w = best.w;
+          w[i] = std::clamp(w[i] + sign * step, -1.0, 1.0);
+          const double before = best.scale;
+          consider(r, w, limit, best);
+          improved = improved || best.scale < before;
+        }
+    }
+  return best;
+}
+
+/// The enclosure of parameter i over box coordinates [lo, hi] at scale k, widened by 1e-14
+/// relative (above the few ulps of k * deviation * w + p0).
+Interval parameter_interval(const RobustRequest& r, size_t i, double lo, double hi, double k) {
+  const ParameterRange& p = r.ranges[i];
+  const double p0 = r.nominal.*(find_robot_param(p.key)->member);
+  const double a = p0 + k * (lo >= 0 ? p.plus : p.minus) * lo, b = p0 + k * (hi >= 0 ? p.plus : p.minus) * hi;
+  return {a - 1e-14 * std::abs(a), b + 1e-14 * std::abs(b)};
+}
+
+/// The slowest rate on the closed form (equal to the model's linearization, tested), without
+/// building a plant: the branch and bound's centre check.
+double closed_form_rate(const RobustRequest& r, const RobotParams& p) {
+  const LinearModel lin = exact_upright_linearization(p);
+  return closed_loop_rate(lin.A, lin.B, r.K, 0.0);
+}
+
+/// Every point of the sub-box provably stable: the Routh test on the interval enclosure.
+bool proven_stable(const RobustRequest& r, const Coords& lo, const Coords& hi, double k) {
+  robust::UprightParams<Interval> p = robust::upright_params<Interval>(r.nominal);
+  for (size_t i = 0; i < r.ranges.size(); ++i)
+    *robust::upright_slot(p, r.ranges[i].key) = parameter_interval(r, i, lo[i], hi[i], k);
+  try {
+    return robust::kharitonov_stable(robust::characteristic_polynomial(robust::upright_equations(p), r.K));
+  } catch (const std::domain_error&) {
+    return false;  // a divisor interval held 0: not proven here, split further
+  }
+}
+
+struct Proof {
+  bool proven = false;
+  long boxes = 0;
+  Found counterexample;  ///< set when a sub-box's centre is unstable
+};
+
+/// Branch and bound over w in [-1, 1]^n at scale k (depth first, split at the widest side).
+Proof prove_box(const RobustRequest& r, double k) {
+  const size_t n = r.ranges.size();
+  std::vector<std::pair<Coords, Coords>> stack{{Coords(n, -1.0), Coords(n, 1.0)}};
+  Proof proof;
+  while (!stack.empty()) {
+    if (++proof.boxes > r.max_boxes) return proof;
+    auto [lo, hi] = stack.back();
+    stack.pop_back();
+    if (proven_stable(r, lo, hi, k)) continue;
+    Coords mid(n);
+    for (size_t i = 0; i < n; ++i) mid[i] = 0.5 * (lo[i] + hi[i]);
+    if (closed_form_rate(r, robot_at(r, mid, k)) >= 0.0) {
+      proof.counterexample = {k * inf_norm(mid), mid};
+      return proof;
+    }
+    size_t widest = 0;
+    for (size_t i = 1; i < n; ++i)
+      if (hi[i] - lo[i] > hi[widest] - lo[widest]) widest = i;
+    Coords upper_lo = lo, lower_hi = hi;
+    upper_lo[widest] = lower_hi[widest] = mid[widest];
+    stack.push_back({lo, lower_hi});
+    stack.push_back({upper_lo, hi});
+  }
+  proof.proven = true;
+  return proof;
+}
+
+void report_point(const RobustRequest& r, const Found& f, RobustMargin& m) {
+  m.upper = f.scale;
+  const RobotParams p = robot_at(r, f.w, f.scale / inf_norm(f.w));
+  m.point.clear();
+  for (const ParameterRange& range : r.ranges) m.point.push_back(p.*(find_robot_param(range.key)->member));
+  m.rate_at_point = loop_rate_at(r, p);
+}
+
+/// Lower bounds tried at these gaps below the upper bound, the request's first.
+bool certify_below(const RobustRequest& r, Found& upper, RobustMargin& m) {
+  const double gaps[] = {0.9 * r.relative_gap, 0.02, 0.05, 0.1, 0.25, 0.5};
+  for (size_t g = 0; g < std::size(gaps);) {
+    if (gaps[g] < 0.9 * r.relative_gap && g > 0) { ++g; continue; }
+    const double k = upper.scale * (1.0 - gaps[g]);
+    const Proof proof = prove_box(r, k);
+    if (proof.proven) {
+      m.lower = k, m.lower_certified = true, m.boxes = proof.boxes;
+      return true;
+    }
+    if (!std::isfinite(proof.counterexample.scale)) { ++g; continue; }  // budget spent
+    // A point of the box inside: the upper bound falls to its direction's critical scale.
+    Found sharper;
+    consider(r, proof.counterexample.w, k / inf_norm(proof.counterexample.w), sharper);
+    upper = std::isfinite(sharper.scale) && sharper.scale < proof.counterexample.scale ? sharper : proof.counterexample;
+    report_point(r, upper, m);
+  }
+  return false;
+}
+
+}  // namespace
+
+RobustMargin robust_margin(const RobustRequest& r) {
+  if (r.ranges.empty()) throw std::invalid_argument("robust_margin: no parameter varies");
+  if (r.ranges.size() > 12) throw std::invalid_argument("robust_margin: at most 12 parameters (2^n vertices)");
+  if (loop_rate_at(r, r.nominal) >= 0.0)
+    throw InputError("robustness: the loop is unstable at the nominal robot: no margin");
+  RobustMargin m;
+  m.scale_limit = scale_limit(r);
+  Found upper = destabilising_point(r, m.scale_limit);
+  if (!std::isfinite(upper.scale)) {
+    m.max_scale_reached = true;
+    m.upper = m.scale_limit;
+    upper = {m.scale_limit / (1.0 - 0.9 * r.relative_gap), Coords(r.ranges.size(), 1.0)};
+  } else {
+    report_point(r, upper, m);
+  }
+  if (r.sample_period_s > 0.0) return m;  // the interval enclosure covers the continuous loop only
+  certify_below(r, upper, m);
+  if (m.max_scale_reached && m.lower > m.scale_limit) m.lower = m.scale_limit;
+  return m;
+}
+
+}  // namespace twip

@@ -1,0 +1,111 @@
+// Parametric robust stability (twip/analysis/robust_stability.hpp): the upper bound from a
+// found destabilising point, the lower bound by interval branch and bound.
+#include "twip/analysis/robust_stability.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+
+#include "robust_polynomial.hpp"
+#include "twip/design/control_design.hpp"
+#include "twip/errors.hpp"
+#include "twip/experiment/bisect.hpp"
+#include "twip/format.hpp"
+#include "twip/models/models.hpp"
+
+namespace twip {
+namespace {
+
+using interval::Interval;
+
+double nominal_of(const RobotParams& p, const std::string& key) { return p.*(find_robot_param(key)->member); }
+
+/// The deviation of box coordinate w (|w| <= 1) at scale k.
+double deviation(const ParameterRange& r, double w, double k) { return k * (w >= 0 ? r.plus : r.minus) * w; }
+
+}  // namespace
+
+RobotParams robot_at(const RobustRequest& request, const std::vector<double>& w, double k) {
+  RobotParams p = request.nominal;
+  for (size_t i = 0; i < request.ranges.size(); ++i)
+    p.*(find_robot_param(request.ranges[i].key)->member) += deviation(request.ranges[i], w[i], k);
+  return p;
+}
+
+double loop_rate_at(const RobustRequest& request, const RobotParams& p) {
+  const LinearModel lin = make_plant("exact", p, {}, "robustness")->linearize();
+  return closed_loop_rate(lin.A, lin.B, request.K, request.sample_period_s);
+}
+
+LinearModel exact_upright_linearization(const RobotParams& p) {
+  const auto eq = robust::upright_equations(robust::upright_params<double>(p));
+  Eigen::Matrix3d mass;
+  Eigen::Matrix<double, 3, 6> force;
+  Eigen::Matrix<double, 3, 2> input;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) mass(i, j) = eq.mass[i][j];
+    for (int j = 0; j < 6; ++j) force(i, j) = eq.force[i][j];
+    for (int j = 0; j < 2; ++j) input(i, j) = eq.input[i][j];
+  }
+  const Eigen::Matrix3d inverse = mass.inverse();
+  LinearModel out;
+  out.A(kS, kV) = out.A(kPitch, kPitchRate) = out.A(kHeading, kHeadingRate) = 1.0;
+  const int rate_rows[3] = {kV, kPitchRate, kHeadingRate};
+  for (int i = 0; i < 3; ++i) {
+    out.A.row(rate_rows[i]) = inverse.row(i) * force;
+    out.B.row(rate_rows[i]) = inverse.row(i) * input;
+  }
+  return out;
+}
+
+std::vector<ParameterRange> parse_parameter_ranges(const std::string& text, const RobotParams& nominal,
+                                                   const std::string& source, const std::string& flag) {
+  std::vector<ParameterRange> out;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t end = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, end - start);
+    start = end + 1;
+    const size_t eq = item.find('=');
+    const std::string key = item.substr(0, eq);
+    auto refuse = [&](const std::string& problem) { return input_error(source, flag, item.empty() ? text : item, problem); };
+    if (eq == std::string::npos) throw refuse("expected KEY=±X%, KEY=±X or KEY=LO..HI");
+    if (!find_robot_param(key)) throw refuse(unknown_robot_param_problem(key));
+    robust::UprightParams<double> probe{};
+    if (!robust::upright_slot(probe, key))
+      throw refuse("does not enter exact's upright linearization: varying it cannot change the margin");
+    for (const ParameterRange& r : out)
+      if (r.key == key) throw refuse("given twice");
+    std::string value = item.substr(eq + 1);
+    for (const std::string pm : {"±", "+-"})
+      if (value.rfind(pm, 0) == 0) value = "pm" + value.substr(pm.size());
+    const double p0 = nominal_of(nominal, key);
+    ParameterRange r{key, 0.0, 0.0};
+    char* rest = nullptr;
+    if (value.rfind("pm", 0) == 0) {
+      const bool percent = !value.empty() && value.back() == '%';
+      const std::string number = value.substr(2, value.size() - 2 - (percent ? 1 : 0));
+      const double x = std::strtod(number.c_str(), &rest);
+      if (number.empty() || *rest || !std::isfinite(x) || x <= 0) throw refuse("the deviation must be a number > 0");
+      r.minus = r.plus = percent ? std::abs(p0) * x / 100.0 : x;
+    } else {
+      const size_t dots = value.find("..");
+      if (dots == std::string::npos) throw refuse("expected KEY=±X%, KEY=±X or KEY=LO..HI");
+      const std::string lo_text = value.substr(0, dots), hi_text = value.substr(dots + 2);
+      char* rest_hi = nullptr;
+      const double lo = std::strtod(lo_text.c_str(), &rest), hi = std::strtod(hi_text.c_str(), &rest_hi);
+      if (lo_text.empty() || hi_text.empty() || *rest || *rest_hi || !std::isfinite(lo) || !std::isfinite(hi))
+        throw refuse("LO..HI must be two numbers");
+      if (!(lo <= p0 && p0 <= hi && lo < hi)) throw refuse("the interval must hold the nominal " + format_number(p0));
+      r.minus = p0 - lo, r.plus = hi - p0;
+    }
+    if (!(r.minus > 0 || r.plus > 0)) throw refuse("an empty range");
+    out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace twip

@@ -1,0 +1,166 @@
+// Parametric robust stability (twip/analysis/robust_stability.hpp): the closed form the
+// enclosure is built on against the model's own linearization; the bounds against a one-
+// parameter bisection and a brute-force grid; the destabilising point against the nonlinear
+// simulation; the command line.
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "../src/analysis/robust_polynomial.hpp"
+#include "test_support.hpp"
+#include "twip/analysis/robust_stability.hpp"
+#include "twip/design/control_design.hpp"
+#include "twip/experiment/bisect.hpp"
+#include "twip/experiment/run_pipeline.hpp"
+#include "twip/models/models.hpp"
+
+namespace twip {
+namespace {
+
+GainMatrix default_lqr_K() {
+  ControllerSpec spec;
+  spec.type = spec.label = "lqr";
+  return design_controller(spec, "exact", paper_robot_params(), {}, 0.0, std::nullopt, {}).K;
+}
+
+RobotParams perturbed(int k) {
+  RobotParams p = paper_robot_params();
+  const double f = 1.0 + 0.1 * std::sin(1.7 * k + 0.3);
+  p.chassis_mass *= f, p.com_height /= f, p.wheel_radius *= 2.0 - f, p.motor_resistance *= f * f;
+  p.chassis_pitch_inertia *= 2.0 - f, p.wheel_inertia *= f, p.chassis_yaw_inertia *= f;
+  return p;
+}
+
+// The enclosure is of the closed form; it is the model's linearization: same formulas, so
+// equal to a few ulps of the largest entry (1e-12 relative allows the matrix inverse's order).
+TEST(RobustStability, ClosedFormIsExactsLinearization) {
+  for (int k = 0; k < 6; ++k) {
+    const RobotParams p = perturbed(k);
+    const LinearModel closed = exact_upright_linearization(p), model = make_plant("exact", p)->linearize();
+    EXPECT_LE((closed.A - model.A).norm(), 1e-12 * model.A.norm()) << k;
+    EXPECT_LE((closed.B - model.B).norm(), 1e-12 * model.B.norm()) << k;
+  }
+}
+
+// The characteristic polynomial from the 3x3 quadratic determinant (times det(mass) > 0) has
+// the closed loop's eigenvalues as roots, and a degenerate interval encloses the point value.
+TEST(RobustStability, CharacteristicPolynomialHasTheClosedLoopEigenvalues) {
+  const GainMatrix K = default_lqr_K();
+  const RobotParams p = paper_robot_params();
+  const auto c = robust::characteristic_polynomial(robust::upright_equations(robust::upright_params<double>(p)), K);
+  const LinearModel lin = exact_upright_linearization(p);
+  const Eigen::VectorXcd eig = (lin.A - lin.B * K).eigenvalues();
+  for (int i = 0; i < 6; ++i) {
+    std::complex<double> value = 0.0, scale = 0.0;
+    for (int j = 6; j >= 0; --j) value = value * eig[i] + c[j], scale = scale * std::abs(eig[i]) + std::abs(c[j]);
+    EXPECT_LE(std::abs(value), 1e-9 * std::abs(scale)) << eig[i];  // Horner's rounding, relative
+  }
+  EXPECT_TRUE(robust::routh_stable(c));
+  EXPECT_TRUE(robust::kharitonov_stable(robust::characteristic_polynomial(
+      robust::upright_equations(robust::upright_params<interval::Interval>(p)), K)));
+  const auto enclosure = robust::characteristic_polynomial(
+      robust::upright_equations(robust::upright_params<interval::Interval>(p)), K);
+  for (int j = 0; j < 7; ++j) EXPECT_TRUE(enclosure[j].lo <= c[j] && c[j] <= enclosure[j].hi) << j;
+}
+
+// One parameter: the margin equals a bisection of the loop rate along it (the stability
+// number runs.csv records per robot, closed_loop_rate), to the bisection's tolerance, and
+// the certified lower bound is within 1 % below.
+TEST(RobustStability, OneParameterMarginEqualsItsBisection) {
+  RobustRequest r;
+  r.nominal = paper_robot_params();
+  r.K = default_lqr_K();
+  r.ranges = parse_parameter_ranges("com_height=0.07..0.57", r.nominal, "test", "--vary");
+  const RobustMargin m = robust_margin(r);
+  ASSERT_FALSE(m.max_scale_reached);
+  auto stable = [&](double h) {
+    RobotParams p = r.nominal;
+    p.com_height = h;
+    return loop_rate_at(r, p) < 0.0;
+  };
+  ASSERT_TRUE(stable(0.07));
+  ASSERT_FALSE(stable(0.07 + 0.5 * m.upper * 1.001));
+  const BisectionBracket b = bisect_bracket(0.07, 0.07 + 0.5 * m.upper * 1.001, 1e-7, 80, stable);
+  EXPECT_NEAR(0.07 + 0.5 * m.upper, b.smallest_failed, 1e-5 * b.smallest_failed);
+  ASSERT_TRUE(m.lower_certified);
+  EXPECT_LE(m.lower, m.upper);
+  EXPECT_LE(m.upper - m.lower, 0.01 * m.upper);
+}
+
+// Two parameters: every point of a 25 x 25 grid over the box scaled by the lower bound is
+// stable; the reported point is unstable and inside the box scaled by the upper bound; the
+// grid at the upper bound has no unstable point the search missed by more than the gap.
+TEST(RobustStability, BoundsAgreeWithABruteForceGrid) {
+  RobustRequest r;
+  r.nominal = paper_robot_params();
+  r.K = default_lqr_K();
+  r.ranges = parse_parameter_ranges("com_height=±50%,motor_torque_constant=±50%", r.nominal, "test", "--vary");
+  const RobustMargin m = robust_margin(r);
+  ASSERT_FALSE(m.max_scale_reached);
+  ASSERT_TRUE(m.lower_certified);
+  EXPECT_LE(m.upper - m.lower, 0.01 * m.upper);
+  EXPECT_GE(m.rate_at_point, 0.0);
+  double smallest_unstable_scale = INFINITY;
+  for (int i = 0; i <= 24; ++i)
+    for (int j = 0; j <= 24; ++j) {
+      const std::vector<double> w{-1.0 + i / 12.0, -1.0 + j / 12.0};
+      EXPECT_LT(loop_rate_at(r, robot_at(r, w, m.lower)), 0.0) << w[0] << " " << w[1];
+      for (double k = m.lower; k <= 1.5 * m.upper; k += 0.01 * m.upper)
+        if (loop_rate_at(r, robot_at(r, w, k)) >= 0.0) {
+          smallest_unstable_scale = std::min(smallest_unstable_scale, k * std::max(std::abs(w[0]), std::abs(w[1])));
+          break;
+        }
+    }
+  EXPECT_GE(smallest_unstable_scale, m.upper * 0.99);  // the grid's step is 1 % of the upper bound
+}
+
+// Beyond the destabilising point the nonlinear loop diverges: the robot at 1.2 times the
+// point's deviation (rate well above 0) falls from 0.01 rad without saturation, where the
+// nominal robot recovers.
+TEST(RobustStability, DestabilisingPointMakesTheNonlinearSimulationDiverge) {
+  RobustRequest r;
+  r.nominal = paper_robot_params();
+  r.K = default_lqr_K();
+  r.ranges = parse_parameter_ranges("com_height=±50%,motor_torque_constant=±50%", r.nominal, "test", "--vary");
+  const RobustMargin m = robust_margin(r);
+  RunSpecification run;
+  run.model = "exact";
+  run.controller.type = run.controller.label = "gains";
+  run.given_K = r.K;
+  run.scenario.scenario.initial_state[kPitch] = 0.01;
+  run.scenario.scenario.duration_s = 10.0;
+  run.robot = r.nominal;
+  ASSERT_EQ(run_pipeline(run).run.trajectory.status, RunStatus::ok);
+  run.robot.com_height = r.nominal.com_height + 1.2 * (m.point[0] - r.nominal.com_height);
+  run.robot.motor_torque_constant = r.nominal.motor_torque_constant + 1.2 * (m.point[1] - r.nominal.motor_torque_constant);
+  ASSERT_GT(loop_rate_at(r, run.robot), 0.0);
+  const Trajectory t = run_pipeline(run).run.trajectory;
+  EXPECT_NE(t.status, RunStatus::ok) << "final pitch " << t.samples.back().y[kPitch];
+}
+
+TEST(RobustStability, CliPrintsTheLibrarysBoundsAndRefusesBadInput) {
+  using testing::run_cli;
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto out = run_cli({"robustness", "--model", "exact", "--controller", "lqr", "--vary", "com_height=0.07..0.57", "--json"}, dir);
+  ASSERT_EQ(out.exit_code, 0) << testing::describe(out);
+  RobustRequest r;
+  r.nominal = paper_robot_params();
+  r.K = default_lqr_K();
+  r.ranges = parse_parameter_ranges("com_height=0.07..0.57", r.nominal, "test", "--vary");
+  const RobustMargin m = robust_margin(r);
+  const auto j = nlohmann::json::parse(out.out);
+  EXPECT_EQ(j["continuous"]["upper"].get<double>(), m.upper);
+  EXPECT_EQ(j["continuous"]["lower"].get<double>(), m.lower);
+  for (const std::string vary : {"chassis_mas=±20%", "wheel_friction=±20%", "com_height=±-3%", "com_height=0.1..0.2", ""}) {
+    const auto bad = run_cli({"robustness", "--model", "exact", "--controller", "lqr", "--vary", vary}, dir);
+    EXPECT_EQ(bad.exit_code, 2) << vary << testing::describe(bad);
+    EXPECT_NE(bad.err.find("--vary"), std::string::npos) << bad.err;
+  }
+  const auto dynamic = run_cli({"robustness", "--model", "exact", "--controller", "lqg", "--vary", "com_height=±20%"}, dir);
+  EXPECT_EQ(dynamic.exit_code, 2) << testing::describe(dynamic);
+}
+
+}  // namespace
+}  // namespace twip
