@@ -25,6 +25,15 @@ GainMatrix default_lqr_K() {
   return design_controller(spec, "exact", paper_robot_params(), {}, 0.0, std::nullopt, {}).K;
 }
 
+/// The default LQR of the paper robot over a box of `vary`.
+RobustRequest lqr_request(const std::string& vary) {
+  RobustRequest r;
+  r.nominal = paper_robot_params();
+  r.K = default_lqr_K();
+  r.ranges = parse_parameter_ranges(vary, r.nominal, "test", "--vary");
+  return r;
+}
+
 RobotParams perturbed(int k) {
   RobotParams p = paper_robot_params();
   const double f = 1.0 + 0.1 * std::sin(1.7 * k + 0.3);
@@ -69,10 +78,7 @@ TEST(RobustStability, CharacteristicPolynomialHasTheClosedLoopEigenvalues) {
 // number runs.csv records per robot, closed_loop_rate), to the bisection's tolerance, and
 // the certified lower bound is within 1 % below.
 TEST(RobustStability, OneParameterMarginEqualsItsBisection) {
-  RobustRequest r;
-  r.nominal = paper_robot_params();
-  r.K = default_lqr_K();
-  r.ranges = parse_parameter_ranges("com_height=0.07..0.57", r.nominal, "test", "--vary");
+  const RobustRequest r = lqr_request("com_height=0.07..0.57");
   const RobustMargin m = robust_margin(r);
   ASSERT_FALSE(m.max_scale_reached);
   auto stable = [&](double h) {
@@ -93,10 +99,7 @@ TEST(RobustStability, OneParameterMarginEqualsItsBisection) {
 // stable; the reported point is unstable and inside the box scaled by the upper bound; the
 // grid at the upper bound has no unstable point the search missed by more than the gap.
 TEST(RobustStability, BoundsAgreeWithABruteForceGrid) {
-  RobustRequest r;
-  r.nominal = paper_robot_params();
-  r.K = default_lqr_K();
-  r.ranges = parse_parameter_ranges("com_height=±50%,motor_torque_constant=±50%", r.nominal, "test", "--vary");
+  const RobustRequest r = lqr_request("com_height=±50%,motor_torque_constant=±50%");
   const RobustMargin m = robust_margin(r);
   ASSERT_FALSE(m.max_scale_reached);
   ASSERT_TRUE(m.lower_certified);
@@ -120,10 +123,7 @@ TEST(RobustStability, BoundsAgreeWithABruteForceGrid) {
 // point's deviation (rate well above 0) falls from 0.01 rad without saturation, where the
 // nominal robot recovers.
 TEST(RobustStability, DestabilisingPointMakesTheNonlinearSimulationDiverge) {
-  RobustRequest r;
-  r.nominal = paper_robot_params();
-  r.K = default_lqr_K();
-  r.ranges = parse_parameter_ranges("com_height=±50%,motor_torque_constant=±50%", r.nominal, "test", "--vary");
+  const RobustRequest r = lqr_request("com_height=±50%,motor_torque_constant=±50%");
   const RobustMargin m = robust_margin(r);
   RunSpecification run;
   run.model = "exact";
@@ -145,10 +145,7 @@ TEST(RobustStability, CliPrintsTheLibrarysBoundsAndRefusesBadInput) {
   const auto dir = std::filesystem::temp_directory_path();
   const auto out = run_cli({"robustness", "--model", "exact", "--controller", "lqr", "--vary", "com_height=0.07..0.57", "--json"}, dir);
   ASSERT_EQ(out.exit_code, 0) << testing::describe(out);
-  RobustRequest r;
-  r.nominal = paper_robot_params();
-  r.K = default_lqr_K();
-  r.ranges = parse_parameter_ranges("com_height=0.07..0.57", r.nominal, "test", "--vary");
+  const RobustRequest r = lqr_request("com_height=0.07..0.57");
   const RobustMargin m = robust_margin(r);
   const auto j = nlohmann::json::parse(out.out);
   EXPECT_EQ(j["continuous"]["upper"].get<double>(), m.upper);

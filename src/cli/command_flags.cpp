@@ -24,6 +24,32 @@ const Flag kFormat{"--format", "json|npz|mat", "output format (default json); np
 const Flag kArrayOut{"-o", "FILE", "write the output here (atomically) instead of stdout"};
 const Flag kDelay{"--delay", "D", "extra measurement delay of the sampled loop, s (at most 100 control periods)"};
 
+/// The region-of-attraction and robustness commands (twip/analysis/region_of_attraction.hpp,
+/// robust_stability.hpp).
+void add_analysis_commands(std::map<std::string, CommandFlags>& t) {
+  t["roa"] = {{model_flag(), kParams, kSet,
+               {"--ray", "KEY=VALUE,...", "a ray of initial states a*(direction by state name), repeatable (default: pitch; pitch,pitch_rate = 1,-3; v; pitch,v = 1,-2)"},
+               {"--slice", "X,Y", "a 2-D recovery map over two states (pitch,pitch_rate), boundary traced by rays"},
+               {"--slice-box", "XMIN,XMAX,YMIN,YMAX", "the map's ranges (default: per state, pitch +-0.3 rad, pitch_rate +-3 rad/s, v +-2 m/s ...)"},
+               {"--slice-grid", "N", "N x N initial states in the map (default 21)"},
+               {"--slice-rays", "N", "boundary rays of the map at equal angles (default 16)"},
+               {"--box", "KEY=HALF,...", "Monte-Carlo volume inside the box |x_i| <= HALF_i (states not named are 0)"},
+               {"--samples", "N", "Monte-Carlo samples (default 200)"},
+               {"--seed", "S", "Monte-Carlo seed (default 1)"},
+               {"--settle", "pitch=..,pitch_rate=..,v=..,heading_rate=..", "recovered: |state| at the end within these (default 1e-3 rad, 1e-2 rad/s, 1e-2 m/s, 1e-2 rad/s)"},
+               {"--duration", "T", "each run's length, s (default 10)"},
+               {"--stop-pitch", "RAD", "the fall limit: past it a run failed (default 1.2)"},
+               {"--tolerance", "REL", "relative bisection tolerance of the ray limits (default 1e-3)"},
+               {"--jobs", "N", "threads (default: the CPUs this process may use); same results for any N"},
+               kJson},
+              kModelOptionFlags | kControllerFlags};
+  t["robustness"] = {{model_flag(), kParams, kSet,
+                      {"--vary", "KEY=±X%,KEY=±X,KEY=LO..HI", "the box of robot parameters (robot parameter keys; required)"},
+                      {"--max-boxes", "N", "branch-and-bound budget of the lower bound (default 400000)"},
+                      kJson},
+                     kModelOptionFlags | kControllerFlags};
+}
+
 std::map<std::string, CommandFlags> make_table() {
   std::map<std::string, CommandFlags> t;
   t["trim"] = {{model_flag(), kParams, kSet,
@@ -56,27 +82,7 @@ std::map<std::string, CommandFlags> make_table() {
   t["margins"] = {{model_flag(), kParams, kSet, kAbout, kDelay,
                    {"--bode", "FILE.csv", "write the loops' frequency responses"}, kJson},
                   kModelOptionFlags | kControllerFlags};
-  t["roa"] = {{model_flag(), kParams, kSet,
-               {"--ray", "KEY=VALUE,...", "a ray of initial states a*(direction by state name), repeatable (default: pitch; pitch,pitch_rate = 1,-3; v; pitch,v = 1,-2)"},
-               {"--slice", "X,Y", "a 2-D recovery map over two states (pitch,pitch_rate), boundary traced by rays"},
-               {"--slice-box", "XMIN,XMAX,YMIN,YMAX", "the map's ranges (default: per state, pitch +-0.3 rad, pitch_rate +-3 rad/s, v +-2 m/s ...)"},
-               {"--slice-grid", "N", "N x N initial states in the map (default 21)"},
-               {"--slice-rays", "N", "boundary rays of the map at equal angles (default 16)"},
-               {"--box", "KEY=HALF,...", "Monte-Carlo volume inside the box |x_i| <= HALF_i (states not named are 0)"},
-               {"--samples", "N", "Monte-Carlo samples (default 200)"},
-               {"--seed", "S", "Monte-Carlo seed (default 1)"},
-               {"--settle", "pitch=..,pitch_rate=..,v=..,heading_rate=..", "recovered: |state| at the end within these (default 1e-3 rad, 1e-2 rad/s, 1e-2 m/s, 1e-2 rad/s)"},
-               {"--duration", "T", "each run's length, s (default 10)"},
-               {"--stop-pitch", "RAD", "the fall limit: past it a run failed (default 1.2)"},
-               {"--tolerance", "REL", "relative bisection tolerance of the ray limits (default 1e-3)"},
-               {"--jobs", "N", "threads (default: the CPUs this process may use); same results for any N"},
-               kJson},
-              kModelOptionFlags | kControllerFlags};
-  t["robustness"] = {{model_flag(), kParams, kSet,
-                      {"--vary", "KEY=±X%,KEY=±X,KEY=LO..HI", "the box of robot parameters (robot parameter keys; required)"},
-                      {"--max-boxes", "N", "branch-and-bound budget of the lower bound (default 400000)"},
-                      kJson},
-                     kModelOptionFlags | kControllerFlags};
+  add_analysis_commands(t);
   t["merge"] = {{{"-o", "OUT", "the merged folder (required)"}}};
   t["animate"] = {{kParams,
                    {"--labels", "A,B", "labels of the two trajectories"},

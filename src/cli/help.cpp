@@ -2,6 +2,8 @@
 // from the experiment file's keys, the controller flags from the kind table.
 #include "help.hpp"
 
+#include <algorithm>
+
 #include "command_flags.hpp"
 #include "commands.hpp"
 #include "model_flags.hpp"
@@ -32,10 +34,36 @@ void print_synopsis(const Command& c, std::ostream& out) {
   out << "  twip " << c.name << " " << c.synopsis << "\n" << c.note;
 }
 
+/// The rows of `twip roa` and `twip robustness` (docs/robustness.md).
+std::vector<Command> analysis_commands() {
+  return {
+      {"roa", roa_command, "--model NAME --controller KIND [KIND'S FLAGS] [FLAGS]",
+       R"(           (the region of attraction of the saturated loop, by simulation through the run
+            pipeline: the limit along each --ray (bisection), a --slice recovery map with its
+            boundary, a Monte-Carlo --box volume with a 95% Wilson interval; recovered = ran to
+            the end ok and back within --settle; docs/robustness.md)
+)"},
+      {"robustness", robustness_command, "--model exact --controller KIND [KIND'S FLAGS] --vary KEY=±X%,... [FLAGS]",
+       R"(           (the robust stability margin k* of the linearized loop u = -K x over the box of
+            robot parameters scaled by k: an upper bound from a found destabilising point
+            (reported) and, for the continuous loop, a lower bound proven by interval branch and
+            bound on the characteristic polynomial (Routh), gap <= 1%; with --control-dt the
+            sampled loop's upper bound too; docs/robustness.md)
+)"}};
+}
+
+/// The table with the analysis rows before `merge` (after margins, the other loop analysis).
+std::vector<Command> with_analysis_commands(std::vector<Command> table) {
+  const auto merge = std::find_if(table.begin(), table.end(), [](const Command& c) { return c.name == std::string("merge"); });
+  const std::vector<Command> rows = analysis_commands();
+  table.insert(merge, rows.begin(), rows.end());
+  return table;
+}
+
 }  // namespace
 
 const std::vector<Command>& commands() {
-  static const std::vector<Command> table{
+  static const std::vector<Command> table = with_analysis_commands({
       {"trim", trim_command, "--model NAME [FLAGS]",
        R"(           (the equilibrium of a steady motion: v m/s, heading rate W rad/s, straight uphill on a
             slope of A rad; prints state [s, v, pitch, ...] and voltages [V_R, V_L] by name and
@@ -75,19 +103,6 @@ const std::vector<Command>& commands() {
             monodromy margins. An unstable loop: verdict unstable, no margins. null: infinite or
             none; docs/control.md, "Loop analysis")
 )"},
-      {"roa", roa_command, "--model NAME --controller KIND [KIND'S FLAGS] [FLAGS]",
-       R"(           (the region of attraction of the saturated loop, by simulation through the run
-            pipeline: the limit along each --ray (bisection), a --slice recovery map with its
-            boundary, a Monte-Carlo --box volume with a 95% Wilson interval; recovered = ran to
-            the end ok and back within --settle; docs/robustness.md)
-)"},
-      {"robustness", robustness_command, "--model exact --controller KIND [KIND'S FLAGS] --vary KEY=±X%,... [FLAGS]",
-       R"(           (the robust stability margin k* of the linearized loop u = -K x over the box of
-            robot parameters scaled by k: an upper bound from a found destabilising point
-            (reported) and, for the continuous loop, a lower bound proven by interval branch and
-            bound on the characteristic polynomial (Routh), gap <= 1%; with --control-dt the
-            sampled loop's upper bound too; docs/robustness.md)
-)"},
       {"merge", merge_command, "-o OUT SHARD_DIR...",
        "           (shard folders of one experiment => one run's folder)\n"},
       {"animate", animate_command, "TRAJ.csv [TRAJ2.csv] [FLAGS] -o OUT.gif",
@@ -98,7 +113,7 @@ const std::vector<Command>& commands() {
        R"(           (the robot for ROS/RViz, Drake, Pinocchio (URDF: a floating chassis and two
             continuous wheel joints, inertias from the parameters) or MuJoCo (MJCF: the mujoco
             model's own))
-)"}};
+)"}});
   return table;
 }
 
