@@ -35,6 +35,9 @@ from ._twip import (
     obsv_rank,
     place,
     place_decoupled,
+    roa_rays,
+    roa_slice,
+    robust_margin,
     run_experiment,
     simulate,
     state_names,
@@ -49,5 +52,6 @@ __all__ = [
     "RobotParams", "Results", "SimulationError", "SimulationResult", "Table", "Trim",
     "bode", "controller_keys", "controller_kinds", "ctrb_rank", "discretize_zoh", "input_names", "linearize",
     "load_results", "lqr", "lyap", "margins", "model_names", "obsv_rank", "place", "place_decoupled",
+    "roa_rays", "roa_slice", "robust_margin",
     "read_csv", "run_experiment", "simulate", "state_names", "trim",
 ]
