@@ -41,11 +41,15 @@ TEST(RoaRays, RayLimitOfASaturatedScalarLoopIsItsClosedFormBoundary) {
     EXPECT_LE(r.largest_recovered, 2.0);
     EXPECT_GE(r.smallest_failed, 2.0);
     // The bisection stops once the bracket is within relative_tolerance of its upper end.
-    EXPECT_LE(r.smallest_failed - r.largest_recovered, search.relative_tolerance * r.smallest_failed);
+    EXPECT_LE(r.smallest_failed - r.largest_recovered,
+              search.relative_tolerance * r.smallest_failed);
   }
   // A region with no boundary below max_scale: recovered up to it, no failed point.
-  const RayLimit open = ray_limit([](const State&) { return RecoveryVerdict{true, RunStatus::ok, ""}; },
-                                  State::Unit(kV), search);
+  const RayLimit open = ray_limit(
+      [](const State&) {
+        return RecoveryVerdict{true, RunStatus::ok, ""};
+      },
+      State::Unit(kV), search);
   EXPECT_EQ(open.largest_recovered, search.max_scale);
   EXPECT_TRUE(std::isinf(open.smallest_failed));
 }
@@ -60,13 +64,15 @@ TEST(RoaRays, LimitsAgreeWithTheRunPipeline) {
   const RayLimit r = ray_limit(sim, d, RaySearch{});
   ASSERT_GT(r.largest_recovered, 0.0);
   ASSERT_TRUE(std::isfinite(r.smallest_failed));
-  for (const auto& [scale, recovers] : {std::pair{r.largest_recovered, true}, {r.smallest_failed, false}}) {
+  for (const auto& [scale, recovers] :
+       {std::pair{r.largest_recovered, true}, {r.smallest_failed, false}}) {
     RunSpecification run = paper_lqr_on_exact();
     run.scenario.scenario.initial_state = scale * d;
     run.scenario.scenario.duration_s = 10.0;
     run.scenario.scenario.max_saturated_s = 0.0;
     const PipelineRun done = run_pipeline(run);
-    EXPECT_EQ(judge_recovery(done.run.trajectory, RecoveryCriterion{}).recovered, recovers) << scale;
+    EXPECT_EQ(judge_recovery(done.run.trajectory, RecoveryCriterion{}).recovered, recovers)
+        << scale;
   }
   // Without saturation the same controller recovers from further out: the limit is the
   // actuator's (12 V is reached at a small fraction of the saturated limit's tilt).
@@ -138,19 +144,24 @@ TEST(RoaVolume, EstimateIsTheSameOnAnyThreadCountAndBracketsTheSampledFraction) 
 TEST(RoaCli, PrintsTheLibrarysRayLimitsAndRefusesBadInput) {
   using testing::run_cli;
   const auto dir = std::filesystem::temp_directory_path();
-  const auto r = run_cli({"roa", "--model", "exact", "--controller", "lqr", "--saturation", "12",
-                          "--ray", "pitch=1,pitch_rate=-3", "--ray", "v=1", "--json", "--jobs", "2"},
-                         dir);
+  const auto r =
+      run_cli({"roa", "--model", "exact", "--controller", "lqr", "--saturation", "12", "--ray",
+               "pitch=1,pitch_rate=-3", "--ray", "v=1", "--json", "--jobs", "2"},
+              dir);
   ASSERT_EQ(r.exit_code, 0) << testing::describe(r);
   const auto j = nlohmann::json::parse(r.out);
   const RecoverySimulator sim(paper_lqr_on_exact(), RecoveryCriterion{});
   State d = State::Zero();
   d[kPitch] = 1.0, d[kPitchRate] = -3.0;
-  EXPECT_EQ(j["rays"][0]["largest_recovered"].get<double>(), ray_limit(sim, d, RaySearch{}).largest_recovered);
+  EXPECT_EQ(j["rays"][0]["largest_recovered"].get<double>(),
+            ray_limit(sim, d, RaySearch{}).largest_recovered);
   EXPECT_EQ(j["rays"].size(), 2u);
-  for (const auto& [flag, value] : std::vector<std::pair<std::string, std::string>>{
-           {"--ray", "yaw=1"}, {"--ray", "pitch=0"}, {"--slice", "pitch,pitch"},
-           {"--settle", "pitch=-1"}, {"--box", "pitch=-1"}}) {
+  for (const auto& [flag, value] :
+       std::vector<std::pair<std::string, std::string>>{{"--ray", "yaw=1"},
+                                                        {"--ray", "pitch=0"},
+                                                        {"--slice", "pitch,pitch"},
+                                                        {"--settle", "pitch=-1"},
+                                                        {"--box", "pitch=-1"}}) {
     const auto bad = run_cli({"roa", "--model", "exact", "--controller", "lqr", flag, value}, dir);
     EXPECT_EQ(bad.exit_code, 2) << flag << " " << value << testing::describe(bad);
     EXPECT_NE(bad.err.find(flag), std::string::npos) << bad.err;

@@ -4,8 +4,8 @@
 // simulation; the command line.
 #include <cmath>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
 #include "../src/analysis/robust_polynomial.hpp"
@@ -47,7 +47,8 @@ RobotParams perturbed(int k) {
 TEST(RobustStability, ClosedFormIsExactsLinearization) {
   for (int k = 0; k < 6; ++k) {
     const RobotParams p = perturbed(k);
-    const LinearModel closed = exact_upright_linearization(p), model = make_plant("exact", p)->linearize();
+    const LinearModel closed = exact_upright_linearization(p),
+                      model = make_plant("exact", p)->linearize();
     EXPECT_LE((closed.A - model.A).norm(), 1e-12 * model.A.norm()) << k;
     EXPECT_LE((closed.B - model.B).norm(), 1e-12 * model.B.norm()) << k;
   }
@@ -58,12 +59,14 @@ TEST(RobustStability, ClosedFormIsExactsLinearization) {
 TEST(RobustStability, CharacteristicPolynomialHasTheClosedLoopEigenvalues) {
   const GainMatrix K = default_lqr_K();
   const RobotParams p = paper_robot_params();
-  const auto c = robust::characteristic_polynomial(robust::upright_equations(robust::upright_params<double>(p)), K);
+  const auto c = robust::characteristic_polynomial(
+      robust::upright_equations(robust::upright_params<double>(p)), K);
   const LinearModel lin = exact_upright_linearization(p);
   const Eigen::VectorXcd eig = (lin.A - lin.B * K).eigenvalues();
   for (int i = 0; i < 6; ++i) {
     std::complex<double> value = 0.0, scale = 0.0;
-    for (int j = 6; j >= 0; --j) value = value * eig[i] + c[j], scale = scale * std::abs(eig[i]) + std::abs(c[j]);
+    for (int j = 6; j >= 0; --j)
+      value = value * eig[i] + c[j], scale = scale * std::abs(eig[i]) + std::abs(c[j]);
     EXPECT_LE(std::abs(value), 1e-9 * std::abs(scale)) << eig[i];  // Horner's rounding, relative
   }
   EXPECT_TRUE(robust::routh_stable(c));
@@ -112,7 +115,8 @@ TEST(RobustStability, BoundsAgreeWithABruteForceGrid) {
       EXPECT_LT(loop_rate_at(r, robot_at(r, w, m.lower)), 0.0) << w[0] << " " << w[1];
       for (double k = m.lower; k <= 1.5 * m.upper; k += 0.01 * m.upper)
         if (loop_rate_at(r, robot_at(r, w, k)) >= 0.0) {
-          smallest_unstable_scale = std::min(smallest_unstable_scale, k * std::max(std::abs(w[0]), std::abs(w[1])));
+          smallest_unstable_scale =
+              std::min(smallest_unstable_scale, k * std::max(std::abs(w[0]), std::abs(w[1])));
           break;
         }
     }
@@ -134,7 +138,8 @@ TEST(RobustStability, DestabilisingPointMakesTheNonlinearSimulationDiverge) {
   run.robot = r.nominal;
   ASSERT_EQ(run_pipeline(run).run.trajectory.status, RunStatus::ok);
   run.robot.com_height = r.nominal.com_height + 1.2 * (m.point[0] - r.nominal.com_height);
-  run.robot.motor_torque_constant = r.nominal.motor_torque_constant + 1.2 * (m.point[1] - r.nominal.motor_torque_constant);
+  run.robot.motor_torque_constant =
+      r.nominal.motor_torque_constant + 1.2 * (m.point[1] - r.nominal.motor_torque_constant);
   ASSERT_GT(loop_rate_at(r, run.robot), 0.0);
   const Trajectory t = run_pipeline(run).run.trajectory;
   EXPECT_NE(t.status, RunStatus::ok) << "final pitch " << t.samples.back().y[kPitch];
@@ -143,19 +148,24 @@ TEST(RobustStability, DestabilisingPointMakesTheNonlinearSimulationDiverge) {
 TEST(RobustStability, CliPrintsTheLibrarysBoundsAndRefusesBadInput) {
   using testing::run_cli;
   const auto dir = std::filesystem::temp_directory_path();
-  const auto out = run_cli({"robustness", "--model", "exact", "--controller", "lqr", "--vary", "com_height=0.07..0.57", "--json"}, dir);
+  const auto out = run_cli({"robustness", "--model", "exact", "--controller", "lqr", "--vary",
+                            "com_height=0.07..0.57", "--json"},
+                           dir);
   ASSERT_EQ(out.exit_code, 0) << testing::describe(out);
   const RobustRequest r = lqr_request("com_height=0.07..0.57");
   const RobustMargin m = robust_margin(r);
   const auto j = nlohmann::json::parse(out.out);
   EXPECT_EQ(j["continuous"]["upper"].get<double>(), m.upper);
   EXPECT_EQ(j["continuous"]["lower"].get<double>(), m.lower);
-  for (const std::string vary : {"chassis_mas=±20%", "wheel_friction=±20%", "com_height=±-3%", "com_height=0.1..0.2", ""}) {
-    const auto bad = run_cli({"robustness", "--model", "exact", "--controller", "lqr", "--vary", vary}, dir);
+  for (const std::string vary :
+       {"chassis_mas=±20%", "wheel_friction=±20%", "com_height=±-3%", "com_height=0.1..0.2", ""}) {
+    const auto bad =
+        run_cli({"robustness", "--model", "exact", "--controller", "lqr", "--vary", vary}, dir);
     EXPECT_EQ(bad.exit_code, 2) << vary << testing::describe(bad);
     EXPECT_NE(bad.err.find("--vary"), std::string::npos) << bad.err;
   }
-  const auto dynamic = run_cli({"robustness", "--model", "exact", "--controller", "lqg", "--vary", "com_height=±20%"}, dir);
+  const auto dynamic = run_cli(
+      {"robustness", "--model", "exact", "--controller", "lqg", "--vary", "com_height=±20%"}, dir);
   EXPECT_EQ(dynamic.exit_code, 2) << testing::describe(dynamic);
 }
 

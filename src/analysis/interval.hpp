@@ -46,7 +46,9 @@ inline Interval sqr(Interval a) {
   if (a.contains_zero()) return {0.0, up(std::max(l, h))};
   return widened(std::min(l, h), std::max(l, h));
 }
-inline Interval hull(Interval a, Interval b) { return {std::min(a.lo, b.lo), std::max(a.hi, b.hi)}; }
+inline Interval hull(Interval a, Interval b) {
+  return {std::min(a.lo, b.lo), std::max(a.hi, b.hi)};
+}
 inline Interval& operator+=(Interval& a, Interval b) { return a = a + b; }
 inline Interval& operator-=(Interval& a, Interval b) { return a = a - b; }
 

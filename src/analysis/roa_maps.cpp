@@ -28,8 +28,8 @@ void check_slice(const SliceRequest& r) {
 /// splitmix64 hash of (seed, sample, component).
 double uniform(std::uint64_t seed, std::uint64_t sample, int component) {
   using noise_detail::splitmix64;
-  const std::uint64_t h = splitmix64(splitmix64(splitmix64(seed) ^ sample) ^
-                                     static_cast<std::uint64_t>(component + 1));
+  const std::uint64_t h =
+      splitmix64(splitmix64(splitmix64(seed) ^ sample) ^ static_cast<std::uint64_t>(component + 1));
   return static_cast<double>(h >> 11) * 0x1.0p-53;
 }
 
@@ -61,7 +61,8 @@ Slice recovery_slice(const RecoverySimulator& sim, const SliceRequest& request,
   });
   // Boundary rays at equal angles of the picture: direction (hx cos, hy sin) with the grid's
   // half-widths, from the base state's plane coordinates (rays start at the origin).
-  const double hx = 0.5 * (request.x_max - request.x_min), hy = 0.5 * (request.y_max - request.y_min);
+  const double hx = 0.5 * (request.x_max - request.x_min),
+               hy = 0.5 * (request.y_max - request.y_min);
   std::vector<State> directions;
   for (int k = 0; k < request.boundary_rays; ++k) {
     const double angle = 2.0 * M_PI * k / request.boundary_rays;

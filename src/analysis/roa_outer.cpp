@@ -1,5 +1,6 @@
-// The outer estimate of a region of attraction by simulation (twip/analysis/region_of_attraction.hpp):
-// every run goes through the run pipeline's stages, as `twip simulate` runs them.
+// The outer estimate of a region of attraction by simulation
+// (twip/analysis/region_of_attraction.hpp): every run goes through the run pipeline's stages, as
+// `twip simulate` runs them.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -15,13 +16,16 @@ namespace twip {
 
 void validate_recovery_criterion(const RecoveryCriterion& c, const std::string& source,
                                  const std::string& key_prefix) {
-  const std::pair<const char*, double> fields[] = {
-      {"pitch", c.pitch_rad},       {"pitch_rate", c.pitch_rate_radps},
-      {"v", c.v_mps},               {"heading_rate", c.heading_rate_radps},
-      {"duration", c.duration_s},   {"fall_pitch", c.fall_pitch_rad}};
+  const std::pair<const char*, double> fields[] = {{"pitch", c.pitch_rad},
+                                                   {"pitch_rate", c.pitch_rate_radps},
+                                                   {"v", c.v_mps},
+                                                   {"heading_rate", c.heading_rate_radps},
+                                                   {"duration", c.duration_s},
+                                                   {"fall_pitch", c.fall_pitch_rad}};
   for (const auto& [name, value] : fields)
     if (!(std::isfinite(value) && value > 0.0))
-      throw input_error(source, key_prefix + name, format_number(value), "must be a finite number > 0");
+      throw input_error(source, key_prefix + name, format_number(value),
+                        "must be a finite number > 0");
 }
 
 RecoveryVerdict judge_recovery(const Trajectory& trajectory, const RecoveryCriterion& c) {
@@ -43,7 +47,8 @@ RecoveryVerdict judge_recovery(const Trajectory& trajectory, const RecoveryCrite
   for (const auto& [i, limit] : limits)
     if (!(std::abs(y[i]) <= limit)) {
       v.reason = "not back at rest: |" + state_names()[i] + "| = " + format_number(std::abs(y[i])) +
-                 " > " + format_number(limit) + " at t = " + format_number(trajectory.samples.back().t_s) + " s";
+                 " > " + format_number(limit) +
+                 " at t = " + format_number(trajectory.samples.back().t_s) + " s";
       return v;
     }
   v.recovered = true;
@@ -113,12 +118,13 @@ RayLimit ray_limit(const RecoveryOracle& attempt, const State& direction, const 
 
 void parallel_indices(long count, int jobs, const std::function<void(long)>& fn) {
   const RunContext context;  // no experiment: the loop only schedules and joins
-  run_units(context, count, std::max(1, jobs),
-            [&](Worker&, long k) {
-              fn(k);
-              return UnitOutput{};
-            },
-            [](const UnitOutput&) {});
+  run_units(
+      context, count, std::max(1, jobs),
+      [&](Worker&, long k) {
+        fn(k);
+        return UnitOutput{};
+      },
+      [](const UnitOutput&) {});
 }
 
 std::vector<RayLimit> ray_limits(const RecoverySimulator& sim, const std::vector<State>& directions,

@@ -26,12 +26,18 @@ struct UprightParams {
 template <class T>
 T* upright_slot(UprightParams<T>& p, const std::string& key) {
   const std::pair<const char*, T UprightParams<T>::*> table[] = {
-      {"chassis_mass", &UprightParams<T>::Mp},         {"chassis_pitch_inertia", &UprightParams<T>::Ip},
-      {"chassis_yaw_inertia", &UprightParams<T>::Iyaw}, {"com_height", &UprightParams<T>::l},
-      {"wheel_mass", &UprightParams<T>::Mw},           {"wheel_inertia", &UprightParams<T>::Iw},
-      {"wheel_radius", &UprightParams<T>::r},          {"wheel_track", &UprightParams<T>::D},
-      {"motor_torque_constant", &UprightParams<T>::km}, {"motor_back_emf_constant", &UprightParams<T>::ke},
-      {"motor_resistance", &UprightParams<T>::R},      {"gravity", &UprightParams<T>::g}};
+      {"chassis_mass", &UprightParams<T>::Mp},
+      {"chassis_pitch_inertia", &UprightParams<T>::Ip},
+      {"chassis_yaw_inertia", &UprightParams<T>::Iyaw},
+      {"com_height", &UprightParams<T>::l},
+      {"wheel_mass", &UprightParams<T>::Mw},
+      {"wheel_inertia", &UprightParams<T>::Iw},
+      {"wheel_radius", &UprightParams<T>::r},
+      {"wheel_track", &UprightParams<T>::D},
+      {"motor_torque_constant", &UprightParams<T>::km},
+      {"motor_back_emf_constant", &UprightParams<T>::ke},
+      {"motor_resistance", &UprightParams<T>::R},
+      {"gravity", &UprightParams<T>::g}};
   for (const auto& [name, member] : table)
     if (key == name) return &(p.*member);
   return nullptr;
@@ -39,9 +45,18 @@ T* upright_slot(UprightParams<T>& p, const std::string& key) {
 
 template <class T>
 UprightParams<T> upright_params(const RobotParams& p) {
-  return {p.chassis_mass, p.chassis_pitch_inertia, p.chassis_yaw_inertia, p.com_height,
-          p.wheel_mass,   p.wheel_inertia,         p.wheel_radius,        p.wheel_track,
-          p.motor_torque_constant, p.motor_back_emf_constant, p.motor_resistance, p.gravity};
+  return {p.chassis_mass,
+          p.chassis_pitch_inertia,
+          p.chassis_yaw_inertia,
+          p.com_height,
+          p.wheel_mass,
+          p.wheel_inertia,
+          p.wheel_radius,
+          p.wheel_track,
+          p.motor_torque_constant,
+          p.motor_back_emf_constant,
+          p.motor_resistance,
+          p.gravity};
 }
 
 /// Polynomial coefficients c[0] + c[1] s + ... + c[6] s^6.
@@ -53,8 +68,7 @@ Poly<T> poly_mul(const Poly<T>& a, const Poly<T>& b) {
   Poly<T> c;
   c.fill(T(0.0));
   for (int i = 0; i < 7; ++i)
-    for (int j = 0; i + j < 7; ++j)
-      c[i + j] += a[i] * b[j];
+    for (int j = 0; i + j < 7; ++j) c[i + j] += a[i] * b[j];
   return c;
 }
 
@@ -62,9 +76,10 @@ Poly<T> poly_mul(const Poly<T>& a, const Poly<T>& b) {
 /// heading'') = force(x) + input u, with exact's upright coefficients (exact_dynamics.cpp).
 template <class T>
 struct UprightEquations {
-  std::array<std::array<T, 3>, 3> mass{};    ///< rows (F_s, F_pitch, heading torque) by (v', pitch'', heading'')
-  std::array<std::array<T, 6>, 3> force{};   ///< by state
-  std::array<std::array<T, 2>, 3> input{};   ///< by volt
+  std::array<std::array<T, 3>, 3>
+      mass{};  ///< rows (F_s, F_pitch, heading torque) by (v', pitch'', heading'')
+  std::array<std::array<T, 6>, 3> force{};  ///< by state
+  std::array<std::array<T, 2>, 3> input{};  ///< by volt
 };
 
 template <class T>
@@ -97,9 +112,12 @@ UprightEquations<T> upright_equations(const UprightParams<T>& p) {
 /// the Hurwitz property are those of the closed loop; no division by the mass matrix keeps
 /// interval enclosures tight.
 template <class T>
-Poly<T> characteristic_polynomial(const UprightEquations<T>& eq, const Eigen::Matrix<double, 2, 6>& K) {
+Poly<T> characteristic_polynomial(const UprightEquations<T>& eq,
+                                  const Eigen::Matrix<double, 2, 6>& K) {
   const int q[3] = {kS, kPitch, kHeading}, qd[3] = {kV, kPitchRate, kHeadingRate};
-  auto closed = [&](int row, int col) { return eq.force[row][col] - (eq.input[row][0] * T(K(0, col)) + eq.input[row][1] * T(K(1, col))); };
+  auto closed = [&](int row, int col) {
+    return eq.force[row][col] - (eq.input[row][0] * T(K(0, col)) + eq.input[row][1] * T(K(1, col)));
+  };
   std::array<std::array<Poly<T>, 3>, 3> e;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
@@ -112,7 +130,8 @@ Poly<T> characteristic_polynomial(const UprightEquations<T>& eq, const Eigen::Ma
   Poly<T> det;
   det.fill(T(0.0));
   for (int p = 0; p < 6; ++p) {
-    const Poly<T> term = poly_mul(poly_mul(e[0][perms[p][0]], e[1][perms[p][1]]), e[2][perms[p][2]]);
+    const Poly<T> term =
+        poly_mul(poly_mul(e[0][perms[p][0]], e[1][perms[p][1]]), e[2][perms[p][2]]);
     for (int i = 0; i < 7; ++i) det[i] = p < 3 ? det[i] + term[i] : det[i] - term[i];
   }
   return det;
@@ -132,7 +151,8 @@ bool routh_stable(const Poly<T>& c) {
     if (!is_positive(lower[0])) return false;
     std::array<T, 4> next;
     next.fill(T(0.0));
-    for (int j = 0; j < 3; ++j) next[j] = (lower[0] * upper[j + 1] - upper[0] * lower[j + 1]) / lower[0];
+    for (int j = 0; j < 3; ++j)
+      next[j] = (lower[0] * upper[j + 1] - upper[0] * lower[j + 1]) / lower[0];
     upper = lower;
     lower = next;
   }
@@ -146,8 +166,10 @@ bool routh_stable(const Poly<T>& c) {
 inline bool kharitonov_stable(const Poly<interval::Interval>& c) {
   if (!c[6].positive()) return false;
   // Patterns by i mod 4: K1 (l, l, u, u), K2 (u, u, l, l), K3 (l, u, u, l), K4 (u, l, l, u).
-  const bool use_upper[4][4] = {{false, false, true, true}, {true, true, false, false},
-                                {false, true, true, false}, {true, false, false, true}};
+  const bool use_upper[4][4] = {{false, false, true, true},
+                                {true, true, false, false},
+                                {false, true, true, false},
+                                {true, false, false, true}};
   for (const auto& pattern : use_upper) {
     Poly<interval::Interval> k;
     for (int i = 0; i < 7; ++i) k[i] = interval::Interval(pattern[i % 4] ? c[i].hi : c[i].lo);

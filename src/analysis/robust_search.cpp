@@ -31,7 +31,9 @@ double inf_norm(const Coords& w) {
 double scale_limit(const RobustRequest& r) {
   double limit = r.max_scale;
   for (const ParameterRange& p : r.ranges)
-    if (p.minus > 0) limit = std::min(limit, (1.0 - 1e-9) * (r.nominal.*(find_robot_param(p.key)->member)) / p.minus);
+    if (p.minus > 0)
+      limit =
+          std::min(limit, (1.0 - 1e-9) * (r.nominal.*(find_robot_param(p.key)->member)) / p.minus);
   return limit;
 }
 
@@ -91,7 +93,8 @@ Found destabilising_point(const RobustRequest& r, double limit) {
 Interval parameter_interval(const RobustRequest& r, size_t i, double lo, double hi, double k) {
   const ParameterRange& p = r.ranges[i];
   const double p0 = r.nominal.*(find_robot_param(p.key)->member);
-  const double a = p0 + k * (lo >= 0 ? p.plus : p.minus) * lo, b = p0 + k * (hi >= 0 ? p.plus : p.minus) * hi;
+  const double a = p0 + k * (lo >= 0 ? p.plus : p.minus) * lo,
+               b = p0 + k * (hi >= 0 ? p.plus : p.minus) * hi;
   return {a - 1e-14 * std::abs(a), b + 1e-14 * std::abs(b)};
 }
 
@@ -108,7 +111,8 @@ bool proven_stable(const RobustRequest& r, const Coords& lo, const Coords& hi, d
   for (size_t i = 0; i < r.ranges.size(); ++i)
     *robust::upright_slot(p, r.ranges[i].key) = parameter_interval(r, i, lo[i], hi[i], k);
   try {
-    return robust::kharitonov_stable(robust::characteristic_polynomial(robust::upright_equations(p), r.K));
+    return robust::kharitonov_stable(
+        robust::characteristic_polynomial(robust::upright_equations(p), r.K));
   } catch (const std::domain_error&) {
     return false;  // a divisor interval held 0: not proven here, split further
   }
@@ -152,7 +156,8 @@ void report_point(const RobustRequest& r, const Found& f, RobustMargin& m) {
   m.upper = f.scale;
   const RobotParams p = robot_at(r, f.w, f.scale / inf_norm(f.w));
   m.point.clear();
-  for (const ParameterRange& range : r.ranges) m.point.push_back(p.*(find_robot_param(range.key)->member));
+  for (const ParameterRange& range : r.ranges)
+    m.point.push_back(p.*(find_robot_param(range.key)->member));
   m.rate_at_point = loop_rate_at(r, p);
 }
 
@@ -160,18 +165,26 @@ void report_point(const RobustRequest& r, const Found& f, RobustMargin& m) {
 bool certify_below(const RobustRequest& r, Found& upper, RobustMargin& m) {
   const double gaps[] = {0.9 * r.relative_gap, 0.02, 0.05, 0.1, 0.25, 0.5};
   for (size_t g = 0; g < std::size(gaps);) {
-    if (gaps[g] < 0.9 * r.relative_gap && g > 0) { ++g; continue; }
+    if (gaps[g] < 0.9 * r.relative_gap && g > 0) {
+      ++g;
+      continue;
+    }
     const double k = upper.scale * (1.0 - gaps[g]);
     const Proof proof = prove_box(r, k);
     if (proof.proven) {
       m.lower = k, m.lower_certified = true, m.boxes = proof.boxes;
       return true;
     }
-    if (!std::isfinite(proof.counterexample.scale)) { ++g; continue; }  // budget spent
+    if (!std::isfinite(proof.counterexample.scale)) {
+      ++g;
+      continue;
+    }  // budget spent
     // A point of the box inside: the upper bound falls to its direction's critical scale.
     Found sharper;
     consider(r, proof.counterexample.w, k / inf_norm(proof.counterexample.w), sharper);
-    upper = std::isfinite(sharper.scale) && sharper.scale < proof.counterexample.scale ? sharper : proof.counterexample;
+    upper = std::isfinite(sharper.scale) && sharper.scale < proof.counterexample.scale
+                ? sharper
+                : proof.counterexample;
     report_point(r, upper, m);
   }
   return false;
@@ -181,7 +194,8 @@ bool certify_below(const RobustRequest& r, Found& upper, RobustMargin& m) {
 
 RobustMargin robust_margin(const RobustRequest& r) {
   if (r.ranges.empty()) throw std::invalid_argument("robust_margin: no parameter varies");
-  if (r.ranges.size() > 12) throw std::invalid_argument("robust_margin: at most 12 parameters (2^n vertices)");
+  if (r.ranges.size() > 12)
+    throw std::invalid_argument("robust_margin: at most 12 parameters (2^n vertices)");
   if (loop_rate_at(r, r.nominal) >= 0.0)
     throw InputError("robustness: the loop is unstable at the nominal robot: no margin");
   RobustMargin m;

@@ -21,10 +21,14 @@ namespace {
 
 using interval::Interval;
 
-double nominal_of(const RobotParams& p, const std::string& key) { return p.*(find_robot_param(key)->member); }
+double nominal_of(const RobotParams& p, const std::string& key) {
+  return p.*(find_robot_param(key)->member);
+}
 
 /// The deviation of box coordinate w (|w| <= 1) at scale k.
-double deviation(const ParameterRange& r, double w, double k) { return k * (w >= 0 ? r.plus : r.minus) * w; }
+double deviation(const ParameterRange& r, double w, double k) {
+  return k * (w >= 0 ? r.plus : r.minus) * w;
+}
 
 }  // namespace
 
@@ -61,8 +65,10 @@ LinearModel exact_upright_linearization(const RobotParams& p) {
   return out;
 }
 
-std::vector<ParameterRange> parse_parameter_ranges(const std::string& text, const RobotParams& nominal,
-                                                   const std::string& source, const std::string& flag) {
+std::vector<ParameterRange> parse_parameter_ranges(const std::string& text,
+                                                   const RobotParams& nominal,
+                                                   const std::string& source,
+                                                   const std::string& flag) {
   std::vector<ParameterRange> out;
   size_t start = 0;
   while (start <= text.size()) {
@@ -71,12 +77,15 @@ std::vector<ParameterRange> parse_parameter_ranges(const std::string& text, cons
     start = end + 1;
     const size_t eq = item.find('=');
     const std::string key = item.substr(0, eq);
-    auto refuse = [&](const std::string& problem) { return input_error(source, flag, item.empty() ? text : item, problem); };
+    auto refuse = [&](const std::string& problem) {
+      return input_error(source, flag, item.empty() ? text : item, problem);
+    };
     if (eq == std::string::npos) throw refuse("expected KEY=±X%, KEY=±X or KEY=LO..HI");
     if (!find_robot_param(key)) throw refuse(unknown_robot_param_problem(key));
     robust::UprightParams<double> probe{};
     if (!robust::upright_slot(probe, key))
-      throw refuse("does not enter exact's upright linearization: varying it cannot change the margin");
+      throw refuse(
+          "does not enter exact's upright linearization: varying it cannot change the margin");
     for (const ParameterRange& r : out)
       if (r.key == key) throw refuse("given twice");
     std::string value = item.substr(eq + 1);
@@ -89,17 +98,21 @@ std::vector<ParameterRange> parse_parameter_ranges(const std::string& text, cons
       const bool percent = !value.empty() && value.back() == '%';
       const std::string number = value.substr(2, value.size() - 2 - (percent ? 1 : 0));
       const double x = std::strtod(number.c_str(), &rest);
-      if (number.empty() || *rest || !std::isfinite(x) || x <= 0) throw refuse("the deviation must be a number > 0");
+      if (number.empty() || *rest || !std::isfinite(x) || x <= 0)
+        throw refuse("the deviation must be a number > 0");
       r.minus = r.plus = percent ? std::abs(p0) * x / 100.0 : x;
     } else {
       const size_t dots = value.find("..");
       if (dots == std::string::npos) throw refuse("expected KEY=±X%, KEY=±X or KEY=LO..HI");
       const std::string lo_text = value.substr(0, dots), hi_text = value.substr(dots + 2);
       char* rest_hi = nullptr;
-      const double lo = std::strtod(lo_text.c_str(), &rest), hi = std::strtod(hi_text.c_str(), &rest_hi);
-      if (lo_text.empty() || hi_text.empty() || *rest || *rest_hi || !std::isfinite(lo) || !std::isfinite(hi))
+      const double lo = std::strtod(lo_text.c_str(), &rest),
+                   hi = std::strtod(hi_text.c_str(), &rest_hi);
+      if (lo_text.empty() || hi_text.empty() || *rest || *rest_hi || !std::isfinite(lo) ||
+          !std::isfinite(hi))
         throw refuse("LO..HI must be two numbers");
-      if (!(lo <= p0 && p0 <= hi && lo < hi)) throw refuse("the interval must hold the nominal " + format_number(p0));
+      if (!(lo <= p0 && p0 <= hi && lo < hi))
+        throw refuse("the interval must hold the nominal " + format_number(p0));
       r.minus = p0 - lo, r.plus = hi - p0;
     }
     if (!(r.minus > 0 || r.plus > 0)) throw refuse("an empty range");

@@ -24,10 +24,7 @@ int margins_command(int argc, char** argv, std::ostream&) {
   request.model = require_model(a);
   request.robot = robot_from(a);
   request.options = model_options_from(a, {request.model, a.get("--design-model", request.model)});
-  if (!a.has("--controller"))
-    throw input_error("command line", "--controller", "",
-                      "required: " + one_of(controller_kind_flag_forms()));
-  request.spec = controller_from(a, request.model);
+  request.spec = required_controller_from(a, request.model);
   request.delay_s = measurement_delay_from(a, request.spec.options.sample_period_s);
   if (a.has("--about")) request.about = about_from(a);
   if (a.has("--bode"))

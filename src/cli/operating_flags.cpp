@@ -42,6 +42,13 @@ nlohmann::json trim_json(const Trim& trim) {
   return out;
 }
 
+ControllerSpec required_controller_from(const Args& a, const std::string& model) {
+  if (!a.has("--controller"))
+    throw input_error("command line", "--controller", "",
+                      "required: " + one_of(controller_kind_flag_forms()));
+  return controller_from(a, model);
+}
+
 ControllerSpec controller_from(const Args& a, const std::string& model) {
   std::map<std::string, std::string> given;
   for (const ControllerKeyFlag& flag : controller_key_flags())

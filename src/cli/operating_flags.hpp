@@ -25,6 +25,9 @@ nlohmann::json trim_json(const Trim& trim);
 /// default `model`; --control-dt, --saturation; every kind's keys, --integral-weight 1000,
 /// --Q 400,4,100,1,100,1), read as the experiment file reads them => a spec.
 ControllerSpec controller_from(const Args& args, const std::string& model);
+/// controller_from for a command that needs a controller: --controller missing is refused
+/// naming the kinds.
+ControllerSpec required_controller_from(const Args& args, const std::string& model);
 /// The flags controller_from() reads, for parse_args.
 std::vector<std::string> controller_flags();
 

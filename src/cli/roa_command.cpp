@@ -29,13 +29,16 @@ const std::vector<std::string>& state_keys() {
 long index_of_state(const std::string& name, const std::string& flag, const std::string& text) {
   const auto& keys = state_keys();
   const auto it = std::find(keys.begin(), keys.end(), name);
-  if (it == keys.end()) throw input_error("command line", flag, text, "unknown state " + name + "; expected " + one_of(keys));
+  if (it == keys.end())
+    throw input_error("command line", flag, text,
+                      "unknown state " + name + "; expected " + one_of(keys));
   return it - keys.begin();
 }
 
 State state_from(const std::string& text, const std::string& flag) {
   State x = State::Zero();
-  for (const auto& [k, v] : parse_assignments(text, flag, state_keys())) x[index_of_state(k, flag, text)] = v;
+  for (const auto& [k, v] : parse_assignments(text, flag, state_keys()))
+    x[index_of_state(k, flag, text)] = v;
   return x;
 }
 
@@ -53,7 +56,8 @@ std::vector<State> rays_from(const Args& a) {
   std::vector<State> rays;
   for (const std::string& t : texts) {
     const State d = state_from(t, "--ray");
-    if (d.norm() == 0.0) throw input_error("command line", "--ray", t, "a ray needs a nonzero direction");
+    if (d.norm() == 0.0)
+      throw input_error("command line", "--ray", t, "a ray needs a nonzero direction");
     rays.push_back(d);
   }
   return rays;
@@ -62,7 +66,8 @@ std::vector<State> rays_from(const Args& a) {
 RecoveryCriterion criterion_from(const Args& a) {
   RecoveryCriterion c;
   if (a.has("--settle")) {
-    const auto s = parse_assignments(a.get("--settle"), "--settle", {"pitch", "pitch_rate", "v", "heading_rate"});
+    const auto s = parse_assignments(a.get("--settle"), "--settle",
+                                     {"pitch", "pitch_rate", "v", "heading_rate"});
     if (s.count("pitch")) c.pitch_rad = s.at("pitch");
     if (s.count("pitch_rate")) c.pitch_rate_radps = s.at("pitch_rate");
     if (s.count("v")) c.v_mps = s.at("v");
@@ -83,12 +88,14 @@ RaySearch search_from(const Args& a) {
 }
 
 nlohmann::json ray_json(const RayLimit& r) {
-  nlohmann::json j{{"direction", state_json(r.direction)},
-                   {"largest_recovered", r.largest_recovered},
-                   {"smallest_failed", std::isfinite(r.smallest_failed) ? nlohmann::json(r.smallest_failed) : nlohmann::json()},
-                   {"limit_state", state_json(r.largest_recovered * r.direction)},
-                   {"simulations", r.simulations},
-                   {"failure", r.failure}};
+  nlohmann::json j{
+      {"direction", state_json(r.direction)},
+      {"largest_recovered", r.largest_recovered},
+      {"smallest_failed",
+       std::isfinite(r.smallest_failed) ? nlohmann::json(r.smallest_failed) : nlohmann::json()},
+      {"limit_state", state_json(r.largest_recovered * r.direction)},
+      {"simulations", r.simulations},
+      {"failure", r.failure}};
   return j;
 }
 
@@ -96,17 +103,24 @@ SliceRequest slice_from(const Args& a) {
   SliceRequest r;
   const std::string text = a.get("--slice");
   const auto comma = text.find(',');
-  if (comma == std::string::npos) throw input_error("command line", "--slice", text, "expected two state names: pitch,pitch_rate");
+  if (comma == std::string::npos)
+    throw input_error("command line", "--slice", text,
+                      "expected two state names: pitch,pitch_rate");
   r.axis_x = static_cast<int>(index_of_state(text.substr(0, comma), "--slice", text));
   r.axis_y = static_cast<int>(index_of_state(text.substr(comma + 1), "--slice", text));
-  if (r.axis_x == r.axis_y) throw input_error("command line", "--slice", text, "two different states");
+  if (r.axis_x == r.axis_y)
+    throw input_error("command line", "--slice", text, "two different states");
   if (a.has("--slice-box")) {
-    const auto b = number_list(a, "--slice-box", 4, [](double v) { return std::isfinite(v); }, "finite numbers");
-    if (!(b[1] > b[0] && b[3] > b[2])) throw input_error("command line", "--slice-box", a.get("--slice-box"), "expected x_min,x_max,y_min,y_max with max > min");
+    const auto b = number_list(
+        a, "--slice-box", 4, [](double v) { return std::isfinite(v); }, "finite numbers");
+    if (!(b[1] > b[0] && b[3] > b[2]))
+      throw input_error("command line", "--slice-box", a.get("--slice-box"),
+                        "expected x_min,x_max,y_min,y_max with max > min");
     r.x_min = b[0], r.x_max = b[1], r.y_min = b[2], r.y_max = b[3];
   } else {  // a picture around the defaults of each axis
     const double half[6] = {0.5, 2.0, 0.3, 3.0, 0.5, 5.0};
-    r.x_min = -half[r.axis_x], r.x_max = half[r.axis_x], r.y_min = -half[r.axis_y], r.y_max = half[r.axis_y];
+    r.x_min = -half[r.axis_x], r.x_max = half[r.axis_x], r.y_min = -half[r.axis_y],
+    r.y_max = half[r.axis_y];
   }
   r.nx = r.ny = static_cast<int>(whole_number(a, "--slice-grid", 21, 2, 400));
   r.boundary_rays = static_cast<int>(whole_number(a, "--slice-rays", 16, 0, 360));
@@ -116,17 +130,23 @@ SliceRequest slice_from(const Args& a) {
 nlohmann::json slice_json(const Slice& s) {
   nlohmann::json rows = nlohmann::json::array();
   for (int j = 0; j < s.request.ny; ++j)
-    rows.push_back(std::vector<int>(s.recovered.begin() + j * s.request.nx, s.recovered.begin() + (j + 1) * s.request.nx));
+    rows.push_back(std::vector<int>(s.recovered.begin() + j * s.request.nx,
+                                    s.recovered.begin() + (j + 1) * s.request.nx));
   nlohmann::json boundary = nlohmann::json::array();
   for (const RayLimit& r : s.boundary) boundary.push_back(ray_json(r));
-  return {{"x", state_names()[s.request.axis_x]}, {"y", state_names()[s.request.axis_y]},
-          {"xs", s.xs}, {"ys", s.ys}, {"recovered", rows}, {"boundary", boundary}};
+  return {{"x", state_names()[s.request.axis_x]},
+          {"y", state_names()[s.request.axis_y]},
+          {"xs", s.xs},
+          {"ys", s.ys},
+          {"recovered", rows},
+          {"boundary", boundary}};
 }
 
 VolumeRequest volume_from(const Args& a) {
   VolumeRequest v;
   const State half = state_from(a.get("--box"), "--box");
-  if ((half.array() < 0.0).any()) throw input_error("command line", "--box", a.get("--box"), "half-widths must be >= 0");
+  if ((half.array() < 0.0).any())
+    throw input_error("command line", "--box", a.get("--box"), "half-widths must be >= 0");
   v.low = -half;
   v.high = half;
   v.samples = whole_number(a, "--samples", 200, 1, 10000000);
@@ -135,11 +155,17 @@ VolumeRequest volume_from(const Args& a) {
 }
 
 nlohmann::json volume_json(const VolumeEstimate& e, const VolumeRequest& r) {
-  return {{"box_low", state_json(r.low)}, {"box_high", state_json(r.high)}, {"samples", e.samples},
-          {"recovered", e.recovered}, {"fraction", e.fraction},
-          {"fraction_interval", {e.fraction_low, e.fraction_high}}, {"confidence", r.confidence},
-          {"box_volume", e.box_volume}, {"volume", e.volume},
-          {"volume_interval", {e.volume_low, e.volume_high}}, {"seed", r.seed}};
+  return {{"box_low", state_json(r.low)},
+          {"box_high", state_json(r.high)},
+          {"samples", e.samples},
+          {"recovered", e.recovered},
+          {"fraction", e.fraction},
+          {"fraction_interval", {e.fraction_low, e.fraction_high}},
+          {"confidence", r.confidence},
+          {"box_volume", e.box_volume},
+          {"volume", e.volume},
+          {"volume_interval", {e.volume_low, e.volume_high}},
+          {"seed", r.seed}};
 }
 
 RunSpecification run_from(const Args& a) {
@@ -147,9 +173,7 @@ RunSpecification run_from(const Args& a) {
   run.model = require_model(a);
   run.robot = robot_from(a);
   run.options = model_options_from(a, {run.model, a.get("--design-model", run.model)});
-  if (!a.has("--controller"))
-    throw input_error("command line", "--controller", "", "required: " + one_of(controller_kind_flag_forms()));
-  run.controller = controller_from(a, run.model);
+  run.controller = required_controller_from(a, run.model);
   run.scenario = NamedScenario{"command line", Scenario{}, std::nullopt};
   run.site = {"command line", "--about"};
   return run;
@@ -164,12 +188,16 @@ int roa_command(int argc, char** argv, std::ostream& info) {
   const RaySearch search = search_from(a);
   const int jobs = static_cast<int>(whole_number(a, "--jobs", usable_cpus(), 1, kMaxJobs));
   const std::vector<State> rays = rays_from(a);
-  nlohmann::json out{{"model", sim.spec().model}, {"controller", sim.spec().controller.label},
+  nlohmann::json out{{"model", sim.spec().model},
+                     {"controller", sim.spec().controller.label},
                      {"saturation_V", sim.spec().controller.options.saturation_V},
                      {"control_dt", sim.spec().controller.options.sample_period_s}};
   const RecoveryCriterion& c = sim.criterion();
-  out["criterion"] = {{"pitch", c.pitch_rad}, {"pitch_rate", c.pitch_rate_radps}, {"v", c.v_mps},
-                      {"heading_rate", c.heading_rate_radps}, {"duration", c.duration_s},
+  out["criterion"] = {{"pitch", c.pitch_rad},
+                      {"pitch_rate", c.pitch_rate_radps},
+                      {"v", c.v_mps},
+                      {"heading_rate", c.heading_rate_radps},
+                      {"duration", c.duration_s},
                       {"fall_pitch", c.fall_pitch_rad}};
   out["rays"] = nlohmann::json::array();
   for (const RayLimit& r : ray_limits(sim, rays, search, jobs)) out["rays"].push_back(ray_json(r));

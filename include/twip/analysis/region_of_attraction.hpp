@@ -22,12 +22,12 @@ namespace twip {
 /// upright rest within these tolerances. Position s and heading are not judged (the loop
 /// brings them back too, but slowly and a displaced rest is still upright rest).
 struct RecoveryCriterion {
-  double pitch_rad = 1e-3;          ///< |pitch(T)| <=
-  double pitch_rate_radps = 1e-2;   ///< |pitch_rate(T)| <=
-  double v_mps = 1e-2;              ///< |v(T)| <=
-  double heading_rate_radps = 1e-2; ///< |heading_rate(T)| <=
-  double duration_s = 10.0;         ///< T, the run's length, s
-  double fall_pitch_rad = 1.2;      ///< the run fails once |pitch| passes this, rad
+  double pitch_rad = 1e-3;           ///< |pitch(T)| <=
+  double pitch_rate_radps = 1e-2;    ///< |pitch_rate(T)| <=
+  double v_mps = 1e-2;               ///< |v(T)| <=
+  double heading_rate_radps = 1e-2;  ///< |heading_rate(T)| <=
+  double duration_s = 10.0;          ///< T, the run's length, s
+  double fall_pitch_rad = 1.2;       ///< the run fails once |pitch| passes this, rad
 };
 
 /// Throws InputError(source, key_prefix + field, ...) for a non-positive or non-finite field.
@@ -104,9 +104,9 @@ struct SliceRequest {
 };
 struct Slice {
   SliceRequest request;
-  std::vector<double> xs, ys;            ///< grid coordinates
-  std::vector<std::uint8_t> recovered;   ///< ny rows of nx: recovered[j * nx + i] at (xs[i], ys[j])
-  std::vector<RayLimit> boundary;        ///< directions in the plane (other components 0)
+  std::vector<double> xs, ys;           ///< grid coordinates
+  std::vector<std::uint8_t> recovered;  ///< ny rows of nx: recovered[j * nx + i] at (xs[i], ys[j])
+  std::vector<RayLimit> boundary;       ///< directions in the plane (other components 0)
 };
 Slice recovery_slice(const RecoverySimulator& sim, const SliceRequest& request,
                      const RaySearch& search, int jobs);
@@ -121,9 +121,9 @@ struct VolumeRequest {
 };
 struct VolumeEstimate {
   long samples = 0, recovered = 0;
-  double fraction = 0.0;                          ///< recovered / samples
-  double fraction_low = 0.0, fraction_high = 0.0; ///< Wilson score interval
-  double box_volume = 0.0;                        ///< product of the sampled widths (SI units)
+  double fraction = 0.0;                           ///< recovered / samples
+  double fraction_low = 0.0, fraction_high = 0.0;  ///< Wilson score interval
+  double box_volume = 0.0;                         ///< product of the sampled widths (SI units)
   double volume = 0.0, volume_low = 0.0, volume_high = 0.0;
 };
 /// Sample k's component i is low_i + (high_i - low_i) u with u from the counter-based

@@ -17,8 +17,8 @@
 
 #include <Eigen/Core>
 
-#include "twip/models/robot_params.hpp"
 #include "twip/models/plant.hpp"
+#include "twip/models/robot_params.hpp"
 
 namespace twip {
 
@@ -33,8 +33,10 @@ struct ParameterRange {
 /// ±X% (or +-X%) relative, ±X absolute, LO..HI an absolute interval holding the nominal.
 /// InputError(source, flag, text) for an unknown key, a key that does not enter the upright
 /// linearization, a bad number or a range without the nominal.
-std::vector<ParameterRange> parse_parameter_ranges(const std::string& text, const RobotParams& nominal,
-                                                   const std::string& source, const std::string& flag);
+std::vector<ParameterRange> parse_parameter_ranges(const std::string& text,
+                                                   const RobotParams& nominal,
+                                                   const std::string& source,
+                                                   const std::string& flag);
 
 /// exact's upright linearization in closed form (the formulas of src/models/ode/
 /// exact_dynamics.cpp at y = 0, u = 0, no load), in double: the cross-check against
@@ -54,12 +56,12 @@ struct RobustRequest {
 struct RobustMargin {
   double upper = 0.0;  ///< the destabilising point's scale (max_scale_reached: no point found)
   bool max_scale_reached = false;
-  std::vector<double> point;  ///< the destabilising parameter values, in ranges' order
-  double rate_at_point = 0.0; ///< the loop's slowest rate there, 1/s (>= 0)
-  double lower = 0.0;         ///< proven stable on the whole box scaled by it (0: none proven)
+  std::vector<double> point;   ///< the destabilising parameter values, in ranges' order
+  double rate_at_point = 0.0;  ///< the loop's slowest rate there, 1/s (>= 0)
+  double lower = 0.0;          ///< proven stable on the whole box scaled by it (0: none proven)
   bool lower_certified = false;
-  long boxes = 0;             ///< sub-boxes the accepted proof took
-  double scale_limit = 0.0;   ///< the largest scale keeping every parameter > 0 (capped)
+  long boxes = 0;            ///< sub-boxes the accepted proof took
+  double scale_limit = 0.0;  ///< the largest scale keeping every parameter > 0 (capped)
 };
 
 /// The bounds; std::invalid_argument for an empty box; InputError for a loop unstable at

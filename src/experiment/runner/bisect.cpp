@@ -11,7 +11,8 @@ BisectionBracket bisect_bracket(double ok, double failed, double relative_tolera
   b.largest_ok = ok;
   b.smallest_failed = failed;
   while (b.midpoints < max_midpoints) {
-    if (std::abs(b.smallest_failed - b.largest_ok) <= relative_tolerance * std::abs(b.smallest_failed)) {
+    if (std::abs(b.smallest_failed - b.largest_ok) <=
+        relative_tolerance * std::abs(b.smallest_failed)) {
       b.converged = true;
       break;
     }
