@@ -54,6 +54,8 @@ find_path(MUJOCO_INCLUDE_DIR NAMES mujoco/mujoco.h REQUIRED)
 find_library(MATIO_LIBRARY NAMES matio REQUIRED)
 find_path(MATIO_INCLUDE_DIR NAMES matio.h REQUIRED)  # in the default include path on Debian
 find_package(ZLIB REQUIRED)
+# Grey-box identification (src/identification/, docs/identification.md): Debian's libceres-dev.
+find_package(Ceres REQUIRED)
 find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)
 
 # ---------------------------------------------------------------- library
@@ -89,7 +91,7 @@ target_link_libraries(twip_lib
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json yaml-cpp
   PRIVATE ${Simbody_LIBRARIES} Boost::boost
           ${SLICOT_LIBRARY} LAPACK::LAPACK BLAS::BLAS gfortran Threads::Threads
-          ${MUJOCO_LIBRARY} ${MATIO_LIBRARY} ZLIB::ZLIB ${CMAKE_DL_LIBS})
+          ${MUJOCO_LIBRARY} ${MATIO_LIBRARY} ZLIB::ZLIB Ceres::ceres ${CMAKE_DL_LIBS})
 target_include_directories(twip_lib PRIVATE ${Simbody_INCLUDE_DIR} ${MUJOCO_INCLUDE_DIR})
 
 # Debian's Simbody is built without NDEBUG and StateImpl.h changes layout under

@@ -84,10 +84,11 @@ Args parse_args(int argc, char** argv, const std::vector<std::string>& valued,
                         unknown_option_problem(arg, valued, switches, argv[1]));
     if (!is_switch && i + 1 >= argc) throw input_error("command line", arg, "", "needs a value");
     const std::string value = is_switch ? "true" : argv[++i];
-    if (a.has(arg) && arg != "--set")
+    // Repeatable by design: robot overrides, and identify's logs (one flag per file).
+    if (a.has(arg) && arg != "--set" && arg != "--log" && arg != "--validate")
       throw input_error("command line", arg,
                         shorten_for_message(a.get(arg)) + " then " + shorten_for_message(value),
-                        "given twice; give each flag once (only --set repeats)");
+                        "given twice; give each flag once (only --set, --log and --validate repeat)");
     a.flags.emplace(arg, value);
   }
   return a;

@@ -63,6 +63,17 @@ std::map<std::string, CommandFlags> make_table() {
                    {"--speed", "X", "playback speed (default 1)"},
                    {"--max-frames", "N", "at most this many frames (default 400)"},
                    {"-o", "OUT.gif", "the animation (required)"}}};
+  t["identify"] = {{model_flag(), kParams, kSet,
+                    {"--log", "LOG.csv", "a log to fit (docs/identification.md), repeatable"},
+                    {"--validate", "LOG.csv", "a held-out log: its prediction NRMSE is reported, repeatable"},
+                    {"--fit", "KEY,KEY,...", "the robot-file keys to estimate (required)"},
+                    {"-o", "FITTED.yaml", "write the fitted robot file (atomically)"},
+                    {"--json", "", "the result as JSON on one line"}},
+                   kModelOptionFlags};
+  t["compare"] = {{model_flag(), kParams, kSet,
+                   {"-o", "OUT.csv", "measured and simulated columns side by side (atomically)"},
+                   {"--json", "", "the NRMSE per channel as JSON on one line"}},
+                  kModelOptionFlags | kControllerFlags};
   t["export"] = {{{"--format", "urdf|mjcf", "the description format (required)"}, kParams, kSet,
                   {"-o", "OUT", "the file written (required)"}}};
   return t;

@@ -25,4 +25,8 @@ int animate_command(int argc, char** argv, std::ostream& info);
 /// `twip export --format urdf|mjcf --params FILE -o OUT` (export_command.cpp).
 int export_command(int argc, char** argv, std::ostream& info);
 
+/// `twip identify --model M --log L.csv --fit k,k` (identify_command.cpp).
+int identify_command(int argc, char** argv, std::ostream& info);
+/// `twip compare LOG.csv --model M [--controller ...]` (compare_command.cpp).
+int compare_command(int argc, char** argv, std::ostream& info);
 }  // namespace twip::cli

@@ -81,6 +81,17 @@ const std::vector<Command>& commands() {
        R"(           (the robot's geometry: --params, else the trajectory's sidecar TRAJ.csv.json, else
             the paper robot)
 )"},
+      {"identify", identify_command, "--model NAME --log LOG.csv [--log ...] --fit KEY,KEY [FLAGS]",
+       R"(           (grey-box estimation of robot-file keys from closed-loop logs by one-step prediction
+            error (Ceres): estimates, standard errors, correlation, the identifiability verdict
+            naming the combinations the logs cannot separate, one-step NRMSE per channel on the
+            fitting and --validate logs; -o the fitted robot file; docs/identification.md)
+)"},
+      {"compare", compare_command, "LOG.csv --model NAME [--controller KIND [KIND'S FLAGS]] [FLAGS]",
+       R"(           (the controller run on the model from the log's first state for the log's span,
+            measured vs simulated: NRMSE per measured channel; -o the two side by side as CSV;
+            docs/identification.md)
+)"},
       {"export", export_command, "--format urdf|mjcf [FLAGS] -o OUT",
        R"(           (the robot for ROS/RViz, Drake, Pinocchio (URDF: a floating chassis and two
             continuous wheel joints, inertias from the parameters) or MuJoCo (MJCF: the mujoco

@@ -19,6 +19,7 @@ void bind_controllers(py::module_& m);
 void bind_simulate(py::module_& m);
 void bind_experiments(py::module_& m);
 void bind_analysis(py::module_& m);  ///< analysis.cpp: margins, bode
+void bind_identification(py::module_& m);  ///< identification.cpp: identify
 
 /// A state given as 6 numbers in canonical order or a dict by state name (absent: 0).
 /// Throws InputError(source, key, value, problem) for a wrong length, name or non-number.

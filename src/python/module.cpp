@@ -104,6 +104,7 @@ PYBIND11_MODULE(_twip, m) {
   bind_simulate(m);
   bind_experiments(m);
   bind_analysis(m);
+  bind_identification(m);
   m.attr("__version__") = version();  // twip --version's string (twip/version.hpp)
   guard_uninitialized_instances(m);
 }

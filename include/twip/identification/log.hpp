@@ -1,0 +1,50 @@
+#pragma once
+/// @file A robot's log for identification (docs/identification.md, "The log format"): a CSV
+/// with `t`, the applied voltages `V_R, V_L` (held from each row to the next: the zero-order
+/// hold of a digital controller) and any of the state columns, in the names and units of the
+/// trajectory columns (twip/io/results.hpp trajectory_columns()), so a trajectory written by
+/// `twip simulate` is a log as it stands.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "twip/types.hpp"
+
+namespace twip {
+
+/// A log as read: rows in time order, the measured state channels, and what was ignored.
+struct IdentificationLog {
+  std::string source;          ///< the file (messages and reports name it)
+  std::vector<double> t_s;     ///< strictly increasing
+  std::vector<Input> voltages; ///< [V_R, V_L] applied from t_s[k] until t_s[k + 1], V
+  std::vector<State> y;        ///< canonical state; an unmeasured channel holds 0
+  std::array<bool, 6> measured{};  ///< which state channels the log has (state_names() order)
+  /// Interval k (from row k to k + 1) is a gap: longer than kGapFactor times the median
+  /// interval, so the hold is not trusted across it and nothing is predicted over it.
+  std::vector<bool> gap_after;
+  std::vector<std::string> notes;  ///< ignored columns, gaps: one line each
+};
+
+/// An interval longer than this many median intervals is a gap in the log (a dropped
+/// stretch of samples): a digital controller's jitter stays far below it.
+inline constexpr double kGapFactor = 5.0;
+
+/// Reads a log CSV through the input opener (twip/input_file.hpp). A header cell is a
+/// trajectory column's name, optionally with its unit in brackets (`pitch [rad]`), which must
+/// then be that column's unit. Columns twip does not use for identification (x, y, wheel
+/// angles, diagnostics, contact forces) and unknown names are ignored with a note; a known
+/// name in another case or with a unit suffix (`Pitch`, `pitch_deg`) is refused. Throws
+/// InputError "path: line N: column: text: problem" for a missing t/V_R/V_L, a wrong unit,
+/// a cell that is not a finite number, a ragged row, t not strictly increasing, fewer than 3
+/// rows, or a log without the channels the prediction needs (v, pitch, pitch_rate,
+/// heading_rate: the dynamics depend on them; s and heading are optional).
+IdentificationLog read_identification_log(const std::string& path);
+
+/// Parses log text (as read_identification_log, `source` naming it in messages).
+IdentificationLog parse_identification_log(const std::string& text, const std::string& source);
+
+/// The channels a prediction starts from: the dynamics of every model depend on these and on
+/// no other state (s and heading only integrate them on flat ground).
+bool has_prediction_channels(const IdentificationLog& log);
+
+}  // namespace twip

@@ -1,0 +1,70 @@
+/// @file Measured vs model (twip/identification/compare.hpp).
+#include "twip/identification/compare.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace twip {
+namespace {
+
+double median_interval(const IdentificationLog& log) {
+  std::vector<double> dt;
+  for (size_t k = 0; k + 1 < log.t_s.size(); ++k) dt.push_back(log.t_s[k + 1] - log.t_s[k]);
+  std::nth_element(dt.begin(), dt.begin() + static_cast<long>(dt.size() / 2), dt.end());
+  return dt[dt.size() / 2];
+}
+
+/// The run's state at time t (from its start) by linear interpolation between samples.
+State state_at(const std::vector<Observation>& samples, double t) {
+  const auto after = std::lower_bound(samples.begin(), samples.end(), t,
+                                      [](const Observation& o, double time) { return o.t_s < time; });
+  if (after == samples.begin()) return after->y;
+  if (after == samples.end()) return samples.back().y;
+  const Observation& b = *after;
+  const Observation& a = *(after - 1);
+  const double w = (t - a.t_s) / (b.t_s - a.t_s);
+  return (1.0 - w) * a.y + w * b.y;
+}
+
+double nrmse_of(const Eigen::VectorXd& measured, const Eigen::VectorXd& simulated) {
+  const double spread = (measured.array() - measured.mean()).matrix().norm();
+  return spread > 0 ? (measured - simulated).norm() / spread : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
+
+Comparison compare_with_log(const IdentificationLog& log, RunSpecification spec) {
+  const double t0 = log.t_s.front();
+  Scenario& scenario = spec.scenario.scenario;
+  scenario.initial_state = log.y.front();
+  scenario.duration_s = log.t_s.back() - t0;
+  scenario.output_period_s = std::min(0.01, median_interval(log));
+  Comparison c;
+  c.run = run_pipeline(spec);
+  const std::vector<Observation>& samples = c.run.run.trajectory.samples;
+  std::vector<int> columns;
+  for (int i = 0; i < 6; ++i)
+    if (log.measured[static_cast<size_t>(i)]) {
+      columns.push_back(i);
+      c.channels.push_back(state_names()[static_cast<size_t>(i)]);
+    }
+  size_t rows = 0;  // the log's instants within the run (all, unless it stopped early)
+  while (rows < log.t_s.size() && log.t_s[rows] - t0 <= samples.back().t_s + 1e-12) ++rows;
+  const auto n = static_cast<Eigen::Index>(rows), m = static_cast<Eigen::Index>(columns.size());
+  c.t_s.resize(n);
+  c.measured.resize(n, m);
+  c.simulated.resize(n, m);
+  for (Eigen::Index r = 0; r < n; ++r) {
+    c.t_s[r] = log.t_s[static_cast<size_t>(r)];
+    const State y = state_at(samples, c.t_s[r] - t0);
+    for (Eigen::Index j = 0; j < m; ++j) {
+      c.measured(r, j) = log.y[static_cast<size_t>(r)][columns[static_cast<size_t>(j)]];
+      c.simulated(r, j) = y[columns[static_cast<size_t>(j)]];
+    }
+  }
+  for (Eigen::Index j = 0; j < m; ++j) c.nrmse.push_back(nrmse_of(c.measured.col(j), c.simulated.col(j)));
+  return c;
+}
+
+}  // namespace twip

@@ -1,0 +1,183 @@
+/// @file Reading identification logs (twip/identification/log.hpp).
+#include "twip/identification/log.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <optional>
+
+#include "twip/errors.hpp"
+#include "twip/format.hpp"
+#include "twip/input_file.hpp"
+#include "twip/io/results.hpp"
+#include "twip/io/table.hpp"
+#include "twip/models/robot_params.hpp"
+
+namespace twip {
+namespace {
+
+// A log of a 1e6-row run is ~200 MB; beyond 2 GiB it is not a log.
+constexpr InputFileKind kLogFile{"log CSV", std::size_t{1} << 31,
+                                 "a log is one header line and one row per sample"};
+
+/// Where a log column goes: t, a voltage, a state channel, or nowhere (ignored).
+struct ColumnRole {
+  enum Kind { ignored, time, voltage, state } kind = ignored;
+  int index = 0;
+};
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+/// "pitch [rad]" => ("pitch", "rad"); "pitch" => ("pitch", nullopt).
+std::pair<std::string, std::optional<std::string>> split_unit(const std::string& cell) {
+  const auto open = cell.find('[');
+  if (open == std::string::npos || cell.back() != ']') return {cell, std::nullopt};
+  std::string name = cell.substr(0, open);
+  while (!name.empty() && name.back() == ' ') name.pop_back();
+  return {name, cell.substr(open + 1, cell.size() - open - 2)};
+}
+
+/// A name that is a trajectory column's in another case or with a unit word appended
+/// ("Pitch", "pitch_deg", "t_ms"): the user meant that column in other units or spelling,
+/// and ignoring it would silently drop a channel.
+const TrajectoryColumn* misspelled_column(const std::string& name) {
+  static const char* const kUnitWords[] = {"deg", "degps", "dps", "rad", "rads", "radps", "m",
+                                           "mm", "cm", "mps", "s", "ms", "us", "v", "mv", "rpm"};
+  const std::string low = lower(name);
+  for (const TrajectoryColumn& c : trajectory_columns()) {
+    const std::string known = lower(c.name);
+    if (low == known) return &c;
+    for (const char* unit : kUnitWords)
+      if (low == known + "_" + unit) return &c;
+  }
+  return nullptr;
+}
+
+ColumnRole role_of(const TrajectoryColumn& c) {
+  if (c.name == "t") return {ColumnRole::time, 0};
+  for (int i = 0; i < 2; ++i)
+    if (c.name == input_names()[i]) return {ColumnRole::voltage, i};
+  for (int i = 0; i < 6; ++i)
+    if (c.name == state_names()[i]) return {ColumnRole::state, i};
+  return {};
+}
+
+/// The role of each header cell; notes for ignored ones. Throws for wrong names and units.
+std::vector<ColumnRole> header_roles(const std::vector<std::string>& header,
+                                     const std::string& source, std::vector<std::string>& notes) {
+  std::vector<ColumnRole> roles;
+  std::string unused;  // twip columns identification does not use: one note for all
+  for (const std::string& cell : header) {
+    const auto [name, unit] = split_unit(cell);
+    const auto known = std::find_if(trajectory_columns().begin(), trajectory_columns().end(),
+                                    [&](const TrajectoryColumn& c) { return c.name == name; });
+    if (known == trajectory_columns().end()) {
+      if (const TrajectoryColumn* meant = misspelled_column(name))
+        throw input_error(source + ": line 1", "column", shorten_for_message(cell),
+                          "not a log column name; did you mean " + meant->name + " (" +
+                              meant->unit + ")? Columns use twip's names and units");
+      notes.push_back(source + ": column " + shorten_for_message(cell) + " ignored (not a twip column)");
+      roles.push_back({});
+      continue;
+    }
+    if (unit && *unit != known->unit)
+      throw input_error(source + ": line 1", known->name, shorten_for_message(*unit),
+                        "wrong unit: the log's " + known->name + " is in " + known->unit);
+    roles.push_back(role_of(*known));
+    if (roles.back().kind == ColumnRole::ignored) unused += (unused.empty() ? "" : ", ") + known->name;
+  }
+  if (!unused.empty()) notes.push_back(source + ": columns " + unused + " ignored (not used for identification)");
+  return roles;
+}
+
+void require_columns(const std::vector<ColumnRole>& roles, const std::string& source) {
+  const auto has = [&](ColumnRole::Kind kind, int index) {
+    return std::any_of(roles.begin(), roles.end(),
+                       [&](const ColumnRole& r) { return r.kind == kind && r.index == index; });
+  };
+  const auto require = [&](bool ok, const std::string& name) {
+    if (!ok) throw input_error(source + ": line 1", "column " + name, "<missing>",
+                               "a log needs t, V_R, V_L (docs/identification.md)");
+  };
+  require(has(ColumnRole::time, 0), "t");
+  require(has(ColumnRole::voltage, 0), "V_R");
+  require(has(ColumnRole::voltage, 1), "V_L");
+  for (int i = 0; i < 6; ++i)
+    for (size_t a = 0; a < roles.size(); ++a)
+      for (size_t b = a + 1; b < roles.size(); ++b)
+        if (roles[a].kind != ColumnRole::ignored && roles[a].kind == roles[b].kind &&
+            roles[a].index == roles[b].index)
+          throw input_error(source + ": line 1", "column " + std::to_string(b + 1), "<repeated>",
+                            "a column given twice");
+}
+
+/// Fills row `r` of the table into the log; `line` names it in messages.
+void read_row(const std::vector<std::string>& cells, const std::vector<std::string>& header,
+              const std::vector<ColumnRole>& roles, const std::string& at, IdentificationLog& log) {
+  State y = State::Zero();
+  Input u = Input::Zero();
+  double t = 0.0;
+  for (size_t c = 0; c < cells.size(); ++c) {
+    if (roles[c].kind == ColumnRole::ignored) continue;
+    const double value = parse_number(cells[c], at, header[c]);
+    if (roles[c].kind == ColumnRole::time) t = value;
+    else if (roles[c].kind == ColumnRole::voltage) u[roles[c].index] = value;
+    else y[roles[c].index] = value;
+  }
+  if (!log.t_s.empty() && !(t > log.t_s.back()))
+    throw input_error(at, "t", format_number(t),
+                      "t must increase strictly (previous row: " + format_number(log.t_s.back()) + ")");
+  log.t_s.push_back(t);
+  log.voltages.push_back(u);
+  log.y.push_back(y);
+}
+
+/// Marks the intervals longer than kGapFactor median intervals as gaps, with a note each.
+void mark_gaps(IdentificationLog& log) {
+  std::vector<double> dt;
+  for (size_t k = 0; k + 1 < log.t_s.size(); ++k) dt.push_back(log.t_s[k + 1] - log.t_s[k]);
+  std::vector<double> sorted = dt;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  for (size_t k = 0; k < dt.size(); ++k) {
+    log.gap_after.push_back(dt[k] > kGapFactor * median);
+    if (log.gap_after.back())
+      log.notes.push_back(log.source + ": gap of " + format_number(dt[k]) + " s after t = " +
+                          format_number(log.t_s[k]) + " s: not predicted across");
+  }
+}
+
+}  // namespace
+
+bool has_prediction_channels(const IdentificationLog& log) {
+  return log.measured[1] && log.measured[2] && log.measured[3] && log.measured[5];
+}
+
+IdentificationLog parse_identification_log(const std::string& text, const std::string& source) {
+  const Table table = parse_csv(text, source);
+  IdentificationLog log;
+  log.source = source;
+  const std::vector<ColumnRole> roles = header_roles(table.header, source, log.notes);
+  require_columns(roles, source);
+  for (const ColumnRole& r : roles)
+    if (r.kind == ColumnRole::state) log.measured[static_cast<size_t>(r.index)] = true;
+  for (size_t r = 0; r < table.rows.size(); ++r)
+    read_row(table.rows[r], table.header, roles, source + ": line " + std::to_string(r + 2), log);
+  if (log.t_s.size() < 3)
+    throw input_error(source, "rows", std::to_string(log.t_s.size()),
+                      "a log needs at least 3 rows (2 intervals)");
+  if (!has_prediction_channels(log))
+    throw input_error(source + ": line 1", "columns", "<missing>",
+                      "identification predicts from the measured state: the log needs v, pitch, "
+                      "pitch_rate and heading_rate (s and heading are optional)");
+  mark_gaps(log);
+  return log;
+}
+
+IdentificationLog read_identification_log(const std::string& path) {
+  return parse_identification_log(read_input_file(path, kLogFile), path);
+}
+
+}  // namespace twip

@@ -1,0 +1,75 @@
+// twip.identify: grey-box identification from logs (twip/identification/identify.hpp), the
+// same library call as `twip identify` (docs/identification.md).
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "twip/cpu_count.hpp"
+#include "twip/identification/identify.hpp"
+#include "twip/models/models.hpp"
+
+namespace twip::python {
+namespace {
+
+py::list fits_of(const std::vector<PredictionFit>& fits) {
+  py::list out;
+  for (const PredictionFit& f : fits) {
+    py::dict nrmse;
+    for (size_t c = 0; c < f.channels.size(); ++c) nrmse[py::str(f.channels[c])] = f.nrmse[c];
+    out.append(py::dict(py::arg("log") = f.log, py::arg("intervals") = f.intervals, py::arg("nrmse") = nrmse));
+  }
+  return out;
+}
+
+py::dict result_of(const IdentificationResult& r) {
+  py::list unidentifiable;
+  for (const Unidentifiable& u : r.unidentifiable)
+    unidentifiable.append(py::dict(py::arg("keys") = u.keys, py::arg("combination") = u.combination,
+                                   py::arg("direction") = Eigen::VectorXd(u.direction),
+                                   py::arg("singular_value_ratio") = u.singular_value_ratio));
+  py::dict weights;
+  for (size_t c = 0; c < r.channels.size(); ++c) weights[py::str(r.channels[c])] = r.channel_weights[c];
+  return py::dict(py::arg("keys") = r.keys, py::arg("units") = r.units, py::arg("nominal") = r.nominal,
+                  py::arg("estimate") = r.estimate, py::arg("standard_error") = r.standard_error,
+                  py::arg("covariance") = r.covariance, py::arg("correlation") = r.correlation,
+                  py::arg("singular_values") = r.singular_values, py::arg("identifiable") = r.identifiable,
+                  py::arg("unidentifiable") = unidentifiable, py::arg("channel_weights") = weights,
+                  py::arg("noise_variance") = r.noise_variance, py::arg("iterations") = r.iterations,
+                  py::arg("fitted") = r.fitted, py::arg("fit") = fits_of(r.fit),
+                  py::arg("validation") = fits_of(r.validation));
+}
+
+py::dict identify_logs(const std::string& model, const std::optional<RobotParams>& params,
+                       const std::vector<std::string>& logs, const std::vector<std::string>& fit,
+                       const std::vector<std::string>& validate) {
+  IdentificationProblem problem;
+  problem.model = model;
+  problem.nominal = params.value_or(paper_robot_params());
+  problem.fit_keys = fit;
+  problem.source = "twip.identify";
+  problem.threads = usable_cpus();
+  std::vector<IdentificationLog> fitting, held_out;
+  for (const std::string& path : logs) fitting.push_back(read_identification_log(path));
+  for (const std::string& path : validate) held_out.push_back(read_identification_log(path));
+  IdentificationResult result;
+  {
+    py::gil_scoped_release release;  // minutes of C++ on long logs: other Python threads run
+    result = identify(problem, fitting, held_out);
+  }
+  return result_of(result);
+}
+
+}  // namespace
+
+void bind_identification(py::module_& m) {
+  m.def("identify", &identify_logs, py::arg("model"), py::arg("params") = py::none(), py::kw_only(),
+        py::arg("logs"), py::arg("fit"), py::arg("validate") = std::vector<std::string>{},
+        "identify(model, params=None, *, logs, fit, validate=[]): grey-box estimation of the "
+        "robot-file keys `fit` from log CSVs by one-step prediction error, as `twip identify` "
+        "(docs/identification.md). Returns a dict: keys, estimate, standard_error (NaN where "
+        "undetermined), covariance, correlation, singular_values (NumPy arrays), identifiable, "
+        "unidentifiable [{keys, combination, ...}], fit / validation [{log, nrmse}], fitted "
+        "(a RobotParams).");
+}
+
+}  // namespace twip::python

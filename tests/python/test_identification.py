@@ -1,0 +1,47 @@
+"""twip.identify: the same library call as `twip identify`, the same numbers."""
+import json
+
+import numpy as np
+import pytest
+
+import twip
+from conftest import run_cli
+
+KEYS = ["chassis_mass", "motor_torque_constant"]
+
+
+@pytest.fixture
+def log(tmp_path):
+    """A 1 s closed-loop log of a heavier robot with a stronger motor, written by twip simulate."""
+    path = str(tmp_path / "log.csv")
+    run_cli("simulate", "--model", "exact", "--set", "chassis_mass=1.3",
+            "--set", "motor_torque_constant=0.0068", "--controller", "lqr", "--control-dt", "0.005",
+            "--sample-dt", "0.005", "--x0", "pitch=0.1,v=0.3,heading_rate=0.5",
+            "--voltage-offset", "R=0.8,L=-0.4,from=0.3", "--duration", "1", "-o", path)
+    return path
+
+
+def test_identify_equals_the_cli(log):
+    result = twip.identify("exact", logs=[log], fit=KEYS)
+    cli = json.loads(run_cli("identify", "--model", "exact", "--log", log, "--fit", ",".join(KEYS),
+                             "--json").stdout)
+    assert result["keys"] == KEYS
+    assert isinstance(result["estimate"], np.ndarray)
+    # One library function, the same log and the same thread-independent residuals: the same
+    # doubles (JSON prints the shortest round-trip form).
+    assert list(result["estimate"]) == [k["estimate"] for k in cli["keys"]]
+    assert list(result["standard_error"]) == [k["standard_error"] for k in cli["keys"]]
+    # Noise-free: the truth to 1e-4 (the C++ tests state the numerical reason).
+    assert result["estimate"] == pytest.approx([1.3, 0.0068], rel=1e-4)
+    assert result["identifiable"]
+    assert isinstance(result["fitted"], twip.RobotParams)
+    assert result["fitted"].chassis_mass == result["estimate"][0]
+
+
+def test_identify_refuses_bad_input(log, tmp_path):
+    with pytest.raises(ValueError, match="did you mean chassis_mass"):
+        twip.identify("exact", logs=[log], fit=["chassis_mas"])
+    bad = tmp_path / "bad.csv"
+    bad.write_text("t,V_R,V_L,v,pitch [deg],pitch_rate,heading_rate\n0,0,0,0,0,0,0\n")
+    with pytest.raises(ValueError, match="bad.csv: line 1: pitch: deg: wrong unit"):
+        twip.identify("exact", logs=[str(bad)], fit=KEYS)

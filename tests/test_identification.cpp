@@ -1,0 +1,73 @@
+// Grey-box identification (twip/identification/identify.hpp) on closed-loop logs that twip
+// simulate writes for a perturbed robot on `exact`.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "identification_support.hpp"
+#include "twip/identification/identify.hpp"
+
+namespace twip {
+namespace {
+
+class Identification : public testing::ScratchDirTest {
+ protected:
+  IdentificationLog log(const std::string& name, double duration_s = 3.0, double control_dt = 0.005,
+                        double sample_dt = 0.005) {
+    const std::string file = path(name).string();
+    testing::write_closed_loop_log(testing::perturbed_robot(), duration_s, control_dt, sample_dt, file);
+    return read_identification_log(file);
+  }
+  static IdentificationProblem problem(std::vector<std::string> keys) {
+    IdentificationProblem p;
+    p.model = "exact";
+    p.nominal = paper_robot_params();
+    p.fit_keys = std::move(keys);
+    p.threads = 2;
+    return p;
+  }
+};
+
+// Noise-free: the log is the exact model's own motion (adaptive integration to 1e-8, 12
+// digits written), the prediction the same physics by RK4 with its local error ~1e-12: the
+// residual at the truth is ~1e-9 of the one-step change, so the keys come out within ~1e-7;
+// 1e-4 (the bound) leaves room for the conditioning of the 5-key problem.
+TEST_F(Identification, NoiseFreeClosedLoopLogRecoversTheRobot) {
+  const IdentificationLog fit_log = log("fit.csv");
+  IdentificationProblem p = problem({"chassis_mass", "com_height", "chassis_pitch_inertia",
+                                     "motor_torque_constant", "motor_back_emf_constant"});
+  // R measured apart (an ohmmeter): with it known, k_m and k_e are each determined.
+  p.nominal.motor_resistance = testing::perturbed_robot().motor_resistance;
+  const IdentificationResult r = identify(p, {fit_log});
+  const RobotParams truth = testing::perturbed_robot();
+  ASSERT_TRUE(r.identifiable) << to_json(r).dump(1);
+  for (size_t i = 0; i < r.keys.size(); ++i) {
+    const double t = truth.*find_robot_param(r.keys[i])->member;
+    EXPECT_NEAR(r.estimate[static_cast<Eigen::Index>(i)] / t, 1.0, 1e-4) << r.keys[i];
+  }
+  for (double e : r.fit.front().nrmse) EXPECT_LT(e, 1e-4);
+}
+
+// k_m and R enter only as k_m/R and k_m k_e/R: with k_e fixed, scaling both by one factor
+// changes no prediction, so that direction's singular value is at rounding level and the
+// verdict names the ratio.
+TEST_F(Identification, TorqueConstantWithResistanceIsNotIdentifiable) {
+  IdentificationProblem p = problem({"motor_torque_constant", "motor_resistance"});
+  p.nominal = testing::perturbed_robot();  // only the fitted keys differ from the log's robot
+  p.nominal.motor_torque_constant = 0.006123;
+  p.nominal.motor_resistance = 3.0;
+  const IdentificationResult r = identify(p, {log("fit.csv", 1.0)});
+  ASSERT_FALSE(r.identifiable);
+  ASSERT_EQ(r.unidentifiable.size(), 1u);
+  EXPECT_EQ(r.unidentifiable[0].combination,
+            "only motor_torque_constant/motor_resistance is determined, not each");
+  EXPECT_LT(r.unidentifiable[0].singular_value_ratio, 1e-6);
+  EXPECT_TRUE(std::isnan(r.standard_error[0]));
+  // The ratio itself is what the data fix: the truth's to the same noise-free accuracy.
+  const RobotParams truth = testing::perturbed_robot();
+  EXPECT_NEAR((r.estimate[0] / r.estimate[1]) /
+                  (truth.motor_torque_constant / truth.motor_resistance), 1.0, 1e-4);
+}
+
+}  // namespace
+}  // namespace twip

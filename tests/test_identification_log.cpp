@@ -1,0 +1,85 @@
+// The identification log format (twip/identification/log.hpp): what is read, what is ignored
+// with a note, and what is refused naming file, line and column.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "test_support.hpp"
+#include "twip/identification/log.hpp"
+
+namespace twip {
+namespace {
+
+const std::string kHeader = "t,V_R,V_L,v,pitch,pitch_rate,heading_rate";
+
+/// `header`, then n rows: t = 0.01 k, every other cell 0.1.
+std::string log_text(const std::string& header, int n) {
+  const long cells = std::count(header.begin(), header.end(), ',') + 1;
+  std::string text = header + "\n";
+  for (int k = 0; k < n; ++k) {
+    text += std::to_string(0.01 * k);
+    for (long c = 1; c < cells; ++c) text += ",0.1";
+    text += "\n";
+  }
+  return text;
+}
+std::string rows(int n) { return log_text(kHeader, n).substr(kHeader.size() + 1); }
+
+TEST(IdentificationLog, ReadsTheChannelsAndNotesIgnoredColumns) {
+  const IdentificationLog log =
+      parse_identification_log("t [s],V_R,V_L [V],v,pitch [rad],pitch_rate,heading_rate,x,temperature\n" +
+                                   [] {
+                                     std::string t;
+                                     for (int k = 0; k < 4; ++k) t += std::to_string(0.01 * k) + ",1,2,0.1,0.2,0.3,0.4,5,20\n";
+                                     return t;
+                                   }(),
+                               "robot.csv");
+  ASSERT_EQ(log.t_s.size(), 4u);
+  EXPECT_EQ(log.voltages[2], Input(1.0, 2.0));
+  EXPECT_EQ(log.y[3][kPitch], 0.2);
+  EXPECT_FALSE(log.measured[kS]);
+  EXPECT_TRUE(log.measured[kHeadingRate]);
+  ASSERT_EQ(log.notes.size(), 2u);
+  EXPECT_NE(log.notes[0].find("temperature ignored (not a twip column)"), std::string::npos);
+  EXPECT_NE(log.notes[1].find("columns x ignored (not used"), std::string::npos);
+}
+
+// Uneven sampling is read as it is; an interval over kGapFactor median intervals is a gap.
+TEST(IdentificationLog, MarksGapsButNotJitter) {
+  const IdentificationLog log = parse_identification_log(
+      kHeader + "\n0,0,0,0,0,0,0\n0.01,0,0,0,0,0,0\n0.021,0,0,0,0,0,0\n0.03,0,0,0,0,0,0\n"
+                "0.2,0,0,0,0,0,0\n0.21,0,0,0,0,0,0\n",
+      "gappy.csv");
+  EXPECT_EQ(log.gap_after, (std::vector<bool>{false, false, false, true, false}));
+  ASSERT_EQ(log.notes.size(), 1u);
+  EXPECT_NE(log.notes[0].find("gap of 0.17 s after t = 0.03 s"), std::string::npos) << log.notes[0];
+}
+
+TEST(IdentificationLog, RefusesBadLogsByFileLineAndColumn) {
+  using testing::expect_input_error;
+  const auto parse = [](const std::string& text) { return [text] { parse_identification_log(text, "bad.csv"); }; };
+  expect_input_error(parse(log_text("t,V_R,v,pitch,pitch_rate,heading_rate", 3)),
+                     {"bad.csv: line 1", "column V_L", "a log needs t, V_R, V_L"});
+  expect_input_error(parse(log_text("t,V_R,V_L,v,pitch [deg],pitch_rate,heading_rate", 3)),
+                     {"bad.csv: line 1", "pitch", "deg", "wrong unit", "in rad"});
+  expect_input_error(parse(log_text("t,V_R,V_L,v,pitch_deg,pitch_rate,heading_rate", 3)),
+                     {"bad.csv: line 1", "pitch_deg", "did you mean pitch (rad)"});
+  expect_input_error(parse(log_text("t,V_r,V_L,v,pitch,pitch_rate,heading_rate", 3)),
+                     {"V_r", "did you mean V_R (V)"});
+  expect_input_error(parse(kHeader + "\n" + rows(2) + "0.005,0,0,0,0,0,0\n"),
+                     {"bad.csv: line 4", "t", "0.005", "must increase strictly"});
+  expect_input_error(parse(kHeader + "\n" + rows(2) + "0.3,0,0,0,abc,0,0\n"),
+                     {"bad.csv: line 4", "pitch", "abc", "plain decimal"});
+  expect_input_error(parse(kHeader + "\n" + rows(2) + "0.3,0,0,0,nan,0,0\n"),
+                     {"bad.csv: line 4", "pitch", "nan", "finite"});
+  expect_input_error(parse(kHeader + "\n" + rows(2) + "0.3,0,0\n"), {"bad.csv", "line 4"});
+  expect_input_error(parse(kHeader + "\n" + rows(2)), {"bad.csv", "rows", "at least 3 rows"});
+  expect_input_error(parse(log_text("t,V_R,V_L,v,pitch,pitch_rate", 3)),
+                     {"bad.csv: line 1", "needs v, pitch, pitch_rate and heading_rate"});
+  expect_input_error(parse(log_text("t,V_R,V_L,v,pitch,pitch,pitch_rate,heading_rate", 3)),
+                     {"bad.csv: line 1", "given twice"});
+  expect_input_error([] { read_identification_log("/nonexistent/log.csv"); }, {"/nonexistent/log.csv"});
+}
+
+}  // namespace
+}  // namespace twip
