@@ -20,14 +20,12 @@ namespace {
 
 using namespace twip;
 
+/// The logged robot: the five fitted keys 5-15 % off the paper's (the start of the fit).
 RobotParams truth() {
-  RobotParams r = paper_robot_params();
-  r.chassis_mass = 1.25;
-  r.com_height = 0.078;
-  r.chassis_pitch_inertia = 0.0046;
-  r.motor_torque_constant = 0.0068;
-  r.motor_back_emf_constant = 0.0065;
-  return r;
+  return apply_param_overrides(paper_robot_params(),
+                               {"chassis_mass=1.25", "com_height=0.078", "chassis_pitch_inertia=0.0039",
+                                "motor_torque_constant=0.0068", "motor_back_emf_constant=0.0065"},
+                               "bench");
 }
 
 /// The 30 s log, written by twip simulate's trajectory writer and read back as a log.

@@ -309,7 +309,7 @@ TEST_F(CliKeyFlags, EveryFlagInACommandsHelpIsOneItTakes) {
   for (auto it = std::sregex_iterator(usage.begin(), usage.end(), command_pattern);
        it != std::sregex_iterator(); ++it)
     commands.push_back((*it)[1]);
-  EXPECT_EQ(commands.size(), 9u) << usage;
+  EXPECT_EQ(commands.size(), 11u) << usage;  // with identify and compare (issue 24)
   for (const std::string& command : commands) {
     const std::string help = run({command, "--help"}).out;
     EXPECT_NE(help.find("\nflags:\n"), std::string::npos) << command << help;

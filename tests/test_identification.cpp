@@ -69,5 +69,42 @@ TEST_F(Identification, TorqueConstantWithResistanceIsNotIdentifiable) {
                   (truth.motor_torque_constant / truth.motor_resistance), 1.0, 1e-4);
 }
 
+// Process noise: an unlogged random pitch torque, constant over each 5 ms interval and
+// independent between intervals (twip's counter-based normal stream), so the one-step
+// residuals of different intervals are independent: the setting whose covariance the fit
+// reports. Over 8 seeds each estimate lies within 3 reported SEs of the truth, and the SEs
+// match the scatter: the z-scores (estimate - truth) / SE of 8 seeds have an RMS in
+// [0.41, 1.66] with 99 % probability when the SEs are right (chi-square, 8 degrees of
+// freedom). The SE itself differs between seeds (the closed-loop motion, hence the
+// information, does), so the z-scores, not the spread against a mean SE, are the test.
+TEST_F(Identification, StandardErrorsMatchTheScatterOverNoiseSeeds) {
+  const RobotParams truth = testing::perturbed_robot();
+  IdentificationProblem p = problem({"chassis_mass", "com_height", "motor_torque_constant"});
+  p.nominal = truth;  // start at the paper's values of the fitted keys only
+  p.nominal.chassis_mass = 1.13;
+  p.nominal.com_height = 0.07;
+  p.nominal.motor_torque_constant = 0.006123;
+  constexpr int kSeeds = 8;
+  Eigen::VectorXd z_squares = Eigen::VectorXd::Zero(3);
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const std::string file = path("noisy" + std::to_string(seed) + ".csv").string();
+    testing::write_closed_loop_log(truth, 2.0, 0.005, 0.005, file, Input(0.8, -0.4), 0.02,
+                                   static_cast<std::uint64_t>(seed));
+    const IdentificationResult r = identify(p, {read_identification_log(file)});
+    ASSERT_TRUE(r.identifiable);
+    for (Eigen::Index i = 0; i < 3; ++i) {
+      const double t = truth.*find_robot_param(r.keys[static_cast<size_t>(i)])->member;
+      const double z = (r.estimate[i] - t) / r.standard_error[i];
+      EXPECT_LT(std::abs(z), 3.0) << r.keys[static_cast<size_t>(i)] << " seed " << seed;
+      z_squares[i] += z * z / kSeeds;
+    }
+  }
+  for (Eigen::Index i = 0; i < 3; ++i) {
+    std::cout << "[  z-score ] " << p.fit_keys[static_cast<size_t>(i)] << ": RMS " << std::sqrt(z_squares[i]) << "\n";
+    EXPECT_GT(std::sqrt(z_squares[i]), 0.41);
+    EXPECT_LT(std::sqrt(z_squares[i]), 1.66);
+  }
+}
+
 }  // namespace
 }  // namespace twip

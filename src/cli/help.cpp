@@ -32,10 +32,27 @@ void print_synopsis(const Command& c, std::ostream& out) {
   out << "  twip " << c.name << " " << c.synopsis << "\n" << c.note;
 }
 
+/// From logs to a calibrated model (docs/identification.md).
+std::vector<Command> identification_commands() {
+  return {
+      {"identify", identify_command, "--model NAME --log LOG.csv [--log ...] --fit KEY,KEY [FLAGS]",
+       R"(           (grey-box estimation of robot-file keys from closed-loop logs by one-step prediction
+            error (Ceres): estimates, standard errors, correlation, the identifiability verdict
+            naming the combinations the logs cannot separate, one-step NRMSE per channel on the
+            fitting and --validate logs; -o the fitted robot file; docs/identification.md)
+)"},
+      {"compare", compare_command, "LOG.csv --model NAME [--controller KIND [KIND'S FLAGS]] [FLAGS]",
+       R"(           (the controller run on the model from the log's first state for the log's span,
+            measured vs simulated: NRMSE per measured channel; -o the two side by side as CSV;
+            docs/identification.md)
+)"}};
+}
+
 }  // namespace
 
 const std::vector<Command>& commands() {
-  static const std::vector<Command> table{
+  static const std::vector<Command> table = [] {
+    std::vector<Command> t{
       {"trim", trim_command, "--model NAME [FLAGS]",
        R"(           (the equilibrium of a steady motion: v m/s, heading rate W rad/s, straight uphill on a
             slope of A rad; prints state [s, v, pitch, ...] and voltages [V_R, V_L] by name and
@@ -81,22 +98,15 @@ const std::vector<Command>& commands() {
        R"(           (the robot's geometry: --params, else the trajectory's sidecar TRAJ.csv.json, else
             the paper robot)
 )"},
-      {"identify", identify_command, "--model NAME --log LOG.csv [--log ...] --fit KEY,KEY [FLAGS]",
-       R"(           (grey-box estimation of robot-file keys from closed-loop logs by one-step prediction
-            error (Ceres): estimates, standard errors, correlation, the identifiability verdict
-            naming the combinations the logs cannot separate, one-step NRMSE per channel on the
-            fitting and --validate logs; -o the fitted robot file; docs/identification.md)
-)"},
-      {"compare", compare_command, "LOG.csv --model NAME [--controller KIND [KIND'S FLAGS]] [FLAGS]",
-       R"(           (the controller run on the model from the log's first state for the log's span,
-            measured vs simulated: NRMSE per measured channel; -o the two side by side as CSV;
-            docs/identification.md)
-)"},
       {"export", export_command, "--format urdf|mjcf [FLAGS] -o OUT",
        R"(           (the robot for ROS/RViz, Drake, Pinocchio (URDF: a floating chassis and two
             continuous wheel joints, inertias from the parameters) or MuJoCo (MJCF: the mujoco
             model's own))
 )"}};
+    const std::vector<Command> identification = identification_commands();
+    t.insert(t.end(), identification.begin(), identification.end());
+    return t;
+  }();
   return table;
 }
 

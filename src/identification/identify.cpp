@@ -166,7 +166,8 @@ IdentificationResult identify(const IdentificationProblem& problem,
   Solved second = solve(predictor, problem, fields, weight, theta);
   second.iterations += first.iterations;
   IdentificationResult result =
-      identification::assess(fields, problem.nominal, theta, second.jacobian, second.residual);
+      identification::assess(fields, problem.nominal, theta, second.jacobian, second.residual,
+                             predictor.interval_starts());
   result.iterations = second.iterations;
   result.termination = second.termination;
   for (int c : predictor.channels()) {

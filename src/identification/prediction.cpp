@@ -76,6 +76,13 @@ bool OneStepPredictor::residuals(const RobotParams& robot, const std::array<doub
   return std::all_of(finite.begin(), finite.end(), [](char f) { return f != 0; });
 }
 
+std::vector<long> OneStepPredictor::interval_starts() const {
+  std::vector<long> starts;
+  for (const Interval& in : intervals_) starts.push_back(in.first_entry);
+  starts.push_back(size());
+  return starts;
+}
+
 std::array<double, 6> OneStepPredictor::change_rms() const {
   std::array<double, 6> sum{}, count{};
   for (const Interval& in : intervals_)

@@ -31,6 +31,9 @@ class OneStepPredictor {
   long intervals() const { return static_cast<long>(intervals_.size()); }
   /// The channel (state index) of each residual entry.
   int channel(long entry) const { return entries_[static_cast<size_t>(entry)].channel; }
+  /// Where each interval's entries start, then size(): the residuals of one interval share its
+  /// unmeasured disturbance, those of different intervals do not (the covariance's clusters).
+  std::vector<long> interval_starts() const;
   /// The channels measured in any of the logs, ascending.
   const std::vector<int>& channels() const { return channels_; }
   /// residual[e] = (measured - predicted) / weight[channel] for `robot`, using `threads`

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/LU>
 #include <Eigen/SVD>
 
 #include "twip/format.hpp"
@@ -51,11 +52,28 @@ Unidentifiable describe(const std::vector<const ParamField*>& fields, const Eige
   return u;
 }
 
+/// sum_k g_k g_k^T, g_k = J_k^T (I - H_kk)^-1 r_k over interval k's entries, H_kk = J_k
+/// (J^T J)^+ J_k^T its leverage: the jackknife-like correction (CR3) that keeps the sandwich
+/// from underestimating when a few intervals (a transient) carry most of the information.
+Eigen::MatrixXd score_outer_sum(const Eigen::MatrixXd& J, const Eigen::VectorXd& r,
+                                const std::vector<long>& starts, const Eigen::MatrixXd& pinv) {
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(J.cols(), J.cols());
+  for (size_t k = 0; k + 1 < starts.size(); ++k) {
+    const Eigen::Index a = starts[k], n = starts[k + 1] - starts[k];
+    const Eigen::MatrixXd Jk = J.middleRows(a, n);
+    const Eigen::MatrixXd I_minus_H = Eigen::MatrixXd::Identity(n, n) - Jk * pinv * Jk.transpose();
+    const Eigen::VectorXd g = Jk.transpose() * I_minus_H.partialPivLu().solve(r.segment(a, n));
+    B += g * g.transpose();
+  }
+  return B;
+}
+
 }  // namespace
 
 IdentificationResult assess(const std::vector<const ParamField*>& fields,
                             const RobotParams& nominal, const std::vector<double>& theta,
-                            const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& residual) {
+                            const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& residual,
+                            const std::vector<long>& interval_starts) {
   const auto p = static_cast<Eigen::Index>(fields.size());
   IdentificationResult r;
   r.residuals = residual.size();
@@ -85,7 +103,8 @@ IdentificationResult assess(const std::vector<const ParamField*>& fields,
       if (std::abs(V(j, i)) >= kMemberWeight) undetermined_key[static_cast<size_t>(j)] = true;
   }
   r.identifiable = r.unidentifiable.empty();
-  const Eigen::MatrixXd scaled = r.noise_variance * V * inverse_sq.asDiagonal() * V.transpose();
+  const Eigen::MatrixXd pinv = V * inverse_sq.asDiagonal() * V.transpose();  // (J^T J)^+
+  const Eigen::MatrixXd scaled = pinv * score_outer_sum(jacobian, residual, interval_starts, pinv) * pinv;
   r.covariance = r.nominal.asDiagonal() * scaled * r.nominal.asDiagonal();
   r.standard_error.resize(p);
   r.correlation.resize(p, p);

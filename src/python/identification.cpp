@@ -4,7 +4,9 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "controllers.hpp"
 #include "twip/cpu_count.hpp"
+#include "twip/identification/compare.hpp"
 #include "twip/identification/identify.hpp"
 #include "twip/models/models.hpp"
 
@@ -59,6 +61,36 @@ py::dict identify_logs(const std::string& model, const std::optional<RobotParams
   return result_of(result);
 }
 
+py::dict compare_log(const std::string& log_path, const std::string& model,
+                     const std::optional<RobotParams>& params, const py::object& controller) {
+  const std::string source = "twip.compare";
+  if (!controller.is_none() && !py::isinstance<BuiltInController>(controller))
+    throw input_error(source, "controller", repr_for_message(controller),
+                      "expected None or a twip.Controller (twip.Controller(type, ...), twip.LQR, ...)");
+  const BuiltInController c = controller.is_none() ? make_controller("none", py::dict(), source)
+                                                   : controller.cast<BuiltInController>();
+  RunSpecification run;
+  run.model = model;
+  run.robot = params.value_or(paper_robot_params());
+  run.controller = c.spec;
+  run.controller.design_robot = run.robot;  // the estimators' geometry, as the CLI's --params
+  run.given_K = c.gain;
+  run.site = {source, "design_point"};
+  const IdentificationLog log = read_identification_log(log_path);
+  Comparison out;
+  {
+    py::gil_scoped_release release;
+    out = compare_with_log(log, run);
+  }
+  py::dict nrmse;
+  for (size_t j = 0; j < out.channels.size(); ++j) nrmse[py::str(out.channels[j])] = out.nrmse[j];
+  const Trajectory& t = out.run.run.trajectory;
+  return py::dict(py::arg("t") = out.t_s, py::arg("channels") = out.channels,
+                  py::arg("measured") = out.measured, py::arg("simulated") = out.simulated,
+                  py::arg("nrmse") = nrmse, py::arg("status") = std::string(to_string(t.status)),
+                  py::arg("reason") = t.reason);
+}
+
 }  // namespace
 
 void bind_identification(py::module_& m) {
@@ -70,6 +102,12 @@ void bind_identification(py::module_& m) {
         "undetermined), covariance, correlation, singular_values (NumPy arrays), identifiable, "
         "unidentifiable [{keys, combination, ...}], fit / validation [{log, nrmse}], fitted "
         "(a RobotParams).");
+  m.def("compare", &compare_log, py::arg("log"), py::arg("model"), py::arg("params") = py::none(),
+        py::arg("controller") = py::none(),
+        "compare(log, model, params=None, controller=None): the controller run on the model from "
+        "the log's first state over its span, as `twip compare` (docs/identification.md). Returns "
+        "a dict: t, measured, simulated (rows = the log's instants, columns = channels), "
+        "channels, nrmse {channel: value}, status, reason.");
 }
 
 }  // namespace twip::python

@@ -45,3 +45,15 @@ def test_identify_refuses_bad_input(log, tmp_path):
     bad.write_text("t,V_R,V_L,v,pitch [deg],pitch_rate,heading_rate\n0,0,0,0,0,0,0\n")
     with pytest.raises(ValueError, match="bad.csv: line 1: pitch: deg: wrong unit"):
         twip.identify("exact", logs=[str(bad)], fit=KEYS)
+
+
+def test_compare_equals_the_cli(log):
+    result = twip.compare(log, "exact", controller=twip.Controller("lqr", control_dt=0.005))
+    cli = json.loads(run_cli("compare", log, "--model", "exact", "--controller", "lqr",
+                             "--control-dt", "0.005", "--json").stdout)
+    assert result["channels"] == list(twip.state_names())
+    assert result["measured"].shape == result["simulated"].shape == (len(result["t"]), 6)
+    # The same run pipeline on the same log: the same doubles.
+    assert result["nrmse"] == cli["nrmse"]
+    # The log's robot is heavier than the paper's: the paper robot's run differs visibly.
+    assert result["nrmse"]["pitch"] > 1e-2

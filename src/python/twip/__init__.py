@@ -22,6 +22,7 @@ from ._twip import (
     SimulationResult,
     Trim,
     bode,
+    compare,
     controller_keys,
     controller_kinds,
     ctrb_rank,
@@ -48,7 +49,7 @@ __all__ = [
     "Controller", "Gains", "InputError", "Interrupted", "LQR", "Linearization", "LqrResult",
     "LyapunovResult", "ModelOptions", "PISMC", "PolePlacement", "PythonController",
     "RobotParams", "Results", "SimulationError", "SimulationResult", "Table", "Trim",
-    "bode", "controller_keys", "controller_kinds", "ctrb_rank", "discretize_zoh", "identify", "input_names", "linearize",
+    "bode", "compare", "controller_keys", "controller_kinds", "ctrb_rank", "discretize_zoh", "identify", "input_names", "linearize",
     "load_results", "lqr", "lyap", "margins", "model_names", "obsv_rank", "place", "place_decoupled",
     "read_csv", "run_experiment", "simulate", "state_names", "trim",
 ]
