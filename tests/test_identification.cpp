@@ -2,7 +2,9 @@
 // simulate writes for a perturbed robot on `exact`.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "identification_support.hpp"
 #include "twip/identification/identify.hpp"
@@ -46,6 +48,32 @@ TEST_F(Identification, NoiseFreeClosedLoopLogRecoversTheRobot) {
     EXPECT_NEAR(r.estimate[static_cast<Eigen::Index>(i)] / t, 1.0, 1e-4) << r.keys[i];
   }
   for (double e : r.fit.front().nrmse) EXPECT_LT(e, 1e-4);
+}
+
+// Uneven sampling and a gap: a 100 Hz controller logged at 200 Hz, every other row dropped
+// over the first second (10 ms intervals among 5 ms ones; no control instant falls inside
+// an interval, so the hold stays exact) and 0.3 s dropped later (a gap: not predicted
+// across). The fit sees only exact intervals, so the noise-free accuracy (1e-4) holds.
+TEST_F(Identification, UnevenSamplingAndGapsAreHandled) {
+  const std::string full = path("full.csv").string();
+  testing::write_closed_loop_log(testing::perturbed_robot(), 2.0, 0.01, 0.005, full);
+  std::istringstream in(testing::slurp(full));
+  std::string text, line;
+  std::getline(in, line);
+  text = line + "\n";
+  for (int row = 0; std::getline(in, line); ++row)
+    if (!((row < 200 && row % 2 == 1) || (row >= 250 && row < 310))) text += line + "\n";
+  const IdentificationLog log = parse_identification_log(text, "uneven.csv");
+  ASSERT_EQ(std::count(log.gap_after.begin(), log.gap_after.end(), true), 1);
+  IdentificationProblem p = problem({"chassis_mass", "com_height", "motor_torque_constant"});
+  p.nominal.motor_resistance = testing::perturbed_robot().motor_resistance;
+  p.nominal.chassis_pitch_inertia = testing::perturbed_robot().chassis_pitch_inertia;
+  p.nominal.motor_back_emf_constant = testing::perturbed_robot().motor_back_emf_constant;
+  const IdentificationResult r = identify(p, {log});
+  const RobotParams truth = testing::perturbed_robot();
+  for (size_t i = 0; i < r.keys.size(); ++i)
+    EXPECT_NEAR(r.estimate[static_cast<Eigen::Index>(i)] / (truth.*find_robot_param(r.keys[i])->member), 1.0, 1e-4)
+        << r.keys[i];
 }
 
 // k_m and R enter only as k_m/R and k_m k_e/R: with k_e fixed, scaling both by one factor
