@@ -87,6 +87,12 @@ target_compile_options(twip_lib PRIVATE -Wall -Wextra -Wpedantic)
 # finds its own copy first (twip/io/script_path.hpp).
 set_source_files_properties(src/io/script_path.cpp PROPERTIES
   COMPILE_DEFINITIONS TWIP_SOURCE_SCRIPT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/src/io")
+# Debian's libceres.a was built against ATLAS: its link interface brings libf77blas, which
+# exports the Fortran BLAS too, and would then be the executables' first BLAS, changing SLICOT's
+# numbers (tests/test_bad_inputs.cpp design_q_overflow saw it). The reference LAPACK and BLAS
+# are kept first in every executable's libraries (.ci/setup keeps them the system's as well).
+# One raw flag: CMake would move library items of the same path behind Ceres' ones.
+target_link_libraries(twip_lib PUBLIC "-Wl,--push-state,--no-as-needed,-llapack,-lblas,--pop-state")
 target_link_libraries(twip_lib
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json yaml-cpp
   PRIVATE ${Simbody_LIBRARIES} Boost::boost
