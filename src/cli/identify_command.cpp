@@ -33,11 +33,13 @@ std::vector<std::string> split_keys(const std::string& text) {
 
 /// The human-readable report: estimates ± SE, correlation, verdict, NRMSE.
 void print_report(const IdentificationResult& r, std::ostream& out) {
-  out << "key                          nominal        estimate       std. error     unit\n";
+  // Columns wide enough for a shortest round-trip double (up to 24 characters) and a space.
+  out << std::left << std::setw(26) << "key" << std::setw(25) << "nominal" << std::setw(25) << "estimate"
+      << std::setw(25) << "std. error" << "unit\n";
   for (size_t i = 0; i < r.keys.size(); ++i) {
     const auto e = static_cast<Eigen::Index>(i);
-    out << std::left << std::setw(29) << r.keys[i] << std::setw(15) << format_number(r.nominal[e])
-        << std::setw(15) << format_number(r.estimate[e]) << std::setw(15)
+    out << std::setw(26) << r.keys[i] << std::setw(25) << format_number(r.nominal[e]) << std::setw(25)
+        << format_number(r.estimate[e]) << std::setw(25)
         << (std::isfinite(r.standard_error[e]) ? format_number(r.standard_error[e]) : "undetermined")
         << r.units[i] << "\n";
   }
