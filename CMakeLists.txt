@@ -44,6 +44,9 @@ find_package(Simbody REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost REQUIRED)            # header-only: Boost.Odeint
+# The generic libblas/liblapack (the system's alternatives): with libatlas-base-dev installed
+# (libceres-dev depends on it) FindBLAS would otherwise choose ATLAS's libf77blas.
+set(BLA_VENDOR Generic)
 find_package(LAPACK REQUIRED)
 find_package(BLAS REQUIRED)
 find_package(Threads REQUIRED)
@@ -54,6 +57,8 @@ find_path(MUJOCO_INCLUDE_DIR NAMES mujoco/mujoco.h REQUIRED)
 find_library(MATIO_LIBRARY NAMES matio REQUIRED)
 find_path(MATIO_INCLUDE_DIR NAMES matio.h REQUIRED)  # in the default include path on Debian
 find_package(ZLIB REQUIRED)
+# Grey-box identification (src/identification/, docs/identification.md): Debian's libceres-dev.
+find_package(Ceres REQUIRED)
 find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)
 
 # ---------------------------------------------------------------- library
@@ -112,11 +117,17 @@ target_compile_options(twip_lib PRIVATE -Wall -Wextra -Wpedantic)
 # finds its own copy first (twip/io/script_path.hpp).
 set_source_files_properties(src/io/script_path.cpp PROPERTIES
   COMPILE_DEFINITIONS TWIP_SOURCE_SCRIPT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/src/io")
+# Debian's libceres.a was built against ATLAS: its link interface brings libf77blas, which
+# exports the Fortran BLAS too, and would then be the executables' first BLAS, changing SLICOT's
+# numbers (tests/test_bad_inputs.cpp design_q_overflow saw it). The reference LAPACK and BLAS
+# are kept first in every executable's libraries (.ci/setup keeps them the system's as well).
+# One raw flag: CMake would move library items of the same path behind Ceres' ones.
+target_link_libraries(twip_lib PUBLIC "-Wl,--push-state,--no-as-needed,-llapack,-lblas,--pop-state")
 target_link_libraries(twip_lib
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json yaml-cpp
   PRIVATE ${Simbody_LIBRARIES} Boost::boost
           ${SLICOT_LIBRARY} LAPACK::LAPACK BLAS::BLAS gfortran Threads::Threads
-          ${MUJOCO_LIBRARY} ${MATIO_LIBRARY} ZLIB::ZLIB ${CMAKE_DL_LIBS})
+          ${MUJOCO_LIBRARY} ${MATIO_LIBRARY} ZLIB::ZLIB Ceres::ceres ${CMAKE_DL_LIBS})
 target_include_directories(twip_lib PRIVATE ${Simbody_INCLUDE_DIR} ${MUJOCO_INCLUDE_DIR})
 
 # Debian's Simbody is built without NDEBUG and StateImpl.h changes layout under

@@ -29,4 +29,8 @@ int export_command(int argc, char** argv, std::ostream& info);
 /// `twip view TRAJ.csv [TRAJ2.csv ...] -o VIEW.html` (view_command.cpp, docs/viewer.md).
 int view_command(int argc, char** argv, std::ostream& info);
 
+/// `twip identify --model M --log L.csv --fit k,k` (identify_command.cpp).
+int identify_command(int argc, char** argv, std::ostream& info);
+/// `twip compare LOG.csv --model M [--controller ...]` (compare_command.cpp).
+int compare_command(int argc, char** argv, std::ostream& info);
 }  // namespace twip::cli

@@ -1,0 +1,138 @@
+// Grey-box identification (twip/identification/identify.hpp) on closed-loop logs that twip
+// simulate writes for a perturbed robot on `exact`.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "identification_support.hpp"
+#include "twip/identification/identify.hpp"
+
+namespace twip {
+namespace {
+
+class Identification : public testing::ScratchDirTest {
+ protected:
+  IdentificationLog log(const std::string& name, double duration_s = 3.0, double control_dt = 0.005,
+                        double sample_dt = 0.005) {
+    const std::string file = path(name).string();
+    testing::write_closed_loop_log(testing::perturbed_robot(), duration_s, control_dt, sample_dt, file);
+    return read_identification_log(file);
+  }
+  static IdentificationProblem problem(std::vector<std::string> keys) {
+    IdentificationProblem p;
+    p.model = "exact";
+    p.nominal = paper_robot_params();
+    p.fit_keys = std::move(keys);
+    p.threads = 2;
+    return p;
+  }
+};
+
+// Noise-free: the log is the exact model's own motion (adaptive integration to 1e-8, 12
+// digits written), the prediction the same physics by RK4 with its local error ~1e-12: the
+// residual at the truth is ~1e-9 of the one-step change, so the keys come out within ~1e-7;
+// 1e-4 (the bound) leaves room for the conditioning of the 5-key problem.
+TEST_F(Identification, NoiseFreeClosedLoopLogRecoversTheRobot) {
+  const IdentificationLog fit_log = log("fit.csv");
+  IdentificationProblem p = problem({"chassis_mass", "com_height", "chassis_pitch_inertia",
+                                     "motor_torque_constant", "motor_back_emf_constant"});
+  // R measured apart (an ohmmeter): with it known, k_m and k_e are each determined.
+  p.nominal.motor_resistance = testing::perturbed_robot().motor_resistance;
+  const IdentificationResult r = identify(p, {fit_log});
+  const RobotParams truth = testing::perturbed_robot();
+  ASSERT_TRUE(r.identifiable) << to_json(r).dump(1);
+  for (size_t i = 0; i < r.keys.size(); ++i) {
+    const double t = truth.*find_robot_param(r.keys[i])->member;
+    EXPECT_NEAR(r.estimate[static_cast<Eigen::Index>(i)] / t, 1.0, 1e-4) << r.keys[i];
+  }
+  for (double e : r.fit.front().nrmse) EXPECT_LT(e, 1e-4);
+}
+
+// Uneven sampling and a gap: a 100 Hz controller logged at 200 Hz, every other row dropped
+// over the first second (10 ms intervals among 5 ms ones; no control instant falls inside
+// an interval, so the hold stays exact) and 0.3 s dropped later (a gap: not predicted
+// across). The fit sees only exact intervals, so the noise-free accuracy (1e-4) holds.
+TEST_F(Identification, UnevenSamplingAndGapsAreHandled) {
+  const std::string full = path("full.csv").string();
+  testing::write_closed_loop_log(testing::perturbed_robot(), 2.0, 0.01, 0.005, full);
+  std::istringstream in(testing::slurp(full));
+  std::string text, line;
+  std::getline(in, line);
+  text = line + "\n";
+  for (int row = 0; std::getline(in, line); ++row)
+    if (!((row < 200 && row % 2 == 1) || (row >= 250 && row < 310))) text += line + "\n";
+  const IdentificationLog log = parse_identification_log(text, "uneven.csv");
+  ASSERT_EQ(std::count(log.gap_after.begin(), log.gap_after.end(), true), 1);
+  IdentificationProblem p = problem({"chassis_mass", "com_height", "motor_torque_constant"});
+  p.nominal.motor_resistance = testing::perturbed_robot().motor_resistance;
+  p.nominal.chassis_pitch_inertia = testing::perturbed_robot().chassis_pitch_inertia;
+  p.nominal.motor_back_emf_constant = testing::perturbed_robot().motor_back_emf_constant;
+  const IdentificationResult r = identify(p, {log});
+  const RobotParams truth = testing::perturbed_robot();
+  for (size_t i = 0; i < r.keys.size(); ++i)
+    EXPECT_NEAR(r.estimate[static_cast<Eigen::Index>(i)] / (truth.*find_robot_param(r.keys[i])->member), 1.0, 1e-4)
+        << r.keys[i];
+}
+
+// k_m and R enter only as k_m/R and k_m k_e/R: with k_e fixed, scaling both by one factor
+// changes no prediction, so that direction's singular value is at rounding level and the
+// verdict names the ratio.
+TEST_F(Identification, TorqueConstantWithResistanceIsNotIdentifiable) {
+  IdentificationProblem p = problem({"motor_torque_constant", "motor_resistance"});
+  p.nominal = testing::perturbed_robot();  // only the fitted keys differ from the log's robot
+  p.nominal.motor_torque_constant = 0.006123;
+  p.nominal.motor_resistance = 3.0;
+  const IdentificationResult r = identify(p, {log("fit.csv", 1.0)});
+  ASSERT_FALSE(r.identifiable);
+  ASSERT_EQ(r.unidentifiable.size(), 1u);
+  EXPECT_EQ(r.unidentifiable[0].combination,
+            "only motor_torque_constant/motor_resistance is determined, not each");
+  EXPECT_LT(r.unidentifiable[0].singular_value_ratio, 1e-6);
+  EXPECT_TRUE(std::isnan(r.standard_error[0]));
+  // The ratio itself is what the data fix: the truth's to the same noise-free accuracy.
+  const RobotParams truth = testing::perturbed_robot();
+  EXPECT_NEAR((r.estimate[0] / r.estimate[1]) /
+                  (truth.motor_torque_constant / truth.motor_resistance), 1.0, 1e-4);
+}
+
+// Process noise: an unlogged random pitch torque, constant over each 5 ms interval and
+// independent between intervals (twip's counter-based normal stream), so the one-step
+// residuals of different intervals are independent: the setting whose covariance the fit
+// reports. Over 8 seeds each estimate lies within 3 reported SEs of the truth, and the SEs
+// match the scatter: the z-scores (estimate - truth) / SE of 8 seeds have an RMS in
+// [0.41, 1.66] with 99 % probability when the SEs are right (chi-square, 8 degrees of
+// freedom). The SE itself differs between seeds (the closed-loop motion, hence the
+// information, does), so the z-scores, not the spread against a mean SE, are the test.
+TEST_F(Identification, StandardErrorsMatchTheScatterOverNoiseSeeds) {
+  const RobotParams truth = testing::perturbed_robot();
+  IdentificationProblem p = problem({"chassis_mass", "com_height", "motor_torque_constant"});
+  p.nominal = truth;  // start at the paper's values of the fitted keys only
+  p.nominal.chassis_mass = 1.13;
+  p.nominal.com_height = 0.07;
+  p.nominal.motor_torque_constant = 0.006123;
+  constexpr int kSeeds = 8;
+  Eigen::VectorXd z_squares = Eigen::VectorXd::Zero(3);
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const std::string file = path("noisy" + std::to_string(seed) + ".csv").string();
+    testing::write_closed_loop_log(truth, 2.0, 0.005, 0.005, file, Input(0.8, -0.4), 0.02,
+                                   static_cast<std::uint64_t>(seed));
+    const IdentificationResult r = identify(p, {read_identification_log(file)});
+    ASSERT_TRUE(r.identifiable);
+    for (Eigen::Index i = 0; i < 3; ++i) {
+      const double t = truth.*find_robot_param(r.keys[static_cast<size_t>(i)])->member;
+      const double z = (r.estimate[i] - t) / r.standard_error[i];
+      EXPECT_LT(std::abs(z), 3.0) << r.keys[static_cast<size_t>(i)] << " seed " << seed;
+      z_squares[i] += z * z / kSeeds;
+    }
+  }
+  for (Eigen::Index i = 0; i < 3; ++i) {
+    std::cout << "[  z-score ] " << p.fit_keys[static_cast<size_t>(i)] << ": RMS " << std::sqrt(z_squares[i]) << "\n";
+    EXPECT_GT(std::sqrt(z_squares[i]), 0.41);
+    EXPECT_LT(std::sqrt(z_squares[i]), 1.66);
+  }
+}
+
+}  // namespace
+}  // namespace twip
