@@ -52,11 +52,16 @@ std::vector<Command> analysis_commands() {
 )"}};
 }
 
-/// The table with the analysis rows before `merge` (after margins, the other loop analysis).
+std::vector<Command> identification_commands();
+
+/// The table with the analysis rows before `merge` (after margins, the other loop analysis)
+/// and the identification rows at the end.
 std::vector<Command> with_analysis_commands(std::vector<Command> table) {
   const auto merge = std::find_if(table.begin(), table.end(), [](const Command& c) { return c.name == std::string("merge"); });
   const std::vector<Command> rows = analysis_commands();
   table.insert(merge, rows.begin(), rows.end());
+  const std::vector<Command> identification = identification_commands();
+  table.insert(table.end(), identification.begin(), identification.end());
   return table;
 }
 
@@ -79,8 +84,7 @@ std::vector<Command> identification_commands() {
 }  // namespace
 
 const std::vector<Command>& commands() {
-  static const std::vector<Command> table = [] {
-    std::vector<Command> t = with_analysis_commands({
+  static const std::vector<Command> table = with_analysis_commands({
       {"trim", trim_command, "--model NAME [FLAGS]",
        R"(           (the equilibrium of a steady motion: v m/s, heading rate W rad/s, straight uphill on a
             slope of A rad; prints state [s, v, pitch, ...] and voltages [V_R, V_L] by name and
@@ -135,10 +139,6 @@ const std::vector<Command>& commands() {
             continuous wheel joints, inertias from the parameters) or MuJoCo (MJCF: the mujoco
             model's own))
 )"}});
-    const std::vector<Command> identification = identification_commands();
-    t.insert(t.end(), identification.begin(), identification.end());
-    return t;
-  }();
   return table;
 }
 
