@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "raw/raw_mujoco.hpp"
+#include "support/doc_section.hpp"
 #include "twip/experiment/controller_spec.hpp"
 #include "twip/models/models.hpp"
 #include "twip/sim/simulate.hpp"
@@ -146,6 +147,26 @@ void print_table(const std::vector<Pair>& pairs, const std::string& reference) {
   std::fflush(stdout);
 }
 
+/// The table of docs/performance.md "Against raw MuJoCo" (TWIP_UPDATE_DOCS=1).
+std::string markdown_table(const std::vector<Pair>& pairs) {
+  std::map<std::string, const Pair*> reference_run;  // by mode
+  for (const Pair& pair : pairs)
+    if (pair.model == kReference) reference_run[pair.mode()] = &pair;
+  std::string out =
+      "| model | mode | CPU per run | steps | evaluations | µs per evaluation | CPU vs raw MuJoCo | status |\n"
+      "|---|---|---|---|---|---|---|---|\n";
+  char row[256];
+  for (const Pair& p : pairs) {
+    const double cpu = p.median_cpu_s(), evals = static_cast<double>(p.stats.rhs_evaluations);
+    std::snprintf(row, sizeof row, "| %s | %s | %.3g ms | %ld | %ld | %.3g | %.3gx | %s |\n",
+                  p.model.c_str(), p.mode().c_str(), 1e3 * cpu, p.stats.steps, p.stats.rhs_evaluations,
+                  evals > 0 ? 1e6 * cpu / evals : 0.0, ratio(cpu, reference_run.at(p.mode())->median_cpu_s()),
+                  p.status.c_str());
+    out += row;
+  }
+  return out;
+}
+
 void BM_SideBySide(benchmark::State& state) {
   std::vector<Pair> pairs = make_pairs();
   const Scenario scenario = closed_loop_scenario();
@@ -153,6 +174,7 @@ void BM_SideBySide(benchmark::State& state) {
     for (int round = 0; round < kRounds; ++round)
       for (Pair& pair : pairs) run_once(pair, scenario);
   print_table(pairs, kReference);
+  if (bench::updating_docs()) bench::replace_doc_section("side-by-side table", "bench_models.cpp", markdown_table(pairs));
   for (const Pair& p : pairs) {
     const std::string key = p.model + (p.control_dt_s > 0 ? "_zoh" : "_cont");
     state.counters[key + "_ms"] = 1e3 * p.median_cpu_s();
