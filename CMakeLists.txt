@@ -250,8 +250,10 @@ if(TWIP_PYTHON)
 endif()
 
 # ---------------------------------------------------------------- benchmark
+# Not under sanitizers: benchmarks measure the optimized build, and the sanitizer stage of CI
+# (.ci/sanitize) runs the tests only (the benchmarks' sources compile in the Release stage).
 find_package(benchmark QUIET)
-if(benchmark_FOUND)
+if(benchmark_FOUND AND (NOT TWIP_SANITIZE OR TWIP_SANITIZE STREQUAL "OFF"))
   file(GLOB TWIP_BENCH CONFIGURE_DEPENDS bench/*.cpp)
   # bench/raw/: MuJoCo with no twip layer, the baseline of the ratios (docs/performance.md);
   # also a process of its own, twip_raw_mujoco, for whole-process timings.
