@@ -5,8 +5,9 @@
 // The models come from model_names(), so models registered later join by themselves. The
 // reference of every ratio is `mujoco_raw`: MuJoCo at its fastest for the same robot and law
 // (bench/raw/raw_mujoco.hpp: mj_step1, the law, mj_step2, no twip layer; issue 28), so the
-// `mujoco` row is twip's plant against the engine under it. Every model runs the same gain (the project's default LQR designed on
-// `reduced`'s linearization: a soft-contact plant need not have a linearization of its own).
+// `mujoco` row is twip's plant against the engine under it. Every model runs the same gain
+// (the project's default LQR designed on `reduced`'s linearization: a soft-contact plant need
+// not have a linearization of its own).
 // Rounds interleave all (model, mode) pairs, so a load change on the shared machine hits all
 // of them alike; each figure is the median over the rounds of the process CPU time per run.
 //
@@ -16,8 +17,6 @@
 // to the same mode's run of `mujoco_raw`.
 #include <benchmark/benchmark.h>
 
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -25,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "support/process_cpu.hpp"
 #include "raw/raw_mujoco.hpp"
 #include "support/doc_section.hpp"
 #include "twip/experiment/controller_spec.hpp"
@@ -34,14 +34,10 @@
 namespace twip {
 namespace {
 
+using bench::process_cpu_s;
+
 constexpr double kRunLength_s = 10.0;
 constexpr int kRounds = 5;
-
-double process_cpu_s() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
 
 constexpr const char* kReference = "mujoco_raw";
 
@@ -119,15 +115,21 @@ void run_once(Pair& pair, const Scenario& scenario) {
     pair.max_slip_mps = std::max(pair.max_slip_mps, ob.slip_speed_mps);
 }
 
+/// The reference pair of each mode ("continuous", "1 kHz ZOH").
+std::map<std::string, const Pair*> reference_runs(const std::vector<Pair>& pairs) {
+  std::map<std::string, const Pair*> by_mode;
+  for (const Pair& pair : pairs)
+    if (pair.model == kReference) by_mode[pair.mode()] = &pair;
+  return by_mode;
+}
+
 double ratio(double value, double reference) { return reference > 0 ? value / reference : 0.0; }
 
-void print_table(const std::vector<Pair>& pairs, const std::string& reference) {
-  std::map<std::string, const Pair*> reference_run;  // by mode
-  for (const Pair& pair : pairs)
-    if (pair.model == reference) reference_run[pair.mode()] = &pair;
+void print_table(const std::vector<Pair>& pairs) {
+  const std::map<std::string, const Pair*> reference_run = reference_runs(pairs);
   std::printf("\nSide by side, 10 s LQR from 0.1 rad, 10 ms output, median of %d interleaved "
               "rounds; ratios (x) to `%s` in the same mode\n",
-              kRounds, reference.c_str());
+              kRounds, kReference);
   std::printf("%-8s %-10s %10s %7s %8s %8s %9s %10s %9s %8s %8s %8s %s\n", "model", "mode",
               "CPU_ms", "steps", "evals", "evals/s", "us/eval", "slip_mps", "CPU_x", "evals_x",
               "eval_x", "slip_x", "status");
@@ -149,9 +151,7 @@ void print_table(const std::vector<Pair>& pairs, const std::string& reference) {
 
 /// The table of docs/performance.md "Against raw MuJoCo" (TWIP_UPDATE_DOCS=1).
 std::string markdown_table(const std::vector<Pair>& pairs) {
-  std::map<std::string, const Pair*> reference_run;  // by mode
-  for (const Pair& pair : pairs)
-    if (pair.model == kReference) reference_run[pair.mode()] = &pair;
+  const std::map<std::string, const Pair*> reference_run = reference_runs(pairs);
   std::string out =
       "| model | mode | CPU per run | steps | evaluations | µs per evaluation | CPU vs raw MuJoCo | status |\n"
       "|---|---|---|---|---|---|---|---|\n";
@@ -173,7 +173,7 @@ void BM_SideBySide(benchmark::State& state) {
   for (auto _ : state)
     for (int round = 0; round < kRounds; ++round)
       for (Pair& pair : pairs) run_once(pair, scenario);
-  print_table(pairs, kReference);
+  print_table(pairs);
   if (bench::updating_docs()) bench::replace_doc_section("side-by-side table", "bench_models.cpp", markdown_table(pairs));
   for (const Pair& p : pairs) {
     const std::string key = p.model + (p.control_dt_s > 0 ? "_zoh" : "_cont");

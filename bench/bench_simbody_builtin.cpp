@@ -20,14 +20,13 @@
 // figure bounds what any twip layer could save.
 #include <benchmark/benchmark.h>
 
-#include <time.h>
-
 #include <Simbody.h>
 
 #include <cmath>
 #include <cstdio>
 #include <vector>
 
+#include "support/process_cpu.hpp"
 #include "twip/experiment/controller_spec.hpp"
 #include "twip/models/models.hpp"
 #include "twip/sim/simulate.hpp"
@@ -35,13 +34,9 @@
 namespace twip {
 namespace {
 
-using SimTK::Vec3;
+using bench::process_cpu_s;
 
-double process_cpu_s() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
+using SimTK::Vec3;
 
 SimTK::Transform pin_about_y_at(const Vec3& origin) {
   return SimTK::Transform(SimTK::Rotation(-SimTK::Pi / 2, SimTK::XAxis), origin);

@@ -15,8 +15,6 @@
 // set-up excluded), the median of 3 for runs under 0.1 s.
 #include <benchmark/benchmark.h>
 
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -26,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "support/process_cpu.hpp"
 #include "raw/raw_mujoco.hpp"
 #include "support/doc_section.hpp"
 #include "twip/experiment/controller_spec.hpp"
@@ -36,13 +35,9 @@
 namespace twip {
 namespace {
 
-constexpr double kRunLength_s = 10.0, kOutput_s = 0.01;
+using bench::process_cpu_s;
 
-double process_cpu_s() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
+constexpr double kRunLength_s = 10.0, kOutput_s = 0.01;
 
 struct Point {
   std::string model, setting, mode;

@@ -1,22 +1,15 @@
 // The raw MuJoCo loop (raw_mujoco.hpp).
 #include "raw_mujoco.hpp"
 
-#include <time.h>
-
 #include <cmath>
 #include <stdexcept>
 
 #include "../../src/models/mujoco/simulation.hpp"
+#include "../support/process_cpu.hpp"
 #include "twip/models/mujoco_model.hpp"
 
 namespace twip::bench {
 namespace {
-
-double process_cpu_s() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
 
 /// Steps of `step_s` in `period_s` (0 -> 1): a whole number, or the spec cannot be run as is.
 long steps_per(double period_s, double step_s, const char* what) {

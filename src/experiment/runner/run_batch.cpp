@@ -42,6 +42,7 @@ class Batch {
         failed_ = true;
       }
   }
+  long count() const { return count_; }
   void abandon() { failed_ = true; }  // no run starts any more
   void rethrow() const {
     if (failure_) std::rethrow_exception(failure_);
@@ -84,8 +85,7 @@ class Batch {
 void run_batch(const BatchSpecification& spec, const std::atomic<bool>* stop,
                const std::function<void(long, MeasuredRun&&)>& done) {
   Batch batch(spec, stop, done);
-  const long count = batch_size(spec, spec.base.site.source);
-  const int jobs = static_cast<int>(std::min<long>(count, spec.jobs > 0 ? spec.jobs : usable_cpus()));
+  const int jobs = static_cast<int>(std::min<long>(batch.count(), spec.jobs > 0 ? spec.jobs : usable_cpus()));
   std::vector<std::thread> threads;
   threads.reserve(static_cast<size_t>(jobs));
   try {
