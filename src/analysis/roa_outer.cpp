@@ -67,18 +67,9 @@ RecoverySimulator::RecoverySimulator(RunSpecification spec, RecoveryCriterion cr
 }
 
 Trajectory RecoverySimulator::trajectory(const State& x0) const {
-  Scenario scenario = spec_.scenario.scenario;
-  scenario.initial_state = x0;
-  ControllerSpec as_run;
-  std::unique_ptr<Controller> controller;
-  {
-    const std::lock_guard<std::mutex> lock(build_lock_);
-    controller = build_run_controller(spec_.controller, designed_, as_run, spec_.site.source);
-  }
-  const auto plant = make_plant(spec_.model, spec_.robot, spec_.options, spec_.site.source);
-  return run_measured(*plant, *controller, scenario, as_run.options.reference,
-                      spec_.robot.motor_supply_voltage, spec_.site.source)
-      .trajectory;
+  RunSpecification from_x0 = spec_;
+  from_x0.scenario.scenario.initial_state = x0;
+  return run_designed(from_x0, designed_, &build_lock_).run.trajectory;
 }
 
 RecoveryVerdict RecoverySimulator::attempt(const State& x0) const {

@@ -9,6 +9,7 @@
 /// twip.simulate call run_pipeline, which chains the same stages.
 #include <atomic>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 
@@ -98,7 +99,18 @@ struct PipelineRun {
   TrajectoryDescription description;  ///< the trajectory's sidecar (the spec as given)
 };
 
-/// design_controller -> build_run_controller -> run_measured -> describe_trajectory.
+/// A run of a controller designed already: build_run_controller (under `build_lock` when
+/// given: some kinds design while building, SLICOT one thread at a time) -> make_plant ->
+/// run_measured. The stages after the design, for callers that design once and run many
+/// (twip.simulate_many, twip roa) and for run_pipeline.
+struct DesignedRun {
+  ControllerSpec controller;  ///< as run (build_run_controller's as_run)
+  MeasuredRun run;
+};
+DesignedRun run_designed(const RunSpecification& spec, const DesignedController& designed,
+                         std::mutex* build_lock = nullptr, const std::atomic<bool>* stop = nullptr);
+
+/// design_controller -> run_designed -> describe_trajectory.
 /// Throws InputError for impossible specs (a trim that does not exist, unstabilizable poles)
 /// and SimulationError as simulate() does; a run that fails physically is a status.
 /// `stop`: simulate()'s cancel flag (twip.simulate's Ctrl-C).

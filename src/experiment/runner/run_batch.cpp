@@ -57,16 +57,12 @@ class Batch {
     RunSpecification s = spec_.base;
     if (!spec_.initial_states.empty()) s.scenario.scenario.initial_state = spec_.initial_states[i];
     if (!spec_.robots.empty()) s.robot = spec_.robots[i];
-    std::unique_ptr<Controller> controller;
-    ControllerSpec as_run;
-    {
+    std::optional<DesignedController> own;
+    if (!shared_design_) {
       const std::lock_guard<std::mutex> lock(design_lock_);  // SLICOT: one thread at a time
-      const DesignedController designed = shared_design_ ? *shared_design_ : design_for(s);
-      controller = build_run_controller(s.controller, designed, as_run, s.site.source);
+      own = design_for(s);
     }
-    const auto plant = make_plant(s.model, s.robot, s.options, s.site.source);
-    done_(i, run_measured(*plant, *controller, s.scenario.scenario, as_run.options.reference,
-                          s.robot.motor_supply_voltage, s.site.source, stop_));
+    done_(i, run_designed(s, shared_design_ ? *shared_design_ : *own, &design_lock_, stop_).run);
   }
 
   const BatchSpecification& spec_;

@@ -60,15 +60,28 @@ MeasuredRun run_measured(Plant& plant, const Controller& controller, const Scena
   return out;
 }
 
+DesignedRun run_designed(const RunSpecification& s, const DesignedController& designed,
+                         std::mutex* build_lock, const std::atomic<bool>* stop) {
+  DesignedRun out;
+  std::unique_ptr<Controller> controller;
+  {
+    std::unique_lock<std::mutex> lock;
+    if (build_lock) lock = std::unique_lock<std::mutex>(*build_lock);
+    controller = build_run_controller(s.controller, designed, out.controller, s.site.source);
+  }
+  const auto plant = make_plant(s.model, s.robot, s.options, s.site.source);
+  out.run = run_measured(*plant, *controller, s.scenario.scenario, out.controller.options.reference,
+                         s.robot.motor_supply_voltage, s.site.source, stop);
+  return out;
+}
+
 PipelineRun run_pipeline(const RunSpecification& s, const std::atomic<bool>* stop) {
   PipelineRun out;
-  const Scenario& scenario = s.scenario.scenario;
   out.designed = design_controller(s.controller, s.model, s.robot, s.options,
-                                   scenario.ground_slope_rad, s.given_K, s.site);
-  const auto controller = build_run_controller(s.controller, out.designed, out.controller, s.site.source);
-  const auto plant = make_plant(s.model, s.robot, s.options, s.site.source);
-  out.run = run_measured(*plant, *controller, scenario, out.controller.options.reference,
-                         s.robot.motor_supply_voltage, s.site.source, stop);
+                                   s.scenario.scenario.ground_slope_rad, s.given_K, s.site);
+  DesignedRun done = run_designed(s, out.designed, nullptr, stop);
+  out.controller = std::move(done.controller);
+  out.run = std::move(done.run);
   out.description = describe_trajectory(s.model, s.robot, s.controller, out.designed.K, s.scenario);
   return out;
 }
