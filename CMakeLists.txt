@@ -161,7 +161,7 @@ install(TARGETS twip_lib EXPORT twipTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY include/twip DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
-install(FILES src/io/plot_results.py src/io/plot_margins.py src/io/animate.py src/io/script_exit.py
+install(FILES src/io/plot_results.py src/io/plot_margins.py src/io/plot_figure.py src/io/animate.py src/io/script_exit.py
               src/io/run_columns.json
         DESTINATION ${CMAKE_INSTALL_DATADIR}/twip/scripts COMPONENT runtime)
 install(FILES LICENSE README.md CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT runtime)
@@ -276,7 +276,8 @@ endif()
 
 # ---------------------------------------------------------------- fuzz targets
 if(TWIP_FUZZ)
-  foreach(target fuzz_robot_params fuzz_experiment_file fuzz_gain_file)
+  foreach(target fuzz_robot_params fuzz_experiment_file fuzz_gain_file fuzz_trajectory
+                 fuzz_identification_log)
     add_executable(${target} fuzz/${target}.cpp)
     target_link_libraries(${target} PRIVATE twip_lib)
     target_compile_definitions(${target} PRIVATE TWIP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

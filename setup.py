@@ -25,7 +25,7 @@ from setuptools import Distribution, setup
 from setuptools.command.build_py import build_py
 
 ROOT = os.path.dirname(os.path.abspath(__file__))
-SCRIPTS = ["plot_results.py", "plot_margins.py", "animate.py", "script_exit.py", "run_columns.json"]
+SCRIPTS = ["plot_results.py", "plot_margins.py", "plot_figure.py", "animate.py", "script_exit.py", "run_columns.json"]
 
 
 def twip_version():

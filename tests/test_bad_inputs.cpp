@@ -181,6 +181,7 @@ std::vector<Case> model_cases() {
       model("model_zero_mass", {"chassis_mass", ": 0:", "must be > 0 (kg)"}),
       model("model_negative_radius", {"wheel_radius", "-0.051", "must be > 0 (m)"}),
       model("model_negative_inertia", {"chassis_pitch_inertia", "-0.0041", "must be >= 0"}),
+      model("model_gear_efficiency_above_one", {"gear_efficiency", "1.2", "must be in (0, 1]"}),
       model("model_triangle_inequality",
             {"chassis_roll_inertia", "0.01", "triangle inequality", "chassis_pitch_inertia 0.0041"}),
       model("model_quoted_number", {"chassis_mass", "\"1.13\"", "quoted"}),

@@ -328,4 +328,31 @@ TEST_F(CliKeyFlags, EveryFlagInACommandsHelpIsOneItTakes) {
   }
 }
 
+// The flags a command's --help calls repeatable (Flag::repeatable, command_flags.cpp) are the
+// ones its parser takes twice; any other flag given twice is refused, naming the ones that
+// repeat. The commands come from `twip --help`, so a new command is covered.
+TEST_F(CliKeyFlags, RepeatableFlagsAreTheOnesTheHelpSaysRepeat) {
+  const std::string usage = run({"--help"}).out;
+  const std::regex command_pattern("\n  twip ([a-z]+) ");
+  const std::regex repeatable_line("\n  (--[a-z][a-z0-9-]*) [^\n]*, repeatable(?=\n)");
+  int repeatable = 0;
+  for (auto c = std::sregex_iterator(usage.begin(), usage.end(), command_pattern); c != std::sregex_iterator(); ++c) {
+    const std::string command = (*c)[1];
+    const std::string help = run({command, "--help"}).out;
+    for (auto f = std::sregex_iterator(help.begin(), help.end(), repeatable_line); f != std::sregex_iterator(); ++f) {
+      ++repeatable;
+      const RunResult r = run({command, (*f)[1], "x", (*f)[1], "y"});
+      EXPECT_EQ(r.err.find("given twice"), std::string::npos) << command << " " << (*f)[1] << ": " << r.err;
+    }
+  }
+  // --set on the 11 commands that take a robot or a file's keys, identify's --log and
+  // --validate, roa's --ray.
+  EXPECT_EQ(repeatable, 14);
+  const RunResult twice = run({"simulate", "--model", "reduced", "--duration", "1", "--duration", "2"});
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_NE(twice.err.find("--duration: 1 then 2: given twice; give each flag once (only --set repeat)"),
+            std::string::npos)
+      << twice.err;
+}
+
 }  // namespace

@@ -10,9 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "../fuzz/trajectory_input.hpp"
 #include "test_support.hpp"
 #include "twip/errors.hpp"
 #include "twip/experiment/experiment.hpp"
+#include "twip/identification/log.hpp"
 #include "twip/io/gain_file.hpp"
 #include "twip/io/robot_file.hpp"
 
@@ -100,6 +102,21 @@ TEST_F(FuzzRegression, ExperimentFile) {
   write("gains.json", R"({"K": [[-1, -2, -30, -3, 4, 0.5], [-1, -2, -30, -3, -4, -0.5]]})");
   replay_target("fuzz_experiment_file", "experiment.yaml",
                 [](const std::string& p) { (void)twip::load_experiment(p); });
+}
+
+TEST_F(FuzzRegression, IdentificationLog) {
+  replay_target("fuzz_identification_log", "log.csv",
+                [](const std::string& p) { (void)twip::read_identification_log(p); });
+}
+
+TEST_F(FuzzRegression, Trajectory) {
+  // The input file holds the CSV, a NUL and the sidecar; the target splits it into run.csv
+  // and run.csv.json in a folder of their own.
+  const fs::path dir = path("trajectory");
+  fs::create_directories(dir);
+  replay_target("fuzz_trajectory", "input.bin", [&dir](const std::string& p) {
+    twip::fuzz::read_trajectory_input(dir, slurp_existing(p));
+  });
 }
 
 }  // namespace

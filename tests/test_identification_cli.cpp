@@ -85,7 +85,7 @@ TEST_F(IdentificationCli, CompareReproducesTheLogOnlyWithTheTrueRobot) {
   EXPECT_GT(compare_with_log(log, run).nrmse[2], 1e-2);
   const testing::RunResult cli = testing::run_cli(
       {"compare", path("plain.csv").string(), "--model", "exact", "--controller", "lqr", "--control-dt",
-       "0.005", "--json", "-o", path("side_by_side.csv").string()},
+       "0.005", "--json", "-o", path("side_by_side.csv").string(), "--plot", path("compare.png").string()},
       dir_);
   ASSERT_EQ(cli.exit_code, 0) << testing::describe(cli);
   const Comparison paper = compare_with_log(log, run);
@@ -93,6 +93,13 @@ TEST_F(IdentificationCli, CompareReproducesTheLogOnlyWithTheTrueRobot) {
   EXPECT_EQ(out["nrmse"]["pitch"].get<double>(), paper.nrmse[2]);
   EXPECT_NE(testing::slurp(path("side_by_side.csv")).find("t,s_measured,s_simulated,v_measured"),
             std::string::npos);
+  // The figure: a PNG, and beside it its data, the same numbers as the comparison's.
+  EXPECT_EQ(testing::slurp(path("compare.png")).substr(0, 8), "\x89PNG\r\n\x1a\n");
+  const nlohmann::json figure = nlohmann::json::parse(testing::slurp(path("compare.png.json")));
+  EXPECT_EQ(figure["nrmse"], out["nrmse"]);
+  ASSERT_EQ(figure["comparison"]["channels"].size(), paper.channels.size());
+  EXPECT_EQ(figure["comparison"]["simulated"][2].get<std::vector<double>>().back(),
+            paper.simulated(paper.simulated.rows() - 1, 2));
 }
 
 }  // namespace

@@ -124,16 +124,21 @@ TEST(RobotParamsPaper, FileMatchesConventionsTable) {
 TEST(RobotParamsPaper, FieldTableFollowsConventionsOrder) {
   const auto& fields = twip::robot_param_fields();
   // The conventions table, then the optional keys: wheel_friction, motor_supply_voltage,
-  // motor_inductance.
-  ASSERT_EQ(fields.size(), table().size() + 3);
+  // motor_inductance, and the actuator's (docs/actuator.md).
+  const std::vector<std::string> optional = {
+      "wheel_friction",          "motor_supply_voltage",     "motor_inductance",
+      "gear_ratio",              "gear_efficiency",          "motor_current_limit",
+      "motor_voltage_dead_band", "motor_coulomb_friction",   "motor_viscous_friction",
+      "bearing_coulomb_friction", "bearing_viscous_friction", "friction_smoothing_speed"};
+  ASSERT_EQ(fields.size(), table().size() + optional.size());
   for (std::size_t i = 0; i < table().size(); ++i) {
     EXPECT_EQ(fields[i].key, table()[i].first);
     EXPECT_TRUE(fields[i].required) << fields[i].key;
   }
-  EXPECT_STREQ(fields.back().key, "motor_inductance");
-  EXPECT_FALSE(fields.back().required);
-  EXPECT_STREQ(fields[fields.size() - 2].key, "motor_supply_voltage");
-  EXPECT_FALSE(fields[fields.size() - 2].required);
+  for (std::size_t i = 0; i < optional.size(); ++i) {
+    EXPECT_EQ(fields[table().size() + i].key, optional[i]);
+    EXPECT_FALSE(fields[table().size() + i].required) << optional[i];
+  }
 }
 
 TEST(RobotParamsPaper, PaperParamsAreValid) {

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../src/analysis/robust_polynomial.hpp"
+#include "robust_grid.hpp"
 #include "test_support.hpp"
 #include "twip/analysis/robust_stability.hpp"
 #include "twip/design/control_design.hpp"
@@ -63,12 +64,7 @@ TEST(RobustStability, CharacteristicPolynomialHasTheClosedLoopEigenvalues) {
       robust::upright_equations(robust::upright_params<double>(p)), K);
   const LinearModel lin = exact_upright_linearization(p);
   const Eigen::VectorXcd eig = (lin.A - lin.B * K).eigenvalues();
-  for (int i = 0; i < 6; ++i) {
-    std::complex<double> value = 0.0, scale = 0.0;
-    for (int j = 6; j >= 0; --j)
-      value = value * eig[i] + c[j], scale = scale * std::abs(eig[i]) + std::abs(c[j]);
-    EXPECT_LE(std::abs(value), 1e-9 * std::abs(scale)) << eig[i];  // Horner's rounding, relative
-  }
+  testing::expect_roots({c.begin(), c.end()}, eig);
   EXPECT_TRUE(robust::routh_stable(c));
   EXPECT_TRUE(robust::kharitonov_stable(robust::characteristic_polynomial(
       robust::upright_equations(robust::upright_params<interval::Interval>(p)), K)));
@@ -83,44 +79,19 @@ TEST(RobustStability, CharacteristicPolynomialHasTheClosedLoopEigenvalues) {
 TEST(RobustStability, OneParameterMarginEqualsItsBisection) {
   const RobustRequest r = lqr_request("com_height=0.07..0.57");
   const RobustMargin m = robust_margin(r);
-  ASSERT_FALSE(m.max_scale_reached);
-  auto stable = [&](double h) {
-    RobotParams p = r.nominal;
-    p.com_height = h;
-    return loop_rate_at(r, p) < 0.0;
-  };
-  ASSERT_TRUE(stable(0.07));
-  ASSERT_FALSE(stable(0.07 + 0.5 * m.upper * 1.001));
-  const BisectionBracket b = bisect_bracket(0.07, 0.07 + 0.5 * m.upper * 1.001, 1e-7, 80, stable);
-  EXPECT_NEAR(0.07 + 0.5 * m.upper, b.smallest_failed, 1e-5 * b.smallest_failed);
+  testing::expect_upper_is_com_height_bisection(
+      m, [&](const RobotParams& p) { return loop_rate_at(r, p) < 0.0; }, r.nominal);
   ASSERT_TRUE(m.lower_certified);
   EXPECT_LE(m.lower, m.upper);
   EXPECT_LE(m.upper - m.lower, 0.01 * m.upper);
 }
 
-// Two parameters: every point of a 25 x 25 grid over the box scaled by the lower bound is
-// stable; the reported point is unstable and inside the box scaled by the upper bound; the
-// grid at the upper bound has no unstable point the search missed by more than the gap.
+// Two parameters: the bounds against a 25 x 25 brute-force grid of the loop rate
+// (robust_grid.hpp).
 TEST(RobustStability, BoundsAgreeWithABruteForceGrid) {
   const RobustRequest r = lqr_request("com_height=±50%,motor_torque_constant=±50%");
-  const RobustMargin m = robust_margin(r);
-  ASSERT_FALSE(m.max_scale_reached);
-  ASSERT_TRUE(m.lower_certified);
-  EXPECT_LE(m.upper - m.lower, 0.01 * m.upper);
-  EXPECT_GE(m.rate_at_point, 0.0);
-  double smallest_unstable_scale = INFINITY;
-  for (int i = 0; i <= 24; ++i)
-    for (int j = 0; j <= 24; ++j) {
-      const std::vector<double> w{-1.0 + i / 12.0, -1.0 + j / 12.0};
-      EXPECT_LT(loop_rate_at(r, robot_at(r, w, m.lower)), 0.0) << w[0] << " " << w[1];
-      for (double k = m.lower; k <= 1.5 * m.upper; k += 0.01 * m.upper)
-        if (loop_rate_at(r, robot_at(r, w, k)) >= 0.0) {
-          smallest_unstable_scale =
-              std::min(smallest_unstable_scale, k * std::max(std::abs(w[0]), std::abs(w[1])));
-          break;
-        }
-    }
-  EXPECT_GE(smallest_unstable_scale, m.upper * 0.99);  // the grid's step is 1 % of the upper bound
+  testing::expect_bounds_agree_with_grid(r, robust_margin(r), 24,
+                                         [&](const RobotParams& p) { return loop_rate_at(r, p); });
 }
 
 // Beyond the destabilising point the nonlinear loop diverges: the robot at 1.2 times the
@@ -164,9 +135,14 @@ TEST(RobustStability, CliPrintsTheLibrarysBoundsAndRefusesBadInput) {
     EXPECT_EQ(bad.exit_code, 2) << vary << testing::describe(bad);
     EXPECT_NE(bad.err.find("--vary"), std::string::npos) << bad.err;
   }
-  const auto dynamic = run_cli(
-      {"robustness", "--model", "exact", "--controller", "lqg", "--vary", "com_height=±20%"}, dir);
-  EXPECT_EQ(dynamic.exit_code, 2) << testing::describe(dynamic);
+  // lqg runs only sampled: no continuous section, the sampled loop's upper bound instead.
+  const auto dynamic = run_cli({"robustness", "--model", "exact", "--controller", "lqg", "--vary",
+                                "com_height=±20%", "--json"},
+                               dir);
+  ASSERT_EQ(dynamic.exit_code, 0) << testing::describe(dynamic);
+  const auto jd = nlohmann::json::parse(dynamic.out);
+  EXPECT_FALSE(jd.contains("continuous"));
+  EXPECT_GT(jd["sampled"]["upper"].get<double>(), 0.0);
 }
 
 }  // namespace

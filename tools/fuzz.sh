@@ -4,7 +4,8 @@
 #
 #   tools/fuzz.sh TARGET SECONDS [libFuzzer flags...]
 #
-# TARGET: robot_params | experiment_file | gain_file (a fuzz_ prefix is accepted).
+# TARGET: robot_params | experiment_file | gain_file | trajectory | identification_log
+# (a fuzz_ prefix is accepted).
 # The working corpus is build-fuzz/corpus/fuzz_TARGET, seeded from models/*.yaml,
 # experiments/*.yaml (robot: rewritten to paper.yaml, which the target provides),
 # fuzz/seeds/fuzz_TARGET/ and tests/fuzz_regressions/fuzz_TARGET/. Crash, leak, timeout and
@@ -13,7 +14,7 @@
 # Exit status is libFuzzer's: 0 when nothing was found. TWIP_FUZZ_BUILD overrides the build dir.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-usage() { sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 [ $# -ge 2 ] || usage
 target=fuzz_${1#fuzz_}
 seconds=$2
@@ -21,6 +22,7 @@ shift 2
 case "$target" in
   fuzz_robot_params | fuzz_experiment_file) dict=fuzz/yaml.dict ;;
   fuzz_gain_file) dict=fuzz/json.dict ;;
+  fuzz_trajectory | fuzz_identification_log) dict=fuzz/csv.dict ;;
   *) echo "tools/fuzz.sh: unknown target $target" >&2; usage ;;
 esac
 [[ "$seconds" =~ ^[0-9]+$ ]] || { echo "tools/fuzz.sh: SECONDS must be a whole number" >&2; usage; }

@@ -53,3 +53,31 @@ inline Interval& operator+=(Interval& a, Interval b) { return a = a + b; }
 inline Interval& operator-=(Interval& a, Interval b) { return a = a - b; }
 
 }  // namespace twip::interval
+
+namespace twip::interval {
+
+/// Widened by n ulps each way: for library functions (sin, cos) whose result is within 1 ulp
+/// of the exact value (glibc documents <= 1 ulp for double sin and cos); 2 ulps leave margin.
+inline Interval widened_by(double lo, double hi, int n) {
+  for (int i = 0; i < n; ++i) lo = down(lo), hi = up(hi);
+  return {lo, hi};
+}
+inline Interval clamp_unit(Interval a) { return {std::max(a.lo, -1.0), std::min(a.hi, 1.0)}; }
+/// sin over [lo, hi]: monotone increasing on [-pi/2, pi/2] (the bound below is a double just
+/// inside pi/2, so the end points are in that range); elsewhere the trivial [-1, 1].
+inline Interval sin(Interval a) {
+  constexpr double kInsideHalfPi = 1.5707963267948;
+  if (a.lo < -kInsideHalfPi || a.hi > kInsideHalfPi) return {-1.0, 1.0};
+  return clamp_unit(widened_by(std::sin(a.lo), std::sin(a.hi), 2));
+}
+/// cos over [lo, hi] within [-pi/2, pi/2]: increasing below 0, decreasing above, maximum 1
+/// at 0; elsewhere [-1, 1].
+inline Interval cos(Interval a) {
+  constexpr double kInsideHalfPi = 1.5707963267948;
+  if (a.lo < -kInsideHalfPi || a.hi > kInsideHalfPi) return {-1.0, 1.0};
+  const double cl = std::cos(a.lo), ch = std::cos(a.hi);
+  if (a.contains_zero()) return clamp_unit(widened_by(std::min(cl, ch), 1.0, 2));
+  return clamp_unit(widened_by(std::min(cl, ch), std::max(cl, ch), 2));
+}
+
+}  // namespace twip::interval

@@ -4,6 +4,7 @@
 // enclosures of the certified lower bound (robust_stability.cpp).
 #include <array>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -139,19 +140,89 @@ Poly<T> characteristic_polynomial(const UprightEquations<T>& eq,
 
 inline bool is_positive(double v) { return v > 0.0; }
 inline bool is_positive(const interval::Interval& v) { return v.positive(); }
+inline bool is_zero(double v) { return v == 0.0; }
+inline bool is_zero(const interval::Interval& v) { return v.lo == 0.0 && v.hi == 0.0; }
 
-/// Routh-Hurwitz: every root of c has a negative real part iff the first column of the Routh
-/// array is positive (c[6] > 0). For intervals: proven for every polynomial inside when each
-/// enclosed entry is positive; false means "not proven".
+/// A polynomial of any degree, c[0] + c[1] s + ...: the closed loop of a controller with a
+/// state of its own has degree 6 + nz.
 template <class T>
-bool routh_stable(const Poly<T>& c) {
-  std::array<T, 4> upper{c[6], c[4], c[2], c[0]}, lower{c[5], c[3], c[1], T(0.0)};
+using PolyN = std::vector<T>;
+
+template <class T>
+PolyN<T> poly_mul(const PolyN<T>& a, const PolyN<T>& b) {
+  PolyN<T> c(a.size() + b.size() - 1, T(0.0));
+  for (size_t i = 0; i < a.size(); ++i)
+    for (size_t j = 0; j < b.size(); ++j) c[i + j] += a[i] * b[j];
+  return c;
+}
+
+/// det of a square matrix of polynomials by Laplace expansion along the first row (exact zero
+/// entries skipped: the mass matrix's off-diagonal yaw entries, a compensator's zeros).
+template <class T>
+PolyN<T> poly_det(const std::vector<std::vector<PolyN<T>>>& m) {
+  const size_t n = m.size();
+  if (n == 1) return m[0][0];
+  PolyN<T> det(1, T(0.0));
+  for (size_t col = 0; col < n; ++col) {
+    bool zero = true;
+    for (const T& c : m[0][col]) zero = zero && is_zero(c);
+    if (zero) continue;
+    std::vector<std::vector<PolyN<T>>> minor(n - 1);
+    for (size_t i = 1; i < n; ++i)
+      for (size_t j = 0; j < n; ++j)
+        if (j != col) minor[i - 1].push_back(m[i][j]);
+    const PolyN<T> term = poly_mul(m[0][col], poly_det(minor));
+    if (det.size() < term.size()) det.resize(term.size(), T(0.0));
+    for (size_t i = 0; i < term.size(); ++i) det[i] = col % 2 == 0 ? det[i] + term[i] : det[i] - term[i];
+  }
+  return det;
+}
+
+/// det(mass) det(s I - A_cl) for the loop closed through a compensator reading the state
+/// (C_m = I, D_m = 0): z' = A_c z + B_c x, u = -(D x + C z). The (3 + nz) square polynomial
+/// matrix of mass q'' = force x + input u and s z = A_c z + B_c x on (q, z):
+///   [[mass s^2 - s N1 - N0, input C], [-(B_c,q + s B_c,qd), s I - A_c]]
+/// (N0, N1 the rows of force - input D on q and on its rates, as characteristic_polynomial's).
+/// Its determinant is det(mass) det(s I - A_cl) (eliminate the rates as there), degree 6 + nz,
+/// the leading coefficient det(mass) > 0; no division keeps interval enclosures tight.
+template <class T>
+PolyN<T> closed_loop_polynomial(const UprightEquations<T>& eq, const Eigen::MatrixXd& Ac,
+                                const Eigen::MatrixXd& Bc, const Eigen::MatrixXd& Cc,
+                                const Eigen::MatrixXd& Dc) {
+  const int q[3] = {kS, kPitch, kHeading}, qd[3] = {kV, kPitchRate, kHeadingRate};
+  const auto nz = static_cast<size_t>(Ac.rows());
+  auto closed = [&](int row, int col) {
+    return eq.force[row][col] - (eq.input[row][0] * T(Dc(0, col)) + eq.input[row][1] * T(Dc(1, col)));
+  };
+  std::vector<std::vector<PolyN<T>>> m(3 + nz, std::vector<PolyN<T>>(3 + nz, PolyN<T>(1, T(0.0))));
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) m[i][j] = {-closed(i, q[j]), -closed(i, qd[j]), eq.mass[i][j]};
+    for (size_t k = 0; k < nz; ++k)
+      m[i][3 + k] = {eq.input[i][0] * T(Cc(0, k)) + eq.input[i][1] * T(Cc(1, k))};
+  }
+  for (size_t k = 0; k < nz; ++k) {
+    for (int j = 0; j < 3; ++j) m[3 + k][j] = {T(-Bc(k, q[j])), T(-Bc(k, qd[j]))};
+    for (size_t l = 0; l < nz; ++l) m[3 + k][3 + l] = {T(-Ac(k, l)), T(k == l ? 1.0 : 0.0)};
+  }
+  return poly_det(m);
+}
+
+/// Routh-Hurwitz: every root of c (degree n = c.size() - 1, c[n] > 0) has a negative real
+/// part iff the first column of the Routh array is positive. For intervals: proven for every
+/// polynomial inside when each enclosed entry is positive; false means "not proven".
+template <class T>
+bool routh_stable(const PolyN<T>& c) {
+  const int degree = static_cast<int>(c.size()) - 1, width = degree / 2 + 1;
+  PolyN<T> upper(width, T(0.0)), lower(width, T(0.0));
+  for (int i = 0; i < width; ++i) {
+    if (degree - 2 * i >= 0) upper[i] = c[degree - 2 * i];
+    if (degree - 1 - 2 * i >= 0) lower[i] = c[degree - 1 - 2 * i];
+  }
   if (!is_positive(upper[0])) return false;
-  for (int row = 1; row <= 6; ++row) {
+  for (int row = 1; row <= degree; ++row) {
     if (!is_positive(lower[0])) return false;
-    std::array<T, 4> next;
-    next.fill(T(0.0));
-    for (int j = 0; j < 3; ++j)
+    PolyN<T> next(width, T(0.0));
+    for (int j = 0; j + 1 < width; ++j)
       next[j] = (lower[0] * upper[j + 1] - upper[0] * lower[j + 1]) / lower[0];
     upper = lower;
     lower = next;
@@ -159,23 +230,33 @@ bool routh_stable(const Poly<T>& c) {
   return true;
 }
 
-/// Kharitonov's theorem: every polynomial with coefficients c_i in [l_i, u_i] (c_6 > 0) is
+template <class T>
+bool routh_stable(const Poly<T>& c) {
+  return routh_stable(PolyN<T>(c.begin(), c.end()));
+}
+
+/// Kharitonov's theorem: every polynomial with coefficients c_i in [l_i, u_i] (leading > 0) is
 /// Hurwitz iff its four Kharitonov polynomials are; each is tested by the interval Routh
 /// array on its point coefficients, so the rounding of the test itself is enclosed too.
 /// Sufficient for the enclosed family: the true coefficients (correlated) are a subset.
-inline bool kharitonov_stable(const Poly<interval::Interval>& c) {
-  if (!c[6].positive()) return false;
+inline bool kharitonov_stable(const PolyN<interval::Interval>& c) {
+  if (!c.back().positive()) return false;
   // Patterns by i mod 4: K1 (l, l, u, u), K2 (u, u, l, l), K3 (l, u, u, l), K4 (u, l, l, u).
   const bool use_upper[4][4] = {{false, false, true, true},
                                 {true, true, false, false},
                                 {false, true, true, false},
                                 {true, false, false, true}};
   for (const auto& pattern : use_upper) {
-    Poly<interval::Interval> k;
-    for (int i = 0; i < 7; ++i) k[i] = interval::Interval(pattern[i % 4] ? c[i].hi : c[i].lo);
+    PolyN<interval::Interval> k(c.size());
+    for (size_t i = 0; i < c.size(); ++i)
+      k[i] = interval::Interval(pattern[i % 4] ? c[i].hi : c[i].lo);
     if (!routh_stable(k)) return false;
   }
   return true;
+}
+
+inline bool kharitonov_stable(const Poly<interval::Interval>& c) {
+  return kharitonov_stable(PolyN<interval::Interval>(c.begin(), c.end()));
 }
 
 }  // namespace twip::robust

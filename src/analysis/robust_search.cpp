@@ -9,6 +9,7 @@
 
 #include "robust_polynomial.hpp"
 #include "twip/analysis/robust_stability.hpp"
+#include "twip/models/actuator.hpp"
 #include "twip/design/control_design.hpp"
 #include "twip/errors.hpp"
 #include "twip/experiment/bisect.hpp"
@@ -101,18 +102,25 @@ Interval parameter_interval(const RobustRequest& r, size_t i, double lo, double 
 /// The slowest rate on the closed form (equal to the model's linearization, tested), without
 /// building a plant: the branch and bound's centre check.
 double closed_form_rate(const RobustRequest& r, const RobotParams& p) {
-  const LinearModel lin = exact_upright_linearization(p);
-  return closed_loop_rate(lin.A, lin.B, r.K, 0.0);
+  return loop_rate_of(r, exact_upright_linearization(p), p);
 }
 
-/// Every point of the sub-box provably stable: the Routh test on the interval enclosure.
+/// Every point of the sub-box provably stable: the Routh test on the interval enclosure of
+/// the characteristic polynomial, of degree 6 (static feedback) or 6 + nz (a compensator
+/// with a state, reading the state).
 bool proven_stable(const RobustRequest& r, const Coords& lo, const Coords& hi, double k) {
   robust::UprightParams<Interval> p = robust::upright_params<Interval>(r.nominal);
   for (size_t i = 0; i < r.ranges.size(); ++i)
     *robust::upright_slot(p, r.ranges[i].key) = parameter_interval(r, i, lo[i], hi[i], k);
   try {
+    if (!r.controller)
+      return robust::kharitonov_stable(
+          robust::characteristic_polynomial(robust::upright_equations(p), r.K));
+    const std::optional<LinearPart> part = r.controller->linear_part(0.0);
+    if (!part || part->sensors) return false;  // only loops that read the state are enclosed
+    const LinearCompensator& c = part->compensator;
     return robust::kharitonov_stable(
-        robust::characteristic_polynomial(robust::upright_equations(p), r.K));
+        robust::closed_loop_polynomial(robust::upright_equations(p), c.A, c.B, c.C, c.D));
   } catch (const std::domain_error&) {
     return false;  // a divisor interval held 0: not proven here, split further
   }
@@ -196,6 +204,14 @@ RobustMargin robust_margin(const RobustRequest& r) {
   if (r.ranges.empty()) throw std::invalid_argument("robust_margin: no parameter varies");
   if (r.ranges.size() > 12)
     throw std::invalid_argument("robust_margin: at most 12 parameters (2^n vertices)");
+  if (!has_loop(r))
+    throw std::invalid_argument("robust_margin: the controller has no linear part for this period");
+  // The interval polynomial is the plain motor's (robust_polynomial.hpp): a gear, friction or
+  // driver limit would be silently left out of it.
+  if (const char* key = first_actuator_key_set(r.nominal))
+    throw input_error("robustness", key, format_number(r.nominal.*find_robot_param(key)->member),
+                      "the robust margin models the plain motor only (docs/actuator.md); use "
+                      "the default with it");
   if (loop_rate_at(r, r.nominal) >= 0.0)
     throw InputError("robustness: the loop is unstable at the nominal robot: no margin");
   RobustMargin m;
@@ -209,6 +225,10 @@ RobustMargin robust_margin(const RobustRequest& r) {
     report_point(r, upper, m);
   }
   if (r.sample_period_s > 0.0) return m;  // the interval enclosure covers the continuous loop only
+  if (r.controller) {  // its linear part enclosed only when it reads the state (pismc, lqi)
+    const std::optional<LinearPart> part = r.controller->linear_part(0.0);
+    if (!part || part->sensors) return m;
+  }
   certify_below(r, upper, m);
   if (m.max_scale_reached && m.lower > m.scale_limit) m.lower = m.scale_limit;
   return m;

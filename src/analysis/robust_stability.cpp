@@ -10,6 +10,8 @@
 #include <Eigen/Dense>
 
 #include "robust_polynomial.hpp"
+#include "twip/analysis/loop_analysis.hpp"
+#include "twip/analysis/margins_output.hpp"
 #include "twip/design/control_design.hpp"
 #include "twip/errors.hpp"
 #include "twip/experiment/bisect.hpp"
@@ -39,9 +41,64 @@ RobotParams robot_at(const RobustRequest& request, const std::vector<double>& w,
   return p;
 }
 
+double loop_rate_of(const RobustRequest& request, const LinearModel& lin, const RobotParams& p) {
+  if (!request.controller) return closed_loop_rate(lin.A, lin.B, request.K, request.sample_period_s);
+  const std::optional<Loop> loop =
+      controller_loop(*request.controller, lin, p, request.sample_period_s, 0.0);
+  if (!loop)
+    throw std::invalid_argument("robust_margin: controller " + request.controller->name() +
+                                " has no linear part for period " +
+                                format_number(request.sample_period_s) + " s");
+  return closed_loop_rate(*loop);
+}
+
 double loop_rate_at(const RobustRequest& request, const RobotParams& p) {
-  const LinearModel lin = make_plant("exact", p, {}, "robustness")->linearize();
-  return closed_loop_rate(lin.A, lin.B, request.K, request.sample_period_s);
+  return loop_rate_of(request, make_plant("exact", p, {}, "robustness")->linearize(), p);
+}
+
+RateMap rate_map(const RobustRequest& request, double scale, int n) {
+  const size_t dims = request.ranges.size();
+  if (dims < 1 || dims > 2 || n < 2)
+    throw std::invalid_argument("rate_map: 1 or 2 parameters, n >= 2");
+  auto w_at = [n](int i) { return -1.0 + 2.0 * i / (n - 1); };
+  RateMap map;
+  for (size_t d = 0; d < dims; ++d) {
+    map.axes.emplace_back();
+    double RobotParams::*member = find_robot_param(request.ranges[d].key)->member;
+    for (int i = 0; i < n; ++i) {
+      std::vector<double> w(dims, 0.0);
+      w[d] = w_at(i);
+      map.axes.back().push_back(robot_at(request, w, scale).*member);
+    }
+  }
+  for (int j = 0; j < (dims == 2 ? n : 1); ++j)
+    for (int i = 0; i < n; ++i) {
+      std::vector<double> w{w_at(i)};
+      if (dims == 2) w.push_back(w_at(j));
+      map.rate.push_back(loop_rate_at(request, robot_at(request, w, scale)));
+    }
+  return map;
+}
+
+bool has_loop(const RobustRequest& request) {
+  return !request.controller || request.controller->linear_part(request.sample_period_s);
+}
+
+void set_controller(RobustRequest& request, std::shared_ptr<const Controller> controller,
+                    const std::string& source, const std::string& flag) {
+  const double T = controller->options().sample_period_s;
+  const std::optional<LinearPart> part = controller->linear_part(0.0);
+  if (!part && !(T > 0.0 && controller->linear_part(T)))
+    throw input_error(source, flag, controller->name(),
+                      "has no linear part (Controller::linear_part): no linearized loop to "
+                      "bound");
+  if (part && !part->sensors && part->compensator.A.rows() == 0 &&
+      part->compensator.D.rows() == 2 && part->compensator.D.cols() == 6) {
+    request.K = part->compensator.D;  // static state feedback: the polynomial proof
+    request.controller.reset();
+    return;
+  }
+  request.controller = std::move(controller);
 }
 
 LinearModel exact_upright_linearization(const RobotParams& p) {

@@ -63,7 +63,7 @@ std::string unknown_option_problem(const std::string& arg, const std::vector<std
 }  // namespace
 
 Args parse_args(int argc, char** argv, const std::vector<std::string>& valued,
-                const std::vector<std::string>& switches) {
+                const std::vector<std::string>& switches, const std::vector<std::string>& repeatable) {
   // A flag declared twice (a kind's key named like one of the command's own flags) would have
   // two meanings: an internal error every run of the command shows.
   std::set<std::string> declared;
@@ -84,11 +84,14 @@ Args parse_args(int argc, char** argv, const std::vector<std::string>& valued,
                         unknown_option_problem(arg, valued, switches, argv[1]));
     if (!is_switch && i + 1 >= argc) throw input_error("command line", arg, "", "needs a value");
     const std::string value = is_switch ? "true" : argv[++i];
-    // Repeatable by design: robot overrides, roa's rays and identify's logs (one flag per file).
-    if (a.has(arg) && arg != "--set" && arg != "--ray" && arg != "--log" && arg != "--validate")
+    if (a.has(arg) && std::find(repeatable.begin(), repeatable.end(), arg) == repeatable.end()) {
+      std::string repeating;
+      for (const std::string& flag : repeatable) repeating += (repeating.empty() ? "" : ", ") + flag;
       throw input_error("command line", arg,
                         shorten_for_message(a.get(arg)) + " then " + shorten_for_message(value),
-                        "given twice; give each flag once (only --set, --ray, --log and --validate repeat)");
+                        "given twice; give each flag once" +
+                            (repeating.empty() ? std::string() : " (only " + repeating + " repeat)"));
+    }
     a.flags.emplace(arg, value);
   }
   return a;

@@ -25,9 +25,11 @@ struct Args {
 
 /// Parses argv[2..]. `valued` flags take the next argument, `switches` none; anything else
 /// starting with '-' (except "-" itself) is refused as an unknown option. A flag given twice
-/// is refused (the second would silently win) unless it is `--set`, which repeats by design.
+/// is refused (the second would silently win) unless it is one of `repeatable` (declared by
+/// Flag::repeatable in command_flags.cpp), whose occurrences are all kept.
 Args parse_args(int argc, char** argv, const std::vector<std::string>& valued,
-                const std::vector<std::string>& switches);
+                const std::vector<std::string>& switches,
+                const std::vector<std::string>& repeatable = {});
 
 /// Refuses positional arguments for commands that take none.
 void require_no_positional(const Args& args);

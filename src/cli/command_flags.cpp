@@ -16,7 +16,7 @@ namespace {
 // Flags several commands take, each declared once.
 Flag model_flag() { return {"--model", "NAME", "the model: " + one_of(model_names()) + " (required)"}; }
 const Flag kParams{"--params", "FILE", "robot parameter file (default: the paper's robot, models/paper.yaml)"};
-const Flag kSet{"--set", "KEY=VALUE", "a robot parameter (chassis_mass=1.5 or robot.chassis_mass=1.5), repeatable"};
+const Flag kSet{"--set", "KEY=VALUE", "a robot parameter (chassis_mass=1.5 or robot.chassis_mass=1.5)", true};
 const Flag kAbout{"--about", "v=..,heading_rate=..,slope=..",
                   "about the trim of this steady motion (each key optional, default 0)"};
 const Flag kJson{"--json", "", "compact JSON on one line (default: indented)"};
@@ -28,7 +28,7 @@ const Flag kDelay{"--delay", "D", "extra measurement delay of the sampled loop, 
 /// robust_stability.hpp).
 void add_analysis_commands(std::map<std::string, CommandFlags>& t) {
   t["roa"] = {{model_flag(), kParams, kSet,
-               {"--ray", "KEY=VALUE,...", "a ray of initial states a*(direction by state name), repeatable (default: pitch; pitch,pitch_rate = 1,-3; v; pitch,v = 1,-2)"},
+               {"--ray", "KEY=VALUE,...", "a ray of initial states a*(direction by state name) (default: pitch; pitch,pitch_rate = 1,-3; v; pitch,v = 1,-2)", true},
                {"--slice", "X,Y", "a 2-D recovery map over two states (pitch,pitch_rate), boundary traced by rays"},
                {"--slice-box", "XMIN,XMAX,YMIN,YMAX", "the map's ranges (default: per state, pitch +-0.3 rad, pitch_rate +-3 rad/s, v +-2 m/s ...)"},
                {"--slice-grid", "N", "N x N initial states in the map (default 21)"},
@@ -41,11 +41,18 @@ void add_analysis_commands(std::map<std::string, CommandFlags>& t) {
                {"--stop-pitch", "RAD", "the fall limit: past it a run failed (default 1.2)"},
                {"--tolerance", "REL", "relative bisection tolerance of the ray limits (default 1e-3)"},
                {"--jobs", "N", "threads (default: the CPUs this process may use); same results for any N"},
+               {"--certify", "", "also the certified inner estimate: the largest Lyapunov level set proven (exact; lqr, pp, gains; continuous)"},
+               {"--certify-level", "C", "test this level of V = x^T P x only (implies --certify; P from --certify-scale or the first default scaling)"},
+               {"--certify-scale", "s=..,v=..,pitch=..,pitch_rate=..", "typical magnitudes for Q = diag(1/scale^2) of the Lyapunov equation (default: four built-in scalings, the best kept)"},
+               {"--certify-boxes", "N", "branch-and-bound budget per level tested (default 20000)"},
+               {"--certify-shells", "N", "radial shells of the mean-value form per box (default 16)"},
+               {"--plot", "FILE.png", "the --slice recovery map with its sampled boundary (and a certified ellipse when the output has one) as a PNG; FILE.png.json beside it"},
                kJson},
               kModelOptionFlags | kControllerFlags};
   t["robustness"] = {{model_flag(), kParams, kSet,
                       {"--vary", "KEY=±X%,KEY=±X,KEY=LO..HI", "the box of robot parameters (robot parameter keys; required)"},
                       {"--max-boxes", "N", "branch-and-bound budget of the lower bound (default 400000)"},
+                      {"--plot", "FILE.png", "the parameter box (1 or 2 parameters) over the loop's rate map with the certified box and the destabilising point, as a PNG; FILE.png.json beside it"},
                       kJson},
                      kModelOptionFlags | kControllerFlags};
 }
@@ -67,12 +74,13 @@ std::map<std::string, CommandFlags> make_table() {
        {"--duration", "T", "simulated time, s (default 10)"},
        {"--stop-pitch", "RAD", "beyond this tilt the robot fell: the run stops (default 1.2)"},
        {"--sample-dt", "DT", "output sample period, s (default 0.01)"},
+       {"--excitation", "TYPE:amplitude=A,...", "prbs or multisine added to the command (keys of scenario.excitation)"},
        {"--about", "v=V,heading_rate=W,slope=A",
         "u = u_trim - K (y - y_ref) designed at that trim, s_ref = V t, heading_ref = W t, on slope A"},
        {"-o", "OUT.csv", "the trajectory (required); OUT.csv.json beside it says what it is"}},
       kModelOptionFlags | kControllerFlags};
   t["run"] = {{{"-o", "DIR", "the output folder (default results/<name>)"},
-               {"--set", "KEY=VALUE", "any key path of the file, set before it is read, repeatable"},
+               {"--set", "KEY=VALUE", "any key path of the file, set before it is read", true},
                {"--jobs", "N", "threads (default: the CPUs this process may use); same results for any N"},
                {"--shard", "I/N", "only shard I of N, for job arrays"},
                {"--run", "INDEX", "only that run's group, trajectories saved"},
@@ -92,14 +100,15 @@ std::map<std::string, CommandFlags> make_table() {
                    {"-o", "OUT.gif", "the animation (required)"}}};
   t["view"] = {{{"-o", "VIEW.html", "the viewer page (required), one self-contained file"}}};
   t["identify"] = {{model_flag(), kParams, kSet,
-                    {"--log", "LOG.csv", "a log to fit (docs/identification.md), repeatable"},
-                    {"--validate", "LOG.csv", "a held-out log: its prediction NRMSE is reported, repeatable"},
+                    {"--log", "LOG.csv", "a log to fit (docs/identification.md)", true},
+                    {"--validate", "LOG.csv", "a held-out log: its prediction NRMSE is reported", true},
                     {"--fit", "KEY,KEY,...", "the robot-file keys to estimate (required)"},
                     {"-o", "FITTED.yaml", "write the fitted robot file (atomically)"},
                     {"--json", "", "the result as JSON on one line"}},
                    kModelOptionFlags};
   t["compare"] = {{model_flag(), kParams, kSet,
                    {"-o", "OUT.csv", "measured and simulated columns side by side (atomically)"},
+                   {"--plot", "FILE.png", "measured vs simulated per channel with its NRMSE as a PNG; FILE.png.json beside it"},
                    {"--json", "", "the NRMSE per channel as JSON on one line"}},
                   kModelOptionFlags | kControllerFlags};
   t["export"] = {{{"--format", "urdf|mjcf", "the description format (required)"}, kParams, kSet,
@@ -118,13 +127,16 @@ const CommandFlags& command_flags(const std::string& command) {
 
 Args parse_command(int argc, char** argv, const std::string& command) {
   const CommandFlags& flags = command_flags(command);
-  std::vector<std::string> valued, switches;
-  for (const Flag& f : flags.own) (f.value.empty() ? switches : valued).push_back(f.name);
+  std::vector<std::string> valued, switches, repeatable;
+  for (const Flag& f : flags.own) {
+    (f.value.empty() ? switches : valued).push_back(f.name);
+    if (f.repeatable) repeatable.push_back(f.name);
+  }
   if (flags.groups & kModelOptionFlags)
     for (const std::string& flag : model_option_flags()) valued.push_back(flag);
   if (flags.groups & kControllerFlags)
     for (const std::string& flag : controller_flags()) valued.push_back(flag);
-  return parse_args(argc, argv, valued, switches);
+  return parse_args(argc, argv, valued, switches, repeatable);
 }
 
 std::string own_flags_help(const CommandFlags& flags) {
@@ -133,7 +145,7 @@ std::string own_flags_help(const CommandFlags& flags) {
   for (const Flag& f : flags.own) {
     std::string head = "  " + f.name + (f.value.empty() ? "" : " " + f.value);
     head += head.size() < kColumn ? std::string(kColumn - head.size(), ' ') : "\n" + std::string(kColumn, ' ');
-    help += head + f.doc + "\n";
+    help += head + f.doc + (f.repeatable ? ", repeatable" : "") + "\n";
   }
   return help;
 }

@@ -22,6 +22,9 @@ struct Flag {
   std::string name;   ///< "--duration", "-o"
   std::string value;  ///< its value's placeholder ("T", "FILE"); "" for a switch
   std::string doc;    ///< one line for --help
+  /// May be given more than once (each occurrence kept in order: robot overrides, rays, logs);
+  /// any other flag given twice is refused. --help says so.
+  bool repeatable = false;
 };
 
 /// A command's flags: its own, in help order, and the groups it takes.

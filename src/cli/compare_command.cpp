@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "model_flags.hpp"
 #include "operating_flags.hpp"
+#include "plot_figure.hpp"
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
 #include "twip/identification/compare.hpp"
@@ -28,13 +29,31 @@ std::string comparison_csv(const Comparison& c) {
   return text;
 }
 
-nlohmann::json comparison_json(const Comparison& c, const std::string& log) {
+nlohmann::json comparison_json(const Comparison& c, const std::string& log, const std::string& model) {
   nlohmann::json nrmse;
   for (size_t j = 0; j < c.channels.size(); ++j)
     nrmse[c.channels[j]] = std::isfinite(c.nrmse[j]) ? nlohmann::json(c.nrmse[j]) : nlohmann::json(nullptr);
   const Trajectory& t = c.run.run.trajectory;
-  return {{"log", log}, {"status", to_string(t.status)}, {"reason", t.reason},
+  return {{"log", log}, {"model", model}, {"controller", c.run.controller.label},
+          {"status", to_string(t.status)}, {"reason", t.reason},
           {"samples", c.t_s.size()}, {"nrmse", nrmse}};
+}
+
+/// The figure's data: the command's JSON plus the series, channel by channel.
+nlohmann::json comparison_series(const Comparison& c, nlohmann::json out) {
+  const auto column = [](const Eigen::MatrixXd& m, Eigen::Index j) {
+    return std::vector<double>(m.col(j).data(), m.col(j).data() + m.rows());
+  };
+  nlohmann::json measured = nlohmann::json::array(), simulated = nlohmann::json::array();
+  for (Eigen::Index j = 0; j < c.measured.cols(); ++j) {
+    measured.push_back(column(c.measured, j));
+    simulated.push_back(column(c.simulated, j));
+  }
+  out["comparison"] = {{"channels", c.channels},
+                       {"t", std::vector<double>(c.t_s.data(), c.t_s.data() + c.t_s.size())},
+                       {"measured", std::move(measured)},
+                       {"simulated", std::move(simulated)}};
+  return out;
 }
 
 }  // namespace
@@ -51,12 +70,14 @@ int compare_command(int argc, char** argv, std::ostream& info) {
   run.options = model_options_from(a, {run.model, a.get("--design-model", run.model)});
   run.controller = controller_from(a, run.model);
   run.scenario.name = "log " + log_path;
-  if (a.has("-o")) require_distinct_output(a.get("-o"), {{"LOG.csv", log_path}, {"--params", a.get("--params")}});
+  for (const char* flag : {"-o", "--plot"})
+    if (a.has(flag)) require_distinct_output(a.get(flag), {{"LOG.csv", log_path}, {"--params", a.get("--params")}});
   const IdentificationLog log = read_identification_log(log_path);
   for (const std::string& note : log.notes) info << "twip compare: note: " << note << "\n";
   const Comparison c = compare_with_log(log, run);
   if (a.has("-o")) write_file_atomically(a.get("-o"), comparison_csv(c));
-  const nlohmann::json out = comparison_json(c, log_path);
+  const nlohmann::json out = comparison_json(c, log_path, run.model);
+  if (a.has("--plot")) plot_figure(a.get("--plot"), comparison_series(c, out), info);
   if (a.has("--json")) {
     std::cout << out.dump() << "\n";
   } else {

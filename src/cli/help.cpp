@@ -44,11 +44,13 @@ std::vector<Command> analysis_commands() {
             the end ok and back within --settle; docs/robustness.md)
 )"},
       {"robustness", robustness_command, "--model exact --controller KIND [KIND'S FLAGS] --vary KEY=±X%,... [FLAGS]",
-       R"(           (the robust stability margin k* of the linearized loop u = -K x over the box of
-            robot parameters scaled by k: an upper bound from a found destabilising point
-            (reported) and, for the continuous loop, a lower bound proven by interval branch and
-            bound on the characteristic polynomial (Routh), gap <= 1%; with --control-dt the
-            sampled loop's upper bound too; docs/robustness.md)
+       R"(           (the robust stability margin k* of the linearized loop (u = -K x, or the
+            controller's linear part: pismc, lqi, lqg, complementary) over the box of robot
+            parameters scaled by k: an upper bound from a found destabilising point (reported)
+            and, for the continuous loop, a lower bound proven by interval branch and bound
+            (Routh on the characteristic polynomial; a Lyapunov certificate for pismc, lqi),
+            gap <= 1%; with --control-dt the sampled loop's upper bound too;
+            docs/robustness.md)
 )"}};
 }
 

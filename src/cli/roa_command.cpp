@@ -2,16 +2,20 @@
 // simulation (rays, a 2-D recovery map, a Monte-Carlo volume) through the run pipeline, and
 // from inside by a certified Lyapunov sublevel set (--certify).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iostream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
 #include "command_flags.hpp"
+#include "plot_figure.hpp"
 #include "commands.hpp"
 #include "model_flags.hpp"
 #include "operating_flags.hpp"
 #include "twip/analysis/region_of_attraction.hpp"
+#include "twip/analysis/roa_certificate.hpp"
 #include "twip/cpu_count.hpp"
 #include "twip/errors.hpp"
 #include "twip/experiment/controller_kinds.hpp"
@@ -179,11 +183,87 @@ RunSpecification run_from(const Args& a) {
   return run;
 }
 
+CertifyRequest certify_request_from(const Args& a, const std::vector<State>& rays) {
+  CertifyRequest r;
+  for (const State& d : rays)
+    if (const auto ray = straight_motion_ray(d)) r.rays.push_back(*ray);
+  if (a.has("--certify-scale")) {
+    const auto s = parse_assignments(a.get("--certify-scale"), "--certify-scale",
+                                     {"s", "v", "pitch", "pitch_rate"});
+    std::array<double, 4> scale = default_scales()[0];
+    const char* keys[4] = {"s", "v", "pitch", "pitch_rate"};
+    for (int i = 0; i < 4; ++i)
+      if (s.count(keys[i])) scale[i] = s.at(keys[i]);
+    if (!std::all_of(scale.begin(), scale.end(), [](double v) { return std::isfinite(v) && v > 0.0; }))
+      throw input_error("command line", "--certify-scale", a.get("--certify-scale"),
+                        "each scale must be a finite number > 0");
+    r.scales.push_back(scale);
+  }
+  if (a.has("--certify-level")) {
+    r.level = a.number("--certify-level", 0.0);
+    if (!(std::isfinite(*r.level) && *r.level > 0.0))
+      throw input_error("command line", "--certify-level", a.get("--certify-level"),
+                        "must be a finite number > 0");
+  }
+  r.bb.max_boxes = whole_number(a, "--certify-boxes", r.bb.max_boxes, 1, 1000000000);
+  r.bb.shells = static_cast<int>(whole_number(a, "--certify-shells", r.bb.shells, 1, 1000));
+  return r;
+}
+
+nlohmann::json scale_json(const std::array<double, 4>& s) {
+  return {{"s", s[0]}, {"v", s[1]}, {"pitch", s[2]}, {"pitch_rate", s[3]}};
+}
+
+nlohmann::json candidate_json(const CertifiedLevel& c) {
+  nlohmann::json P = nlohmann::json::array();
+  for (int i = 0; i < 4; ++i)
+    P.push_back({c.lyapunov.P(i, 0), c.lyapunov.P(i, 1), c.lyapunov.P(i, 2), c.lyapunov.P(i, 3)});
+  const Eigen::Vector4d& x = c.rejected.counterexample;
+  return {{"scale", scale_json(c.lyapunov.scale)},
+          {"P", P},
+          {"level", c.level},
+          {"proven", c.level > 0.0},
+          {"boxes_at_level", c.boxes_at_level},
+          {"boxes", c.boxes},
+          {"level_tests", c.level_tests},
+          {"rejected_level", c.rejected_level > 0.0 ? nlohmann::json(c.rejected_level) : nlohmann::json()},
+          {"rejected_verdict", c.rejected_level > 0.0 ? to_string(c.rejected.verdict) : ""},
+          {"counterexample", c.rejected.verdict == LevelVerdict::refuted
+                                 ? state_json((State() << x[0], x[1], x[2], x[3], 0.0, 0.0).finished())
+                                 : nlohmann::json()}};
+}
+
+/// The certificate against the outer estimate along each ray (docs/robustness.md).
+nlohmann::json certificate_json(const RoaCertificate& cert, const std::vector<RayLimit>& outer) {
+  const CertifiedLevel& best = cert.candidates[cert.best];
+  nlohmann::json out = candidate_json(best);
+  out["rays"] = nlohmann::json::array();
+  size_t k = 0;
+  for (const RayLimit& r : outer) {
+    nlohmann::json j{{"direction", state_json(r.direction)}, {"outer_limit", r.largest_recovered}};
+    if (straight_motion_ray(r.direction)) {
+      const double extent = best.extents[k++];
+      j["certified_extent"] = extent;
+      j["conservatism"] = r.largest_recovered > 0.0 ? nlohmann::json(extent / r.largest_recovered)
+                                                    : nlohmann::json();
+    } else {
+      j["certified_extent"] = nlohmann::json();  // a heading component: outside the subspace
+    }
+    out["rays"].push_back(j);
+  }
+  out["candidates"] = nlohmann::json::array();
+  for (const CertifiedLevel& c : cert.candidates) out["candidates"].push_back(candidate_json(c));
+  return out;
+}
+
 }  // namespace
 
 int roa_command(int argc, char** argv, std::ostream& info) {
   const Args a = parse_command(argc, argv, "roa");
   require_no_positional(a);
+  if (a.has("--plot") && !a.has("--slice"))  // refused before any run
+    throw input_error("command line", "--plot", a.get("--plot"),
+                      "the figure is the --slice recovery map: give --slice X,Y");
   const RecoverySimulator sim(run_from(a), criterion_from(a));
   const RaySearch search = search_from(a);
   const int jobs = static_cast<int>(whole_number(a, "--jobs", usable_cpus(), 1, kMaxJobs));
@@ -199,13 +279,22 @@ int roa_command(int argc, char** argv, std::ostream& info) {
                       {"heading_rate", c.heading_rate_radps},
                       {"duration", c.duration_s},
                       {"fall_pitch", c.fall_pitch_rad}};
+  const bool certify = a.has("--certify") || a.has("--certify-level");
+  // Refused before any simulation when the loop is not covered.
+  const std::optional<CertificateLoop> loop =
+      certify ? std::optional<CertificateLoop>(certificate_loop(sim.spec(), sim.designed()))
+              : std::nullopt;
+  const CertifyRequest request = certify ? certify_request_from(a, rays) : CertifyRequest{};
+  const std::vector<RayLimit> outer = ray_limits(sim, rays, search, jobs);
   out["rays"] = nlohmann::json::array();
-  for (const RayLimit& r : ray_limits(sim, rays, search, jobs)) out["rays"].push_back(ray_json(r));
+  for (const RayLimit& r : outer) out["rays"].push_back(ray_json(r));
+  if (loop) out["certificate"] = certificate_json(certify_roa(*loop, request), outer);
   if (a.has("--slice")) out["slice"] = slice_json(recovery_slice(sim, slice_from(a), search, jobs));
   if (a.has("--box")) {
     const VolumeRequest request = volume_from(a);
     out["volume"] = volume_json(roa_volume(sim, request, jobs), request);
   }
+  if (a.has("--plot")) plot_figure(a.get("--plot"), out, info);
   info << "twip roa: " << sim.spec().model << " / " << sim.spec().controller.label << ": "
        << rays.size() << " rays\n";
   std::cout << out.dump(a.has("--json") ? -1 : 2) << "\n";

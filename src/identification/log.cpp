@@ -71,8 +71,9 @@ std::vector<ColumnRole> header_roles(const std::vector<std::string>& header,
   std::string unused;  // twip columns identification does not use: one note for all
   for (const std::string& cell : header) {
     const auto [name, unit] = split_unit(cell);
+    const std::string& column = name;  // a structured binding cannot be captured (clang 14)
     const auto known = std::find_if(trajectory_columns().begin(), trajectory_columns().end(),
-                                    [&](const TrajectoryColumn& c) { return c.name == name; });
+                                    [&](const TrajectoryColumn& c) { return c.name == column; });
     if (known == trajectory_columns().end()) {
       if (const TrajectoryColumn* meant = misspelled_column(name))
         throw input_error(source + ": line 1", "column", shorten_for_message(cell),

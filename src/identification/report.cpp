@@ -62,7 +62,8 @@ std::string robot_file_text(const RobotParams& robot, const std::string& header)
   std::string text = "# " + header + "\n";
   for (const ParamField& f : robot_param_fields()) {
     const double value = robot.*f.member;
-    if (!f.required && value == 0.0) continue;  // an optional key not given stays not given
+    // An optional key not given (at its default: 0, or 1 for the gear) stays not given.
+    if (!f.required && value == RobotParams{}.*f.member) continue;
     std::string line = std::string(f.key) + ": " + format_number(value);
     line += std::string(line.size() < 36 ? 36 - line.size() : 1, ' ');
     text += line + "# " + f.unit + "\n";

@@ -20,7 +20,8 @@ namespace {
 /// The lower bound a field must respect. Masses, lengths and the resistance divide or scale
 /// the dynamics and must be strictly positive; inertias, motor constants, inductance and
 /// gravity may legitimately be zero (a point mass, an unpowered motor, zero g).
-enum class Bound { positive, non_negative };
+/// A gear efficiency is a fraction: 0 < eta <= 1.
+enum class Bound { positive, non_negative, unit_interval };
 
 struct FieldSpec {
   ParamField field;
@@ -51,6 +52,22 @@ const std::vector<FieldSpec>& field_specs() {
       {{"wheel_friction", "", &P::wheel_friction, false}, Bound::non_negative},
       {{"motor_supply_voltage", "V", &P::motor_supply_voltage, false}, Bound::non_negative},
       {{"motor_inductance", "H", &P::motor_inductance, false}, Bound::non_negative},
+      // The actuator (docs/actuator.md). A gear ratio divides nothing but scales the motor's
+      // torque and speed: > 0 (a reversing gear is a wiring sign, not a ratio).
+      {{"gear_ratio", "", &P::gear_ratio, false}, Bound::positive},
+      {{"gear_efficiency", "", &P::gear_efficiency, false}, Bound::unit_interval},
+      {{"motor_current_limit", "A", &P::motor_current_limit, false}, Bound::non_negative},
+      {{"motor_voltage_dead_band", "V", &P::motor_voltage_dead_band, false}, Bound::non_negative},
+      {{"motor_coulomb_friction", "N m", &P::motor_coulomb_friction, false}, Bound::non_negative},
+      {{"motor_viscous_friction", "N m s/rad", &P::motor_viscous_friction, false},
+       Bound::non_negative},
+      {{"bearing_coulomb_friction", "N m", &P::bearing_coulomb_friction, false},
+       Bound::non_negative},
+      {{"bearing_viscous_friction", "N m s/rad", &P::bearing_viscous_friction, false},
+       Bound::non_negative},
+      // Divides the rate inside tanh: > 0.
+      {{"friction_smoothing_speed", "rad/s", &P::friction_smoothing_speed, false},
+       Bound::positive},
   };
   return specs;
 }
@@ -136,6 +153,8 @@ void check_field(const FieldSpec& spec, double value, const std::string& source,
     throw input_error(source, key, shown, "must be > 0" + unit);
   if (spec.bound == Bound::non_negative && value < 0)
     throw input_error(source, key, shown, "must be >= 0" + unit);
+  if (spec.bound == Bound::unit_interval && !(value > 0 && value <= 1))
+    throw input_error(source, key, shown, "must be in (0, 1]");
 }
 
 /// Principal inertias of any rigid body satisfy I_a <= I_b + I_c. The tiny relative slack

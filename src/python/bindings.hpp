@@ -21,7 +21,7 @@ void bind_simulate_many(py::module_& m);
 void bind_experiments(py::module_& m);
 void bind_analysis(py::module_& m);  ///< analysis.cpp: margins, bode
 void bind_view(py::module_& m);      ///< view.cpp: the viewer page
-void bind_robustness(py::module_& m);  ///< robustness.cpp: roa_rays, roa_slice, robust_margin
+void bind_robustness(py::module_& m);  ///< robustness.cpp: roa_rays, roa_slice, roa_certify, robust_margin
 void bind_identification(py::module_& m);  ///< identification.cpp: identify
 
 /// A state given as 6 numbers in canonical order or a dict by state name (absent: 0).

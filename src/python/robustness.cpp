@@ -1,4 +1,4 @@
-// twip.roa_rays, twip.roa_slice and twip.robust_margin: `twip roa` and
+// twip.roa_rays, twip.roa_slice, twip.roa_certify and twip.robust_margin: `twip roa` and
 // `twip robustness` from Python, through the same library calls (the same numbers), as NumPy
 // arrays.
 #include <cmath>
@@ -10,6 +10,7 @@
 #include "bindings.hpp"
 #include "controllers.hpp"
 #include "twip/analysis/region_of_attraction.hpp"
+#include "twip/analysis/roa_certificate.hpp"
 #include "twip/analysis/robust_stability.hpp"
 #include "twip/errors.hpp"
 #include "twip/experiment/run_checks.hpp"
@@ -140,6 +141,104 @@ void bind_slice(py::module_& m) {
       "recovered limit's (x, y))}.");
 }
 
+std::array<double, 4> subspace_ray(const State& d, const std::string& source) {
+  const auto ray = straight_motion_ray(d);
+  if (!ray) throw input_error(source, "rays", "heading", "the certificate is on straight motion (s, v, pitch, pitch_rate)");
+  return *ray;
+}
+
+py::dict certified_dict(const RoaCertificate& cert) {
+  const CertifiedLevel& c = cert.candidates[cert.best];
+  py::list candidates;
+  for (const CertifiedLevel& k : cert.candidates)
+    candidates.append(py::dict(py::arg("scale") = k.lyapunov.scale, py::arg("level") = k.level,
+                               py::arg("boxes") = k.boxes));
+  py::array_t<double> P({py::ssize_t{4}, py::ssize_t{4}});
+  auto pm = P.mutable_unchecked<2>();
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) pm(i, j) = c.lyapunov.P(i, j);
+  return py::dict(py::arg("level") = c.level, py::arg("proven") = c.level > 0.0,
+                  py::arg("extents") = py::array_t<double>(c.extents.size(), c.extents.data()),
+                  py::arg("P") = P, py::arg("scale") = c.lyapunov.scale,
+                  py::arg("boxes_at_level") = c.boxes_at_level, py::arg("boxes") = c.boxes,
+                  py::arg("level_tests") = c.level_tests,
+                  py::arg("rejected_level") = c.rejected_level > 0.0 ? c.rejected_level : std::nan(""),
+                  py::arg("rejected_verdict") = c.rejected_level > 0.0 ? to_string(c.rejected.verdict) : "",
+                  py::arg("candidates") = candidates);
+}
+
+void bind_certify(py::module_& m) {
+  m.def(
+      "roa_certify",
+      [](const std::string& model, const py::object& controller, const py::list& rays,
+         const std::optional<RobotParams>& params, const std::optional<std::array<double, 4>>& scale,
+         const std::optional<double>& level, const py::object& boxes, const py::object& shells) {
+        const std::string source = "twip.roa_certify";
+        CertifyRequest request;
+        for (const auto& ray : rays)
+          request.rays.push_back(subspace_ray(state_from(ray, source, "rays"), source));
+        if (scale) request.scales.push_back(*scale);
+        if (level && !(std::isfinite(*level) && *level > 0.0))
+          throw input_error(source, "level", std::to_string(*level), "must be a finite number > 0");
+        request.level = level;
+        request.bb.max_boxes = whole_from(boxes, source, "boxes", 1, 1000000000);
+        request.bb.shells = static_cast<int>(whole_from(shells, source, "shells", 1, 1000));
+        const RecoverySimulator sim(run_of(model, controller, params, source), RecoveryCriterion{});
+        const CertificateLoop loop = certificate_loop(sim.spec(), sim.designed());
+        RoaCertificate cert;
+        {
+          py::gil_scoped_release release;
+          cert = certify_roa(loop, request);
+        }
+        return certified_dict(cert);
+      },
+      py::arg("model"), py::arg("controller"), py::arg("rays"), py::kw_only(),
+      py::arg("params") = py::none(), py::arg("scale") = py::none(), py::arg("level") = py::none(),
+      py::arg("boxes") = 20000, py::arg("shells") = 16,
+      "`twip roa --certify`: the largest certified level of V = x^T P x on exact's straight-motion "
+      "subspace (s, v, pitch, pitch_rate) and its extent along each ray: {level, proven, extents, "
+      "P, scale, boxes_at_level, boxes, level_tests, rejected_level, rejected_verdict, "
+      "candidates}. scale: typical magnitudes for Q (default: the built-in four); level: test "
+      "that level only.");
+}
+
+void bind_volume(py::module_& m) {
+  m.def(
+      "roa_volume",
+      [](const std::string& model, const py::object& controller, const py::object& box,
+         long samples, long seed, const std::optional<RobotParams>& params, double duration,
+         const py::object& jobs) {
+        const std::string source = "twip.roa_volume";
+        const State half = state_from(box, source, "box");
+        if ((half.array() < 0.0).any())
+          throw input_error(source, "box", repr_for_message(box), "half-widths must be >= 0");
+        if (samples < 1 || seed < 0)
+          throw input_error(source, samples < 1 ? "samples" : "seed",
+                            std::to_string(samples < 1 ? samples : seed), "must be >= 1 (seed >= 0)");
+        VolumeRequest r;  // the box |x_i| <= half_i, as `twip roa --box`
+        r.low = -half, r.high = half, r.samples = samples, r.seed = static_cast<std::uint64_t>(seed);
+        const RecoverySimulator sim(run_of(model, controller, params, source),
+                                    criterion_of(duration, py::dict(), source));
+        VolumeEstimate e;
+        {
+          py::gil_scoped_release release;
+          e = roa_volume(sim, r, jobs_of(jobs, source));
+        }
+        return py::dict(py::arg("samples") = e.samples, py::arg("recovered") = e.recovered,
+                        py::arg("fraction") = e.fraction,
+                        py::arg("fraction_interval") = std::vector<double>{e.fraction_low, e.fraction_high},
+                        py::arg("box_volume") = e.box_volume, py::arg("volume") = e.volume,
+                        py::arg("volume_interval") = std::vector<double>{e.volume_low, e.volume_high});
+      },
+      py::arg("model"), py::arg("controller"), py::kw_only(), py::arg("box"),
+      py::arg("samples") = 200, py::arg("seed") = 1, py::arg("params") = py::none(),
+      py::arg("duration") = 10.0, py::arg("jobs") = 1,
+      "`twip roa --box KEY=HALF,... --samples N --seed S`: the Monte-Carlo volume of the region "
+      "of attraction inside |x_i| <= HALF_i (box: 6 numbers or a dict by state name) as "
+      "{samples, recovered, fraction, fraction_interval (95 % Wilson), box_volume, volume, "
+      "volume_interval}.");
+}
+
 void bind_robust(py::module_& m) {
   m.def(
       "robust_margin",
@@ -153,10 +252,9 @@ void bind_robust(py::module_& m) {
         ControllerSpec as_run;
         const DesignedController d =
             design_controller(run.controller, "exact", r.nominal, {}, 0.0, run.given_K, run.site);
-        if (build_run_controller(run.controller, d, as_run, source)->state_dim() != 0)
-          throw input_error(source, "controller", run.controller.type,
-                            "has a state of its own: only static state feedback is covered");
-        r.K = d.K;
+        set_controller(r, build_run_controller(run.controller, d, as_run, source), source,
+                       "controller");
+        if (!has_loop(r)) r.sample_period_s = run.controller.options.sample_period_s;
         RobustMargin margin;
         {
           py::gil_scoped_release release;
@@ -175,9 +273,10 @@ void bind_robust(py::module_& m) {
             py::arg("rate_at_point") = margin.rate_at_point, py::arg("boxes") = margin.boxes);
       },
       py::arg("controller"), py::arg("vary"), py::kw_only(), py::arg("params") = py::none(),
-      "`twip robustness --model exact --vary ...` (continuous loop): {upper, lower (certified; "
-      "nan: none), point (the destabilising parameters, keys' order), keys, rate_at_point, "
-      "boxes}.");
+      "`twip robustness --model exact --vary ...`: the continuous loop's bounds (a kind that "
+      "runs only sampled, lqg or complementary: its sampled loop's, `sampled` in the CLI's "
+      "JSON) as {upper, lower (certified; nan: none), point (the destabilising parameters, keys' "
+      "order), keys, rate_at_point, boxes}.");
 }
 
 }  // namespace
@@ -185,6 +284,8 @@ void bind_robust(py::module_& m) {
 void bind_robustness(py::module_& m) {
   bind_rays(m);
   bind_slice(m);
+  bind_certify(m);
+  bind_volume(m);
   bind_robust(m);
 }
 

@@ -39,7 +39,7 @@ Scenario scenario_from(const ScenarioArguments& a, const std::string& source) {
       {"x0", a.x0}, {"duration", py::float_(a.duration)}, {"sample_dt", py::float_(a.sample_dt)},
       {"stop_pitch", py::float_(a.stop_pitch)}, {"max_saturated", py::float_(a.max_saturated)},
       {"voltage_offset", a.voltage_offset}, {"slope", py::float_(a.slope)},
-      {"disturbances", a.disturbances}, {"measurement", measurement}};
+      {"disturbances", a.disturbances}, {"measurement", measurement}, {"excitation", a.excitation}};
   std::string text;
   for (const auto& [key, value] : keys)
     if (!value.is_none())

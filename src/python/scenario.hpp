@@ -10,7 +10,7 @@ namespace twip::python {
 /// simulate()'s scenario arguments; None = the Scenario default.
 struct ScenarioArguments {
   py::object x0 = py::none(), voltage_offset = py::none(), disturbances = py::none(),
-             measurement = py::none();
+             measurement = py::none(), excitation = py::none();
   double duration = 10.0, sample_dt = 0.01, stop_pitch = 1.2, max_saturated = 1.0, slope = 0.0;
   double divergence_rate_limit = 1e3;
 };

@@ -46,6 +46,7 @@ const std::vector<std::pair<std::string, Setter>>& simulate_keywords() {
       {"sample_dt", number(&ScenarioArguments::sample_dt, "sample_dt")},
       {"disturbances", object(&ScenarioArguments::disturbances)},
       {"measurement", object(&ScenarioArguments::measurement)},
+      {"excitation", object(&ScenarioArguments::excitation)},
       {"voltage_offset", object(&ScenarioArguments::voltage_offset)},
       {"slope", number(&ScenarioArguments::slope, "slope")},
       {"stop_pitch", number(&ScenarioArguments::stop_pitch, "stop_pitch")},
@@ -252,7 +253,7 @@ void bind_simulate(py::module_& m) {
       py::arg("model"), py::arg("params") = py::none(), py::arg("controller") = py::none(),
       "simulate(model, params=None, controller=None, *, x0, duration=10, sample_dt=0.01, "
       "disturbances, measurement, voltage_offset, slope=0, stop_pitch=1.2, max_saturated=1, "
-      "divergence_rate_limit=1e3, control_dt, options): one closed-loop run of `model` "
+      "divergence_rate_limit=1e3, excitation, control_dt, options): one closed-loop run of `model` "
       "(docs/python.md). Keys as an experiment file's scenario: x0 (6 numbers or {state: "
       "value}), disturbances [{type, t, ...}], measurement {noise, delay, seed}, "
       "voltage_offset {R, L, from}. control_dt replaces a built-in controller's period. "

@@ -150,6 +150,7 @@ void validate_scenario(const Scenario& scenario, const std::string& source,
   validate_run_limits(scenario, error);
   validate_disturbances(scenario.disturbances, error);
   validate_measurement(scenario.measurement, error);
+  validate_excitation(scenario.excitation, source, key_of);
 }
 
 void validate_scenario(const Scenario& scenario, const std::string& source,

@@ -148,6 +148,10 @@ Trajectory simulate(Plant& plant, const Controller& controller, const Scenario& 
   if (scenario.measurement.active() && !(controller.options().sample_period_s > 0.0))
     throw input_error(source, "measurement", describe(scenario.measurement),
                       "noise and delay need a sampled controller (control_dt > 0)");
+  if (scenario.excitation.active() && !(controller.options().sample_period_s > 0.0))
+    throw input_error(source, "excitation", scenario.excitation.type,
+                      "an excitation is added at the control instants: needs a sampled controller "
+                      "(control_dt > 0)");
   const double period_s = controller.options().sample_period_s;
   if (controller.sensors() && !(period_s > 0.0))
     throw input_error(source, "control_dt", format_number(period_s),

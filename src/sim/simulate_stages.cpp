@@ -9,7 +9,9 @@
 namespace twip {
 
 Input offset_at(const Scenario& scenario, double t_s) {
-  return t_s >= scenario.voltage_offset_from_s ? scenario.voltage_offset_V : Input::Zero();
+  const Input offset = t_s >= scenario.voltage_offset_from_s ? scenario.voltage_offset_V : Input::Zero();
+  // Without an excitation the offset is returned as it stands (no + 0: the same bits).
+  return scenario.excitation.active() ? Input(offset + excitation_at(scenario.excitation, t_s)) : offset;
 }
 
 // ---------------------------------------------------------------- sensor

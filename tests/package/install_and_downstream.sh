@@ -80,3 +80,18 @@ ${CXX:-c++} -O3 -DNDEBUG -o "$work/balance_pc" "$src/examples/cmake/balance.cpp"
 "$work/balance_pc" >"$work/pkgconfig.txt" || fail "pkg-config build exit $?"
 diff "$work/in_tree.txt" "$work/pkgconfig.txt" || fail "the pkg-config build's runs differ from the in-tree build's"
 log "pkg-config --static twip: builds and prints the same"
+# The identification functions (Ceres, glog) link from the flags alone too: a program that
+# fits a key refers to twip::identify, which the static link pulls in with its solver.
+cat >"$work/identify_pc.cpp" <<'CPP'
+#include <iostream>
+#include "twip/identification/identify.hpp"
+int main(int argc, char**) {
+  if (argc > 99) (void)twip::identify({}, {});  // never run, but linked
+  std::cout << 1 << "\n";
+}
+CPP
+# shellcheck disable=SC2046
+${CXX:-c++} -O1 -o "$work/identify_pc" "$work/identify_pc.cpp" $(pkg-config --cflags --libs --static twip) ||
+  fail "build a program calling twip::identify with pkg-config --static twip"
+[ "$("$work/identify_pc")" = "1" ] || fail "the twip::identify program did not run"
+log "pkg-config --static twip: twip::identify links (Ceres, glog)"

@@ -57,3 +57,18 @@ def test_compare_equals_the_cli(log):
     assert result["nrmse"] == cli["nrmse"]
     # The log's robot is heavier than the paper's: the paper robot's run differs visibly.
     assert result["nrmse"]["pitch"] > 1e-2
+
+
+def test_excitation_keyword_equals_the_cli_flag(tmp_path):
+    path = str(tmp_path / "cli.csv")
+    run_cli("simulate", "--model", "reduced", "--controller", "lqr", "--control-dt", "0.005",
+            "--duration", "0.5", "--excitation", "multisine:amplitude=2,f_min=0.5,f_max=8,tones=5,seed=3",
+            "-o", path)
+    result = twip.simulate("reduced", controller=twip.Controller("lqr", control_dt=0.005), duration=0.5,
+                           excitation={"type": "multisine", "amplitude": 2, "f_min": 0.5, "f_max": 8,
+                                       "tones": 5, "seed": 3})
+    result.to_csv(str(tmp_path / "py.csv"))
+    assert open(path).read() == open(tmp_path / "py.csv").read()
+    with pytest.raises(ValueError, match="excitation.type"):
+        twip.simulate("reduced", controller=twip.Controller("lqr", control_dt=0.005), duration=0.1,
+                      excitation={"type": "chirp", "amplitude": 1})

@@ -4,7 +4,7 @@ import re
 import pytest
 
 import twip
-from conftest import source_path
+from conftest import run_cli, source_path
 
 
 def robot_file_error(tmp_path, key, value):
@@ -68,3 +68,33 @@ def test_replace_refuses_unknown_keys_non_numbers_and_impossible_inertias():
 def test_load_names_the_missing_file(tmp_path):
     with pytest.raises(ValueError, match="nope.yaml"):
         twip.RobotParams.load(str(tmp_path / "nope.yaml"))
+
+
+# The actuator's keys (docs/actuator.md): a geared robot with friction, a current limit and a
+# dead band.
+ACTUATOR = {"gear_ratio": 10.0, "gear_efficiency": 0.8, "motor_current_limit": 1.5,
+            "motor_voltage_dead_band": 0.05, "motor_coulomb_friction": 5e-5,
+            "motor_viscous_friction": 1e-6, "bearing_coulomb_friction": 2e-4,
+            "bearing_viscous_friction": 1e-4, "friction_smoothing_speed": 0.01}
+
+
+def test_actuator_keys_give_the_same_run_from_a_file_set_and_python(tmp_path, paper_file):
+    """One declaration (robot_param_fields): robot file, --set and RobotParams.replace agree
+    byte for byte on an lqr run of the geared robot on full's law."""
+    robot = tmp_path / "geared.yaml"
+    robot.write_text(open(paper_file).read() + "".join(f"{k}: {v!r}\n" for k, v in ACTUATOR.items()))
+    params = twip.RobotParams().replace(**ACTUATOR)
+    assert twip.RobotParams.load(str(robot)) == params
+    assert all(twip.RobotParams.units()[k] is not None for k in ACTUATOR)
+    common = ["--model", "exact", "--controller", "lqr", "--x0", "pitch=0.05", "--duration", "0.5"]
+    run_cli("simulate", *common, "--params", str(robot), "-o", str(tmp_path / "file.csv"))
+    sets = [a for k, v in ACTUATOR.items() for a in ("--set", f"{k}={v!r}")]
+    run_cli("simulate", *common, *sets, "-o", str(tmp_path / "set.csv"))
+    twip.simulate("exact", params=params, controller=twip.LQR(), x0={"pitch": 0.05},
+                  duration=0.5).to_csv(str(tmp_path / "py.csv"))
+    file_bytes = (tmp_path / "file.csv").read_bytes()
+    assert (tmp_path / "set.csv").read_bytes() == file_bytes
+    assert (tmp_path / "py.csv").read_bytes() == file_bytes
+    # The keys act: the plain robot's run differs.
+    run_cli("simulate", *common, "-o", str(tmp_path / "plain.csv"))
+    assert (tmp_path / "plain.csv").read_bytes() != file_bytes

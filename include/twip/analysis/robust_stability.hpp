@@ -12,11 +12,17 @@
 ///    point is stable: the characteristic polynomial's coefficients are enclosed by
 ///    outward-rounded interval arithmetic on exact's closed-form upright linearization
 ///    (exact_upright_linearization), and its Routh array's first column is positive.
+/// Controllers with a state of their own (pismc, lqi, lqg, complementary) close the loop
+/// through their linear part (Controller::linear_part, as loop analysis does: controller_loop);
+/// the continuous loop's lower bound is then the Routh test on the interval enclosure of the
+/// closed loop's characteristic polynomial of degree 6 + nz (closed_loop_polynomial).
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "twip/controllers/controller.hpp"
 #include "twip/models/plant.hpp"
 #include "twip/models/robot_params.hpp"
 
@@ -47,6 +53,9 @@ struct RobustRequest {
   RobotParams nominal;
   std::vector<ParameterRange> ranges;
   Eigen::Matrix<double, 2, 6> K = Eigen::Matrix<double, 2, 6>::Zero();
+  /// A controller with a state of its own or sensors (set_controller): its linear part for
+  /// sample_period_s closes the loop instead of u = -K x. Null: the static feedback K.
+  std::shared_ptr<const Controller> controller;
   double sample_period_s = 0.0;  ///< 0: the continuous loop; > 0: zero-order hold (no lower bound)
   double relative_gap = 0.01;    ///< (upper - lower) / upper the lower bound aims for
   long max_boxes = 400000;       ///< branch-and-bound budget per attempted lower bound
@@ -64,15 +73,38 @@ struct RobustMargin {
   double scale_limit = 0.0;  ///< the largest scale keeping every parameter > 0 (capped)
 };
 
+/// The loop of a built run controller: static state feedback (no state, no sensors) sets K
+/// from its linear part, anything else is kept as `controller`. InputError(source, flag,
+/// kind) when the controller has no linear part for the continuous loop nor for its own
+/// sampled period.
+void set_controller(RobustRequest& request, std::shared_ptr<const Controller> controller,
+                    const std::string& source, const std::string& flag);
+
+/// Whether the request's loop exists for its sample_period_s (an estimating controller runs
+/// only sampled: its continuous loop does not exist).
+bool has_loop(const RobustRequest& request);
+
 /// The bounds; std::invalid_argument for an empty box; InputError for a loop unstable at
 /// the nominal point.
 RobustMargin robust_margin(const RobustRequest& request);
 
+/// The loop's slowest rate (1/s) on a grid of the box scaled by `scale` (1 or 2 parameters,
+/// n points per axis, w from -1 to 1): for the figure of `twip robustness --plot`.
+struct RateMap {
+  std::vector<std::vector<double>> axes;  ///< per parameter, its n values (key's unit)
+  std::vector<double> rate;               ///< n (one parameter) or n x n, by the second axis' row
+};
+RateMap rate_map(const RobustRequest& request, double scale, int n);
+
 /// The robot at box coordinates w (|w_i| <= 1) scaled by k.
 RobotParams robot_at(const RobustRequest& request, const std::vector<double>& w, double k);
 
+/// The slowest closed-loop rate (1/s) of the request's loop on plant linearization `lin` of
+/// robot p (p gives the sensors' geometry).
+double loop_rate_of(const RobustRequest& request, const LinearModel& lin, const RobotParams& p);
+
 /// The slowest closed-loop rate (1/s) at robot p: closed_loop_rate on make_plant("exact", p)'s
-/// linearization.
+/// linearization (with the controller's linear part when it has one).
 double loop_rate_at(const RobustRequest& request, const RobotParams& p);
 
 }  // namespace twip

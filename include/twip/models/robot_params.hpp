@@ -31,6 +31,18 @@ struct RobotParams {
   /// mu, Coulomb friction coefficient of wheel and ground; optional key, 0 = not given (runs
   /// are not judged for sliding). A run whose friction demand exceeds it is `slipped`.
   double wheel_friction = 0.0;
+  // The actuator (docs/actuator.md; optional keys, the defaults give the plain motor of
+  // docs/conventions.md bit for bit). Motor-side values are at the motor shaft.
+  double gear_ratio = 1.0;               ///< N, motor speed / wheel speed relative to chassis
+  double gear_efficiency = 1.0;          ///< eta in (0, 1]: wheel torque = eta N motor torque
+  double motor_current_limit = 0.0;      ///< i_max, A, the driver's current limit; 0 = none
+  double motor_voltage_dead_band = 0.0;  ///< V_db, V, subtracted from |V|; 0 = none
+  double motor_coulomb_friction = 0.0;   ///< N m at the motor shaft (smooth, tanh)
+  double motor_viscous_friction = 0.0;   ///< N m s/rad at the motor shaft
+  double bearing_coulomb_friction = 0.0; ///< N m at the wheel bearing (smooth, tanh)
+  double bearing_viscous_friction = 0.0; ///< N m s/rad at the wheel bearing
+  /// omega_s, rad/s of the wheel relative to the chassis: Coulomb friction is c tanh(w/w_s).
+  double friction_smoothing_speed = 0.01;
 };
 
 /// One entry of the parameter table: key, unit, and member pointer.
@@ -38,7 +50,7 @@ struct ParamField {
   const char* key;
   const char* unit;
   double RobotParams::*member;
-  bool required;  ///< false only for optional extensions (motor_inductance)
+  bool required;  ///< false only for optional extensions (motor_inductance, the actuator's)
 };
 /// All fields in docs/conventions.md order (plus optional ones last).
 const std::vector<ParamField>& robot_param_fields();

@@ -22,6 +22,7 @@
 #include "twip/controllers/controller.hpp"
 #include "twip/errors.hpp"
 #include "twip/models/plant.hpp"
+#include "twip/sim/excitation.hpp"
 
 namespace twip {
 
@@ -97,6 +98,9 @@ struct Scenario {
   std::vector<Disturbance> disturbances;
   /// Sensor noise and delay seen by a sampled controller; inactive by default.
   Measurement measurement;
+  /// An identification excitation added to the command at the control instants (sampled
+  /// controllers only; docs/identification.md); none by default.
+  Excitation excitation;
 };
 
 /// ok: ran to the end. fell: |pitch| passed stop_pitch_rad. diverged: the integration failed

@@ -136,7 +136,8 @@ std::pair<const ControllerKind*, std::string> kind_of_flag(const std::string& te
 YAML::Node keys_of_flags(const ControllerKind& kind, const std::string& argument,
                          const std::map<std::string, std::string>& given) {
   YAML::Node keys(YAML::NodeType::Map);
-  for (const auto& [flag, text] : given) {
+  for (const auto& entry : given) {
+    const std::string &flag = entry.first, &text = entry.second;  // named: lambdas capture them
     const auto& all = controller_key_flags();
     const auto it = std::find_if(all.begin(), all.end(),
                                  [&](const ControllerKeyFlag& f) { return f.flag == flag; });

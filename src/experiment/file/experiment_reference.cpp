@@ -127,6 +127,8 @@ std::string experiment_file_reference() {
          top_level() +
          section("Scenario", "`scenario:` or each item of `scenarios:`.", keys::scenario_keys()) +
          section("Measurement", "`scenario.measurement`.", keys::measurement_keys()) +
+         section("Excitation", "`scenario.excitation` (docs/identification.md, \"Excitation\").",
+                 keys::excitation_keys()) +
          section("Reference points", kReferenceIntro,
                  keys::reference_point_keys()) +
          disturbances() + controllers() +

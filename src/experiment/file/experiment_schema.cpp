@@ -113,6 +113,13 @@ schema::Section<NamedScenario> make_scenario_keys() {
                   schema::read(f, measurement_keys(), n.scenario.measurement);
                 },
                 [](const N& n) { return schema::to_json(measurement_keys(), n.scenario.measurement); }),
+      custom<N>("excitation", "", "an identification excitation added to the command (table below); "
+                "sampled controllers only",
+                [](const Field& f, N& n) {
+                  f.only_keys(schema::names(excitation_keys()));
+                  schema::read(f, excitation_keys(), n.scenario.excitation);
+                },
+                [](const N& n) { return schema::to_json(excitation_keys(), n.scenario.excitation); }),
   };
 }
 
@@ -130,6 +137,20 @@ const schema::Section<Measurement>& measurement_keys() {
                           [](const Measurement& m) { return state_json(m.noise_std); }),
       schema::number<Measurement>("delay", &Measurement::delay_s, "s",
                                   "the controller sees the state measured this long ago")};
+  return keys;
+}
+
+const schema::Section<Excitation>& excitation_keys() {
+  using E = Excitation;
+  static const schema::Section<E> keys{
+      schema::text<E>("type", &E::type, "none, prbs (pseudo-random binary) or multisine"),
+      schema::number<E>("amplitude", &E::amplitude_V, "V", "bound of the added voltage on each motor"),
+      schema::number<E>("bit_period", &E::bit_period_s, "s", "prbs: each bit held this long"),
+      schema::number<E>("f_min", &E::f_min_Hz, "Hz", "multisine: lowest tone"),
+      schema::number<E>("f_max", &E::f_max_Hz, "Hz", "multisine: highest tone"),
+      schema::whole_number<E>("tones", &E::tones, 1, 100, "multisine: tones, log-spaced f_min..f_max"),
+      schema::whole_number<E>("seed", &E::seed, 0, 2147483647, "the bits or phases: same seed, same signal"),
+      schema::number<E>("from", &E::from_s, "s", "added from this time on")};
   return keys;
 }
 

@@ -22,6 +22,8 @@ const std::vector<TopLevelKey>& top_level_keys();
 /// One scenario (`scenario:` or an item of `scenarios:`): name, x0, ..., measurement.
 const schema::Section<NamedScenario>& scenario_keys();
 const schema::Section<Measurement>& measurement_keys();
+/// The keys of a scenario's `excitation` (twip/sim/excitation.hpp).
+const schema::Section<Excitation>& excitation_keys();
 const schema::Section<ReferencePoint>& reference_point_keys();
 const schema::Section<Payload>& payload_keys();
 const schema::Section<ModelOptions>& model_options_keys();

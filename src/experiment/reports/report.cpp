@@ -84,22 +84,6 @@ int run_shell(const std::string& command, const std::atomic<bool>* stop) {
   }
 }
 
-/// Runs a script; its output goes to `log_file`. Plots are optional output: failure warns.
-/// A script stopped by SIGINT/SIGTERM, or the stop flag, throws Interrupted, never a report
-/// that silently lacks figures.
-bool run_script(const std::string& command, const std::string& log_file, std::ostream& log,
-                const std::atomic<bool>* stop) {
-  const auto interrupted = [&] {
-    return Interrupted("the report was interrupted at " + command.substr(0, 60) + "...");
-  };
-  if (stop && stop->load()) throw interrupted();
-  const int status = run_shell(command + " > " + quoted(log_file) + " 2>&1", stop);
-  if (stopped_by_signal(status) || (stop && stop->load())) throw interrupted();
-  if (status == 0) return true;
-  log << "twip: warning: " << command.substr(0, 60) << "... failed, see " << log_file << "\n";
-  return false;
-}
-
 std::vector<std::string> list_files(const std::string& dir, const std::string& extension,
                                     const std::string& prefix) {
   std::vector<std::string> files;
@@ -207,16 +191,36 @@ std::string views_or_why_not(const Inputs& in, const std::string& out_dir, std::
 
 }  // namespace
 
+/// A script stopped by SIGINT/SIGTERM, or the stop flag, throws Interrupted, never a report
+/// that silently lacks figures.
+bool run_script(const std::string& command, const std::string& log_file, std::ostream& log,
+                const std::atomic<bool>* stop) {
+  const auto interrupted = [&] {
+    return Interrupted("the report was interrupted at " + command.substr(0, 60) + "...");
+  };
+  if (stop && stop->load()) throw interrupted();
+  const int status = run_shell(command + " > " + quoted(log_file) + " 2>&1", stop);
+  if (stopped_by_signal(status) || (stop && stop->load())) throw interrupted();
+  if (status == 0) return true;
+  log << "twip: warning: " << command.substr(0, 60) << "... failed, see " << log_file << "\n";
+  return false;
+}
+
+bool run_python_script(const std::string& name, const std::vector<std::string>& args,
+                       const std::string& log_file, std::ostream& log,
+                       const std::atomic<bool>* stop) {
+  std::string command = "/usr/bin/python3 " + quoted(script_path(name));
+  for (const std::string& a : args) command += " " + quoted(a);
+  return run_script(command, log_file, log, stop);
+}
+
 void write_report(const std::string& out_dir, std::ostream& log, const std::atomic<bool>* stop) {
   Inputs in = read_inputs(out_dir);
   ensure_directory(out_dir + "/figures");
   write_file_atomically(out_dir + "/figures/axes.json", axes_json(in).dump(1) + "\n");
-  run_script("/usr/bin/python3 " + quoted(script_path("plot_results.py")) + " " + quoted(out_dir),
-             out_dir + "/figures.log", log, stop);
+  run_python_script("plot_results.py", {out_dir}, out_dir + "/figures.log", log, stop);
   write_margin_data(in, out_dir, log);  // loop analysis: margins/*.csv => figures/margins_*.png
-  const fs::path margins_script = script_path("plot_margins.py");
-  run_script("/usr/bin/python3 " + quoted(margins_script.string()) + " " + quoted(out_dir),
-             out_dir + "/margins.log", log, stop);
+  run_python_script("plot_margins.py", {out_dir}, out_dir + "/margins.log", log, stop);
   in.figures = list_files(out_dir + "/figures", ".png", "figures/");
   in.skipped_figures = skipped_figures(out_dir + "/figures/figures.json");
   in.animations = make_animations(in, out_dir, log, stop);

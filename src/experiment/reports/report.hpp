@@ -36,6 +36,18 @@ Inputs read_inputs(const std::string& out_dir);
 /// The metrics a report shows for a run: an error run's are zero and "never".
 RunMetrics shown_metrics(const RunRecord& run);
 
+/// Runs a helper script (a shell command); its output goes to `log_file`. Plots are optional
+/// output: a failure warns on `log` and returns false. Throws Interrupted when the script was
+/// stopped by SIGINT/SIGTERM or `stop` is set.
+bool run_script(const std::string& command, const std::string& log_file, std::ostream& log,
+                const std::atomic<bool>* stop);
+
+/// run_script of `/usr/bin/python3 SCRIPT ARGS...`, SCRIPT = script_path(name), each argument
+/// quoted for the shell.
+bool run_python_script(const std::string& name, const std::vector<std::string>& args,
+                       const std::string& log_file, std::ostream& log,
+                       const std::atomic<bool>* stop);
+
 /// Figures (plot script), animations, then report.md (paper or study report), atomically.
 /// Throws Interrupted (report.md not written) when a script was killed by SIGINT/SIGTERM or
 /// `stop` is set (a SIGTERM to this process while a script ran).

@@ -43,6 +43,15 @@ void check_electrical_time_constant(const RobotParams& p) {
                           "or at least " + format_number(kFastestElectrical_s * p.motor_resistance) + " H");
 }
 
+/// With inductance the current is a state the motor's voltage drives; a driver limiting it
+/// would be a current loop, which the law does not model (docs/actuator.md).
+void check_current_limit(const RobotParams& p) {
+  if (p.motor_inductance > 0.0 && p.motor_current_limit > 0.0)
+    throw input_error("full model", "motor_current_limit", format_number(p.motor_current_limit),
+                      "the current limit is modelled without inductance only (the driver "
+                      "clamps the resistive current); use motor_inductance 0 with it");
+}
+
 full::Canonical to_plain(const State& y) {
   full::Canonical plain;
   for (int i = 0; i < 6; ++i) plain[i] = y[i];
@@ -126,6 +135,7 @@ FullModel::FullModel(const RobotParams& params, const ModelOptions& options)
   // (it requires wheel_inertia > 0, without which the wheel pins' mass matrix is singular).
   validate_robot_params(params, "full model");
   check_electrical_time_constant(params);
+  check_current_limit(params);
   system_ = translating_errors("full model", [&] {
     return std::make_unique<full::RobotSystem>(params_, checked);
   });
@@ -204,8 +214,16 @@ LinearModel FullModel::linearize_about(const State& y_eq, const Input& u_eq,
                                        const ExternalLoad& load) const {
   require_finite_state("linearize_about", y_eq);
   require_finite_input("linearize_about", u_eq);
+  require_finite_load("linearize_about", load);
+  // The differences see the ideal driver (no dead band or current limit), as the analytic
+  // linearizations of reduced and exact do (docs/actuator.md); the law is otherwise the same.
   return central_difference_linearization(
-      [&](const State& y, const Input& u) { return derivative_at(y, u, load); }, y_eq, u_eq);
+      [&](const State& y, const Input& u) {
+        return from_plain(translating_errors("linearize_about", [&] {
+          return system_->derivative_at(to_plain(y), {u[0], u[1]}, to_plain(load), true);
+        }));
+      },
+      y_eq, u_eq);
 }
 
 IntegratorStats FullModel::stats() const {

@@ -16,12 +16,12 @@ MotorDrive::MotorDrive(const SimTK::GeneralForceSubsystem& forces, const RobotBo
                        const RobotParams& p)
     : forces_(forces),
       bodies_(bodies),
-      torque_per_volt_(p.motor_torque_constant / p.motor_resistance),
-      torque_per_rate_(p.motor_torque_constant * p.motor_back_emf_constant / p.motor_resistance),
-      torque_constant_(p.motor_torque_constant),
-      back_emf_constant_(p.motor_back_emf_constant),
-      resistance_(p.motor_resistance),
-      inductance_(p.motor_inductance) {}
+      actuator_(actuator_of(p)),
+      ideal_actuator_(actuator_),
+      inductance_(p.motor_inductance) {
+  ideal_actuator_.voltage_dead_band = 0.0;
+  ideal_actuator_.current_limit = 0.0;
+}
 
 void MotorDrive::realizeTopology(State& state) const {
   // Changing either invalidates Stage::Dynamics: forces are recomputed, positions and
@@ -87,8 +87,14 @@ void MotorDrive::reset_auxiliary_states(State& state) const {
     const Vec2 volts = source_voltages(state);
     const std::array<double, 2> rates = bodies_.shaft_rates(state);
     for (int i = 0; i < 2; ++i)
-      z[z_start_ + 1 + i] = (volts[i] - back_emf_constant_ * rates[i]) / resistance_;
+      z[z_start_ + 1 + i] = resistive_current(volts[i], rates[i]);
   }
+}
+
+double MotorDrive::resistive_current(double voltage_V, double shaft_rate) const {
+  return (driver_voltage(law(), voltage_V) -
+          law().back_emf_constant * (law().gear_ratio * shaft_rate)) /
+         law().resistance;
 }
 
 const MotorDrive::Cache& MotorDrive::cache(const State& state) const {
@@ -117,9 +123,10 @@ void MotorDrive::calcForce(const State& state, SimTK::Vector_<SimTK::SpatialVec>
   const std::array<double, 2> rates = bodies_.shaft_rates(state);
   for (int i = 0; i < 2; ++i) {
     cache.shaft_rates[i] = rates[i];
-    cache.torques[i] = has_inductance()
-                           ? torque_constant_ * forces_.getZ(state)[z_start_ + 1 + i]
-                           : torque_per_volt_ * cache.voltages[i] - torque_per_rate_ * rates[i];
+    cache.torques[i] =
+        has_inductance()
+            ? wheel_torque_at_current(law(), forces_.getZ(state)[z_start_ + 1 + i], rates[i])
+            : wheel_torque(law(), cache.voltages[i], rates[i]);
   }
   // A mobility force on the wheel pin is the motor torque on the wheel about a2 together with
   // its reaction on the chassis.
@@ -133,10 +140,14 @@ void MotorDrive::realizeAcceleration(const State& state) const {
   zdot[z_start_] = ~values.torques * values.shaft_rates;  // shaft power, W
   if (has_inductance()) {
     const SimTK::Vector& z = forces_.getZ(state);
+    // L i' = V_a - R i - k_e N w: the driver's voltage after its dead band, the motor's
+    // speed through the gear.
     for (int i = 0; i < 2; ++i)
-      zdot[z_start_ + 1 + i] = (values.voltages[i] - resistance_ * z[z_start_ + 1 + i] -
-                                back_emf_constant_ * values.shaft_rates[i]) /
-                               inductance_;
+      zdot[z_start_ + 1 + i] =
+          (driver_voltage(law(), values.voltages[i]) -
+           law().resistance * z[z_start_ + 1 + i] -
+           law().back_emf_constant * (law().gear_ratio * values.shaft_rates[i])) /
+          inductance_;
   }
   const int dim = controller_dim(state);
   if (dim == 0) return;

@@ -9,12 +9,15 @@
 #include <vector>
 
 #include "robot_bodies.hpp"
+#include "twip/models/actuator.hpp"
 
 namespace twip::full {
 
-/// DC motors per docs/conventions.md: mobility force tau_i on wheel pin i (torque on the wheel about
-/// a2, reaction on the chassis), tau_i = (k_m/R)(V_i - k_e w_i) with w_i = phi_i' - pitch' the
-/// pin rate; with armature inductance L > 0, tau_i = k_m i_i and L i_i' = V_i - R i_i - k_e w_i.
+/// DC motors per docs/conventions.md through the actuator law (twip/models/actuator.hpp,
+/// docs/actuator.md): mobility force tau_i on wheel pin i (torque on the wheel about a2,
+/// reaction on the chassis), tau_i = wheel_torque(V_i, w_i) with w_i = phi_i' - pitch' the pin
+/// rate (the plain (k_m/R)(V_i - k_e w_i) by default); with armature inductance L > 0,
+/// tau_i = wheel_torque_at_current(i_i, w_i) and L i_i' = V_a,i - R i_i - k_e N w_i.
 ///
 /// State it owns (in the force subsystem):
 ///  - discrete variables (Stage::Dynamics): held voltages, and whether the feedback law is on;
@@ -39,6 +42,10 @@ class MotorDrive : public SimTK::Force::Custom::Implementation {
   /// Size of the controller z allocated at the next realizeModel.
   void set_controller_dim(int dim) { controller_dim_ = dim; }
   bool has_inductance() const { return inductance_ > 0.0; }
+  /// While on, the law runs with the driver's dead band and current limit inactive: what the
+  /// linearizations differentiate (docs/actuator.md). Not part of the State: RobotSystem
+  /// turns it on only around a derivative_at on its scratch state.
+  void set_ideal_driver(bool on) const { ideal_driver_ = on; }
   /// The last error a feedback callback caused inside a realization (Simbody's integrator
   /// swallows it and reports only that the step failed); empty if none.
   const std::string& last_error() const { return last_error_; }
@@ -70,6 +77,8 @@ class MotorDrive : public SimTK::Force::Custom::Implementation {
 
  private:
   SimTK::Vec2 source_voltages(const SimTK::State& state) const;
+  /// (V_a - k_e N w)/R, A: the current with no inductance.
+  double resistive_current(double voltage_V, double shaft_rate) const;
   void fill_controller_state(const SimTK::State& state, std::vector<double>& out) const;
   /// Runs a feedback callback, remembering its exception's message before passing it on.
   template <class F>
@@ -85,11 +94,12 @@ class MotorDrive : public SimTK::Force::Custom::Implementation {
 
   const SimTK::GeneralForceSubsystem& forces_;
   const RobotBodies& bodies_;
-  double torque_per_volt_;     // k_m / R, N m / V
-  double torque_per_rate_;     // k_m k_e / R, N m s
-  double torque_constant_;     // k_m, N m / A
-  double back_emf_constant_;   // k_e, V s
-  double resistance_;          // R, ohm
+  /// The law in force: the robot's, or the ideal driver's while linearizing.
+  const Actuator& law() const { return ideal_driver_ ? ideal_actuator_ : actuator_; }
+
+  Actuator actuator_;
+  Actuator ideal_actuator_;    // actuator_ without dead band and current limit
+  mutable bool ideal_driver_ = false;
   double inductance_;          // L, H
   const PlainFeedback* feedback_ = nullptr;
   int controller_dim_ = 0;

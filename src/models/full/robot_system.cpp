@@ -348,8 +348,14 @@ Canonical RobotSystem::derivative() const {
 }
 
 Canonical RobotSystem::derivative_at(const Canonical& y, const Voltages& u,
-                                      const LoadValues& load) const {
+                                      const LoadValues& load, bool ideal_driver) const {
   const Impl& m = *impl_;
+  // Off again however this returns (the flag is not in the State, see MotorDrive).
+  struct IdealDriver {
+    const MotorDrive& motors;
+    IdealDriver(const MotorDrive& d, bool on) : motors(d) { motors.set_ideal_driver(on); }
+    ~IdealDriver() { motors.set_ideal_driver(false); }
+  } ideal(*m.motors, ideal_driver);
   return m.translating_simbody_errors("derivative", [&] {
     if (!m.scratch_valid || m.scratch.getNY() != m.state().getNY()) {
       m.scratch = m.state();  // the integrator's state itself is never touched here

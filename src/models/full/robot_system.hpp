@@ -100,8 +100,11 @@ class RobotSystem {
   /// Canonical dy/dt at the current state, inputs and load.
   Canonical derivative() const;
   /// Canonical dy/dt at the consistent state built from y (x = y = 0, as reset() does) with
-  /// held voltages u and `load`, no feedback; does not touch the current state.
-  Canonical derivative_at(const Canonical& y, const Voltages& u, const LoadValues& load) const;
+  /// held voltages u and `load`, no feedback; does not touch the current state. With
+  /// `ideal_driver` the motors' dead band and current limit are inactive (the linearization's
+  /// law, docs/actuator.md).
+  Canonical derivative_at(const Canonical& y, const Voltages& u, const LoadValues& load,
+                          bool ideal_driver = false) const;
   double mechanical_energy() const;
   double motor_shaft_power() const;
   double motor_shaft_work() const;

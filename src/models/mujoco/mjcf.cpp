@@ -31,6 +31,14 @@ std::string contact_attributes(const MujocoOptions& o) {
          " " + exact(o.solimp[1]) + " " + exact(o.solimp[2]) + " 0.5 2\"";
 }
 
+/// The actuator's viscous friction on the hinge (docs/actuator.md): eta N^2 b_m + b_b,
+/// N m s/rad, as MuJoCo's joint damping (a torque -b q', the same law). None by default.
+std::string joint_damping(const RobotParams& p) {
+  const double N = p.gear_ratio, damping = p.gear_efficiency * N * p.motor_viscous_friction * N +
+                                           p.bearing_viscous_friction;
+  return damping == 0.0 ? "" : " damping=\"" + exact(damping) + "\"";
+}
+
 /// One wheel body: hinge about the chassis axle (+y), spin inertia I_w, diametral I_w/2.
 std::string wheel_body(const RobotParams& p, const MujocoOptions& o, const std::string& side,
                        double y_m) {
@@ -41,7 +49,8 @@ std::string wheel_body(const RobotParams& p, const MujocoOptions& o, const std::
                 " 0\" size=\"" + exact(r) + "\""
           : "type=\"sphere\" size=\"" + exact(r) + "\"";
   return "      <body name=\"wheel_" + side + "\" pos=\"0 " + exact(y_m) + " 0\">\n" +
-         "        <joint name=\"wheel_" + side + "\" type=\"hinge\" axis=\"0 1 0\"/>\n" +
+         "        <joint name=\"wheel_" + side + "\" type=\"hinge\" axis=\"0 1 0\"" +
+         joint_damping(p) + "/>\n" +
          "        <inertial pos=\"0 0 0\" mass=\"" + exact(p.wheel_mass) + "\" diaginertia=\"" +
          exact(p.wheel_inertia / 2) + " " + exact(p.wheel_inertia) + " " +
          exact(p.wheel_inertia / 2) + "\"/>\n" + "        <geom name=\"wheel_" + side + "\" " +
@@ -49,13 +58,23 @@ std::string wheel_body(const RobotParams& p, const MujocoOptions& o, const std::
          "      </body>\n";
 }
 
-/// tau = (k_m/R) V - (k_m k_e/R) q' on the hinge, q' = phi_i' - pitch' (the motor's rate).
+/// tau = eta N clamp((k_m/R) V - (k_m k_e/R) N q', +-k_m i_max) on the hinge, q' = phi_i' -
+/// pitch' (the wheel's rate relative to the chassis): the actuator law of docs/actuator.md
+/// without friction (its viscous part is the joint's damping) or dead band (refused by
+/// MujocoModel). The current limit is MuJoCo's force range: clamping eta N tau_m to
+/// +-eta N k_m i_max is clamping tau_m to +-k_m i_max.
 std::string motor(const RobotParams& p, const std::string& side) {
-  const double gain = p.motor_torque_constant / p.motor_resistance;
+  const double N = p.gear_ratio, gear = p.gear_efficiency * N;
+  const double gain = gear * (p.motor_torque_constant / p.motor_resistance);
+  const double limit = gear * p.motor_torque_constant * p.motor_current_limit;
+  const std::string force_range =
+      p.motor_current_limit > 0.0
+          ? "forcelimited=\"true\" forcerange=\"" + exact(-limit) + " " + exact(limit) + "\""
+          : "forcelimited=\"false\"";
   return "    <general name=\"motor_" + side + "\" joint=\"wheel_" + side +
-         "\" ctrllimited=\"false\" forcelimited=\"false\" gaintype=\"fixed\" gainprm=\"" +
+         "\" ctrllimited=\"false\" " + force_range + " gaintype=\"fixed\" gainprm=\"" +
          exact(gain) + "\" biastype=\"affine\" biasprm=\"0 0 " +
-         exact(-gain * p.motor_back_emf_constant) + "\"/>\n";
+         exact(-gain * p.motor_back_emf_constant * N) + "\"/>\n";
 }
 
 }  // namespace

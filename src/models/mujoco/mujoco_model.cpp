@@ -49,6 +49,22 @@ void check_compilable(const RobotParams& p) {
   }
 }
 
+/// MuJoCo's actuator represents the gear, the efficiency, the current limit (force range) and
+/// viscous friction (joint damping) exactly (mjcf.cpp); not the smooth Coulomb friction (its
+/// frictionloss is a dry-friction constraint, another law) nor the driver's dead band.
+void refuse_unrepresentable_actuator(const RobotParams& p) {
+  const std::pair<const char*, double> keys[] = {
+      {"motor_voltage_dead_band", p.motor_voltage_dead_band},
+      {"motor_coulomb_friction", p.motor_coulomb_friction},
+      {"bearing_coulomb_friction", p.bearing_coulomb_friction}};
+  for (const auto& [key, value] : keys)
+    if (value != 0.0)
+      throw input_error("mujoco model", key, format_number(value),
+                        "the mujoco model cannot represent it (MuJoCo's actuator has no dead band, "
+                        "and its frictionloss is not the smooth Coulomb law of docs/actuator.md); "
+                        "use 0 with this model, or reduced, exact or full");
+}
+
 }  // namespace
 
 MujocoModel::MujocoModel(const RobotParams& params, const ModelOptions& options)
@@ -58,6 +74,7 @@ MujocoModel::MujocoModel(const RobotParams& params, const ModelOptions& options)
     throw input_error("mujoco model", "motor_inductance", format_number(params.motor_inductance),
                       "the mujoco model has no armature inductance (only full models it); use 0 "
                       "with this model");
+  refuse_unrepresentable_actuator(params);
   if (!(params.wheel_inertia > 0.0))  // the hinge's mass matrix entry would be singular
     throw input_error("mujoco model", "wheel_inertia", format_number(params.wheel_inertia),
                       "must be > 0 for the mujoco model");

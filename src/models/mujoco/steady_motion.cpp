@@ -227,10 +227,10 @@ MujocoSteadyMotion MujocoModel::steady_motion(double v_mps, double heading_rate_
   m.load = load;
   check_friction(params_, options_.mujoco.friction, m);
   m.axle_height_m = params_.wheel_radius - static_penetration_m_;
-  // Start from rigid rolling: the motors cancel their back-EMF.
+  // Start from rigid rolling: the motors cancel their back-EMF (k_e N w through the gear).
   const double rolling_radius = params_.wheel_radius - 0.5 * static_penetration_m_;
   const double half_track = 0.5 * params_.wheel_track;
-  m.u = params_.motor_back_emf_constant / rolling_radius *
+  m.u = params_.gear_ratio * params_.motor_back_emf_constant / rolling_radius *
         Input(v_mps + half_track * heading_rate_radps, v_mps - half_track * heading_rate_radps);
   // MuJoCo's constraint solver stops at a relative improvement of opt.tolerance (1e-8); the
   // steady state is sought to rounding, so it iterates to its own limit meanwhile.

@@ -2,8 +2,9 @@
 // (derivation, every term named: docs/models.md, "`exact`").
 //
 // Generalized speeds (v, pitch', heading'); rolling r phi_R' = v + (D/2) heading',
-// r phi_L' = v - (D/2) heading'; motor torque tau_i = (k_m/R)(V_i - k_e (phi_i' - pitch')) on
-// wheel i about +a2, -tau_i on the chassis:
+// r phi_L' = v - (D/2) heading'; actuator torque tau_i = wheel_torque(V_i, phi_i' - pitch')
+// (twip/models/actuator.hpp; the plain motor (k_m/R)(V_i - k_e (phi_i' - pitch')) by default)
+// on wheel i about +a2, -tau_i on the chassis:
 //   m v' + M_p l c pitch'' = M_p l s (pitch'^2 + heading'^2) + (tau_R + tau_L)/r + Q_s
 //   M_p l c v' + A1 pitch'' = K2 s c heading'^2 + M_p g l s - (tau_R + tau_L) + Q_pitch
 //   J(pitch) heading''      = D/(2r)(tau_R - tau_L) - 2 K2 s c pitch' heading'
@@ -20,6 +21,7 @@
 
 #include "contact_reactions.hpp"
 #include "generalized_loads.hpp"
+#include "twip/models/actuator.hpp"
 #include "twip/models/exact_model.hpp"
 
 namespace twip {
@@ -30,10 +32,9 @@ struct ExactCoefficients {
   double r, D, m, A1, Mpl, K2;
   double roll_inertia_about_axle;  ///< I_roll + M_p l^2: the tilted chassis' yaw share, kg m^2
   double wheel_yaw_inertia;        ///< J_w, kg m^2
-  double torque_per_volt;          ///< k_m / R, N m / V
-  double emf_torque_per_rate;      ///< k_m k_e / R, N m s
+  Actuator actuator;
   explicit ExactCoefficients(const RobotParams& p)
-      : r(p.wheel_radius), D(p.wheel_track) {
+      : r(p.wheel_radius), D(p.wheel_track), actuator(actuator_of(p)) {
     const double l = p.com_height, Mp = p.chassis_mass;
     m = Mp + 2.0 * p.wheel_mass + 2.0 * p.wheel_inertia / (r * r);
     A1 = p.chassis_pitch_inertia + Mp * l * l;
@@ -42,8 +43,9 @@ struct ExactCoefficients {
     roll_inertia_about_axle = p.chassis_roll_inertia + Mp * l * l;
     wheel_yaw_inertia =
         p.wheel_mass * D * D / 2.0 + p.wheel_inertia + p.wheel_inertia * D * D / (2.0 * r * r);
-    torque_per_volt = p.motor_torque_constant / p.motor_resistance;
-    emf_torque_per_rate = torque_per_volt * p.motor_back_emf_constant;
+    // exact has always rounded k_m k_e / R as (k_m / R) k_e (the law: (k_m k_e) / R, 1 ulp
+    // apart for the paper robot); kept, so its runs stay bit for bit what they were.
+    actuator.emf_torque_per_rate = actuator.torque_per_volt * p.motor_back_emf_constant;
   }
 };
 
@@ -57,14 +59,17 @@ struct ExactTerms {
   double heading_torque;         ///< N m
 };
 
-/// [tau_R, tau_L] (N m) on the wheels about +a2, from the motor shaft speeds phi_i' - pitch'
-/// that rolling gives.
-std::array<double, 2> motor_torques(const ExactCoefficients& c, const State& y, const Input& u) {
+/// The wheels' rates relative to the chassis phi_i' - pitch' that rolling gives, rad/s.
+std::array<double, 2> shaft_rates(const ExactCoefficients& c, const State& y) {
   const double v = y[kV], pitch_rate = y[kPitchRate], heading_rate = y[kHeadingRate];
-  const double shaft_rate_R = (v + 0.5 * c.D * heading_rate) / c.r - pitch_rate;
-  const double shaft_rate_L = (v - 0.5 * c.D * heading_rate) / c.r - pitch_rate;
-  return {c.torque_per_volt * u[kVR] - c.emf_torque_per_rate * shaft_rate_R,
-          c.torque_per_volt * u[kVL] - c.emf_torque_per_rate * shaft_rate_L};
+  return {(v + 0.5 * c.D * heading_rate) / c.r - pitch_rate,
+          (v - 0.5 * c.D * heading_rate) / c.r - pitch_rate};
+}
+
+/// [tau_R, tau_L] (N m) on the wheels about +a2: the actuator law at the shaft rates.
+std::array<double, 2> motor_torques(const ExactCoefficients& c, const State& y, const Input& u) {
+  const auto [rate_R, rate_L] = shaft_rates(c, y);
+  return {wheel_torque(c.actuator, u[kVR], rate_R), wheel_torque(c.actuator, u[kVL], rate_L)};
 }
 
 ExactTerms exact_terms(const ExactCoefficients& c, const RobotParams& p, const State& y,
@@ -96,19 +101,29 @@ struct ForceJacobian {
   Eigen::Matrix<double, 3, 2> input = Eigen::Matrix<double, 3, 2>::Zero();
 };
 
-/// The motors' part: tau_R + tau_L = b (V_R + V_L) - 2k (v/r - pitch') feeds F_s with 1/r and
-/// F_pitch with -1; tau_R - tau_L = b (V_R - V_L) - k D heading'/r feeds the heading torque
-/// with D/(2r). b = k_m/R, k = k_m k_e/R.
-void add_motor_terms(const ExactCoefficients& c, ForceJacobian& j) {
-  const double b = c.torque_per_volt, k = c.emf_torque_per_rate, yaw_arm = 0.5 * c.D / c.r;
-  j.state(0, kV) += -2.0 * k / (c.r * c.r);
-  j.state(0, kPitchRate) += 2.0 * k / c.r;
-  j.state(1, kV) += 2.0 * k / c.r;
-  j.state(1, kPitchRate) += -2.0 * k;
-  j.state(2, kHeadingRate) += -yaw_arm * k * c.D / c.r;
-  j.input.row(0) << b / c.r, b / c.r;
-  j.input.row(1) << -b, -b;
-  j.input.row(2) << yaw_arm * b, -yaw_arm * b;
+/// The actuators' part, with a_i = d tau_i/dV_i and k_i = -d tau_i/dw_i at the state's shaft
+/// rates w_i = (v +- D h'/2)/r - pitch': tau_R + tau_L feeds F_s with 1/r and F_pitch with
+/// -1, tau_R - tau_L the heading torque with D/(2r). With k_R = k_L = k (a straight or resting
+/// state, or no Coulomb friction) the sum is a (V_R + V_L) - 2k (v/r - pitch') and the
+/// difference a (V_R - V_L) - k D heading'/r, written so they give the plain motor's bits.
+void add_motor_terms(const ExactCoefficients& c, const State& y, ForceJacobian& j) {
+  const auto [rate_R, rate_L] = shaft_rates(c, y);
+  const TorqueSlopes R = wheel_torque_slopes(c.actuator, rate_R);
+  const TorqueSlopes L = wheel_torque_slopes(c.actuator, rate_L);
+  const double k_sum = -R.per_rate - L.per_rate, k_difference = L.per_rate - R.per_rate;
+  const double yaw_arm = 0.5 * c.D / c.r;
+  j.state(0, kV) += -k_sum / (c.r * c.r);
+  j.state(0, kPitchRate) += k_sum / c.r;
+  j.state(0, kHeadingRate) += -k_difference * yaw_arm / c.r;
+  j.state(1, kV) += k_sum / c.r;
+  j.state(1, kPitchRate) += -k_sum;
+  j.state(1, kHeadingRate) += k_difference * yaw_arm;
+  j.state(2, kV) += -yaw_arm * k_difference / c.r;
+  j.state(2, kPitchRate) += yaw_arm * k_difference;
+  j.state(2, kHeadingRate) += -yaw_arm * (0.5 * k_sum) * c.D / c.r;
+  j.input.row(0) << R.per_volt / c.r, L.per_volt / c.r;
+  j.input.row(1) << -R.per_volt, -L.per_volt;
+  j.input.row(2) << yaw_arm * R.per_volt, -yaw_arm * L.per_volt;
 }
 
 /// The inertial (centrifugal, Coriolis) and nominal-gravity part; d(s c)/d pitch = cos 2 pitch.
@@ -177,7 +192,7 @@ LinearModel ExactDynamics::linearization_about(const State& y_eq, const Input& u
   const Eigen::Vector2d accel = t.mass.partialPivLu().solve(t.planar_force);
   const double heading_accel = t.heading_torque / t.yaw_inertia;
   ForceJacobian j;
-  add_motor_terms(c, j);
+  add_motor_terms(c, y_eq, j);
   add_inertial_terms(c, params, y_eq, t.sin_pitch, t.cos_pitch, j);
   add_load_terms(params, load, t.sin_pitch, t.cos_pitch, y_eq[kHeading], j);
   // mass(pitch) a = F  =>  mass da = dF - (d mass/d pitch) a d pitch; likewise J(pitch).

@@ -1,5 +1,6 @@
 // Factories of the ODE plants.
 #include "ode_plant.hpp"
+#include "twip/models/actuator.hpp"
 #include "twip/models/exact_model.hpp"
 #include "twip/models/reduced_models.hpp"
 
@@ -18,11 +19,21 @@ void require_no_inductance(const RobotParams& params, const std::string& model) 
                       "it); use 0 with this model");
 }
 
+/// The paper's equations (2.1)-(2.3) carry the plain motor only; the actuator law is in
+/// reduced, exact and full (docs/actuator.md).
+void require_plain_motor(const RobotParams& params) {
+  if (const char* key = first_actuator_key_set(params))
+    throw input_error("paper model", key, format_number(params.*find_robot_param(key)->member),
+                      "the paper model has the plain motor of its equations only; use the "
+                      "default with it, or reduced, exact or full");
+}
+
 }  // namespace
 
 std::unique_ptr<Plant> make_paper_model(const RobotParams& params, const ModelOptions& options) {
   validate_model_options(options);
   require_no_inductance(params, "paper");
+  require_plain_motor(params);
   return std::make_unique<ode::OdePlant<PaperDynamics>>("paper", PaperDynamics{params}, options);
 }
 

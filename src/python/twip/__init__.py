@@ -38,8 +38,10 @@ from ._twip import (
     obsv_rank,
     place,
     place_decoupled,
+    roa_certify,
     roa_rays,
     roa_slice,
+    roa_volume,
     robust_margin,
     run_experiment,
     simulate,
@@ -57,6 +59,6 @@ __all__ = [
     "RobotParams", "Results", "SimulationError", "SimulationResult", "Table", "Trim",
     "bode", "compare", "controller_keys", "controller_kinds", "ctrb_rank", "discretize_zoh", "identify", "input_names", "linearize",
     "load_results", "lqr", "lyap", "margins", "model_names", "obsv_rank", "place", "place_decoupled",
-    "roa_rays", "roa_slice", "robust_margin",
+    "roa_certify", "roa_rays", "roa_slice", "roa_volume", "robust_margin",
     "read_csv", "run_experiment", "simulate", "simulate_many", "state_names", "trim", "view",
 ]

@@ -1,0 +1,65 @@
+#pragma once
+/// @file The one actuator law (driver, DC motor, gear, friction) between a wheel and the
+/// chassis, used by the reduced, exact and full models (docs/actuator.md). Plain C++ (no
+/// Eigen): the Simbody side includes it too.
+#include "twip/models/robot_params.hpp"
+
+namespace twip {
+
+/// The actuator's constants, SI units, taken from the robot file by actuator_of(). Motor-side
+/// constants (k_m, k_e, motor friction) are at the motor shaft; bearing friction at the wheel.
+struct Actuator {
+  double torque_per_volt = 0.0;      ///< k_m / R, N m / V (motor shaft)
+  double emf_torque_per_rate = 0.0;  ///< k_m k_e / R, N m s / rad (motor shaft)
+  double torque_constant = 0.0;      ///< k_m, N m / A
+  double back_emf_constant = 0.0;    ///< k_e, V s / rad
+  double resistance = 0.0;           ///< R, ohm
+  double gear_ratio = 1.0;           ///< N: motor speed = N x wheel speed relative to chassis
+  double gear_efficiency = 1.0;      ///< eta: wheel torque = eta N x motor-side torque
+  double current_limit = 0.0;        ///< i_max, A; 0 = no limit
+  double voltage_dead_band = 0.0;    ///< V_db, V; 0 = none
+  double motor_coulomb = 0.0;        ///< N m at the motor shaft
+  double motor_viscous = 0.0;        ///< N m s / rad at the motor shaft
+  double bearing_coulomb = 0.0;      ///< N m at the wheel
+  double bearing_viscous = 0.0;      ///< N m s / rad at the wheel
+  double smoothing_speed = 0.01;     ///< omega_s of tanh(omega / omega_s), wheel rad/s
+};
+
+/// The law's constants from the robot file (the keys of docs/actuator.md).
+Actuator actuator_of(const RobotParams& params);
+
+/// True when every key beyond k_m, k_e, R is at its default: the law is k_m (V - k_e w)/R.
+bool is_plain_motor(const RobotParams& params);
+
+/// The first actuator key (gear, friction, limit, dead band) not at its default, or nullptr:
+/// for the models that cannot represent them to refuse it by name.
+const char* first_actuator_key_set(const RobotParams& params);
+
+/// The driver's voltage after its dead band: sign(V) max(|V| - V_db, 0) (subtracted, so
+/// continuous). V_db = 0 returns V unchanged.
+double driver_voltage(const Actuator& a, double voltage_V);
+
+/// The friction torque opposing the wheel's rate w relative to the chassis, on the wheel side:
+/// eta N (c_m tanh(w/w_s) + b_m N w) + c_b tanh(w/w_s) + b_b w, N m. 0 with no friction keys.
+double friction_torque(const Actuator& a, double wheel_rate_rad_s);
+
+/// Torque on the wheel about +a2 (its reaction on the chassis) from the armature current i:
+/// eta N k_m i - friction_torque(w), N m. Used by the full model's inductance state.
+double wheel_torque_at_current(const Actuator& a, double current_A, double wheel_rate_rad_s);
+
+/// Torque on the wheel about +a2 (reaction on the chassis), N m, with no inductance:
+/// eta N clamp(k_m/R (V_a - k_e N w), +-k_m i_max) - friction_torque(w), V_a the voltage
+/// after the dead band and w = phi' - pitch'. With the defaults exactly
+/// (k_m/R) V - (k_m k_e/R) w, the same floating-point operations as before the law existed.
+double wheel_torque(const Actuator& a, double voltage_V, double wheel_rate_rad_s);
+
+/// The slopes of wheel_torque for the analytic linearizations: d/dV and d/dw. Friction's
+/// smooth form is differentiated exactly; the dead band and the current limit are taken as
+/// inactive (slope of the ideal driver), whatever the operating point (docs/actuator.md).
+struct TorqueSlopes {
+  double per_volt;  ///< N m / V
+  double per_rate;  ///< N m s / rad (negative: braking)
+};
+TorqueSlopes wheel_torque_slopes(const Actuator& a, double wheel_rate_rad_s);
+
+}  // namespace twip

@@ -1,0 +1,107 @@
+/// @file The actuator law (docs/actuator.md): driver dead band and current limit, DC motor,
+/// gear ratio and efficiency, smooth Coulomb + viscous friction at the motor and the bearing.
+#include "twip/models/actuator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace twip {
+
+namespace {
+
+/// The actuator's robot-file keys beyond k_m, k_e, R, each with its Actuator constant: the one
+/// list actuator_of() copies and first_actuator_key_set() checks.
+struct ActuatorKey {
+  const char* key;
+  double RobotParams::*param;
+  double Actuator::*constant;
+  bool changes_the_law;  ///< false: changes nothing alone (the smoothing speed)
+};
+constexpr ActuatorKey kActuatorKeys[] = {
+    {"gear_ratio", &RobotParams::gear_ratio, &Actuator::gear_ratio, true},
+    {"gear_efficiency", &RobotParams::gear_efficiency, &Actuator::gear_efficiency, true},
+    {"motor_current_limit", &RobotParams::motor_current_limit, &Actuator::current_limit, true},
+    {"motor_voltage_dead_band", &RobotParams::motor_voltage_dead_band, &Actuator::voltage_dead_band, true},
+    {"motor_coulomb_friction", &RobotParams::motor_coulomb_friction, &Actuator::motor_coulomb, true},
+    {"motor_viscous_friction", &RobotParams::motor_viscous_friction, &Actuator::motor_viscous, true},
+    {"bearing_coulomb_friction", &RobotParams::bearing_coulomb_friction, &Actuator::bearing_coulomb, true},
+    {"bearing_viscous_friction", &RobotParams::bearing_viscous_friction, &Actuator::bearing_viscous, true},
+    // Changes nothing without Coulomb friction.
+    {"friction_smoothing_speed", &RobotParams::friction_smoothing_speed, &Actuator::smoothing_speed, false}};
+
+}  // namespace
+
+Actuator actuator_of(const RobotParams& p) {
+  Actuator a;
+  a.torque_per_volt = p.motor_torque_constant / p.motor_resistance;
+  // k_m k_e / R in this order: the reduced and full models' operations before the law.
+  a.emf_torque_per_rate = p.motor_torque_constant * p.motor_back_emf_constant / p.motor_resistance;
+  a.torque_constant = p.motor_torque_constant;
+  a.back_emf_constant = p.motor_back_emf_constant;
+  a.resistance = p.motor_resistance;
+  for (const ActuatorKey& k : kActuatorKeys) a.*k.constant = p.*k.param;
+  return a;
+}
+
+const char* first_actuator_key_set(const RobotParams& p) {
+  const RobotParams plain;
+  for (const ActuatorKey& k : kActuatorKeys)
+    if (k.changes_the_law && p.*k.param != plain.*k.param) return k.key;
+  return nullptr;
+}
+
+bool is_plain_motor(const RobotParams& params) { return first_actuator_key_set(params) == nullptr; }
+
+double driver_voltage(const Actuator& a, double voltage_V) {
+  if (a.voltage_dead_band == 0.0) return voltage_V;
+  const double magnitude = std::max(std::abs(voltage_V) - a.voltage_dead_band, 0.0);
+  return std::copysign(magnitude, voltage_V);
+}
+
+double friction_torque(const Actuator& a, double w) {
+  // Each term only when its key is set: with no friction the law adds nothing (not even the
+  // rounding of a zero product), and w_s is never divided by when it is not needed.
+  const double sign = a.motor_coulomb != 0.0 || a.bearing_coulomb != 0.0
+                          ? std::tanh(w / a.smoothing_speed)
+                          : 0.0;
+  double motor_side = 0.0, wheel_side = 0.0;
+  if (a.motor_coulomb != 0.0) motor_side += a.motor_coulomb * sign;
+  if (a.motor_viscous != 0.0) motor_side += a.motor_viscous * (a.gear_ratio * w);
+  if (a.bearing_coulomb != 0.0) wheel_side += a.bearing_coulomb * sign;
+  if (a.bearing_viscous != 0.0) wheel_side += a.bearing_viscous * w;
+  return a.gear_efficiency * a.gear_ratio * motor_side + wheel_side;
+}
+
+double wheel_torque_at_current(const Actuator& a, double current_A, double w) {
+  const double motor_torque = a.torque_constant * current_A;
+  return a.gear_efficiency * a.gear_ratio * motor_torque - friction_torque(a, w);
+}
+
+double wheel_torque(const Actuator& a, double voltage_V, double w) {
+  double motor_torque = a.torque_per_volt * driver_voltage(a, voltage_V) -
+                        a.emf_torque_per_rate * (a.gear_ratio * w);
+  if (a.current_limit > 0.0) {
+    // The driver limits the current it commands, |i| <= i_max: the torque k_m i with it.
+    const double limit = a.torque_constant * a.current_limit;
+    motor_torque = std::clamp(motor_torque, -limit, limit);
+  }
+  const double torque = a.gear_efficiency * a.gear_ratio * motor_torque;
+  return a.motor_coulomb == 0.0 && a.motor_viscous == 0.0 && a.bearing_coulomb == 0.0 &&
+                 a.bearing_viscous == 0.0
+             ? torque
+             : torque - friction_torque(a, w);
+}
+
+TorqueSlopes wheel_torque_slopes(const Actuator& a, double w) {
+  const double gear = a.gear_efficiency * a.gear_ratio;
+  double per_rate = -gear * a.emf_torque_per_rate * a.gear_ratio;
+  const double coulomb = gear * a.motor_coulomb + a.bearing_coulomb;
+  if (coulomb != 0.0) {
+    const double t = std::tanh(w / a.smoothing_speed);
+    per_rate -= coulomb * (1.0 - t * t) / a.smoothing_speed;  // d tanh(x)/dx = 1 - tanh^2
+  }
+  per_rate -= gear * a.motor_viscous * a.gear_ratio + a.bearing_viscous;
+  return {gear * a.torque_per_volt, per_rate};
+}
+
+}  // namespace twip
