@@ -123,3 +123,21 @@ BENCHMARK_CAPTURE(BM_Study, fast_model_10000_runs, fast_model(), 100, 100)
     ->Arg(1)->Arg(2)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Study, full_1_run, std::string("full"), 1, 1)
     ->Arg(1)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// Issue 25: experiments/robustness.yaml as a user runs it (report and figures included), with
+// --jobs 2; target <= 10 min on 2 cores.
+static void BM_RobustnessStudy(benchmark::State& state) {
+  const fs::path out = fs::temp_directory_path() / ("twip_bench_robustness_" + std::to_string(::getpid()));
+  Child c;
+  for (auto _ : state) {
+    c = run_cli({"run", std::string(TWIP_SOURCE_DIR) + "/experiments/robustness.yaml", "-o",
+                 out.string(), "--jobs", "2", "--quiet"});
+    state.SetIterationTime(c.wall_s);
+  }
+  if (c.status != 0) state.SkipWithError("twip run experiments/robustness.yaml failed");
+  state.counters["wall_s"] = c.wall_s;
+  state.counters["cpu_s"] = c.cpu_s;
+  state.counters["peak_rss_MB"] = c.peak_rss_MB;
+  fs::remove_all(out);
+}
+BENCHMARK(BM_RobustnessStudy)->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);

@@ -14,17 +14,23 @@
 
 namespace twip {
 
+const std::vector<CriterionField>& recovery_criterion_fields() {
+  using C = RecoveryCriterion;
+  static const std::vector<CriterionField> fields{
+      {"pitch", &C::pitch_rad, "rad", "largest pitch magnitude at the end of a run", true},
+      {"pitch_rate", &C::pitch_rate_radps, "rad/s", "largest pitch_rate magnitude at the end", true},
+      {"v", &C::v_mps, "m/s", "largest v magnitude at the end", true},
+      {"heading_rate", &C::heading_rate_radps, "rad/s", "largest heading_rate magnitude at the end", true},
+      {"duration", &C::duration_s, "s", "each run's length", false},
+      {"fall_pitch", &C::fall_pitch_rad, "rad", "a run fails once the pitch magnitude passes this", false}};
+  return fields;
+}
+
 void validate_recovery_criterion(const RecoveryCriterion& c, const std::string& source,
                                  const std::string& key_prefix) {
-  const std::pair<const char*, double> fields[] = {{"pitch", c.pitch_rad},
-                                                   {"pitch_rate", c.pitch_rate_radps},
-                                                   {"v", c.v_mps},
-                                                   {"heading_rate", c.heading_rate_radps},
-                                                   {"duration", c.duration_s},
-                                                   {"fall_pitch", c.fall_pitch_rad}};
-  for (const auto& [name, value] : fields)
-    if (!(std::isfinite(value) && value > 0.0))
-      throw input_error(source, key_prefix + name, format_number(value),
+  for (const CriterionField& f : recovery_criterion_fields())
+    if (!(std::isfinite(c.*f.member) && c.*f.member > 0.0))
+      throw input_error(source, key_prefix + f.name, format_number(c.*f.member),
                         "must be a finite number > 0");
 }
 
@@ -55,8 +61,9 @@ RecoveryVerdict judge_recovery(const Trajectory& trajectory, const RecoveryCrite
   return v;
 }
 
-RecoverySimulator::RecoverySimulator(RunSpecification spec, RecoveryCriterion criterion)
-    : spec_(std::move(spec)), criterion_(criterion) {
+RecoverySimulator::RecoverySimulator(RunSpecification spec, RecoveryCriterion criterion,
+                                     const std::atomic<bool>* stop)
+    : spec_(std::move(spec)), criterion_(criterion), stop_(stop) {
   validate_recovery_criterion(criterion_, spec_.site.source, "criterion.");
   Scenario& s = spec_.scenario.scenario;
   s.duration_s = criterion_.duration_s;
@@ -69,7 +76,7 @@ RecoverySimulator::RecoverySimulator(RunSpecification spec, RecoveryCriterion cr
 Trajectory RecoverySimulator::trajectory(const State& x0) const {
   RunSpecification from_x0 = spec_;
   from_x0.scenario.scenario.initial_state = x0;
-  return run_designed(from_x0, designed_, &build_lock_).run.trajectory;
+  return run_designed(from_x0, designed_, &build_lock_, stop_).run.trajectory;
 }
 
 RecoveryVerdict RecoverySimulator::attempt(const State& x0) const {

@@ -4,8 +4,8 @@ FILE` (Debian
 python3-matplotlib): reads the command's JSON (FILE.json, written beside the figure) and
 writes FILE (PNG) via a temporary file then a rename (plot_margins.save).
 
-- roa with --slice: the recovery map of the two states (recovered grid points filled), the
-  sampled boundary (each boundary ray's largest recovered state) and, when the JSON has
+- roa with slices ("slices": `twip roa --slice`, a study's roa.slices): per slice the recovery
+  map of its two states (recovered grid points filled), side by side, the sampled boundary (each boundary ray's largest recovered state) and, when the JSON has
   "certificate" = {"P": n x n by the first n states, "level": c} (V = x^T P x <= c,
   `twip roa --certify`, n = 4: s, v, pitch, pitch_rate), the certified ellipse on the slice
   (the other states 0).
@@ -14,8 +14,12 @@ writes FILE (PNG) via a temporary file then a rename (plot_margins.save).
   scaled by the upper bound and the destabilising point over the loop's rate map
   ("rate_map"); one parameter as the slowest rate along it.
 - compare: per measured channel, the log and the model's run over time, with the NRMSE.
-Usage: plot_figure.py FILE.json FILE.png
+- a study (--study DIR): the same figures of each entry of DIR/roa.json with slices
+  (figures/roa_<controller>_<model>.png) and of DIR/robustness.json with rate maps
+  (figures/robustness_<controller>.png).
+Usage: plot_figure.py FILE.json FILE.png | plot_figure.py --study DIR
 """
+import os
 import json
 import math
 import sys
@@ -42,10 +46,17 @@ def ellipse(P, level, ix, iy):
     return points
 
 
-def draw_slice(out):
-    s = out["slice"]
+def draw_slices(out):
+    fig, axes = plt.subplots(1, len(out["slices"]), figsize=(6 * len(out["slices"]), 5),
+                             squeeze=False)
+    for ax, s in zip(axes[0], out["slices"]):
+        draw_slice(ax, out, s)
+    fig.tight_layout()
+    return fig
+
+
+def draw_slice(ax, out, s):
     x, y = s["x"], s["y"]
-    fig, ax = plt.subplots(figsize=(6, 5))
     ax.pcolormesh(s["xs"], s["ys"], s["recovered"], shading="nearest", cmap="Greens", vmin=0.0,
                   vmax=1.5, alpha=0.6)  # failed white, recovered green
     ax.plot([], [], "s", color="tab:green", alpha=0.6, label="recovered (grid)")
@@ -65,8 +76,6 @@ def draw_slice(out):
            title="%s / %s: recovery map" % (out["model"], out["controller"]))
     ax.legend(fontsize=7, loc="upper right")
     ax.grid(True, alpha=0.3)
-    fig.tight_layout()
-    return fig
 
 
 def box_corners(m, keys, k):
@@ -146,14 +155,36 @@ def draw_comparison(out):
     return fig
 
 
+def study_figures(folder):
+    """The figures of a study's roa.json and robustness.json entries (the commands' own)."""
+    figures = os.path.join(folder, "figures")
+    os.makedirs(figures, exist_ok=True)
+    for name, wanted, draw, stem in (
+            ("roa.json", lambda e: e.get("slices"), draw_slices,
+             lambda e: "roa_%s_%s.png" % (e["controller"], e["model"])),
+            ("robustness.json", lambda e: any("rate_map" in e.get(k, {}) for k in ("continuous", "sampled")),
+             draw_robustness, lambda e: "robustness_%s.png" % e["controller"])):
+        path = os.path.join(folder, name)
+        if not os.path.exists(path):
+            continue
+        with open(path) as f:
+            for entry in json.load(f):
+                if wanted(entry):
+                    save(draw(entry), os.path.join(figures, stem(entry)))
+    return 0
+
+
 def main(args):
+    if len(args) == 2 and args[0] == "--study":
+        return study_figures(args[1])
     if len(args) != 2:
-        print("usage: plot_figure.py FILE.json FILE.png", file=sys.stderr)
+        print("usage: plot_figure.py FILE.json FILE.png | plot_figure.py --study DIR",
+              file=sys.stderr)
         return 2
     with open(args[0]) as f:
         out = json.load(f)
-    if "slice" in out:
-        save(draw_slice(out), args[1])
+    if out.get("slices"):
+        save(draw_slices(out), args[1])
     elif "comparison" in out:
         save(draw_comparison(out), args[1])
     elif "continuous" in out or "sampled" in out:

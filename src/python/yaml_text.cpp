@@ -57,6 +57,20 @@ std::string quoted(const std::string& s) {
   return out + "\"";
 }
 
+/// The experiment file's size limit (strict_yaml.cpp): keyword arguments are read as such a
+/// file's entries, so a value whose text would exceed it is refused while it is converted,
+/// before its whole length costs conversion time (a list of 10^6 disturbances).
+constexpr std::size_t kMaxText = std::size_t{1} << 20;
+
+void check_size(const std::string& text, const py::handle& v, const std::string& source,
+                const std::string& key) {
+  if (text.size() > kMaxText)
+    throw input_error(source, key, "a " + py::str(py::type::of(v).attr("__name__")).cast<std::string>() +
+                                       " of " + std::to_string(py::len(v)) + " items",
+                      "more than 1 MiB as YAML, the size an experiment file may have (each "
+                      "list's own limit is lower: docs/python.md)");
+}
+
 bool is_number(const py::handle& v) {
   return !py::isinstance<py::str>(v) && !py::isinstance<py::bool_>(v) &&
          (py::isinstance<py::int_>(v) || py::isinstance<py::float_>(v) ||
@@ -77,14 +91,17 @@ std::string yaml_text(const py::handle& v, const std::string& source, const std:
     for (const auto& [name, item] : v.cast<py::dict>()) {
       const std::string text = py::str(name).cast<std::string>();
       out += (out.empty() ? "{" : ", ") + quoted(text) + ": " + yaml_text(item, source, key + "." + text);
+      check_size(out, v, source, key);
     }
     return out.empty() ? "{}" : out + "}";
   }
   if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
     std::string out;
     size_t i = 0;
-    for (const py::handle item : v)
+    for (const py::handle item : v) {
       out += (out.empty() ? "[" : ", ") + yaml_text(item, source, key + "[" + std::to_string(i++) + "]");
+      check_size(out, v, source, key);
+    }
     return out.empty() ? "[]" : out + "]";
   }
   throw input_error(source, key, repr_for_message(v),

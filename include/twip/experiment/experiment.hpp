@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "twip/analysis/roa_requests.hpp"
 #include "twip/experiment/controller_kinds.hpp"
 #include "twip/experiment/controller_spec.hpp"
 #include "twip/io/results.hpp"
@@ -54,6 +55,31 @@ struct Animation {
   std::vector<std::string> models;
 };
 
+/// `roa:` the region of attraction of every controller on each of `models`
+/// (docs/robustness.md): roa.json holds one entry per (controller, model), what `twip roa`
+/// prints for that pair with these settings.
+struct RoaStudy {
+  std::vector<std::string> models;  ///< of the experiment's models (default all of them)
+  std::string scenario;             ///< whose settings the runs take (default the first)
+  RecoveryCriterion criterion;
+  std::vector<State> rays = default_roa_rays();  ///< directions, canonical state order
+  double tolerance = 1e-3;          ///< relative width of each ray's final bracket
+  bool certify = false;             ///< the certified inner estimate where it covers the loop
+  std::vector<SliceRequest> slices;
+  std::optional<VolumeRequest> volume;
+  /// Of `models`, those the slices and the volume run on (each map costs hundreds of runs);
+  /// default the first of `models`.
+  std::vector<std::string> map_models;
+};
+
+/// `robustness:` the parametric robust stability margin of every controller on `exact`
+/// (docs/robustness.md): robustness.json holds one entry per controller, what
+/// `twip robustness --vary VARY` prints for it.
+struct RobustnessStudy {
+  std::string vary;  ///< KEY=±X%,... (parse_parameter_ranges, about the nominal robot)
+  long max_boxes = 400000;  ///< branch-and-bound budget per attempted lower bound
+};
+
 struct Experiment {
   std::string source;  ///< the file it came from
   std::string name;
@@ -77,6 +103,8 @@ struct Experiment {
   bool pole_split_study = false;
   std::vector<double> split_poles{-1, -9, -50, -80, -100, -150};
   std::string report = "study";
+  std::optional<RoaStudy> roa;
+  std::optional<RobustnessStudy> robustness;
 };
 
 /// The search that bisects scenario `scenario_name`, or nullptr when none does.

@@ -440,6 +440,9 @@ Experiment read_experiment(const Field& root, const std::string& path,
           e.models.size() > kMaxRuns)
     (root.has("sampling") ? root.child("sampling") : root.child("sweeps")).fail(kTooManyRuns);
   if (root.has("bisection")) e.bisections = read_bisections(root.child("bisection"), e);
+  if (root.has("roa")) e.roa = experiment_schema::read_roa(root.child("roa"), e);
+  if (root.has("robustness"))
+    e.robustness = experiment_schema::read_robustness(root.child("robustness"), e);
   read_outputs(root, e);
   return e;
 }

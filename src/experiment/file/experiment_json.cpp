@@ -68,6 +68,9 @@ std::string dump_experiment(const Experiment& e) {
   j["pole_split_study"] = e.pole_split_study;
   j["split_poles"] = e.split_poles;
   j["report"] = e.report;
+  j["roa"] = e.roa ? schema::to_json(experiment_schema::roa_keys(), *e.roa) : json();
+  j["robustness"] =
+      e.robustness ? schema::to_json(experiment_schema::robustness_keys(), *e.robustness) : json();
   const RunPlan plan(e);
   j["counts"] = {{"points", plan.point_count()}, {"groups", plan.group_count()},
                  {"runs", plan.run_count()}};

@@ -145,6 +145,18 @@ std::string experiment_file_reference() {
          section("Sampling", "`sampling:`.", keys::sampling_keys()) +
          section("Animations", "Each item of `animations:` (needs `trajectories: all`).",
                  keys::animation_keys()) +
+         section("Regions of attraction", "`roa:` (docs/robustness.md): for every controller on "
+                 "each of `models`, what `twip roa` prints with these settings, in roa.json; "
+                 "the report tabulates the ray limits, the certified extents and the volume, "
+                 "and draws the slices.", keys::roa_keys()) +
+         section("Recovery criterion", "`roa.criterion`.", keys::recovery_criterion_keys()) +
+         section("Recovery maps", "Each item of `roa.slices` (`twip roa --slice`).",
+                 keys::roa_slice_keys()) +
+         section("Region volume", "`roa.volume` (`twip roa --box`).", keys::roa_volume_keys()) +
+         section("Parametric robustness", "`robustness:` (docs/robustness.md): for every "
+                 "controller, what `twip robustness --model exact --vary VARY` prints, in "
+                 "robustness.json; the report tabulates the bounds and the destabilising points.",
+                 keys::robustness_keys()) +
          kParameters + kind_parameters() + kParametersAfterKinds;
 }
 

@@ -41,6 +41,18 @@ const schema::Section<SamplingKeys>& sampling_keys();
 /// Each item of `animations:` (read by code: the names must exist in the experiment).
 const schema::Section<Animation>& animation_keys();
 
+/// `roa:` and `robustness:` (analysis_sections.cpp): their keys, the criterion's (from
+/// recovery_criterion_fields()), a slice's and the volume's. `models`, `scenario`, `rays`,
+/// `slices` and `volume` are read by read_roa (they need the rest of the experiment).
+const schema::Section<RoaStudy>& roa_keys();
+const schema::Section<RecoveryCriterion>& recovery_criterion_keys();
+const schema::Section<SliceRequest>& roa_slice_keys();
+const schema::Section<VolumeRequest>& roa_volume_keys();
+const schema::Section<RobustnessStudy>& robustness_keys();
+/// The sections read against the experiment read so far (its models, scenarios, robot).
+RoaStudy read_roa(const schema::Field& f, const Experiment& e);
+RobustnessStudy read_robustness(const schema::Field& f, const Experiment& e);
+
 /// A disturbance entry of its kind (type and t first, then the kind's keys).
 Disturbance read_disturbance(const schema::Field& f);
 nlohmann::json disturbance_json(const Disturbance& d);

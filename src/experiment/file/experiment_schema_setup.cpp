@@ -133,7 +133,10 @@ const std::vector<TopLevelKey>& top_level_keys() {
       {"animations", "[{scenario, controller, models: [one or two], file: NAME.gif}]"},
       {"pole_split_study", "true: pp with every 4+2 split of split_poles, on every model"},
       {"split_poles", "the six poles of the split study, 1/s"},
-      {"report", "paper or study; default study"}};
+      {"report", "paper or study; default study"},
+      {"roa", "regions of attraction of every controller (table below): roa.json"},
+      {"robustness", "robust stability margin of every controller on exact (table below): "
+                     "robustness.json"}};
   return keys;
 }
 

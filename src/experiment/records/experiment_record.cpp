@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "twip/errors.hpp"
+#include "twip/format.hpp"
 #include "twip/io/results.hpp"
 #include "twip/types.hpp"
 
@@ -106,7 +107,115 @@ DesignEntry design_entry(const Node& n) {
   return d;
 }
 
+/// {"pitch": 1, "pitch_rate": -3} => "pitch=1,pitch_rate=-3" (canonical order).
+std::string state_text(const Node& n) {
+  std::string out;
+  for (const std::string& name : state_names())
+    if (n.j.is_object() && n.j.contains(name))
+      out += (out.empty() ? "" : ",") + name + "=" + format_number(n.get<double>(name));
+  return out;
+}
+
+std::optional<double> optional_number(const Node& n, const std::string& key) {
+  if (!n.j.contains(key) || n.at(key).is_null()) return std::nullopt;
+  return n.get<double>(key);
+}
+
+RoaEntry roa_entry(const Node& n) {
+  RoaEntry e;
+  e.controller = n.get<std::string>("controller");
+  e.model = n.get<std::string>("model");
+  for (const Node& r : n.items("rays")) {
+    RoaRayEntry ray;
+    ray.direction = state_text(r.child("direction"));
+    ray.limit = r.get<double>("largest_recovered");
+    ray.bounded = !r.at("smallest_failed").is_null();
+    ray.failure = r.get<std::string>("failure");
+    e.rays.push_back(ray);
+  }
+  if (n.j.contains("certificate")) {
+    const Node c = n.child("certificate");
+    e.certified_level = c.get<double>("level");
+    const std::vector<Node> rays = c.items("rays");
+    if (rays.size() != e.rays.size()) c.fail("rays", "has another length than the entry's rays");
+    for (size_t i = 0; i < rays.size(); ++i) {
+      e.rays[i].certified_extent = optional_number(rays[i], "certified_extent");
+      e.rays[i].conservatism = optional_number(rays[i], "conservatism");
+    }
+  }
+  if (n.j.contains("certificate_note")) e.certificate_note = n.get<std::string>("certificate_note");
+  if (n.j.contains("volume")) {
+    const Node v = n.child("volume");
+    RoaVolumeEntry out;
+    out.samples = v.get<long>("samples");
+    out.recovered = v.get<long>("recovered");
+    out.fraction = v.get<double>("fraction");
+    const auto interval = v.get<std::vector<double>>("fraction_interval");
+    if (interval.size() != 2) v.fail("fraction_interval", "needs two numbers");
+    out.fraction_low = interval[0], out.fraction_high = interval[1];
+    out.confidence = v.get<double>("confidence");
+    out.volume = v.get<double>("volume");
+    out.box_volume = v.get<double>("box_volume");
+    e.volume = out;
+  }
+  if (n.j.contains("slices")) e.slices = static_cast<int>(n.items("slices").size());
+  return e;
+}
+
+RobustLoopEntry robust_loop_entry(const Node& n, const std::string& loop) {
+  RobustLoopEntry l;
+  l.loop = loop;
+  l.upper = n.get<double>("upper");
+  l.no_point = n.get<bool>("no_destabilising_point_below_limit");
+  l.lower = optional_number(n, "lower");
+  l.gap = optional_number(n, "relative_gap");
+  if (n.j.contains("destabilising_point")) {
+    const Node p = n.child("destabilising_point");
+    for (auto it = p.j.begin(); it != p.j.end(); ++it)
+      l.point.emplace_back(it.key(), p.get<double>(it.key()));
+  }
+  if (n.j.contains("lower_note")) l.lower_note = n.get<std::string>("lower_note");
+  return l;
+}
+
+RobustnessEntry robustness_entry(const Node& n) {
+  RobustnessEntry e;
+  e.controller = n.get<std::string>("controller");
+  if (n.j.contains("note")) e.note = n.get<std::string>("note");
+  for (const char* loop : {"continuous", "sampled"}) {
+    if (!n.j.contains(loop)) continue;
+    const Node l = n.child(loop);
+    e.loops.push_back(robust_loop_entry(l, loop));
+    if (!e.box.empty()) continue;
+    const Node ranges = l.child("ranges"), nominal = l.child("nominal");
+    for (auto it = ranges.j.begin(); it != ranges.j.end(); ++it) {
+      const Node r = ranges.child(it.key());
+      e.box += (e.box.empty() ? "" : ", ") + it.key() + " " + format_number(nominal.get<double>(it.key())) +
+               " −" + format_number(r.get<double>("minus")) + " +" + format_number(r.get<double>("plus"));
+    }
+  }
+  return e;
+}
+
 }  // namespace
+
+std::vector<RoaEntry> read_roa_record(const json& roa, const std::string& path) {
+  const Node top{roa, "", path};
+  if (!roa.is_array()) top.fail("entries", "is not a list");
+  std::vector<RoaEntry> out;
+  for (size_t i = 0; i < roa.size(); ++i)
+    out.push_back(roa_entry({roa[i], "[" + std::to_string(i) + "]", path}));
+  return out;
+}
+
+std::vector<RobustnessEntry> read_robustness_record(const json& robustness, const std::string& path) {
+  const Node top{robustness, "", path};
+  if (!robustness.is_array()) top.fail("entries", "is not a list");
+  std::vector<RobustnessEntry> out;
+  for (size_t i = 0; i < robustness.size(); ++i)
+    out.push_back(robustness_entry({robustness[i], "[" + std::to_string(i) + "]", path}));
+  return out;
+}
 
 LinearizationsRecord read_linearizations_record(const json& linearizations, const std::string& path) {
   const Node top{linearizations, "", path};

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -89,6 +90,59 @@ struct LinearizationsRecord {
   std::vector<ModelLinearization> models;  ///< in the file's (sorted) order
   std::vector<DesignEntry> designs;
 };
+
+/// One ray of an roa.json entry (analyse_roa's "rays" and, with a certificate, its "rays").
+struct RoaRayEntry {
+  std::string direction;  ///< "pitch=1,pitch_rate=-3"
+  double limit = 0.0;     ///< largest_recovered, the ray's scale a
+  bool bounded = true;    ///< smallest_failed is not null (a failed run was found)
+  std::string failure;
+  std::optional<double> certified_extent, conservatism;  ///< with a certificate, in the subspace
+};
+
+struct RoaVolumeEntry {
+  long samples = 0, recovered = 0;
+  double fraction = 0.0, fraction_low = 0.0, fraction_high = 0.0, confidence = 0.0;
+  double volume = 0.0, box_volume = 0.0;
+};
+
+/// One (controller, model) entry of roa.json.
+struct RoaEntry {
+  std::string controller, model;
+  std::vector<RoaRayEntry> rays;
+  std::optional<double> certified_level;  ///< the certificate's level (0: none proven)
+  std::string certificate_note;           ///< why the loop has no certificate ("" if asked and covered)
+  std::optional<RoaVolumeEntry> volume;
+  int slices = 0;
+};
+
+/// One loop (continuous or sampled) of a robustness.json entry.
+struct RobustLoopEntry {
+  std::string loop;
+  double upper = 0.0;
+  bool no_point = false;  ///< no destabilising point up to the scale limit
+  std::optional<double> lower, gap;
+  std::vector<std::pair<std::string, double>> point;  ///< (key, value); empty with no_point
+  std::string lower_note;
+};
+
+/// One controller's entry of robustness.json.
+struct RobustnessEntry {
+  std::string controller;
+  std::string box;  ///< "chassis_mass: 2.13 -1 +1" (nominal, minus, plus per key)
+  std::vector<RobustLoopEntry> loops;
+  std::string note;  ///< the loop could not be analysed (no loops then)
+};
+
+/// The files of a study's `roa:` and `robustness:` sections in its output folder
+/// (runner/analysis_phase.hpp writes them; merge copies them from the shard that has them).
+inline constexpr const char* kRoaFile = "roa.json";
+inline constexpr const char* kRobustnessFile = "robustness.json";
+
+/// roa.json and robustness.json as the reports read them.
+std::vector<RoaEntry> read_roa_record(const nlohmann::json& roa, const std::string& path);
+std::vector<RobustnessEntry> read_robustness_record(const nlohmann::json& robustness,
+                                                    const std::string& path);
 
 /// Reads the record from experiment.json's parsed JSON. Throws InputError naming `path` and
 /// the key path (`controllers[1].control_dt`) for a missing or mistyped key.

@@ -34,11 +34,10 @@ const Run* find_run(const std::vector<Run>& runs, const std::string& model, cons
 
 /// A verdict's reason: the run's own status first when it did not finish ok (a claim read
 /// on a run that lifted a wheel or fell says so, whatever the rule gave), then the rule's.
-/// The run's reason may hold "|v|": escaped, as a bare | would end the table cell.
+/// The run's reason is a table cell (table_cell).
 std::string verdict_reason(const Run& run, const std::string& rule) {
   if (run.status == "ok") return rule;
-  std::string reason;
-  for (char c : run.reason) reason += c == '|' ? std::string("\\|") : std::string(1, c);
+  const std::string reason = table_cell(run.reason);
   return "the run " + run.status + (reason.empty() ? "" : " (" + reason + ")") + "; " + rule;
 }
 
@@ -202,7 +201,7 @@ std::string paper_report_markdown(const Inputs& in) {
       << "\n";
   o << "\n";
   if (in.splits) o << splits_section(*in.splits);
-  o << model_agreement_section(in) << metrics_table(runs) << gains_section(in)
+  o << roa_section(in) << robustness_section(in) << model_agreement_section(in) << metrics_table(runs) << gains_section(in)
     << supply_section(in) << linearizations_section(in) << figures_section(in);
   return o.str();
 }

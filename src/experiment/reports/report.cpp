@@ -141,6 +141,12 @@ std::string opt(const std::optional<double>& v, int digits) {
   return v ? num(*v, digits) : "never";
 }
 
+std::string table_cell(const std::string& text) {
+  std::string cell;
+  for (char c : text) cell += c == '|' ? std::string("\\|") : std::string(1, c);
+  return cell;
+}
+
 RunMetrics shown_metrics(const RunRecord& run) { return run.metrics.value_or(RunMetrics{}); }
 
 Inputs read_inputs(const std::string& out_dir) {
@@ -153,6 +159,9 @@ Inputs read_inputs(const std::string& out_dir) {
   if (fs::exists(out_dir + "/bisection.csv", ec)) in.bisection = read_bisection_records(out_dir + "/bisection.csv");
   if (fs::exists(out_dir + "/pole_splits.csv", ec))
     in.splits = read_pole_split_records(out_dir + "/pole_splits.csv");
+  const std::string roa = out_dir + "/" + kRoaFile, robustness = out_dir + "/" + kRobustnessFile;
+  if (fs::exists(roa, ec)) in.roa = read_roa_record(read_json(roa), roa);
+  if (fs::exists(robustness, ec)) in.robustness = read_robustness_record(read_json(robustness), robustness);
   return in;
 }
 
@@ -221,6 +230,8 @@ void write_report(const std::string& out_dir, std::ostream& log, const std::atom
   run_python_script("plot_results.py", {out_dir}, out_dir + "/figures.log", log, stop);
   write_margin_data(in, out_dir, log);  // loop analysis: margins/*.csv => figures/margins_*.png
   run_python_script("plot_margins.py", {out_dir}, out_dir + "/margins.log", log, stop);
+  if (in.roa || in.robustness)  // the slices and parameter boxes => figures/roa_*, robustness_*
+    run_python_script("plot_figure.py", {"--study", out_dir}, out_dir + "/analysis_figures.log", log, stop);
   in.figures = list_files(out_dir + "/figures", ".png", "figures/");
   in.skipped_figures = skipped_figures(out_dir + "/figures/figures.json");
   in.animations = make_animations(in, out_dir, log, stop);

@@ -23,6 +23,8 @@ struct Inputs {
   std::vector<RunRecord> runs;
   std::optional<std::vector<BisectionRecord>> bisection;
   std::optional<std::vector<PoleSplitRecord>> splits;
+  std::optional<std::vector<RoaEntry>> roa;                ///< roa.json
+  std::optional<std::vector<RobustnessEntry>> robustness;  ///< robustness.json
   std::vector<std::string> figures;     ///< PNG files, relative to the folder
   std::vector<std::string> animations;  ///< GIF files written, relative to the folder
   /// Figures the plot script chose not to draw: "file: reason" (figures/figures.json "skipped").
@@ -63,6 +65,10 @@ std::string study_report_markdown(const Inputs& inputs);
 std::string outcome_section(const Inputs& inputs, const std::vector<std::string>& controllers,
                             const std::vector<std::string>& models);
 std::string failures_section(const Inputs& inputs);
+/// The `roa:` and `robustness:` sections (analysis_report.cpp): ray limits with the certified
+/// extents, volumes; robust margins with the destabilising points. "" without the file.
+std::string roa_section(const Inputs& inputs);
+std::string robustness_section(const Inputs& inputs);
 /// The contact check (issue 15): per (controller, model) with contact forces, the recoveries
 /// that lifted a wheel or needed mu_req > 0.5, and the extremes; "" when no run has contact
 /// forces (contact_report.cpp).
@@ -85,6 +91,9 @@ std::string supply_section(const Inputs& inputs);
 /// "payload.mass = 0.5 kg, scenario.x0.pitch = 0.2 rad": a run's sweep point with units.
 std::string sweep_label(const RecordLayout& layout, const std::vector<double>& values);
 std::string num(double v, int digits = 3);
+/// `text` for a Markdown table cell: each | escaped (a run's reason may hold "|v|"), as a
+/// bare | would end the cell.
+std::string table_cell(const std::string& text);
 std::string opt(const std::optional<double>& v, int digits = 3);
 std::string linearizations_section(const Inputs& inputs);
 std::string gains_section(const Inputs& inputs);

@@ -2,6 +2,7 @@
 //   (experiment)                 => designs: nominal linearizations, gains     [main thread]
 //   (designs, plan, shard)       => rows of runs.csv, bisection.csv            [worker threads]
 //   (pole_split_study)           => pole_splits.csv                            [main thread]
+//   (roa, robustness)            => roa.json, robustness.json                  [main thread]
 //   (output folder)              => figures, animations, report.md             (report.hpp)
 #include <algorithm>
 #include <filesystem>
@@ -14,6 +15,7 @@
 
 #include "../records/output_names.hpp"
 #include "../reports/report.hpp"
+#include "analysis_phase.hpp"
 #include "pole_split_phase.hpp"
 #include "run_units.hpp"
 #include "run_worker.hpp"
@@ -206,6 +208,7 @@ struct Previous {
   std::map<long, std::vector<RunRecord>> groups;  ///< complete groups of runs.csv
   std::map<std::pair<long, std::string>, BisectionRecord> bisections;  ///< (group, model)
   bool splits = false;
+  bool roa = false, robustness = false;  ///< roa.json, robustness.json complete
 };
 
 /// A table of the earlier run, read with this experiment's columns (validated).
@@ -272,6 +275,8 @@ Previous read_previous(const std::string& out_dir, const std::string& experiment
     for (BisectionRecord& b : previous_records(out_dir + "/bisection.csv", bisection_columns(layout)))
       p.bisections[{b.group, b.model}] = std::move(b);
   p.splits = fs::exists(out_dir + "/pole_splits.csv", ec);
+  p.roa = fs::exists(out_dir + "/" + kRoaFile, ec);  // written atomically: complete when there
+  p.robustness = fs::exists(out_dir + "/" + kRobustnessFile, ec);
   return p;
 }
 
@@ -402,9 +407,33 @@ void pole_split_phase(const Phases& p) {
   }
 }
 
+/// (roa:, robustness:) => roa.json, robustness.json, each written whole.
+void analysis_phases(const Phases& p) {
+  const RunOptions& o = p.options;
+  const std::atomic<bool>* stop = o.stop;
+  const long total = (p.e.roa ? 1 : 0) + (p.e.robustness ? 1 : 0);
+  try {
+    if (p.e.roa && !(o.resume && p.previous.roa))
+      write_file_atomically(p.out_dir + "/" + kRoaFile,
+                            roa_entries(p.e, p.jobs, p.log, stop).dump(1) + "\n");
+    if (p.e.robustness && !(o.resume && p.previous.robustness))
+      write_file_atomically(p.out_dir + "/" + kRobustnessFile,
+                            robustness_entries(p.e, p.log, stop).dump(1) + "\n");
+  } catch (const Interrupted&) {
+    p.interrupted("analysis sections (roa, robustness)", 0, total);
+  }
+}
+
 /// experiment.json and linearizations.json (and the folders) before any run.
 void write_preamble(const Phases& p, const std::string& experiment_json, const nlohmann::json& lin) {
   ensure_directory(p.out_dir);
+  // The phases' whole-file tables of an earlier experiment in this folder would otherwise be
+  // reported as this one's (a resumed run keeps them: experiment.json is the same).
+  if (!p.options.resume)
+    for (const std::string name : {"pole_splits.csv", kRoaFile, kRobustnessFile}) {
+      std::error_code ec;
+      std::filesystem::remove(p.out_dir + "/" + name, ec);
+    }
   if (p.context.save_trajectories) ensure_directory(p.out_dir + "/trajectories");
   write_file_atomically(p.out_dir + "/experiment.json", experiment_json);
   write_file_atomically(p.out_dir + "/linearizations.json", lin.dump(2) + "\n");
@@ -416,6 +445,7 @@ void later_phases(const Phases& p) {
   if (!p.e.bisections.empty() && o.only_run < 0) bisection_phase(p);
   if (p.e.pole_split_study && o.shard_index == 1 && o.only_run < 0 && !(o.resume && p.previous.splits))
     pole_split_phase(p);
+  if (o.shard_index == 1 && o.only_run < 0) analysis_phases(p);
   std::error_code no_marker;
   std::filesystem::remove(p.out_dir + "/interrupted.json", no_marker);
   if (o.shard_count == 1 && o.only_run < 0 && o.write_report) {

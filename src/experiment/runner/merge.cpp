@@ -4,11 +4,13 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <map>
 
 #include <nlohmann/json.hpp>
 
 #include "../records/output_names.hpp"
 #include "../reports/report.hpp"
+#include "analysis_phase.hpp"
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
 #include "twip/input_file.hpp"
@@ -57,6 +59,7 @@ struct GatheredTable {
 /// Everything merge reads from the shard folders.
 struct Shards {
   std::string experiment, linearizations, splits;
+  std::map<std::string, std::string> analyses;  ///< roa.json, robustness.json by name: text
   GatheredTable runs, bisection;
   bool any_bisection = false;
 };
@@ -96,6 +99,15 @@ void read_shard(const std::string& dir, const std::string& first, Shards& s) {
     s.any_bisection = true;
   }
   if (fs::exists(dir + "/pole_splits.csv", ec)) s.splits = read_text(dir + "/pole_splits.csv");
+  for (const char* name : {kRoaFile, kRobustnessFile}) {
+    const std::string path = dir + "/" + name;
+    if (!fs::exists(path, ec)) continue;
+    std::string text = read_text(path);  // copied only once it is a complete JSON list
+    const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+    if (!j.is_array())
+      throw input_error(path, name, dir, "not the complete JSON list twip run writes");
+    s.analyses[name] = std::move(text);
+  }
 }
 
 Shards read_shards(const std::vector<std::string>& dirs) {
@@ -287,6 +299,12 @@ void merge_shards(const std::vector<std::string>& dirs, const std::string& out_d
   const Shards s = read_shards(dirs);
   const nlohmann::json e = parse_experiment(s.experiment, dirs.front() + "/experiment.json");
   const std::vector<size_t> order = run_order(s.runs, e["counts"]["runs"].get<long>(), dirs.front());
+  for (const auto& [section, name] : {std::pair{"roa", kRoaFile}, {"robustness", kRobustnessFile}})
+    if (e.contains(section) && !e[section].is_null() && !s.analyses.count(name))
+      throw input_error(dirs.front(), name, "",
+                        std::string("the experiment has `") + section +
+                            ":` but no shard holds " + name + " (the first shard, --shard 1/N, "
+                            "writes it): rerun that shard");
   // Read (and so validated, trajectories and sidecars too) before anything is written, the
   // folder included: a damaged row or file leaves no merged folder. A folder that cannot be
   // made is refused first.
@@ -310,6 +328,7 @@ void merge_shards(const std::vector<std::string>& dirs, const std::string& out_d
   write_file_atomically(out_dir + "/runs.csv", runs);
   if (s.any_bisection) write_file_atomically(out_dir + "/bisection.csv", bisection);
   if (!s.splits.empty()) write_file_atomically(out_dir + "/pole_splits.csv", s.splits);
+  for (const auto& [name, text] : s.analyses) write_file_atomically(out_dir + "/" + name, text);
   log << "twip: merged " << dirs.size() << " shard(s), " << order.size() << " runs\n";
   check_stop(stop);
   report::write_report(out_dir, log, stop);
