@@ -21,11 +21,8 @@ constexpr const char* kControlDt = "0.005";  // every kind takes it (lqg, comple
 
 class AnalysisSections : public testing::ScratchDirTest {
  protected:
-  /// --controller's text for `kind` (gains with a gain file in the scratch directory).
   std::string controller_text(const ControllerKind& kind) {
-    if (kind.flag_form.find(':') == std::string::npos) return kind.flag_form;
-    write("K.json", "{\"K\": [[-10, -12, -60, -6, 3, 0.5], [-10, -12, -60, -6, -3, -0.5]]}");
-    return kind.flag_form.substr(0, kind.flag_form.find(':') + 1) + path("K.json").string();
+    return testing::controller_flag_text(kind.flag_form, dir_);
   }
 
   /// A study of every kind on exact with both sections (short runs, a coarse bisection).

@@ -22,11 +22,8 @@ std::map<std::string, std::string> flags_with_control_dt() { return {{"--control
 
 class FrontEndEquivalence : public testing::ScratchDirTest {
  protected:
-  /// --controller's text for `kind` (gains with a gain file in the scratch directory).
   std::string controller_text(const ControllerKind& kind) {
-    if (kind.flag_form.find(':') == std::string::npos) return kind.flag_form;
-    write("K.json", "{\"K\": [[-10, -12, -60, -6, 3, 0.5], [-10, -12, -60, -6, -3, -0.5]]}");
-    return kind.flag_form.substr(0, kind.flag_form.find(':') + 1) + path("K.json").string();
+    return testing::controller_flag_text(kind.flag_form, dir_);
   }
 };
 

@@ -84,6 +84,15 @@ inline GainMatrix default_lqr_gain(const LinearModel& lin) {
 }
 
 /// A fresh temporary directory `dir_` for each test, removed with everything in it afterwards.
+/// --controller's text for a kind spelled `flag_form` ("lqr", "gains:FILE"): as it is, or with
+/// FILE a gain file (a stabilizing 2 x 6 K) written as dir/K.json.
+inline std::string controller_flag_text(const std::string& flag_form, const std::filesystem::path& dir) {
+  const size_t colon = flag_form.find(':');
+  if (colon == std::string::npos) return flag_form;
+  std::ofstream(dir / "K.json") << "{\"K\": [[-10, -12, -60, -6, 3, 0.5], [-10, -12, -60, -6, -3, -0.5]]}";
+  return flag_form.substr(0, colon + 1) + (dir / "K.json").string();
+}
+
 class ScratchDirTest : public ::testing::Test {
  protected:
   void SetUp() override {

@@ -49,6 +49,22 @@ S read_section(const Field& f, const schema::Section<S>& keys, S s = S{}) {
   return s;
 }
 
+/// A non-empty list of distinct names out of `allowed` (`allowed_what` names it in messages).
+std::vector<std::string> model_list(const Field& f, const std::vector<std::string>& allowed,
+                                    const std::string& allowed_what) {
+  f.require_sequence();
+  if (f.node.size() == 0) f.fail("needs at least one model");
+  std::vector<std::string> out;
+  for (size_t i = 0; i < f.node.size(); ++i) {
+    const std::string name = f.item(i).string();
+    if (std::find(allowed.begin(), allowed.end(), name) == allowed.end())
+      f.item(i).fail("not one of " + allowed_what);
+    if (std::find(out.begin(), out.end(), name) != out.end()) f.item(i).fail("given twice");
+    out.push_back(name);
+  }
+  return out;
+}
+
 }  // namespace
 
 const schema::Section<RecoveryCriterion>& recovery_criterion_keys() {
@@ -177,34 +193,9 @@ RoaStudy read_roa(const schema::Field& f, const Experiment& e) {
   r.models = e.models;
   r.scenario = e.scenarios.front().name;
   r = read_section(f, roa_keys(), r);
-  if (f.has("models")) {
-    const Field m = f.child("models");
-    m.require_sequence();
-    if (m.node.size() == 0) m.fail("needs at least one model");
-    r.models.clear();
-    for (size_t i = 0; i < m.node.size(); ++i) {
-      const std::string name = m.item(i).string();
-      if (std::find(e.models.begin(), e.models.end(), name) == e.models.end())
-        m.item(i).fail("not one of the experiment's models");
-      if (std::find(r.models.begin(), r.models.end(), name) != r.models.end())
-        m.item(i).fail("given twice");
-      r.models.push_back(name);
-    }
-  }
+  if (f.has("models")) r.models = model_list(f.child("models"), e.models, "the experiment's models");
   r.map_models = {r.models.front()};
-  if (f.has("map_models")) {
-    const Field m = f.child("map_models");
-    m.require_sequence();
-    r.map_models.clear();
-    for (size_t i = 0; i < m.node.size(); ++i) {
-      const std::string name = m.item(i).string();
-      if (std::find(r.models.begin(), r.models.end(), name) == r.models.end())
-        m.item(i).fail("not one of roa.models");
-      if (std::find(r.map_models.begin(), r.map_models.end(), name) != r.map_models.end())
-        m.item(i).fail("given twice");
-      r.map_models.push_back(name);
-    }
-  }
+  if (f.has("map_models")) r.map_models = model_list(f.child("map_models"), r.models, "roa.models");
   if (f.has("scenario")) {
     r.scenario = f.child("scenario").string();
     if (std::none_of(e.scenarios.begin(), e.scenarios.end(),

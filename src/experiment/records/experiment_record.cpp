@@ -197,24 +197,24 @@ RobustnessEntry robustness_entry(const Node& n) {
   return e;
 }
 
-}  // namespace
-
-std::vector<RoaEntry> read_roa_record(const json& roa, const std::string& path) {
-  const Node top{roa, "", path};
-  if (!roa.is_array()) top.fail("entries", "is not a list");
-  std::vector<RoaEntry> out;
-  for (size_t i = 0; i < roa.size(); ++i)
-    out.push_back(roa_entry({roa[i], "[" + std::to_string(i) + "]", path}));
+/// A JSON list of entries, each read by `entry` (its node named "[i]").
+template <class Entry>
+std::vector<Entry> entries_of(const json& list, const std::string& path, Entry (*entry)(const Node&)) {
+  const Node top{list, "", path};
+  if (!list.is_array()) top.fail("entries", "is not a list");
+  std::vector<Entry> out;
+  for (size_t i = 0; i < list.size(); ++i) out.push_back(entry({list[i], "[" + std::to_string(i) + "]", path}));
   return out;
 }
 
+}  // namespace
+
+std::vector<RoaEntry> read_roa_record(const json& roa, const std::string& path) {
+  return entries_of(roa, path, roa_entry);
+}
+
 std::vector<RobustnessEntry> read_robustness_record(const json& robustness, const std::string& path) {
-  const Node top{robustness, "", path};
-  if (!robustness.is_array()) top.fail("entries", "is not a list");
-  std::vector<RobustnessEntry> out;
-  for (size_t i = 0; i < robustness.size(); ++i)
-    out.push_back(robustness_entry({robustness[i], "[" + std::to_string(i) + "]", path}));
-  return out;
+  return entries_of(robustness, path, robustness_entry);
 }
 
 LinearizationsRecord read_linearizations_record(const json& linearizations, const std::string& path) {
