@@ -104,3 +104,40 @@ TEST_F(IdentificationCli, CompareReproducesTheLogOnlyWithTheTrueRobot) {
 
 }  // namespace
 }  // namespace twip
+
+namespace twip {
+namespace {
+
+// A log run with an excitation: replayed (the same keys and seed, so the same bits at the same
+// control instants) the model reproduces it to the log's 10 printed digits and the integrator's
+// tolerance, as an unexcited log is reproduced above (1e-5); without it, the simulated run
+// lacks the measured run's 1.5 V PRBS and the pitch NRMSE is of order 1.
+TEST_F(IdentificationCli, CompareReplaysTheLogsExcitation) {
+  const std::string excitation = "prbs:amplitude=1.5,bit_period=0.02,seed=7,from=0.1";
+  const testing::RunResult logged = testing::run_cli(
+      {"simulate", "--model", "exact", "--controller", "lqr", "--control-dt", "0.005", "--sample-dt",
+       "0.005", "--x0", "pitch=0.05", "--excitation", excitation, "--duration", "3", "-o",
+       path("excited.csv").string()},
+      dir_);
+  ASSERT_EQ(logged.exit_code, 0) << testing::describe(logged);
+  const std::vector<std::string> compare{"compare", path("excited.csv").string(), "--model", "exact",
+                                         "--controller", "lqr", "--control-dt", "0.005", "--json"};
+  std::vector<std::string> replayed = compare;
+  replayed.insert(replayed.end(), {"--excitation", excitation});
+  const testing::RunResult with = testing::run_cli(replayed, dir_), without = testing::run_cli(compare, dir_);
+  ASSERT_EQ(with.exit_code, 0) << testing::describe(with);
+  ASSERT_EQ(without.exit_code, 0) << testing::describe(without);
+  const nlohmann::json a = nlohmann::json::parse(with.out), b = nlohmann::json::parse(without.out);
+  for (const char* channel : {"v", "pitch", "pitch_rate"}) {
+    EXPECT_LT(a["nrmse"][channel].get<double>(), 1e-5) << channel;
+    EXPECT_GT(b["nrmse"][channel].get<double>(), 0.1) << channel;
+  }
+  // Refused as simulate refuses it: a bad key names --excitation.
+  replayed.back() = "prbs:amplitude=-1";
+  const testing::RunResult bad = testing::run_cli(replayed, dir_);
+  EXPECT_EQ(bad.exit_code, 2) << testing::describe(bad);
+  EXPECT_NE(bad.err.find("amplitude"), std::string::npos) << bad.err;
+}
+
+}  // namespace
+}  // namespace twip

@@ -15,6 +15,9 @@ namespace {
 
 // Flags several commands take, each declared once.
 Flag model_flag() { return {"--model", "NAME", "the model: " + one_of(model_names()) + " (required)"}; }
+/// The excitation a run adds (simulate) or a log was run with (compare replays it).
+const Flag kExcitation{"--excitation", "TYPE:amplitude=A,...",
+                       "prbs or multisine added to the command (keys of scenario.excitation)"};
 const Flag kParams{"--params", "FILE", "robot parameter file (default: the paper's robot, models/paper.yaml)"};
 const Flag kSet{"--set", "KEY=VALUE", "a robot parameter (chassis_mass=1.5 or robot.chassis_mass=1.5)", true};
 const Flag kAbout{"--about", "v=..,heading_rate=..,slope=..",
@@ -74,7 +77,7 @@ std::map<std::string, CommandFlags> make_table() {
        {"--duration", "T", "simulated time, s (default 10)"},
        {"--stop-pitch", "RAD", "beyond this tilt the robot fell: the run stops (default 1.2)"},
        {"--sample-dt", "DT", "output sample period, s (default 0.01)"},
-       {"--excitation", "TYPE:amplitude=A,...", "prbs or multisine added to the command (keys of scenario.excitation)"},
+       kExcitation,
        {"--about", "v=V,heading_rate=W,slope=A",
         "u = u_trim - K (y - y_ref) designed at that trim, s_ref = V t, heading_ref = W t, on slope A"},
        {"-o", "OUT.csv", "the trajectory (required); OUT.csv.json beside it says what it is"}},
@@ -107,6 +110,8 @@ std::map<std::string, CommandFlags> make_table() {
                     {"--json", "", "the result as JSON on one line"}},
                    kModelOptionFlags};
   t["compare"] = {{model_flag(), kParams, kSet,
+                   {kExcitation.name, kExcitation.value,
+                    "the log's excitation, replayed on the model (the same keys and seed: the same signal)"},
                    {"-o", "OUT.csv", "measured and simulated columns side by side (atomically)"},
                    {"--plot", "FILE.png", "measured vs simulated per channel with its NRMSE as a PNG; FILE.png.json beside it"},
                    {"--json", "", "the NRMSE per channel as JSON on one line"}},

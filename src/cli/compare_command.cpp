@@ -70,6 +70,10 @@ int compare_command(int argc, char** argv, std::ostream& info) {
   run.options = model_options_from(a, {run.model, a.get("--design-model", run.model)});
   run.controller = controller_from(a, run.model);
   run.scenario.name = "log " + log_path;
+  if (a.has("--excitation")) {  // the log's own; validated with the run's scenario
+    run.scenario.scenario.excitation = excitation_from(a.get("--excitation"));
+    validate_scenario(run.scenario.scenario, "command line", as_flag);
+  }
   for (const char* flag : {"-o", "--plot"})
     if (a.has(flag)) require_distinct_output(a.get(flag), {{"LOG.csv", log_path}, {"--params", a.get("--params")}});
   const IdentificationLog log = read_identification_log(log_path);

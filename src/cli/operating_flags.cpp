@@ -1,7 +1,9 @@
 #include "operating_flags.hpp"
 
+#include <algorithm>
 #include <map>
 
+#include "../experiment/file/experiment_schema.hpp"
 #include "model_flags.hpp"
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
@@ -63,6 +65,32 @@ std::vector<std::string> controller_flags() {
   std::vector<std::string> flags{"--controller"};
   for (const ControllerKeyFlag& flag : controller_key_flags()) flags.push_back(flag.flag);
   return flags;
+}
+
+Excitation excitation_from(const std::string& text) {
+  const std::size_t colon = text.find(':');
+  YAML::Node node(YAML::NodeType::Map);
+  const auto set = [&node](const std::string& key, const std::string& value) {
+    node[key] = value;
+    node[key].SetTag("?");  // a plain scalar, as the file's reader sees one
+  };
+  set("type", text.substr(0, colon));
+  std::size_t begin = colon == std::string::npos ? text.size() : colon + 1;
+  while (begin < text.size()) {
+    const std::size_t comma = std::min(text.find(',', begin), text.size());
+    const std::string item = text.substr(begin, comma - begin);
+    const std::size_t equals = item.find('=');
+    if (equals == std::string::npos || equals == 0)
+      throw input_error("command line", "--excitation", shorten_for_message(item),
+                        "expected TYPE:key=value,... (keys of scenario.excitation)");
+    set(item.substr(0, equals), item.substr(equals + 1));
+    begin = comma + 1;
+  }
+  const yaml::Field field{node, "--excitation", "command line"};
+  field.only_keys(schema::names(experiment_schema::excitation_keys()));
+  Excitation e;
+  schema::read(field, experiment_schema::excitation_keys(), e);
+  return e;
 }
 
 }  // namespace twip::cli

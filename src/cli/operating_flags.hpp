@@ -9,6 +9,7 @@
 #include "args.hpp"
 #include "twip/design/trim.hpp"
 #include "twip/experiment/controller_spec.hpp"
+#include "twip/sim/excitation.hpp"
 
 namespace twip::cli {
 
@@ -28,6 +29,11 @@ ControllerSpec controller_from(const Args& args, const std::string& model);
 /// controller_from for a command that needs a controller: --controller missing is refused
 /// naming the kinds.
 ControllerSpec required_controller_from(const Args& args, const std::string& model);
+/// --excitation TYPE:key=value,... (`twip simulate`, and `twip compare` replaying a log's) =>
+/// the scenario's excitation, read through the file's `scenario.excitation` keys
+/// (experiment_schema::excitation_keys(): the same names, units, checks and messages).
+Excitation excitation_from(const std::string& text);
+
 /// The flags controller_from() reads, for parse_args.
 std::vector<std::string> controller_flags();
 

@@ -3,7 +3,6 @@
 #include <iostream>
 #include <optional>
 
-#include "../experiment/file/experiment_schema.hpp"
 #include "command_flags.hpp"
 #include "commands.hpp"
 #include "model_flags.hpp"
@@ -22,35 +21,6 @@
 namespace twip::cli {
 namespace {
 
-/// --excitation TYPE:key=value,... => the scenario's excitation, read through the file's
-/// `scenario.excitation` keys (experiment_schema::excitation_keys(): the same names, units,
-/// checks and messages; validated with the scenario).
-Excitation excitation_from(const std::string& text) {
-  const std::size_t colon = text.find(':');
-  YAML::Node node(YAML::NodeType::Map);
-  const auto set = [&node](const std::string& key, const std::string& value) {
-    node[key] = value;
-    node[key].SetTag("?");  // a plain scalar, as the file's reader sees one
-  };
-  set("type", text.substr(0, colon));
-  std::size_t begin = colon == std::string::npos ? text.size() : colon + 1;
-  while (begin < text.size()) {
-    const std::size_t comma = std::min(text.find(',', begin), text.size());
-    const std::string item = text.substr(begin, comma - begin);
-    const std::size_t equals = item.find('=');
-    if (equals == std::string::npos || equals == 0)
-      throw input_error("command line", "--excitation", shorten_for_message(item),
-                        "expected TYPE:key=value,... (keys of scenario.excitation)");
-    set(item.substr(0, equals), item.substr(equals + 1));
-    begin = comma + 1;
-  }
-  const yaml::Field field{node, "--excitation", "command line"};
-  field.only_keys(schema::names(experiment_schema::excitation_keys()));
-  Excitation e;
-  schema::read(field, experiment_schema::excitation_keys(), e);
-  return e;
-}
-
 /// --x0, --voltage-offset, --duration, --stop-pitch, --sample-dt => a validated scenario.
 Scenario scenario_from(const Args& a) {
   Scenario scenario;
@@ -64,7 +34,7 @@ Scenario scenario_from(const Args& a) {
     scenario.voltage_offset_V = Input(v.count("R") ? v.at("R") : 0.0, v.count("L") ? v.at("L") : 0.0);
     scenario.voltage_offset_from_s = v.count("from") ? v.at("from") : 0.0;
   }
-  if (a.has("--excitation")) scenario.excitation = excitation_from(a.get("--excitation"));
+  if (a.has("--excitation")) scenario.excitation = excitation_from(a.get("--excitation"));  // shared
   scenario.duration_s = a.number("--duration", scenario.duration_s);
   scenario.stop_pitch_rad = a.number("--stop-pitch", scenario.stop_pitch_rad);
   scenario.output_period_s = a.number("--sample-dt", scenario.output_period_s);

@@ -5,6 +5,7 @@
 
 #include "bindings.hpp"
 #include "controllers.hpp"
+#include "scenario.hpp"
 #include "twip/cpu_count.hpp"
 #include "twip/identification/compare.hpp"
 #include "twip/identification/identify.hpp"
@@ -62,7 +63,8 @@ py::dict identify_logs(const std::string& model, const std::optional<RobotParams
 }
 
 py::dict compare_log(const std::string& log_path, const std::string& model,
-                     const std::optional<RobotParams>& params, const py::object& controller) {
+                     const std::optional<RobotParams>& params, const py::object& controller,
+                     const py::object& excitation) {
   const std::string source = "twip.compare";
   if (!controller.is_none() && !py::isinstance<BuiltInController>(controller))
     throw input_error(source, "controller", repr_for_message(controller),
@@ -76,6 +78,9 @@ py::dict compare_log(const std::string& log_path, const std::string& model,
   run.controller.design_robot = run.robot;  // the estimators' geometry, as the CLI's --params
   run.given_K = c.gain;
   run.site = {source, "design_point"};
+  ScenarioArguments scenario;  // only the excitation: read (and checked) as twip.simulate's
+  scenario.excitation = excitation;
+  run.scenario.scenario.excitation = scenario_from(scenario, source).excitation;
   const IdentificationLog log = read_identification_log(log_path);
   Comparison out;
   {
@@ -103,9 +108,11 @@ void bind_identification(py::module_& m) {
         "unidentifiable [{keys, combination, ...}], fit / validation [{log, nrmse}], fitted "
         "(a RobotParams).");
   m.def("compare", &compare_log, py::arg("log"), py::arg("model"), py::arg("params") = py::none(),
-        py::arg("controller") = py::none(),
-        "compare(log, model, params=None, controller=None): the controller run on the model from "
-        "the log's first state over its span, as `twip compare` (docs/identification.md). Returns "
+        py::arg("controller") = py::none(), py::kw_only(), py::arg("excitation") = py::none(),
+        "compare(log, model, params=None, controller=None, *, excitation=None): the controller "
+        "run on the model from the log's first state over its span, with the log's excitation "
+        "replayed when given ({type, amplitude, ...}, as twip.simulate's), as `twip compare` "
+        "(docs/identification.md). Returns "
         "a dict: t, measured, simulated (rows = the log's instants, columns = channels), "
         "channels, nrmse {channel: value}, status, reason.");
 }

@@ -59,6 +59,23 @@ def test_compare_equals_the_cli(log):
     assert result["nrmse"]["pitch"] > 1e-2
 
 
+def test_compare_replays_an_excitation_as_the_cli_does(tmp_path):
+    log = str(tmp_path / "excited.csv")
+    run_cli("simulate", "--model", "exact", "--controller", "lqr", "--control-dt", "0.005",
+            "--sample-dt", "0.005", "--duration", "2", "--x0", "pitch=0.05",
+            "--excitation", "prbs:amplitude=1.5,bit_period=0.02,seed=7", "-o", log)
+    result = twip.compare(log, "exact", controller=twip.Controller("lqr", control_dt=0.005),
+                          excitation={"type": "prbs", "amplitude": 1.5, "bit_period": 0.02, "seed": 7})
+    cli = json.loads(run_cli("compare", log, "--model", "exact", "--controller", "lqr",
+                             "--control-dt", "0.005", "--excitation",
+                             "prbs:amplitude=1.5,bit_period=0.02,seed=7", "--json").stdout)
+    assert result["nrmse"] == cli["nrmse"]
+    assert result["nrmse"]["pitch"] < 1e-5  # the log reproduced (tests/test_identification_cli.cpp)
+    with pytest.raises(ValueError, match="excitation"):
+        twip.compare(log, "exact", controller=twip.Controller("lqr", control_dt=0.005),
+                     excitation={"type": "prbs", "amplitude": -1})
+
+
 def test_excitation_keyword_equals_the_cli_flag(tmp_path):
     path = str(tmp_path / "cli.csv")
     run_cli("simulate", "--model", "reduced", "--controller", "lqr", "--control-dt", "0.005",
