@@ -412,15 +412,17 @@ void analysis_phases(const Phases& p) {
   const RunOptions& o = p.options;
   const std::atomic<bool>* stop = o.stop;
   const long total = (p.e.roa ? 1 : 0) + (p.e.robustness ? 1 : 0);
+  long done = 0;  // the files complete (interrupted.json's count)
   try {
     if (p.e.roa && !(o.resume && p.previous.roa))
       write_file_atomically(p.out_dir + "/" + kRoaFile,
                             roa_entries(p.e, p.jobs, p.log, stop).dump(1) + "\n");
+    done += p.e.roa ? 1 : 0;
     if (p.e.robustness && !(o.resume && p.previous.robustness))
       write_file_atomically(p.out_dir + "/" + kRobustnessFile,
                             robustness_entries(p.e, p.log, stop).dump(1) + "\n");
   } catch (const Interrupted&) {
-    p.interrupted("analysis sections (roa, robustness)", 0, total);
+    p.interrupted("analysis sections (roa, robustness)", done, total);
   }
 }
 
