@@ -25,6 +25,10 @@ if(TWIP_SANITIZE AND NOT TWIP_SANITIZE STREQUAL "OFF")
   endif()
   add_compile_options("$<$<COMPILE_LANGUAGE:C,CXX>:${_twip_san_flags}>")
   add_link_options("-fsanitize=${TWIP_SANITIZE}")
+  # Executables not position-independent: an instrumented PIE `twip` (200+ MB) spends most of
+  # its 0.45 s start applying 2 million relative relocations, and the tests start it thousands
+  # of times; linked -no-pie the relocations are resolved at link time.
+  add_link_options("$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:-no-pie>")
   message(STATUS "twip: sanitizers ${TWIP_SANITIZE}")
 endif()
 if(TWIP_FUZZ)

@@ -36,7 +36,7 @@ nlohmann::json comparison_json(const Comparison& c, const std::string& log, cons
   const Trajectory& t = c.run.run.trajectory;
   return {{"log", log}, {"model", model}, {"controller", c.run.controller.label},
           {"status", to_string(t.status)}, {"reason", t.reason},
-          {"samples", c.t_s.size()}, {"nrmse", nrmse}};
+          {"samples", c.t_s.size()}, {"reference", c.reference_columns}, {"nrmse", nrmse}};
 }
 
 /// The figure's data: the command's JSON plus the series, channel by channel.
@@ -86,7 +86,8 @@ int compare_command(int argc, char** argv, std::ostream& info) {
     std::cout << out.dump() << "\n";
   } else {
     std::cout << "twip compare: " << run.model << " / " << c.run.controller.label << " on " << log_path
-              << ": run " << out["status"].get<std::string>() << ", " << c.t_s.size() << " samples\n";
+              << ": run " << out["status"].get<std::string>() << ", " << c.t_s.size() << " samples, "
+              << (c.reference_columns.empty() ? "the controller's reference" : "the log's reference") << "\n";
     for (size_t j = 0; j < c.channels.size(); ++j)
       std::cout << "  NRMSE " << c.channels[j] << " " << format_number(c.nrmse[j]) << "\n";
   }

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <limits>
 
+#include "twip/errors.hpp"
+#include "twip/format.hpp"
+
 namespace twip {
 namespace {
 
@@ -32,7 +35,56 @@ double nrmse_of(const Eigen::VectorXd& measured, const Eigen::VectorXd& simulate
   return spread > 0 ? (measured - simulated).norm() / spread : std::numeric_limits<double>::quiet_NaN();
 }
 
+/// One channel pair of the reference (position s or heading, its rate v or heading_rate):
+/// whether the log has them, and the continuation of the position since the last point.
+struct ReferenceChannel {
+  int position, rate;
+  bool position_logged, rate_logged;
+  double at_point = 0.0, rate_held = 0.0, t_point = 0.0;
+
+  double continued(double t) const { return at_point + rate_held * (t - t_point); }
+};
+
 }  // namespace
+
+std::optional<Reference> reference_from_log(const IdentificationLog& log) {
+  const auto& logged = log.reference_logged;
+  if (std::find(logged.begin(), logged.end(), true) == logged.end()) return std::nullopt;
+  ReferenceChannel channels[] = {{kS, kV, logged[kS], logged[kV]},
+                                 {kHeading, kHeadingRate, logged[kHeading], logged[kHeadingRate]}};
+  Reference reference;
+  const double early = kReferenceLead * median_interval(log);
+  for (size_t k = 0; k < log.t_s.size(); ++k) {
+    const double t = k == 0 ? 0.0 : log.t_s[k] - log.t_s.front() - early;
+    const State& r = log.reference[k];
+    ReferencePoint p;
+    p.t_s = t;
+    bool changed = k == 0;
+    for (ReferenceChannel& c : channels) {
+      const double rate = c.rate_logged ? r[c.rate] : 0.0;
+      double position = c.continued(t);
+      if (k == 0) position = c.position_logged ? r[c.position] : log.y.front()[c.position];
+      else if (c.position_logged && std::abs(r[c.position] - position) > kReferenceStepTolerance)
+        position = r[c.position];
+      const bool steps = k == 0 || position != c.continued(t);
+      if (steps) (c.position == kS ? p.s_m : p.heading_rad) = position;
+      changed = changed || steps || rate != c.rate_held;
+      (c.rate == kV ? p.v_mps : p.heading_rate_radps) = rate;
+      if (k == 0 || steps || rate != c.rate_held) {
+        c.at_point = position;
+        c.rate_held = rate;
+        c.t_point = t;
+      }
+    }
+    if (changed) reference.points.push_back(p);
+  }
+  if (reference.points.size() > kMaxReferencePoints)
+    throw input_error(log.source, "reference columns", std::to_string(reference.points.size()) + " changes",
+                      "a reference of at most " + std::to_string(kMaxReferencePoints) +
+                          " points (one per row where v_ref or heading_rate_ref changes or s_ref / "
+                          "heading_ref steps); shorten the log");
+  return reference;
+}
 
 Comparison compare_with_log(const IdentificationLog& log, RunSpecification spec) {
   const double t0 = log.t_s.front();
@@ -41,6 +93,11 @@ Comparison compare_with_log(const IdentificationLog& log, RunSpecification spec)
   scenario.duration_s = log.t_s.back() - t0;
   scenario.output_period_s = std::min(0.01, median_interval(log));
   Comparison c;
+  if (std::optional<Reference> reference = reference_from_log(log)) {
+    spec.controller.options.reference = std::move(*reference);  // the run's reference
+    for (const LogReferenceColumn& column : log_reference_columns())
+      if (log.reference_logged[static_cast<size_t>(column.state_index)]) c.reference_columns.push_back(column.name);
+  }
   c.run = run_pipeline(spec);
   const std::vector<Observation>& samples = c.run.run.trajectory.samples;
   std::vector<int> columns;

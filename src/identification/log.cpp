@@ -19,10 +19,16 @@ namespace {
 constexpr InputFileKind kLogFile{"log CSV", std::size_t{1} << 31,
                                  "a log is one header line and one row per sample"};
 
-/// Where a log column goes: t, a voltage, a state channel, or nowhere (ignored).
+/// Where a log column goes: t, a voltage, a state channel, a reference channel, or nowhere.
 struct ColumnRole {
-  enum Kind { ignored, time, voltage, state } kind = ignored;
+  enum Kind { ignored, time, voltage, state, reference } kind = ignored;
   int index = 0;
+};
+
+/// A column the reader knows: a trajectory column's or a reference column's name and unit.
+struct KnownColumn {
+  std::string name, unit;
+  ColumnRole role;
 };
 
 std::string lower(std::string s) {
@@ -39,14 +45,14 @@ std::pair<std::string, std::optional<std::string>> split_unit(const std::string&
   return {name, cell.substr(open + 1, cell.size() - open - 2)};
 }
 
-/// A name that is a trajectory column's in another case or with a unit word appended
-/// ("Pitch", "pitch_deg", "t_ms"): the user meant that column in other units or spelling,
-/// and ignoring it would silently drop a channel.
-const TrajectoryColumn* misspelled_column(const std::string& name) {
+/// A name that is a known column's in another case or with a unit word appended ("Pitch",
+/// "pitch_deg", "t_ms", "V_REF"): the user meant that column in other units or spelling, and
+/// ignoring it would silently drop a channel.
+const KnownColumn* misspelled_column(const std::string& name, const std::vector<KnownColumn>& columns) {
   static const char* const kUnitWords[] = {"deg", "degps", "dps", "rad", "rads", "radps", "m",
                                            "mm", "cm", "mps", "s", "ms", "us", "v", "mv", "rpm"};
   const std::string low = lower(name);
-  for (const TrajectoryColumn& c : trajectory_columns()) {
+  for (const KnownColumn& c : columns) {
     const std::string known = lower(c.name);
     if (low == known) return &c;
     for (const char* unit : kUnitWords)
@@ -64,6 +70,18 @@ ColumnRole role_of(const TrajectoryColumn& c) {
   return {};
 }
 
+/// The trajectory columns, then the reference columns.
+const std::vector<KnownColumn>& known_columns() {
+  static const std::vector<KnownColumn> columns = [] {
+    std::vector<KnownColumn> out;
+    for (const TrajectoryColumn& c : trajectory_columns()) out.push_back({c.name, c.unit, role_of(c)});
+    for (const LogReferenceColumn& c : log_reference_columns())
+      out.push_back({c.name, c.unit, {ColumnRole::reference, c.state_index}});
+    return out;
+  }();
+  return columns;
+}
+
 /// The role of each header cell; notes for ignored ones. Throws for wrong names and units.
 std::vector<ColumnRole> header_roles(const std::vector<std::string>& header,
                                      const std::string& source, std::vector<std::string>& notes) {
@@ -72,10 +90,11 @@ std::vector<ColumnRole> header_roles(const std::vector<std::string>& header,
   for (const std::string& cell : header) {
     const auto [name, unit] = split_unit(cell);
     const std::string& column = name;  // a structured binding cannot be captured (clang 14)
-    const auto known = std::find_if(trajectory_columns().begin(), trajectory_columns().end(),
-                                    [&](const TrajectoryColumn& c) { return c.name == column; });
-    if (known == trajectory_columns().end()) {
-      if (const TrajectoryColumn* meant = misspelled_column(name))
+    const std::vector<KnownColumn>& columns = known_columns();
+    const auto known = std::find_if(columns.begin(), columns.end(),
+                                    [&](const KnownColumn& c) { return c.name == column; });
+    if (known == columns.end()) {
+      if (const KnownColumn* meant = misspelled_column(name, columns))
         throw input_error(source + ": line 1", "column", shorten_for_message(cell),
                           "not a log column name; did you mean " + meant->name + " (" +
                               meant->unit + ")? Columns use twip's names and units");
@@ -86,7 +105,7 @@ std::vector<ColumnRole> header_roles(const std::vector<std::string>& header,
     if (unit && *unit != known->unit)
       throw input_error(source + ": line 1", known->name, shorten_for_message(*unit),
                         "wrong unit: the log's " + known->name + " is in " + known->unit);
-    roles.push_back(role_of(*known));
+    roles.push_back(known->role);
     if (roles.back().kind == ColumnRole::ignored) unused += (unused.empty() ? "" : ", ") + known->name;
   }
   if (!unused.empty()) notes.push_back(source + ": columns " + unused + " ignored (not used for identification)");
@@ -117,7 +136,7 @@ void require_columns(const std::vector<ColumnRole>& roles, const std::string& so
 /// Fills row `r` of the table into the log; `line` names it in messages.
 void read_row(const std::vector<std::string>& cells, const std::vector<std::string>& header,
               const std::vector<ColumnRole>& roles, const std::string& at, IdentificationLog& log) {
-  State y = State::Zero();
+  State y = State::Zero(), reference = State::Zero();
   Input u = Input::Zero();
   double t = 0.0;
   for (size_t c = 0; c < cells.size(); ++c) {
@@ -125,6 +144,7 @@ void read_row(const std::vector<std::string>& cells, const std::vector<std::stri
     const double value = parse_number(cells[c], at, header[c]);
     if (roles[c].kind == ColumnRole::time) t = value;
     else if (roles[c].kind == ColumnRole::voltage) u[roles[c].index] = value;
+    else if (roles[c].kind == ColumnRole::reference) reference[roles[c].index] = value;
     else y[roles[c].index] = value;
   }
   if (!log.t_s.empty() && !(t > log.t_s.back()))
@@ -133,6 +153,8 @@ void read_row(const std::vector<std::string>& cells, const std::vector<std::stri
   log.t_s.push_back(t);
   log.voltages.push_back(u);
   log.y.push_back(y);
+  if (std::find(log.reference_logged.begin(), log.reference_logged.end(), true) != log.reference_logged.end())
+    log.reference.push_back(reference);
 }
 
 /// Marks the intervals longer than kGapFactor median intervals as gaps, with a note each.
@@ -152,6 +174,14 @@ void mark_gaps(IdentificationLog& log) {
 
 }  // namespace
 
+const std::array<LogReferenceColumn, 4>& log_reference_columns() {
+  static const std::array<LogReferenceColumn, 4> columns{{{"s_ref", "m", kS},
+                                                          {"v_ref", "m/s", kV},
+                                                          {"heading_ref", "rad", kHeading},
+                                                          {"heading_rate_ref", "rad/s", kHeadingRate}}};
+  return columns;
+}
+
 bool has_prediction_channels(const IdentificationLog& log) {
   return log.measured[1] && log.measured[2] && log.measured[3] && log.measured[5];
 }
@@ -164,6 +194,7 @@ IdentificationLog parse_identification_log(const std::string& text, const std::s
   require_columns(roles, source);
   for (const ColumnRole& r : roles)
     if (r.kind == ColumnRole::state) log.measured[static_cast<size_t>(r.index)] = true;
+    else if (r.kind == ColumnRole::reference) log.reference_logged[static_cast<size_t>(r.index)] = true;
   for (size_t r = 0; r < table.rows.size(); ++r)
     read_row(table.rows[r], table.header, roles, source + ": line " + std::to_string(r + 2), log);
   if (log.t_s.size() < 3)

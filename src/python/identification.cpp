@@ -92,7 +92,8 @@ py::dict compare_log(const std::string& log_path, const std::string& model,
   const Trajectory& t = out.run.run.trajectory;
   return py::dict(py::arg("t") = out.t_s, py::arg("channels") = out.channels,
                   py::arg("measured") = out.measured, py::arg("simulated") = out.simulated,
-                  py::arg("nrmse") = nrmse, py::arg("status") = std::string(to_string(t.status)),
+                  py::arg("nrmse") = nrmse, py::arg("reference") = out.reference_columns,
+                  py::arg("status") = std::string(to_string(t.status)),
                   py::arg("reason") = t.reason);
 }
 
@@ -114,7 +115,8 @@ void bind_identification(py::module_& m) {
         "replayed when given ({type, amplitude, ...}, as twip.simulate's), as `twip compare` "
         "(docs/identification.md). Returns "
         "a dict: t, measured, simulated (rows = the log's instants, columns = channels), "
-        "channels, nrmse {channel: value}, status, reason.");
+        "channels, nrmse {channel: value}, reference (the log's reference columns the run "
+        "followed; [] = the controller's own), status, reason.");
 }
 
 }  // namespace twip::python

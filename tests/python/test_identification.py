@@ -76,6 +76,23 @@ def test_compare_replays_an_excitation_as_the_cli_does(tmp_path):
                      excitation={"type": "prbs", "amplitude": -1})
 
 
+def test_compare_follows_a_logged_reference_as_the_cli_does(log, tmp_path):
+    """A v_ref column: both front ends replay it through the one library function."""
+    lines = open(log).read().splitlines()
+    rows = [lines[0] + ",v_ref"] + [line + (",0.2" if float(line.split(",")[0]) >= 0.5 else ",0")
+                                    for line in lines[1:]]
+    driven = tmp_path / "driven.csv"
+    driven.write_text("\n".join(rows) + "\n")
+    result = twip.compare(str(driven), "exact", controller=twip.Controller("lqr", control_dt=0.005))
+    cli = json.loads(run_cli("compare", str(driven), "--model", "exact", "--controller", "lqr",
+                             "--control-dt", "0.005", "--json").stdout)
+    assert result["reference"] == cli["reference"] == ["v_ref"]
+    assert result["nrmse"] == cli["nrmse"]
+    plain = twip.compare(log, "exact", controller=twip.Controller("lqr", control_dt=0.005))
+    assert plain["reference"] == []
+    assert result["nrmse"]["v"] != plain["nrmse"]["v"]  # the 0.2 m/s reference was followed
+
+
 def test_excitation_keyword_equals_the_cli_flag(tmp_path):
     path = str(tmp_path / "cli.csv")
     run_cli("simulate", "--model", "reduced", "--controller", "lqr", "--control-dt", "0.005",

@@ -12,6 +12,17 @@
 
 namespace twip {
 
+/// A column of the reference the robot's controller followed, which a log may carry beside the
+/// trajectory columns (docs/identification.md, "The log format"): s_ref, v_ref, heading_ref,
+/// heading_rate_ref, the reference of canonical state `state_index`, in that state's unit.
+struct LogReferenceColumn {
+  const char* name;
+  const char* unit;
+  int state_index;
+};
+/// The four reference columns, declared once (the reader and the docs use this list).
+const std::array<LogReferenceColumn, 4>& log_reference_columns();
+
 /// A log as read: rows in time order, the measured state channels, and what was ignored.
 struct IdentificationLog {
   std::string source;          ///< the file (messages and reports name it)
@@ -19,6 +30,11 @@ struct IdentificationLog {
   std::vector<Input> voltages; ///< [V_R, V_L] applied from t_s[k] until t_s[k + 1], V
   std::vector<State> y;        ///< canonical state; an unmeasured channel holds 0
   std::array<bool, 6> measured{};  ///< which state channels the log has (state_names() order)
+  /// The logged reference per row, held from t_s[k] to t_s[k + 1] as the voltages are: canonical
+  /// [s, v, 0, 0, heading, heading_rate]; an unlogged channel holds 0. Empty without any
+  /// reference column.
+  std::vector<State> reference;
+  std::array<bool, 6> reference_logged{};  ///< which reference channels the log has
   /// Interval k (from row k to k + 1) is a gap: longer than kGapFactor times the median
   /// interval, so the hold is not trusted across it and nothing is predicted over it.
   std::vector<bool> gap_after;

@@ -165,6 +165,8 @@ void validate_scenario(const Scenario& scenario, const std::string& source,
 void validate_scenario(const Scenario& scenario, const std::string& source,
                        const std::string& key_prefix = "");
 
+/// The most points a reference holds, from any front end (a file's 1 MB holds about this many).
+inline constexpr size_t kMaxReferencePoints = 10000;
 /// Throws InputError(source, key_prefix + "[i].t", ...) unless the reference's times are
 /// finite, >= 0 and increasing and its values finite (what a sweep of
 /// scenario.reference[i].* must keep).
