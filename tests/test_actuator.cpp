@@ -59,7 +59,8 @@ TEST(ActuatorLaw, DefaultsAreThePlainMotorBitForBit) {
 // Every robot-file key beyond the paper's plain motor (robot_param_fields(): the registry the
 // file, --set, Python and the docs derive from) is an actuator key the law reads and the
 // refusing front ends name: set alone, it is the key first_actuator_key_set() reports, and it
-// reaches actuator_of(). The smoothing speed alone changes nothing (no Coulomb term to smooth).
+// reaches actuator_of(). The smoothing speed alone changes nothing (no Coulomb term to smooth);
+// the backlash reaches the play (gear_play), not the law's torque.
 TEST(ActuatorLaw, EveryActuatorKeyOfTheRegistryIsReadAndNamed) {
   const std::set<std::string> not_actuator{"motor_supply_voltage", "motor_inductance", "wheel_friction"};
   int actuator_keys = 0;
@@ -76,10 +77,16 @@ TEST(ActuatorLaw, EveryActuatorKeyOfTheRegistryIsReadAndNamed) {
     }
     ASSERT_NE(named, nullptr) << f.key;
     EXPECT_EQ(std::string(named), f.key);
+    if (f.key == std::string("gear_backlash")) {  // not the law's torque: the play's state
+      EXPECT_EQ(actuator_of(p).backlash, p.gear_backlash);
+      EXPECT_FALSE(gear_play(actuator_of(p), 1.0, 0.5, 0.0).engaged);
+      EXPECT_TRUE(gear_play(actuator_of(RobotParams{}), 1.0, 0.5, 0.0).engaged);
+      continue;
+    }
     EXPECT_NE(wheel_torque(actuator_of(p), 1.0, 0.5), wheel_torque(actuator_of(RobotParams{}), 1.0, 0.5))
         << f.key << " does not reach the law";
   }
-  EXPECT_EQ(actuator_keys, 9);
+  EXPECT_EQ(actuator_keys, 10);
 }
 
 TEST(ActuatorLaw, StallTorqueThroughTheGearTheCurrentLimitAndTheDeadBand) {

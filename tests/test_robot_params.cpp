@@ -129,7 +129,8 @@ TEST(RobotParamsPaper, FieldTableFollowsConventionsOrder) {
       "wheel_friction",          "motor_supply_voltage",     "motor_inductance",
       "gear_ratio",              "gear_efficiency",          "motor_current_limit",
       "motor_voltage_dead_band", "motor_coulomb_friction",   "motor_viscous_friction",
-      "bearing_coulomb_friction", "bearing_viscous_friction", "friction_smoothing_speed"};
+      "bearing_coulomb_friction", "bearing_viscous_friction", "gear_backlash",
+      "friction_smoothing_speed"};
   ASSERT_EQ(fields.size(), table().size() + optional.size());
   for (std::size_t i = 0; i < table().size(); ++i) {
     EXPECT_EQ(fields[i].key, table()[i].first);

@@ -123,10 +123,21 @@ std::vector<const IdentificationLog*> pointers(const std::vector<IdentificationL
   return out;
 }
 
+/// The one-step predictor starts each interval from the measured state, which has no gap
+/// angle: a robot with gear backlash cannot be predicted from a log (docs/identification.md).
+void refuse_play(const RobotParams& robot, const std::string& source) {
+  if (robot.gear_backlash != 0.0)
+    throw input_error(source, "gear_backlash", format_number(robot.gear_backlash),
+                      "identification predicts from the logged state, which has no gear gap "
+                      "angle; identify with gear_backlash 0 (a play in the data shows as a worse "
+                      "validation NRMSE, docs/identification.md)");
+}
+
 }  // namespace
 
 PredictionFit prediction_fit(const std::string& model, const RobotParams& robot,
                              const ModelOptions& options, const IdentificationLog& log) {
+  refuse_play(robot, log.source);
   const OneStepPredictor predictor(model, options, {&log});
   Weights ones;
   ones.fill(1.0);
@@ -147,6 +158,7 @@ IdentificationResult identify(const IdentificationProblem& problem,
                               const std::vector<IdentificationLog>& logs,
                               const std::vector<IdentificationLog>& validation) {
   const std::vector<const ParamField*> fields = fit_fields(problem);
+  refuse_play(problem.nominal, problem.source);  // also --fit gear_backlash (its start is not 0)
   make_plant(problem.model, problem.nominal, problem.options, "--model");  // names, options
   const OneStepPredictor predictor(problem.model, problem.options, pointers(logs));
   if (predictor.intervals() <= static_cast<long>(fields.size()))

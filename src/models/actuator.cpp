@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "twip/errors.hpp"
+#include "twip/format.hpp"
+
 namespace twip {
 
 namespace {
@@ -26,6 +29,7 @@ constexpr ActuatorKey kActuatorKeys[] = {
     {"motor_viscous_friction", &RobotParams::motor_viscous_friction, &Actuator::motor_viscous, true},
     {"bearing_coulomb_friction", &RobotParams::bearing_coulomb_friction, &Actuator::bearing_coulomb, true},
     {"bearing_viscous_friction", &RobotParams::bearing_viscous_friction, &Actuator::bearing_viscous, true},
+    {"gear_backlash", &RobotParams::gear_backlash, &Actuator::backlash, true},
     // Changes nothing without Coulomb friction.
     {"friction_smoothing_speed", &RobotParams::friction_smoothing_speed, &Actuator::smoothing_speed, false}};
 
@@ -90,6 +94,40 @@ double wheel_torque(const Actuator& a, double voltage_V, double w) {
                  a.bearing_viscous == 0.0
              ? torque
              : torque - friction_torque(a, w);
+}
+
+double bearing_friction_torque(const Actuator& a, double w) {
+  double torque = 0.0;
+  if (a.bearing_coulomb != 0.0) torque += a.bearing_coulomb * std::tanh(w / a.smoothing_speed);
+  if (a.bearing_viscous != 0.0) torque += a.bearing_viscous * w;
+  return torque;
+}
+
+double no_load_rate(const Actuator& a, double voltage_V) {
+  return a.torque_per_volt * driver_voltage(a, voltage_V) /
+         (a.gear_ratio * (a.emf_torque_per_rate + a.motor_viscous));
+}
+
+GearPlay gear_play(const Actuator& a, double voltage_V, double w, double gap_rad) {
+  if (a.backlash == 0.0) return {};
+  const double end = 0.5 * a.backlash;
+  // What the gear would hand the wheel with the teeth touching: its sign says which end the
+  // motor drives into.
+  const double transmitted = wheel_torque(a, voltage_V, w) + bearing_friction_torque(a, w);
+  if ((gap_rad >= end && transmitted > 0.0) || (gap_rad <= -end && transmitted < 0.0)) return {};
+  return {false, no_load_rate(a, voltage_V) - w};
+}
+
+double wheel_torque_through_play(const Actuator& a, double voltage_V, double w, bool engaged) {
+  return engaged ? wheel_torque(a, voltage_V, w) : -bearing_friction_torque(a, w);
+}
+
+void check_backlash_keys(const RobotParams& p, const std::string& model) {
+  if (p.gear_backlash > 0.0 && p.motor_coulomb_friction != 0.0)
+    throw input_error(model + " model", "motor_coulomb_friction", format_number(p.motor_coulomb_friction),
+                      "not modelled together with gear_backlash (in the play the free motor's "
+                      "speed would balance a Coulomb friction, an implicit equation); use "
+                      "motor_viscous_friction, or bearing_coulomb_friction, with backlash");
 }
 
 TorqueSlopes wheel_torque_slopes(const Actuator& a, double w) {

@@ -66,6 +66,7 @@ const std::vector<FieldSpec>& field_specs() {
       {{"bearing_viscous_friction", "N m s/rad", &P::bearing_viscous_friction, false},
        Bound::non_negative},
       // Divides the rate inside tanh: > 0.
+      {{"gear_backlash", "rad", &P::gear_backlash, false}, Bound::non_negative},
       {{"friction_smoothing_speed", "rad/s", &P::friction_smoothing_speed, false},
        Bound::positive},
   };

@@ -2,6 +2,9 @@
 /// @file The one actuator law (driver, DC motor, gear, friction) between a wheel and the
 /// chassis, used by the reduced, exact and full models (docs/actuator.md). Plain C++ (no
 /// Eigen): the Simbody side includes it too.
+#include <array>
+#include <string>
+
 #include "twip/models/robot_params.hpp"
 
 namespace twip {
@@ -23,6 +26,7 @@ struct Actuator {
   double bearing_coulomb = 0.0;      ///< N m at the wheel
   double bearing_viscous = 0.0;      ///< N m s / rad at the wheel
   double smoothing_speed = 0.01;     ///< omega_s of tanh(omega / omega_s), wheel rad/s
+  double backlash = 0.0;             ///< total play of the gear, rad at the wheel; 0 = none
 };
 
 /// The law's constants from the robot file (the keys of docs/actuator.md).
@@ -52,6 +56,38 @@ double wheel_torque_at_current(const Actuator& a, double current_A, double wheel
 /// after the dead band and w = phi' - pitch'. With the defaults exactly
 /// (k_m/R) V - (k_m k_e/R) w, the same floating-point operations as before the law existed.
 double wheel_torque(const Actuator& a, double voltage_V, double wheel_rate_rad_s);
+
+/// The bearing's friction alone (the wheel side of friction_torque), N m.
+double bearing_friction_torque(const Actuator& a, double wheel_rate_rad_s);
+
+/// Gear backlash (docs/actuator.md, "Backlash"). The gap angle g = (motor angle / N) - (the
+/// wheel's angle relative to the chassis) lies within +-b/2, b = Actuator::backlash. The motor
+/// side is massless and the teeth rigid: at an end of the play the teeth touch while the gear
+/// drives the wheel towards it (the law's torque less the bearing's friction, > 0 at +b/2,
+/// < 0 at -b/2) and the law's torque reaches the wheel; elsewhere the gear transmits nothing
+/// and the free motor runs at its no-load speed, so the gap opens at no_load_rate(V) - w.
+struct GearPlay {
+  bool engaged = true;    ///< the teeth touch: wheel_torque() acts on the wheel
+  double gap_rate = 0.0;  ///< dg/dt, rad/s: 0 while engaged
+};
+/// [right, left]: whether each gear's teeth touch (both, always, without backlash).
+using Engagement = std::array<bool, 2>;
+inline constexpr Engagement kEngaged{true, true};
+
+/// The play at gap angle `gap_rad`, voltage V and wheel rate w; always engaged when b = 0.
+GearPlay gear_play(const Actuator& a, double voltage_V, double wheel_rate_rad_s, double gap_rad);
+/// The free motor's speed on the wheel side, rad/s, where its torque balances its viscous
+/// friction: (k_m/R) V_a / (N (k_m k_e/R + b_m)). (Motor Coulomb friction with backlash is
+/// refused: the no-load speed would need an implicit solve.)
+double no_load_rate(const Actuator& a, double voltage_V);
+/// The torque on the wheel through the play: wheel_torque() when engaged, else minus the
+/// bearing's friction alone.
+double wheel_torque_through_play(const Actuator& a, double voltage_V, double wheel_rate_rad_s,
+                                 bool engaged);
+
+/// Throws InputError (source "<model> model") when `gear_backlash` is set together with a key
+/// the play's no-load speed cannot take: motor_coulomb_friction (an implicit no-load speed).
+void check_backlash_keys(const RobotParams& params, const std::string& model);
 
 /// The slopes of wheel_torque for the analytic linearizations: d/dV and d/dw. Friction's
 /// smooth form is differentiated exactly; the dead band and the current limit are taken as

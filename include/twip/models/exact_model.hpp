@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "twip/models/models.hpp"
+#include "twip/models/actuator.hpp"
 #include "twip/models/plant.hpp"
 
 namespace twip {
@@ -17,10 +18,13 @@ struct ExactDynamics {
   RobotParams params;
   /// (y, u, load) => dy/dt, canonical coordinates [s, v, pitch, pitch_rate, heading,
   /// heading_rate]; u volts [V_R, V_L]; load beyond nominal gravity (ExternalLoad).
-  State derivative(const State& y, const Input& u, const ExternalLoad& load = {}) const;
+  /// `engaged`: which gears transmit the actuator law's torque (gear backlash, actuator.hpp).
+  State derivative(const State& y, const Input& u, const ExternalLoad& load = {},
+                   const Engagement& engaged = kEngaged) const;
   /// (y, u, load) => the ground's forces on the wheels: Newton-Euler of each wheel and of the
   /// whole robot given derivative(y, u, load) (src/models/ode/contact_reactions.hpp).
-  ContactForces contact_forces(const State& y, const Input& u, const ExternalLoad& load = {}) const;
+  ContactForces contact_forces(const State& y, const Input& u, const ExternalLoad& load = {},
+                               const Engagement& engaged = kEngaged) const;
   /// Analytic linearization about upright rest (y = 0, u = 0, no load).
   LinearModel linearization() const;
   /// Closed-form Jacobians A = d(dy/dt)/dy, B = d(dy/dt)/du of derivative() at (y_eq, u_eq,

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "twip/models/models.hpp"
+#include "twip/models/actuator.hpp"
 #include "twip/models/plant.hpp"
 
 namespace twip {
@@ -28,7 +29,10 @@ struct PaperDynamics {
 /// coupling neglected: that is what the full model adds).
 struct ReducedDynamics {
   RobotParams params;
-  State derivative(const State& y, const Input& u, const ExternalLoad& load = {}) const;
+  /// `engaged`: which gears transmit the actuator law's torque (gear backlash, actuator.hpp);
+  /// a disengaged wheel feels its bearing's friction only.
+  State derivative(const State& y, const Input& u, const ExternalLoad& load = {},
+                   const Engagement& engaged = kEngaged) const;
   LinearModel linearization() const;
   /// Analytic Jacobian of derivative() at (y, u) under `load` (as PaperDynamics').
   LinearModel linearization_about(const State& y, const Input& u,

@@ -41,6 +41,9 @@ struct RobotParams {
   double motor_viscous_friction = 0.0;   ///< N m s/rad at the motor shaft
   double bearing_coulomb_friction = 0.0; ///< N m at the wheel bearing (smooth, tanh)
   double bearing_viscous_friction = 0.0; ///< N m s/rad at the wheel bearing
+  /// Total play of the gear, rad at the wheel (the angle the wheel turns with the motor held);
+  /// 0 = none. Massless motor side, rigid teeth (docs/actuator.md, "Backlash").
+  double gear_backlash = 0.0;
   /// omega_s, rad/s of the wheel relative to the chassis: Coulomb friction is c tanh(w/w_s).
   double friction_smoothing_speed = 0.01;
 };

@@ -52,6 +52,16 @@ void check_current_limit(const RobotParams& p) {
                       "clamps the resistive current); use motor_inductance 0 with it");
 }
 
+/// Gear backlash needs the instant the teeth meet located as an event (the ODE models retry
+/// their step to it, src/models/ode/ode_plant.hpp); the full model's Simbody stepping does not
+/// locate events, and stepping across the meeting would widen the play by a step's travel.
+void check_no_backlash(const RobotParams& p) {
+  if (p.gear_backlash != 0.0)
+    throw input_error("full model", "gear_backlash", format_number(p.gear_backlash),
+                      "the full model has no gear play yet (its Simbody stepping does not locate "
+                      "the instant the teeth meet); use reduced or exact with backlash, or 0 here");
+}
+
 full::Canonical to_plain(const State& y) {
   full::Canonical plain;
   for (int i = 0; i < 6; ++i) plain[i] = y[i];
@@ -136,6 +146,7 @@ FullModel::FullModel(const RobotParams& params, const ModelOptions& options)
   validate_robot_params(params, "full model");
   check_electrical_time_constant(params);
   check_current_limit(params);
+  check_no_backlash(params);
   system_ = translating_errors("full model", [&] {
     return std::make_unique<full::RobotSystem>(params_, checked);
   });

@@ -56,12 +56,14 @@ void refuse_unrepresentable_actuator(const RobotParams& p) {
   const std::pair<const char*, double> keys[] = {
       {"motor_voltage_dead_band", p.motor_voltage_dead_band},
       {"motor_coulomb_friction", p.motor_coulomb_friction},
-      {"bearing_coulomb_friction", p.bearing_coulomb_friction}};
+      {"bearing_coulomb_friction", p.bearing_coulomb_friction},
+      {"gear_backlash", p.gear_backlash}};
   for (const auto& [key, value] : keys)
     if (value != 0.0)
       throw input_error("mujoco model", key, format_number(value),
-                        "the mujoco model cannot represent it (MuJoCo's actuator has no dead band, "
-                        "and its frictionloss is not the smooth Coulomb law of docs/actuator.md); "
+                        "the mujoco model cannot represent it (MuJoCo's actuator has no dead band "
+                        "and no gear play, and its frictionloss is not the smooth Coulomb law of "
+                        "docs/actuator.md); "
                         "use 0 with this model, or reduced, exact or full");
 }
 

@@ -67,19 +67,22 @@ std::array<double, 2> shaft_rates(const ExactCoefficients& c, const State& y) {
 }
 
 /// [tau_R, tau_L] (N m) on the wheels about +a2: the actuator law at the shaft rates.
-std::array<double, 2> motor_torques(const ExactCoefficients& c, const State& y, const Input& u) {
+std::array<double, 2> motor_torques(const ExactCoefficients& c, const State& y, const Input& u,
+                                    const Engagement& engaged) {
   const auto [rate_R, rate_L] = shaft_rates(c, y);
-  return {wheel_torque(c.actuator, u[kVR], rate_R), wheel_torque(c.actuator, u[kVL], rate_L)};
+  return {wheel_torque_through_play(c.actuator, u[kVR], rate_R, engaged[0]),
+          wheel_torque_through_play(c.actuator, u[kVL], rate_L, engaged[1])};
 }
 
 ExactTerms exact_terms(const ExactCoefficients& c, const RobotParams& p, const State& y,
-                       const Input& u, const ExternalLoad& load) {
+                       const Input& u, const ExternalLoad& load,
+                       const Engagement& engaged = kEngaged) {
   ExactTerms t;
   const double v = y[kV], pitch_rate = y[kPitchRate], heading_rate = y[kHeadingRate];
   const double sn = std::sin(y[kPitch]), cs = std::cos(y[kPitch]);
   t.sin_pitch = sn;
   t.cos_pitch = cs;
-  const auto [tau_R, tau_L] = motor_torques(c, y, u);
+  const auto [tau_R, tau_L] = motor_torques(c, y, u, engaged);
   const ode::GeneralizedLoad q = ode::generalized_load(p, y, load);
   t.mass << c.m, c.Mpl * cs, c.Mpl * cs, c.A1;
   t.planar_force << c.Mpl * sn * (pitch_rate * pitch_rate + heading_rate * heading_rate) +
@@ -164,9 +167,10 @@ void add_load_terms(const RobotParams& p, const ExternalLoad& load, double sn, d
 
 }  // namespace
 
-State ExactDynamics::derivative(const State& y, const Input& u, const ExternalLoad& load) const {
+State ExactDynamics::derivative(const State& y, const Input& u, const ExternalLoad& load,
+                               const Engagement& engaged) const {
   const ExactCoefficients c(params);
-  const ExactTerms t = exact_terms(c, params, y, u, load);
+  const ExactTerms t = exact_terms(c, params, y, u, load, engaged);
   const Eigen::Vector2d accel = t.mass.partialPivLu().solve(t.planar_force);
   State dy;
   dy << y[kV], accel[0], y[kPitchRate], accel[1], y[kHeadingRate],
@@ -175,9 +179,10 @@ State ExactDynamics::derivative(const State& y, const Input& u, const ExternalLo
 }
 
 ContactForces ExactDynamics::contact_forces(const State& y, const Input& u,
-                                            const ExternalLoad& load) const {
-  return ode::rolling_contact_forces(params, y, derivative(y, u, load),
-                                     motor_torques(ExactCoefficients(params), y, u),
+                                            const ExternalLoad& load,
+                                            const Engagement& engaged) const {
+  return ode::rolling_contact_forces(params, y, derivative(y, u, load, engaged),
+                                     motor_torques(ExactCoefficients(params), y, u, engaged),
                                      load.ground_slope_rad);
 }
 

@@ -25,7 +25,7 @@ void require_plain_motor(const RobotParams& params) {
   if (const char* key = first_actuator_key_set(params))
     throw input_error("paper model", key, format_number(params.*find_robot_param(key)->member),
                       "the paper model has the plain motor of its equations only; use the "
-                      "default with it, or reduced, exact or full");
+                      "default with it, or a model with the actuator law (docs/actuator.md)");
 }
 
 }  // namespace
@@ -40,6 +40,7 @@ std::unique_ptr<Plant> make_paper_model(const RobotParams& params, const ModelOp
 std::unique_ptr<Plant> make_reduced_model(const RobotParams& params, const ModelOptions& options) {
   validate_model_options(options);
   require_no_inductance(params, "reduced");
+  check_backlash_keys(params, "reduced");
   return std::make_unique<ode::OdePlant<ReducedDynamics>>("reduced", ReducedDynamics{params},
                                                           options);
 }
@@ -47,6 +48,7 @@ std::unique_ptr<Plant> make_reduced_model(const RobotParams& params, const Model
 std::unique_ptr<Plant> make_exact_model(const RobotParams& params, const ModelOptions& options) {
   validate_model_options(options);
   require_no_inductance(params, "exact");
+  check_backlash_keys(params, "exact");
   return std::make_unique<ode::OdePlant<ExactDynamics>>("exact", ExactDynamics{params}, options);
 }
 

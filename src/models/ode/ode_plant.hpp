@@ -2,7 +2,8 @@
 // A Plant over any reduced dynamics (y, u, load) => y', integrated with Boost.Odeint's
 // adaptive Dormand-Prince 5(4) stepper. One integrator serves both ODE models.
 //
-// Integrated vector: [y (6 canonical), x_m, y_m (ground position of O), z (controller)].
+// Integrated vector: [y (6 canonical), x_m, y_m (ground position of O), gaps (2, with gear
+// backlash only: g_R, g_L, rad), z (controller)].
 #include <cmath>
 #include <sstream>
 #include <type_traits>
@@ -11,6 +12,7 @@
 
 #include <boost/numeric/odeint.hpp>
 
+#include "twip/models/actuator.hpp"
 #include "twip/models/models.hpp"
 #include "twip/models/plant.hpp"
 
@@ -23,6 +25,13 @@ template <class Dynamics>
 struct HasContactForces<Dynamics, std::void_t<decltype(std::declval<const Dynamics&>().contact_forces(
                                       State(), Input(), ExternalLoad()))>> : std::true_type {};
 
+/// Dynamics whose derivative takes the gears' engagement (backlash: reduced, exact).
+template <class Dynamics, class = void>
+struct HasPlay : std::false_type {};
+template <class Dynamics>
+struct HasPlay<Dynamics, std::void_t<decltype(std::declval<const Dynamics&>().derivative(
+                             State(), Input(), ExternalLoad(), kEngaged))>> : std::true_type {};
+
 template <class Dynamics>
 class OdePlant final : public Plant {
  public:
@@ -30,7 +39,11 @@ class OdePlant final : public Plant {
       : name_(std::move(name)),
         dynamics_(std::move(dynamics)),
         options_(options),
+        actuator_(actuator_of(dynamics_.params)),
+        gaps_(actuator_.backlash > 0.0 ? 2 : 0),
         stepper_(make_stepper(options)) {
+    if (gaps_ > 0 && !HasPlay<Dynamics>::value)
+      throw std::logic_error(name_ + ": these dynamics have no gear backlash");
     reset(State::Zero(), 0.0, Eigen::VectorXd());
   }
 
@@ -44,10 +57,10 @@ class OdePlant final : public Plant {
     // Odeint's initially_resizer sizes the stepper's buffers at its first step only: a reset
     // to another controller-state size (lqg sampled, then lqi continuous on one plant) needs
     // a new stepper, or it integrates the old size (read past the state: a crash or garbage).
-    if (x_.size() != static_cast<size_t>(8 + z0.size())) stepper_ = make_stepper(options_);
-    x_.assign(8 + z0.size(), 0.0);
+    if (x_.size() != static_cast<size_t>(z_start() + z0.size())) stepper_ = make_stepper(options_);
+    x_.assign(z_start() + z0.size(), 0.0);  // the gears' teeth centred in their play
     for (int i = 0; i < 6; ++i) x_[i] = y0[i];
-    for (int i = 0; i < z0.size(); ++i) x_[8 + i] = z0[i];
+    for (int i = 0; i < z0.size(); ++i) x_[z_start() + i] = z0[i];
     heading0_ = y0[kHeading];
     s0_ = y0[kS];
     feedback_ = FeedbackLaw{};
@@ -64,7 +77,7 @@ class OdePlant final : public Plant {
     stepper_.reset();  // the FSAL derivative is stale after an input jump
   }
   void set_feedback(FeedbackLaw law) override {
-    if (law.state_dim != static_cast<int>(x_.size()) - 8)
+    if (law.state_dim != static_cast<int>(x_.size()) - z_start())
       throw SimulationError(name_ + ": feedback law state dimension does not match reset()");
     feedback_ = std::move(law);
     stepper_.reset();
@@ -97,7 +110,13 @@ class OdePlant final : public Plant {
       // A step within 1e-12 relative of the target lands on it exactly.
       const bool last = dt_ >= remaining * (1.0 - 1e-12);
       double dt = last ? remaining : dt_;
+      const std::vector<double> x_before = gaps_ > 0 ? x_ : std::vector<double>();
+      const double t_before = t_;
       const odeint::controlled_step_result result = stepper_.try_step(system, x_, t_, dt);
+      if (result == odeint::success && gaps_ > 0 && !meet_play_ends(x_before, t_before)) {
+        ++stats_.failed_steps;  // a gap went past an end of its play: shorter, from before
+        continue;
+      }
       if (result == odeint::success) {
         ++stats_.steps;
         failures_in_a_row = 0;
@@ -128,7 +147,7 @@ class OdePlant final : public Plant {
     obs.wheel_angle_R_rad = (ds + 0.5 * D * dheading) / r;
     obs.wheel_angle_L_rad = (ds - 0.5 * D * dheading) / r;
     if constexpr (HasContactForces<Dynamics>::value)
-      obs.contact = dynamics_.contact_forces(obs.y, obs.voltages, load_);
+      obs.contact = dynamics_.contact_forces(obs.y, obs.voltages, load_, engagement(x_, obs.voltages));
     return obs;
   }
 
@@ -151,10 +170,58 @@ class OdePlant final : public Plant {
     for (int i = 0; i < 6; ++i) y[i] = x[i];
     return y;
   }
-  static Eigen::VectorXd controller_state(const std::vector<double>& x) {
-    Eigen::VectorXd z(x.size() - 8);
-    for (int i = 0; i < z.size(); ++i) z[i] = x[8 + i];
+  Eigen::VectorXd controller_state(const std::vector<double>& x) const {
+    Eigen::VectorXd z(static_cast<Eigen::Index>(x.size()) - z_start());
+    for (int i = 0; i < z.size(); ++i) z[i] = x[z_start() + i];
     return z;
+  }
+  int z_start() const { return 8 + gaps_; }
+  /// The wheels' rates relative to the chassis, phi_i' - pitch', from rolling: rad/s.
+  std::array<double, 2> shaft_rates(const State& y) const {
+    const double r = dynamics_.params.wheel_radius, D = dynamics_.params.wheel_track;
+    return {(y[kV] + 0.5 * D * y[kHeadingRate]) / r - y[kPitchRate],
+            (y[kV] - 0.5 * D * y[kHeadingRate]) / r - y[kPitchRate]};
+  }
+  std::array<GearPlay, 2> plays(const std::vector<double>& x, const Input& u) const {
+    const std::array<double, 2> w = shaft_rates(canonical(x));
+    return {gear_play(actuator_, u[kVR], w[0], x[8]), gear_play(actuator_, u[kVL], w[1], x[9])};
+  }
+  Engagement engagement(const std::vector<double>& x, const Input& u) const {
+    if (gaps_ == 0) return kEngaged;
+    const std::array<GearPlay, 2> p = plays(x, u);
+    return {p[0].engaged, p[1].engaged};
+  }
+  /// After an accepted step from (x_before, t_before): true to keep it. A gap past an end of
+  /// its play by more than kPlayTolerance of the play means the teeth met inside the step:
+  /// the step is undone and retried to where the gap, linear over the step, meets the end (a
+  /// secant iteration over the retries). A gap within the tolerance of an end, moving out, is
+  /// set onto it: the teeth touch from there, and the stepper restarts (the torque jumps).
+  bool meet_play_ends(const std::vector<double>& x_before, double t_before) {
+    const double end = 0.5 * actuator_.backlash, tolerance = kPlayTolerance * actuator_.backlash;
+    double fraction = 1.0;
+    for (int i = 0; i < 2; ++i) {
+      const double g = x_[8 + i], g0 = x_before[8 + i];
+      if (std::abs(g) > end + tolerance && std::abs(g0) <= end + tolerance)
+        fraction = std::min(fraction, (std::copysign(end, g) - g0) / (g - g0));
+    }
+    if (fraction < 1.0) {
+      const double taken = t_ - t_before;
+      x_ = x_before;
+      t_ = t_before;
+      dt_ = std::max(taken * fraction, 1e-14 * std::max(1.0, std::abs(t_)));
+      stepper_.reset();
+      return false;
+    }
+    const Input u = voltages(t_, canonical(x_), controller_state(x_));
+    const std::array<GearPlay, 2> p = plays(x_, u);
+    for (int i = 0; i < 2; ++i) {
+      double& g = x_[8 + i];
+      if (std::abs(g) >= end - tolerance && std::abs(g) != end && !p[i].engaged && p[i].gap_rate * g > 0.0) {
+        g = std::copysign(end, g);
+        stepper_.reset();
+      }
+    }
+    return true;
   }
   Input voltages(double t, const State& y, const Eigen::VectorXd& z) const {
     return feedback_.voltages ? feedback_.voltages(t, y, z) : held_;
@@ -163,14 +230,27 @@ class OdePlant final : public Plant {
     ++stats_.rhs_evaluations;
     const State y = canonical(x);
     const Eigen::VectorXd z = controller_state(x);
-    const State dy = dynamics_.derivative(y, voltages(t, y, z), load_);
+    const Input u = voltages(t, y, z);
+    State dy;
+    if constexpr (HasPlay<Dynamics>::value) {
+      if (gaps_ > 0) {
+        const std::array<GearPlay, 2> p = plays(x, u);
+        dy = dynamics_.derivative(y, u, load_, {p[0].engaged, p[1].engaged});
+        dxdt[8] = p[0].gap_rate;
+        dxdt[9] = p[1].gap_rate;
+      } else {
+        dy = dynamics_.derivative(y, u, load_);
+      }
+    } else {
+      dy = dynamics_.derivative(y, u, load_);
+    }
     for (int i = 0; i < 6; ++i) dxdt[i] = dy[i];
     dxdt[6] = y[kV] * std::cos(y[kHeading]);
     dxdt[7] = y[kV] * std::sin(y[kHeading]);
     if (z.size() > 0) {
       const Eigen::VectorXd dz = feedback_.state_rate ? feedback_.state_rate(t, y, z)
                                                       : Eigen::VectorXd::Zero(z.size());
-      for (int i = 0; i < z.size(); ++i) dxdt[8 + i] = dz[i];
+      for (int i = 0; i < z.size(); ++i) dxdt[z_start() + i] = dz[i];
     }
   }
   bool state_finite() const {
@@ -193,6 +273,9 @@ class OdePlant final : public Plant {
   }
 
   static constexpr long kMaxStepsPerAdvance = 200000;
+  /// A gap within this fraction of the play of its end has met it (the secant iteration
+  /// gets there in a few retries; 1e-9 of the play is far below the integrator's error).
+  static constexpr double kPlayTolerance = 1e-9;
   using Stepper = decltype(boost::numeric::odeint::make_controlled(
       1.0, 1.0, 0.0, boost::numeric::odeint::runge_kutta_dopri5<std::vector<double>>()));
   static Stepper make_stepper(const ModelOptions& options) {
@@ -204,6 +287,8 @@ class OdePlant final : public Plant {
   std::string name_;
   Dynamics dynamics_;
   ModelOptions options_;
+  Actuator actuator_;
+  int gaps_;  ///< 2 gap states with gear backlash, else 0
   Stepper stepper_;
   std::vector<double> x_;
   double t_ = 0.0;

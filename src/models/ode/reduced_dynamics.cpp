@@ -43,7 +43,8 @@ struct ReducedCoefficients {
 
 double ReducedDynamics::yaw_inertia() const { return ReducedCoefficients(params).yaw_inertia; }
 
-State ReducedDynamics::derivative(const State& y, const Input& u, const ExternalLoad& load) const {
+State ReducedDynamics::derivative(const State& y, const Input& u, const ExternalLoad& load,
+                                  const Engagement& engaged) const {
   const ReducedCoefficients c(params);
   const RobotParams& p = params;
   const double r = p.wheel_radius, D = p.wheel_track;
@@ -51,8 +52,8 @@ State ReducedDynamics::derivative(const State& y, const Input& u, const External
   // Motor shaft speeds phi_i' - pitch' from rolling.
   const double shaft_rate_R = (y[kV] + 0.5 * D * y[kHeadingRate]) / r - pitch_rate;
   const double shaft_rate_L = (y[kV] - 0.5 * D * y[kHeadingRate]) / r - pitch_rate;
-  const double tau_R = wheel_torque(c.actuator, u[kVR], shaft_rate_R);
-  const double tau_L = wheel_torque(c.actuator, u[kVL], shaft_rate_L);
+  const double tau_R = wheel_torque_through_play(c.actuator, u[kVR], shaft_rate_R, engaged[0]);
+  const double tau_L = wheel_torque_through_play(c.actuator, u[kVL], shaft_rate_L, engaged[1]);
   const ode::GeneralizedLoad q = ode::generalized_load(p, y, load);
 
   Eigen::Matrix2d mass;
