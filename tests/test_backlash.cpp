@@ -38,13 +38,14 @@ RobotParams with_play(double play_rad = kPlay_rad) {
 // at rest until t_c = (b/2) k_e N / V, then moves as the robot without play moved from t = 0.
 // Both runs integrate the same equations from the same state, so they agree to the
 // integrators' tolerance (1e-8 relative per unit time); the meeting is located to 1e-9 of the
-// play, which shifts the motion by ~1e-9 t_c. Asserted to 1e-7; measured 6.6e-10.
+// play, which shifts the motion by ~1e-9 t_c. Asserted to 1e-7; measured 6.6e-10 (reduced,
+// exact) and 2.6e-13 (full).
 TEST(Backlash, ThePlayDelaysAVoltageStepByTheFreeMotorsCrossing) {
   const double V = 0.02, T = 0.1;
   const RobotParams p = with_play();
   const double t_c = 0.5 * kPlay_rad * p.motor_back_emf_constant * p.gear_ratio / V;
   ASSERT_GT(t_c, 1e-3);
-  for (const char* model : {"reduced", "exact"}) {
+  for (const char* model : {"reduced", "exact", "full"}) {
     const auto played = make_plant(model, p, ModelOptions{});
     const auto plain = make_plant(model, paper_robot_params(), ModelOptions{});
     played->reset(State::Zero());
@@ -181,25 +182,26 @@ Oscillation measure(const Trajectory& traj, double t_from) {
 // the linearized loop: the pitch amplitude is ~1e-5 rad, so the linearization's error is at
 // most ~1e-5 relative; the meetings are located to 1e-9 of the play and the integrators'
 // error is 1e-8. Asserted to 1e-5 on the period and 1e-4 on the peak (sampling a peak at
-// 1 ms: (omega dt)^2 / 2 = 5e-5). Measured: 1.1e-7 and 9.9e-8 on reduced and exact.
+// 1 ms: (omega dt)^2 / 2 = 5e-5). Measured: period 1.1e-7 (reduced, exact) and 1.5e-7 (full),
+// peak 3e-8 and 7.7e-7.
 // The describing function is not that accurate here, and is checked only to what it can
 // give: the loop from the play's output to its input is first order (the torque integrates
 // once into the rates the no-load speed is compared with), so the play's harmonics (its
 // torque is chopped: 18 % third harmonic in pitch) are not filtered. Measured: frequency 32 %
 // high, first-harmonic amplitude 5 % high; asserted within 40 % and 10 %.
 TEST(Backlash, LimitCycleUnderLqrIsTheLinearLoopsExactOrbit) {
-  for (const char* model : {"reduced", "exact"}) {
+  for (const char* model : {"reduced", "exact", "full"}) {
     RunSpecification run;
     run.model = model;
     run.robot = with_play();
     run.controller.type = "lqr";
     run.controller.design_robot = run.robot;
-    run.scenario.scenario.initial_state[kPitch] = 0.01;
-    run.scenario.scenario.duration_s = 30.0;
+    run.scenario.scenario.initial_state[kPitch] = 1e-5;  // near the cycle: a short transient
+    run.scenario.scenario.duration_s = 14.0;
     run.scenario.scenario.output_period_s = 1e-3;
     const PipelineRun done = run_pipeline(run);
     ASSERT_EQ(done.run.trajectory.status, RunStatus::ok) << done.run.trajectory.reason;
-    const Oscillation sim = measure(done.run.trajectory, 15.0);
+    const Oscillation sim = measure(done.run.trajectory, 8.0);
 
     const PlayLoop loop(done.designed.design, done.designed.K, run.robot);
     const Orbit orbit = exact_orbit(loop, kPlay_rad, sim.period_s);
@@ -263,7 +265,7 @@ TEST(Backlash, LimitCycleUnderLqrIsTheLinearLoopsExactOrbit) {
 // The linearizations take the teeth as touching (the describing function's large-amplitude
 // limit): the same A, B as without play. Models that cannot carry the play refuse it by name.
 TEST(Backlash, LinearizationsIgnoreThePlayAndOtherModelsRefuseIt) {
-  for (const char* model : {"reduced", "exact"}) {
+  for (const char* model : {"reduced", "exact", "full"}) {
     const LinearModel a = make_plant(model, with_play(), ModelOptions{})->linearize();
     const LinearModel b = make_plant(model, paper_robot_params(), ModelOptions{})->linearize();
     EXPECT_EQ(a.A, b.A) << model;
@@ -278,7 +280,9 @@ TEST(Backlash, LinearizationsIgnoreThePlayAndOtherModelsRefuseIt) {
     }
   };
   refused("paper", with_play(), "paper model: gear_backlash: 0.05");
-  refused("full", with_play(), "full model: gear_backlash: 0.05");
+  RobotParams inductance = with_play();
+  inductance.motor_inductance = 1e-3;
+  refused("full", inductance, "full model: gear_backlash: 0.05: not modelled together with motor_inductance");
   refused("mujoco", with_play(), "mujoco model: gear_backlash: 0.05");
   RobotParams coulomb = with_play();
   coulomb.motor_coulomb_friction = 1e-3;

@@ -76,9 +76,13 @@ ACTUATOR = {"gear_ratio": 10.0, "gear_efficiency": 0.8, "motor_current_limit": 1
             "motor_voltage_dead_band": 0.05, "motor_coulomb_friction": 5e-5,
             "motor_viscous_friction": 1e-6, "bearing_coulomb_friction": 2e-4,
             "bearing_viscous_friction": 1e-4, "friction_smoothing_speed": 0.01}
+# Gear backlash excludes motor Coulomb friction (docs/actuator.md, "Backlash").
+BACKLASH = {"gear_ratio": 10.0, "motor_viscous_friction": 1e-6, "bearing_coulomb_friction": 2e-4,
+            "gear_backlash": 0.05}
 
 
-def test_actuator_keys_give_the_same_run_from_a_file_set_and_python(tmp_path, paper_file):
+@pytest.mark.parametrize("ACTUATOR", [ACTUATOR, BACKLASH], ids=["friction", "backlash"])
+def test_actuator_keys_give_the_same_run_from_a_file_set_and_python(tmp_path, paper_file, ACTUATOR):
     """One declaration (robot_param_fields): robot file, --set and RobotParams.replace agree
     byte for byte on an lqr run of the geared robot on full's law."""
     robot = tmp_path / "geared.yaml"

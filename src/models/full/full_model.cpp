@@ -1,6 +1,7 @@
 // Eigen side of the full model: twip::Plant on top of the Simbody system (robot_system.hpp),
 // translating types and errors. No Simbody header here.
 #include "twip/models/full_model.hpp"
+#include "twip/models/actuator.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -50,16 +51,6 @@ void check_current_limit(const RobotParams& p) {
     throw input_error("full model", "motor_current_limit", format_number(p.motor_current_limit),
                       "the current limit is modelled without inductance only (the driver "
                       "clamps the resistive current); use motor_inductance 0 with it");
-}
-
-/// Gear backlash needs the instant the teeth meet located as an event (the ODE models retry
-/// their step to it, src/models/ode/ode_plant.hpp); the full model's Simbody stepping does not
-/// locate events, and stepping across the meeting would widen the play by a step's travel.
-void check_no_backlash(const RobotParams& p) {
-  if (p.gear_backlash != 0.0)
-    throw input_error("full model", "gear_backlash", format_number(p.gear_backlash),
-                      "the full model has no gear play yet (its Simbody stepping does not locate "
-                      "the instant the teeth meet); use reduced or exact with backlash, or 0 here");
 }
 
 full::Canonical to_plain(const State& y) {
@@ -146,7 +137,11 @@ FullModel::FullModel(const RobotParams& params, const ModelOptions& options)
   validate_robot_params(params, "full model");
   check_electrical_time_constant(params);
   check_current_limit(params);
-  check_no_backlash(params);
+  check_backlash_keys(params, "full");
+  if (params.gear_backlash > 0.0 && params.motor_inductance > 0.0)
+    throw input_error("full model", "gear_backlash", format_number(params.gear_backlash),
+                      "not modelled together with motor_inductance (in the play the current "
+                      "would have to balance the free motor's friction); use one of them");
   system_ = translating_errors("full model", [&] {
     return std::make_unique<full::RobotSystem>(params_, checked);
   });

@@ -21,6 +21,7 @@ MotorDrive::MotorDrive(const SimTK::GeneralForceSubsystem& forces, const RobotBo
       inductance_(p.motor_inductance) {
   ideal_actuator_.voltage_dead_band = 0.0;
   ideal_actuator_.current_limit = 0.0;
+  ideal_actuator_.backlash = 0.0;  // linearized with the teeth touching
 }
 
 void MotorDrive::realizeTopology(State& state) const {
@@ -80,9 +81,21 @@ void MotorDrive::set_controller_state(State& state, const std::vector<double>& v
 
 double MotorDrive::shaft_work(const State& state) const { return forces_.getZ(state)[z_start_]; }
 
+double MotorDrive::gap(const State& state, int i) const { return forces_.getZ(state)[z_start_ + 1 + i]; }
+
+void MotorDrive::set_gap(State& state, int i, double gap_rad) const {
+  forces_.updZ(state)[z_start_ + 1 + i] = gap_rad;
+}
+
+GearPlay MotorDrive::play(const State& state, int i) const {
+  const Cache& c = cache(state);
+  return gear_play(law(), c.voltages[i], c.shaft_rates[i], has_backlash() ? gap(state, i) : 0.0);
+}
+
 void MotorDrive::reset_auxiliary_states(State& state) const {
   SimTK::Vector& z = forces_.updZ(state);
   z[z_start_] = 0.0;
+  if (has_backlash()) z[z_start_ + 1] = z[z_start_ + 2] = 0.0;  // the teeth centred in the play
   if (has_inductance()) {
     const Vec2 volts = source_voltages(state);
     const std::array<double, 2> rates = bodies_.shaft_rates(state);
@@ -123,10 +136,14 @@ void MotorDrive::calcForce(const State& state, SimTK::Vector_<SimTK::SpatialVec>
   const std::array<double, 2> rates = bodies_.shaft_rates(state);
   for (int i = 0; i < 2; ++i) {
     cache.shaft_rates[i] = rates[i];
-    cache.torques[i] =
-        has_inductance()
-            ? wheel_torque_at_current(law(), forces_.getZ(state)[z_start_ + 1 + i], rates[i])
-            : wheel_torque(law(), cache.voltages[i], rates[i]);
+    if (has_inductance())
+      cache.torques[i] = wheel_torque_at_current(law(), forces_.getZ(state)[z_start_ + 1 + i], rates[i]);
+    else if (has_backlash())
+      cache.torques[i] = wheel_torque_through_play(
+          law(), cache.voltages[i], rates[i],
+          gear_play(law(), cache.voltages[i], rates[i], gap(state, i)).engaged);
+    else
+      cache.torques[i] = wheel_torque(law(), cache.voltages[i], rates[i]);
   }
   // A mobility force on the wheel pin is the motor torque on the wheel about a2 together with
   // its reaction on the chassis.
@@ -149,6 +166,9 @@ void MotorDrive::realizeAcceleration(const State& state) const {
            law().back_emf_constant * (law().gear_ratio * values.shaft_rates[i])) /
           inductance_;
   }
+  if (has_backlash())
+    for (int i = 0; i < 2; ++i)
+      zdot[z_start_ + 1 + i] = gear_play(law(), values.voltages[i], values.shaft_rates[i], gap(state, i)).gap_rate;
   const int dim = controller_dim(state);
   if (dim == 0) return;
   const int start = z_start_ + controller_start();

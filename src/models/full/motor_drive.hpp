@@ -17,11 +17,14 @@ namespace twip::full {
 /// docs/actuator.md): mobility force tau_i on wheel pin i (torque on the wheel about a2,
 /// reaction on the chassis), tau_i = wheel_torque(V_i, w_i) with w_i = phi_i' - pitch' the pin
 /// rate (the plain (k_m/R)(V_i - k_e w_i) by default); with armature inductance L > 0,
-/// tau_i = wheel_torque_at_current(i_i, w_i) and L i_i' = V_a,i - R i_i - k_e N w_i.
+/// tau_i = wheel_torque_at_current(i_i, w_i) and L i_i' = V_a,i - R i_i - k_e N w_i; with gear
+/// backlash, tau_i = wheel_torque_through_play(V_i, w_i, engaged_i) and the gap angles g_i
+/// (rad) move at gear_play()'s rate (docs/actuator.md, "Backlash").
 ///
 /// State it owns (in the force subsystem):
 ///  - discrete variables (Stage::Dynamics): held voltages, and whether the feedback law is on;
-///  - continuous z: [shaft work W (J), (i_R, i_L if L > 0), controller z...], with
+///  - continuous z: [shaft work W (J), (i_R, i_L if L > 0; g_R, g_L with backlash: never
+///    both), controller z...], with
 ///    W' = sum tau_i w_i. The controller z is integrated by the same integrator as the
 ///    mechanics, its rate evaluated by the law at every realization; z is allocated at
 ///    Stage::Model, so changing its size means re-realizing Model (RobotSystem does that).
@@ -42,6 +45,14 @@ class MotorDrive : public SimTK::Force::Custom::Implementation {
   /// Size of the controller z allocated at the next realizeModel.
   void set_controller_dim(int dim) { controller_dim_ = dim; }
   bool has_inductance() const { return inductance_ > 0.0; }
+  bool has_backlash() const { return actuator_.backlash > 0.0; }
+  /// The gear's total play b, rad (0: none).
+  double backlash() const { return actuator_.backlash; }
+  /// Gap angle of wheel i (0 right, 1 left), rad; has_backlash() only.
+  double gap(const SimTK::State& state, int i) const;
+  void set_gap(SimTK::State& state, int i, double gap_rad) const;
+  /// The play of wheel i at the state's voltages and rates (Stage::Dynamics).
+  GearPlay play(const SimTK::State& state, int i) const;
   /// While on, the law runs with the driver's dead band and current limit inactive: what the
   /// linearizations differentiate (docs/actuator.md). Not part of the State: RobotSystem
   /// turns it on only around a derivative_at on its scratch state.
@@ -90,7 +101,7 @@ class MotorDrive : public SimTK::Force::Custom::Implementation {
       throw;
     }
   }
-  int controller_start() const { return has_inductance() ? 3 : 1; }
+  int controller_start() const { return has_inductance() || has_backlash() ? 3 : 1; }
 
   const SimTK::GeneralForceSubsystem& forces_;
   const RobotBodies& bodies_;

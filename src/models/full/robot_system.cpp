@@ -96,6 +96,9 @@ struct RobotSystem::Impl {
     // the advance limit, the next input change); at an input change stepTo() is called with
     // the limit at the report time, so it stops exactly there.
     made->setAllowInterpolation(true);
+    // With gear backlash each internal step returns, so a step past an end of the play can
+    // be undone (advance_with_play).
+    if (params.gear_backlash > 0.0) made->setReturnEveryInternalStep(true);
     // stepTo() returns after this many internal steps, so advance_to() can check the work
     // budget; the next stepTo() continues the same step sequence.
     made->setInternalStepLimit(kStepsBetweenChecks);
@@ -161,6 +164,60 @@ struct RobotSystem::Impl {
   void set_gravity_for_slope(State& s, double slope_rad) const {
     gravity.setGravityVector(
         s, params.gravity * SimTK::Vec3(-std::sin(slope_rad), 0, -std::cos(slope_rad)));
+  }
+
+  /// Throws when the integration ended or used up the run's work budget.
+  void check_progress() const {
+    if (integrator->isSimulationOver())
+      throw std::runtime_error(SimTK::Integrator::getTerminationReasonString(
+          integrator->getTerminationReason()));
+    if (attempted_steps() >= options.max_steps_per_run)
+      throw std::runtime_error("the run's work budget of " +
+                               std::to_string(options.max_steps_per_run) +
+                               " integration steps is used up (a stiff or runaway solution)");
+  }
+
+  /// To t_s with gear backlash, one internal step at a time and never past t_s, as the ODE
+  /// models step (src/models/ode/ode_plant.hpp, meet_play_ends): a step that carries a gap
+  /// more than 1e-9 of the play past an end is undone and retried to where the gap, linear
+  /// over the step, meets it; a gap within that of an end, moving out, is set onto it and the
+  /// integrator restarts (the torque jumps there). False when `stop` was raised.
+  bool advance_with_play(double t_s, const std::atomic<bool>* stop) {
+    const double end = 0.5 * params.gear_backlash, tolerance = 1e-9 * params.gear_backlash;
+    double target = t_s;
+    while (integrator->getTime() < t_s) {
+      const State before = state();
+      integrator->stepTo(target, target);
+      check_progress();
+      double fraction = 1.0;
+      for (int i = 0; i < 2; ++i) {
+        const double g = motors->gap(state(), i), g0 = motors->gap(before, i);
+        if (std::abs(g) > end + tolerance && std::abs(g0) <= end + tolerance)
+          fraction = std::min(fraction, (std::copysign(end, g) - g0) / (g - g0));
+      }
+      if (fraction < 1.0) {
+        const double t0 = before.getTime();
+        target = t0 + std::max(fraction * (integrator->getTime() - t0), 1e-14 * std::max(1.0, t0));
+        start_integrator(before);
+        continue;
+      }
+      State at = state();
+      system.realize(at, Stage::Dynamics);
+      bool snapped = false;
+      const GearPlay plays[] = {motors->play(at, 0), motors->play(at, 1)};  // before set_gap
+      for (int i = 0; i < 2; ++i) {
+        const double g = motors->gap(at, i);
+        const GearPlay& play = plays[i];
+        if (std::abs(g) >= end - tolerance && std::abs(g) != end && !play.engaged && play.gap_rate * g > 0.0) {
+          motors->set_gap(at, i, std::copysign(end, g));
+          snapped = true;
+        }
+      }
+      if (snapped) start_integrator(at);
+      if (integrator->getTime() >= target) target = t_s;
+      if (stop && stop->load()) return false;
+    }
+    return true;
   }
 
   /// Runs `action`; Simbody's exceptions become std::runtime_error naming what failed, when,
@@ -297,15 +354,12 @@ bool RobotSystem::advance_to(double t_s, double advance_limit_s,
       m.integrator->reinitialize(Stage::Dynamics, false);
       m.must_restart = false;
     }
+    if (m.params.gear_backlash > 0.0) {
+      if (!m.advance_with_play(t_s, stop)) return false;
+    }
     while (m.integrator->getTime() < t_s) {
       m.integrator->stepTo(t_s, std::max(t_s, advance_limit_s));
-      if (m.integrator->isSimulationOver())
-        throw std::runtime_error(SimTK::Integrator::getTerminationReasonString(
-            m.integrator->getTerminationReason()));
-      if (m.attempted_steps() >= m.options.max_steps_per_run)
-        throw std::runtime_error("the run's work budget of " +
-                                 std::to_string(m.options.max_steps_per_run) +
-                                 " integration steps is used up (a stiff or runaway solution)");
+      m.check_progress();
       if (stop && stop->load()) return false;
     }
     const SimTK::Vector& y = m.state().getY();
