@@ -122,6 +122,24 @@ double wheel_torque_through_play(const Actuator& a, double voltage_V, double w, 
   return engaged ? wheel_torque(a, voltage_V, w) : -bearing_friction_torque(a, w);
 }
 
+double play_meeting_fraction(const Actuator& a, const std::array<double, 2>& before,
+                             const std::array<double, 2>& after) {
+  const double end = 0.5 * a.backlash, tolerance = kPlayTolerance * a.backlash;
+  double fraction = 1.0;
+  for (int i = 0; i < 2; ++i) {
+    const double g = after[i], g0 = before[i];
+    if (std::abs(g) > end + tolerance && std::abs(g0) <= end + tolerance)
+      fraction = std::min(fraction, (std::copysign(end, g) - g0) / (g - g0));
+  }
+  return fraction;
+}
+
+double snapped_gap(const Actuator& a, double g, const GearPlay& play) {
+  const double end = 0.5 * a.backlash;
+  const bool near_end = std::abs(g) >= end - kPlayTolerance * a.backlash && std::abs(g) != end;
+  return near_end && !play.engaged && play.gap_rate * g > 0.0 ? std::copysign(end, g) : g;
+}
+
 void check_backlash_keys(const RobotParams& p, const std::string& model) {
   if (p.gear_backlash > 0.0 && p.motor_coulomb_friction != 0.0)
     throw input_error(model + " model", "motor_coulomb_friction", format_number(p.motor_coulomb_friction),

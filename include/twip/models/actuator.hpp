@@ -85,6 +85,20 @@ double no_load_rate(const Actuator& a, double voltage_V);
 double wheel_torque_through_play(const Actuator& a, double voltage_V, double wheel_rate_rad_s,
                                  bool engaged);
 
+/// Locating the meeting of an end of the play (the models' steppers: src/models/ode/
+/// ode_plant.hpp, src/models/full/robot_system.cpp). A gap more than kPlayTolerance b past an
+/// end after a step means the teeth met inside it: the step is redone to the fraction
+/// play_meeting_fraction() of its length, where the gap, taken as linear over the step, meets
+/// the end (a secant iteration over the retries); 1 when no gap crossed. A gap within the
+/// tolerance of an end, moving out, is then set onto it (snapped_gap) and the integrator
+/// restarted, since the torque jumps there. 1e-9 b is far below the integrators' error.
+inline constexpr double kPlayTolerance = 1e-9;
+double play_meeting_fraction(const Actuator& a, const std::array<double, 2>& gap_before_rad,
+                             const std::array<double, 2>& gap_after_rad);
+/// The gap set onto the end it is within kPlayTolerance b of while `play` moves it outward;
+/// else `gap_rad` unchanged.
+double snapped_gap(const Actuator& a, double gap_rad, const GearPlay& play);
+
 /// Throws InputError (source "<model> model") when `gear_backlash` is set together with a key
 /// the play's no-load speed cannot take: motor_coulomb_friction (an implicit no-load speed).
 void check_backlash_keys(const RobotParams& params, const std::string& model);

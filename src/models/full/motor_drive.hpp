@@ -46,8 +46,8 @@ class MotorDrive : public SimTK::Force::Custom::Implementation {
   void set_controller_dim(int dim) { controller_dim_ = dim; }
   bool has_inductance() const { return inductance_ > 0.0; }
   bool has_backlash() const { return actuator_.backlash > 0.0; }
-  /// The gear's total play b, rad (0: none).
-  double backlash() const { return actuator_.backlash; }
+  /// The robot's actuator law (with its backlash), not the ideal driver's.
+  const Actuator& actuator() const { return actuator_; }
   /// Gap angle of wheel i (0 right, 1 left), rad; has_backlash() only.
   double gap(const SimTK::State& state, int i) const;
   void set_gap(SimTK::State& state, int i, double gap_rad) const;

@@ -178,23 +178,18 @@ struct RobotSystem::Impl {
   }
 
   /// To t_s with gear backlash, one internal step at a time and never past t_s, as the ODE
-  /// models step (src/models/ode/ode_plant.hpp, meet_play_ends): a step that carries a gap
-  /// more than 1e-9 of the play past an end is undone and retried to where the gap, linear
-  /// over the step, meets it; a gap within that of an end, moving out, is set onto it and the
-  /// integrator restarts (the torque jumps there). False when `stop` was raised.
+  /// models step: a step in which a gap met an end of its play is undone and retried shorter,
+  /// and a gap at an end is set onto it (actuator.hpp, play_meeting_fraction and
+  /// snapped_gap). False when `stop` was raised.
   bool advance_with_play(double t_s, const std::atomic<bool>* stop) {
-    const double end = 0.5 * params.gear_backlash, tolerance = 1e-9 * params.gear_backlash;
+    const Actuator& law = motors->actuator();
     double target = t_s;
     while (integrator->getTime() < t_s) {
       const State before = state();
       integrator->stepTo(target, target);
       check_progress();
-      double fraction = 1.0;
-      for (int i = 0; i < 2; ++i) {
-        const double g = motors->gap(state(), i), g0 = motors->gap(before, i);
-        if (std::abs(g) > end + tolerance && std::abs(g0) <= end + tolerance)
-          fraction = std::min(fraction, (std::copysign(end, g) - g0) / (g - g0));
-      }
+      const double fraction = play_meeting_fraction(law, {motors->gap(before, 0), motors->gap(before, 1)},
+                                                    {motors->gap(state(), 0), motors->gap(state(), 1)});
       if (fraction < 1.0) {
         const double t0 = before.getTime();
         target = t0 + std::max(fraction * (integrator->getTime() - t0), 1e-14 * std::max(1.0, t0));
@@ -203,17 +198,12 @@ struct RobotSystem::Impl {
       }
       State at = state();
       system.realize(at, Stage::Dynamics);
-      bool snapped = false;
-      const GearPlay plays[] = {motors->play(at, 0), motors->play(at, 1)};  // before set_gap
-      for (int i = 0; i < 2; ++i) {
-        const double g = motors->gap(at, i);
-        const GearPlay& play = plays[i];
-        if (std::abs(g) >= end - tolerance && std::abs(g) != end && !play.engaged && play.gap_rate * g > 0.0) {
-          motors->set_gap(at, i, std::copysign(end, g));
-          snapped = true;
-        }
+      const double snapped[] = {snapped_gap(law, motors->gap(at, 0), motors->play(at, 0)),
+                                snapped_gap(law, motors->gap(at, 1), motors->play(at, 1))};
+      if (snapped[0] != motors->gap(at, 0) || snapped[1] != motors->gap(at, 1)) {
+        for (int i = 0; i < 2; ++i) motors->set_gap(at, i, snapped[i]);
+        start_integrator(at);
       }
-      if (snapped) start_integrator(at);
       if (integrator->getTime() >= target) target = t_s;
       if (stop && stop->load()) return false;
     }

@@ -191,19 +191,11 @@ class OdePlant final : public Plant {
     const std::array<GearPlay, 2> p = plays(x, u);
     return {p[0].engaged, p[1].engaged};
   }
-  /// After an accepted step from (x_before, t_before): true to keep it. A gap past an end of
-  /// its play by more than kPlayTolerance of the play means the teeth met inside the step:
-  /// the step is undone and retried to where the gap, linear over the step, meets the end (a
-  /// secant iteration over the retries). A gap within the tolerance of an end, moving out, is
-  /// set onto it: the teeth touch from there, and the stepper restarts (the torque jumps).
+  /// After an accepted step from (x_before, t_before): true to keep it, false when it was
+  /// undone to be retried shorter, because a gap met an end of its play inside it (the event
+  /// location of actuator.hpp, play_meeting_fraction and snapped_gap).
   bool meet_play_ends(const std::vector<double>& x_before, double t_before) {
-    const double end = 0.5 * actuator_.backlash, tolerance = kPlayTolerance * actuator_.backlash;
-    double fraction = 1.0;
-    for (int i = 0; i < 2; ++i) {
-      const double g = x_[8 + i], g0 = x_before[8 + i];
-      if (std::abs(g) > end + tolerance && std::abs(g0) <= end + tolerance)
-        fraction = std::min(fraction, (std::copysign(end, g) - g0) / (g - g0));
-    }
+    const double fraction = play_meeting_fraction(actuator_, {x_before[8], x_before[9]}, {x_[8], x_[9]});
     if (fraction < 1.0) {
       const double taken = t_ - t_before;
       x_ = x_before;
@@ -212,14 +204,12 @@ class OdePlant final : public Plant {
       stepper_.reset();
       return false;
     }
-    const Input u = voltages(t_, canonical(x_), controller_state(x_));
-    const std::array<GearPlay, 2> p = plays(x_, u);
+    const std::array<GearPlay, 2> p = plays(x_, voltages(t_, canonical(x_), controller_state(x_)));
     for (int i = 0; i < 2; ++i) {
-      double& g = x_[8 + i];
-      if (std::abs(g) >= end - tolerance && std::abs(g) != end && !p[i].engaged && p[i].gap_rate * g > 0.0) {
-        g = std::copysign(end, g);
-        stepper_.reset();
-      }
+      const double g = snapped_gap(actuator_, x_[8 + i], p[static_cast<size_t>(i)]);
+      if (g == x_[8 + i]) continue;
+      x_[8 + i] = g;
+      stepper_.reset();
     }
     return true;
   }
@@ -273,9 +263,6 @@ class OdePlant final : public Plant {
   }
 
   static constexpr long kMaxStepsPerAdvance = 200000;
-  /// A gap within this fraction of the play of its end has met it (the secant iteration
-  /// gets there in a few retries; 1e-9 of the play is far below the integrator's error).
-  static constexpr double kPlayTolerance = 1e-9;
   using Stepper = decltype(boost::numeric::odeint::make_controlled(
       1.0, 1.0, 0.0, boost::numeric::odeint::runge_kutta_dopri5<std::vector<double>>()));
   static Stepper make_stepper(const ModelOptions& options) {
