@@ -34,7 +34,7 @@ TEST(LogReference, HeldRatesBecomeOnePointPerChange) {
   const std::optional<Reference> r = reference_from_log(log);
   ASSERT_TRUE(r.has_value());
   ASSERT_EQ(r->points.size(), 4u);  // t = 0, 0.02 (v), 0.04 (heading_rate), 0.05 (v)
-  // Each a millionth of the median interval (1e-8 s) before its row: a control instant within
+  // Each a millionth of the shortest interval (1e-8 s) before its row: a control instant within
   // round-off of the row sees the logged value.
   EXPECT_NEAR(r->points[1].t_s, 0.02 - 1e-8, 1e-15);
   EXPECT_NEAR(r->points[3].t_s, 0.05 - 1e-8, 1e-15);

@@ -53,7 +53,9 @@ std::optional<Reference> reference_from_log(const IdentificationLog& log) {
   ReferenceChannel channels[] = {{kS, kV, logged[kS], logged[kV]},
                                  {kHeading, kHeadingRate, logged[kHeading], logged[kHeadingRate]}};
   Reference reference;
-  const double early = kReferenceLead * median_interval(log);
+  double shortest = INFINITY;  // the lead stays below every interval: the points keep their order
+  for (size_t k = 0; k + 1 < log.t_s.size(); ++k) shortest = std::min(shortest, log.t_s[k + 1] - log.t_s[k]);
+  const double early = kReferenceLead * shortest;
   for (size_t k = 0; k < log.t_s.size(); ++k) {
     const double t = k == 0 ? 0.0 : log.t_s[k] - log.t_s.front() - early;
     const State& r = log.reference[k];

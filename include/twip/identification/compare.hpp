@@ -30,9 +30,9 @@ struct Comparison {
 /// commanded step, far above the rounding of a 12-digit log or a float32 integrator.
 inline constexpr double kReferenceStepTolerance = 1e-6;
 
-/// How early, in median log intervals, a logged reference change takes effect: a control
-/// instant within round-off of its row (instants accumulate rounding, 1e-14 s) sees it, and
-/// 1e-6 intervals is far below any timing a controller resolves.
+/// How early, in the log's shortest interval, a logged reference change takes effect: a
+/// control instant within round-off of its row (instants accumulate rounding, 1e-14 s) sees
+/// it, and 1e-6 intervals is far below any timing a controller resolves.
 inline constexpr double kReferenceLead = 1e-6;
 
 /// The reference the log's reference columns describe, times from the log's first row: v_ref
