@@ -109,7 +109,7 @@ class LoggedReference : public testing::ScratchDirTest {
     logged.scenario.scenario.duration_s = 4.0;
     logged.scenario.scenario.output_period_s = 0.005;
     logged.scenario.scenario.initial_state[kPitch] = 0.05;
-    logged.controller.options.reference = drive();
+    logged.scenario.reference = drive();  // replaces the controller's, as in an experiment file
     const PipelineRun done = run_pipeline(logged);
     ASSERT_EQ(done.run.trajectory.status, RunStatus::ok) << done.run.trajectory.reason;
     write_trajectory_csv(done.run.trajectory, path("plain.csv").string());

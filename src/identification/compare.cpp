@@ -96,7 +96,7 @@ Comparison compare_with_log(const IdentificationLog& log, RunSpecification spec)
   scenario.output_period_s = std::min(0.01, median_interval(log));
   Comparison c;
   if (std::optional<Reference> reference = reference_from_log(log)) {
-    spec.controller.options.reference = std::move(*reference);  // the run's reference
+    spec.scenario.reference = std::move(reference);  // replaces the controller's
     for (const LogReferenceColumn& column : log_reference_columns())
       if (log.reference_logged[static_cast<size_t>(column.state_index)]) c.reference_columns.push_back(column.name);
   }

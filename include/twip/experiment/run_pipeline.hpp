@@ -86,7 +86,8 @@ struct RunSpecification {
   RobotParams robot;
   ModelOptions options;
   ControllerSpec controller;  ///< design_model "" = the run model
-  NamedScenario scenario;     ///< its name only labels the description
+  NamedScenario scenario;     ///< its name labels the description; its reference, when set,
+                              ///< replaces the controller's (as in an experiment file)
   std::optional<GainMatrix> given_K;  ///< a gain to use instead of a design (twip.Gains(K))
   DesignSite site;
 };

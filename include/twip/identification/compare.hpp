@@ -49,8 +49,8 @@ std::optional<Reference> reference_from_log(const IdentificationLog& log);
 /// log's span, and min(0.01 s, the log's median interval)) through run_pipeline, then
 /// interpolates the run linearly onto the log's instants. A run that falls or diverges
 /// before the log ends is compared over the part it covers; its status says so. With reference
-/// columns the run follows reference_from_log() (it replaces the controller's), else the
-/// controller's own reference. Disturbances are not in the log format: the run has none.
+/// columns the run follows reference_from_log() (the scenario's reference: it replaces the
+/// controller's), else the controller's own reference. Disturbances are not in the log format: the run has none.
 Comparison compare_with_log(const IdentificationLog& log, RunSpecification spec);
 
 }  // namespace twip

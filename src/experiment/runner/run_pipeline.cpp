@@ -60,6 +60,18 @@ MeasuredRun run_measured(Plant& plant, const Controller& controller, const Scena
   return out;
 }
 
+namespace {
+
+/// The controller as run: the scenario's reference, when set, replaces the controller's (as an
+/// experiment file's scenario.reference does, run_plan.cpp).
+ControllerSpec controller_of(const RunSpecification& s) {
+  ControllerSpec spec = s.controller;
+  if (s.scenario.reference) spec.options.reference = *s.scenario.reference;
+  return spec;
+}
+
+}  // namespace
+
 DesignedRun run_designed(const RunSpecification& s, const DesignedController& designed,
                          std::mutex* build_lock, const std::atomic<bool>* stop) {
   DesignedRun out;
@@ -67,7 +79,7 @@ DesignedRun run_designed(const RunSpecification& s, const DesignedController& de
   {
     std::unique_lock<std::mutex> lock;
     if (build_lock) lock = std::unique_lock<std::mutex>(*build_lock);
-    controller = build_run_controller(s.controller, designed, out.controller, s.site.source);
+    controller = build_run_controller(controller_of(s), designed, out.controller, s.site.source);
   }
   const auto plant = make_plant(s.model, s.robot, s.options, s.site.source);
   out.run = run_measured(*plant, *controller, s.scenario.scenario, out.controller.options.reference,
@@ -77,7 +89,7 @@ DesignedRun run_designed(const RunSpecification& s, const DesignedController& de
 
 PipelineRun run_pipeline(const RunSpecification& s, const std::atomic<bool>* stop) {
   PipelineRun out;
-  out.designed = design_controller(s.controller, s.model, s.robot, s.options,
+  out.designed = design_controller(controller_of(s), s.model, s.robot, s.options,
                                    s.scenario.scenario.ground_slope_rad, s.given_K, s.site);
   DesignedRun done = run_designed(s, out.designed, nullptr, stop);
   out.controller = std::move(done.controller);
