@@ -65,15 +65,11 @@ double driver_voltage(const Actuator& a, double voltage_V) {
 double friction_torque(const Actuator& a, double w) {
   // Each term only when its key is set: with no friction the law adds nothing (not even the
   // rounding of a zero product), and w_s is never divided by when it is not needed.
-  const double sign = a.motor_coulomb != 0.0 || a.bearing_coulomb != 0.0
-                          ? std::tanh(w / a.smoothing_speed)
-                          : 0.0;
-  double motor_side = 0.0, wheel_side = 0.0;
+  const double sign = a.motor_coulomb != 0.0 ? std::tanh(w / a.smoothing_speed) : 0.0;
+  double motor_side = 0.0;
   if (a.motor_coulomb != 0.0) motor_side += a.motor_coulomb * sign;
   if (a.motor_viscous != 0.0) motor_side += a.motor_viscous * (a.gear_ratio * w);
-  if (a.bearing_coulomb != 0.0) wheel_side += a.bearing_coulomb * sign;
-  if (a.bearing_viscous != 0.0) wheel_side += a.bearing_viscous * w;
-  return a.gear_efficiency * a.gear_ratio * motor_side + wheel_side;
+  return a.gear_efficiency * a.gear_ratio * motor_side + bearing_friction_torque(a, w);
 }
 
 double wheel_torque_at_current(const Actuator& a, double current_A, double w) {

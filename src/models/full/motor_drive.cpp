@@ -87,10 +87,7 @@ void MotorDrive::set_gap(State& state, int i, double gap_rad) const {
   forces_.updZ(state)[z_start_ + 1 + i] = gap_rad;
 }
 
-GearPlay MotorDrive::play(const State& state, int i) const {
-  const Cache& c = cache(state);
-  return gear_play(law(), c.voltages[i], c.shaft_rates[i], has_backlash() ? gap(state, i) : 0.0);
-}
+GearPlay MotorDrive::play(const State& state, int i) const { return cache(state).plays[i]; }
 
 void MotorDrive::reset_auxiliary_states(State& state) const {
   SimTK::Vector& z = forces_.updZ(state);
@@ -138,11 +135,10 @@ void MotorDrive::calcForce(const State& state, SimTK::Vector_<SimTK::SpatialVec>
     cache.shaft_rates[i] = rates[i];
     if (has_inductance())
       cache.torques[i] = wheel_torque_at_current(law(), forces_.getZ(state)[z_start_ + 1 + i], rates[i]);
-    else if (has_backlash())
-      cache.torques[i] = wheel_torque_through_play(
-          law(), cache.voltages[i], rates[i],
-          gear_play(law(), cache.voltages[i], rates[i], gap(state, i)).engaged);
-    else
+    else if (has_backlash()) {
+      cache.plays[i] = gear_play(law(), cache.voltages[i], rates[i], gap(state, i));
+      cache.torques[i] = wheel_torque_through_play(law(), cache.voltages[i], rates[i], cache.plays[i].engaged);
+    } else
       cache.torques[i] = wheel_torque(law(), cache.voltages[i], rates[i]);
   }
   // A mobility force on the wheel pin is the motor torque on the wheel about a2 together with
@@ -168,7 +164,7 @@ void MotorDrive::realizeAcceleration(const State& state) const {
   }
   if (has_backlash())
     for (int i = 0; i < 2; ++i)
-      zdot[z_start_ + 1 + i] = gear_play(law(), values.voltages[i], values.shaft_rates[i], gap(state, i)).gap_rate;
+      zdot[z_start_ + 1 + i] = values.plays[i].gap_rate;  // calcForce's, at this state
   const int dim = controller_dim(state);
   if (dim == 0) return;
   const int start = z_start_ + controller_start();

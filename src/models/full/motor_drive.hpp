@@ -38,6 +38,7 @@ class MotorDrive : public SimTK::Force::Custom::Implementation {
     SimTK::Vec2 voltages{0};
     SimTK::Vec2 torques{0};      ///< on the wheels about a2, N m
     SimTK::Vec2 shaft_rates{0};  ///< phi_i' - pitch', rad/s
+    GearPlay plays[2];           ///< the gears' play (engaged without backlash)
   };
 
   // Configuration (not in the State). The law must outlive its use; null = none.
