@@ -1,7 +1,7 @@
 // Robust stability of loops closed through a controller's linear part (robust_stability.hpp,
 // robust_polynomial.hpp closed_loop_polynomial): pismc with a boundary layer (continuous,
-// certified by the interval Routh test of degree 8) and lqg (runs only sampled: the upper
-// bound) against an independent bisection of the loop rate, a brute-force grid, and the
+// certified by the interval Routh test of degree 8) and lqg (runs only sampled: certified by
+// the Stein test of its sampled loop) against an independent bisection of the loop rate, a brute-force grid, and the
 // nonlinear simulation beyond the destabilising point.
 #include <algorithm>
 #include <cmath>
@@ -83,7 +83,10 @@ TEST(RobustDynamic, LqgSampledUpperBoundEqualsItsBisection) {
   ASSERT_TRUE(r.controller);
   const RobustMargin m = robust_margin(r);
   ASSERT_FALSE(m.max_scale_reached);
-  EXPECT_FALSE(m.lower_certified);
+  // The sampled loop's Stein proof (robust_sampled.hpp), with the sensor rows and the
+  // observer's 8 states in the loop, within 1 % below.
+  ASSERT_TRUE(m.lower_certified);
+  EXPECT_LE(m.upper - m.lower, 0.01 * m.upper);
   testing::expect_upper_is_com_height_bisection(
       m,
       [&](const RobotParams& p) {

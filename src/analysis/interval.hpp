@@ -4,6 +4,8 @@
 // each way (std::nextafter): the rounding error of one IEEE-754 operation is at most half an
 // ulp, so the exact result of the operation on the exact end points lies inside.
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -22,8 +24,20 @@ struct Interval {
   bool contains_zero() const { return lo <= 0.0 && hi >= 0.0; }
 };
 
-inline double down(double v) { return std::nextafter(v, -std::numeric_limits<double>::infinity()); }
-inline double up(double v) { return std::nextafter(v, std::numeric_limits<double>::infinity()); }
+/// std::nextafter(v, +inf) and (v, -inf), bit for bit, inline: the IEEE-754 ordering of
+/// finite doubles is their sign-magnitude bit pattern's, so the neighbour is one unit in the
+/// magnitude's last place (0 steps to the smallest subnormal; +inf, -inf and NaN stay where
+/// nextafter leaves them). The library call was half of a sampled robust proof's time.
+inline double up(double v) {
+  if (v != v || v == std::numeric_limits<double>::infinity()) return v;
+  if (v == 0.0) return std::numeric_limits<double>::denorm_min();
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &v, sizeof bits);
+  bits = v > 0.0 ? bits + 1 : bits - 1;
+  std::memcpy(&v, &bits, sizeof bits);
+  return v;
+}
+inline double down(double v) { return -up(-v); }
 inline Interval widened(double lo, double hi) { return {down(lo), up(hi)}; }
 
 /// A decimal constant (g, a parameter read from a file) is already the double it is; its

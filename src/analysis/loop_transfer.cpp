@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 
+#include "sampled_step.hpp"
 #include "twip/analysis/loop_analysis.hpp"
 #include "twip/analysis/periodic_loop.hpp"
 #include "twip/design/control_design.hpp"
@@ -19,21 +20,6 @@ using Complex = std::complex<double>;
 /// A resolvent solve this badly conditioned is a pole on the evaluation contour.
 constexpr double kSingularRcond = 1e-13;
 
-/// The delay d = (whole_steps + 1) T - (T - fraction): the measurement y_k is
-/// Phi(T - tau) x[k - l - 1] + Gamma(T - tau) u[k - l - 1], d = l T + tau, 0 <= tau < T.
-struct DelaySplit {
-  int whole_steps = 0;  ///< l
-  double fraction_s = 0.0;  ///< tau
-};
-
-DelaySplit split_delay(double delay_s, double period_s) {
-  double steps = delay_s / period_s;
-  // A delay within round-off of a whole number of periods is that number (as the runner snaps).
-  if (std::abs(steps - std::round(steps)) < 1e-9) steps = std::round(steps);
-  const int l = static_cast<int>(std::floor(steps));
-  return {l, std::max(0.0, delay_s - l * period_s)};
-}
-
 /// Exact discretization of the plant over T and of the measurement's fraction T - tau.
 struct SampledPlant {
   Discretization period;
@@ -42,7 +28,7 @@ struct SampledPlant {
 };
 
 SampledPlant sample(const Loop& loop) {
-  const DelaySplit d = split_delay(loop.delay_s, loop.period_s);
+  const analysis_detail::DelaySplit d = analysis_detail::split_delay(loop.delay_s, loop.period_s);
   return {discretize_zoh(loop.A, loop.B, loop.period_s),
           discretize_zoh(loop.A, loop.B, loop.period_s - d.fraction_s), d.whole_steps};
 }
@@ -168,25 +154,12 @@ Eigen::MatrixXd continuous_closed_loop(const Loop& loop) {
   return M;
 }
 
-/// State [x_k, q_k, q_{k-1}, ..., q_{k-l}, z_k] with q_j = C_m (Phi_a x_{j-1} + Gamma_a u_{j-1})
-/// + D_m u_{j-1} the reading that control instant j + l uses; u_k = -(D q_{k-l} + C z_k).
-/// Open at the inputs: the plant's rows take the applied input w, the command is U state.
+/// The step of sampled_step.hpp on the loop's discretization.
 LoopStep sampled_step(const Loop& loop, const SampledPlant& p, const LinearCompensator& c) {
-  const Eigen::MatrixXd Cm = measured_output_matrix(loop), Dm = measured_feedthrough(loop);
-  const Eigen::Index n = loop.A.rows(), q = Cm.rows(), nz = c.A.rows(), l = p.whole_steps;
-  const Eigen::Index measured = n + q * l, controller = n + q * (1 + l), size = controller + nz;
-  LoopStep step{Eigen::MatrixXd::Zero(size, size), Eigen::MatrixXd::Zero(size, loop.B.cols()),
-                Eigen::MatrixXd::Zero(c.D.rows(), size)};
-  step.U.middleCols(measured, q) = -c.D;
-  step.U.middleCols(controller, nz) = -c.C;
-  step.B.topRows(n) = p.period.Gamma;
-  step.B.middleRows(n, q) = Cm * p.measurement.Gamma + Dm;
-  step.A.topLeftCorner(n, n) = p.period.Phi;
-  step.A.block(n, 0, q, n) = Cm * p.measurement.Phi;
-  for (Eigen::Index i = 1; i <= l; ++i) step.A.block(n + q * i, n + q * (i - 1), q, q).setIdentity();
-  step.A.block(controller, controller, nz, nz) = c.A;
-  step.A.block(controller, measured, nz, q) = c.B;
-  return step;
+  analysis_detail::StepMatrices<Eigen::MatrixXd> s = analysis_detail::sampled_step(
+      p.period.Phi, p.period.Gamma, p.measurement.Phi, p.measurement.Gamma,
+      measured_output_matrix(loop), measured_feedthrough(loop), c, p.whole_steps);
+  return {std::move(s.A), std::move(s.B), std::move(s.U)};
 }
 
 }  // namespace
@@ -208,12 +181,9 @@ Eigen::MatrixXd closed_loop_matrix(const Loop& loop) {
     validate_loop(loop);
     return continuous_closed_loop(loop);
   }
-  Eigen::MatrixXd product;  // the monodromy: phase N-1 ... phase 0
-  for (const LoopStep& s : loop_steps(loop)) {
-    const Eigen::MatrixXd step = s.A + s.B * s.U;
-    product = product.size() == 0 ? step : Eigen::MatrixXd(step * product);
-  }
-  return product;
+  std::vector<analysis_detail::StepMatrices<Eigen::MatrixXd>> steps;  // phase 0 ... N-1
+  for (LoopStep& s : loop_steps(loop)) steps.push_back({std::move(s.A), std::move(s.B), std::move(s.U)});
+  return analysis_detail::closed_monodromy(steps);
 }
 
 double closed_loop_rate(const Loop& loop) {

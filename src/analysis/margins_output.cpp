@@ -45,22 +45,30 @@ nlohmann::json scalar_json(const ScalarMargins& m) {
 
 }  // namespace
 
+std::optional<ControllerLinearPart> controller_linear_part(const Controller& controller,
+                                                           double period_s) {
+  std::vector<LinearCompensator> phases = periodic_linear_part(controller, period_s);
+  if (!phases.empty())  // N-periodic: its sensors and their delay as linear_part's would be
+    return ControllerLinearPart{
+        LinearPart{phases.front(), *controller.sensors(), controller.sensors()->delay_s},
+        std::move(phases)};
+  std::optional<LinearPart> part = controller.linear_part(period_s);
+  if (!part) return std::nullopt;
+  return ControllerLinearPart{std::move(*part), {}};
+}
+
 std::optional<Loop> controller_loop(const Controller& controller, const LinearModel& run,
                                     const RobotParams& run_robot, double period_s, double delay_s,
                                     const SensorOperatingPoint& at) {
-  std::vector<LinearCompensator> phases = periodic_linear_part(controller, period_s);
-  std::optional<LinearPart> part;
-  if (!phases.empty())  // N-periodic: its sensors and their delay as linear_part's would be
-    part = LinearPart{phases.front(), *controller.sensors(), controller.sensors()->delay_s};
-  else
-    part = controller.linear_part(period_s);
-  if (!part) return std::nullopt;
-  Loop loop{Eigen::MatrixXd(run.A), Eigen::MatrixXd(run.B), std::move(part->compensator), period_s,
-            period_s > 0.0 ? delay_s + part->delay_s : 0.0};
-  loop.phases = std::move(phases);
-  if (part->sensors) {  // the plant's own readings of those sensors (run model, run robot, trim)
+  std::optional<ControllerLinearPart> linear = controller_linear_part(controller, period_s);
+  if (!linear) return std::nullopt;
+  LinearPart& part = linear->part;
+  Loop loop{Eigen::MatrixXd(run.A), Eigen::MatrixXd(run.B), std::move(part.compensator), period_s,
+            period_s > 0.0 ? delay_s + part.delay_s : 0.0};
+  loop.phases = std::move(linear->phases);
+  if (part.sensors) {  // the plant's own readings of those sensors (run model, run robot, trim)
     const SensorLinearization rows =
-        linearize_sensors_at(run, *part->sensors, run_robot.wheel_radius, run_robot.wheel_track,
+        linearize_sensors_at(run, *part.sensors, run_robot.wheel_radius, run_robot.wheel_track,
                              run_robot.gravity, at);
     loop.C_m = rows.C;
     loop.D_m = rows.D;

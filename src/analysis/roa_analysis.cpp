@@ -145,10 +145,10 @@ nlohmann::json margin_json(const RobustRequest& r, const RobustMargin& m) {
   if (!m.max_scale_reached)
     j["destabilising_point"] = point, j["rate_at_point_1ps"] = m.rate_at_point;
   if (m.lower_certified && !m.max_scale_reached) j["relative_gap"] = (m.upper - m.lower) / m.upper;
+  if (m.lower_certified) return j;
   if (r.sample_period_s > 0)
-    j["lower_note"] =
-        "no lower bound for the sampled loop (the interval enclosures cover the continuous loop)";
-  else if (!m.lower_certified && r.controller)
+    j["lower_note"] = "no lower bound proven within max_boxes (the sampled loop's Stein test)";
+  else if (r.controller)
     j["lower_note"] = "no lower bound: the enclosure covers controllers that read the state";
   return j;
 }

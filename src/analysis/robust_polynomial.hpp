@@ -107,6 +107,38 @@ UprightEquations<T> upright_equations(const UprightParams<T>& p) {
   return e;
 }
 
+/// x' = A x + B u from the upright equations, the mass matrix inverted in closed form (its
+/// (v', pitch'') block is 2 x 2, heading'' decoupled): exact_upright_linearization's A, B, and
+/// for intervals the enclosure the sampled loop's certified bound discretizes.
+template <class T>
+struct UprightStateSpace {
+  Eigen::Matrix<T, 6, 6> A;
+  Eigen::Matrix<T, 6, 2> B;
+};
+
+template <class T>
+UprightStateSpace<T> upright_state_space(const UprightEquations<T>& eq) {
+  const auto& m = eq.mass;
+  const T det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+  const T zero(0.0), inverse[3][3] = {{m[1][1] / det, -(m[0][1] / det), zero},
+                                      {-(m[1][0] / det), m[0][0] / det, zero},
+                                      {zero, zero, T(1.0) / m[2][2]}};
+  UprightStateSpace<T> out;
+  out.A.setZero();
+  out.B.setZero();
+  out.A(kS, kV) = out.A(kPitch, kPitchRate) = out.A(kHeading, kHeadingRate) = T(1.0);
+  const int rate_rows[3] = {kV, kPitchRate, kHeadingRate};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 6; ++j)
+      out.A(rate_rows[i], j) = inverse[i][0] * eq.force[0][j] + inverse[i][1] * eq.force[1][j] +
+                               inverse[i][2] * eq.force[2][j];
+    for (int j = 0; j < 2; ++j)
+      out.B(rate_rows[i], j) = inverse[i][0] * eq.input[0][j] + inverse[i][1] * eq.input[1][j] +
+                               inverse[i][2] * eq.input[2][j];
+  }
+  return out;
+}
+
 /// det(mass) det(s I - (A - B K)) = det(mass s^2 - s N1 - N0), N0, N1 the closed-loop force
 /// rows (force - input K) on q = (s, pitch, heading) and on their rates: the 3x3 determinant
 /// of quadratics, expanded by permutations. det(mass) > 0 (a mass matrix), so the roots and

@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
 #include "robust_polynomial.hpp"
+#include "robust_sampled.hpp"
 #include "twip/analysis/robust_stability.hpp"
 #include "twip/models/actuator.hpp"
 #include "twip/design/control_design.hpp"
@@ -21,6 +23,7 @@ namespace {
 using interval::Interval;
 using Coords = std::vector<double>;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNarrowestBox = 1e-10;  ///< in box coordinates w (the box is [-1, 1]^n)
 
 double inf_norm(const Coords& w) {
   double n = 0.0;
@@ -105,14 +108,32 @@ double closed_form_rate(const RobustRequest& r, const RobotParams& p) {
   return loop_rate_of(r, exact_upright_linearization(p), p);
 }
 
-/// Every point of the sub-box provably stable: the Routh test on the interval enclosure of
-/// the characteristic polynomial, of degree 6 (static feedback) or 6 + nz (a compensator
-/// with a state, reading the state).
-bool proven_stable(const RobustRequest& r, const Coords& lo, const Coords& hi, double k) {
+/// The loop the proof encloses: continuous (the characteristic polynomial) or sampled (the
+/// step matrix: robust_sampled.hpp), fixed over the box.
+struct Enclosed {
+  const RobustRequest& request;
+  std::optional<robust::SampledController> sampled;  ///< set for sample_period_s > 0
+};
+
+/// Every point of the sub-box provably stable. Continuous: the Routh test on the interval
+/// enclosure of the characteristic polynomial, of degree 6 (static feedback) or 6 + nz (a
+/// compensator with a state, reading the state). Sampled: the Stein test on the enclosure of
+/// the loop's step matrix.
+/// `split`: for the sampled loop, the parameter to split when not proven (SampledProof).
+bool proven_stable(const Enclosed& e, const Coords& lo, const Coords& hi, double k,
+                   std::optional<size_t>& split) {
+  const RobustRequest& r = e.request;
+  std::vector<Interval> box;
   robust::UprightParams<Interval> p = robust::upright_params<Interval>(r.nominal);
   for (size_t i = 0; i < r.ranges.size(); ++i)
-    *robust::upright_slot(p, r.ranges[i].key) = parameter_interval(r, i, lo[i], hi[i], k);
+    box.push_back(*robust::upright_slot(p, r.ranges[i].key) =
+                      parameter_interval(r, i, lo[i], hi[i], k));
   try {
+    if (e.sampled) {
+      const robust::SampledProof proof = robust::sampled_loop_proven_stable(r, *e.sampled, box);
+      split = proof.split;
+      return proof.proven;
+    }
     if (!r.controller)
       return robust::kharitonov_stable(
           robust::characteristic_polynomial(robust::upright_equations(p), r.K));
@@ -133,7 +154,8 @@ struct Proof {
 };
 
 /// Branch and bound over w in [-1, 1]^n at scale k (depth first, split at the widest side).
-Proof prove_box(const RobustRequest& r, double k) {
+Proof prove_box(const Enclosed& e, double k) {
+  const RobustRequest& r = e.request;
   const size_t n = r.ranges.size();
   std::vector<std::pair<Coords, Coords>> stack{{Coords(n, -1.0), Coords(n, 1.0)}};
   Proof proof;
@@ -141,7 +163,8 @@ Proof prove_box(const RobustRequest& r, double k) {
     if (++proof.boxes > r.max_boxes) return proof;
     auto [lo, hi] = stack.back();
     stack.pop_back();
-    if (proven_stable(r, lo, hi, k)) continue;
+    std::optional<size_t> split;
+    if (proven_stable(e, lo, hi, k, split)) continue;
     Coords mid(n);
     for (size_t i = 0; i < n; ++i) mid[i] = 0.5 * (lo[i] + hi[i]);
     if (closed_form_rate(r, robot_at(r, mid, k)) >= 0.0) {
@@ -151,8 +174,13 @@ Proof prove_box(const RobustRequest& r, double k) {
     size_t widest = 0;
     for (size_t i = 1; i < n; ++i)
       if (hi[i] - lo[i] > hi[widest] - lo[widest]) widest = i;
+    const size_t side = split.value_or(widest);
+    // A stable sub-box this narrow that is still not proven is limited by the enclosure's
+    // rounding, not its width (a loop whose margin vanishes there, as the sampled loop's at
+    // com_height -> 0): splitting further would only spend the budget; this scale is given up.
+    if (hi[side] - lo[side] < kNarrowestBox) return proof;
     Coords upper_lo = lo, lower_hi = hi;
-    upper_lo[widest] = lower_hi[widest] = mid[widest];
+    upper_lo[side] = lower_hi[side] = mid[side];
     stack.push_back({lo, lower_hi});
     stack.push_back({upper_lo, hi});
   }
@@ -170,7 +198,8 @@ void report_point(const RobustRequest& r, const Found& f, RobustMargin& m) {
 }
 
 /// Lower bounds tried at these gaps below the upper bound, the request's first.
-bool certify_below(const RobustRequest& r, Found& upper, RobustMargin& m) {
+bool certify_below(const Enclosed& e, Found& upper, RobustMargin& m) {
+  const RobustRequest& r = e.request;
   const double gaps[] = {0.9 * r.relative_gap, 0.02, 0.05, 0.1, 0.25, 0.5};
   for (size_t g = 0; g < std::size(gaps);) {
     if (gaps[g] < 0.9 * r.relative_gap && g > 0) {
@@ -178,7 +207,7 @@ bool certify_below(const RobustRequest& r, Found& upper, RobustMargin& m) {
       continue;
     }
     const double k = upper.scale * (1.0 - gaps[g]);
-    const Proof proof = prove_box(r, k);
+    const Proof proof = prove_box(e, k);
     if (proof.proven) {
       m.lower = k, m.lower_certified = true, m.boxes = proof.boxes;
       return true;
@@ -224,12 +253,14 @@ RobustMargin robust_margin(const RobustRequest& r) {
   } else {
     report_point(r, upper, m);
   }
-  if (r.sample_period_s > 0.0) return m;  // the interval enclosure covers the continuous loop only
-  if (r.controller) {  // its linear part enclosed only when it reads the state (pismc, lqi)
+  Enclosed enclosed{r, std::nullopt};
+  if (r.sample_period_s > 0.0) {
+    enclosed.sampled = robust::sampled_controller(r);
+  } else if (r.controller) {  // continuous: enclosed only when it reads the state (pismc, lqi)
     const std::optional<LinearPart> part = r.controller->linear_part(0.0);
     if (!part || part->sensors) return m;
   }
-  certify_below(r, upper, m);
+  certify_below(enclosed, upper, m);
   if (m.max_scale_reached && m.lower > m.scale_limit) m.lower = m.scale_limit;
   return m;
 }

@@ -102,23 +102,11 @@ void set_controller(RobustRequest& request, std::shared_ptr<const Controller> co
 }
 
 LinearModel exact_upright_linearization(const RobotParams& p) {
-  const auto eq = robust::upright_equations(robust::upright_params<double>(p));
-  Eigen::Matrix3d mass;
-  Eigen::Matrix<double, 3, 6> force;
-  Eigen::Matrix<double, 3, 2> input;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) mass(i, j) = eq.mass[i][j];
-    for (int j = 0; j < 6; ++j) force(i, j) = eq.force[i][j];
-    for (int j = 0; j < 2; ++j) input(i, j) = eq.input[i][j];
-  }
-  const Eigen::Matrix3d inverse = mass.inverse();
+  const auto ss = robust::upright_state_space(
+      robust::upright_equations(robust::upright_params<double>(p)));
   LinearModel out;
-  out.A(kS, kV) = out.A(kPitch, kPitchRate) = out.A(kHeading, kHeadingRate) = 1.0;
-  const int rate_rows[3] = {kV, kPitchRate, kHeadingRate};
-  for (int i = 0; i < 3; ++i) {
-    out.A.row(rate_rows[i]) = inverse.row(i) * force;
-    out.B.row(rate_rows[i]) = inverse.row(i) * input;
-  }
+  out.A = ss.A;
+  out.B = ss.B;
   return out;
 }
 

@@ -82,21 +82,7 @@ Readings SensorNoise::sample(double t_s, const Readings& ideal) {
 SensorLinearization linearize_sensors(const LinearModel& model, const SensorSet& sensors,
                                       double r, double D, double g) {
   SensorLinearization lin;
-  lin.C.setZero();
-  lin.D.setZero();
-  lin.C(0, kPitchRate) = 1.0;
-  lin.C(1, kHeadingRate) = 1.0;
-  // a_x ~ v' + h pitch'' - g pitch: the accelerations are rows of x' = A x + B u.
-  const double h = sensors.imu_height_m;
-  lin.C.row(2) = model.A.row(kV) + h * model.A.row(kPitchRate);
-  lin.C(2, kPitch) -= g;
-  lin.D.row(2) = model.B.row(kV) + h * model.B.row(kPitchRate);
-  for (int row = 3; row < 5; ++row) {
-    const double side = row == 3 ? 1.0 : -1.0;  // right wheel: + D/2 heading
-    lin.C(row, kS) = 1.0 / r;
-    lin.C(row, kHeading) = side * 0.5 * D / r;
-    lin.C(row, kPitch) = -1.0;
-  }
+  upright_sensor_rows(model.A, model.B, sensors.imu_height_m, r, D, g, lin.C, lin.D);
   return lin;
 }
 

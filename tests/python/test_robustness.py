@@ -64,16 +64,13 @@ def test_robust_margin_equals_the_clis():
 ])
 def test_robust_margin_of_a_controller_with_a_state_equals_the_clis(kind, cli_keys, keys, section):
     # pismc (boundary layer: its integral state is in the loop) certified on the continuous
-    # loop; lqg runs only sampled: its sampled loop's bounds (no lower bound).
+    # loop; lqg runs only sampled: its sampled loop's bounds, the lower by the Stein test.
     ours = twip.robust_margin(twip.Controller(kind, **keys), "com_height=0.07..0.57")
     cli = json.loads(run_cli("robustness", "--model", "exact", "--controller", kind, *cli_keys,
                              "--vary", "com_height=0.07..0.57", "--json").stdout)
     assert ours["upper"] == cli[section]["upper"]
-    if section == "continuous":
-        assert ours["lower"] == cli[section]["lower"]
-        assert ours["upper"] - ours["lower"] <= 0.01 * ours["upper"]
-    else:
-        assert np.isnan(ours["lower"]) and cli[section]["lower"] is None
+    assert ours["lower"] == cli[section]["lower"]
+    assert ours["upper"] - ours["lower"] <= 0.01 * ours["upper"]
     assert ours["point"][0] == cli[section]["destabilising_point"]["com_height"]
 
 

@@ -5,6 +5,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -22,6 +23,16 @@ struct PairingLoops {
   std::optional<Loop> continuous;
   std::optional<Loop> sampled;
 };
+
+/// A controller's linear part for period T with, for sensors at different rates, the N
+/// phases of periodic_linear_part (phases[0] is part.compensator; empty: time invariant).
+struct ControllerLinearPart {
+  LinearPart part;
+  std::vector<LinearCompensator> phases;
+};
+/// Unset when the controller has no linear part for T (controller_loop's choice).
+std::optional<ControllerLinearPart> controller_linear_part(const Controller& controller,
+                                                           double period_s);
 
 /// The loop of `controller` on the run model `run` (its linearization, dims 6 x 6 and 6 x 2)
 /// for period T (0 = continuous), broken at the motor inputs: the controller's linear part

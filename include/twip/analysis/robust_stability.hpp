@@ -8,10 +8,12 @@
 ///  - upper: a found destabilising point (the loop's slowest rate >= 0 there), the smallest
 ///    scale over the box's vertices and a local search on its faces, by bisection per
 ///    direction on the run model's own linearization (Plant::linearize);
-///  - lower (continuous loop only): a proof by branch and bound over sub-boxes of w that every
-///    point is stable: the characteristic polynomial's coefficients are enclosed by
+///  - lower: a proof by branch and bound over sub-boxes of w that every point is stable. The
+///    continuous loop: the characteristic polynomial's coefficients are enclosed by
 ///    outward-rounded interval arithmetic on exact's closed-form upright linearization
-///    (exact_upright_linearization), and its Routh array's first column is positive.
+///    (exact_upright_linearization), and its Routh array's first column is positive. The
+///    sampled loop: its step matrix (zero-order hold, sensors, delay, phases) enclosed in
+///    mean-value form and proven Schur stable by Stein's test (src/analysis/robust_sampled.hpp).
 /// Controllers with a state of their own (pismc, lqi, lqg, complementary) close the loop
 /// through their linear part (Controller::linear_part, as loop analysis does: controller_loop);
 /// the continuous loop's lower bound is then the Routh test on the interval enclosure of the
@@ -56,7 +58,7 @@ struct RobustRequest {
   /// A controller with a state of its own or sensors (set_controller): its linear part for
   /// sample_period_s closes the loop instead of u = -K x. Null: the static feedback K.
   std::shared_ptr<const Controller> controller;
-  double sample_period_s = 0.0;  ///< 0: the continuous loop; > 0: zero-order hold (no lower bound)
+  double sample_period_s = 0.0;  ///< 0: the continuous loop; > 0: zero-order hold
   double relative_gap = 0.01;    ///< (upper - lower) / upper the lower bound aims for
   long max_boxes = 400000;       ///< branch-and-bound budget per attempted lower bound
   double max_scale = 20.0;       ///< the search stops here (and where a parameter reaches 0)

@@ -80,6 +80,13 @@ struct LyapunovResult {
 ///         (nearly) common eigenvalues (lambda_i + lambda_j ~ 0), so P is not unique.
 LyapunovResult lyap(const Eigen::MatrixXd& M, const Eigen::MatrixXd& Q);
 
+/// Solves the discrete Lyapunov (Stein) equation M^T P M - P = -Q with SLICOT SB03MD
+/// (DICO = 'D'); for symmetric positive definite Q, P is positive definite exactly when M is
+/// Schur stable (every |eig| < 1). Arguments, verdict and errors as lyap's;
+/// relative_residual is ||M^T P M - P + Q||_F / ||Q||_F. The runtime_error's INFO = n+1 is
+/// lambda_i lambda_j ~ 1.
+LyapunovResult dlyap(const Eigen::MatrixXd& M, const Eigen::MatrixXd& Q);
+
 /// Continuous-time LQR design.
 struct LqrResult {
   Eigen::MatrixXd K;                  ///< optimal gain R^-1 B^T P (dim m x n), u = -K x

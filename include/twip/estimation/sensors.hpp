@@ -93,6 +93,29 @@ struct SensorLinearization {
   /// The channels of Readings in row order.
   static constexpr int channels[5] = {kGyroPitch, kGyroYaw, kAccelX, kEncoderR, kEncoderL};
 };
+/// The rows above about upright rest, written once over the scalar type (double here,
+/// intervals for the sampled loop's certified robust bound): from the rows of x' = A x + B u
+/// (A 6 x 6, B 6 x 2), the IMU's height (m), wheel radius r, track D (m) and gravity g.
+template <class Scalar, class MatrixA, class MatrixB, class MatrixC, class MatrixD>
+void upright_sensor_rows(const MatrixA& A, const MatrixB& B, double imu_height_m, Scalar r,
+                         Scalar D, Scalar g, MatrixC& C, MatrixD& Dm) {
+  C.setZero();
+  Dm.setZero();
+  C(0, kPitchRate) = Scalar(1.0);
+  C(1, kHeadingRate) = Scalar(1.0);
+  // a_x ~ v' + h pitch'' - g pitch: the accelerations are rows of x' = A x + B u.
+  const Scalar h(imu_height_m);
+  C.row(2) = A.row(kV) + h * A.row(kPitchRate);
+  C(2, kPitch) -= g;
+  Dm.row(2) = B.row(kV) + h * B.row(kPitchRate);
+  for (int row = 3; row < 5; ++row) {
+    const Scalar side(row == 3 ? 1.0 : -1.0);  // right wheel: + D/2 heading
+    C(row, kS) = Scalar(1.0) / r;
+    C(row, kHeading) = side * Scalar(0.5) * D / r;
+    C(row, kPitch) = Scalar(-1.0);
+  }
+}
+
 /// (continuous linearization about upright rest, sensors, r, D, g) => C, D of the rows above.
 SensorLinearization linearize_sensors(const LinearModel& model, const SensorSet& sensors,
                                       double wheel_radius_m, double wheel_track_m,
