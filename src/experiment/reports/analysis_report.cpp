@@ -64,9 +64,9 @@ std::string robustness_section(const Inputs& in) {
   o << "## Parametric robust stability\n\n"
     << "The box of robot parameters p = p0 + k (the `robustness.vary` deviations), scaled by "
        "k: the margin k* is the largest k with the linearized closed loop stable on the whole "
-       "box (docs/robustness.md). Lower: proven by interval branch and bound (continuous "
-       "loops of controllers that read the state); upper: a destabilising parameter point "
-       "found. Every entry is what `twip robustness --model exact` prints (robustness.json).\n\n";
+       "box (docs/robustness.md). Lower: proven by interval branch and bound (a continuous "
+       "loop reading the state by the Routh test, a sampled loop by Stein's test); upper: a "
+       "destabilising parameter point found. Every entry is what `twip robustness --model exact` prints (robustness.json).\n\n";
   if (!in.robustness->front().box.empty())
     o << "Box at k = 1 (nominal −minus +plus): " << in.robustness->front().box << "\n\n";
   o << "| controller | loop | lower k (certified) | upper k | gap | destabilising point |\n"
