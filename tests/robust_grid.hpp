@@ -3,6 +3,7 @@
 // and the dynamic-controller tests (test_robust_stability.cpp, test_robust_dynamic.cpp).
 #include <cmath>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include <complex>
@@ -12,8 +13,24 @@
 
 #include "twip/analysis/robust_stability.hpp"
 #include "twip/experiment/bisect.hpp"
+#include "twip/experiment/run_pipeline.hpp"
+#include "twip/models/robot_params.hpp"
 
 namespace twip::testing {
+
+/// The paper robot's box `vary` under `spec` designed on it, as `twip robustness` builds the
+/// loop (the run controller's linear part; static feedback becomes K), at the spec's period.
+inline RobustRequest controller_request(const ControllerSpec& spec, const std::string& vary) {
+  RobustRequest r;
+  r.nominal = paper_robot_params();
+  r.ranges = parse_parameter_ranges(vary, r.nominal, "test", "--vary");
+  const DesignedController d =
+      design_controller(spec, "exact", r.nominal, {}, 0.0, std::nullopt, {"test", "about"});
+  ControllerSpec as_run;
+  set_controller(r, build_run_controller(spec, d, as_run, "test"), "test", "controller");
+  r.sample_period_s = spec.options.sample_period_s;
+  return r;
+}
 
 /// Every point of an (n + 1) x (n + 1) grid over the box scaled by the certified lower bound
 /// is stable (rate < 0); scanning each grid direction in steps of 1 % of the upper bound

@@ -39,15 +39,7 @@ ControllerSpec lqg_spec() {
 }
 
 RobustRequest request_for(const ControllerSpec& spec, const std::string& vary) {
-  RobustRequest r;
-  r.nominal = paper_robot_params();
-  r.ranges = parse_parameter_ranges(vary, r.nominal, "test", "--vary");
-  const DesignedController d =
-      design_controller(spec, "exact", r.nominal, {}, 0.0, std::nullopt, {"test", "about"});
-  ControllerSpec as_run;
-  set_controller(r, build_run_controller(spec, d, as_run, "test"), "test", "controller");
-  r.sample_period_s = spec.options.sample_period_s;
-  return r;
+  return testing::controller_request(spec, vary);
 }
 
 /// The slowest rate of the continuous loop [[A - B D, -B C], [B_c, A_c]] written out here from

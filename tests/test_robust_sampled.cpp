@@ -168,15 +168,7 @@ RobustRequest request_for(const std::string& type, double period_s, const std::s
   ControllerSpec spec;
   spec.type = spec.label = type;
   spec.options.sample_period_s = period_s;
-  RobustRequest r;
-  r.nominal = paper_robot_params();
-  r.ranges = parse_parameter_ranges(vary, r.nominal, "test", "--vary");
-  const DesignedController d =
-      design_controller(spec, "exact", r.nominal, {}, 0.0, std::nullopt, {"test", "about"});
-  ControllerSpec as_run;
-  set_controller(r, build_run_controller(spec, d, as_run, "test"), "test", "controller");
-  r.sample_period_s = period_s;
-  return r;
+  return testing::controller_request(spec, vary);
 }
 
 /// The spectral radius of Phi - Gamma K on the model's own linearization (not the interval

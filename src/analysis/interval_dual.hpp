@@ -74,24 +74,9 @@ inline bool operator!=(const Dual& a, const Dual& b) { return !(a == b); }
 
 }  // namespace twip::interval
 
-namespace Eigen {
 template <>
-struct NumTraits<twip::interval::Dual> : NumTraits<double> {
-  using Real = twip::interval::Dual;
-  using NonInteger = twip::interval::Dual;
-  using Nested = twip::interval::Dual;
-  using Literal = twip::interval::Dual;
-  enum {
-    IsComplex = 0,
-    IsInteger = 0,
-    IsSigned = 1,
-    RequireInitialization = 1,
-    ReadCost = 2,
-    AddCost = 16,
-    MulCost = 32
-  };
-};
-}  // namespace Eigen
+struct Eigen::NumTraits<twip::interval::Dual>
+    : twip::interval::ScalarTraits<twip::interval::Dual, 16, 32> {};
 
 namespace twip::interval {
 

@@ -17,24 +17,30 @@ inline bool operator==(Interval a, Interval b) { return a.lo == b.lo && a.hi == 
 inline bool operator!=(Interval a, Interval b) { return !(a == b); }
 }  // namespace twip::interval
 
-namespace Eigen {
-template <>
-struct NumTraits<twip::interval::Interval> : NumTraits<double> {
-  using Real = twip::interval::Interval;
-  using NonInteger = twip::interval::Interval;
-  using Nested = twip::interval::Interval;
-  using Literal = twip::interval::Interval;
+namespace twip::interval {
+/// Eigen's traits of an interval-valued scalar S (Interval, interval_dual.hpp's Dual): real,
+/// signed, not an integer; the costs steer Eigen's blocking only.
+template <class S, int AddCostOf, int MulCostOf>
+struct ScalarTraits : Eigen::NumTraits<double> {
+  using Real = S;
+  using NonInteger = S;
+  using Nested = S;
+  using Literal = S;
   enum {
     IsComplex = 0,
     IsInteger = 0,
     IsSigned = 1,
     RequireInitialization = 1,
     ReadCost = 2,
-    AddCost = 4,
-    MulCost = 8
+    AddCost = AddCostOf,
+    MulCost = MulCostOf
   };
 };
-}  // namespace Eigen
+}  // namespace twip::interval
+
+template <>
+struct Eigen::NumTraits<twip::interval::Interval>
+    : twip::interval::ScalarTraits<twip::interval::Interval, 4, 8> {};
 
 namespace twip::interval {
 
