@@ -218,7 +218,8 @@ TEST(RobustSampled, LqrBoundsAgreeWithABruteForceGrid) {
 // nominal mass is proven (lqg's 19-state loop is proven in one box up to about this width).
 TEST(RobustSampled, EnclosureHoldingAnUnstableLoopIsNotProven) {
   for (const std::string type : {"lqr", "lqg"}) {
-    const RobustRequest r = request_for(type, 0.005, "chassis_mass=1.13..3.13");
+    RobustRequest r = request_for(type, 0.005, "chassis_mass=1.13..3.13");
+    r.max_boxes = 1;  // only the destabilising point is needed here, not the proof
     const robust::SampledController c = robust::sampled_controller(r);
     const RobustMargin m = robust_margin(r);
     ASSERT_FALSE(m.max_scale_reached) << type;

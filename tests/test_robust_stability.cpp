@@ -135,9 +135,10 @@ TEST(RobustStability, CliPrintsTheLibrarysBoundsAndRefusesBadInput) {
     EXPECT_EQ(bad.exit_code, 2) << vary << testing::describe(bad);
     EXPECT_NE(bad.err.find("--vary"), std::string::npos) << bad.err;
   }
-  // lqg runs only sampled: no continuous section, the sampled loop's upper bound instead.
+  // lqg runs only sampled: no continuous section, the sampled loop's bounds instead (the
+  // proof's budget cut to one box: its certification is tested in test_robust_dynamic.cpp).
   const auto dynamic = run_cli({"robustness", "--model", "exact", "--controller", "lqg", "--vary",
-                                "com_height=±20%", "--json"},
+                                "com_height=±20%", "--max-boxes", "1", "--json"},
                                dir);
   ASSERT_EQ(dynamic.exit_code, 0) << testing::describe(dynamic);
   const auto jd = nlohmann::json::parse(dynamic.out);
