@@ -181,9 +181,7 @@ Eigen::MatrixXd closed_loop_matrix(const Loop& loop) {
     validate_loop(loop);
     return continuous_closed_loop(loop);
   }
-  std::vector<analysis_detail::StepMatrices<Eigen::MatrixXd>> steps;  // phase 0 ... N-1
-  for (LoopStep& s : loop_steps(loop)) steps.push_back({std::move(s.A), std::move(s.B), std::move(s.U)});
-  return analysis_detail::closed_monodromy(steps);
+  return analysis_detail::closed_monodromy(loop_steps(loop));
 }
 
 double closed_loop_rate(const Loop& loop) {

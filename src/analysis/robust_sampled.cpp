@@ -180,14 +180,6 @@ interval::Mat<Scalar> closed_loop_enclosure(const RobustRequest& r, const Sample
   return analysis_detail::closed_monodromy(steps);
 }
 
-template <class Scalar>
-UprightParams<Scalar> params_with(const RobustRequest& r,
-                                  const std::vector<Scalar>& varied) {
-  UprightParams<Scalar> p = upright_params<Scalar>(r.nominal);
-  for (size_t i = 0; i < r.ranges.size(); ++i) *upright_slot(p, r.ranges[i].key) = varied[i];
-  return p;
-}
-
 }  // namespace
 
 SampledProof sampled_loop_proven_stable(const RobustRequest& r, const SampledController& c,

@@ -21,6 +21,15 @@ struct SampledController {
   double delay_s = 0.0;
 };
 
+/// The nominal robot's upright parameters with the request's varied keys set to `varied`
+/// (in ranges' order): points, intervals or Duals.
+template <class Scalar>
+UprightParams<Scalar> params_with(const RobustRequest& r, const std::vector<Scalar>& varied) {
+  UprightParams<Scalar> p = upright_params<Scalar>(r.nominal);
+  for (size_t i = 0; i < r.ranges.size(); ++i) *upright_slot(p, r.ranges[i].key) = varied[i];
+  return p;
+}
+
 /// For the static feedback K or the request's controller at sample_period_s (> 0).
 SampledController sampled_controller(const RobustRequest& request);
 

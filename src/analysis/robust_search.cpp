@@ -124,16 +124,15 @@ bool proven_stable(const Enclosed& e, const Coords& lo, const Coords& hi, double
                    std::optional<size_t>& split) {
   const RobustRequest& r = e.request;
   std::vector<Interval> box;
-  robust::UprightParams<Interval> p = robust::upright_params<Interval>(r.nominal);
   for (size_t i = 0; i < r.ranges.size(); ++i)
-    box.push_back(*robust::upright_slot(p, r.ranges[i].key) =
-                      parameter_interval(r, i, lo[i], hi[i], k));
+    box.push_back(parameter_interval(r, i, lo[i], hi[i], k));
   try {
-    if (e.sampled) {
+    if (e.sampled) {  // its own parameter enclosures: the box's, and the box's derivatives
       const robust::SampledProof proof = robust::sampled_loop_proven_stable(r, *e.sampled, box);
       split = proof.split;
       return proof.proven;
     }
+    const robust::UprightParams<Interval> p = robust::params_with(r, box);
     if (!r.controller)
       return robust::kharitonov_stable(
           robust::characteristic_polynomial(robust::upright_equations(p), r.K));

@@ -59,11 +59,13 @@ StepMatrices<Matrix> sampled_step(const Matrix& Phi, const Matrix& Gamma, const 
   return step;
 }
 
-/// The closed loop over one hyperperiod: prod_{p = N-1..0} (A_p + B_p U_p).
-template <class Matrix>
-Matrix closed_monodromy(const std::vector<StepMatrices<Matrix>>& steps) {
+/// The closed loop over one hyperperiod: prod_{p = N-1..0} (A_p + B_p U_p). Step: any type
+/// with matrices A, B, U (StepMatrices, loop analysis' LoopStep).
+template <class Step>
+auto closed_monodromy(const std::vector<Step>& steps) {
+  using Matrix = decltype(Step::A);
   Matrix product;
-  for (const StepMatrices<Matrix>& s : steps) {
+  for (const Step& s : steps) {
     const Matrix step = s.A + s.B * s.U;
     product = product.size() == 0 ? step : Matrix(step * product);
   }
