@@ -1,6 +1,7 @@
 // Benchmark of `twip identify`'s library call (twip/identification/identify.hpp): a 30 s,
 // 200 Hz closed-loop log of a perturbed robot on `exact` (LQR at 200 Hz, tilted start, turning
-// voltage offset), five keys fitted on 2 threads. Target (issue 24): <= 10 s on 2 cores.
+// voltage offset), five keys fitted on 2 threads, by one-step prediction and by the Kalman
+// predictor. Target (issue 24): <= 10 s on 2 cores.
 //
 // Counters: iterations = Levenberg-Marquardt iterations of both weighting stages,
 // intervals = predicted log intervals, worst_rel_error = largest |estimate / truth - 1|.
@@ -52,9 +53,12 @@ IdentificationLog thirty_second_log() {
   return log;
 }
 
-void BM_IdentifyFiveKeys30s200Hz(benchmark::State& state) {
+/// The fit of the five keys with `predictor` ("one-step" or "kalman": the filter through the
+/// same log's six state channels, its initial state estimated too).
+void identify_five_keys(benchmark::State& state, const std::string& predictor) {
   const IdentificationLog log = thirty_second_log();
   IdentificationProblem problem;
+  problem.predictor = predictor;
   problem.model = "exact";
   problem.nominal = paper_robot_params();
   problem.fit_keys = {"chassis_mass", "com_height", "chassis_pitch_inertia", "motor_torque_constant",
@@ -71,6 +75,9 @@ void BM_IdentifyFiveKeys30s200Hz(benchmark::State& state) {
   state.counters["intervals"] = static_cast<double>(log.t_s.size() - 1);
   state.counters["worst_rel_error"] = worst;
 }
+void BM_IdentifyFiveKeys30s200Hz(benchmark::State& state) { identify_five_keys(state, "one-step"); }
+void BM_IdentifyKalmanFiveKeys30s200Hz(benchmark::State& state) { identify_five_keys(state, "kalman"); }
+BENCHMARK(BM_IdentifyKalmanFiveKeys30s200Hz)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK(BM_IdentifyFiveKeys30s200Hz)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 }  // namespace

@@ -1,12 +1,20 @@
 #pragma once
 // Logs for the identification tests: closed-loop runs of a perturbed robot on `exact`,
 // written by twip's own trajectory writer and read back as logs.
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "test_support.hpp"
 #include "twip/experiment/run_pipeline.hpp"
 #include "twip/identification/log.hpp"
+#include "twip/estimation/sensors.hpp"
 #include "twip/io/results.hpp"
+#include "twip/io/table.hpp"
+#include "twip/models/models.hpp"
 #include "twip/sim/noise.hpp"
 
 namespace twip::testing {
@@ -58,6 +66,58 @@ inline void write_closed_loop_log(const RobotParams& robot, double duration_s, d
   const PipelineRun done = run_pipeline(run);
   ASSERT_EQ(done.run.trajectory.status, RunStatus::ok) << done.run.trajectory.reason;
   write_trajectory_csv(done.run.trajectory, path);
+}
+
+/// A sensor log from a trajectory CSV (twip simulate's) of `robot` on `exact`: t, V_R, V_L, the
+/// state columns `states` and the readings `readings` (log_reading_columns() names) of twip's
+/// sensor model (ideal_readings: gyro, the specific force at an IMU `imu_height_m` above the
+/// axle with the accelerations under the previous row's voltages, the encoders from the
+/// trajectory's wheel angles), each with `noise_std` times a standard normal of `seed` (0: none;
+/// indexed by row and channel, states then readings) and the encoders quantized to
+/// `encoder_counts` per revolution (0: exact).
+inline void write_sensor_log(const std::string& trajectory_csv, const RobotParams& robot,
+                             const std::vector<std::string>& states,
+                             const std::vector<std::string>& readings, double imu_height_m,
+                             const std::string& path, const std::map<std::string, double>& noise_std = {},
+                             std::uint64_t seed = 0, double encoder_counts = 0.0) {
+  const Table in = parse_csv(slurp(trajectory_csv), trajectory_csv);
+  const std::unique_ptr<Plant> plant = make_plant("exact", robot, {}, "test");
+  SensorSet sensors;
+  sensors.imu_height_m = imu_height_m;
+  sensors.encoder_counts_per_rev = encoder_counts;
+  std::vector<std::string> header{"t", "V_R", "V_L"};
+  header.insert(header.end(), states.begin(), states.end());
+  header.insert(header.end(), readings.begin(), readings.end());
+  std::string text = csv_line(header) + "\n";
+  Input u_before = Input::Zero();
+  for (size_t r = 0; r < in.rows.size(); ++r) {
+    State y;
+    for (int i = 0; i < 6; ++i) y[i] = *in.number(r, state_names()[static_cast<size_t>(i)]);
+    const Input u(*in.number(r, "V_R"), *in.number(r, "V_L"));
+    if (r == 0) u_before = u;
+    const Readings m = ideal_readings(y, plant->derivative_at(y, u_before), *in.number(r, "wheel_angle_R"),
+                                      *in.number(r, "wheel_angle_L"), sensors, robot.gravity, 0.0);
+    u_before = u;
+    std::vector<std::string> cells{in.cell(r, "t"), in.cell(r, "V_R"), in.cell(r, "V_L")};
+    std::uint64_t channel = 0;
+    const auto noisy = [&](const std::string& name, double value) {
+      const auto it = noise_std.find(name);
+      const double n = it == noise_std.end() ? 0.0 : it->second * standard_normal(seed, r, channel);
+      ++channel;
+      return format_number(value + n);
+    };
+    for (const std::string& name : states) {
+      const auto i = std::find(state_names().begin(), state_names().end(), name) - state_names().begin();
+      cells.push_back(noisy(name, y[i]));
+    }
+    for (const std::string& name : readings) {
+      const auto& columns = log_reading_columns();
+      const auto c = std::find_if(columns.begin(), columns.end(), [&](const LogReadingColumn& col) { return name == col.name; });
+      cells.push_back(noisy(name, m[c->reading_index]));
+    }
+    text += csv_line(cells) + "\n";
+  }
+  std::ofstream(path) << text;
 }
 
 }  // namespace twip::testing

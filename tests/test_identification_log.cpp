@@ -74,8 +74,8 @@ TEST(IdentificationLog, RefusesBadLogsByFileLineAndColumn) {
                      {"bad.csv: line 4", "pitch", "nan", "finite"});
   expect_input_error(parse(kHeader + "\n" + rows(2) + "0.3,0,0\n"), {"bad.csv", "line 4"});
   expect_input_error(parse(kHeader + "\n" + rows(2)), {"bad.csv", "rows", "at least 3 rows"});
-  expect_input_error(parse(log_text("t,V_R,V_L,v,pitch,pitch_rate", 3)),
-                     {"bad.csv: line 1", "needs v, pitch, pitch_rate and heading_rate"});
+  expect_input_error(parse(log_text("t,V_R,V_L,x", 3)),
+                     {"bad.csv: line 1", "a log needs state columns", "or sensor columns"});
   expect_input_error(parse(log_text("t,V_R,V_L,v,pitch,pitch,pitch_rate,heading_rate", 3)),
                      {"bad.csv: line 1", "given twice"});
   expect_input_error([] { read_identification_log("/nonexistent/log.csv"); }, {"/nonexistent/log.csv"});

@@ -106,6 +106,10 @@ std::map<std::string, CommandFlags> make_table() {
                     {"--log", "LOG.csv", "a log to fit (docs/identification.md)", true},
                     {"--validate", "LOG.csv", "a held-out log: its prediction NRMSE is reported", true},
                     {"--fit", "KEY,KEY,...", "the robot-file keys to estimate (required)"},
+                    {"--predictor", "auto|one-step|kalman",
+                     "one-step from a logged state, or the Kalman predictor's innovations (default auto: "
+                     "one-step when the log has v, pitch, pitch_rate and heading_rate)"},
+                    {"--imu-height", "M", "the IMU's height above the axle, m: needed for accel_* columns"},
                     {"-o", "FITTED.yaml", "write the fitted robot file (atomically)"},
                     {"--json", "", "the result as JSON on one line"}},
                    kModelOptionFlags};

@@ -76,7 +76,12 @@ int identify_command(int argc, char** argv, std::ostream& info) {
   problem.nominal = robot_from(a);
   problem.options = model_options_from(a, {problem.model});
   problem.fit_keys = split_keys(a.get("--fit"));
+  problem.source = "command line";
   problem.threads = usable_cpus();
+  if (a.has("--predictor")) problem.predictor = a.get("--predictor");
+  problem.imu_height_m = a.number("--imu-height", problem.imu_height_m);
+  if (a.has("--imu-height") && !(problem.imu_height_m > 0))
+    throw input_error("command line", "--imu-height", a.get("--imu-height"), "must be > 0 (m above the axle)");
   std::vector<std::pair<std::string, std::string>> inputs{{"--params", a.get("--params")}};
   for (const std::string& log : a.all("--log")) inputs.emplace_back("--log", log);
   for (const std::string& log : a.all("--validate")) inputs.emplace_back("--validate", log);

@@ -89,6 +89,10 @@ std::optional<Reference> reference_from_log(const IdentificationLog& log) {
 }
 
 Comparison compare_with_log(const IdentificationLog& log, RunSpecification spec) {
+  if (std::find(log.measured.begin(), log.measured.end(), true) == log.measured.end())
+    throw input_error(log.source + ": line 1", "columns", "<sensors only>",
+                      "compare overlays logged state channels, and this log has none: log the "
+                      "controller's state estimates beside the sensors");
   const double t0 = log.t_s.front();
   Scenario& scenario = spec.scenario.scenario;
   scenario.initial_state = log.y.front();

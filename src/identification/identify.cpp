@@ -6,6 +6,7 @@
 #include <limits>
 
 #include <ceres/ceres.h>
+#include <Eigen/QR>
 #include <Eigen/SVD>
 
 #include "prediction.hpp"
@@ -16,8 +17,11 @@
 namespace twip {
 namespace {
 
-using identification::OneStepPredictor;
-using Weights = std::array<double, 6>;
+using identification::ChannelWeights;
+using identification::kChannelCount;
+using identification::Predictor;
+using identification::PredictorChoice;
+using Weights = ChannelWeights;
 
 /// The fitted keys' table entries; refuses unknown, repeated and zero-valued keys.
 std::vector<const ParamField*> fit_fields(const IdentificationProblem& problem) {
@@ -50,13 +54,15 @@ RobotParams robot_at(const RobotParams& nominal, const std::vector<const ParamFi
 /// Ceres' residual functor: all intervals of all logs in one block (one plant per thread
 /// per evaluation, not one per interval).
 struct PredictionResiduals {
-  const OneStepPredictor& predictor;
+  const Predictor& predictor;
   const RobotParams& nominal;
   const std::vector<const ParamField*>& fields;
   const Weights& weight;
   int threads;
+  /// theta[0]: the scaled keys, then the Kalman logs' scaled initial states.
   bool operator()(double const* const* theta, double* residual) const {
-    return predictor.residuals(robot_at(nominal, fields, theta[0]), weight, threads, residual);
+    return predictor.residuals(robot_at(nominal, fields, theta[0]), weight, theta[0] + fields.size(),
+                               threads, residual);
   }
 };
 
@@ -67,9 +73,10 @@ struct Solved {
   std::string termination;
 };
 
-/// Levenberg-Marquardt from theta (updated in place), then the residuals and the Jacobian
-/// at the optimum (the same central differences the solver used).
-Solved solve(const OneStepPredictor& predictor, const IdentificationProblem& problem,
+/// Levenberg-Marquardt from theta (the scaled keys, then the initial states; updated in
+/// place), then the residuals and the Jacobian at the optimum (the same central differences
+/// the solver used).
+Solved solve(const Predictor& predictor, const IdentificationProblem& problem,
              const std::vector<const ParamField*>& fields, const Weights& weight,
              std::vector<double>& theta) {
   using Cost = ceres::DynamicNumericDiffCostFunction<PredictionResiduals, ceres::CENTRAL>;
@@ -106,15 +113,56 @@ Solved solve(const OneStepPredictor& predictor, const IdentificationProblem& pro
 }
 
 /// Each channel's residual RMS (in its unit) from weighted residuals.
-Weights channel_rms(const OneStepPredictor& predictor, const Eigen::VectorXd& r, const Weights& w) {
+Weights channel_rms(const Predictor& predictor, const Eigen::VectorXd& r, const Weights& w) {
   Weights sum{}, count{};
   for (long e = 0; e < predictor.size(); ++e) {
     const auto c = static_cast<size_t>(predictor.channel(e));
     sum[c] += std::pow(r[e] * w[c], 2);
     count[c] += 1;
   }
-  for (size_t c = 0; c < 6; ++c) sum[c] = count[c] > 0 ? std::sqrt(sum[c] / count[c]) : 0.0;
+  for (size_t c = 0; c < sum.size(); ++c) sum[c] = count[c] > 0 ? std::sqrt(sum[c] / count[c]) : 0.0;
   return sum;
+}
+
+/// Stage 1 weights each channel by its measured change over a predicted step (units made
+/// comparable; 1 for a channel that never moves).
+Weights change_weights(const Predictor& predictor) {
+  Weights weight = predictor.change_rms();
+  for (double& w : weight) w = w > 0 ? w : 1.0;
+  return weight;
+}
+
+/// Stage 2 weights each channel by its residual RMS at the stage-1 optimum: the maximum-
+/// likelihood weights for independent Gaussian channel errors of unknown variance (and the
+/// Kalman predictor's measurement noise). The floor keeps a channel the model predicts
+/// exactly (noise-free logs) finite.
+Weights residual_weights(const Predictor& predictor, const Eigen::VectorXd& r, const Weights& w) {
+  const Weights rms = channel_rms(predictor, r, w);
+  Weights out;
+  for (size_t c = 0; c < out.size(); ++c) out[c] = std::max(rms[c], 1e-9 * w[c]);
+  return out;
+}
+
+/// The keys' columns of the Jacobian with the initial states' columns projected out
+/// (Frisch-Waugh-Lovell): the keys' covariance, standard errors and verdict are then those
+/// of the joint fit, with the initial states as nuisance parameters.
+Eigen::MatrixXd keys_jacobian(const Eigen::MatrixXd& J, Eigen::Index keys) {
+  const Eigen::MatrixXd Jk = J.leftCols(keys), Jn = J.rightCols(J.cols() - keys);
+  if (Jn.cols() == 0) return Jk;
+  const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> nuisance(Jn);
+  return Jk - Jn * nuisance.solve(Jk);
+}
+
+PredictorChoice predictor_choice(const IdentificationProblem& problem) {
+  const auto& names = identification_predictors();
+  for (size_t i = 0; i < names.size(); ++i)
+    if (problem.predictor == names[i]) return static_cast<PredictorChoice>(i);
+  throw input_error(problem.source, "predictor", problem.predictor, "expected auto, one-step or kalman");
+}
+
+Predictor make_predictor(const IdentificationProblem& problem, const std::vector<const IdentificationLog*>& logs) {
+  return Predictor(problem.model, problem.options, problem.nominal, logs, predictor_choice(problem),
+                   problem.imu_height_m);
 }
 
 std::vector<const IdentificationLog*> pointers(const std::vector<IdentificationLog>& logs) {
@@ -135,19 +183,32 @@ void refuse_play(const RobotParams& robot, const std::string& source) {
 
 }  // namespace
 
-PredictionFit prediction_fit(const std::string& model, const RobotParams& robot,
-                             const ModelOptions& options, const IdentificationLog& log) {
+const std::array<const char*, 3>& identification_predictors() {
+  static const std::array<const char*, 3> names{"auto", "one-step", "kalman"};  // PredictorChoice order
+  return names;
+}
+
+PredictionFit prediction_fit(const IdentificationProblem& problem, const RobotParams& robot,
+                             const IdentificationLog& log) {
   refuse_play(robot, log.source);
-  const OneStepPredictor predictor(model, options, {&log});
-  Weights ones;
-  ones.fill(1.0);
+  IdentificationProblem at = problem;
+  at.nominal = robot;
+  const Predictor predictor = make_predictor(at, {&log});
+  // The two weighting stages of the fit, the Kalman logs' initial states estimated (the
+  // filter's gain depends on its channels' noise; one-step predictions depend on neither).
+  Weights weight = change_weights(predictor);
+  std::vector<double> x0 = predictor.initial_guess();
   Eigen::VectorXd r(predictor.size());
-  if (!predictor.residuals(robot, ones, 1, r.data()))
-    throw SimulationError(log.source + ": the " + model + " model's prediction is not finite");
-  const Weights rms = channel_rms(predictor, r, ones), change = predictor.change_rms();
-  PredictionFit fit{log.source, {}, {}, predictor.intervals()};
+  for (int stage = 0; stage < 2; ++stage) {
+    if (stage == 1) weight = residual_weights(predictor, r, weight);
+    if (!x0.empty()) solve(predictor, at, {}, weight, x0);
+    if (!predictor.residuals(robot, weight, x0.data(), 1, r.data()))
+      throw SimulationError(log.source + ": the " + problem.model + " model's prediction is not finite");
+  }
+  const Weights rms = channel_rms(predictor, r, weight), change = predictor.change_rms();
+  PredictionFit fit{log.source, {}, {}, predictor.clusters()};
   for (int c : predictor.channels()) {
-    fit.channels.push_back(state_names()[static_cast<size_t>(c)]);
+    fit.channels.push_back(identification::channel_name(c));
     const double d = change[static_cast<size_t>(c)];
     fit.nrmse.push_back(d > 0 ? rms[static_cast<size_t>(c)] / d : 0.0);
   }
@@ -160,38 +221,38 @@ IdentificationResult identify(const IdentificationProblem& problem,
   const std::vector<const ParamField*> fields = fit_fields(problem);
   refuse_play(problem.nominal, problem.source);  // also --fit gear_backlash (its start is not 0)
   make_plant(problem.model, problem.nominal, problem.options, "--model");  // names, options
-  const OneStepPredictor predictor(problem.model, problem.options, pointers(logs));
-  if (predictor.intervals() <= static_cast<long>(fields.size()))
+  const Predictor predictor = make_predictor(problem, pointers(logs));
+  if (predictor.clusters() <= static_cast<long>(fields.size()))
     throw input_error(problem.source, "--log", logs.empty() ? "" : logs.front().source,
-                      "too few usable intervals (" + std::to_string(predictor.intervals()) +
+                      "too few usable intervals (" + std::to_string(predictor.clusters()) +
                           ") for " + std::to_string(fields.size()) + " keys");
-  // Stage 1 weights each channel by its measured one-step change (units made comparable);
-  // stage 2 by its residual RMS at the stage-1 optimum: the maximum-likelihood weights for
-  // independent Gaussian channel errors of unknown variance (docs/identification.md).
-  Weights weight = predictor.change_rms();
-  for (double& w : weight) w = w > 0 ? w : 1.0;
+  // Two weighting stages (docs/identification.md, "Scaling and weighting").
+  Weights weight = change_weights(predictor);
   std::vector<double> theta(fields.size(), 1.0);
+  const std::vector<double> x0 = predictor.initial_guess();
+  theta.insert(theta.end(), x0.begin(), x0.end());
   Solved first = solve(predictor, problem, fields, weight, theta);
-  const Weights rms = channel_rms(predictor, first.residual, weight);
-  // The floor keeps a channel the model predicts exactly (noise-free logs) finite.
-  for (size_t c = 0; c < 6; ++c) weight[c] = std::max(rms[c], 1e-9 * weight[c]);
+  weight = residual_weights(predictor, first.residual, weight);
   Solved second = solve(predictor, problem, fields, weight, theta);
   second.iterations += first.iterations;
+  const auto keys = static_cast<Eigen::Index>(fields.size());
+  theta.resize(fields.size());
   IdentificationResult result =
-      identification::assess(fields, problem.nominal, theta, second.jacobian, second.residual,
-                             predictor.interval_starts());
+      identification::assess(fields, problem.nominal, theta, keys_jacobian(second.jacobian, keys),
+                             second.residual, predictor.interval_starts());
   result.iterations = second.iterations;
   result.termination = second.termination;
+  result.method = predictor.method();
   for (int c : predictor.channels()) {
-    result.channels.push_back(state_names()[static_cast<size_t>(c)]);
+    result.channels.push_back(identification::channel_name(c));
     result.channel_weights.push_back(weight[static_cast<size_t>(c)]);
   }
   result.fitted = robot_at(problem.nominal, fields, theta.data());
   validate_robot_params(result.fitted, "identification result");
   for (const IdentificationLog& log : logs)
-    result.fit.push_back(prediction_fit(problem.model, result.fitted, problem.options, log));
+    result.fit.push_back(prediction_fit(problem, result.fitted, log));
   for (const IdentificationLog& log : validation)
-    result.validation.push_back(prediction_fit(problem.model, result.fitted, problem.options, log));
+    result.validation.push_back(prediction_fit(problem, result.fitted, log));
   return result;
 }
 

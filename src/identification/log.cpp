@@ -21,7 +21,7 @@ constexpr InputFileKind kLogFile{"log CSV", std::size_t{1} << 31,
 
 /// Where a log column goes: t, a voltage, a state channel, a reference channel, or nowhere.
 struct ColumnRole {
-  enum Kind { ignored, time, voltage, state, reference } kind = ignored;
+  enum Kind { ignored, time, voltage, state, reference, reading } kind = ignored;
   int index = 0;
 };
 
@@ -70,13 +70,15 @@ ColumnRole role_of(const TrajectoryColumn& c) {
   return {};
 }
 
-/// The trajectory columns, then the reference columns.
+/// The trajectory columns, then the reference and the reading columns.
 const std::vector<KnownColumn>& known_columns() {
   static const std::vector<KnownColumn> columns = [] {
     std::vector<KnownColumn> out;
     for (const TrajectoryColumn& c : trajectory_columns()) out.push_back({c.name, c.unit, role_of(c)});
     for (const LogReferenceColumn& c : log_reference_columns())
       out.push_back({c.name, c.unit, {ColumnRole::reference, c.state_index}});
+    for (const LogReadingColumn& c : log_reading_columns())
+      out.push_back({c.name, c.unit, {ColumnRole::reading, c.reading_index}});
     return out;
   }();
   return columns;
@@ -124,8 +126,7 @@ void require_columns(const std::vector<ColumnRole>& roles, const std::string& so
   require(has(ColumnRole::time, 0), "t");
   require(has(ColumnRole::voltage, 0), "V_R");
   require(has(ColumnRole::voltage, 1), "V_L");
-  for (int i = 0; i < 6; ++i)
-    for (size_t a = 0; a < roles.size(); ++a)
+  for (size_t a = 0; a < roles.size(); ++a)
       for (size_t b = a + 1; b < roles.size(); ++b)
         if (roles[a].kind != ColumnRole::ignored && roles[a].kind == roles[b].kind &&
             roles[a].index == roles[b].index)
@@ -137,6 +138,7 @@ void require_columns(const std::vector<ColumnRole>& roles, const std::string& so
 void read_row(const std::vector<std::string>& cells, const std::vector<std::string>& header,
               const std::vector<ColumnRole>& roles, const std::string& at, IdentificationLog& log) {
   State y = State::Zero(), reference = State::Zero();
+  Readings readings = Readings::Zero();
   Input u = Input::Zero();
   double t = 0.0;
   for (size_t c = 0; c < cells.size(); ++c) {
@@ -145,6 +147,7 @@ void read_row(const std::vector<std::string>& cells, const std::vector<std::stri
     if (roles[c].kind == ColumnRole::time) t = value;
     else if (roles[c].kind == ColumnRole::voltage) u[roles[c].index] = value;
     else if (roles[c].kind == ColumnRole::reference) reference[roles[c].index] = value;
+    else if (roles[c].kind == ColumnRole::reading) readings[roles[c].index] = value;
     else y[roles[c].index] = value;
   }
   if (!log.t_s.empty() && !(t > log.t_s.back()))
@@ -155,6 +158,8 @@ void read_row(const std::vector<std::string>& cells, const std::vector<std::stri
   log.y.push_back(y);
   if (std::find(log.reference_logged.begin(), log.reference_logged.end(), true) != log.reference_logged.end())
     log.reference.push_back(reference);
+  if (std::find(log.reading_logged.begin(), log.reading_logged.end(), true) != log.reading_logged.end())
+    log.readings.push_back(readings);
 }
 
 /// Marks the intervals longer than kGapFactor median intervals as gaps, with a note each.
@@ -182,6 +187,17 @@ const std::array<LogReferenceColumn, 4>& log_reference_columns() {
   return columns;
 }
 
+const std::array<LogReadingColumn, kReadingCount>& log_reading_columns() {
+  static const std::array<LogReadingColumn, kReadingCount> columns{{{"gyro_pitch", "rad/s", kGyroPitch},
+                                                                    {"gyro_yaw", "rad/s", kGyroYaw},
+                                                                    {"accel_x", "m/s^2", kAccelX},
+                                                                    {"accel_y", "m/s^2", kAccelY},
+                                                                    {"accel_z", "m/s^2", kAccelZ},
+                                                                    {"encoder_R", "rad", kEncoderR},
+                                                                    {"encoder_L", "rad", kEncoderL}}};
+  return columns;
+}
+
 bool has_prediction_channels(const IdentificationLog& log) {
   return log.measured[1] && log.measured[2] && log.measured[3] && log.measured[5];
 }
@@ -195,15 +211,18 @@ IdentificationLog parse_identification_log(const std::string& text, const std::s
   for (const ColumnRole& r : roles)
     if (r.kind == ColumnRole::state) log.measured[static_cast<size_t>(r.index)] = true;
     else if (r.kind == ColumnRole::reference) log.reference_logged[static_cast<size_t>(r.index)] = true;
+    else if (r.kind == ColumnRole::reading) log.reading_logged[static_cast<size_t>(r.index)] = true;
   for (size_t r = 0; r < table.rows.size(); ++r)
     read_row(table.rows[r], table.header, roles, source + ": line " + std::to_string(r + 2), log);
   if (log.t_s.size() < 3)
     throw input_error(source, "rows", std::to_string(log.t_s.size()),
                       "a log needs at least 3 rows (2 intervals)");
-  if (!has_prediction_channels(log))
+  const auto any = [](const auto& flags) { return std::find(flags.begin(), flags.end(), true) != flags.end(); };
+  if (!any(log.measured) && !any(log.reading_logged))
     throw input_error(source + ": line 1", "columns", "<missing>",
-                      "identification predicts from the measured state: the log needs v, pitch, "
-                      "pitch_rate and heading_rate (s and heading are optional)");
+                      "a log needs state columns (v, pitch, pitch_rate, heading_rate, s, heading) "
+                      "or sensor columns (gyro_pitch, gyro_yaw, accel_x, accel_y, accel_z, "
+                      "encoder_R, encoder_L)");
   mark_gaps(log);
   return log;
 }

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "twip/errors.hpp"
+
 namespace twip::identification {
 
 State predict_interval(const Plant& plant, const State& y0, const Input& u, double dt_s) {
@@ -22,31 +24,51 @@ State predict_interval(const Plant& plant, const State& y0, const Input& u, doub
   return y;
 }
 
-OneStepPredictor::OneStepPredictor(std::string model, ModelOptions options,
-                                   const std::vector<const IdentificationLog*>& logs)
+Predictor::Predictor(std::string model, ModelOptions options, const RobotParams& nominal,
+                     const std::vector<const IdentificationLog*>& logs, PredictorChoice choice,
+                     double imu_height_m)
     : model_(std::move(model)), options_(std::move(options)) {
-  std::array<bool, 6> any{};
+  std::vector<const IdentificationLog*> filtered;
   for (const IdentificationLog* log : logs) {
+    const bool one_step = choice == PredictorChoice::one_step ||
+                          (choice == PredictorChoice::automatic && has_prediction_channels(*log));
+    if (!one_step) {
+      filtered.push_back(log);
+      continue;
+    }
+    if (!has_prediction_channels(*log))
+      throw input_error(log->source + ": line 1", "columns", "<missing>",
+                        "the one-step predictor starts from the measured state: the log needs v, "
+                        "pitch, pitch_rate and heading_rate (without them, the Kalman predictor)");
     for (size_t k = 0; k + 1 < log->t_s.size(); ++k) {
       if (log->gap_after[k]) continue;
-      intervals_.push_back({log, k, static_cast<long>(entries_.size())});
+      intervals_.push_back({log, k, size()});
+      cluster_start_.push_back(size());
       for (int c = 0; c < 6; ++c)
-        if (log->measured[static_cast<size_t>(c)]) entries_.push_back({c});
+        if (log->measured[static_cast<size_t>(c)]) entry_channel_.push_back(c);
     }
-    for (size_t c = 0; c < 6; ++c) any[c] = any[c] || log->measured[c];
   }
-  for (int c = 0; c < 6; ++c)
+  if (!filtered.empty()) {
+    const std::unique_ptr<Plant> plant = make_plant(model_, nominal, options_, "identification");
+    for (const IdentificationLog* log : filtered) {
+      kalman_.emplace_back(*log, *plant, imu_height_m, size());
+      const KalmanLog& k = kalman_.back();
+      cluster_start_.insert(cluster_start_.end(), k.row_starts().begin(), k.row_starts().end());
+      entry_channel_.insert(entry_channel_.end(), k.entry_channels().begin(), k.entry_channels().end());
+    }
+  }
+  std::array<bool, kChannelCount> any{};
+  for (int c : entry_channel_) any[static_cast<size_t>(c)] = true;
+  for (int c = 0; c < kChannelCount; ++c)
     if (any[static_cast<size_t>(c)]) channels_.push_back(c);
 }
 
-void OneStepPredictor::predict_range(const RobotParams& robot, const std::array<double, 6>& weight,
-                                     size_t begin, size_t end, double* residual,
-                                     bool& finite) const {
-  const std::unique_ptr<Plant> plant = make_plant(model_, robot, options_, "identification");
+void Predictor::predict_range(const Plant& plant, const ChannelWeights& weight, size_t begin,
+                              size_t end, double* residual, bool& finite) const {
   for (size_t i = begin; i < end; ++i) {
     const Interval& in = intervals_[i];
     const IdentificationLog& log = *in.log;
-    const State y = predict_interval(*plant, log.y[in.k], log.voltages[in.k],
+    const State y = predict_interval(plant, log.y[in.k], log.voltages[in.k],
                                      log.t_s[in.k + 1] - log.t_s[in.k]);
     long e = in.first_entry;
     for (size_t c = 0; c < 6; ++c)
@@ -55,16 +77,34 @@ void OneStepPredictor::predict_range(const RobotParams& robot, const std::array<
   }
 }
 
-bool OneStepPredictor::residuals(const RobotParams& robot, const std::array<double, 6>& weight,
-                                 int threads, double* residual) const {
+long Predictor::initial_state_count() const { return static_cast<long>(initial_guess().size()); }
+
+std::vector<double> Predictor::initial_guess() const {
+  std::vector<double> out;
+  for (const KalmanLog& k : kalman_) {
+    const std::vector<double> guess = k.initial_guess();
+    out.insert(out.end(), guess.begin(), guess.end());
+  }
+  return out;
+}
+
+bool Predictor::residuals(const RobotParams& robot, const ChannelWeights& weight, const double* scaled_x0,
+                          int threads, double* residual) const {
+  // Worker w: its share of the one-step intervals, and the Kalman logs w, w + W, ... (a filter
+  // runs through its log in order).
   const size_t n = intervals_.size();
-  const size_t workers = std::clamp<size_t>(static_cast<size_t>(std::max(threads, 1)), 1, n);
+  const size_t units = std::max<size_t>(1, std::max(n, kalman_.size()));
+  const size_t workers = std::clamp<size_t>(static_cast<size_t>(std::max(threads, 1)), 1, units);
   std::vector<char> finite(workers, 1);
   std::vector<std::thread> pool;
   const auto run = [&](size_t w) {
     bool ok = true;
     try {  // a trial step outside the physical range: a failed evaluation, not a crash
-      predict_range(robot, weight, n * w / workers, n * (w + 1) / workers, residual, ok);
+      const std::unique_ptr<Plant> plant = make_plant(model_, robot, options_, "identification");
+      predict_range(*plant, weight, n * w / workers, n * (w + 1) / workers, residual, ok);
+      const double* x0 = scaled_x0;
+      for (size_t k = 0; k < kalman_.size(); x0 += kalman_[k].initial_states().size(), ++k)
+        if (k % workers == w) ok = kalman_[k].residuals(*plant, weight, x0, residual) && ok;
     } catch (const std::exception&) {
       ok = false;
     }
@@ -76,15 +116,14 @@ bool OneStepPredictor::residuals(const RobotParams& robot, const std::array<doub
   return std::all_of(finite.begin(), finite.end(), [](char f) { return f != 0; });
 }
 
-std::vector<long> OneStepPredictor::interval_starts() const {
-  std::vector<long> starts;
-  for (const Interval& in : intervals_) starts.push_back(in.first_entry);
+std::vector<long> Predictor::interval_starts() const {
+  std::vector<long> starts = cluster_start_;
   starts.push_back(size());
   return starts;
 }
 
-std::array<double, 6> OneStepPredictor::change_rms() const {
-  std::array<double, 6> sum{}, count{};
+ChannelWeights Predictor::change_rms() const {
+  ChannelWeights sum{}, count{};
   for (const Interval& in : intervals_)
     for (size_t c = 0; c < 6; ++c)
       if (in.log->measured[c]) {
@@ -92,8 +131,21 @@ std::array<double, 6> OneStepPredictor::change_rms() const {
         sum[c] += d * d;
         count[c] += 1;
       }
-  for (size_t c = 0; c < 6; ++c) sum[c] = count[c] > 0 ? std::sqrt(sum[c] / count[c]) : 0.0;
+  for (const KalmanLog& k : kalman_) {
+    const ChannelWeights rms = k.change_rms();
+    const long rows = static_cast<long>(k.row_starts().size());
+    for (int c : k.channels()) {
+      sum[static_cast<size_t>(c)] += rms[static_cast<size_t>(c)] * rms[static_cast<size_t>(c)] * static_cast<double>(rows);
+      count[static_cast<size_t>(c)] += static_cast<double>(rows);
+    }
+  }
+  for (size_t c = 0; c < sum.size(); ++c) sum[c] = count[c] > 0 ? std::sqrt(sum[c] / count[c]) : 0.0;
   return sum;
+}
+
+std::string Predictor::method() const {
+  if (kalman_.empty()) return "one-step";
+  return intervals_.empty() ? "kalman" : "one-step and kalman";
 }
 
 }  // namespace twip::identification

@@ -1,11 +1,13 @@
 #pragma once
-/// @file The one-step predictor of identification (internal to src/identification/): every
-/// usable interval of the logs, predicted from its measured start with the voltages held.
+/// @file The predictors of identification (internal to src/identification/): every usable
+/// interval of a fully logged state predicted from its measured start with the voltages held,
+/// and the Kalman predictor (kalman.hpp) through logs without the full state.
 #include <array>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "kalman.hpp"
 #include "twip/identification/log.hpp"
 #include "twip/models/models.hpp"
 
@@ -22,27 +24,44 @@ inline constexpr double kMaxSubstep_s = 1e-3;
 /// The state at t0 + dt from y0 with u held, by RK4 on plant.derivative_at.
 State predict_interval(const Plant& plant, const State& y0, const Input& u, double dt_s);
 
-/// One residual entry per (usable interval, channel measured in its log).
-class OneStepPredictor {
+/// Which predictor a log gets (IdentificationProblem::predictor, identification_predictors()).
+enum class PredictorChoice { automatic, one_step, kalman };
+
+/// The residuals of identification over all logs: one-step prediction of every usable
+/// interval of a log with the four prediction channels (has_prediction_channels), the Kalman
+/// predictor's innovations through any other log (or through every log, PredictorChoice::kalman).
+/// Entries are grouped in clusters (an interval, a filter row): the residuals of one cluster
+/// share its unmeasured disturbance, those of different clusters do not (the covariance's).
+class Predictor {
  public:
-  OneStepPredictor(std::string model, ModelOptions options,
-                   const std::vector<const IdentificationLog*>& logs);
-  long size() const { return static_cast<long>(entries_.size()); }
-  long intervals() const { return static_cast<long>(intervals_.size()); }
-  /// The channel (state index) of each residual entry.
-  int channel(long entry) const { return entries_[static_cast<size_t>(entry)].channel; }
-  /// Where each interval's entries start, then size(): the residuals of one interval share its
-  /// unmeasured disturbance, those of different intervals do not (the covariance's clusters).
+  /// Throws InputError naming a log that the choice cannot predict (one-step without the
+  /// prediction channels; a Kalman log whose channels leave the state undetermined).
+  Predictor(std::string model, ModelOptions options, const RobotParams& nominal,
+            const std::vector<const IdentificationLog*>& logs, PredictorChoice choice,
+            double imu_height_m);
+  long size() const { return static_cast<long>(entry_channel_.size()); }
+  long clusters() const { return static_cast<long>(cluster_start_.size()); }
+  /// The channel (kalman.hpp kChannelCount numbering) of each residual entry.
+  int channel(long entry) const { return entry_channel_[static_cast<size_t>(entry)]; }
+  /// Where each cluster's entries start, then size().
   std::vector<long> interval_starts() const;
-  /// The channels measured in any of the logs, ascending.
+  /// The channels of any entry, ascending.
   const std::vector<int>& channels() const { return channels_; }
-  /// residual[e] = (measured - predicted) / weight[channel] for `robot`, using `threads`
-  /// threads (each its own plant; the same numbers for any count). False when the model
-  /// gave a non-finite prediction (a trial step of the solver outside the physical range).
-  bool residuals(const RobotParams& robot, const std::array<double, 6>& weight, int threads,
-                 double* residual) const;
-  /// RMS of each channel's measured one-step change (the NRMSE denominator), 0 if absent.
-  std::array<double, 6> change_rms() const;
+  /// The Kalman logs' initial states, estimated with the keys (KalmanLog::initial_states(),
+  /// log after log): their count and starting values (scaled).
+  long initial_state_count() const;
+  std::vector<double> initial_guess() const;
+  /// residual[e] = (measured - predicted) / weight[channel] for `robot` and the Kalman logs'
+  /// initial states `scaled_x0` (initial_guess()'s layout), using `threads` threads (each its
+  /// own plant; the same numbers for any count). False when the model gave a non-finite
+  /// prediction (a trial step of the solver outside the physical range).
+  bool residuals(const RobotParams& robot, const ChannelWeights& weight, const double* scaled_x0,
+                 int threads, double* residual) const;
+  /// RMS of each channel's measured change over a predicted step (the NRMSE denominator),
+  /// 0 if absent.
+  ChannelWeights change_rms() const;
+  /// "one-step", "kalman" or "one-step and kalman": the methods these logs got.
+  std::string method() const;
 
  private:
   struct Interval {
@@ -50,15 +69,14 @@ class OneStepPredictor {
     size_t k;
     long first_entry;
   };
-  struct Entry {
-    int channel;
-  };
-  void predict_range(const RobotParams& robot, const std::array<double, 6>& weight, size_t begin,
-                     size_t end, double* residual, bool& finite) const;
+  void predict_range(const Plant& plant, const ChannelWeights& weight, size_t begin, size_t end,
+                     double* residual, bool& finite) const;
   std::string model_;
   ModelOptions options_;
   std::vector<Interval> intervals_;
-  std::vector<Entry> entries_;
+  std::vector<KalmanLog> kalman_;
+  std::vector<int> entry_channel_;
+  std::vector<long> cluster_start_;
   std::vector<int> channels_;
 };
 

@@ -42,7 +42,7 @@ nlohmann::json to_json(const IdentificationResult& r) {
                               {"direction", std::vector<double>(u.direction.data(), u.direction.data() + u.direction.size())},
                               {"singular_value_ratio", u.singular_value_ratio}});
   for (size_t c = 0; c < r.channels.size(); ++c) weights[r.channels[c]] = r.channel_weights[c];
-  return {{"method", "one-step prediction error (docs/identification.md)"},
+  return {{"method", r.method + " prediction error (docs/identification.md)"},
           {"keys", keys},
           {"correlation", correlation},
           {"singular_values", std::vector<double>(r.singular_values.data(),

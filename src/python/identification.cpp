@@ -7,6 +7,8 @@
 #include "controllers.hpp"
 #include "scenario.hpp"
 #include "twip/cpu_count.hpp"
+#include "twip/errors.hpp"
+#include "twip/format.hpp"
 #include "twip/identification/compare.hpp"
 #include "twip/identification/identify.hpp"
 #include "twip/models/models.hpp"
@@ -32,7 +34,8 @@ py::dict result_of(const IdentificationResult& r) {
                                    py::arg("singular_value_ratio") = u.singular_value_ratio));
   py::dict weights;
   for (size_t c = 0; c < r.channels.size(); ++c) weights[py::str(r.channels[c])] = r.channel_weights[c];
-  return py::dict(py::arg("keys") = r.keys, py::arg("units") = r.units, py::arg("nominal") = r.nominal,
+  return py::dict(py::arg("method") = r.method, py::arg("keys") = r.keys, py::arg("units") = r.units,
+                  py::arg("nominal") = r.nominal,
                   py::arg("estimate") = r.estimate, py::arg("standard_error") = r.standard_error,
                   py::arg("covariance") = r.covariance, py::arg("correlation") = r.correlation,
                   py::arg("singular_values") = r.singular_values, py::arg("identifiable") = r.identifiable,
@@ -44,13 +47,19 @@ py::dict result_of(const IdentificationResult& r) {
 
 py::dict identify_logs(const std::string& model, const std::optional<RobotParams>& params,
                        const std::vector<std::string>& logs, const std::vector<std::string>& fit,
-                       const std::vector<std::string>& validate) {
+                       const std::vector<std::string>& validate, const std::string& predictor,
+                       const std::optional<double>& imu_height) {
   IdentificationProblem problem;
   problem.model = model;
   problem.nominal = params.value_or(paper_robot_params());
   problem.fit_keys = fit;
   problem.source = "twip.identify";
   problem.threads = usable_cpus();
+  problem.predictor = predictor;
+  if (imu_height) {
+    if (!(*imu_height > 0)) throw input_error("twip.identify", "imu_height", format_number(*imu_height), "must be > 0 (m above the axle)");
+    problem.imu_height_m = *imu_height;
+  }
   std::vector<IdentificationLog> fitting, held_out;
   for (const std::string& path : logs) fitting.push_back(read_identification_log(path));
   for (const std::string& path : validate) held_out.push_back(read_identification_log(path));
@@ -102,8 +111,10 @@ py::dict compare_log(const std::string& log_path, const std::string& model,
 void bind_identification(py::module_& m) {
   m.def("identify", &identify_logs, py::arg("model"), py::arg("params") = py::none(), py::kw_only(),
         py::arg("logs"), py::arg("fit"), py::arg("validate") = std::vector<std::string>{},
-        "identify(model, params=None, *, logs, fit, validate=[]): grey-box estimation of the "
-        "robot-file keys `fit` from log CSVs by one-step prediction error, as `twip identify` "
+        py::arg("predictor") = "auto", py::arg("imu_height") = py::none(),
+        "identify(model, params=None, *, logs, fit, validate=[], predictor='auto', imu_height=None): "
+        "grey-box estimation of the robot-file keys `fit` from log CSVs by prediction error "
+        "(one-step from a logged state, or a Kalman predictor's innovations), as `twip identify` "
         "(docs/identification.md). Returns a dict: keys, estimate, standard_error (NaN where "
         "undetermined), covariance, correlation, singular_values (NumPy arrays), identifiable, "
         "unidentifiable [{keys, combination, ...}], fit / validation [{log, nrmse}], fitted "

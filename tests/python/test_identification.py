@@ -47,6 +47,38 @@ def test_identify_refuses_bad_input(log, tmp_path):
         twip.identify("exact", logs=[str(bad)], fit=KEYS)
 
 
+def sensor_log(log, tmp_path):
+    """The fixture's run read through ideal gyros and encoders (the sensor model's formulas,
+    docs/estimation.md): no state column, so identification runs the Kalman predictor."""
+    data = np.genfromtxt(log, delimiter=",", names=True)
+    path = tmp_path / "sensors.csv"
+    columns = {"t": data["t"], "V_R": data["V_R"], "V_L": data["V_L"],
+               "gyro_pitch": data["pitch_rate"],
+               "gyro_yaw": data["heading_rate"] * np.cos(data["pitch"]),
+               "encoder_R": data["wheel_angle_R"] - data["pitch"],
+               "encoder_L": data["wheel_angle_L"] - data["pitch"]}
+    rows = np.column_stack(list(columns.values()))
+    np.savetxt(path, rows, delimiter=",", header=",".join(columns), comments="", fmt="%.17g")
+    return str(path)
+
+
+def test_kalman_predictor_equals_the_cli(log, tmp_path):
+    sensors = sensor_log(log, tmp_path)
+    result = twip.identify("exact", logs=[sensors], fit=KEYS, predictor="kalman")
+    cli = json.loads(run_cli("identify", "--model", "exact", "--log", sensors, "--fit", ",".join(KEYS),
+                             "--predictor", "kalman", "--json").stdout)
+    assert result["method"] == "kalman"
+    assert cli["method"].startswith("kalman")
+    assert list(result["estimate"]) == [k["estimate"] for k in cli["keys"]]
+    # Noise-free gyro and encoders: the truth to 1e-4 (tests/test_identification_kalman.cpp).
+    assert result["estimate"] == pytest.approx([1.3, 0.0068], rel=1e-4)
+    assert sorted(result["channel_weights"]) == ["encoder_L", "encoder_R", "gyro_pitch", "gyro_yaw"]
+    with pytest.raises(ValueError, match="imu_height: -1: must be > 0"):
+        twip.identify("exact", logs=[sensors], fit=KEYS, imu_height=-1)
+    with pytest.raises(ValueError, match="predictor: ekf: expected auto, one-step or kalman"):
+        twip.identify("exact", logs=[sensors], fit=KEYS, predictor="ekf")
+
+
 def test_compare_equals_the_cli(log):
     result = twip.compare(log, "exact", controller=twip.Controller("lqr", control_dt=0.005))
     cli = json.loads(run_cli("compare", log, "--model", "exact", "--controller", "lqr",

@@ -1,12 +1,16 @@
 #pragma once
 /// @file Grey-box identification of robot-file keys from logs (docs/identification.md).
 ///
-/// Method: one-step prediction error. Each log interval [t_k, t_k+1] is predicted from the
-/// measured state at t_k with the logged voltages held, integrating the model's own
-/// derivative (Plant::derivative_at) with fixed-step RK4; the residuals are the measured minus
-/// the predicted state at t_k+1, per measured channel, weighted by that channel's residual
-/// scale. Ceres Solver (Levenberg-Marquardt, central-difference Jacobian) minimizes their
+/// Method: prediction error. With the full state logged, each log interval [t_k, t_k+1] is
+/// predicted from the measured state at t_k with the logged voltages held, integrating the
+/// model's own derivative (Plant::derivative_at) with fixed-step RK4; the residuals are the
+/// measured minus the predicted state at t_k+1, per measured channel. Without it (sensor
+/// channels, part of the state), an extended Kalman filter with the same physics runs through
+/// the log and the residuals are its innovations. Each is weighted by its channel's residual
+/// scale; Ceres Solver (Levenberg-Marquardt, central-difference Jacobian) minimizes their
 /// squares over the fitted keys, each scaled by its nominal value.
+#include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -28,11 +32,20 @@ struct IdentificationProblem {
   std::vector<std::string> fit_keys;
   std::string source = "command line";  ///< names the keys in messages ("--fit")
   int threads = 1;                      ///< worker threads for the residuals (same result for any)
+  /// identification_predictors(): "auto" (one-step for a log with v, pitch, pitch_rate and
+  /// heading_rate, Kalman for any other), "one-step", "kalman" (every log).
+  std::string predictor = "auto";
+  /// The IMU's height above the axle on the chassis axis, m: needed to predict logged
+  /// accelerometer channels (NaN: a log with them is refused).
+  double imu_height_m = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// The one-step prediction quality of one log, per measured channel: NRMSE = RMS(measured
-/// minus predicted state at t_k+1) / RMS(measured change over the interval), so 0 is a
-/// perfect prediction and 1 no better than "the state stays where it is".
+/// The predictor names, declared once (the CLI's --predictor, Python's predictor=, the docs).
+const std::array<const char*, 3>& identification_predictors();
+
+/// The prediction quality of one log, per channel: NRMSE = RMS(measured minus predicted at
+/// t_k+1) / RMS(measured change from t_k), so 0 is a perfect prediction and 1 no better than
+/// "the channel stays where it is" (for the Kalman predictor: its innovations).
 struct PredictionFit {
   std::string log;
   std::vector<std::string> channels;
@@ -56,7 +69,8 @@ struct IdentificationResult {
   Eigen::VectorXd singular_values;                    ///< of the scaled, weighted Jacobian
   std::vector<Unidentifiable> unidentifiable;
   bool identifiable = true;
-  std::vector<std::string> channels;      ///< the residual channels (state names)
+  std::string method;                     ///< "one-step", "kalman" or "one-step and kalman"
+  std::vector<std::string> channels;      ///< the residual channels (state or reading names)
   std::vector<double> channel_weights;    ///< residual scale of each channel (its unit)
   double noise_variance = 0;              ///< of the weighted residuals, sigma^2 = SSR/(N-p)
   long residuals = 0;
@@ -74,9 +88,10 @@ IdentificationResult identify(const IdentificationProblem& problem,
                               const std::vector<IdentificationLog>& logs,
                               const std::vector<IdentificationLog>& validation = {});
 
-/// One-step prediction quality of `robot` on `log` (the NRMSE of PredictionFit).
-PredictionFit prediction_fit(const std::string& model, const RobotParams& robot,
-                             const ModelOptions& options, const IdentificationLog& log);
+/// The prediction quality of `robot` on `log` with the problem's model, options and
+/// predictor (the NRMSE of PredictionFit; the Kalman predictor's channel noise its innovation RMS).
+PredictionFit prediction_fit(const IdentificationProblem& problem, const RobotParams& robot,
+                             const IdentificationLog& log);
 
 /// {"keys": [{key, unit, nominal, estimate, standard_error}], "correlation", "singular_values",
 /// "identifiable", "unidentifiable": [...], "noise", "fit", "validation", "iterations", ...}.

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "twip/estimation/sensors.hpp"
 #include "twip/types.hpp"
 
 namespace twip {
@@ -23,6 +24,18 @@ struct LogReferenceColumn {
 /// The four reference columns, declared once (the reader and the docs use this list).
 const std::array<LogReferenceColumn, 4>& log_reference_columns();
 
+/// A sensor channel a log may carry instead of (or beside) the states: one of twip's sensor
+/// readings (twip/estimation/sensors.hpp, ReadingIndex `reading_index`), in its unit.
+struct LogReadingColumn {
+  const char* name;
+  const char* unit;
+  int reading_index;
+};
+/// gyro_pitch, gyro_yaw (rad/s), accel_x, accel_y, accel_z (m/s^2), encoder_R, encoder_L
+/// (rad): every Readings channel, in ReadingIndex order, declared once (the reader, the
+/// predictor's channel names and the docs use this list).
+const std::array<LogReadingColumn, kReadingCount>& log_reading_columns();
+
 /// A log as read: rows in time order, the measured state channels, and what was ignored.
 struct IdentificationLog {
   std::string source;          ///< the file (messages and reports name it)
@@ -35,6 +48,10 @@ struct IdentificationLog {
   /// reference column.
   std::vector<State> reference;
   std::array<bool, 6> reference_logged{};  ///< which reference channels the log has
+  /// The logged sensor readings per row (an unlogged channel holds 0); empty without any
+  /// reading column. The accelerometer's row k was sampled under the voltages of row k - 1.
+  std::vector<Readings> readings;
+  std::array<bool, kReadingCount> reading_logged{};  ///< which reading channels the log has
   /// Interval k (from row k to k + 1) is a gap: longer than kGapFactor times the median
   /// interval, so the hold is not trusted across it and nothing is predicted over it.
   std::vector<bool> gap_after;
@@ -52,15 +69,16 @@ inline constexpr double kGapFactor = 5.0;
 /// name in another case or with a unit suffix (`Pitch`, `pitch_deg`) is refused. Throws
 /// InputError "path: line N: column: text: problem" for a missing t/V_R/V_L, a wrong unit,
 /// a cell that is not a finite number, a ragged row, t not strictly increasing, fewer than 3
-/// rows, or a log without the channels the prediction needs (v, pitch, pitch_rate,
-/// heading_rate: the dynamics depend on them; s and heading are optional).
+/// rows, or a log with neither a state nor a reading channel. Whether the logged channels
+/// determine the state is the predictor's check (it needs the model).
 IdentificationLog read_identification_log(const std::string& path);
 
 /// Parses log text (as read_identification_log, `source` naming it in messages).
 IdentificationLog parse_identification_log(const std::string& text, const std::string& source);
 
-/// The channels a prediction starts from: the dynamics of every model depend on these and on
-/// no other state (s and heading only integrate them on flat ground).
+/// The channels a one-step prediction starts from: the dynamics of every model depend on these
+/// and on no other state (s and heading only integrate them on flat ground). A log without
+/// them is predicted by the Kalman predictor (docs/identification.md).
 bool has_prediction_channels(const IdentificationLog& log);
 
 }  // namespace twip
