@@ -7,8 +7,9 @@ a PRBS on its voltages. Its logs come from the `full` (Simbody) model, with sens
 encoder quantization added the way a real robot's logs carry them. `twip identify` fits the
 five keys on `exact` from one log, and a second log with another excitation validates the fit.
 `twip compare` then runs the controller on the model before and after calibration against the
-held-out log. Writes OUT/report.md: true vs estimated ± SE, and the validation NRMSE before and
-after calibration.
+held-out log. The same runs are also logged the way a robot without state estimates logs them,
+raw gyro and encoder counts only, and fitted by the Kalman predictor. Writes OUT/report.md: true
+vs estimated ± SE from both logs, and the validation NRMSE before and after calibration.
 
     /usr/bin/python3 experiments/identification.py [--twip build/twip] [-o results/identification]
 
@@ -47,6 +48,9 @@ START = {"bearing_viscous_friction": 0.001}
 # the driver's filtered encoder speed: modelled as white noise).
 NOISE = {"pitch": 2e-4, "pitch_rate": 1e-3, "v": 2e-3, "heading_rate": 1e-3}  # 1-sigma
 COUNTS = 1024
+# The sensor log: the raw gyro (5 times the state log's rate noise: no fusion filter) and the
+# encoders' counts (motor angle relative to the chassis, quantized), no state column.
+SENSOR_NOISE = {"gyro_pitch": 5e-3, "gyro_yaw": 5e-3}  # rad/s, 1-sigma
 WHEEL_RADIUS = 0.051  # m, models/paper.yaml (true: the truth does not change it)
 WHEEL_TRACK = 0.2     # m
 
@@ -92,6 +96,28 @@ def noisy_log(clean, noisy, seed):
     os.replace(noisy + ".tmp", noisy)
 
 
+def sensor_log(clean, out, seed):
+    """The clean trajectory's t, V_R, V_L, the gyros (twip's sensor model: pitch_rate and
+    heading_rate cos pitch) with SENSOR_NOISE, and the encoders (wheel angle minus pitch,
+    mid-count quantized to COUNTS per revolution): docs/identification.md, "The study"."""
+    rng = random.Random(seed)
+    count = 2 * math.pi / COUNTS
+    with open(clean) as f, open(out + ".tmp", "w", newline="") as g:
+        w = csv.writer(g, lineterminator="\n")
+        columns = ["t", "V_R", "V_L", "gyro_pitch", "gyro_yaw", "encoder_R", "encoder_L"]
+        w.writerow(columns)
+        for row in csv.DictReader(f):
+            x = {c: float(row[c]) for c in ("t", "V_R", "V_L", "pitch", "pitch_rate", "heading_rate")}
+            y = {"gyro_pitch": x["pitch_rate"], "gyro_yaw": x["heading_rate"] * math.cos(x["pitch"])}
+            for c, sigma in SENSOR_NOISE.items():
+                y[c] += rng.gauss(0.0, sigma)
+            for side in ("R", "L"):
+                angle = float(row["wheel_angle_" + side]) - x["pitch"]
+                y["encoder_" + side] = (math.floor(angle / count) + 0.5) * count
+            w.writerow(["%.10g" % x[c] for c in columns[:3]] + ["%.10g" % y[c] for c in columns[3:]])
+    os.replace(out + ".tmp", out)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--twip", default=os.path.join(HERE, "..", "build", "twip"))
@@ -106,53 +132,71 @@ def main():
              "--duration", str(seconds), "-o", clean])
         logs[name] = os.path.join(a.out, name + ".csv")
         noisy_log(clean, logs[name], seed=100 + k)
+        logs[name + "_sensors"] = os.path.join(a.out, name + "_sensors.csv")
+        sensor_log(clean, logs[name + "_sensors"], seed=200 + k)
     fitted = os.path.join(a.out, "fitted.yaml")
     start = [a for key, value in START.items() for a in ("--set", "%s=%r" % (key, value))]
     result = run(a.twip, ["identify", "--model", "exact", "--params", PAPER] + start + ["--log", logs["fit"],
                           "--validate", logs["validate"], "--fit", ",".join(FIT), "--json",
                           "-o", fitted], out_json=True)
+    fitted_sensors = os.path.join(a.out, "fitted_sensors.yaml")
+    kalman = run(a.twip, ["identify", "--model", "exact", "--params", PAPER] + start +
+                 ["--log", logs["fit_sensors"], "--validate", logs["validate_sensors"], "--fit", ",".join(FIT),
+                  "--predictor", "kalman", "--json", "-o", fitted_sensors], out_json=True)
     compare = {label: run(a.twip, ["compare", logs["validate"], "--model", "exact", "--params",
                                    params] + CONTROLLER +
                           ["--excitation", LOGS["validate"][0], "--json"], out_json=True)
-               for label, params in (("nominal", PAPER), ("fitted", fitted))}
+               for label, params in (("nominal", PAPER), ("fitted", fitted),
+                                     ("fitted from sensors", fitted_sensors))}
     with open(os.path.join(a.out, "result.json"), "w") as f:
-        json.dump({"identify": result, "compare": compare, "truth": TRUTH, "noise": NOISE,
-                   "counts": COUNTS}, f, indent=1)
-    write_report(a.out, result, compare)
+        json.dump({"identify": result, "identify_sensors": kalman, "compare": compare, "truth": TRUTH,
+                   "noise": NOISE, "sensor_noise": SENSOR_NOISE, "counts": COUNTS}, f, indent=1)
+    write_report(a.out, result, kalman, compare)
     print("identification.py: wrote %s/report.md" % a.out)
 
 
-def write_report(out, result, compare):
+def write_report(out, result, kalman, compare):
     lines = ["# Identification study", "",
              "Logs: `full` model of the true robot below, LQR at 200 Hz with 12 V saturation, "
              "PRBS (fit, 30 s) and multisine (validation, 20 s) excitation, sensor noise %s and "
              "%d-count encoders. Fit: `twip identify --model exact` from the nominal robot "
              "(models/paper.yaml; bearing friction from 0.001). Written by experiments/identification.py." %
              (", ".join("%s σ = %g" % kv for kv in NOISE.items()), COUNTS), "",
-             "| key | unit | start | true | estimate ± SE | (estimate − true) / SE |",
-             "|---|---|---|---|---|---|"]
-    for k in result["keys"]:
-        true = TRUTH[k["key"]]
+             "The sensor log of the same runs has only the raw gyros (σ %s rad/s) and the encoder "
+             "counts, fitted with `--predictor kalman`." % "/".join("%g" % v for v in SENSOR_NOISE.values()), "",
+             "| key | unit | start | true | state log: estimate ± SE | z | sensor log (Kalman): estimate ± SE | z |",
+             "|---|---|---|---|---|---|---|---|"]
+
+    def cell(k, true):
         se = k["standard_error"]
-        lines.append("| %s | %s | %.6g | %.6g | %.6g ± %.2g | %+.2f |" % (
-            k["key"], k["unit"], k["nominal"], true, k["estimate"], se,
-            (k["estimate"] - true) / se if se > 0 else float("nan")))
-    verdict = "identifiable" if result["identifiable"] else "not identifiable: " + "; ".join(
-        u.get("combination", str(u)) if isinstance(u, dict) else str(u) for u in result["unidentifiable"])
-    lines += ["", "Verdict: %s (singular values %s)." % (
-        verdict, ", ".join("%.3g" % s for s in result["singular_values"])), ""]
+        z = (k["estimate"] - true) / se if se and se > 0 else float("nan")
+        return "%.6g ± %.2g | %+.2f" % (k["estimate"], se or float("nan"), z)
+
+    for k, ks in zip(result["keys"], kalman["keys"]):
+        true = TRUTH[k["key"]]
+        lines.append("| %s | %s | %.6g | %.6g | %s | %s |" % (
+            k["key"], k["unit"], k["nominal"], true, cell(k, true), cell(ks, true)))
+
+    def verdict(r):
+        return "identifiable" if r["identifiable"] else "not identifiable: " + "; ".join(
+            u.get("combination", str(u)) for u in r["unidentifiable"])
+
+    lines += ["", "Verdict: state log %s (singular values %s); sensor log %s (%s)." % (
+        verdict(result), ", ".join("%.3g" % s for s in result["singular_values"]),
+        verdict(kalman), ", ".join("%.3g" % s for s in kalman["singular_values"])), ""]
     channels = sorted(compare["nominal"]["nrmse"])
     lines += ["Validation on the held-out log (closed-loop `twip compare` with the log's "
               "excitation replayed, NRMSE per channel; 0 perfect, 1 no better than the mean):", "",
               "| model | " + " | ".join(channels) + " |", "|---|" + "---|" * len(channels)]
-    for label in ("nominal", "fitted"):
+    for label in compare:
         n = compare[label]["nrmse"]
         lines.append("| %s | %s |" % (label, " | ".join(
             "%.3g" % n[c] if n.get(c) is not None else "–" for c in channels)))
-    if result.get("validation"):
-        v = result["validation"][0]["nrmse"]
-        lines += ["", "One-step prediction NRMSE on the held-out log (fitted): " +
-                  ", ".join("%s %.3g" % (c, v[c]) for c in sorted(v) if v[c] is not None) + "."]
+    for label, r in (("One-step", result), ("Kalman", kalman)):
+        if r.get("validation"):
+            v = r["validation"][0]["nrmse"]
+            lines += ["", "%s prediction NRMSE on the held-out log (fitted): " % label +
+                      ", ".join("%s %.3g" % (c, v[c]) for c in sorted(v) if v[c] is not None) + "."]
     with open(os.path.join(out, "report.md.tmp"), "w") as f:
         f.write("\n".join(lines) + "\n")
     os.replace(os.path.join(out, "report.md.tmp"), os.path.join(out, "report.md"))
