@@ -7,7 +7,9 @@
 #include <sstream>
 
 #include "identification_support.hpp"
+#include "twip/format.hpp"
 #include "twip/identification/identify.hpp"
+#include "twip/models/models.hpp"
 
 namespace twip {
 namespace {
@@ -95,6 +97,53 @@ TEST_F(Identification, TorqueConstantWithResistanceIsNotIdentifiable) {
   const RobotParams truth = testing::perturbed_robot();
   EXPECT_NEAR((r.estimate[0] / r.estimate[1]) /
                   (truth.motor_torque_constant / truth.motor_resistance), 1.0, 1e-4);
+}
+
+// A coasting log: spinning in place at upright with 0 V from 2 rad/s of heading rate (the
+// spin never pitches, tests/test_actuator.cpp), logged every 5 ms until the wheels' rate
+// relative to the chassis is down to 0.05 rad/s (50 times the friction's smoothing speed:
+// the Coulomb law is sign(w) to rounding there, and the predictor's 1 ms RK4 steps stay far
+// from the stiff stick near w = 0). The decay w(t) = (w0 + c/b) e^{-beta t} - c/b separates
+// the Coulomb total c from the viscous total b, so the bearing's Coulomb and viscous friction
+// come out to the noise-free accuracy (1e-4); the motor's and the bearing's Coulomb friction
+// act on the same relative rate and enter only as eta N c_m + c_b: never separable.
+TEST_F(Identification, FrictionFromACoastingLog) {
+  RobotParams truth = paper_robot_params();
+  truth.gear_ratio = 10.0;
+  truth.gear_efficiency = 0.8;
+  truth.motor_coulomb_friction = 5e-5;
+  truth.bearing_coulomb_friction = 2e-4;
+  truth.bearing_viscous_friction = 1e-4;
+  truth.friction_smoothing_speed = 1e-3;
+  const auto plant = make_plant("exact", truth);
+  State y0 = State::Zero();
+  y0[kHeadingRate] = 2.0;
+  plant->reset(y0);
+  plant->set_voltages(Input::Zero());
+  std::string text = "t,V_R,V_L,v,pitch,pitch_rate,heading_rate\n";
+  for (int k = 0;; ++k) {
+    plant->advance_to(0.005 * k);
+    const State y = plant->observe().y;
+    if (truth.wheel_track * y[kHeadingRate] / (2 * truth.wheel_radius) < 0.05) break;
+    text += format_number(0.005 * k) + ",0,0," + format_number(y[kV]) + "," + format_number(y[kPitch]) + "," +
+            format_number(y[kPitchRate]) + "," + format_number(y[kHeadingRate]) + "\n";
+  }
+  const IdentificationLog log = parse_identification_log(text, "coast.csv");
+  ASSERT_GT(log.t_s.size(), 20u);
+  IdentificationProblem p = problem({"bearing_coulomb_friction", "bearing_viscous_friction"});
+  p.nominal = truth;
+  p.nominal.bearing_coulomb_friction = 3e-4;  // the starts: 50 % off
+  p.nominal.bearing_viscous_friction = 1.5e-4;
+  const IdentificationResult r = identify(p, {log});
+  ASSERT_TRUE(r.identifiable) << to_json(r).dump(1);
+  EXPECT_NEAR(r.estimate[0] / truth.bearing_coulomb_friction, 1.0, 1e-4);
+  EXPECT_NEAR(r.estimate[1] / truth.bearing_viscous_friction, 1.0, 1e-4);
+  p = problem({"motor_coulomb_friction", "bearing_coulomb_friction"});
+  p.nominal = truth;
+  const IdentificationResult both = identify(p, {log});
+  EXPECT_FALSE(both.identifiable);
+  ASSERT_EQ(both.unidentifiable.size(), 1u);
+  EXPECT_EQ(both.unidentifiable[0].keys, p.fit_keys);
 }
 
 // Process noise: an unlogged random pitch torque, constant over each 5 ms interval and
