@@ -143,6 +143,38 @@ TEST_F(KalmanIdentification, NoisySensorsGiveEstimatesWithinTheirStandardErrors)
   }
 }
 
+// compare on a sensor log: the run starts from the Kalman predictor's estimate of the first
+// state and its sensor channels come from twip's sensor model. Noise-free, with the log's own
+// robot and controller, the estimate is the true start (pitch 0.1, v 0.3, heading_rate 0.5)
+// to the filter's accuracy (innovations ~1e-9 of the channels' change; 1e-6 absolute), and
+// the run retraces the log: NRMSE below 1e-4 on every channel. The paper robot does not.
+TEST_F(KalmanIdentification, CompareOnASensorLogStartsFromTheEstimatedState) {
+  const std::string trajectory = path("plain.trajectory.csv").string();
+  testing::write_closed_loop_log(testing::perturbed_robot(), 1.5, 0.005, 0.005, trajectory, Input::Zero());
+  testing::write_sensor_log(trajectory, testing::perturbed_robot(), {}, kAllReadings, kImuHeight_m,
+                            path("plain.csv").string());
+  const IdentificationLog log = read_identification_log(path("plain.csv").string());
+  IdentificationProblem p = problem({});
+  p.nominal = testing::perturbed_robot();
+  const State start = initial_state_estimate(p, log);
+  EXPECT_NEAR(start[kPitch], 0.1, 1e-6);
+  EXPECT_NEAR(start[kV], 0.3, 1e-6);
+  EXPECT_NEAR(start[kHeadingRate], 0.5, 1e-6);
+  EXPECT_NEAR(start[kPitchRate], 0.0, 1e-6);
+  RunSpecification run;
+  run.model = "exact";
+  run.robot = testing::perturbed_robot();
+  run.controller.type = "lqr";
+  run.controller.design_robot = run.robot;
+  run.controller.options.sample_period_s = 0.005;
+  const Comparison same = compare_with_log(log, run, kImuHeight_m);
+  EXPECT_EQ(same.channels, kAllReadings);
+  for (double e : same.nrmse) EXPECT_LT(e, 1e-4);
+  run.robot = paper_robot_params();
+  run.controller.design_robot = run.robot;
+  EXPECT_GT(compare_with_log(log, run, kImuHeight_m).nrmse[0], 1e-2);  // gyro_pitch
+}
+
 TEST_F(KalmanIdentification, UndeterminedStatesAndMissingSettingsAreRefused) {
   IdentificationProblem p = problem({"chassis_mass"});
   // The yaw gyro sees nothing of pitch and speed about upright.
@@ -150,15 +182,14 @@ TEST_F(KalmanIdentification, UndeterminedStatesAndMissingSettingsAreRefused) {
                      {"yaw.csv: line 1", "columns", "do not determine v, pitch, pitch_rate", "log more"});
   const IdentificationLog accel = sensor_log("accel.csv", {}, {"gyro_pitch", "accel_x", "encoder_R", "encoder_L"});
   p.imu_height_m = std::nan("");
-  expect_input_error([&] { identify(p, {accel}); }, {"accel.csv: line 1", "accel_x", "IMU's height", "--imu-height"});
+  expect_input_error([&] { identify(p, {accel}); }, {"accel.csv: line 1", "accel_x", "IMU's height", "--log-imu-height"});
   p = problem({"chassis_mass"});
   p.predictor = "one-step";
   expect_input_error([&] { identify(p, {accel}); }, {"accel.csv: line 1", "one-step", "needs v, pitch"});
   p.predictor = "ekf";
   expect_input_error([&] { identify(p, {accel}); }, {"predictor", "ekf", "auto, one-step or kalman"});
-  // compare overlays state channels: a log of sensors only has none to overlay.
-  expect_input_error([&] { compare_with_log(accel, RunSpecification{}); },
-                     {"accel.csv: line 1", "sensors only", "no"});
+  // compare's accelerometer needs the height too.
+  expect_input_error([&] { compare_with_log(accel, RunSpecification{}); }, {"accel.csv: line 1", "accel_x", "IMU's height"});
 }
 
 }  // namespace

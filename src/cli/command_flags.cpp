@@ -25,6 +25,7 @@ const Flag kAbout{"--about", "v=..,heading_rate=..,slope=..",
 const Flag kJson{"--json", "", "compact JSON on one line (default: indented)"};
 const Flag kFormat{"--format", "json|npz|mat", "output format (default json); npz and mat need -o"};
 const Flag kArrayOut{"-o", "FILE", "write the output here (atomically) instead of stdout"};
+const Flag kLogImuHeight{"--log-imu-height", "M", "the IMU's height above the axle, m: needed for a log's accel_* columns"};
 const Flag kDelay{"--delay", "D", "extra measurement delay of the sampled loop, s (at most 100 control periods)"};
 
 /// The region-of-attraction and robustness commands (twip/analysis/region_of_attraction.hpp,
@@ -109,13 +110,14 @@ std::map<std::string, CommandFlags> make_table() {
                     {"--predictor", "auto|one-step|kalman",
                      "one-step from a logged state, or the Kalman predictor's innovations (default auto: "
                      "one-step when the log has v, pitch, pitch_rate and heading_rate)"},
-                    {"--imu-height", "M", "the IMU's height above the axle, m: needed for accel_* columns"},
+                    kLogImuHeight,
                     {"-o", "FITTED.yaml", "write the fitted robot file (atomically)"},
                     {"--json", "", "the result as JSON on one line"}},
                    kModelOptionFlags};
   t["compare"] = {{model_flag(), kParams, kSet,
                    {kExcitation.name, kExcitation.value,
                     "the log's excitation, replayed on the model (the same keys and seed: the same signal)"},
+                   kLogImuHeight,
                    {"-o", "OUT.csv", "measured and simulated columns side by side (atomically)"},
                    {"--plot", "FILE.png", "measured vs simulated per channel with its NRMSE as a PNG; FILE.png.json beside it"},
                    {"--json", "", "the NRMSE per channel as JSON on one line"}},

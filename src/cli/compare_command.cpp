@@ -78,7 +78,7 @@ int compare_command(int argc, char** argv, std::ostream& info) {
     if (a.has(flag)) require_distinct_output(a.get(flag), {{"LOG.csv", log_path}, {"--params", a.get("--params")}});
   const IdentificationLog log = read_identification_log(log_path);
   for (const std::string& note : log.notes) info << "twip compare: note: " << note << "\n";
-  const Comparison c = compare_with_log(log, run);
+  const Comparison c = compare_with_log(log, run, imu_height_from(a));
   if (a.has("-o")) write_file_atomically(a.get("-o"), comparison_csv(c));
   const nlohmann::json out = comparison_json(c, log_path, run.model);
   if (a.has("--plot")) plot_figure(a.get("--plot"), comparison_series(c, out), info);

@@ -79,9 +79,7 @@ int identify_command(int argc, char** argv, std::ostream& info) {
   problem.source = "command line";
   problem.threads = usable_cpus();
   if (a.has("--predictor")) problem.predictor = a.get("--predictor");
-  problem.imu_height_m = a.number("--imu-height", problem.imu_height_m);
-  if (a.has("--imu-height") && !(problem.imu_height_m > 0))
-    throw input_error("command line", "--imu-height", a.get("--imu-height"), "must be > 0 (m above the axle)");
+  problem.imu_height_m = imu_height_from(a);
   std::vector<std::pair<std::string, std::string>> inputs{{"--params", a.get("--params")}};
   for (const std::string& log : a.all("--log")) inputs.emplace_back("--log", log);
   for (const std::string& log : a.all("--validate")) inputs.emplace_back("--validate", log);

@@ -1,3 +1,4 @@
+#include <limits>
 #include "model_flags.hpp"
 
 #include <algorithm>
@@ -91,6 +92,13 @@ ModelOptions model_options_from(const Args& args, const std::vector<std::string>
   o.mujoco = mujoco_options_from(args, models);
   for (const std::string& model : models) validate_model_options(o, "command line", model, as_flag);
   return o;
+}
+
+double imu_height_from(const Args& args) {
+  const double h = args.number("--log-imu-height", std::numeric_limits<double>::quiet_NaN());
+  if (args.has("--log-imu-height") && !(h > 0))
+    throw input_error("command line", "--log-imu-height", args.get("--log-imu-height"), "must be > 0 (m above the axle)");
+  return h;
 }
 
 }  // namespace twip::cli

@@ -13,6 +13,8 @@ namespace twip::cli {
 std::string require_model(const Args& args);
 /// --params FILE (default: the paper's robot) with every --set applied.
 RobotParams robot_from(const Args& args);
+/// --log-imu-height (m, > 0) for a log's accelerometer columns; NaN without the flag.
+double imu_height_from(const Args& args);
 /// The model-option flags model_options_from() reads, for parse_args: --accuracy,
 /// --integrator, --max-steps-per-run and the mujoco model's --mujoco-timestep,
 /// --mujoco-integrator, --mujoco-contact, --mujoco-friction, --mujoco-solref T,ZETA,

@@ -5,8 +5,11 @@
 #include <cmath>
 #include <limits>
 
+#include "kalman.hpp"
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
+#include "twip/identification/identify.hpp"
+#include "twip/models/models.hpp"
 
 namespace twip {
 namespace {
@@ -18,16 +21,41 @@ double median_interval(const IdentificationLog& log) {
   return dt[dt.size() / 2];
 }
 
-/// The run's state at time t (from its start) by linear interpolation between samples.
-State state_at(const std::vector<Observation>& samples, double t) {
+/// values[i] (the compared channels at samples[i]) at time t from the run's start, by linear
+/// interpolation between samples.
+Eigen::VectorXd value_at(const std::vector<Observation>& samples, const std::vector<Eigen::VectorXd>& values,
+                         double t) {
   const auto after = std::lower_bound(samples.begin(), samples.end(), t,
                                       [](const Observation& o, double time) { return o.t_s < time; });
-  if (after == samples.begin()) return after->y;
-  if (after == samples.end()) return samples.back().y;
-  const Observation& b = *after;
-  const Observation& a = *(after - 1);
-  const double w = (t - a.t_s) / (b.t_s - a.t_s);
-  return (1.0 - w) * a.y + w * b.y;
+  const auto i = static_cast<size_t>(after - samples.begin());
+  if (i == 0) return values.front();
+  if (after == samples.end()) return values.back();
+  const double w = (t - samples[i - 1].t_s) / (samples[i].t_s - samples[i - 1].t_s);
+  return (1.0 - w) * values[i - 1] + w * values[i];
+}
+
+/// The compared channels (kalman.hpp numbering: states, then readings) of each sample: the
+/// states, and twip's noise-free sensor model of the run (the accelerometer under the previous
+/// sample's voltages, as a log's is under its previous row's: needs the plant's derivative).
+std::vector<Eigen::VectorXd> channel_values(const std::vector<Observation>& samples, const std::vector<int>& channels,
+                                            const RunSpecification& spec, double imu_height_m) {
+  const bool accel = std::any_of(channels.begin(), channels.end(),
+                                 [](int c) { return c >= 6 + kAccelX && c <= 6 + kAccelZ; });
+  const std::unique_ptr<Plant> plant = accel ? make_plant(spec.model, spec.robot, spec.options, "--model") : nullptr;
+  SensorSet sensors;
+  sensors.imu_height_m = accel ? imu_height_m : 0.0;
+  std::vector<Eigen::VectorXd> out;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const Observation& o = samples[i];
+    const State y_dot = accel ? plant->derivative_at(o.y, samples[i == 0 ? 0 : i - 1].voltages) : State::Zero();
+    const Readings m = ideal_readings(o.y, y_dot, o.wheel_angle_R_rad, o.wheel_angle_L_rad, sensors,
+                                      spec.robot.gravity, 0.0);
+    Eigen::VectorXd v(static_cast<Eigen::Index>(channels.size()));
+    for (size_t j = 0; j < channels.size(); ++j)
+      v[static_cast<Eigen::Index>(j)] = channels[j] < 6 ? o.y[channels[j]] : m[channels[j] - 6];
+    out.push_back(v);
+  }
+  return out;
 }
 
 double nrmse_of(const Eigen::VectorXd& measured, const Eigen::VectorXd& simulated) {
@@ -88,14 +116,20 @@ std::optional<Reference> reference_from_log(const IdentificationLog& log) {
   return reference;
 }
 
-Comparison compare_with_log(const IdentificationLog& log, RunSpecification spec) {
-  if (std::find(log.measured.begin(), log.measured.end(), true) == log.measured.end())
-    throw input_error(log.source + ": line 1", "columns", "<sensors only>",
-                      "compare overlays logged state channels, and this log has none: log the "
-                      "controller's state estimates beside the sensors");
+Comparison compare_with_log(const IdentificationLog& log, RunSpecification spec, double imu_height_m) {
+  require_imu_height(log, imu_height_m);
   const double t0 = log.t_s.front();
   Scenario& scenario = spec.scenario.scenario;
   scenario.initial_state = log.y.front();
+  if (!has_prediction_channels(log)) {  // the Kalman predictor's estimate of the first state
+    IdentificationProblem problem;
+    problem.model = spec.model;
+    problem.nominal = spec.robot;
+    problem.options = spec.options;
+    problem.imu_height_m = imu_height_m;
+    problem.source = log.source;
+    scenario.initial_state = initial_state_estimate(problem, log);
+  }
   scenario.duration_s = log.t_s.back() - t0;
   scenario.output_period_s = std::min(0.01, median_interval(log));
   Comparison c;
@@ -107,11 +141,12 @@ Comparison compare_with_log(const IdentificationLog& log, RunSpecification spec)
   c.run = run_pipeline(spec);
   const std::vector<Observation>& samples = c.run.run.trajectory.samples;
   std::vector<int> columns;
-  for (int i = 0; i < 6; ++i)
-    if (log.measured[static_cast<size_t>(i)]) {
+  for (int i = 0; i < identification::kChannelCount; ++i)
+    if (i < 6 ? log.measured[static_cast<size_t>(i)] : log.reading_logged[static_cast<size_t>(i - 6)]) {
       columns.push_back(i);
-      c.channels.push_back(state_names()[static_cast<size_t>(i)]);
+      c.channels.push_back(identification::channel_name(i));
     }
+  const std::vector<Eigen::VectorXd> values = channel_values(samples, columns, spec, imu_height_m);
   size_t rows = 0;  // the log's instants within the run (all, unless it stopped early)
   while (rows < log.t_s.size() && log.t_s[rows] - t0 <= samples.back().t_s + 1e-12) ++rows;
   const auto n = static_cast<Eigen::Index>(rows), m = static_cast<Eigen::Index>(columns.size());
@@ -120,12 +155,14 @@ Comparison compare_with_log(const IdentificationLog& log, RunSpecification spec)
   c.simulated.resize(n, m);
   for (Eigen::Index r = 0; r < n; ++r) {
     c.t_s[r] = log.t_s[static_cast<size_t>(r)];
-    const State y = state_at(samples, c.t_s[r] - t0);
-    for (Eigen::Index j = 0; j < m; ++j) {
-      c.measured(r, j) = log.y[static_cast<size_t>(r)][columns[static_cast<size_t>(j)]];
-      c.simulated(r, j) = y[columns[static_cast<size_t>(j)]];
-    }
+    c.simulated.row(r) = value_at(samples, values, c.t_s[r] - t0).transpose();
+    for (Eigen::Index j = 0; j < m; ++j)
+      c.measured(r, j) = identification::logged_value(log, static_cast<size_t>(r), columns[static_cast<size_t>(j)]);
   }
+  // An encoder's zero is arbitrary: the simulated one starts where the logged one does.
+  for (Eigen::Index j = 0; j < m && n > 0; ++j)
+    if (columns[static_cast<size_t>(j)] >= 6 + kEncoderR)
+      c.simulated.col(j).array() += c.measured(0, j) - c.simulated(0, j);
   for (Eigen::Index j = 0; j < m; ++j) c.nrmse.push_back(nrmse_of(c.measured.col(j), c.simulated.col(j)));
   return c;
 }

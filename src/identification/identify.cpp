@@ -165,6 +165,26 @@ Predictor make_predictor(const IdentificationProblem& problem, const std::vector
                    problem.imu_height_m);
 }
 
+/// The Kalman logs' initial states fitted with the robot (problem.nominal) fixed, through the
+/// fit's two weighting stages (the filter's gain depends on its channels' noise; one-step
+/// predictions depend on neither), with the weights and residuals at the end.
+struct InitialStates {
+  std::vector<double> x0;
+  Weights weight;
+  Eigen::VectorXd residual;
+};
+InitialStates fit_initial_states(const Predictor& predictor, const IdentificationProblem& problem,
+                                 const std::string& source) {
+  InitialStates out{predictor.initial_guess(), change_weights(predictor), Eigen::VectorXd(predictor.size())};
+  for (int stage = 0; stage < 2; ++stage) {
+    if (stage == 1) out.weight = residual_weights(predictor, out.residual, out.weight);
+    if (!out.x0.empty()) solve(predictor, problem, {}, out.weight, out.x0);
+    if (!predictor.residuals(problem.nominal, out.weight, out.x0.data(), 1, out.residual.data()))
+      throw SimulationError(source + ": the " + problem.model + " model's prediction is not finite");
+  }
+  return out;
+}
+
 std::vector<const IdentificationLog*> pointers(const std::vector<IdentificationLog>& logs) {
   std::vector<const IdentificationLog*> out;
   for (const IdentificationLog& log : logs) out.push_back(&log);
@@ -194,17 +214,9 @@ PredictionFit prediction_fit(const IdentificationProblem& problem, const RobotPa
   IdentificationProblem at = problem;
   at.nominal = robot;
   const Predictor predictor = make_predictor(at, {&log});
-  // The two weighting stages of the fit, the Kalman logs' initial states estimated (the
-  // filter's gain depends on its channels' noise; one-step predictions depend on neither).
-  Weights weight = change_weights(predictor);
-  std::vector<double> x0 = predictor.initial_guess();
-  Eigen::VectorXd r(predictor.size());
-  for (int stage = 0; stage < 2; ++stage) {
-    if (stage == 1) weight = residual_weights(predictor, r, weight);
-    if (!x0.empty()) solve(predictor, at, {}, weight, x0);
-    if (!predictor.residuals(robot, weight, x0.data(), 1, r.data()))
-      throw SimulationError(log.source + ": the " + problem.model + " model's prediction is not finite");
-  }
+  const InitialStates fitted = fit_initial_states(predictor, at, log.source);
+  const Eigen::VectorXd& r = fitted.residual;
+  const Weights& weight = fitted.weight;
   const Weights rms = channel_rms(predictor, r, weight), change = predictor.change_rms();
   PredictionFit fit{log.source, {}, {}, predictor.clusters()};
   for (int c : predictor.channels()) {
@@ -213,6 +225,14 @@ PredictionFit prediction_fit(const IdentificationProblem& problem, const RobotPa
     fit.nrmse.push_back(d > 0 ? rms[static_cast<size_t>(c)] / d : 0.0);
   }
   return fit;
+}
+
+State initial_state_estimate(const IdentificationProblem& problem, const IdentificationLog& log) {
+  IdentificationProblem at = problem;
+  at.predictor = "kalman";
+  const Predictor predictor = make_predictor(at, {&log});
+  const InitialStates fitted = fit_initial_states(predictor, at, log.source);
+  return predictor.first_kalman_state(fitted.x0.data());
 }
 
 IdentificationResult identify(const IdentificationProblem& problem,

@@ -68,13 +68,8 @@ KalmanLog::KalmanLog(const IdentificationLog& log, const Plant& plant, double im
   for (int c = 0; c < 6; ++c)
     if (log.measured[static_cast<size_t>(c)]) channels_.push_back(c);
   for (int c = 0; c < kReadingCount; ++c)
-    if (log.reading_logged[static_cast<size_t>(c)]) {
-      if (is_accel(6 + c) && !std::isfinite(imu_height_m))
-        throw input_error(log.source + ": line 1", log_reading_columns()[static_cast<size_t>(c)].name, "<logged>",
-                          "the accelerometer's prediction needs the IMU's height above the axle: "
-                          "give --imu-height M (Python: imu_height=M), or drop the column");
-      channels_.push_back(6 + c);
-    }
+    if (log.reading_logged[static_cast<size_t>(c)]) channels_.push_back(6 + c);
+  require_imu_height(log, imu_height_m);
   // The initial state: the logged states at the first row; unlogged s and heading where the
   // encoders put them (their zero is arbitrary); the rest upright rest.
   for (int c = 0; c < 6; ++c)
@@ -142,6 +137,13 @@ std::vector<double> KalmanLog::initial_guess() const {
   return out;
 }
 
+State KalmanLog::initial_state(const double* scaled_x0) const {
+  State x = x0_guess_;
+  for (size_t i = 0; i < initial_states_.size(); ++i)
+    x[initial_states_[i]] = scaled_x0[i] * kPriorStd[static_cast<size_t>(initial_states_[i])];
+  return x;
+}
+
 Eigen::VectorXd KalmanLog::measure(const Plant& plant, const State& x, const Input& u_before,
                                    bool with_accel) const {
   const RobotParams& p = plant.params();
@@ -167,9 +169,7 @@ bool KalmanLog::residuals(const Plant& plant, const ChannelWeights& weight, cons
   const auto m = static_cast<Eigen::Index>(channels_.size());
   Eigen::VectorXd R(m);
   for (Eigen::Index i = 0; i < m; ++i) R[i] = std::pow(weight[static_cast<size_t>(channels_[static_cast<size_t>(i)])], 2);
-  State x = x0_guess_;
-  for (size_t i = 0; i < initial_states_.size(); ++i)
-    x[initial_states_[i]] = scaled_x0[i] * kPriorStd[static_cast<size_t>(initial_states_[i])];
+  State x = initial_state(scaled_x0);
   // The initial state is a parameter, known exactly to the filter: at the truth of a
   // noise-free log every innovation is 0 from the first row.
   Matrix6 P = Matrix6::Zero();

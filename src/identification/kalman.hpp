@@ -56,6 +56,9 @@ class KalmanLog {
   /// kPriorStd (the logged state and the encoders at the first row, else 0: upright rest).
   const std::vector<int>& initial_states() const { return initial_states_; }
   std::vector<double> initial_guess() const;
+  /// The initial state for `scaled_x0` (initial_states() order, divided by kPriorStd); the
+  /// other components as guessed.
+  State initial_state(const double* scaled_x0) const;
   /// The filter through the log on `plant` from the initial state `scaled_x0` (initial_states()
   /// order, divided by kPriorStd): residual[first_entry() + e] = innovation / weight, with the
   /// measurement noise variance of channel c taken as weight[c]^2. False when the prediction

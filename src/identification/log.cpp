@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <optional>
 
 #include "twip/errors.hpp"
@@ -196,6 +197,15 @@ const std::array<LogReadingColumn, kReadingCount>& log_reading_columns() {
                                                                     {"encoder_R", "rad", kEncoderR},
                                                                     {"encoder_L", "rad", kEncoderL}}};
   return columns;
+}
+
+void require_imu_height(const IdentificationLog& log, double imu_height_m) {
+  if (std::isfinite(imu_height_m)) return;
+  for (int c = kAccelX; c <= kAccelZ; ++c)
+    if (log.reading_logged[static_cast<size_t>(c)])
+      throw input_error(log.source + ": line 1", log_reading_columns()[static_cast<size_t>(c)].name, "<logged>",
+                        "the accelerometer's prediction needs the IMU's height above the axle: "
+                        "give --log-imu-height M (Python: log_imu_height=M), or drop the column");
 }
 
 bool has_prediction_channels(const IdentificationLog& log) {

@@ -51,6 +51,9 @@ class Predictor {
   /// log after log): their count and starting values (scaled).
   long initial_state_count() const;
   std::vector<double> initial_guess() const;
+  /// The first state of the first Kalman log for the scaled initial states `scaled_x0`
+  /// (initial_guess()'s layout). Requires a Kalman log.
+  State first_kalman_state(const double* scaled_x0) const { return kalman_.front().initial_state(scaled_x0); }
   /// residual[e] = (measured - predicted) / weight[channel] for `robot` and the Kalman logs'
   /// initial states `scaled_x0` (initial_guess()'s layout), using `threads` threads (each its
   /// own plant; the same numbers for any count). False when the model gave a non-finite

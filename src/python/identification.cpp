@@ -1,5 +1,7 @@
 // twip.identify: grey-box identification from logs (twip/identification/identify.hpp), the
 // same library call as `twip identify` (docs/identification.md).
+#include <limits>
+
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
@@ -45,6 +47,13 @@ py::dict result_of(const IdentificationResult& r) {
                   py::arg("validation") = fits_of(r.validation));
 }
 
+/// log_imu_height= (m, > 0) for a log's accelerometer columns; NaN when None.
+double imu_height_of(const std::optional<double>& imu_height, const std::string& source) {
+  if (!imu_height) return std::numeric_limits<double>::quiet_NaN();
+  if (!(*imu_height > 0)) throw input_error(source, "log_imu_height", format_number(*imu_height), "must be > 0 (m above the axle)");
+  return *imu_height;
+}
+
 py::dict identify_logs(const std::string& model, const std::optional<RobotParams>& params,
                        const std::vector<std::string>& logs, const std::vector<std::string>& fit,
                        const std::vector<std::string>& validate, const std::string& predictor,
@@ -56,10 +65,7 @@ py::dict identify_logs(const std::string& model, const std::optional<RobotParams
   problem.source = "twip.identify";
   problem.threads = usable_cpus();
   problem.predictor = predictor;
-  if (imu_height) {
-    if (!(*imu_height > 0)) throw input_error("twip.identify", "imu_height", format_number(*imu_height), "must be > 0 (m above the axle)");
-    problem.imu_height_m = *imu_height;
-  }
+  problem.imu_height_m = imu_height_of(imu_height, problem.source);
   std::vector<IdentificationLog> fitting, held_out;
   for (const std::string& path : logs) fitting.push_back(read_identification_log(path));
   for (const std::string& path : validate) held_out.push_back(read_identification_log(path));
@@ -73,7 +79,7 @@ py::dict identify_logs(const std::string& model, const std::optional<RobotParams
 
 py::dict compare_log(const std::string& log_path, const std::string& model,
                      const std::optional<RobotParams>& params, const py::object& controller,
-                     const py::object& excitation) {
+                     const py::object& excitation, const std::optional<double>& imu_height) {
   const std::string source = "twip.compare";
   if (!controller.is_none() && !py::isinstance<BuiltInController>(controller))
     throw input_error(source, "controller", repr_for_message(controller),
@@ -91,10 +97,11 @@ py::dict compare_log(const std::string& log_path, const std::string& model,
   scenario.excitation = excitation;
   run.scenario.scenario.excitation = scenario_from(scenario, source).excitation;
   const IdentificationLog log = read_identification_log(log_path);
+  const double imu_height_m = imu_height_of(imu_height, source);
   Comparison out;
   {
     py::gil_scoped_release release;
-    out = compare_with_log(log, run);
+    out = compare_with_log(log, run, imu_height_m);
   }
   py::dict nrmse;
   for (size_t j = 0; j < out.channels.size(); ++j) nrmse[py::str(out.channels[j])] = out.nrmse[j];
@@ -111,8 +118,8 @@ py::dict compare_log(const std::string& log_path, const std::string& model,
 void bind_identification(py::module_& m) {
   m.def("identify", &identify_logs, py::arg("model"), py::arg("params") = py::none(), py::kw_only(),
         py::arg("logs"), py::arg("fit"), py::arg("validate") = std::vector<std::string>{},
-        py::arg("predictor") = "auto", py::arg("imu_height") = py::none(),
-        "identify(model, params=None, *, logs, fit, validate=[], predictor='auto', imu_height=None): "
+        py::arg("predictor") = "auto", py::arg("log_imu_height") = py::none(),
+        "identify(model, params=None, *, logs, fit, validate=[], predictor='auto', log_imu_height=None): "
         "grey-box estimation of the robot-file keys `fit` from log CSVs by prediction error "
         "(one-step from a logged state, or a Kalman predictor's innovations), as `twip identify` "
         "(docs/identification.md). Returns a dict: keys, estimate, standard_error (NaN where "
@@ -121,9 +128,12 @@ void bind_identification(py::module_& m) {
         "(a RobotParams).");
   m.def("compare", &compare_log, py::arg("log"), py::arg("model"), py::arg("params") = py::none(),
         py::arg("controller") = py::none(), py::kw_only(), py::arg("excitation") = py::none(),
-        "compare(log, model, params=None, controller=None, *, excitation=None): the controller "
-        "run on the model from the log's first state over its span, with the log's excitation "
-        "replayed when given ({type, amplitude, ...}, as twip.simulate's), as `twip compare` "
+        py::arg("log_imu_height") = py::none(),
+        "compare(log, model, params=None, controller=None, *, excitation=None, log_imu_height=None): "
+        "the controller run on the model from the log's first state (estimated by the Kalman "
+        "predictor without the full state) over its span, with the log's excitation "
+        "replayed when given ({type, amplitude, ...}, as twip.simulate's), and its sensor "
+        "channels by twip's sensor model (log_imu_height: the CLI's --log-imu-height), as `twip compare` "
         "(docs/identification.md). Returns "
         "a dict: t, measured, simulated (rows = the log's instants, columns = channels), "
         "channels, nrmse {channel: value}, reference (the log's reference columns the run "

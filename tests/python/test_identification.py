@@ -73,10 +73,16 @@ def test_kalman_predictor_equals_the_cli(log, tmp_path):
     # Noise-free gyro and encoders: the truth to 1e-4 (tests/test_identification_kalman.cpp).
     assert result["estimate"] == pytest.approx([1.3, 0.0068], rel=1e-4)
     assert sorted(result["channel_weights"]) == ["encoder_L", "encoder_R", "gyro_pitch", "gyro_yaw"]
-    with pytest.raises(ValueError, match="imu_height: -1: must be > 0"):
-        twip.identify("exact", logs=[sensors], fit=KEYS, imu_height=-1)
+    with pytest.raises(ValueError, match="log_imu_height: -1: must be > 0"):
+        twip.identify("exact", logs=[sensors], fit=KEYS, log_imu_height=-1)
     with pytest.raises(ValueError, match="predictor: ekf: expected auto, one-step or kalman"):
         twip.identify("exact", logs=[sensors], fit=KEYS, predictor="ekf")
+    # compare on the sensor log: its channels, from the estimated first state, as the CLI's.
+    compared = twip.compare(sensors, "exact", controller=twip.Controller("lqr", control_dt=0.005))
+    cli = json.loads(run_cli("compare", sensors, "--model", "exact", "--controller", "lqr",
+                             "--control-dt", "0.005", "--json").stdout)
+    assert compared["channels"] == ["gyro_pitch", "gyro_yaw", "encoder_R", "encoder_L"]
+    assert compared["nrmse"] == cli["nrmse"]
 
 
 def test_compare_equals_the_cli(log):

@@ -1,6 +1,8 @@
 #pragma once
 /// @file Measured vs model: the controller run on the model from a log's initial state, the
 /// run sampled at the log's instants, NRMSE per measured channel (docs/identification.md).
+#include <limits>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,7 +15,7 @@
 namespace twip {
 
 struct Comparison {
-  std::vector<std::string> channels;  ///< the log's measured state channels
+  std::vector<std::string> channels;  ///< the log's state channels, then its sensor channels
   Eigen::VectorXd t_s;                ///< the log's instants the run covers
   Eigen::MatrixXd measured, simulated;  ///< one row per instant, one column per channel
   /// RMS(measured - simulated) / RMS(measured - its mean), per channel: 0 perfect, 1 no
@@ -50,7 +52,13 @@ std::optional<Reference> reference_from_log(const IdentificationLog& log);
 /// interpolates the run linearly onto the log's instants. A run that falls or diverges
 /// before the log ends is compared over the part it covers; its status says so. With reference
 /// columns the run follows reference_from_log() (the scenario's reference: it replaces the
-/// controller's), else the controller's own reference. Disturbances are not in the log format: the run has none.
-Comparison compare_with_log(const IdentificationLog& log, RunSpecification spec);
+/// controller's), else the controller's own reference. Disturbances are not in the log format:
+/// the run has none. A log without the full state (v, pitch, pitch_rate, heading_rate) starts
+/// from the Kalman predictor's estimate of its first state (initial_state_estimate, spec's
+/// robot). Sensor channels are compared with twip's noise-free sensor model of the run
+/// (ideal_readings; the accelerometer at `imu_height_m`, required when the log has one; each
+/// encoder shifted to start at the logged value, its zero being arbitrary).
+Comparison compare_with_log(const IdentificationLog& log, RunSpecification spec,
+                            double imu_height_m = std::numeric_limits<double>::quiet_NaN());
 
 }  // namespace twip

@@ -93,6 +93,11 @@ IdentificationResult identify(const IdentificationProblem& problem,
 PredictionFit prediction_fit(const IdentificationProblem& problem, const RobotParams& robot,
                              const IdentificationLog& log);
 
+/// The log's first state as the Kalman predictor estimates it for problem.nominal (the
+/// initial state fitted to the whole log with the keys fixed; s and heading 0 where nothing
+/// sees them). What `twip compare` starts a run of a log without the full state from.
+State initial_state_estimate(const IdentificationProblem& problem, const IdentificationLog& log);
+
 /// {"keys": [{key, unit, nominal, estimate, standard_error}], "correlation", "singular_values",
 /// "identifiable", "unidentifiable": [...], "noise", "fit", "validation", "iterations", ...}.
 nlohmann::json to_json(const IdentificationResult& result);

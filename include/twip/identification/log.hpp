@@ -76,6 +76,10 @@ IdentificationLog read_identification_log(const std::string& path);
 /// Parses log text (as read_identification_log, `source` naming it in messages).
 IdentificationLog parse_identification_log(const std::string& text, const std::string& source);
 
+/// Throws InputError naming the log and its first accelerometer column when the log has one
+/// and `imu_height_m` is not finite: the specific force depends on the IMU's height.
+void require_imu_height(const IdentificationLog& log, double imu_height_m);
+
 /// The channels a one-step prediction starts from: the dynamics of every model depend on these
 /// and on no other state (s and heading only integrate them on flat ground). A log without
 /// them is predicted by the Kalman predictor (docs/identification.md).
