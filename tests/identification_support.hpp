@@ -36,11 +36,14 @@ inline RobotParams perturbed_robot() {
 /// unlogged disturbance: the log's voltages hold everything the motion depends on), written
 /// by twip simulate's trajectory writer to `path`. With `torque_noise_Nm` > 0 an unlogged
 /// pitch torque acts too, constant over each control interval: `torque_noise_Nm` times the
-/// counter-based standard normal (twip/sim/noise.hpp) of `seed` and the interval's index.
+/// counter-based standard normal (twip/sim/noise.hpp) of `seed` and the interval's index;
+/// with `log_torque` the log carries it as its load_pitch_torque_Nm column (sample_dt must then
+/// equal control_dt: one row per interval).
 inline void write_closed_loop_log(const RobotParams& robot, double duration_s, double control_dt,
                                   double sample_dt, const std::string& path,
                                   const Input& offset = Input(0.8, -0.4),
-                                  double torque_noise_Nm = 0.0, std::uint64_t seed = 0) {
+                                  double torque_noise_Nm = 0.0, std::uint64_t seed = 0,
+                                  bool log_torque = false) {
   RunSpecification run;
   run.model = "exact";
   run.robot = robot;
@@ -66,6 +69,13 @@ inline void write_closed_loop_log(const RobotParams& robot, double duration_s, d
   const PipelineRun done = run_pipeline(run);
   ASSERT_EQ(done.run.trajectory.status, RunStatus::ok) << done.run.trajectory.reason;
   write_trajectory_csv(done.run.trajectory, path);
+  if (!log_torque) return;
+  ASSERT_EQ(sample_dt, control_dt);
+  Table table = parse_csv(slurp(path), path);
+  table.header.push_back("load_pitch_torque_Nm");
+  for (size_t k = 0; k < table.rows.size(); ++k)
+    table.rows[k].push_back(format_number(torque_noise_Nm * standard_normal(seed, k, 0)));
+  std::ofstream(path) << to_csv(table);
 }
 
 /// A sensor log from a trajectory CSV (twip simulate's) of `robot` on `exact`: t, V_R, V_L, the
@@ -85,20 +95,27 @@ inline void write_sensor_log(const std::string& trajectory_csv, const RobotParam
   SensorSet sensors;
   sensors.imu_height_m = imu_height_m;
   sensors.encoder_counts_per_rev = encoder_counts;
+  const bool loads = in.column("load_pitch_torque_Nm") >= 0;  // a logged torque, passed through
   std::vector<std::string> header{"t", "V_R", "V_L"};
+  if (loads) header.push_back("load_pitch_torque_Nm");
   header.insert(header.end(), states.begin(), states.end());
   header.insert(header.end(), readings.begin(), readings.end());
   std::string text = csv_line(header) + "\n";
   Input u_before = Input::Zero();
+  ExternalLoad load_before;
   for (size_t r = 0; r < in.rows.size(); ++r) {
     State y;
     for (int i = 0; i < 6; ++i) y[i] = *in.number(r, state_names()[static_cast<size_t>(i)]);
     const Input u(*in.number(r, "V_R"), *in.number(r, "V_L"));
-    if (r == 0) u_before = u;
-    const Readings m = ideal_readings(y, plant->derivative_at(y, u_before), *in.number(r, "wheel_angle_R"),
-                                      *in.number(r, "wheel_angle_L"), sensors, robot.gravity, 0.0);
-    u_before = u;
+    ExternalLoad load;
+    if (loads) load.pitch_torque_Nm = *in.number(r, "load_pitch_torque_Nm");
+    if (r == 0) u_before = u, load_before = load;
+    const Readings m = ideal_readings(y, plant->derivative_at(y, u_before, load_before),
+                                      *in.number(r, "wheel_angle_R"), *in.number(r, "wheel_angle_L"), sensors,
+                                      robot.gravity, 0.0);
+    u_before = u, load_before = load;
     std::vector<std::string> cells{in.cell(r, "t"), in.cell(r, "V_R"), in.cell(r, "V_L")};
+    if (loads) cells.push_back(in.cell(r, "load_pitch_torque_Nm"));
     std::uint64_t channel = 0;
     const auto noisy = [&](const std::string& name, double value) {
       const auto it = noise_std.find(name);

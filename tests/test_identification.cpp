@@ -8,6 +8,7 @@
 
 #include "identification_support.hpp"
 #include "twip/format.hpp"
+#include "twip/identification/compare.hpp"
 #include "twip/identification/identify.hpp"
 #include "twip/models/models.hpp"
 
@@ -144,6 +145,42 @@ TEST_F(Identification, FrictionFromACoastingLog) {
   EXPECT_FALSE(both.identifiable);
   ASSERT_EQ(both.unidentifiable.size(), 1u);
   EXPECT_EQ(both.unidentifiable[0].keys, p.fit_keys);
+}
+
+// A known pitch torque (a new value every 5 ms, 0.02 N m std) logged as load_pitch_torque_Nm:
+// both predictors include it, so the fit is the noise-free one (1e-4), where the same torque
+// unlogged moves the estimates by about their SE (next test). compare replays it as the run's
+// disturbances: with the log's robot the run retraces the log (NRMSE < 1e-5, as without any
+// load in tests/test_identification_cli.cpp); with the column dropped it does not.
+TEST_F(Identification, LoggedLoadsArePredictedAndReplayed) {
+  const RobotParams truth = testing::perturbed_robot();
+  const std::string file = path("loaded.csv").string();
+  testing::write_closed_loop_log(truth, 2.0, 0.005, 0.005, file, Input::Zero(), 0.02, 3, true);
+  IdentificationLog log = read_identification_log(file);
+  ASSERT_EQ(log.loads.size(), log.t_s.size());
+  IdentificationProblem p = problem({"chassis_mass", "com_height", "motor_torque_constant"});
+  p.nominal = truth;
+  p.nominal.chassis_mass = 1.13;
+  p.nominal.com_height = 0.07;
+  p.nominal.motor_torque_constant = 0.006123;
+  testing::write_sensor_log(file, truth, {}, {"gyro_pitch", "gyro_yaw", "encoder_R", "encoder_L"}, 0.05,
+                            path("loaded_sensors.csv").string());
+  for (const IdentificationLog& l : {log, read_identification_log(path("loaded_sensors.csv").string())}) {
+    const IdentificationResult r = identify(p, {l});
+    for (size_t i = 0; i < r.keys.size(); ++i)
+      EXPECT_NEAR(r.estimate[static_cast<Eigen::Index>(i)] / (truth.*find_robot_param(r.keys[i])->member), 1.0, 1e-4)
+          << r.keys[i] << " " << r.method;
+  }
+  RunSpecification run;
+  run.model = "exact";
+  run.robot = truth;
+  run.controller.type = "lqr";
+  run.controller.design_robot = truth;
+  run.controller.options.sample_period_s = 0.005;
+  const Comparison replayed = compare_with_log(log, run);
+  for (double e : {replayed.nrmse[1], replayed.nrmse[2], replayed.nrmse[3]}) EXPECT_LT(e, 1e-5);
+  log.loads.clear();
+  EXPECT_GT(compare_with_log(log, run).nrmse[2], 1e-3);
 }
 
 // Process noise: an unlogged random pitch torque, constant over each 5 ms interval and

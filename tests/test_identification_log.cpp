@@ -44,6 +44,32 @@ TEST(IdentificationLog, ReadsTheChannelsAndNotesIgnoredColumns) {
   EXPECT_NE(log.notes[1].find("columns x ignored (not used"), std::string::npos);
 }
 
+// Sensor and load columns: every declared one is read into its channel, in declaration order.
+TEST(IdentificationLog, ReadsSensorAndLoadColumns) {
+  std::string header = "t,V_R,V_L";
+  for (const LogReadingColumn& c : log_reading_columns()) header += std::string(",") + c.name + " [" + c.unit + "]";
+  for (const LogLoadColumn& c : log_load_columns()) header += std::string(",") + c.name + " [" + c.unit + "]";
+  std::string text = header + "\n";
+  for (int k = 0; k < 3; ++k) {
+    text += std::to_string(0.01 * k) + ",0,0";
+    for (int c = 0; c < kReadingCount + 3; ++c) text += "," + std::to_string(c + 1);
+    text += "\n";
+  }
+  const IdentificationLog log = parse_identification_log(text, "sensors.csv");
+  EXPECT_TRUE(log.notes.empty());
+  EXPECT_EQ(std::count(log.measured.begin(), log.measured.end(), true), 0);
+  ASSERT_EQ(log.readings.size(), 3u);
+  for (int c = 0; c < kReadingCount; ++c) {
+    EXPECT_TRUE(log.reading_logged[static_cast<size_t>(c)]);
+    EXPECT_EQ(log.readings[2][c], c + 1.0);
+  }
+  ASSERT_EQ(log.loads.size(), 3u);
+  EXPECT_EQ(log.loads[1].force_N, kReadingCount + 1.0);
+  EXPECT_EQ(log.loads[1].force_height_m, kReadingCount + 2.0);
+  EXPECT_EQ(log.loads[1].pitch_torque_Nm, kReadingCount + 3.0);
+  EXPECT_FALSE(has_prediction_channels(log));
+}
+
 // Uneven sampling is read as it is; an interval over kGapFactor median intervals is a gap.
 TEST(IdentificationLog, MarksGapsButNotJitter) {
   const IdentificationLog log = parse_identification_log(
@@ -74,6 +100,10 @@ TEST(IdentificationLog, RefusesBadLogsByFileLineAndColumn) {
                      {"bad.csv: line 4", "pitch", "nan", "finite"});
   expect_input_error(parse(kHeader + "\n" + rows(2) + "0.3,0,0\n"), {"bad.csv", "line 4"});
   expect_input_error(parse(kHeader + "\n" + rows(2)), {"bad.csv", "rows", "at least 3 rows"});
+  expect_input_error(parse(log_text("t,V_R,V_L,gyro_pitch [deg/s]", 3)),
+                     {"bad.csv: line 1", "gyro_pitch", "deg/s", "wrong unit", "in rad/s"});
+  expect_input_error(parse(log_text("t,V_R,V_L,gyro_pitch,load_pitch_torque_Nm [N]", 3)),
+                     {"bad.csv: line 1", "load_pitch_torque_Nm", "wrong unit", "in N m"});
   expect_input_error(parse(log_text("t,V_R,V_L,x", 3)),
                      {"bad.csv: line 1", "a log needs state columns", "or sensor columns"});
   expect_input_error(parse(log_text("t,V_R,V_L,v,pitch,pitch,pitch_rate,heading_rate", 3)),

@@ -47,7 +47,10 @@ std::vector<Eigen::VectorXd> channel_values(const std::vector<Observation>& samp
   std::vector<Eigen::VectorXd> out;
   for (size_t i = 0; i < samples.size(); ++i) {
     const Observation& o = samples[i];
-    const State y_dot = accel ? plant->derivative_at(o.y, samples[i == 0 ? 0 : i - 1].voltages) : State::Zero();
+    const Observation& before = samples[i == 0 ? 0 : i - 1];
+    const State y_dot = accel ? plant->derivative_at(o.y, before.voltages,
+                                                     load_at(spec.scenario.scenario.disturbances, before.t_s))
+                              : State::Zero();
     const Readings m = ideal_readings(o.y, y_dot, o.wheel_angle_R_rad, o.wheel_angle_L_rad, sensors,
                                       spec.robot.gravity, 0.0);
     Eigen::VectorXd v(static_cast<Eigen::Index>(channels.size()));
@@ -74,6 +77,37 @@ struct ReferenceChannel {
 };
 
 }  // namespace
+
+std::vector<Disturbance> disturbances_from_log(const IdentificationLog& log) {
+  std::vector<Disturbance> out;
+  const auto same = [](const ExternalLoad& a, const ExternalLoad& b) {
+    return a.force_N == b.force_N && a.force_height_m == b.force_height_m && a.pitch_torque_Nm == b.pitch_torque_Nm;
+  };
+  for (size_t k = 0; !log.loads.empty() && k + 1 < log.t_s.size();) {
+    size_t end = k + 1;  // the rows holding the same load
+    while (end + 1 < log.t_s.size() && same(log.loads[end], log.loads[k])) ++end;
+    const ExternalLoad& load = log.loads[k];
+    const double t = log.t_s[k] - log.t_s.front(), duration = log.t_s[end] - log.t_s[k];
+    if (load.force_N != 0.0) {
+      Disturbance d;
+      d.kind = Disturbance::Kind::force_pulse;
+      d.t_s = t, d.duration_s = duration, d.force_N = load.force_N, d.height_m = load.force_height_m;
+      out.push_back(d);
+    }
+    if (load.pitch_torque_Nm != 0.0) {
+      Disturbance d;
+      d.kind = Disturbance::Kind::torque_pulse;
+      d.t_s = t, d.duration_s = duration, d.torque_Nm = load.pitch_torque_Nm;
+      out.push_back(d);
+    }
+    k = end;
+  }
+  if (out.size() > kMaxDisturbances)
+    throw input_error(log.source, "load columns", std::to_string(out.size()) + " pulses",
+                      "a run holds at most " + std::to_string(kMaxDisturbances) +
+                          " disturbances (one per stretch of rows with the same nonzero load); shorten the log");
+  return out;
+}
 
 std::optional<Reference> reference_from_log(const IdentificationLog& log) {
   const auto& logged = log.reference_logged;
@@ -130,6 +164,7 @@ Comparison compare_with_log(const IdentificationLog& log, RunSpecification spec,
     problem.source = log.source;
     scenario.initial_state = initial_state_estimate(problem, log);
   }
+  if (!log.loads.empty()) scenario.disturbances = disturbances_from_log(log);
   scenario.duration_s = log.t_s.back() - t0;
   scenario.output_period_s = std::min(0.01, median_interval(log));
   Comparison c;

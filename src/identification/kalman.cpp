@@ -40,14 +40,14 @@ Matrix6 transition(const Matrix6& A, double dt_s) {
 
 /// d derivative / d state by forward differences, step 1e-7 max(1, |x_j|): the covariance
 /// needs a few digits, and forward differences cost 6 evaluations (central: 12).
-Matrix6 state_jacobian(const Plant& plant, const State& x, const Input& u) {
-  const State f0 = plant.derivative_at(x, u);
+Matrix6 state_jacobian(const Plant& plant, const State& x, const Input& u, const ExternalLoad& load) {
+  const State f0 = plant.derivative_at(x, u, load);
   Matrix6 A;
   for (int j = 0; j < 6; ++j) {
     State xp = x;
     const double h = 1e-7 * std::max(1.0, std::abs(x[j]));
     xp[j] += h;
-    A.col(j) = (plant.derivative_at(xp, u) - f0) / h;
+    A.col(j) = (plant.derivative_at(xp, u, load) - f0) / h;
   }
   return A;
 }
@@ -91,11 +91,11 @@ KalmanLog::KalmanLog(const IdentificationLog& log, const Plant& plant, double im
   const Matrix6 S = prior_covariance().cwiseSqrt();
   const Matrix6 As = S.inverse() * lin.A * S;
   Eigen::MatrixXd H(static_cast<Eigen::Index>(channels_.size()), 6);
-  const Eigen::VectorXd h0 = measure(plant, State::Zero(), Input::Zero(), true);
+  const Eigen::VectorXd h0 = measure(plant, State::Zero(), Input::Zero(), {}, true);
   for (int j = 0; j < 6; ++j) {
     State e = State::Zero();
     e[j] = 1e-6;
-    H.col(j) = (measure(plant, e, Input::Zero(), true) - h0) / 1e-6 * S(j, j);
+    H.col(j) = (measure(plant, e, Input::Zero(), {}, true) - h0) / 1e-6 * S(j, j);
   }
   Eigen::MatrixXd O(6 * H.rows(), 6);
   Eigen::MatrixXd block = H;
@@ -145,12 +145,12 @@ State KalmanLog::initial_state(const double* scaled_x0) const {
 }
 
 Eigen::VectorXd KalmanLog::measure(const Plant& plant, const State& x, const Input& u_before,
-                                   bool with_accel) const {
+                                   const ExternalLoad& load_before, bool with_accel) const {
   const RobotParams& p = plant.params();
   Eigen::VectorXd m(static_cast<Eigen::Index>(channels_.size()));
   Eigen::Vector3d accel = Eigen::Vector3d::Zero();
   if (with_accel && std::any_of(channels_.begin(), channels_.end(), is_accel))
-    accel = specific_force(x, plant.derivative_at(x, u_before), imu_height_m_, p.gravity, 0.0);
+    accel = specific_force(x, plant.derivative_at(x, u_before, load_before), imu_height_m_, p.gravity, 0.0);
   for (size_t i = 0; i < channels_.size(); ++i) {
     const int c = channels_[i];
     const double side = c == 6 + kEncoderR ? 1.0 : -1.0;  // right wheel: + D/2 heading
@@ -176,15 +176,15 @@ bool KalmanLog::residuals(const Plant& plant, const ChannelWeights& weight, cons
   long e = first_entry_;
   // One filter step at row k: innovation, gain, update (the first row has no accelerometer:
   // it was sampled under voltages the log does not have).
-  const auto update = [&](size_t k, const Input& u_before, bool with_accel) {
-    Eigen::VectorXd z(m), h = measure(plant, x, u_before, with_accel);
+  const auto update = [&](size_t k, const Input& u_before, const ExternalLoad& load_before, bool with_accel) {
+    Eigen::VectorXd z(m), h = measure(plant, x, u_before, load_before, with_accel);
     for (Eigen::Index i = 0; i < m; ++i) z[i] = logged_value(log_, k, channels_[static_cast<size_t>(i)]);
     Eigen::MatrixXd H(m, 6);
     for (int j = 0; j < 6; ++j) {
       State xp = x;
       const double step = 1e-7 * std::max(1.0, std::abs(x[j]));
       xp[j] += step;
-      H.col(j) = (measure(plant, xp, u_before, with_accel) - h) / step;
+      H.col(j) = (measure(plant, xp, u_before, load_before, with_accel) - h) / step;
     }
     Eigen::VectorXd innovation = z - h;
     Eigen::VectorXd r = R;
@@ -202,17 +202,18 @@ bool KalmanLog::residuals(const Plant& plant, const ChannelWeights& weight, cons
       for (Eigen::Index i = 0; i < m; ++i)
         residual[e++] = innovation[i] / weight[static_cast<size_t>(channels_[static_cast<size_t>(i)])];
   };
-  update(0, log_.voltages[0], false);
+  update(0, log_.voltages[0], load_of_row(log_, 0), false);
   for (size_t k = 0; k + 1 < log_.t_s.size(); ++k) {
     const double dt = log_.t_s[k + 1] - log_.t_s[k];
     const Input& u = log_.voltages[k];
-    const Matrix6 F = transition(state_jacobian(plant, x, u), dt);
-    x = predict_interval(plant, x, u, dt);
+    const ExternalLoad load = load_of_row(log_, k);
+    const Matrix6 F = transition(state_jacobian(plant, x, u, load), dt);
+    x = predict_interval(plant, x, u, dt, load);
     P = F * P * F.transpose();
     for (int i = 0; i < 3; ++i) P(2 * i + 1, 2 * i + 1) += std::pow(kProcessNoiseDensity[static_cast<size_t>(i)], 2) * dt;
     if (log_.gap_after[k]) P += prior_covariance();  // the hold is not trusted across a gap
     if (!x.allFinite() || !P.allFinite()) return false;
-    update(k + 1, u, true);
+    update(k + 1, u, load, true);
   }
   return x.allFinite();
 }

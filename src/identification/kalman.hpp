@@ -69,7 +69,9 @@ class KalmanLog {
   ChannelWeights change_rms() const;
 
  private:
-  Eigen::VectorXd measure(const Plant& plant, const State& x, const Input& u_before, bool with_accel) const;
+  /// The used channels at state x; the accelerometer's under the voltages and load before.
+  Eigen::VectorXd measure(const Plant& plant, const State& x, const Input& u_before,
+                          const ExternalLoad& load_before, bool with_accel) const;
   const IdentificationLog& log_;
   double imu_height_m_;
   long first_entry_;

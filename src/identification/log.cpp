@@ -22,7 +22,7 @@ constexpr InputFileKind kLogFile{"log CSV", std::size_t{1} << 31,
 
 /// Where a log column goes: t, a voltage, a state channel, a reference channel, or nowhere.
 struct ColumnRole {
-  enum Kind { ignored, time, voltage, state, reference, reading } kind = ignored;
+  enum Kind { ignored, time, voltage, state, reference, reading, load } kind = ignored;
   int index = 0;
 };
 
@@ -80,6 +80,8 @@ const std::vector<KnownColumn>& known_columns() {
       out.push_back({c.name, c.unit, {ColumnRole::reference, c.state_index}});
     for (const LogReadingColumn& c : log_reading_columns())
       out.push_back({c.name, c.unit, {ColumnRole::reading, c.reading_index}});
+    for (size_t i = 0; i < log_load_columns().size(); ++i)
+      out.push_back({log_load_columns()[i].name, log_load_columns()[i].unit, {ColumnRole::load, static_cast<int>(i)}});
     return out;
   }();
   return columns;
@@ -140,6 +142,7 @@ void read_row(const std::vector<std::string>& cells, const std::vector<std::stri
               const std::vector<ColumnRole>& roles, const std::string& at, IdentificationLog& log) {
   State y = State::Zero(), reference = State::Zero();
   Readings readings = Readings::Zero();
+  ExternalLoad load;
   Input u = Input::Zero();
   double t = 0.0;
   for (size_t c = 0; c < cells.size(); ++c) {
@@ -149,6 +152,7 @@ void read_row(const std::vector<std::string>& cells, const std::vector<std::stri
     else if (roles[c].kind == ColumnRole::voltage) u[roles[c].index] = value;
     else if (roles[c].kind == ColumnRole::reference) reference[roles[c].index] = value;
     else if (roles[c].kind == ColumnRole::reading) readings[roles[c].index] = value;
+    else if (roles[c].kind == ColumnRole::load) load.*log_load_columns()[static_cast<size_t>(roles[c].index)].member = value;
     else y[roles[c].index] = value;
   }
   if (!log.t_s.empty() && !(t > log.t_s.back()))
@@ -161,6 +165,8 @@ void read_row(const std::vector<std::string>& cells, const std::vector<std::stri
     log.reference.push_back(reference);
   if (std::find(log.reading_logged.begin(), log.reading_logged.end(), true) != log.reading_logged.end())
     log.readings.push_back(readings);
+  if (std::any_of(roles.begin(), roles.end(), [](const ColumnRole& r) { return r.kind == ColumnRole::load; }))
+    log.loads.push_back(load);
 }
 
 /// Marks the intervals longer than kGapFactor median intervals as gaps, with a note each.
@@ -206,6 +212,13 @@ void require_imu_height(const IdentificationLog& log, double imu_height_m) {
       throw input_error(log.source + ": line 1", log_reading_columns()[static_cast<size_t>(c)].name, "<logged>",
                         "the accelerometer's prediction needs the IMU's height above the axle: "
                         "give --log-imu-height M (Python: log_imu_height=M), or drop the column");
+}
+
+const std::array<LogLoadColumn, 3>& log_load_columns() {
+  static const std::array<LogLoadColumn, 3> columns{{{"load_force_N", "N", &ExternalLoad::force_N},
+                                                     {"load_force_height_m", "m", &ExternalLoad::force_height_m},
+                                                     {"load_pitch_torque_Nm", "N m", &ExternalLoad::pitch_torque_Nm}}};
+  return columns;
 }
 
 bool has_prediction_channels(const IdentificationLog& log) {

@@ -10,15 +10,16 @@
 
 namespace twip::identification {
 
-State predict_interval(const Plant& plant, const State& y0, const Input& u, double dt_s) {
+State predict_interval(const Plant& plant, const State& y0, const Input& u, double dt_s,
+                       const ExternalLoad& load) {
   const int n = std::max(1, static_cast<int>(std::ceil(dt_s / kMaxSubstep_s - 1e-9)));
   const double h = dt_s / n;
   State y = y0;
   for (int i = 0; i < n; ++i) {
-    const State k1 = plant.derivative_at(y, u);
-    const State k2 = plant.derivative_at(y + 0.5 * h * k1, u);
-    const State k3 = plant.derivative_at(y + 0.5 * h * k2, u);
-    const State k4 = plant.derivative_at(y + h * k3, u);
+    const State k1 = plant.derivative_at(y, u, load);
+    const State k2 = plant.derivative_at(y + 0.5 * h * k1, u, load);
+    const State k3 = plant.derivative_at(y + 0.5 * h * k2, u, load);
+    const State k4 = plant.derivative_at(y + h * k3, u, load);
     y += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
   return y;
@@ -69,7 +70,7 @@ void Predictor::predict_range(const Plant& plant, const ChannelWeights& weight, 
     const Interval& in = intervals_[i];
     const IdentificationLog& log = *in.log;
     const State y = predict_interval(plant, log.y[in.k], log.voltages[in.k],
-                                     log.t_s[in.k + 1] - log.t_s[in.k]);
+                                     log.t_s[in.k + 1] - log.t_s[in.k], load_of_row(log, in.k));
     long e = in.first_entry;
     for (size_t c = 0; c < 6; ++c)
       if (log.measured[c]) residual[e++] = (log.y[in.k + 1][c] - y[c]) / weight[c];

@@ -21,8 +21,9 @@ namespace twip::identification {
 /// step choices are not).
 inline constexpr double kMaxSubstep_s = 1e-3;
 
-/// The state at t0 + dt from y0 with u held, by RK4 on plant.derivative_at.
-State predict_interval(const Plant& plant, const State& y0, const Input& u, double dt_s);
+/// The state at t0 + dt from y0 with u and `load` held, by RK4 on plant.derivative_at.
+State predict_interval(const Plant& plant, const State& y0, const Input& u, double dt_s,
+                       const ExternalLoad& load = {});
 
 /// Which predictor a log gets (IdentificationProblem::predictor, identification_predictors()).
 enum class PredictorChoice { automatic, one_step, kalman };

@@ -107,10 +107,6 @@ void validate_disturbance(const Disturbance& d, const std::string& name, const F
     throw error(name + width, format_number(d.duration_s), "must be > 0 s");
 }
 
-/// The most disturbances a scenario holds (every front end: the file's 1 MB holds about this
-/// many; the overlap check and the load are per pair/step). kMaxReferencePoints: simulate.hpp.
-constexpr size_t kMaxDisturbances = 1000;
-
 void validate_disturbances(const std::vector<Disturbance>& disturbances, const FieldError& error) {
   if (disturbances.size() > kMaxDisturbances)
     throw error("disturbances", std::to_string(disturbances.size()) + " entries",

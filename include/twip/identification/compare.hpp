@@ -46,14 +46,19 @@ inline constexpr double kReferenceLead = 1e-6;
 /// naming the log when it needs more than the scenario's 10000 reference points.
 std::optional<Reference> reference_from_log(const IdentificationLog& log);
 
+/// The scenario disturbances of the log's load columns (log_load_columns()): a force pulse and
+/// a torque pulse per stretch of rows holding the same nonzero load, times from the log's first
+/// row. Empty without load columns. Throws InputError naming the log beyond kMaxDisturbances.
+std::vector<Disturbance> disturbances_from_log(const IdentificationLog& log);
+
 /// Runs `spec` (its model, robot, controller; its scenario's initial state, duration and
 /// output period are replaced: the log's first measured state, unmeasured channels 0, the
 /// log's span, and min(0.01 s, the log's median interval)) through run_pipeline, then
 /// interpolates the run linearly onto the log's instants. A run that falls or diverges
 /// before the log ends is compared over the part it covers; its status says so. With reference
 /// columns the run follows reference_from_log() (the scenario's reference: it replaces the
-/// controller's), else the controller's own reference. Disturbances are not in the log format:
-/// the run has none. A log without the full state (v, pitch, pitch_rate, heading_rate) starts
+/// controller's), else the controller's own reference. The log's load columns become the run's
+/// disturbances (disturbances_from_log; without them, the run has none). A log without the full state (v, pitch, pitch_rate, heading_rate) starts
 /// from the Kalman predictor's estimate of its first state (initial_state_estimate, spec's
 /// robot). Sensor channels are compared with twip's noise-free sensor model of the run
 /// (ideal_readings; the accelerometer at `imu_height_m`, required when the log has one; each

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "twip/estimation/sensors.hpp"
+#include "twip/models/plant.hpp"
 #include "twip/types.hpp"
 
 namespace twip {
@@ -36,6 +37,18 @@ struct LogReadingColumn {
 /// predictor's channel names and the docs use this list).
 const std::array<LogReadingColumn, kReadingCount>& log_reading_columns();
 
+/// A column of a known external load on the robot (a test rig's push, a pendulum's torque),
+/// which a log may carry: an ExternalLoad field, held from each row to the next as the
+/// voltages are.
+struct LogLoadColumn {
+  const char* name;
+  const char* unit;
+  double ExternalLoad::*member;
+};
+/// load_force_N (N, along a1 on the chassis), load_force_height_m (m, its point on the chassis
+/// axis above the axle), load_pitch_torque_Nm (N m, about +a2): declared once.
+const std::array<LogLoadColumn, 3>& log_load_columns();
+
 /// A log as read: rows in time order, the measured state channels, and what was ignored.
 struct IdentificationLog {
   std::string source;          ///< the file (messages and reports name it)
@@ -52,6 +65,9 @@ struct IdentificationLog {
   /// reading column. The accelerometer's row k was sampled under the voltages of row k - 1.
   std::vector<Readings> readings;
   std::array<bool, kReadingCount> reading_logged{};  ///< which reading channels the log has
+  /// The known external load per row, held from t_s[k] to t_s[k + 1]; empty without any load
+  /// column (the prediction then has none: an unlogged disturbance is noise to the fit).
+  std::vector<ExternalLoad> loads;
   /// Interval k (from row k to k + 1) is a gap: longer than kGapFactor times the median
   /// interval, so the hold is not trusted across it and nothing is predicted over it.
   std::vector<bool> gap_after;
@@ -75,6 +91,11 @@ IdentificationLog read_identification_log(const std::string& path);
 
 /// Parses log text (as read_identification_log, `source` naming it in messages).
 IdentificationLog parse_identification_log(const std::string& text, const std::string& source);
+
+/// The load held over interval k (from row k): the logged one, or none.
+inline ExternalLoad load_of_row(const IdentificationLog& log, size_t k) {
+  return log.loads.empty() ? ExternalLoad{} : log.loads[k];
+}
 
 /// Throws InputError naming the log and its first accelerometer column when the log has one
 /// and `imu_height_m` is not finite: the specific force depends on the IMU's height.

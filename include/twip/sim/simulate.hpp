@@ -167,6 +167,9 @@ void validate_scenario(const Scenario& scenario, const std::string& source,
 
 /// The most points a reference holds, from any front end (a file's 1 MB holds about this many).
 inline constexpr size_t kMaxReferencePoints = 10000;
+/// The most disturbances a scenario holds (every front end: the file's 1 MB holds about this
+/// many; the overlap check and the load are per pair/step).
+inline constexpr size_t kMaxDisturbances = 1000;
 /// Throws InputError(source, key_prefix + "[i].t", ...) unless the reference's times are
 /// finite, >= 0 and increasing and its values finite (what a sweep of
 /// scenario.reference[i].* must keep).
