@@ -2,6 +2,8 @@
 // Logs for the identification tests: closed-loop runs of a perturbed robot on `exact`,
 // written by twip's own trajectory writer and read back as logs.
 #include <algorithm>
+#include <cmath>
+#include <iostream>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -10,6 +12,7 @@
 
 #include "test_support.hpp"
 #include "twip/experiment/run_pipeline.hpp"
+#include "twip/identification/identify.hpp"
 #include "twip/identification/log.hpp"
 #include "twip/estimation/sensors.hpp"
 #include "twip/io/results.hpp"
@@ -135,6 +138,45 @@ inline void write_sensor_log(const std::string& trajectory_csv, const RobotParam
     text += csv_line(cells) + "\n";
   }
   std::ofstream(path) << text;
+}
+
+/// The run compare replays a log with: LQR at 200 Hz on `exact`, designed for `robot`.
+inline RunSpecification lqr_run(const RobotParams& robot) {
+  RunSpecification run;
+  run.model = "exact";
+  run.robot = robot;
+  run.controller.type = "lqr";
+  run.controller.design_robot = robot;
+  run.controller.options.sample_period_s = 0.005;
+  return run;
+}
+
+/// Fits over 8 noise seeds against `truth`: every estimate within 3 reported SEs, and each
+/// key's z-scores (estimate - truth) / SE with an RMS in [0.41, 1.66], the 99 % band of a
+/// chi-square with 8 degrees of freedom when the SEs are right. The SE itself differs between
+/// seeds (the closed-loop motion, hence the information, does), so the z-scores, not the
+/// spread against a mean SE, are the test.
+inline void expect_z_scores_of_right_standard_errors(const std::vector<IdentificationResult>& results,
+                                                     const RobotParams& truth) {
+  ASSERT_EQ(results.size(), 8u);
+  const auto keys = static_cast<Eigen::Index>(results.front().keys.size());
+  Eigen::VectorXd z_squares = Eigen::VectorXd::Zero(keys);
+  for (size_t seed = 0; seed < results.size(); ++seed) {
+    const IdentificationResult& r = results[seed];
+    ASSERT_TRUE(r.identifiable);
+    for (Eigen::Index i = 0; i < keys; ++i) {
+      const std::string& key = r.keys[static_cast<size_t>(i)];
+      const double z = (r.estimate[i] - truth.*find_robot_param(key)->member) / r.standard_error[i];
+      EXPECT_LT(std::abs(z), 3.0) << key << " seed " << seed + 1;
+      z_squares[i] += z * z / static_cast<double>(results.size());
+    }
+  }
+  for (Eigen::Index i = 0; i < keys; ++i) {
+    const std::string& key = results.front().keys[static_cast<size_t>(i)];
+    std::cout << "[  z-score ] " << key << ": RMS " << std::sqrt(z_squares[i]) << "\n";
+    EXPECT_GT(std::sqrt(z_squares[i]), 0.41) << key;
+    EXPECT_LT(std::sqrt(z_squares[i]), 1.66) << key;
+  }
 }
 
 }  // namespace twip::testing

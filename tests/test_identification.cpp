@@ -171,12 +171,7 @@ TEST_F(Identification, LoggedLoadsArePredictedAndReplayed) {
       EXPECT_NEAR(r.estimate[static_cast<Eigen::Index>(i)] / (truth.*find_robot_param(r.keys[i])->member), 1.0, 1e-4)
           << r.keys[i] << " " << r.method;
   }
-  RunSpecification run;
-  run.model = "exact";
-  run.robot = truth;
-  run.controller.type = "lqr";
-  run.controller.design_robot = truth;
-  run.controller.options.sample_period_s = 0.005;
+  const RunSpecification run = testing::lqr_run(truth);
   const Comparison replayed = compare_with_log(log, run);
   for (double e : {replayed.nrmse[1], replayed.nrmse[2], replayed.nrmse[3]}) EXPECT_LT(e, 1e-5);
   log.loads.clear();
@@ -198,26 +193,14 @@ TEST_F(Identification, StandardErrorsMatchTheScatterOverNoiseSeeds) {
   p.nominal.chassis_mass = 1.13;
   p.nominal.com_height = 0.07;
   p.nominal.motor_torque_constant = 0.006123;
-  constexpr int kSeeds = 8;
-  Eigen::VectorXd z_squares = Eigen::VectorXd::Zero(3);
-  for (int seed = 1; seed <= kSeeds; ++seed) {
+  std::vector<IdentificationResult> results;
+  for (int seed = 1; seed <= 8; ++seed) {
     const std::string file = path("noisy" + std::to_string(seed) + ".csv").string();
     testing::write_closed_loop_log(truth, 2.0, 0.005, 0.005, file, Input(0.8, -0.4), 0.02,
                                    static_cast<std::uint64_t>(seed));
-    const IdentificationResult r = identify(p, {read_identification_log(file)});
-    ASSERT_TRUE(r.identifiable);
-    for (Eigen::Index i = 0; i < 3; ++i) {
-      const double t = truth.*find_robot_param(r.keys[static_cast<size_t>(i)])->member;
-      const double z = (r.estimate[i] - t) / r.standard_error[i];
-      EXPECT_LT(std::abs(z), 3.0) << r.keys[static_cast<size_t>(i)] << " seed " << seed;
-      z_squares[i] += z * z / kSeeds;
-    }
+    results.push_back(identify(p, {read_identification_log(file)}));
   }
-  for (Eigen::Index i = 0; i < 3; ++i) {
-    std::cout << "[  z-score ] " << p.fit_keys[static_cast<size_t>(i)] << ": RMS " << std::sqrt(z_squares[i]) << "\n";
-    EXPECT_GT(std::sqrt(z_squares[i]), 0.41);
-    EXPECT_LT(std::sqrt(z_squares[i]), 1.66);
-  }
+  testing::expect_z_scores_of_right_standard_errors(results, truth);
 }
 
 }  // namespace

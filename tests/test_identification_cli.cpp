@@ -71,12 +71,7 @@ TEST_F(IdentificationCli, CompareReproducesTheLogOnlyWithTheTrueRobot) {
   testing::write_closed_loop_log(testing::perturbed_robot(), 1.0, 0.005, 0.005,
                                  path("plain.csv").string(), Input::Zero());
   const IdentificationLog log = read_identification_log(path("plain.csv").string());
-  RunSpecification run;
-  run.model = "exact";
-  run.robot = testing::perturbed_robot();
-  run.controller.type = "lqr";
-  run.controller.design_robot = run.robot;
-  run.controller.options.sample_period_s = 0.005;
+  RunSpecification run = testing::lqr_run(testing::perturbed_robot());
   const Comparison same = compare_with_log(log, run);
   ASSERT_EQ(same.channels.size(), 6u);
   for (double e : {same.nrmse[1], same.nrmse[2], same.nrmse[3]}) EXPECT_LT(e, 1e-5);

@@ -102,9 +102,8 @@ TEST_F(KalmanIdentification, KalmanOnAFullStateLogAgreesWithOneStep) {
 // Sensor noise (gyro 5e-3 rad/s, accelerometer 0.05 m/s^2: a MEMS IMU at 200 Hz) and
 // 1024-count encoders: the setting in which one-step prediction from noisy state estimates is
 // biased (errors in variables). The logged voltages are the controller's on the true state,
-// so the noise is independent of them and the prediction error estimate is consistent. Over
-// 8 seeds each estimate lies within 3 reported SEs of the truth and the z-scores' RMS lies in
-// [0.41, 1.66] (99 % for right SEs, chi-square with 8 degrees of freedom).
+// so the noise is independent of them and the prediction error estimate is consistent: over
+// 8 seeds the estimates lie within 3 SEs with z-scores of right SEs (the helper's band).
 TEST_F(KalmanIdentification, NoisySensorsGiveEstimatesWithinTheirStandardErrors) {
   const std::map<std::string, double> noise{{"gyro_pitch", 5e-3}, {"gyro_yaw", 5e-3}, {"accel_x", 0.05},
                                             {"accel_y", 0.05}, {"accel_z", 0.05}};
@@ -125,22 +124,7 @@ TEST_F(KalmanIdentification, NoisySensorsGiveEstimatesWithinTheirStandardErrors)
       for (int s = half; s < kSeeds; s += 2) results[static_cast<size_t>(s)] = identify(p, {logs[static_cast<size_t>(s)]});
     });
   for (std::thread& t : pool) t.join();
-  Eigen::VectorXd z_squares = Eigen::VectorXd::Zero(3);
-  for (int seed = 1; seed <= kSeeds; ++seed) {
-    const IdentificationResult& r = results[static_cast<size_t>(seed - 1)];
-    ASSERT_TRUE(r.identifiable);
-    for (Eigen::Index i = 0; i < 3; ++i) {
-      const double t = truth.*find_robot_param(r.keys[static_cast<size_t>(i)])->member;
-      const double z = (r.estimate[i] - t) / r.standard_error[i];
-      EXPECT_LT(std::abs(z), 3.0) << r.keys[static_cast<size_t>(i)] << " seed " << seed;
-      z_squares[i] += z * z / kSeeds;
-    }
-  }
-  for (Eigen::Index i = 0; i < 3; ++i) {
-    std::cout << "[  z-score ] " << p.fit_keys[static_cast<size_t>(i)] << ": RMS " << std::sqrt(z_squares[i]) << "\n";
-    EXPECT_GT(std::sqrt(z_squares[i]), 0.41);
-    EXPECT_LT(std::sqrt(z_squares[i]), 1.66);
-  }
+  testing::expect_z_scores_of_right_standard_errors(results, truth);
 }
 
 // compare on a sensor log: the run starts from the Kalman predictor's estimate of the first
@@ -161,12 +145,7 @@ TEST_F(KalmanIdentification, CompareOnASensorLogStartsFromTheEstimatedState) {
   EXPECT_NEAR(start[kV], 0.3, 1e-6);
   EXPECT_NEAR(start[kHeadingRate], 0.5, 1e-6);
   EXPECT_NEAR(start[kPitchRate], 0.0, 1e-6);
-  RunSpecification run;
-  run.model = "exact";
-  run.robot = testing::perturbed_robot();
-  run.controller.type = "lqr";
-  run.controller.design_robot = run.robot;
-  run.controller.options.sample_period_s = 0.005;
+  RunSpecification run = testing::lqr_run(testing::perturbed_robot());
   const Comparison same = compare_with_log(log, run, kImuHeight_m);
   EXPECT_EQ(same.channels, kAllReadings);
   for (double e : same.nrmse) EXPECT_LT(e, 1e-4);
