@@ -8,6 +8,7 @@
 
 #include "identification_support.hpp"
 #include "twip/format.hpp"
+#include "twip/io/table.hpp"
 #include "twip/identification/compare.hpp"
 #include "twip/identification/identify.hpp"
 #include "twip/models/models.hpp"
@@ -176,6 +177,68 @@ TEST_F(Identification, LoggedLoadsArePredictedAndReplayed) {
   for (double e : {replayed.nrmse[1], replayed.nrmse[2], replayed.nrmse[3]}) EXPECT_LT(e, 1e-5);
   log.loads.clear();
   EXPECT_GT(compare_with_log(log, run).nrmse[2], 1e-3);
+}
+
+// A log whose voltages go linearly from row to row, saying so in its first line: the LQR run's
+// commands replayed through a continuous law that interpolates them (open loop from the same
+// start: the motion drifts from the closed-loop one but stays logged while |pitch| < 1). The
+// predictor interpolates as the log says, so the fit is the noise-free one (1e-4); read as
+// held (the line removed), the same rows bias the keys (here by more than 1e-3).
+TEST_F(Identification, LinearVoltageHoldIsPredictedAsTheLogSays) {
+  const RobotParams truth = testing::perturbed_robot();
+  const std::string file = path("commands.csv").string();
+  testing::write_closed_loop_log(truth, 1.0, 0.005, 0.005, file);
+  const Table commands = parse_csv(testing::slurp(file), file);
+  std::vector<double> t;
+  std::vector<Input> u;
+  for (size_t r = 0; r < commands.rows.size(); ++r) {
+    t.push_back(*commands.number(r, "t"));
+    u.emplace_back(*commands.number(r, "V_R"), *commands.number(r, "V_L"));
+  }
+  const auto plant = make_plant("exact", truth);
+  State y0 = State::Zero();
+  y0[kPitch] = 0.1, y0[kV] = 0.3, y0[kHeadingRate] = 0.5;
+  plant->reset(y0);
+  FeedbackLaw law;
+  law.voltages = [&](double time, const State&, const Eigen::VectorXd&) {
+    const size_t k = std::min<size_t>(static_cast<size_t>(std::upper_bound(t.begin(), t.end(), time) - t.begin()),
+                                      t.size() - 1);
+    if (k == 0) return u.front();
+    const double w = (time - t[k - 1]) / (t[k] - t[k - 1]);
+    return Input((1 - w) * u[k - 1] + w * u[k]);
+  };
+  plant->set_feedback(law);
+  std::string rows = "t,V_R,V_L,v,pitch,pitch_rate,heading_rate\n";
+  for (size_t k = 0; k < t.size(); ++k) {
+    plant->advance_to(t[k]);
+    const State y = plant->observe().y;
+    if (std::abs(y[kPitch]) > 1.0) break;
+    rows += format_number(t[k]) + "," + format_number(u[k][0]) + "," + format_number(u[k][1]) + "," +
+            format_number(y[kV]) + "," + format_number(y[kPitch]) + "," + format_number(y[kPitchRate]) + "," +
+            format_number(y[kHeadingRate]) + "\n";
+  }
+  IdentificationProblem p = problem({"chassis_mass", "com_height", "motor_torque_constant"});
+  p.nominal = truth;
+  p.nominal.chassis_mass = 1.13, p.nominal.com_height = 0.07, p.nominal.motor_torque_constant = 0.006123;
+  const IdentificationLog linear = parse_identification_log("# a replayed log\n# twip: voltage_hold=linear\n" + rows, "linear.csv");
+  ASSERT_EQ(linear.voltage_hold, VoltageHold::linear);
+  ASSERT_GT(linear.t_s.size(), 60u);
+  const IdentificationResult r = identify(p, {linear});
+  const IdentificationResult held = identify(p, {parse_identification_log(rows, "held.csv")});
+  double worst_held = 0.0;
+  for (size_t i = 0; i < r.keys.size(); ++i) {
+    const double truth_i = truth.*find_robot_param(r.keys[i])->member;
+    EXPECT_NEAR(r.estimate[static_cast<Eigen::Index>(i)] / truth_i, 1.0, 1e-4) << r.keys[i];
+    worst_held = std::max(worst_held, std::abs(held.estimate[static_cast<Eigen::Index>(i)] / truth_i - 1.0));
+  }
+  EXPECT_GT(worst_held, 1e-3);
+  // The settings line is checked: an unknown key or value is refused, naming its line.
+  testing::expect_input_error([&] { parse_identification_log("# twip: voltage_hold=cubic\n" + rows, "bad.csv"); },
+                              {"bad.csv: line 1", "voltage_hold", "cubic", "zero_order or linear"});
+  testing::expect_input_error([&] { parse_identification_log("#\n# twip: hold=linear\n" + rows, "bad.csv"); },
+                              {"bad.csv: line 2", "hold", "not a log setting"});
+  testing::expect_input_error([&] { parse_identification_log("# c\n" + rows + "1e9,0,0\n", "bad.csv"); },
+                              {"bad.csv", "line " + std::to_string(3 + (linear.t_s.size())), "cells"});
 }
 
 // Process noise: an unlogged random pitch torque, constant over each 5 ms interval and

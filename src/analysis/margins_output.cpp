@@ -63,8 +63,12 @@ std::optional<Loop> controller_loop(const Controller& controller, const LinearMo
   std::optional<ControllerLinearPart> linear = controller_linear_part(controller, period_s);
   if (!linear) return std::nullopt;
   LinearPart& part = linear->part;
-  Loop loop{Eigen::MatrixXd(run.A), Eigen::MatrixXd(run.B), std::move(part.compensator), period_s,
-            period_s > 0.0 ? delay_s + part.delay_s : 0.0};
+  Loop loop;
+  loop.A = run.A;
+  loop.B = run.B;
+  loop.controller = std::move(part.compensator);
+  loop.period_s = period_s;
+  loop.delay_s = period_s > 0.0 ? delay_s + part.delay_s : 0.0;
   loop.phases = std::move(linear->phases);
   if (part.sensors) {  // the plant's own readings of those sensors (run model, run robot, trim)
     const SensorLinearization rows =

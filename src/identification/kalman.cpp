@@ -115,7 +115,7 @@ KalmanLog::KalmanLog(const IdentificationLog& log, const Plant& plant, double im
     if (weight > 1e-6) undetermined += (undetermined.empty() ? "" : ", ") + state_names()[static_cast<size_t>(i)];
   }
   if (!undetermined.empty())
-    throw input_error(log.source + ": line 1", "columns", "<logged>",
+    throw input_error(header_location(log), "columns", "<logged>",
                       "the logged channels do not determine " + undetermined +
                           ", on which the dynamics depend: log more of the state or of the sensors "
                           "(docs/identification.md, \"The Kalman predictor\")");
@@ -208,12 +208,12 @@ bool KalmanLog::residuals(const Plant& plant, const ChannelWeights& weight, cons
     const Input& u = log_.voltages[k];
     const ExternalLoad load = load_of_row(log_, k);
     const Matrix6 F = transition(state_jacobian(plant, x, u, load), dt);
-    x = predict_interval(plant, x, u, dt, load);
+    x = predict_log_interval(plant, log_, k, x);
     P = F * P * F.transpose();
     for (int i = 0; i < 3; ++i) P(2 * i + 1, 2 * i + 1) += std::pow(kProcessNoiseDensity[static_cast<size_t>(i)], 2) * dt;
     if (log_.gap_after[k]) P += prior_covariance();  // the hold is not trusted across a gap
     if (!x.allFinite() || !P.allFinite()) return false;
-    update(k + 1, u, load, true);
+    update(k + 1, interval_end_voltages(log_, k), load, true);
   }
   return x.allFinite();
 }

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 #include <optional>
+#include <sstream>
 
 #include "twip/errors.hpp"
 #include "twip/format.hpp"
@@ -88,8 +89,8 @@ const std::vector<KnownColumn>& known_columns() {
 }
 
 /// The role of each header cell; notes for ignored ones. Throws for wrong names and units.
-std::vector<ColumnRole> header_roles(const std::vector<std::string>& header,
-                                     const std::string& source, std::vector<std::string>& notes) {
+std::vector<ColumnRole> header_roles(const std::vector<std::string>& header, const std::string& source,
+                                     const std::string& header_line, std::vector<std::string>& notes) {
   std::vector<ColumnRole> roles;
   std::string unused;  // twip columns identification does not use: one note for all
   for (const std::string& cell : header) {
@@ -100,7 +101,7 @@ std::vector<ColumnRole> header_roles(const std::vector<std::string>& header,
                                     [&](const KnownColumn& c) { return c.name == column; });
     if (known == columns.end()) {
       if (const KnownColumn* meant = misspelled_column(name, columns))
-        throw input_error(source + ": line 1", "column", shorten_for_message(cell),
+        throw input_error(header_line, "column", shorten_for_message(cell),
                           "not a log column name; did you mean " + meant->name + " (" +
                               meant->unit + ")? Columns use twip's names and units");
       notes.push_back(source + ": column " + shorten_for_message(cell) + " ignored (not a twip column)");
@@ -108,7 +109,7 @@ std::vector<ColumnRole> header_roles(const std::vector<std::string>& header,
       continue;
     }
     if (unit && *unit != known->unit)
-      throw input_error(source + ": line 1", known->name, shorten_for_message(*unit),
+      throw input_error(header_line, known->name, shorten_for_message(*unit),
                         "wrong unit: the log's " + known->name + " is in " + known->unit);
     roles.push_back(known->role);
     if (roles.back().kind == ColumnRole::ignored) unused += (unused.empty() ? "" : ", ") + known->name;
@@ -117,13 +118,13 @@ std::vector<ColumnRole> header_roles(const std::vector<std::string>& header,
   return roles;
 }
 
-void require_columns(const std::vector<ColumnRole>& roles, const std::string& source) {
+void require_columns(const std::vector<ColumnRole>& roles, const std::string& header_line) {
   const auto has = [&](ColumnRole::Kind kind, int index) {
     return std::any_of(roles.begin(), roles.end(),
                        [&](const ColumnRole& r) { return r.kind == kind && r.index == index; });
   };
   const auto require = [&](bool ok, const std::string& name) {
-    if (!ok) throw input_error(source + ": line 1", "column " + name, "<missing>",
+    if (!ok) throw input_error(header_line, "column " + name, "<missing>",
                                "a log needs t, V_R, V_L (docs/identification.md)");
   };
   require(has(ColumnRole::time, 0), "t");
@@ -133,7 +134,7 @@ void require_columns(const std::vector<ColumnRole>& roles, const std::string& so
       for (size_t b = a + 1; b < roles.size(); ++b)
         if (roles[a].kind != ColumnRole::ignored && roles[a].kind == roles[b].kind &&
             roles[a].index == roles[b].index)
-          throw input_error(source + ": line 1", "column " + std::to_string(b + 1), "<repeated>",
+          throw input_error(header_line, "column " + std::to_string(b + 1), "<repeated>",
                             "a column given twice");
 }
 
@@ -167,6 +168,36 @@ void read_row(const std::vector<std::string>& cells, const std::vector<std::stri
     log.readings.push_back(readings);
   if (std::any_of(roles.begin(), roles.end(), [](const ColumnRole& r) { return r.kind == ColumnRole::load; }))
     log.loads.push_back(load);
+}
+
+std::string trimmed(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t\r");
+  return a == std::string::npos ? "" : s.substr(a, b - a + 1);
+}
+
+/// The leading comment lines: `# twip: key=value, ...` settings into the log, other `#` lines
+/// ignored. Returns where the CSV starts.
+size_t read_settings(const std::string& text, const std::string& source, IdentificationLog& log) {
+  size_t at = 0;
+  for (long line = 1; at < text.size() && text[at] == '#'; ++line) {
+    const size_t end = std::min(text.find('\n', at), text.size());
+    const std::string comment = trimmed(text.substr(at + 1, end - at - 1));
+    at = std::min(end + 1, text.size());
+    if (comment.rfind("twip:", 0) != 0) continue;
+    std::stringstream items(comment.substr(5));
+    for (std::string item; std::getline(items, item, ',');) {
+      const auto eq = item.find('=');
+      const std::string key = trimmed(item.substr(0, eq)), value = eq == std::string::npos ? "" : trimmed(item.substr(eq + 1));
+      const std::string where = source + ": line " + std::to_string(line);
+      if (key != "voltage_hold")
+        throw input_error(where, key.empty() ? "setting" : key, shorten_for_message(trimmed(item)),
+                          "not a log setting (known: voltage_hold=zero_order|linear)");
+      if (value == "zero_order") log.voltage_hold = VoltageHold::zero_order;
+      else if (value == "linear") log.voltage_hold = VoltageHold::linear;
+      else throw input_error(where, "voltage_hold", shorten_for_message(value), "expected zero_order or linear");
+    }
+  }
+  return at;
 }
 
 /// Marks the intervals longer than kGapFactor median intervals as gaps, with a note each.
@@ -209,7 +240,7 @@ void require_imu_height(const IdentificationLog& log, double imu_height_m) {
   if (std::isfinite(imu_height_m)) return;
   for (int c = kAccelX; c <= kAccelZ; ++c)
     if (log.reading_logged[static_cast<size_t>(c)])
-      throw input_error(log.source + ": line 1", log_reading_columns()[static_cast<size_t>(c)].name, "<logged>",
+      throw input_error(header_location(log), log_reading_columns()[static_cast<size_t>(c)].name, "<logged>",
                         "the accelerometer's prediction needs the IMU's height above the axle: "
                         "give --log-imu-height M (Python: log_imu_height=M), or drop the column");
 }
@@ -226,23 +257,27 @@ bool has_prediction_channels(const IdentificationLog& log) {
 }
 
 IdentificationLog parse_identification_log(const std::string& text, const std::string& source) {
-  const Table table = parse_csv(text, source);
   IdentificationLog log;
   log.source = source;
-  const std::vector<ColumnRole> roles = header_roles(table.header, source, log.notes);
-  require_columns(roles, source);
+  const size_t body = read_settings(text, source, log);
+  const long first_line = std::count(text.begin(), text.begin() + static_cast<long>(body), '\n') + 1;
+  const Table table = parse_csv(text.substr(body), source, first_line);
+  log.header_line = first_line;
+  const std::string header_line = header_location(log);
+  const std::vector<ColumnRole> roles = header_roles(table.header, source, header_line, log.notes);
+  require_columns(roles, header_line);
   for (const ColumnRole& r : roles)
     if (r.kind == ColumnRole::state) log.measured[static_cast<size_t>(r.index)] = true;
     else if (r.kind == ColumnRole::reference) log.reference_logged[static_cast<size_t>(r.index)] = true;
     else if (r.kind == ColumnRole::reading) log.reading_logged[static_cast<size_t>(r.index)] = true;
   for (size_t r = 0; r < table.rows.size(); ++r)
-    read_row(table.rows[r], table.header, roles, source + ": line " + std::to_string(r + 2), log);
+    read_row(table.rows[r], table.header, roles, source + ": line " + std::to_string(static_cast<long>(r) + first_line + 1), log);
   if (log.t_s.size() < 3)
     throw input_error(source, "rows", std::to_string(log.t_s.size()),
                       "a log needs at least 3 rows (2 intervals)");
   const auto any = [](const auto& flags) { return std::find(flags.begin(), flags.end(), true) != flags.end(); };
   if (!any(log.measured) && !any(log.reading_logged))
-    throw input_error(source + ": line 1", "columns", "<missing>",
+    throw input_error(header_line, "columns", "<missing>",
                       "a log needs state columns (v, pitch, pitch_rate, heading_rate, s, heading) "
                       "or sensor columns (gyro_pitch, gyro_yaw, accel_x, accel_y, accel_z, "
                       "encoder_R, encoder_L)");

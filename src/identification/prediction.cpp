@@ -10,19 +10,25 @@
 
 namespace twip::identification {
 
-State predict_interval(const Plant& plant, const State& y0, const Input& u, double dt_s,
+State predict_interval(const Plant& plant, const State& y0, const Input& u0, const Input& u1, double dt_s,
                        const ExternalLoad& load) {
   const int n = std::max(1, static_cast<int>(std::ceil(dt_s / kMaxSubstep_s - 1e-9)));
   const double h = dt_s / n;
+  const auto u = [&](double i) { return Input(u0 + (u1 - u0) * (i / n)); };  // at substep i (fractional)
   State y = y0;
   for (int i = 0; i < n; ++i) {
-    const State k1 = plant.derivative_at(y, u, load);
-    const State k2 = plant.derivative_at(y + 0.5 * h * k1, u, load);
-    const State k3 = plant.derivative_at(y + 0.5 * h * k2, u, load);
-    const State k4 = plant.derivative_at(y + h * k3, u, load);
+    const State k1 = plant.derivative_at(y, u(i), load);
+    const State k2 = plant.derivative_at(y + 0.5 * h * k1, u(i + 0.5), load);
+    const State k3 = plant.derivative_at(y + 0.5 * h * k2, u(i + 0.5), load);
+    const State k4 = plant.derivative_at(y + h * k3, u(i + 1), load);
     y += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
   return y;
+}
+
+State predict_log_interval(const Plant& plant, const IdentificationLog& log, size_t k, const State& y0) {
+  return predict_interval(plant, y0, log.voltages[k], interval_end_voltages(log, k), log.t_s[k + 1] - log.t_s[k],
+                          load_of_row(log, k));
 }
 
 Predictor::Predictor(std::string model, ModelOptions options, const RobotParams& nominal,
@@ -38,7 +44,7 @@ Predictor::Predictor(std::string model, ModelOptions options, const RobotParams&
       continue;
     }
     if (!has_prediction_channels(*log))
-      throw input_error(log->source + ": line 1", "columns", "<missing>",
+      throw input_error(header_location(*log), "columns", "<missing>",
                         "the one-step predictor starts from the measured state: the log needs v, "
                         "pitch, pitch_rate and heading_rate (without them, the Kalman predictor)");
     for (size_t k = 0; k + 1 < log->t_s.size(); ++k) {
@@ -69,8 +75,7 @@ void Predictor::predict_range(const Plant& plant, const ChannelWeights& weight, 
   for (size_t i = begin; i < end; ++i) {
     const Interval& in = intervals_[i];
     const IdentificationLog& log = *in.log;
-    const State y = predict_interval(plant, log.y[in.k], log.voltages[in.k],
-                                     log.t_s[in.k + 1] - log.t_s[in.k], load_of_row(log, in.k));
+    const State y = predict_log_interval(plant, log, in.k, log.y[in.k]);
     long e = in.first_entry;
     for (size_t c = 0; c < 6; ++c)
       if (log.measured[c]) residual[e++] = (log.y[in.k + 1][c] - y[c]) / weight[c];

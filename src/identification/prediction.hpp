@@ -21,9 +21,12 @@ namespace twip::identification {
 /// step choices are not).
 inline constexpr double kMaxSubstep_s = 1e-3;
 
-/// The state at t0 + dt from y0 with u and `load` held, by RK4 on plant.derivative_at.
-State predict_interval(const Plant& plant, const State& y0, const Input& u, double dt_s,
+/// The state at t0 + dt from y0 by RK4 on plant.derivative_at, the voltages going linearly
+/// from u0 to u1 over the interval (u1 = u0: held) and `load` held.
+State predict_interval(const Plant& plant, const State& y0, const Input& u0, const Input& u1, double dt_s,
                        const ExternalLoad& load = {});
+/// Interval k of `log` predicted from `y0` with its voltages (held or linear) and load.
+State predict_log_interval(const Plant& plant, const IdentificationLog& log, size_t k, const State& y0);
 
 /// Which predictor a log gets (IdentificationProblem::predictor, identification_predictors()).
 enum class PredictorChoice { automatic, one_step, kalman };

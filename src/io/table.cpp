@@ -69,12 +69,12 @@ std::string to_csv(const Table& table) {
   return out;
 }
 
-Table parse_csv(const std::string& text, const std::string& source) {
+Table parse_csv(const std::string& text, const std::string& source, long first_line) {
   std::vector<std::vector<std::string>> records;
   std::vector<std::string> record;
   std::string cell;
   bool quoted = false, any = false;
-  long line = 1, quote_line = 1;  // quote_line: where the open quoted cell began
+  long line = first_line, quote_line = first_line;  // quote_line: where the open quoted cell began
   for (size_t i = 0; i < text.size(); ++i) {
     const char ch = text[i];
     if (quoted) {
@@ -101,7 +101,7 @@ Table parse_csv(const std::string& text, const std::string& source) {
   t.header = records.front();
   for (size_t r = 1; r < records.size(); ++r) {
     if (records[r].size() != t.header.size())
-      throw input_error(source, "line " + std::to_string(r + 1),
+      throw input_error(source, "line " + std::to_string(static_cast<long>(r) + first_line),
                         std::to_string(records[r].size()) + " cells",
                         "expected " + std::to_string(t.header.size()) + " like the header");
     t.rows.push_back(std::move(records[r]));

@@ -49,6 +49,11 @@ struct LogLoadColumn {
 /// axis above the axle), load_pitch_torque_Nm (N m, about +a2): declared once.
 const std::array<LogLoadColumn, 3>& log_load_columns();
 
+/// How the logged voltages act between rows: held (a digital controller's zero-order hold,
+/// the default) or linear from each row's value to the next's (a driver that slews, an analog
+/// controller logged at samples). A log says which in a leading `# twip: voltage_hold=linear`.
+enum class VoltageHold { zero_order, linear };
+
 /// A log as read: rows in time order, the measured state channels, and what was ignored.
 struct IdentificationLog {
   std::string source;          ///< the file (messages and reports name it)
@@ -72,13 +77,28 @@ struct IdentificationLog {
   /// interval, so the hold is not trusted across it and nothing is predicted over it.
   std::vector<bool> gap_after;
   std::vector<std::string> notes;  ///< ignored columns, gaps: one line each
+  VoltageHold voltage_hold = VoltageHold::zero_order;
+  long header_line = 1;  ///< the header's line in the file (after any leading comments)
 };
+
+/// "source: line N" of the log's header: where messages about its columns point.
+inline std::string header_location(const IdentificationLog& log) {
+  return log.source + ": line " + std::to_string(log.header_line);
+}
+
+/// The voltages at the end of interval k (just before row k + 1): row k's when held, row
+/// k + 1's when linear. What the accelerometer of row k + 1 was sampled under.
+inline const Input& interval_end_voltages(const IdentificationLog& log, size_t k) {
+  return log.voltage_hold == VoltageHold::linear ? log.voltages[k + 1] : log.voltages[k];
+}
 
 /// An interval longer than this many median intervals is a gap in the log (a dropped
 /// stretch of samples): a digital controller's jitter stays far below it.
 inline constexpr double kGapFactor = 5.0;
 
-/// Reads a log CSV through the input opener (twip/input_file.hpp). A header cell is a
+/// Reads a log CSV through the input opener (twip/input_file.hpp). Leading lines starting
+/// with `#` are comments; one starting `# twip:` holds settings `key=value, ...` (voltage_hold
+/// = zero_order | linear), any other key refused. A header cell is a
 /// trajectory column's name, optionally with its unit in brackets (`pitch [rad]`), which must
 /// then be that column's unit. Columns twip does not use for identification (x, y, wheel
 /// angles, diagnostics, contact forces) and unknown names are ignored with a note; a known

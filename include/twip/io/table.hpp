@@ -36,8 +36,9 @@ std::string csv_line(const std::vector<std::string>& cells);
 /// The whole table as CSV text, header first, "\n" line ends.
 std::string to_csv(const Table& table);
 /// Parses CSV text. Throws InputError naming `source` and the line for ragged rows or an
-/// unterminated quote.
-Table parse_csv(const std::string& text, const std::string& source);
+/// unterminated quote, the text's first line numbered `first_line` (a file whose leading
+/// comment lines the caller took off).
+Table parse_csv(const std::string& text, const std::string& source, long first_line = 1);
 /// Reads and parses a file. Throws InputError naming the path.
 Table read_csv_file(const std::string& path);
 
