@@ -30,6 +30,29 @@ const Flag kDelay{"--delay", "D", "extra measurement delay of the sampled loop, 
 
 /// The region-of-attraction and robustness commands (twip/analysis/region_of_attraction.hpp,
 /// robust_stability.hpp).
+/// The commands that read a robot's logs: identify, compare (docs/identification.md).
+void add_log_commands(std::map<std::string, CommandFlags>& t) {
+  t["identify"] = {{model_flag(), kParams, kSet,
+                    {"--log", "LOG.csv", "a log to fit (docs/identification.md)", true},
+                    {"--validate", "LOG.csv", "a held-out log: its prediction NRMSE is reported", true},
+                    {"--fit", "KEY,KEY,...", "the robot-file keys to estimate (required)"},
+                    {"--predictor", "auto|one-step|kalman",
+                     "one-step from a logged state, or the Kalman predictor's innovations (default auto: "
+                     "one-step when the log has v, pitch, pitch_rate and heading_rate)"},
+                    kLogImuHeight,
+                    {"-o", "FITTED.yaml", "write the fitted robot file (atomically)"},
+                    {"--json", "", "the result as JSON on one line"}},
+                   kModelOptionFlags};
+  t["compare"] = {{model_flag(), kParams, kSet,
+                   {kExcitation.name, kExcitation.value,
+                    "the log's excitation, replayed on the model (the same keys and seed: the same signal)"},
+                   kLogImuHeight,
+                   {"-o", "OUT.csv", "measured and simulated columns side by side (atomically)"},
+                   {"--plot", "FILE.png", "measured vs simulated per channel with its NRMSE as a PNG; FILE.png.json beside it"},
+                   {"--json", "", "the NRMSE per channel as JSON on one line"}},
+                  kModelOptionFlags | kControllerFlags};
+}
+
 void add_analysis_commands(std::map<std::string, CommandFlags>& t) {
   t["roa"] = {{model_flag(), kParams, kSet,
                {"--ray", "KEY=VALUE,...", "a ray of initial states a*(direction by state name) (default: pitch; pitch,pitch_rate = 1,-3; v; pitch,v = 1,-2)", true},
@@ -95,6 +118,7 @@ std::map<std::string, CommandFlags> make_table() {
                    {"--bode", "FILE.csv", "write the loops' frequency responses"}, kJson},
                   kModelOptionFlags | kControllerFlags};
   add_analysis_commands(t);
+  add_log_commands(t);
   t["merge"] = {{{"-o", "OUT", "the merged folder (required)"}}};
   t["animate"] = {{kParams,
                    {"--labels", "A,B", "labels of the two trajectories"},
@@ -103,25 +127,6 @@ std::map<std::string, CommandFlags> make_table() {
                    {"--max-frames", "N", "at most this many frames (default 400)"},
                    {"-o", "OUT.gif", "the animation (required)"}}};
   t["view"] = {{{"-o", "VIEW.html", "the viewer page (required), one self-contained file"}}};
-  t["identify"] = {{model_flag(), kParams, kSet,
-                    {"--log", "LOG.csv", "a log to fit (docs/identification.md)", true},
-                    {"--validate", "LOG.csv", "a held-out log: its prediction NRMSE is reported", true},
-                    {"--fit", "KEY,KEY,...", "the robot-file keys to estimate (required)"},
-                    {"--predictor", "auto|one-step|kalman",
-                     "one-step from a logged state, or the Kalman predictor's innovations (default auto: "
-                     "one-step when the log has v, pitch, pitch_rate and heading_rate)"},
-                    kLogImuHeight,
-                    {"-o", "FITTED.yaml", "write the fitted robot file (atomically)"},
-                    {"--json", "", "the result as JSON on one line"}},
-                   kModelOptionFlags};
-  t["compare"] = {{model_flag(), kParams, kSet,
-                   {kExcitation.name, kExcitation.value,
-                    "the log's excitation, replayed on the model (the same keys and seed: the same signal)"},
-                   kLogImuHeight,
-                   {"-o", "OUT.csv", "measured and simulated columns side by side (atomically)"},
-                   {"--plot", "FILE.png", "measured vs simulated per channel with its NRMSE as a PNG; FILE.png.json beside it"},
-                   {"--json", "", "the NRMSE per channel as JSON on one line"}},
-                  kModelOptionFlags | kControllerFlags};
   t["export"] = {{{"--format", "urdf|mjcf", "the description format (required)"}, kParams, kSet,
                   {"-o", "OUT", "the file written (required)"}}};
   return t;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include <Eigen/Cholesky>
@@ -52,6 +53,42 @@ Matrix6 state_jacobian(const Plant& plant, const State& x, const Input& u, const
   return A;
 }
 
+/// The dynamic states (v, pitch, pitch_rate, heading_rate) that `measure` leaves undetermined,
+/// comma-separated ("" for none), from the observability of the linearization about upright
+/// rest, states scaled by the prior and rows normalised: the null space of
+/// [H; H A; ...; H A^5] must not touch them (s and heading only integrate them and do not enter
+/// the dynamics on flat ground).
+std::string undetermined_states(const Plant& plant, const std::function<Eigen::VectorXd(const State&)>& measure) {
+  const LinearModel lin = plant.linearize();
+  const Matrix6 S = prior_covariance().cwiseSqrt();
+  const Matrix6 As = S.inverse() * lin.A * S;
+  const Eigen::VectorXd h0 = measure(State::Zero());
+  Eigen::MatrixXd H(h0.size(), 6);
+  for (int j = 0; j < 6; ++j) {
+    State e = State::Zero();
+    e[j] = 1e-6;
+    H.col(j) = (measure(e) - h0) / 1e-6 * S(j, j);
+  }
+  Eigen::MatrixXd O(6 * H.rows(), 6);
+  Eigen::MatrixXd block = H;
+  for (int i = 0; i < 6; ++i, block = block * As) {
+    Eigen::MatrixXd normalised = block;
+    for (Eigen::Index r = 0; r < block.rows(); ++r)
+      if (block.row(r).norm() > 0) normalised.row(r) /= block.row(r).norm();
+    O.middleRows(i * H.rows(), H.rows()) = normalised;
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(O, Eigen::ComputeFullV);
+  const Eigen::VectorXd& sv = svd.singularValues();
+  std::string undetermined;
+  for (int i : {kV, kPitch, kPitchRate, kHeadingRate}) {
+    double weight = 0.0;  // the state's share of the (numerically) unobservable directions
+    for (Eigen::Index k = 0; k < 6; ++k)
+      if (k >= sv.size() || sv[k] < 1e-8 * sv[0]) weight += std::pow(svd.matrixV()(i, k), 2);
+    if (weight > 1e-6) undetermined += (undetermined.empty() ? "" : ", ") + state_names()[static_cast<size_t>(i)];
+  }
+  return undetermined;
+}
+
 }  // namespace
 
 const char* channel_name(int channel) {
@@ -84,36 +121,8 @@ KalmanLog::KalmanLog(const IdentificationLog& log, const Plant& plant, double im
   const bool any_encoder = log.reading_logged[kEncoderR] || log.reading_logged[kEncoderL];
   for (int c = 0; c < 6; ++c)
     if ((c != kS && c != kHeading) || log.measured[static_cast<size_t>(c)] || any_encoder) initial_states_.push_back(c);
-  // Observability about upright rest, states scaled by the prior, rows normalised: the null
-  // space of [H; H A; ...; H A^5] must not touch v, pitch, pitch_rate or heading_rate (s and
-  // heading only integrate them and do not enter the dynamics on flat ground).
-  const LinearModel lin = plant.linearize();
-  const Matrix6 S = prior_covariance().cwiseSqrt();
-  const Matrix6 As = S.inverse() * lin.A * S;
-  Eigen::MatrixXd H(static_cast<Eigen::Index>(channels_.size()), 6);
-  const Eigen::VectorXd h0 = measure(plant, State::Zero(), Input::Zero(), {}, true);
-  for (int j = 0; j < 6; ++j) {
-    State e = State::Zero();
-    e[j] = 1e-6;
-    H.col(j) = (measure(plant, e, Input::Zero(), {}, true) - h0) / 1e-6 * S(j, j);
-  }
-  Eigen::MatrixXd O(6 * H.rows(), 6);
-  Eigen::MatrixXd block = H;
-  for (int i = 0; i < 6; ++i, block = block * As) {
-    Eigen::MatrixXd normalised = block;
-    for (Eigen::Index r = 0; r < block.rows(); ++r)
-      if (block.row(r).norm() > 0) normalised.row(r) /= block.row(r).norm();
-    O.middleRows(i * H.rows(), H.rows()) = normalised;
-  }
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(O, Eigen::ComputeFullV);
-  const Eigen::VectorXd& sv = svd.singularValues();
-  std::string undetermined;
-  for (int i : {kV, kPitch, kPitchRate, kHeadingRate}) {
-    double weight = 0.0;  // the state's share of the (numerically) unobservable directions
-    for (Eigen::Index k = 0; k < 6; ++k)
-      if (k >= sv.size() || sv[k] < 1e-8 * sv[0]) weight += std::pow(svd.matrixV()(i, k), 2);
-    if (weight > 1e-6) undetermined += (undetermined.empty() ? "" : ", ") + state_names()[static_cast<size_t>(i)];
-  }
+  const std::string undetermined = undetermined_states(
+      plant, [&](const State& x) { return measure(plant, x, Input::Zero(), {}, true); });
   if (!undetermined.empty())
     throw input_error(header_location(log), "columns", "<logged>",
                       "the logged channels do not determine " + undetermined +
