@@ -18,7 +18,6 @@ namespace twip {
 namespace {
 
 using identification::ChannelWeights;
-using identification::kChannelCount;
 using identification::Predictor;
 using identification::PredictorChoice;
 using Weights = ChannelWeights;
@@ -157,7 +156,8 @@ PredictorChoice predictor_choice(const IdentificationProblem& problem) {
   const auto& names = identification_predictors();
   for (size_t i = 0; i < names.size(); ++i)
     if (problem.predictor == names[i]) return static_cast<PredictorChoice>(i);
-  throw input_error(problem.source, "predictor", problem.predictor, "expected auto, one-step or kalman");
+  throw input_error(problem.source, "predictor", problem.predictor,
+                    std::string("expected ") + names[0] + ", " + names[1] + " or " + names[2]);
 }
 
 Predictor make_predictor(const IdentificationProblem& problem, const std::vector<const IdentificationLog*>& logs) {
