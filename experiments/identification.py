@@ -8,8 +8,10 @@ encoder quantization added the way a real robot's logs carry them. `twip identif
 five keys on `exact` from one log, and a second log with another excitation validates the fit.
 `twip compare` then runs the controller on the model before and after calibration against the
 held-out log. The same runs are also logged the way a robot without state estimates logs them,
-raw gyro and encoder counts only, and fitted by the Kalman predictor. Writes OUT/report.md: true
-vs estimated ± SE from both logs, and the validation NRMSE before and after calibration.
+raw gyro and encoder counts only, and fitted by the Kalman predictor; and the robot with gear
+backlash, which the fitted model lacks, is logged and fitted too (the wrong-model case). Writes
+OUT/report.md: true vs estimated ± SE from each log, and the validation NRMSE before and after
+calibration.
 
     /usr/bin/python3 experiments/identification.py [--twip build/twip] [-o results/identification]
 
@@ -69,8 +71,14 @@ def run(twip, args, out_json=False):
     return json.loads(p.stdout) if out_json else p.stdout
 
 
-def truth_sets():
-    return [a for key, value in TRUTH.items() for a in ("--set", "%s=%r" % (key, value))]
+# The wrong-model case: the same robot with gear play that the fitted model (exact without
+# backlash: the predictor starts from a logged state, which has no gap angle) cannot represent.
+PLAY = {"gear_backlash": 0.02}  # rad at the wheel (1.1 degrees)
+
+
+def truth_sets(extra=None):
+    keys = dict(TRUTH, **(extra or {}))
+    return [a for key, value in keys.items() for a in ("--set", "%s=%r" % (key, value))]
 
 
 def noisy_log(clean, noisy, seed):
@@ -125,20 +133,25 @@ def main():
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     logs = {}
-    for k, (name, (excitation, seconds)) in enumerate(LOGS.items()):
-        clean = os.path.join(a.out, name + "_clean.csv")
-        run(a.twip, ["simulate", "--model", "full", "--params", PAPER] + truth_sets() + CONTROLLER +
-            ["--sample-dt", "0.005", "--x0", "pitch=0.05", "--excitation", excitation,
-             "--duration", str(seconds), "-o", clean])
-        logs[name] = os.path.join(a.out, name + ".csv")
-        noisy_log(clean, logs[name], seed=100 + k)
-        logs[name + "_sensors"] = os.path.join(a.out, name + "_sensors.csv")
-        sensor_log(clean, logs[name + "_sensors"], seed=200 + k)
+    for variant, extra in (("", None), ("_play", PLAY)):
+        for k, (name, (excitation, seconds)) in enumerate(LOGS.items()):
+            clean = os.path.join(a.out, name + variant + "_clean.csv")
+            run(a.twip, ["simulate", "--model", "full", "--params", PAPER] + truth_sets(extra) + CONTROLLER +
+                ["--sample-dt", "0.005", "--x0", "pitch=0.05", "--excitation", excitation,
+                 "--duration", str(seconds), "-o", clean])
+            logs[name + variant] = os.path.join(a.out, name + variant + ".csv")
+            noisy_log(clean, logs[name + variant], seed=100 + k)
+            if not variant:
+                logs[name + "_sensors"] = os.path.join(a.out, name + "_sensors.csv")
+                sensor_log(clean, logs[name + "_sensors"], seed=200 + k)
     fitted = os.path.join(a.out, "fitted.yaml")
     start = [a for key, value in START.items() for a in ("--set", "%s=%r" % (key, value))]
     result = run(a.twip, ["identify", "--model", "exact", "--params", PAPER] + start + ["--log", logs["fit"],
                           "--validate", logs["validate"], "--fit", ",".join(FIT), "--json",
                           "-o", fitted], out_json=True)
+    play = run(a.twip, ["identify", "--model", "exact", "--params", PAPER] + start +
+               ["--log", logs["fit_play"], "--validate", logs["validate_play"], "--fit", ",".join(FIT), "--json"],
+               out_json=True)
     fitted_sensors = os.path.join(a.out, "fitted_sensors.yaml")
     kalman = run(a.twip, ["identify", "--model", "exact", "--params", PAPER] + start +
                  ["--log", logs["fit_sensors"], "--validate", logs["validate_sensors"], "--fit", ",".join(FIT),
@@ -149,13 +162,14 @@ def main():
                for label, params in (("nominal", PAPER), ("fitted", fitted),
                                      ("fitted from sensors", fitted_sensors))}
     with open(os.path.join(a.out, "result.json"), "w") as f:
-        json.dump({"identify": result, "identify_sensors": kalman, "compare": compare, "truth": TRUTH,
-                   "noise": NOISE, "sensor_noise": SENSOR_NOISE, "counts": COUNTS}, f, indent=1)
-    write_report(a.out, result, kalman, compare)
+        json.dump({"identify": result, "identify_sensors": kalman, "identify_play": play, "compare": compare,
+                   "truth": TRUTH, "play": PLAY, "noise": NOISE, "sensor_noise": SENSOR_NOISE,
+                   "counts": COUNTS}, f, indent=1)
+    write_report(a.out, result, kalman, play, compare)
     print("identification.py: wrote %s/report.md" % a.out)
 
 
-def write_report(out, result, kalman, compare):
+def write_report(out, result, kalman, play, compare):
     lines = ["# Identification study", "",
              "Logs: `full` model of the true robot below, LQR at 200 Hz with 12 V saturation, "
              "PRBS (fit, 30 s) and multisine (validation, 20 s) excitation, sensor noise %s and "
@@ -197,6 +211,17 @@ def write_report(out, result, kalman, compare):
             v = r["validation"][0]["nrmse"]
             lines += ["", "%s prediction NRMSE on the held-out log (fitted): " % label +
                       ", ".join("%s %.3g" % (c, v[c]) for c in sorted(v) if v[c] is not None) + "."]
+    lines += ["", "Wrong model: the same robot with %g rad of gear backlash (logged the same way), "
+              "fitted by `exact` without it:" % PLAY["gear_backlash"], "",
+              "| key | true | estimate ± SE | z |", "|---|---|---|---|"]
+    for k in play["keys"]:
+        lines.append("| %s | %.6g | %s |" % (k["key"], TRUTH[k["key"]], cell(k, TRUTH[k["key"]])))
+    channels = sorted(result["validation"][0]["nrmse"])
+    lines += ["", "One-step prediction NRMSE on the held-out log, without play vs with play:", "",
+              "| log | " + " | ".join(channels) + " |", "|---|" + "---|" * len(channels)]
+    for label, r in (("no play", result), ("play", play)):
+        v = r["validation"][0]["nrmse"]
+        lines.append("| %s | %s |" % (label, " | ".join("%.3g" % v[c] for c in channels)))
     with open(os.path.join(out, "report.md.tmp"), "w") as f:
         f.write("\n".join(lines) + "\n")
     os.replace(os.path.join(out, "report.md.tmp"), os.path.join(out, "report.md"))

@@ -17,6 +17,10 @@ namespace twip::identification {
 namespace {
 
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
+// The filter's channel-sized matrices, stored inline (at most kChannelCount rows).
+using ChannelBy6 = Eigen::Matrix<double, Eigen::Dynamic, 6, 0, kChannelCount, 6>;
+using SixByChannel = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kChannelCount>;
+using ChannelSquare = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kChannelCount, kChannelCount>;
 
 bool is_accel(int channel) { return channel >= 6 + kAccelX && channel <= 6 + kAccelZ; }
 
@@ -58,11 +62,11 @@ Matrix6 state_jacobian(const Plant& plant, const State& x, const Input& u, const
 /// rest, states scaled by the prior and rows normalised: the null space of
 /// [H; H A; ...; H A^5] must not touch them (s and heading only integrate them and do not enter
 /// the dynamics on flat ground).
-std::string undetermined_states(const Plant& plant, const std::function<Eigen::VectorXd(const State&)>& measure) {
+std::string undetermined_states(const Plant& plant, const std::function<ChannelVector(const State&)>& measure) {
   const LinearModel lin = plant.linearize();
   const Matrix6 S = prior_covariance().cwiseSqrt();
   const Matrix6 As = S.inverse() * lin.A * S;
-  const Eigen::VectorXd h0 = measure(State::Zero());
+  const ChannelVector h0 = measure(State::Zero());
   Eigen::MatrixXd H(h0.size(), 6);
   for (int j = 0; j < 6; ++j) {
     State e = State::Zero();
@@ -153,10 +157,10 @@ State KalmanLog::initial_state(const double* scaled_x0) const {
   return x;
 }
 
-Eigen::VectorXd KalmanLog::measure(const Plant& plant, const State& x, const Input& u_before,
+ChannelVector KalmanLog::measure(const Plant& plant, const State& x, const Input& u_before,
                                    const ExternalLoad& load_before, bool with_accel) const {
   const RobotParams& p = plant.params();
-  Eigen::VectorXd m(static_cast<Eigen::Index>(channels_.size()));
+  ChannelVector m(static_cast<Eigen::Index>(channels_.size()));
   Eigen::Vector3d accel = Eigen::Vector3d::Zero();
   if (with_accel && std::any_of(channels_.begin(), channels_.end(), is_accel))
     accel = specific_force(x, plant.derivative_at(x, u_before, load_before), imu_height_m_, p.gravity, 0.0);
@@ -176,7 +180,7 @@ Eigen::VectorXd KalmanLog::measure(const Plant& plant, const State& x, const Inp
 bool KalmanLog::residuals(const Plant& plant, const ChannelWeights& weight, const double* scaled_x0,
                           double* residual) const {
   const auto m = static_cast<Eigen::Index>(channels_.size());
-  Eigen::VectorXd R(m);
+  ChannelVector R(m);
   for (Eigen::Index i = 0; i < m; ++i) R[i] = std::pow(weight[static_cast<size_t>(channels_[static_cast<size_t>(i)])], 2);
   State x = initial_state(scaled_x0);
   // The initial state is a parameter, known exactly to the filter: at the truth of a
@@ -186,24 +190,24 @@ bool KalmanLog::residuals(const Plant& plant, const ChannelWeights& weight, cons
   // One filter step at row k: innovation, gain, update (the first row has no accelerometer:
   // it was sampled under voltages the log does not have).
   const auto update = [&](size_t k, const Input& u_before, const ExternalLoad& load_before, bool with_accel) {
-    Eigen::VectorXd z(m), h = measure(plant, x, u_before, load_before, with_accel);
+    ChannelVector z(m), h = measure(plant, x, u_before, load_before, with_accel);
     for (Eigen::Index i = 0; i < m; ++i) z[i] = logged_value(log_, k, channels_[static_cast<size_t>(i)]);
-    Eigen::MatrixXd H(m, 6);
+    ChannelBy6 H(m, 6);
     for (int j = 0; j < 6; ++j) {
       State xp = x;
       const double step = 1e-7 * std::max(1.0, std::abs(x[j]));
       xp[j] += step;
       H.col(j) = (measure(plant, xp, u_before, load_before, with_accel) - h) / step;
     }
-    Eigen::VectorXd innovation = z - h;
-    Eigen::VectorXd r = R;
+    ChannelVector innovation = z - h;
+    ChannelVector r = R;
     if (!with_accel)
       for (Eigen::Index i = 0; i < m; ++i)
         if (is_accel(channels_[static_cast<size_t>(i)])) innovation[i] = 0, H.row(i).setZero(), r[i] = 1.0;
-    const Eigen::MatrixXd PHt = P * H.transpose();
-    Eigen::MatrixXd S = H * PHt;
+    const SixByChannel PHt = P * H.transpose();
+    ChannelSquare S = H * PHt;
     S.diagonal() += r;
-    const Eigen::MatrixXd K = S.ldlt().solve(PHt.transpose()).transpose();
+    const SixByChannel K = S.ldlt().solve(PHt.transpose()).transpose();
     x += K * innovation;
     const Matrix6 IKH = Matrix6::Identity() - K * H;
     P = IKH * P * IKH.transpose() + K * r.asDiagonal() * K.transpose();  // Joseph form

@@ -18,6 +18,9 @@ namespace twip::identification {
 /// (log_reading_columns() order).
 inline constexpr int kChannelCount = 6 + kReadingCount;
 using ChannelWeights = std::array<double, kChannelCount>;
+/// A vector over a log's channels: at most kChannelCount, stored inline (the filter's inner
+/// loop allocates nothing).
+using ChannelVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kChannelCount, 1>;
 /// The name of channel c: a state's or a reading column's.
 const char* channel_name(int channel);
 
@@ -70,7 +73,7 @@ class KalmanLog {
 
  private:
   /// The used channels at state x; the accelerometer's under the voltages and load before.
-  Eigen::VectorXd measure(const Plant& plant, const State& x, const Input& u_before,
+  ChannelVector measure(const Plant& plant, const State& x, const Input& u_before,
                           const ExternalLoad& load_before, bool with_accel) const;
   const IdentificationLog& log_;
   double imu_height_m_;
