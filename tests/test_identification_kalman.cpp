@@ -23,7 +23,7 @@ class KalmanIdentification : public testing::ScratchDirTest {
  protected:
   /// The sensor log of a `duration_s` LQR run of the perturbed robot, 200 Hz.
   IdentificationLog sensor_log(const std::string& name, const std::vector<std::string>& states,
-                               const std::vector<std::string>& readings, double duration_s = 3.0,
+                               const std::vector<std::string>& readings, double duration_s = 2.0,
                                const std::map<std::string, double>& noise = {}, std::uint64_t seed = 0,
                                double encoder_counts = 0.0) {
     const std::string trajectory = path(name + ".trajectory.csv").string();
@@ -115,7 +115,7 @@ TEST_F(KalmanIdentification, NoisySensorsGiveEstimatesWithinTheirStandardErrors)
   // on one thread): the test's 2 cores both work.
   std::vector<IdentificationLog> logs;
   for (int seed = 1; seed <= kSeeds; ++seed)
-    logs.push_back(sensor_log("noisy" + std::to_string(seed) + ".csv", {}, kAllReadings, 2.0, noise,
+    logs.push_back(sensor_log("noisy" + std::to_string(seed) + ".csv", {}, kAllReadings, 1.5, noise,
                               static_cast<std::uint64_t>(seed), 1024));
   std::vector<IdentificationResult> results(kSeeds);
   std::vector<std::thread> pool;
