@@ -228,6 +228,7 @@ PredictionFit prediction_fit(const IdentificationProblem& problem, const RobotPa
 }
 
 State initial_state_estimate(const IdentificationProblem& problem, const IdentificationLog& log) {
+  refuse_play(problem.nominal, log.source);
   IdentificationProblem at = problem;
   at.predictor = "kalman";
   const Predictor predictor = make_predictor(at, {&log});
