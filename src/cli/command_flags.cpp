@@ -28,8 +28,6 @@ const Flag kArrayOut{"-o", "FILE", "write the output here (atomically) instead o
 const Flag kLogImuHeight{"--log-imu-height", "M", "the IMU's height above the axle, m: needed for a log's accel_* columns"};
 const Flag kDelay{"--delay", "D", "extra measurement delay of the sampled loop, s (at most 100 control periods)"};
 
-/// The region-of-attraction and robustness commands (twip/analysis/region_of_attraction.hpp,
-/// robust_stability.hpp).
 /// The commands that read a robot's logs: identify, compare (docs/identification.md).
 void add_log_commands(std::map<std::string, CommandFlags>& t) {
   t["identify"] = {{model_flag(), kParams, kSet,
@@ -53,6 +51,8 @@ void add_log_commands(std::map<std::string, CommandFlags>& t) {
                   kModelOptionFlags | kControllerFlags};
 }
 
+/// The region-of-attraction and robustness commands (twip/analysis/region_of_attraction.hpp,
+/// robust_stability.hpp).
 void add_analysis_commands(std::map<std::string, CommandFlags>& t) {
   t["roa"] = {{model_flag(), kParams, kSet,
                {"--ray", "KEY=VALUE,...", "a ray of initial states a*(direction by state name) (default: pitch; pitch,pitch_rate = 1,-3; v; pitch,v = 1,-2)", true},

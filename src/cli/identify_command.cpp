@@ -76,7 +76,6 @@ int identify_command(int argc, char** argv, std::ostream& info) {
   problem.nominal = robot_from(a);
   problem.options = model_options_from(a, {problem.model});
   problem.fit_keys = split_keys(a.get("--fit"));
-  problem.source = "command line";
   problem.threads = usable_cpus();
   if (a.has("--predictor")) problem.predictor = a.get("--predictor");
   problem.imu_height_m = imu_height_from(a);

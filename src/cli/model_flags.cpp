@@ -1,13 +1,14 @@
-#include <limits>
 #include "model_flags.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <optional>
 
 #include "../experiment/file/experiment_schema.hpp"
 #include "twip/errors.hpp"
 #include "twip/experiment/experiment.hpp"
 #include "twip/format.hpp"
+#include "twip/identification/log.hpp"
 #include "twip/io/robot_file.hpp"
 
 namespace twip::cli {
@@ -95,10 +96,9 @@ ModelOptions model_options_from(const Args& args, const std::vector<std::string>
 }
 
 double imu_height_from(const Args& args) {
-  const double h = args.number("--log-imu-height", std::numeric_limits<double>::quiet_NaN());
-  if (args.has("--log-imu-height") && !(h > 0))
-    throw input_error("command line", "--log-imu-height", args.get("--log-imu-height"), "must be > 0 (m above the axle)");
-  return h;
+  return args.has("--log-imu-height")
+             ? checked_imu_height(args.number("--log-imu-height", 0.0), "command line", "--log-imu-height")
+             : std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace twip::cli

@@ -215,9 +215,7 @@ PredictionFit prediction_fit(const IdentificationProblem& problem, const RobotPa
   at.nominal = robot;
   const Predictor predictor = make_predictor(at, {&log});
   const InitialStates fitted = fit_initial_states(predictor, at, log.source);
-  const Eigen::VectorXd& r = fitted.residual;
-  const Weights& weight = fitted.weight;
-  const Weights rms = channel_rms(predictor, r, weight), change = predictor.change_rms();
+  const Weights rms = channel_rms(predictor, fitted.residual, fitted.weight), change = predictor.change_rms();
   PredictionFit fit{log.source, {}, {}, predictor.clusters()};
   for (int c : predictor.channels()) {
     fit.channels.push_back(identification::channel_name(c));

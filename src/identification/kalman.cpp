@@ -231,8 +231,7 @@ bool KalmanLog::residuals(const Plant& plant, const ChannelWeights& weight, cons
   return x.allFinite();
 }
 
-ChannelWeights KalmanLog::change_rms() const {
-  ChannelWeights sum{}, count{};
+void KalmanLog::add_changes(ChannelWeights& sum, ChannelWeights& count) const {
   for (size_t k = 1; k < log_.t_s.size(); ++k)
     if (residual_row_[k])
       for (int c : channels_) {
@@ -240,8 +239,6 @@ ChannelWeights KalmanLog::change_rms() const {
         sum[static_cast<size_t>(c)] += d * d;
         count[static_cast<size_t>(c)] += 1;
       }
-  for (size_t c = 0; c < sum.size(); ++c) sum[c] = count[c] > 0 ? std::sqrt(sum[c] / count[c]) : 0.0;
-  return sum;
 }
 
 }  // namespace twip::identification

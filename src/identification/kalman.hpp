@@ -43,13 +43,12 @@ inline constexpr double kSettle_s = 0.5;
 /// One log's filter: which channels it uses and where its residual entries go.
 class KalmanLog {
  public:
-  /// The channels used: the logged states and readings (the accelerometer's only with
-  /// `imu_height_m` finite). Throws InputError naming the log when its channels leave v,
-  /// pitch, pitch_rate or heading_rate undetermined (the linearization's observability about
-  /// upright rest on `plant`), or when it logs the accelerometer without an IMU height.
+  /// The channels used: every logged state and reading. Throws InputError naming the log when
+  /// its channels leave v, pitch, pitch_rate or heading_rate undetermined (the linearization's
+  /// observability about upright rest on `plant`), or when it logs the accelerometer and
+  /// `imu_height_m` is not finite.
   KalmanLog(const IdentificationLog& log, const Plant& plant, double imu_height_m, long first_entry);
   long entries() const { return static_cast<long>(entry_channel_.size()); }
-  long first_entry() const { return first_entry_; }
   /// The channel of each entry, and where each row's entries start (rows are the clusters).
   const std::vector<int>& entry_channels() const { return entry_channel_; }
   const std::vector<long>& row_starts() const { return row_start_; }
@@ -63,13 +62,14 @@ class KalmanLog {
   /// other components as guessed.
   State initial_state(const double* scaled_x0) const;
   /// The filter through the log on `plant` from the initial state `scaled_x0` (initial_states()
-  /// order, divided by kPriorStd): residual[first_entry() + e] = innovation / weight, with the
+  /// order, divided by kPriorStd): residual[first_entry + e] = innovation / weight, with the
   /// measurement noise variance of channel c taken as weight[c]^2. False when the prediction
   /// or the covariance is not finite.
   bool residuals(const Plant& plant, const ChannelWeights& weight, const double* scaled_x0,
                  double* residual) const;
-  /// RMS of each used channel's measured change from row to row (the NRMSE denominator).
-  ChannelWeights change_rms() const;
+  /// Adds each used channel's squared measured changes from row to row over the residual rows
+  /// to sum[c], and their count to count[c] (for the NRMSE denominator).
+  void add_changes(ChannelWeights& sum, ChannelWeights& count) const;
 
  private:
   /// The used channels at state x; the accelerometer's under the voltages and load before.

@@ -236,6 +236,12 @@ const std::array<LogReadingColumn, kReadingCount>& log_reading_columns() {
   return columns;
 }
 
+double checked_imu_height(double height_m, const std::string& source, const std::string& key) {
+  if (!(height_m > 0) || !std::isfinite(height_m))
+    throw input_error(source, key, format_number(height_m), "must be > 0 (m above the axle)");
+  return height_m;
+}
+
 void require_imu_height(const IdentificationLog& log, double imu_height_m) {
   if (std::isfinite(imu_height_m)) return;
   for (int c = kAccelX; c <= kAccelZ; ++c)

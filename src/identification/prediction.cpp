@@ -10,8 +10,11 @@
 
 namespace twip::identification {
 
-State predict_interval(const Plant& plant, const State& y0, const Input& u0, const Input& u1, double dt_s,
-                       const ExternalLoad& load) {
+State predict_log_interval(const Plant& plant, const IdentificationLog& log, size_t k, const State& y0) {
+  const Input& u0 = log.voltages[k];
+  const Input& u1 = interval_end_voltages(log, k);
+  const ExternalLoad load = load_of_row(log, k);
+  const double dt_s = log.t_s[k + 1] - log.t_s[k];
   const int n = std::max(1, static_cast<int>(std::ceil(dt_s / kMaxSubstep_s - 1e-9)));
   const double h = dt_s / n;
   const auto u = [&](double i) { return Input(u0 + (u1 - u0) * (i / n)); };  // at substep i (fractional)
@@ -24,11 +27,6 @@ State predict_interval(const Plant& plant, const State& y0, const Input& u0, con
     y += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
   return y;
-}
-
-State predict_log_interval(const Plant& plant, const IdentificationLog& log, size_t k, const State& y0) {
-  return predict_interval(plant, y0, log.voltages[k], interval_end_voltages(log, k), log.t_s[k + 1] - log.t_s[k],
-                          load_of_row(log, k));
 }
 
 Predictor::Predictor(std::string model, ModelOptions options, const RobotParams& nominal,
@@ -83,8 +81,6 @@ void Predictor::predict_range(const Plant& plant, const ChannelWeights& weight, 
   }
 }
 
-long Predictor::initial_state_count() const { return static_cast<long>(initial_guess().size()); }
-
 std::vector<double> Predictor::initial_guess() const {
   std::vector<double> out;
   for (const KalmanLog& k : kalman_) {
@@ -137,14 +133,7 @@ ChannelWeights Predictor::change_rms() const {
         sum[c] += d * d;
         count[c] += 1;
       }
-  for (const KalmanLog& k : kalman_) {
-    const ChannelWeights rms = k.change_rms();
-    const long rows = static_cast<long>(k.row_starts().size());
-    for (int c : k.channels()) {
-      sum[static_cast<size_t>(c)] += rms[static_cast<size_t>(c)] * rms[static_cast<size_t>(c)] * static_cast<double>(rows);
-      count[static_cast<size_t>(c)] += static_cast<double>(rows);
-    }
-  }
+  for (const KalmanLog& k : kalman_) k.add_changes(sum, count);
   for (size_t c = 0; c < sum.size(); ++c) sum[c] = count[c] > 0 ? std::sqrt(sum[c] / count[c]) : 0.0;
   return sum;
 }

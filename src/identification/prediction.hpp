@@ -21,11 +21,8 @@ namespace twip::identification {
 /// step choices are not).
 inline constexpr double kMaxSubstep_s = 1e-3;
 
-/// The state at t0 + dt from y0 by RK4 on plant.derivative_at, the voltages going linearly
-/// from u0 to u1 over the interval (u1 = u0: held) and `load` held.
-State predict_interval(const Plant& plant, const State& y0, const Input& u0, const Input& u1, double dt_s,
-                       const ExternalLoad& load = {});
-/// Interval k of `log` predicted from `y0` with its voltages (held or linear) and load.
+/// Interval k of `log` predicted from `y0` by RK4 on plant.derivative_at, with its voltages
+/// (held, or linear from row k's to row k + 1's: the log's voltage_hold) and load.
 State predict_log_interval(const Plant& plant, const IdentificationLog& log, size_t k, const State& y0);
 
 /// Which predictor a log gets (IdentificationProblem::predictor, identification_predictors()).
@@ -52,8 +49,7 @@ class Predictor {
   /// The channels of any entry, ascending.
   const std::vector<int>& channels() const { return channels_; }
   /// The Kalman logs' initial states, estimated with the keys (KalmanLog::initial_states(),
-  /// log after log): their count and starting values (scaled).
-  long initial_state_count() const;
+  /// log after log): their starting values (scaled).
   std::vector<double> initial_guess() const;
   /// The first state of the first Kalman log for the scaled initial states `scaled_x0`
   /// (initial_guess()'s layout). Requires a Kalman log.

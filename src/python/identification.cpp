@@ -9,8 +9,6 @@
 #include "controllers.hpp"
 #include "scenario.hpp"
 #include "twip/cpu_count.hpp"
-#include "twip/errors.hpp"
-#include "twip/format.hpp"
 #include "twip/identification/compare.hpp"
 #include "twip/identification/identify.hpp"
 #include "twip/models/models.hpp"
@@ -49,9 +47,8 @@ py::dict result_of(const IdentificationResult& r) {
 
 /// log_imu_height= (m, > 0) for a log's accelerometer columns; NaN when None.
 double imu_height_of(const std::optional<double>& imu_height, const std::string& source) {
-  if (!imu_height) return std::numeric_limits<double>::quiet_NaN();
-  if (!(*imu_height > 0)) throw input_error(source, "log_imu_height", format_number(*imu_height), "must be > 0 (m above the axle)");
-  return *imu_height;
+  return imu_height ? checked_imu_height(*imu_height, source, "log_imu_height")
+                    : std::numeric_limits<double>::quiet_NaN();
 }
 
 py::dict identify_logs(const std::string& model, const std::optional<RobotParams>& params,

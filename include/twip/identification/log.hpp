@@ -117,6 +117,10 @@ inline ExternalLoad load_of_row(const IdentificationLog& log, size_t k) {
   return log.loads.empty() ? ExternalLoad{} : log.loads[k];
 }
 
+/// A given IMU height above the axle (m) for a log's accelerometer columns: `height_m` when
+/// > 0, else InputError(source, key, value, "must be > 0"). One rule for every front end.
+double checked_imu_height(double height_m, const std::string& source, const std::string& key);
+
 /// Throws InputError naming the log and its first accelerometer column when the log has one
 /// and `imu_height_m` is not finite: the specific force depends on the IMU's height.
 void require_imu_height(const IdentificationLog& log, double imu_height_m);
