@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../src/analysis/exact_planar.hpp"
+#include "roa_support.hpp"
 #include "test_support.hpp"
 #include "twip/analysis/region_of_attraction.hpp"
 #include "twip/analysis/roa_certificate.hpp"
@@ -16,6 +17,9 @@
 
 namespace twip {
 namespace {
+
+using testing::paper_lqr_loop;
+using testing::paper_lqr_on_exact;
 
 RobotParams perturbed(int k) {
   RobotParams p = paper_robot_params();
@@ -57,20 +61,6 @@ TEST(RoaCertificate, ClosedFormIsExactsStraightMotion) {
   }
 }
 
-RunSpecification paper_lqr_on_exact(const std::string& type = "lqr") {
-  RunSpecification run;
-  run.model = "exact";
-  run.robot = paper_robot_params();
-  run.controller.type = run.controller.label = type;
-  run.controller.options.saturation_V = 12.0;
-  return run;
-}
-
-CertificateLoop paper_lqr_loop() {
-  const RecoverySimulator sim(paper_lqr_on_exact(), RecoveryCriterion{});
-  return certificate_loop(sim.spec(), sim.designed());
-}
-
 const std::array<double, 4> kScale{0.3, 0.3, 0.1, 1.0};  // one of default_scales()
 
 // The controller's gain structure makes the subspace invariant (V_R = V_L there); what the
@@ -95,9 +85,19 @@ TEST(RoaCertificate, CoversStaticSymmetricFeedbackOnExactAndRefusesTheRest) {
   };
   refused(paper_lqr_on_exact("pismc"), "pismc");
   refused(paper_lqr_on_exact("lqg"), "lqg");
-  RunSpecification sampled = paper_lqr_on_exact();
-  sampled.controller.options.sample_period_s = 0.01;
-  refused(sampled, "control_dt");
+  RunSpecification delayed = paper_lqr_on_exact();  // sampled is covered, a delay is not
+  delayed.controller.options.sample_period_s = 0.01;
+  delayed.scenario.scenario.measurement.delay_s = 0.005;
+  refused(delayed, "measurement delay");
+  RunSpecification noisy = paper_lqr_on_exact();
+  noisy.controller.options.sample_period_s = 0.01;
+  noisy.scenario.scenario.measurement.noise_std[kPitch] = 1e-3;
+  refused(noisy, "measurement noise");
+  // At 30 ms the straight-motion loop is still stable but the heading loop is not (the
+  // pitch ray's outer limit is ~5e-8 rad: rounding's asymmetry grows): no region to certify.
+  RunSpecification slow = paper_lqr_on_exact();
+  slow.controller.options.sample_period_s = 0.03;
+  refused(slow, "not stable");
   RunSpecification reduced = paper_lqr_on_exact();
   reduced.model = "reduced";
   refused(reduced, "model");
@@ -155,7 +155,8 @@ TEST(RoaCertificate, CertifiedExtentsRecoverInSimulation) {
 }
 
 // `twip roa --certify-level` runs the same test: a level that holds a falling state is not
-// proven, a small one is; --certify on a sampled loop is refused before any simulation.
+// proven, a small one is; --certify on a loop without a region (30 ms: heading unstable) is
+// refused before any simulation.
 TEST(RoaCertificate, CommandLineTestsTheGivenLevel) {
   using testing::run_cli;
   const auto dir = std::filesystem::temp_directory_path();
@@ -176,10 +177,10 @@ TEST(RoaCertificate, CommandLineTestsTheGivenLevel) {
   EXPECT_FALSE(large["proven"].get<bool>());
   EXPECT_EQ(large["rejected_level"].get<double>(), 0.5);
   const auto bad = run_cli({"roa", "--model", "exact", "--controller", "lqr", "--control-dt",
-                            "0.01", "--certify"},
+                            "0.03", "--certify"},
                            dir);
   EXPECT_EQ(bad.exit_code, 2) << testing::describe(bad);
-  EXPECT_NE(bad.err.find("control_dt"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("control_dt 0.03"), std::string::npos) << bad.err;
 }
 
 }  // namespace

@@ -208,7 +208,7 @@ nlohmann::json analyse_roa(const RecoverySimulator& sim, const RoaAnalysis& a, i
     request.rays.clear();
     for (const State& d : a.rays)
       if (const auto straight = straight_motion_ray(d)) request.rays.push_back(*straight);
-    out["certificate"] = certificate_json(certify_roa(*loop, request), outer);
+    out["certificate"] = certificate_json(certify_roa(*loop, request, jobs), outer);
   } else if (!note.empty()) {
     out["certificate_note"] = note;
   }

@@ -6,10 +6,11 @@
 // f(x) = (1/rho) int_0^rho J(tau T w) dtau x, J the closed loop's Jacobian (where the
 // saturation is at its kink the segment has measure zero; an enclosure over a set straddling
 // the kink uses the slope hull [0, 1]). Splitting [0, rho_hi] into shells j of width h,
-//   V'(x) = 2 x^T P f(x) <= rho h sum_{shells j below rho} phi_j   (the last one partially),
+//   V'(x) = 2 x^T P f(x) <= rho sum_{shells j below rho} h_j phi_j   (the last one partially),
 //   phi_j = max over w in W and J in [J_j] of 2 (P T w)^T J (T w),
 // [J_j] the interval Jacobian over the shell's box {tau T w}. The bracket is linear in rho
-// within a shell, so V' < 0 on the whole segment iff every partial sum phi_1 + ... + phi_k < 0.
+// within a shell, so V' < 0 on the whole segment iff every partial sum h_1 phi_1 + ... +
+// h_k phi_k < 0.
 // phi_j is bounded as w^T M_c w + 2 (P T w)^T (J_j - J_c) (T w) with J_c the closed-loop
 // matrix at the origin and M_c = 2 T^T P J_c T ~ -T^T Q T: the part that is negative
 // definite is evaluated in the centered form (no cancellation of large terms), only the
@@ -24,57 +25,15 @@
 #include <Eigen/Eigenvalues>
 
 #include "exact_planar.hpp"
+#include "roa_boxes.hpp"
+#include "roa_sampled.hpp"
 #include "twip/analysis/roa_certificate.hpp"
 
 namespace twip {
 namespace {
 
 using interval::Interval;
-using Vec = std::array<Interval, 4>;
-using Mat = std::array<std::array<Interval, 4>, 4>;
-
-Mat point_matrix(const Eigen::Matrix4d& a) {
-  Mat m;
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) m[i][j] = Interval(a(i, j));
-  return m;
-}
-/// The product of two interval matrices, every rounding enclosed.
-Mat product(const Mat& a, const Mat& b) {
-  Mat m;
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) {
-      Interval s(0.0);
-      for (int k = 0; k < 4; ++k) s += a[i][k] * b[k][j];
-      m[i][j] = s;
-    }
-  return m;
-}
-/// M w for an interval matrix M and an interval vector w.
-Vec apply(const Mat& m, const Vec& w) {
-  Vec r;
-  for (int i = 0; i < 4; ++i) {
-    Interval s(0.0);
-    for (int k = 0; k < 4; ++k) s += m[i][k] * w[k];
-    r[i] = s;
-  }
-  return r;
-}
-
-/// w^T M w over the box W in the centered form w = w0 + delta.
-Interval quadratic_form(const Mat& m, const Vec& w) {
-  std::array<double, 4> w0;
-  Vec delta;
-  for (int i = 0; i < 4; ++i) w0[i] = w[i].mid(), delta[i] = w[i] - Interval(w0[i]);
-  Interval at_centre(0.0), linear(0.0), square(0.0);
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) {
-      at_centre += m[i][j] * (Interval(w0[i]) * Interval(w0[j]));
-      linear += (m[i][j] + m[j][i]) * (Interval(w0[i]) * delta[j]);
-      square += m[i][j] * (i == j ? interval::sqr(delta[i]) : delta[i] * delta[j]);
-    }
-  return at_centre + linear + square;
-}
+using namespace roa_boxes;  // Vec, Mat and the shared proofs
 
 using P1 = planar::Dual<double, 1>;
 
@@ -94,45 +53,6 @@ struct Problem {
   int shells;
   double mu = 0.0;  ///< proven: w^T Mc w <= -mu |w|^2 for every w (Mc's enclosure included)
 };
-
-/// True when every symmetric matrix in the enclosure S is positive definite: the interval
-/// LDL^T factorization without pivoting has positive pivots (each point matrix's exact pivots
-/// lie inside the computed ones).
-bool positive_definite(const Mat& S) {
-  Mat l{};
-  std::array<Interval, 4> d;
-  for (int k = 0; k < 4; ++k) {
-    Interval pivot = S[k][k];
-    for (int j = 0; j < k; ++j) pivot -= interval::sqr(l[k][j]) * d[j];
-    if (!pivot.positive()) return false;
-    d[k] = pivot;
-    for (int i = k + 1; i < 4; ++i) {
-      Interval e = S[i][k];
-      for (int j = 0; j < k; ++j) e -= l[i][j] * l[k][j] * d[j];
-      l[i][k] = e / pivot;
-    }
-  }
-  return true;
-}
-
-/// The largest mu (within 0.1 %) proven by positive_definite(-(Mc + Mc^T)/2 - mu I); 0 when
-/// none is (then Jc is not stable in this V and nothing is proven).
-double proven_decay(const Mat& Mc) {
-  Mat S;
-  Eigen::Matrix4d mid;
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) {
-      S[i][j] = Interval(-0.5) * (Mc[i][j] + Mc[j][i]);
-      mid(i, j) = S[i][j].mid();
-    }
-  double mu = 0.999 * Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(mid).eigenvalues()[0];
-  for (int attempt = 0; attempt < 60 && mu > 0.0; ++attempt, mu *= 0.9) {
-    Mat shifted = S;
-    for (int i = 0; i < 4; ++i) shifted[i][i] -= Interval(mu);
-    if (positive_definite(shifted)) return mu;
-  }
-  return 0.0;
-}
 
 /// The open loop's Jacobian at upright rest in doubles: rows v', pitch'' of A by the state and
 /// of B by the common voltage u.
@@ -159,12 +79,7 @@ double point_vdot(const Problem& p, const Eigen::Vector4d& x) {
 Problem make_problem(const CertificateLoop& loop, const Eigen::Matrix4d& P, double c, int shells) {
   Problem p{planar::Coefficients<Interval>(loop.robot), planar::Coefficients<double>(loop.robot),
             loop.saturation_V, loop.K4, P, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, c, shells};
-  const Eigen::LLT<Eigen::Matrix4d> llt(P);
-  if (llt.info() != Eigen::Success) throw std::invalid_argument("P is not positive definite");
-  const Eigen::Matrix4d L = llt.matrixL();
-  // T is any invertible matrix near L^-T: the enclosures below use T as it is, so its own
-  // rounding only makes G = T^T P T slightly different from I, which G_i encloses.
-  p.T = L.transpose().triangularView<Eigen::Upper>().solve(Eigen::Matrix4d::Identity());
+  p.T = unit_coordinates(P);
   origin_jacobian(p.point_coefficients, p.A, p.B);
   // Jc = A - B K4 (closed loop at the origin) in doubles; R encloses its rounding residual.
   p.Jc = Eigen::Matrix4d::Zero();
@@ -221,14 +136,8 @@ Interval deviation_term(const Problem& p, Interval tau, const Vec& a, const Vec&
 /// A state of the level set where V' >= 0 along the box's centre direction, if the shells'
 /// radii find one.
 std::optional<Eigen::Vector4d> counterexample(const Problem& p, const Vec& W) {
-  Eigen::Vector4d w0;
-  for (int i = 0; i < 4; ++i) w0[i] = W[i].mid();
-  const Eigen::Vector4d direction = p.T * w0;
-  const double rho_max = std::sqrt(p.c / direction.dot(p.P * direction));
-  for (int k = 1; k <= p.shells; ++k) {
-    const Eigen::Vector4d x = rho_max * (static_cast<double>(k) / p.shells) * direction;
-    if (x.dot(p.P * x) <= p.c && point_vdot(p, x) >= 0.0) return x;
-  }
+  for (const Eigen::Vector4d& x : centre_states(p.T, p.P, p.c, p.shells, W))
+    if (point_vdot(p, x) >= 0.0) return x;
   return std::nullopt;
 }
 
@@ -236,7 +145,7 @@ std::optional<Eigen::Vector4d> counterexample(const Problem& p, const Vec& W) {
 bool proven_on(const Problem& p, const Vec& W) {
   const Interval q = quadratic_form(p.G_i, W);  // V(T w) = w^T G w
   if (!(q.lo > 0.0)) return false;
-  const double rho_hi = interval::up(std::sqrt((Interval(p.c) / Interval(q.lo)).hi));
+  const double rho_hi = radius_bound(p.c, q);
   const Vec b = apply(p.T_i, W), a = apply(p.PT_i, W);
   Interval kw(0.0);
   for (int j = 0; j < 4; ++j) kw += p.minus_KT[j] * W[j];
@@ -250,7 +159,10 @@ bool proven_on(const Problem& p, const Vec& W) {
   double below = 0.0;
   for (int j = 1; j <= p.shells; ++j) {
     const double above = j == p.shells ? rho_hi : rho_hi * j / p.shells;
-    partial += centre + deviation_term(p, Interval(below, above), a, b, kw);
+    // h_j phi_j, h_j = the shell's width with its rounding enclosed (the shells' double
+    // bounds are not exactly equal-width; the sum is over widths, not a count)
+    partial += (Interval(above) - Interval(below)) *
+               (centre + deviation_term(p, Interval(below, above), a, b, kw));
     if (!partial.negative()) return false;
     below = above;
   }
@@ -261,39 +173,10 @@ bool proven_on(const Problem& p, const Vec& W) {
 
 LevelTest test_level(const CertificateLoop& loop, const Eigen::Matrix4d& P, double c,
                      const BranchAndBound& bb) {
+  if (loop.sample_period_s > 0.0) return test_sampled_level(loop, P, c, bb);
   const Problem p = make_problem(loop, P, c, bb.shells);
-  std::vector<Vec> stack;
-  for (int k = 0; k < 4; ++k)
-    for (const double side : {-1.0, 1.0}) {
-      Vec W;
-      W.fill(Interval(-1.0, 1.0));
-      W[k] = Interval(side);
-      stack.push_back(W);
-    }
-  LevelTest t;
-  while (!stack.empty()) {
-    if (t.boxes >= bb.max_boxes) return t;  // undecided
-    const Vec W = stack.back();
-    stack.pop_back();
-    ++t.boxes;
-    if (proven_on(p, W)) continue;
-    if (const auto x = counterexample(p, W)) {
-      t.verdict = LevelVerdict::refuted;
-      t.counterexample = *x;
-      return t;
-    }
-    int widest = 0;
-    for (int i = 1; i < 4; ++i)
-      if (W[i].width() > W[widest].width()) widest = i;
-    const double mid = W[widest].mid();
-    Vec lower = W, upper = W;
-    lower[widest].hi = mid;
-    upper[widest].lo = mid;
-    stack.push_back(lower);
-    stack.push_back(upper);
-  }
-  t.verdict = LevelVerdict::proven;
-  return t;
+  return branch_and_bound([&](const Vec& W) { return proven_on(p, W); },
+                          [&](const Vec& W) { return counterexample(p, W); }, bb.max_boxes);
 }
 
 const char* to_string(LevelVerdict v) {

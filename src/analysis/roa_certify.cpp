@@ -5,6 +5,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "twip/analysis/region_of_attraction.hpp"
 #include "twip/analysis/roa_certificate.hpp"
 #include "twip/controllers/state_feedback.hpp"
 #include "twip/design/control_design.hpp"
@@ -30,13 +31,18 @@ namespace {
 void require_covered_controller(const RunSpecification& spec, const DesignedController& d) {
   const std::string& source = spec.site.source;
   const ControllerSpec& c = spec.controller;
-  const std::string kinds = "the certificate covers continuous static state feedback (lqr, pp, gains)";
+  const std::string kinds =
+      "the certificate covers static state feedback (lqr, pp, gains), continuous or sampled";
   if (c.type != "lqr" && c.type != "pp" && c.type != "gains")
     throw input_error(source, "controller", c.type,
                       "has a state of its own, an observer or sensors: " + kinds);
-  if (c.options.sample_period_s != 0.0)
-    throw input_error(source, "control_dt", format_number(c.options.sample_period_s),
-                      "a sampled loop (the hold is not enclosed): " + kinds);
+  const Measurement& m = spec.scenario.scenario.measurement;
+  if (m.delay_s != 0.0)
+    throw input_error(source, "measurement delay", format_number(m.delay_s),
+                      "the certificate's sampled loop holds the state sampled at t_k without delay");
+  if (m.active())
+    throw input_error(source, "measurement noise", "set",
+                      "the certificate is about the noise-free loop");
   if (d.trim || !c.options.reference.points.empty())
     throw input_error(source, "design point / reference", c.label,
                       "the certificate is about upright rest: no trim, no reference");
@@ -74,18 +80,38 @@ CertificateLoop certificate_loop(const RunSpecification& spec, const DesignedCon
     throw input_error(source, "controller", spec.controller.label,
                       "the gains of V_R and V_L differ in s, v, pitch or pitch_rate: straight "
                       "motion is not invariant, the 4-state certificate does not apply");
-  return {spec.robot, *K4, spec.controller.options.saturation_V};
+  // The proof is on the straight-motion subspace; it is a region of attraction of the whole
+  // loop only if the subspace attracts: the heading loop must be stable too (at 30 ms twip's
+  // default LQR keeps pitch stable and loses heading, and the certificate alone would pass).
+  const double T = spec.controller.options.sample_period_s;
+  const LinearModel lin = ExactDynamics{spec.robot}.linearization();
+  const double rate = closed_loop_rate(lin.A, lin.B, d.K, T);
+  if (!(rate < 0.0))
+    throw input_error(source, "controller", spec.controller.label,
+                      "the linearized loop at upright rest is not stable (slowest rate " +
+                          format_number(rate) + " 1/s" +
+                          (T > 0.0 ? " at control_dt " + format_number(T) + " s" : "") +
+                          "): there is no region of attraction to certify");
+  return {spec.robot, *K4, spec.controller.options.saturation_V, T};
 }
 
 LyapunovCandidate lyapunov_candidate(const CertificateLoop& loop, const std::array<double, 4>& scale) {
   const LinearModel lin = ExactDynamics{loop.robot}.linearization();
   const Eigen::Vector4d B4 = lin.B.topRows<4>() * Eigen::Vector2d::Ones();  // V_R = V_L = u
-  const Eigen::Matrix4d A_cl = lin.A.topLeftCorner<4, 4>() - B4 * loop.K4;
+  const Eigen::Matrix4d A4 = lin.A.topLeftCorner<4, 4>();
   Eigen::Matrix4d Q = Eigen::Matrix4d::Zero();
   for (int i = 0; i < 4; ++i) Q(i, i) = 1.0 / (scale[i] * scale[i]);
-  const LyapunovResult r = lyap(A_cl, Q);
+  const double T = loop.sample_period_s;
+  LyapunovResult r;
+  if (T > 0.0) {  // the step's Stein equation with Q T: V's decrease per period ~ T V'
+    const Discretization d = discretize_zoh(A4, B4, T);
+    r = dlyap(d.Phi - d.Gamma * loop.K4, Q * T);
+  } else {
+    r = lyap(A4 - B4 * loop.K4, Q);
+  }
   if (!r.positive_definite)
-    throw InputError("the closed loop is not stable at upright rest: no Lyapunov function");
+    throw InputError(std::string("the ") + (T > 0.0 ? "sampled" : "closed") +
+                     " loop is not stable at upright rest: no Lyapunov function");
   LyapunovCandidate c;
   c.scale = scale;
   c.P = r.P;
@@ -159,7 +185,7 @@ double geometric_mean_extent(const CertifiedLevel& c) {
 
 }  // namespace
 
-RoaCertificate certify_roa(const CertificateLoop& loop, const CertifyRequest& request) {
+RoaCertificate certify_roa(const CertificateLoop& loop, const CertifyRequest& request, int jobs) {
   std::vector<std::array<double, 4>> scales = request.scales.empty() ? default_scales() : request.scales;
   if (request.level) scales.resize(1);
   for (const auto& s : scales)
@@ -167,7 +193,10 @@ RoaCertificate certify_roa(const CertificateLoop& loop, const CertifyRequest& re
       if (!(std::isfinite(v) && v > 0.0))
         throw InputError("certificate: scale: " + format_number(v) + ": must be a finite number > 0");
   RoaCertificate out;
-  for (const auto& s : scales) out.candidates.push_back(certify_candidate(loop, s, request));
+  out.candidates.resize(scales.size());
+  parallel_indices(static_cast<long>(scales.size()), jobs, [&](long k) {
+    out.candidates[k] = certify_candidate(loop, scales[k], request);
+  });
   for (size_t k = 1; k < out.candidates.size(); ++k)
     if (geometric_mean_extent(out.candidates[k]) > geometric_mean_extent(out.candidates[out.best]))
       out.best = static_cast<int>(k);

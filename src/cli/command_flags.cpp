@@ -68,7 +68,7 @@ void add_analysis_commands(std::map<std::string, CommandFlags>& t) {
                {"--stop-pitch", "RAD", "the fall limit: past it a run failed (default 1.2)"},
                {"--tolerance", "REL", "relative bisection tolerance of the ray limits (default 1e-3)"},
                {"--jobs", "N", "threads (default: the CPUs this process may use); same results for any N"},
-               {"--certify", "", "also the certified inner estimate: the largest Lyapunov level set proven (exact; lqr, pp, gains; continuous)"},
+               {"--certify", "", "also the certified inner estimate: the largest Lyapunov level set proven (exact; lqr, pp, gains; continuous, or sampled with --control-dt: the hold enclosed)"},
                {"--certify-level", "C", "test this level of V = x^T P x only (implies --certify; P from --certify-scale or the first default scaling)"},
                {"--certify-scale", "s=..,v=..,pitch=..,pitch_rate=..", "typical magnitudes for Q = diag(1/scale^2) of the Lyapunov equation (default: four built-in scalings, the best kept)"},
                {"--certify-boxes", "N", "branch-and-bound budget per level tested (default 20000)"},

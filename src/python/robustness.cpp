@@ -172,7 +172,8 @@ void bind_certify(py::module_& m) {
       "roa_certify",
       [](const std::string& model, const py::object& controller, const py::list& rays,
          const std::optional<RobotParams>& params, const std::optional<std::array<double, 4>>& scale,
-         const std::optional<double>& level, const py::object& boxes, const py::object& shells) {
+         const std::optional<double>& level, const py::object& boxes, const py::object& shells,
+         const py::object& jobs) {
         const std::string source = "twip.roa_certify";
         CertifyRequest request;
         for (const auto& ray : rays)
@@ -188,18 +189,19 @@ void bind_certify(py::module_& m) {
         RoaCertificate cert;
         {
           py::gil_scoped_release release;
-          cert = certify_roa(loop, request);
+          cert = certify_roa(loop, request, jobs_of(jobs, source));
         }
         return certified_dict(cert);
       },
       py::arg("model"), py::arg("controller"), py::arg("rays"), py::kw_only(),
       py::arg("params") = py::none(), py::arg("scale") = py::none(), py::arg("level") = py::none(),
-      py::arg("boxes") = 20000, py::arg("shells") = 16,
+      py::arg("boxes") = 20000, py::arg("shells") = 16, py::arg("jobs") = 1,
       "`twip roa --certify`: the largest certified level of V = x^T P x on exact's straight-motion "
       "subspace (s, v, pitch, pitch_rate) and its extent along each ray: {level, proven, extents, "
       "P, scale, boxes_at_level, boxes, level_tests, rejected_level, rejected_verdict, "
-      "candidates}. scale: typical magnitudes for Q (default: the built-in four); level: test "
-      "that level only.");
+      "candidates}. The controller's control_dt makes it the sampled loop's (V decreasing from "
+      "sample to sample). scale: typical magnitudes for Q (default: the built-in four); level: "
+      "test that level only; jobs: threads, one candidate scaling each (same numbers).");
 }
 
 void bind_volume(py::module_& m) {

@@ -49,6 +49,24 @@ def test_certificate_equals_the_clis():
         twip.roa_certify("exact", twip.LQR(saturation=12), [{"heading": 1}])
 
 
+def test_sampled_certificate_equals_the_clis():
+    # The controller's control_dt makes it the sampled loop's certificate (V from sample to
+    # sample); two threads give the one thread's numbers.
+    ours = twip.roa_certify("exact", twip.LQR(saturation=12, control_dt=0.005), [{"pitch": 1}],
+                            scale=[0.3, 0.3, 0.1, 1], boxes=500, jobs=2)
+    cli = json.loads(run_cli("roa", "--model", "exact", "--controller", "lqr", "--saturation", "12",
+                             "--control-dt", "0.005", "--ray", "pitch=1", "--certify",
+                             "--certify-scale", "s=0.3,v=0.3,pitch=0.1,pitch_rate=1",
+                             "--certify-boxes", "500", "--json", "--jobs", "1").stdout)["certificate"]
+    continuous = twip.roa_certify("exact", twip.LQR(saturation=12), [{"pitch": 1}],
+                                  scale=[0.3, 0.3, 0.1, 1], boxes=500)
+    assert ours["proven"] and ours["level"] == cli["level"]
+    assert ours["extents"][0] == cli["rays"][0]["certified_extent"]
+    assert not np.array_equal(ours["P"], continuous["P"])  # the Stein equation's P
+    with pytest.raises(ValueError, match="not stable"):
+        twip.roa_certify("exact", twip.LQR(saturation=12, control_dt=0.03), [{"pitch": 1}])
+
+
 def test_robust_margin_equals_the_clis():
     ours = twip.robust_margin(twip.LQR(), "com_height=0.07..0.57")
     cli = json.loads(run_cli("robustness", "--model", "exact", "--controller", "lqr",

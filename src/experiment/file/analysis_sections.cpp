@@ -162,7 +162,7 @@ const schema::Section<RoaStudy>& roa_keys() {
                           if (!(v > 0.0 && v < 1.0)) f.fail("must be in (0, 1)");
                         }),
       {"certify", "", "true: the certified inner estimate for each loop it covers (exact, "
-       "continuous static state feedback); the others say why not", false,
+       "static state feedback, continuous or sampled); the others say why not", false,
        [](const Field& f, R& r) { r.certify = f.boolean(); },
        [](const R& r) { return json(r.certify); }},
       {"slices", "", "[{axes, box, grid, rays}]: recovery maps (table below)", false, nullptr,
