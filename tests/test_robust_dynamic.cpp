@@ -5,11 +5,14 @@
 // nonlinear simulation beyond the destabilising point.
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include <gtest/gtest.h>
 #include <Eigen/Dense>
 
+#include "../src/analysis/robust_continuous.hpp"
 #include "../src/analysis/robust_polynomial.hpp"
+#include "../src/analysis/robust_sampled.hpp"
 #include "robust_grid.hpp"
 #include "twip/analysis/margins_output.hpp"
 #include "twip/analysis/region_of_attraction.hpp"
@@ -203,6 +206,79 @@ TEST(RobustDynamic, EnclosureHoldingAnUnstableLoopIsNotProven) {
   EXPECT_LT(pieces_proven(nominal + 1.01 * (point - nominal)), 64);
   EXPECT_FALSE(proven(point * (1 - 1e-9), nominal + 1.01 * (point - nominal)));
   EXPECT_EQ(pieces_proven(nominal + 0.9 * (point - nominal)), 64);
+}
+
+/// The loop polynomial at the request's varied parameters `p` (ranges' order), each a point
+/// enclosed (so the exact value lies inside) or an interval (the plain evaluation).
+robust::PolyN<interval::Interval> plain_polynomial(const RobustRequest& r,
+                                                   const std::vector<interval::Interval>& p) {
+  const robust::UprightEquations<interval::Interval> eq =
+      robust::upright_equations(robust::params_with(r, p));
+  if (!r.controller) {
+    const auto c = robust::characteristic_polynomial(eq, r.K);
+    return {c.begin(), c.end()};
+  }
+  const LinearCompensator c = r.controller->linear_part(0.0)->compensator;
+  return robust::closed_loop_polynomial(eq, c.A, c.B, c.C, c.D);
+}
+
+// The continuous proof's mean-value enclosure (robust_continuous.hpp) holds the polynomial of
+// every robot in its box: at 30 random robots of sub-boxes of three sizes inside five
+// parameters ±20 %, for static feedback (lqr, degree 6) and a compensator (pismc φ = 0.5,
+// degree 8), each robot's coefficients (evaluated in intervals at the point: the exact value
+// is inside) meet the enclosure; so do the 32 vertices. It lies inside the plain evaluation
+// and, on the smallest sub-boxes (1 % of the box), overestimates the range the samples reach
+// by at most a tenth of the plain one's overestimation (second order against first).
+TEST(RobustDynamic, MeanValueEnclosureHoldsEveryRobotOfItsBox) {
+  using interval::Interval;
+  const std::string vary =
+      "chassis_mass=±20%,com_height=±20%,chassis_pitch_inertia=±20%,motor_torque_constant=±20%,"
+      "motor_resistance=±20%";
+  ControllerSpec lqr;
+  lqr.type = lqr.label = "lqr";
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const ControllerSpec& spec : {lqr, pismc_spec()}) {
+    const RobustRequest r = request_for(spec, vary);
+    for (const double size : {1.0, 0.1, 0.01}) {
+      std::vector<Interval> box;  // a sub-box of [0.8, 1.2] x nominal, `size` of its width
+      for (const ParameterRange& range : r.ranges) {
+        const double p0 = r.nominal.*(find_robot_param(range.key)->member);
+        const double lo = 0.8 + 0.4 * (1.0 - size) * unit(rng);
+        box.emplace_back(p0 * lo, p0 * (lo + 0.4 * size));
+      }
+      std::optional<size_t> split;
+      const auto enclosure = robust::loop_polynomial(r, box, split);
+      const auto plain = plain_polynomial(r, box);
+      ASSERT_EQ(enclosure.size(), plain.size());
+      ASSERT_TRUE(split.has_value());
+      std::vector<double> lowest(plain.size(), INFINITY), highest(plain.size(), -INFINITY);
+      for (int sample = 0; sample < 32 + 30; ++sample) {  // the 32 vertices, then inside
+        std::vector<Interval> point;
+        for (size_t i = 0; i < box.size(); ++i)
+          point.emplace_back(sample < 32 ? ((sample >> i) & 1 ? box[i].hi : box[i].lo)
+                                         : box[i].lo + box[i].width() * unit(rng));
+        const auto at = plain_polynomial(r, point);
+        for (size_t k = 0; k < at.size(); ++k) {
+          EXPECT_LE(enclosure[k].lo, at[k].hi) << spec.type << " size " << size << " c" << k;
+          EXPECT_GE(enclosure[k].hi, at[k].lo) << spec.type << " size " << size << " c" << k;
+          lowest[k] = std::min(lowest[k], at[k].mid()), highest[k] = std::max(highest[k], at[k].mid());
+        }
+      }
+      for (size_t k = 0; k < plain.size(); ++k) {
+        EXPECT_GE(enclosure[k].lo, plain[k].lo);
+        EXPECT_LE(enclosure[k].hi, plain[k].hi);
+        const double reached = highest[k] - lowest[k];
+        if (!(size == 0.01 && reached > 1e-9 * interval::magnitude(plain[k]))) continue;
+        // Overestimation past the reached range (measured: lqr 2-5 % against the plain
+        // form's 110-490 %; pismc, whose reaching gain ~1e6 wraps the derivatives too,
+        // 1.5-1550 % against 26-104000 %).
+        const double mean_value = enclosure[k].width() / reached - 1.0;
+        EXPECT_LE(mean_value, 0.1 * (plain[k].width() / reached - 1.0)) << spec.type << " c" << k;
+        if (spec.type == "lqr") EXPECT_LE(mean_value, 0.1) << "c" << k;
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // parameter bisection and a brute-force grid; the destabilising point against the nonlinear
 // simulation; the command line.
 #include <cmath>
+#include <random>
 
 #include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
@@ -92,6 +93,28 @@ TEST(RobustStability, BoundsAgreeWithABruteForceGrid) {
   const RobustRequest r = lqr_request("com_height=±50%,motor_torque_constant=±50%");
   testing::expect_bounds_agree_with_grid(r, robust_margin(r), 24,
                                          [&](const RobotParams& p) { return loop_rate_at(r, p); });
+}
+
+// Five parameters at ±20 %: the continuous proof's mean-value form of the polynomial reaches
+// the 1 % gap (the plain interval evaluation stopped at a 50 % gap within the 400000-box
+// budget for lqr, and proved nothing for pp). The certified box holds no unstable loop among
+// its 32 vertices and 500 random points; the destabilising point is unstable.
+TEST(RobustStability, FiveParametersReachTheOnePercentGap) {
+  const RobustRequest r = lqr_request(
+      "chassis_mass=±20%,com_height=±20%,chassis_pitch_inertia=±20%,motor_torque_constant=±20%,"
+      "motor_resistance=±20%");
+  const RobustMargin m = robust_margin(r);
+  ASSERT_TRUE(m.lower_certified);
+  ASSERT_FALSE(m.max_scale_reached);
+  EXPECT_LE(m.upper - m.lower, 0.01 * m.upper);
+  EXPECT_GE(m.rate_at_point, 0.0);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int k = 0; k < 32 + 500; ++k) {
+    std::vector<double> w(5);
+    for (int i = 0; i < 5; ++i) w[i] = k < 32 ? ((k >> i) & 1 ? 1.0 : -1.0) : unit(rng);
+    EXPECT_LT(loop_rate_at(r, robot_at(r, w, m.lower)), 0.0) << k;
+  }
 }
 
 // Beyond the destabilising point the nonlinear loop diverges: the robot at 1.2 times the

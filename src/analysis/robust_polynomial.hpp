@@ -4,6 +4,7 @@
 // enclosures of the certified lower bound (robust_stability.cpp).
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -174,6 +175,15 @@ inline bool is_positive(double v) { return v > 0.0; }
 inline bool is_positive(const interval::Interval& v) { return v.positive(); }
 inline bool is_zero(double v) { return v == 0.0; }
 inline bool is_zero(const interval::Interval& v) { return v.lo == 0.0 && v.hi == 0.0; }
+/// A Dual (interval_dual.hpp) is zero when its value and every derivative are: a structural
+/// zero of the polynomial matrix, as for the point and interval evaluations.
+template <class D, class = decltype(std::declval<const D&>().d)>
+bool is_zero(const D& v) {
+  if (!is_zero(v.v)) return false;
+  for (int i = 0; i < v.n; ++i)
+    if (!is_zero(v.d[i])) return false;
+  return true;
+}
 
 /// A polynomial of any degree, c[0] + c[1] s + ...: the closed loop of a controller with a
 /// state of its own has degree 6 + nz.

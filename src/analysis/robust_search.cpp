@@ -6,8 +6,11 @@
 #include <limits>
 #include <optional>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
+#include "interval_dual.hpp"
+#include "robust_continuous.hpp"
 #include "robust_polynomial.hpp"
 #include "robust_sampled.hpp"
 #include "twip/analysis/robust_stability.hpp"
@@ -115,11 +118,11 @@ struct Enclosed {
   std::optional<robust::SampledController> sampled;  ///< set for sample_period_s > 0
 };
 
-/// Every point of the sub-box provably stable. Continuous: the Routh test on the interval
+/// Every point of the sub-box provably stable. Continuous: the Routh test (Kharitonov) on the
 /// enclosure of the characteristic polynomial, of degree 6 (static feedback) or 6 + nz (a
 /// compensator with a state, reading the state). Sampled: the Stein test on the enclosure of
 /// the loop's step matrix.
-/// `split`: for the sampled loop, the parameter to split when not proven (SampledProof).
+/// `split`: the parameter to split when not proven (the one widening the enclosure most).
 bool proven_stable(const Enclosed& e, const Coords& lo, const Coords& hi, double k,
                    std::optional<size_t>& split) {
   const RobustRequest& r = e.request;
@@ -132,15 +135,11 @@ bool proven_stable(const Enclosed& e, const Coords& lo, const Coords& hi, double
       split = proof.split;
       return proof.proven;
     }
-    const robust::UprightParams<Interval> p = robust::params_with(r, box);
-    if (!r.controller)
-      return robust::kharitonov_stable(
-          robust::characteristic_polynomial(robust::upright_equations(p), r.K));
-    const std::optional<LinearPart> part = r.controller->linear_part(0.0);
-    if (!part || part->sensors) return false;  // only loops that read the state are enclosed
-    const LinearCompensator& c = part->compensator;
-    return robust::kharitonov_stable(
-        robust::closed_loop_polynomial(robust::upright_equations(p), c.A, c.B, c.C, c.D));
+    if (r.controller) {
+      const std::optional<LinearPart> part = r.controller->linear_part(0.0);
+      if (!part || part->sensors) return false;  // only loops that read the state are enclosed
+    }
+    return robust::kharitonov_stable(robust::loop_polynomial(r, box, split));
   } catch (const std::domain_error&) {
     return false;  // a divisor interval held 0: not proven here, split further
   }
@@ -263,5 +262,53 @@ RobustMargin robust_margin(const RobustRequest& r) {
   if (m.max_scale_reached && m.lower > m.scale_limit) m.lower = m.scale_limit;
   return m;
 }
+
+namespace robust {
+
+// The continuous proof's enclosure (robust_continuous.hpp).
+PolyN<Interval> loop_polynomial(const RobustRequest& r, const std::vector<Interval>& box,
+                                std::optional<size_t>& split) {
+  std::optional<LinearCompensator> compensator;  // the controller's, fixed over the box
+  if (r.controller) compensator = r.controller->linear_part(0.0)->compensator;
+  const auto polynomial = [&](const auto& p) {
+    using T = typename std::decay_t<decltype(p.Mp)>;
+    const UprightEquations<T> eq = upright_equations(p);
+    if (!compensator) {
+      const Poly<T> c = characteristic_polynomial(eq, r.K);
+      return PolyN<T>(c.begin(), c.end());
+    }
+    const LinearCompensator& c = *compensator;
+    return closed_loop_polynomial(eq, c.A, c.B, c.C, c.D);
+  };
+  const auto count = static_cast<int>(box.size());
+  std::vector<Interval> centre;
+  std::vector<interval::Dual> over_box;
+  for (int i = 0; i < count; ++i) {
+    centre.emplace_back(box[i].mid());
+    over_box.push_back(interval::Dual::parameter(box[i], i, count));
+  }
+  PolyN<Interval> c = polynomial(params_with(r, centre));
+  const PolyN<interval::Dual> slopes = polynomial(params_with(r, over_box));
+  std::vector<double> widening(count, 0.0);
+  if (c.size() != slopes.size()) {  // a structural zero at the centre only: the plain form
+    c.assign(slopes.size(), Interval(0.0));
+    for (size_t k = 0; k < slopes.size(); ++k) c[k] = slopes[k].v;
+    return c;
+  }
+  for (size_t k = 0; k < c.size(); ++k) {
+    const double size = std::max(interval::magnitude(slopes[k].v), 1e-300);
+    for (int i = 0; i < count; ++i) {
+      const Interval term = slopes[k].d[i] * (box[i] - centre[i]);
+      c[k] += term;
+      widening[i] += term.width() / size;
+    }
+    c[k] = {std::max(c[k].lo, slopes[k].v.lo), std::min(c[k].hi, slopes[k].v.hi)};
+    if (c[k].lo > c[k].hi) c[k] = slopes[k].v;  // both enclose c(p): only rounding gets here
+  }
+  split = static_cast<size_t>(std::max_element(widening.begin(), widening.end()) - widening.begin());
+  return c;
+}
+
+}  // namespace robust
 
 }  // namespace twip
