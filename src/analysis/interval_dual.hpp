@@ -4,6 +4,7 @@
 // encloses the derivatives' ranges there, for the mean-value form f(p) in f(c) + sum_i
 // (p_i - c_i) [df/dp_i] of the sampled loop's enclosure (robust_sampled.cpp).
 #include <array>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -79,6 +80,22 @@ struct Eigen::NumTraits<twip::interval::Dual>
     : twip::interval::ScalarTraits<twip::interval::Dual, 16, 32> {};
 
 namespace twip::interval {
+
+/// The two evaluations of a mean-value form over a box of parameters (robust_search.cpp,
+/// robust_sampled.cpp): at its midpoint (points) and over the box with the derivatives seeded.
+struct MeanValuePoints {
+  std::vector<Interval> centre;
+  std::vector<Dual> over_box;
+};
+inline MeanValuePoints mean_value_points(const std::vector<Interval>& box) {
+  const auto count = static_cast<int>(box.size());
+  MeanValuePoints m;
+  for (int i = 0; i < count; ++i) {
+    m.centre.emplace_back(box[i].mid());
+    m.over_box.push_back(Dual::parameter(box[i], i, count));
+  }
+  return m;
+}
 
 inline double value_norm_upper(const Mat<Dual>& m) {
   return inf_norm_upper(m.unaryExpr([](const Dual& a) { return a.v; }));

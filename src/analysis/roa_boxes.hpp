@@ -56,6 +56,17 @@ inline Interval dot(const Vec& a, const Vec& b) {
   return s;
 }
 
+/// -K T (a row), every rounding enclosed: -K x = rho (-K T) w on the coordinates x = rho T w.
+inline Vec minus_gain_times(const Eigen::RowVector4d& K, const Mat& T) {
+  Vec r;
+  for (int j = 0; j < 4; ++j) {
+    Interval s(0.0);
+    for (int k = 0; k < 4; ++k) s += Interval(-K[k]) * T[k][j];
+    r[j] = s;
+  }
+  return r;
+}
+
 /// w^T M w over the box W in the centered form w = w0 + delta.
 inline Interval quadratic_form(const Mat& m, const Vec& w) {
   std::array<double, 4> w0;

@@ -96,11 +96,7 @@ Problem make_problem(const CertificateLoop& loop, const Eigen::Matrix4d& P, doub
   p.Mc_i = product(Tt_i, product(product(P_i, point_matrix(p.Jc)), p.T_i));
   for (auto& row : p.Mc_i)
     for (Interval& e : row) e = Interval(2.0) * e;
-  for (int j = 0; j < 4; ++j) {
-    Interval s(0.0);
-    for (int k = 0; k < 4; ++k) s += Interval(-loop.K4[k]) * p.T_i[k][j];
-    p.minus_KT[j] = s;
-  }
+  p.minus_KT = minus_gain_times(loop.K4, p.T_i);
   p.mu = proven_decay(p.Mc_i);
   return p;
 }
@@ -147,8 +143,7 @@ bool proven_on(const Problem& p, const Vec& W) {
   if (!(q.lo > 0.0)) return false;
   const double rho_hi = radius_bound(p.c, q);
   const Vec b = apply(p.T_i, W), a = apply(p.PT_i, W);
-  Interval kw(0.0);
-  for (int j = 0; j < 4; ++j) kw += p.minus_KT[j] * W[j];
+  const Interval kw = dot(p.minus_KT, W);
   // w^T Mc w: the centered form, or -mu |w|^2 (|w|^2 >= the sum of the smallest squares).
   Interval norm2(0.0);
   for (const Interval& wi : W) norm2 += interval::sqr(wi);

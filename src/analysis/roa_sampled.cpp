@@ -205,11 +205,7 @@ SampledProblem make_sampled_problem(const CertificateLoop& loop, const Eigen::Ma
     for (int j = 0; j < 4; ++j) step[i][j] -= p.P_i[i][j];
   p.Nc_i = product(Tt_i, product(step, p.T_i));
   p.PMcT_i = product(p.P_i, product(Mc_i, p.T_i));
-  for (int j = 0; j < 4; ++j) {
-    Interval s(0.0);
-    for (int k = 0; k < 4; ++k) s += Interval(-loop.K4[k]) * p.T_i[k][j];
-    p.minus_KT[j] = s;
-  }
+  p.minus_KT = minus_gain_times(loop.K4, p.T_i);
   p.mu = proven_decay(p.Nc_i);
   return p;
 }

@@ -189,14 +189,10 @@ SampledProof sampled_loop_proven_stable(const RobustRequest& r, const SampledCon
   // term is mapped to modal coordinates on its own, so a perturbation along one parameter
   // keeps its matrix structure instead of becoming a box of independent entries.
   const auto count = static_cast<int>(box.size());
-  std::vector<Interval> centre;
-  std::vector<interval::Dual> over_box;
-  for (int i = 0; i < count; ++i) {
-    centre.emplace_back(box[i].mid());
-    over_box.push_back(interval::Dual::parameter(box[i], i, count));
-  }
+  const interval::MeanValuePoints at = interval::mean_value_points(box);
+  const std::vector<Interval>& centre = at.centre;
   const IMatrix at_centre = closed_loop_enclosure(r, c, params_with(r, centre));
-  const interval::Mat<interval::Dual> slopes = closed_loop_enclosure(r, c, params_with(r, over_box));
+  const interval::Mat<interval::Dual> slopes = closed_loop_enclosure(r, c, params_with(r, at.over_box));
   const std::optional<Modal> modal = modal_coordinates(interval::midpoint(at_centre));
   auto to_modal = [&](const IMatrix& m) {
     return modal ? IMatrix(modal->V_inverse * IMatrix(m * modal->V)) : m;

@@ -281,14 +281,9 @@ PolyN<Interval> loop_polynomial(const RobustRequest& r, const std::vector<Interv
     return closed_loop_polynomial(eq, c.A, c.B, c.C, c.D);
   };
   const auto count = static_cast<int>(box.size());
-  std::vector<Interval> centre;
-  std::vector<interval::Dual> over_box;
-  for (int i = 0; i < count; ++i) {
-    centre.emplace_back(box[i].mid());
-    over_box.push_back(interval::Dual::parameter(box[i], i, count));
-  }
-  PolyN<Interval> c = polynomial(params_with(r, centre));
-  const PolyN<interval::Dual> slopes = polynomial(params_with(r, over_box));
+  const interval::MeanValuePoints at = interval::mean_value_points(box);
+  PolyN<Interval> c = polynomial(params_with(r, at.centre));
+  const PolyN<interval::Dual> slopes = polynomial(params_with(r, at.over_box));
   std::vector<double> widening(count, 0.0);
   if (c.size() != slopes.size()) {  // a structural zero at the centre only: the plain form
     c.assign(slopes.size(), Interval(0.0));
@@ -298,7 +293,7 @@ PolyN<Interval> loop_polynomial(const RobustRequest& r, const std::vector<Interv
   for (size_t k = 0; k < c.size(); ++k) {
     const double size = std::max(interval::magnitude(slopes[k].v), 1e-300);
     for (int i = 0; i < count; ++i) {
-      const Interval term = slopes[k].d[i] * (box[i] - centre[i]);
+      const Interval term = slopes[k].d[i] * (box[i] - at.centre[i]);
       c[k] += term;
       widening[i] += term.width() / size;
     }
