@@ -306,10 +306,12 @@ TEST(ActuatorModels, ModelsThatCannotRepresentAKeyRefuseItByName) {
   inductive.motor_current_limit = 1.0;
   expect_input_error([&] { make_plant("full", inductive); },
                      {"full model", "motor_current_limit", "inductance"});
+  // The robust margin's linearized loop has the gear and friction (robust_polynomial.hpp),
+  // not what the linearization takes as inactive.
   RobustRequest request;
-  request.nominal = geared;
+  request.nominal.motor_voltage_dead_band = 0.25;
   request.ranges = {{"chassis_mass", 0.1, 0.1}};
-  expect_input_error([&] { robust_margin(request); }, {"robustness", "gear_ratio"});
+  expect_input_error([&] { robust_margin(request); }, {"robustness", "motor_voltage_dead_band", "inactive"});
 }
 
 /// The state after a 0.2 s step (1.5 V, 1.2 V) from pitch 0.02, no controller.

@@ -15,6 +15,7 @@
 #include "twip/analysis/robust_stability.hpp"
 #include "twip/design/control_design.hpp"
 #include "twip/experiment/bisect.hpp"
+#include "twip/errors.hpp"
 #include "twip/experiment/run_pipeline.hpp"
 #include "twip/models/models.hpp"
 
@@ -46,9 +47,18 @@ RobotParams perturbed(int k) {
 
 // The enclosure is of the closed form; it is the model's linearization: same formulas, so
 // equal to a few ulps of the largest entry (1e-12 relative allows the matrix inverse's order).
+// Robots 6-11 add the actuator keys the linearization has (gear, efficiency, smooth Coulomb
+// and viscous friction at the motor and the bearing): the closed form's slopes are
+// wheel_torque_slopes' at rest.
 TEST(RobustStability, ClosedFormIsExactsLinearization) {
-  for (int k = 0; k < 6; ++k) {
-    const RobotParams p = perturbed(k);
+  for (int k = 0; k < 12; ++k) {
+    RobotParams p = perturbed(k);
+    if (k >= 6) {
+      p.gear_ratio = 1.0 + 0.3 * k, p.gear_efficiency = 0.95 - 0.05 * (k - 6);
+      p.motor_viscous_friction = 1e-5 * k, p.bearing_viscous_friction = 3e-4 * (k - 5);
+      p.motor_coulomb_friction = k % 2 ? 2e-4 : 0.0, p.bearing_coulomb_friction = 1e-3;
+      p.friction_smoothing_speed = 0.02 * (k - 4);
+    }
     const LinearModel closed = exact_upright_linearization(p),
                       model = make_plant("exact", p)->linearize();
     EXPECT_LE((closed.A - model.A).norm(), 1e-12 * model.A.norm()) << k;
@@ -93,6 +103,59 @@ TEST(RobustStability, BoundsAgreeWithABruteForceGrid) {
   const RobustRequest r = lqr_request("com_height=±50%,motor_torque_constant=±50%");
   testing::expect_bounds_agree_with_grid(r, robust_margin(r), 24,
                                          [&](const RobotParams& p) { return loop_rate_at(r, p); });
+}
+
+// The actuator enters the margin: over the gear's efficiency (the LQR designed for the plain
+// motor loses torque gain, and back-EMF damping with it) the upper bound equals a bisection of
+// the loop rate along it, the certified lower bound is within 1 %,
+// the nonlinear run beyond the point does not recover, and a bearing's viscous friction on
+// top keeps the proof. Keys the linearization leaves out
+// (a dead band) are refused by name, and so are ranges making a friction negative.
+TEST(RobustStability, ActuatorKeysEnterTheMargin) {
+  RobustRequest r = lqr_request("gear_efficiency=0.1..1");
+  const RobustMargin m = robust_margin(r);
+  ASSERT_FALSE(m.max_scale_reached);
+  const auto stable = [&](double eta) {
+    RobotParams p = r.nominal;
+    p.gear_efficiency = eta;
+    return loop_rate_at(r, p) < 0.0;
+  };
+  ASSERT_TRUE(stable(1.0));
+  ASSERT_FALSE(stable(0.1));
+  const BisectionBracket b = bisect_bracket(1.0, 0.1, 1e-10, 100, stable);
+  // The search bisects the critical scale k to 1e-6 relative: eta = 1 - 0.9 k moves by at most
+  // 0.9e-6 k < 1e-6.
+  EXPECT_NEAR(m.point.at(0), b.smallest_failed, 1e-6) << b.largest_ok;
+  ASSERT_TRUE(m.lower_certified);
+  EXPECT_LE(m.upper - m.lower, 0.01 * m.upper);
+  // The nonlinear exact model with the actuator law: the gain designed for the plain motor
+  // recovers from 0.01 rad at the nominal robot and not at 1.2 times the point's deviation.
+  RunSpecification run;
+  run.model = "exact";
+  run.controller.type = run.controller.label = "gains";
+  run.given_K = r.K;
+  run.scenario.scenario.initial_state[kPitch] = 0.01;
+  run.robot = r.nominal;
+  ASSERT_EQ(run_pipeline(run).run.trajectory.status, RunStatus::ok);
+  run.robot.gear_efficiency = 1.0 - 1.2 * (1.0 - m.point[0]);
+  EXPECT_NE(run_pipeline(run).run.trajectory.status, RunStatus::ok);
+  r = lqr_request("gear_efficiency=0.1..1,bearing_viscous_friction=0..0.01");
+  EXPECT_TRUE(robust_margin(r).lower_certified);
+  RobustRequest dead = lqr_request("gear_efficiency=0.1..1");
+  dead.nominal.motor_voltage_dead_band = 0.2;
+  EXPECT_THROW(
+      {
+        try {
+          robust_margin(dead);
+        } catch (const InputError& e) {
+          EXPECT_NE(std::string(e.what()).find("motor_voltage_dead_band"), std::string::npos);
+          throw;
+        }
+      },
+      InputError);
+  EXPECT_THROW(lqr_request("bearing_viscous_friction=-0.01..0.01"), InputError);
+  EXPECT_THROW(lqr_request("bearing_viscous_friction=±0.01"), InputError);
+  EXPECT_THROW(lqr_request("gear_efficiency=±10%"), InputError);  // above 1
 }
 
 // Five parameters at ±20 %: the continuous proof's mean-value form of the polynomial reaches

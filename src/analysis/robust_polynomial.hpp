@@ -18,10 +18,12 @@ namespace twip::robust {
 using interval::sqr;
 inline double sqr(double x) { return x * x; }
 
-/// The robot parameters that enter the upright linearization.
+/// The robot parameters that enter the upright linearization: the plant's, the motor's and
+/// the actuator's (gear ratio N, efficiency eta, Coulomb and viscous friction at the motor,
+/// mc, mv, and at the bearing, bc, bv, with the smoothing speed ws of the Coulomb terms).
 template <class T>
 struct UprightParams {
-  T Mp, Ip, Iyaw, l, Mw, Iw, r, D, km, ke, R, g;
+  T Mp, Ip, Iyaw, l, Mw, Iw, r, D, km, ke, R, g, N, eta, mc, mv, bc, bv, ws;
 };
 
 /// The slot of a robot_param_fields() key, or nullptr when the key does not enter.
@@ -39,7 +41,14 @@ T* upright_slot(UprightParams<T>& p, const std::string& key) {
       {"motor_torque_constant", &UprightParams<T>::km},
       {"motor_back_emf_constant", &UprightParams<T>::ke},
       {"motor_resistance", &UprightParams<T>::R},
-      {"gravity", &UprightParams<T>::g}};
+      {"gravity", &UprightParams<T>::g},
+      {"gear_ratio", &UprightParams<T>::N},
+      {"gear_efficiency", &UprightParams<T>::eta},
+      {"motor_coulomb_friction", &UprightParams<T>::mc},
+      {"motor_viscous_friction", &UprightParams<T>::mv},
+      {"bearing_coulomb_friction", &UprightParams<T>::bc},
+      {"bearing_viscous_friction", &UprightParams<T>::bv},
+      {"friction_smoothing_speed", &UprightParams<T>::ws}};
   for (const auto& [name, member] : table)
     if (key == name) return &(p.*member);
   return nullptr;
@@ -58,7 +67,14 @@ UprightParams<T> upright_params(const RobotParams& p) {
           p.motor_torque_constant,
           p.motor_back_emf_constant,
           p.motor_resistance,
-          p.gravity};
+          p.gravity,
+          p.gear_ratio,
+          p.gear_efficiency,
+          p.motor_coulomb_friction,
+          p.motor_viscous_friction,
+          p.bearing_coulomb_friction,
+          p.bearing_viscous_friction,
+          p.friction_smoothing_speed};
 }
 
 /// Polynomial coefficients c[0] + c[1] s + ... + c[6] s^6.
@@ -91,7 +107,12 @@ UprightEquations<T> upright_equations(const UprightParams<T>& p) {
   for (auto& row : e.mass) row.fill(zero);
   for (auto& row : e.force) row.fill(zero);
   for (auto& row : e.input) row.fill(zero);
-  const T b = p.km / p.R, k = p.km * p.ke / p.R, arm = p.D / (two * p.r);
+  // The wheel torque's slopes at rest (wheel_torque_slopes at w = 0): tau = b u - k w with
+  // b = eta N k_m/R and k = eta N (k_m k_e/R) N + (eta N c_m + c_b)/w_s + eta N m_v N + b_v;
+  // with the plain motor's defaults exactly k_m/R and k_m k_e/R.
+  const T gear = p.eta * p.N, arm = p.D / (two * p.r);
+  const T b = gear * p.km / p.R,
+          k = gear * (p.km * p.ke / p.R) * p.N + (gear * p.mc + p.bc) / p.ws + gear * p.mv * p.N + p.bv;
   e.mass[0][0] = p.Mp + two * p.Mw + two * p.Iw / sqr(p.r);
   e.mass[0][1] = e.mass[1][0] = p.Mp * p.l;
   e.mass[1][1] = p.Ip + p.Mp * sqr(p.l);

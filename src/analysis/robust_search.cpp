@@ -233,12 +233,12 @@ RobustMargin robust_margin(const RobustRequest& r) {
     throw std::invalid_argument("robust_margin: at most 12 parameters (2^n vertices)");
   if (!has_loop(r))
     throw std::invalid_argument("robust_margin: the controller has no linear part for this period");
-  // The interval polynomial is the plain motor's (robust_polynomial.hpp): a gear, friction or
-  // driver limit would be silently left out of it.
-  if (const char* key = first_actuator_key_set(r.nominal))
+  // The interval polynomial has the gear and the friction's slopes at rest
+  // (robust_polynomial.hpp); a driver limit, dead band or play the linearization leaves out.
+  if (const char* key = first_unlinearized_actuator_key_set(r.nominal))
     throw input_error("robustness", key, format_number(r.nominal.*find_robot_param(key)->member),
-                      "the robust margin models the plain motor only (docs/actuator.md); use "
-                      "the default with it");
+                      "the linearized loop takes it as inactive (docs/actuator.md), so its margin "
+                      "would not be this robot's; use the default with it");
   if (loop_rate_at(r, r.nominal) >= 0.0)
     throw InputError("robustness: the loop is unstable at the nominal robot: no margin");
   RobustMargin m;

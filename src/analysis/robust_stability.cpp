@@ -160,7 +160,13 @@ std::vector<ParameterRange> parse_parameter_ranges(const std::string& text,
         throw refuse("the interval must hold the nominal " + format_number(p0));
       r.minus = p0 - lo, r.plus = hi - p0;
     }
-    if (!(r.minus > 0 || r.plus > 0)) throw refuse("an empty range");
+    if (!(r.minus > 0 || r.plus > 0))
+      throw refuse(p0 == 0.0 ? "an empty range (a percentage of a nominal 0 is 0: give 0..HI)"
+                             : "an empty range");
+    if (p0 == 0.0 && r.minus > 0)  // a friction off by default: no scale keeps it >= 0 below
+      throw refuse("the nominal is 0: the range would make it negative; give 0..HI");
+    if (key == "gear_efficiency" && p0 + r.plus > 1.0)
+      throw refuse("reaches " + format_number(p0 + r.plus) + ": an efficiency is at most 1");
     out.push_back(r);
   }
   return out;

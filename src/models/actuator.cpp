@@ -19,19 +19,22 @@ struct ActuatorKey {
   double RobotParams::*param;
   double Actuator::*constant;
   bool changes_the_law;  ///< false: changes nothing alone (the smoothing speed)
+  /// false: the linearization at rest takes it as inactive (wheel_torque_slopes), so the
+  /// small-signal loop it makes is not the linearized one (a dead band's zero gain, the play)
+  bool linearized;
 };
 constexpr ActuatorKey kActuatorKeys[] = {
-    {"gear_ratio", &RobotParams::gear_ratio, &Actuator::gear_ratio, true},
-    {"gear_efficiency", &RobotParams::gear_efficiency, &Actuator::gear_efficiency, true},
-    {"motor_current_limit", &RobotParams::motor_current_limit, &Actuator::current_limit, true},
-    {"motor_voltage_dead_band", &RobotParams::motor_voltage_dead_band, &Actuator::voltage_dead_band, true},
-    {"motor_coulomb_friction", &RobotParams::motor_coulomb_friction, &Actuator::motor_coulomb, true},
-    {"motor_viscous_friction", &RobotParams::motor_viscous_friction, &Actuator::motor_viscous, true},
-    {"bearing_coulomb_friction", &RobotParams::bearing_coulomb_friction, &Actuator::bearing_coulomb, true},
-    {"bearing_viscous_friction", &RobotParams::bearing_viscous_friction, &Actuator::bearing_viscous, true},
-    {"gear_backlash", &RobotParams::gear_backlash, &Actuator::backlash, true},
+    {"gear_ratio", &RobotParams::gear_ratio, &Actuator::gear_ratio, true, true},
+    {"gear_efficiency", &RobotParams::gear_efficiency, &Actuator::gear_efficiency, true, true},
+    {"motor_current_limit", &RobotParams::motor_current_limit, &Actuator::current_limit, true, false},
+    {"motor_voltage_dead_band", &RobotParams::motor_voltage_dead_band, &Actuator::voltage_dead_band, true, false},
+    {"motor_coulomb_friction", &RobotParams::motor_coulomb_friction, &Actuator::motor_coulomb, true, true},
+    {"motor_viscous_friction", &RobotParams::motor_viscous_friction, &Actuator::motor_viscous, true, true},
+    {"bearing_coulomb_friction", &RobotParams::bearing_coulomb_friction, &Actuator::bearing_coulomb, true, true},
+    {"bearing_viscous_friction", &RobotParams::bearing_viscous_friction, &Actuator::bearing_viscous, true, true},
+    {"gear_backlash", &RobotParams::gear_backlash, &Actuator::backlash, true, false},
     // Changes nothing without Coulomb friction.
-    {"friction_smoothing_speed", &RobotParams::friction_smoothing_speed, &Actuator::smoothing_speed, false}};
+    {"friction_smoothing_speed", &RobotParams::friction_smoothing_speed, &Actuator::smoothing_speed, false, true}};
 
 }  // namespace
 
@@ -51,6 +54,13 @@ const char* first_actuator_key_set(const RobotParams& p) {
   const RobotParams plain;
   for (const ActuatorKey& k : kActuatorKeys)
     if (k.changes_the_law && p.*k.param != plain.*k.param) return k.key;
+  return nullptr;
+}
+
+const char* first_unlinearized_actuator_key_set(const RobotParams& p) {
+  const RobotParams plain;
+  for (const ActuatorKey& k : kActuatorKeys)
+    if (!k.linearized && p.*k.param != plain.*k.param) return k.key;
   return nullptr;
 }
 

@@ -39,6 +39,11 @@ bool is_plain_motor(const RobotParams& params);
 /// for the models that cannot represent them to refuse it by name.
 const char* first_actuator_key_set(const RobotParams& params);
 
+/// The first actuator key set whose effect the linearization at rest leaves out (the current
+/// limit, the dead band, the gear's play: wheel_torque_slopes takes them as inactive), or
+/// nullptr: for the analyses of the linearized loop over robot parameters to refuse by name.
+const char* first_unlinearized_actuator_key_set(const RobotParams& params);
+
 /// The driver's voltage after its dead band: sign(V) max(|V| - V_db, 0) (subtracted, so
 /// continuous). V_db = 0 returns V unchanged.
 double driver_voltage(const Actuator& a, double voltage_V);
