@@ -3,6 +3,7 @@
 // continuous loop; roa_sampled.cpp: the sampled loop with its hold): 4 x 4 interval matrices
 // and vectors on the subspace (s, v, pitch, pitch_rate), the proofs of definiteness, the
 // coordinates x = rho T w, and the branch and bound over the faces of the cube |w|_inf = 1.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <optional>
@@ -119,6 +120,14 @@ inline double proven_decay(const Mat& N) {
     if (positive_definite(shifted)) return mu;
   }
   return 0.0;
+}
+
+/// An upper bound of w^T N w over the box W: the centered form, or -mu |w|^2 (mu from
+/// proven_decay(N); |w|^2 >= the sum of the smallest squares), whichever is lower.
+inline double definite_bound(const Mat& N, double mu, const Vec& W) {
+  Interval norm2(0.0);
+  for (const Interval& wi : W) norm2 += interval::sqr(wi);
+  return std::min(quadratic_form(N, W).hi, (Interval(-mu) * Interval(norm2.lo)).hi);
 }
 
 /// The coordinates x = rho T w: T is any invertible matrix near L^-T (P = L L^T), so that

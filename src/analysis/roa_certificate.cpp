@@ -144,11 +144,7 @@ bool proven_on(const Problem& p, const Vec& W) {
   const double rho_hi = radius_bound(p.c, q);
   const Vec b = apply(p.T_i, W), a = apply(p.PT_i, W);
   const Interval kw = dot(p.minus_KT, W);
-  // w^T Mc w: the centered form, or -mu |w|^2 (|w|^2 >= the sum of the smallest squares).
-  Interval norm2(0.0);
-  for (const Interval& wi : W) norm2 += interval::sqr(wi);
-  const double centre_hi =
-      std::min(quadratic_form(p.Mc_i, W).hi, (Interval(-p.mu) * Interval(norm2.lo)).hi);
+  const double centre_hi = definite_bound(p.Mc_i, p.mu, W);  // w^T Mc w
   const Interval centre(-INFINITY, centre_hi);
   Interval partial(0.0);
   double below = 0.0;

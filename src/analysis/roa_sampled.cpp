@@ -236,10 +236,7 @@ bool proven_sampled_on(const SampledProblem& p, const Vec& W) {
   const double rho_hi = radius_bound(p.c, q);
   const Vec b = apply(p.T_i, W), a = apply(p.PMcT_i, W);
   const Interval kw = dot(p.minus_KT, W);
-  Interval norm2(0.0);
-  for (const Interval& wi : W) norm2 += interval::sqr(wi);
-  const double centre_hi =
-      std::min(quadratic_form(p.Nc_i, W).hi, (Interval(-p.mu) * Interval(norm2.lo)).hi);
+  const double centre_hi = definite_bound(p.Nc_i, p.mu, W);  // w^T Nc w
   Vec sum;
   sum.fill(Interval(0.0));
   double below = 0.0;

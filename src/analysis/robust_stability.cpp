@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <string>
 #include <stdexcept>
 
 #include <Eigen/Dense>
@@ -30,6 +32,18 @@ double nominal_of(const RobotParams& p, const std::string& key) {
 /// The deviation of box coordinate w (|w| <= 1) at scale k.
 double deviation(const ParameterRange& r, double w, double k) {
   return k * (w >= 0 ? r.plus : r.minus) * w;
+}
+
+/// Why the range of a parameter whose nominal is p0 cannot be a box, if it cannot.
+std::optional<std::string> range_problem(const ParameterRange& r, double p0) {
+  if (!(r.minus > 0 || r.plus > 0))
+    return std::string(p0 == 0.0 ? "an empty range (a percentage of a nominal 0 is 0: give 0..HI)"
+                                 : "an empty range");
+  if (p0 == 0.0 && r.minus > 0)  // a friction off by default: no scale keeps it >= 0 below
+    return std::string("the nominal is 0: the range would make it negative; give 0..HI");
+  if (r.key == "gear_efficiency" && p0 + r.plus > 1.0)
+    return "reaches " + format_number(p0 + r.plus) + ": an efficiency is at most 1";
+  return std::nullopt;
 }
 
 }  // namespace
@@ -160,13 +174,7 @@ std::vector<ParameterRange> parse_parameter_ranges(const std::string& text,
         throw refuse("the interval must hold the nominal " + format_number(p0));
       r.minus = p0 - lo, r.plus = hi - p0;
     }
-    if (!(r.minus > 0 || r.plus > 0))
-      throw refuse(p0 == 0.0 ? "an empty range (a percentage of a nominal 0 is 0: give 0..HI)"
-                             : "an empty range");
-    if (p0 == 0.0 && r.minus > 0)  // a friction off by default: no scale keeps it >= 0 below
-      throw refuse("the nominal is 0: the range would make it negative; give 0..HI");
-    if (key == "gear_efficiency" && p0 + r.plus > 1.0)
-      throw refuse("reaches " + format_number(p0 + r.plus) + ": an efficiency is at most 1");
+    if (const std::optional<std::string> problem = range_problem(r, p0)) throw refuse(*problem);
     out.push_back(r);
   }
   return out;
