@@ -30,13 +30,20 @@ RobotParams perturbed(int k) {
 
 // The closed form of the straight-motion rows (exact_planar.hpp) is exact's: values and the
 // dual-number Jacobian against Plant::derivative_at and the analytic Plant::linearize_about
-// of `exact`, at states away from upright on perturbed robots. 1e-12 relative: both evaluate
+// of `exact`, at states away from upright on perturbed robots, six of them with the gear and
+// friction. 1e-12 relative: both evaluate
 // the same formulas in double (the mass matrix solved by LU there, Cramer here), a few
 // roundings of terms of size |F| / det apart.
 TEST(RoaCertificate, ClosedFormIsExactsStraightMotion) {
   using D5 = planar::Dual<double, 5>;  // seeds s, v, pitch, pitch_rate, u
-  for (int k = 0; k < 6; ++k) {
-    const RobotParams robot = perturbed(k);
+  for (int k = 0; k < 12; ++k) {
+    RobotParams robot = perturbed(k);
+    if (k >= 6) {  // the actuator's gear and friction (smooth Coulomb included)
+      robot.gear_ratio = 1.0 + 0.3 * k, robot.gear_efficiency = 0.95 - 0.05 * (k - 6);
+      robot.motor_viscous_friction = 1e-5 * k, robot.bearing_viscous_friction = 3e-4 * (k - 5);
+      robot.motor_coulomb_friction = k % 2 ? 2e-4 : 0.0, robot.bearing_coulomb_friction = 1e-3;
+      robot.friction_smoothing_speed = 0.5 * (k - 4);
+    }
     const auto plant = make_plant("exact", robot, {});
     const State y = (State() << 0.3 * k, 0.4 - 0.2 * k, 0.5 * std::sin(k + 1.0),
                      1.5 * std::cos(2.0 * k), 0.0, 0.0).finished();
@@ -83,8 +90,11 @@ TEST(RoaCertificate, CoversStaticSymmetricFeedbackOnExactAndRefusesTheRest) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     }
   };
-  refused(paper_lqr_on_exact("pismc"), "pismc");
-  refused(paper_lqr_on_exact("lqg"), "lqg");
+  // The reason from what each kind builds: a state of its own, or sensors through an estimator.
+  refused(paper_lqr_on_exact("pismc"), "pismc: has a state of its own");
+  refused(paper_lqr_on_exact("lqi"), "lqi: has a state of its own");
+  refused(paper_lqr_on_exact("lqg", 0.005), "lqg: reads sensors");
+  refused(paper_lqr_on_exact("complementary", 0.005), "complementary: reads sensors");
   RunSpecification delayed = paper_lqr_on_exact();  // sampled is covered, a delay is not
   delayed.controller.options.sample_period_s = 0.01;
   delayed.scenario.scenario.measurement.delay_s = 0.005;
@@ -101,9 +111,9 @@ TEST(RoaCertificate, CoversStaticSymmetricFeedbackOnExactAndRefusesTheRest) {
   RunSpecification reduced = paper_lqr_on_exact();
   reduced.model = "reduced";
   refused(reduced, "model");
-  RunSpecification geared = paper_lqr_on_exact();  // exact_planar.hpp is the plain motor's
-  geared.robot.gear_ratio = 2.0;
-  refused(geared, "gear_ratio");
+  RunSpecification dead_band = paper_lqr_on_exact();  // exact_planar.hpp: smooth terms only
+  dead_band.robot.motor_voltage_dead_band = 0.2;
+  refused(dead_band, "motor_voltage_dead_band");
 }
 
 // A level is proven by the branch and bound; the same code rejects a level that holds a state
@@ -149,6 +159,31 @@ TEST(RoaCertificate, CertifiedExtentsRecoverInSimulation) {
     const auto& r = request.rays[k];
     const State d = (State() << r[0], r[1], r[2], r[3], 0.0, 0.0).finished();
     EXPECT_NEAR(c.extents[k], ray_extent(c.lyapunov.P, c.level, r), 0.0);
+    EXPECT_TRUE(sim.attempt(0.999 * c.extents[k] * d).recovered) << k;
+    EXPECT_LT(c.extents[k], ray_limit(sim, d, RaySearch{}).largest_recovered) << k;
+  }
+}
+
+// With the actuator's gear and friction (a 0.9-efficient 1:1 gear, bearing viscous and smooth
+// Coulomb friction) the certificate is proven on exact's own law, and its extents recover in
+// simulation along pitch and v.
+TEST(RoaCertificate, CoversTheGearAndFriction) {
+  RunSpecification run = paper_lqr_on_exact();
+  run.robot.gear_efficiency = 0.9;
+  run.robot.bearing_viscous_friction = 2e-3;
+  run.robot.bearing_coulomb_friction = 2e-3;
+  run.robot.friction_smoothing_speed = 0.5;
+  const RecoverySimulator sim(run, RecoveryCriterion{});
+  const CertificateLoop loop = certificate_loop(sim.spec(), sim.designed());
+  CertifyRequest request;
+  request.rays = {{0, 0, 1, 0}, {0, 1, 0, 0}};
+  request.scales = {kScale};
+  request.bb.max_boxes = 1000;
+  const CertifiedLevel c = certify_roa(loop, request).candidates.at(0);
+  ASSERT_GT(c.level, 0.0);
+  for (size_t k = 0; k < request.rays.size(); ++k) {
+    const auto& r = request.rays[k];
+    const State d = (State() << r[0], r[1], r[2], r[3], 0.0, 0.0).finished();
     EXPECT_TRUE(sim.attempt(0.999 * c.extents[k] * d).recovered) << k;
     EXPECT_LT(c.extents[k], ray_limit(sim, d, RaySearch{}).largest_recovered) << k;
   }

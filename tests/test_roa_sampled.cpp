@@ -128,15 +128,16 @@ TEST(RoaSampledCertificate, ProvesASmallLevelAndRejectsOneHoldingAFallingState) 
   EXPECT_GE(next.dot(v.P * next), x.dot(v.P * x));
 }
 
-// The certified set lies inside the sampled loop's simulated region: along each of the four
-// rays the sampled run from 0.999 x the certified extent recovers, and the extent is below the
-// outer limit. `twip roa --control-dt --certify` gives the library's numbers.
+// The certified set lies inside the sampled loop's simulated region: along the pitch ray and
+// (pitch, v) = (1, -2) the sampled run from 0.999 x the certified extent recovers, and the
+// extent is below the outer limit. `twip roa --control-dt --certify` gives the library's
+// numbers. (500 boxes and two rays: the test's cost under ASan, ~20 s with 1000 and four.)
 TEST(RoaSampledCertificate, CertifiedExtentsRecoverInSimulationAndTheCommandAgrees) {
   const CertificateLoop loop = paper_lqr_loop(kPeriod);
   CertifyRequest request;
-  request.rays = {{0, 0, 1, 0}, {0, 0, 1, -3}, {0, 1, 0, 0}, {0, -2, 1, 0}};
+  request.rays = {{0, 0, 1, 0}, {0, -2, 1, 0}};
   request.scales = {kScale};
-  request.bb.max_boxes = 1000;
+  request.bb.max_boxes = 500;
   const CertifiedLevel c = certify_roa(loop, request).candidates.at(0);
   ASSERT_GT(c.level, 0.0);
   EXPECT_GT(c.rejected_level, c.level);
@@ -149,9 +150,8 @@ TEST(RoaSampledCertificate, CertifiedExtentsRecoverInSimulationAndTheCommandAgre
   }
   const auto r = testing::run_cli(
       {"roa", "--model", "exact", "--controller", "lqr", "--saturation", "12", "--control-dt",
-       "0.005", "--ray", "pitch=1", "--ray", "pitch=1,pitch_rate=-3", "--ray", "v=1", "--ray",
-       "pitch=1,v=-2", "--certify", "--certify-scale", "s=0.3,v=0.3,pitch=0.1,pitch_rate=1",
-       "--certify-boxes", "1000", "--json", "--jobs", "1"},
+       "0.005", "--ray", "pitch=1", "--ray", "pitch=1,v=-2", "--certify", "--certify-scale",
+       "s=0.3,v=0.3,pitch=0.1,pitch_rate=1", "--certify-boxes", "500", "--json", "--jobs", "1"},
       std::filesystem::temp_directory_path());
   ASSERT_EQ(r.exit_code, 0) << testing::describe(r);
   const auto cert = nlohmann::json::parse(r.out)["certificate"];

@@ -7,12 +7,18 @@
 // the subspace is invariant; the planar rows are (exact_dynamics.cpp)
 //   m v' + M_p l cos(pitch) pitch'' = M_p l sin(pitch) pitch'^2 + (tau_R + tau_L)/r
 //   M_p l cos(pitch) v' + A1 pitch'' = M_p g l sin(pitch) - (tau_R + tau_L)
-// with tau_R + tau_L = 2 b u - 2 k (v/r - pitch'), b = k_m/R, k = k_m k_e/R; the 2 x 2 mass
-// matrix is inverted by Cramer's rule (det = m A1 - (M_p l cos)^2 >= m A1 - (M_p l)^2 > 0).
+// with tau_R + tau_L = 2 b u - 2 k w - 2 c tanh(w / w_s), w = v/r - pitch' the wheels' rate
+// relative to the chassis: the actuator law (wheel_torque, docs/actuator.md) with the gear and
+// the friction, b = eta N k_m/R, k = eta N^2 k_m k_e/R + eta N^2 m_v + b_v (back-EMF and
+// viscous friction), c = eta N c_m + c_b (smooth Coulomb); the plain motor's b = k_m/R,
+// k = k_m k_e/R, c = 0. The driver's limits and the gear's play are not written (the callers
+// refuse them). The 2 x 2 mass matrix is inverted by Cramer's rule (det = m A1 - (M_p l cos)^2
+// >= m A1 - (M_p l)^2 > 0).
 #include <array>
 #include <cmath>
 
 #include "interval.hpp"
+#include "twip/models/actuator.hpp"
 #include "twip/models/robot_params.hpp"
 
 namespace twip::planar {
@@ -61,8 +67,23 @@ Dual<T, N> operator/(const Dual<T, N>& a, const Dual<T, N>& b) {
 
 inline double sin_of(double x) { return std::sin(x); }
 inline double cos_of(double x) { return std::cos(x); }
+inline double tanh_of(double x) { return std::tanh(x); }
 inline interval::Interval sin_of(const interval::Interval& x) { return interval::sin(x); }
 inline interval::Interval cos_of(const interval::Interval& x) { return interval::cos(x); }
+/// tanh is increasing: its ends, widened by 4 ulps (glibc documents <= 2 ulps for tanh).
+inline interval::Interval tanh_of(const interval::Interval& x) {
+  const interval::Interval t = interval::widened_by(std::tanh(x.lo), std::tanh(x.hi), 4);
+  return {std::max(t.lo, -1.0), std::min(t.hi, 1.0)};
+}
+
+/// tanh of a dual: tanh' = 1 - tanh^2.
+template <class T, int N>
+Dual<T, N> tanh_dual(const Dual<T, N>& a) {
+  Dual<T, N> t(tanh_of(a.v));
+  const T slope = T(1.0) - t.v * t.v;
+  for (int i = 0; i < N; ++i) t.d[i] = slope * a.d[i];
+  return t;
+}
 
 /// sin and cos of one dual together (each is the other's derivative).
 template <class T, int N>
@@ -100,6 +121,8 @@ Dual<T, N> saturate(const Dual<T, N>& a, double U) {
 template <class T>
 struct Coefficients {
   T m, A1, Mpl, r, b, k, g;
+  T c{}, ws{1.0};  ///< smooth Coulomb friction (N m) and its speed (rad/s); c = 0: none
+  bool coulomb = false;
   explicit Coefficients(const RobotParams& p) {
     const T Mp(p.chassis_mass), l(p.com_height), two(2.0);
     r = T(p.wheel_radius);
@@ -109,6 +132,13 @@ struct Coefficients {
     b = T(p.motor_torque_constant) / T(p.motor_resistance);
     k = b * T(p.motor_back_emf_constant);
     g = T(p.gravity);
+    if (is_plain_motor(p)) return;  // the plain motor's terms exactly, as before the law
+    const T gear = T(p.gear_efficiency) * T(p.gear_ratio), N(p.gear_ratio);
+    k = gear * k * N + gear * T(p.motor_viscous_friction) * N + T(p.bearing_viscous_friction);
+    b = gear * b;
+    c = gear * T(p.motor_coulomb_friction) + T(p.bearing_coulomb_friction);
+    ws = T(p.friction_smoothing_speed);
+    coulomb = p.motor_coulomb_friction != 0.0 || p.bearing_coulomb_friction != 0.0;
   }
 };
 
@@ -119,8 +149,9 @@ std::array<Dual<T, N>, 2> accelerations(const Coefficients<T>& c, const Dual<T, 
                                         const Dual<T, N>& u) {
   const T two(2.0);
   const auto [sn, cs] = sin_cos(pitch);
-  const Dual<T, N> torque_sum =
-      (two * c.b) * u - (two * c.k) * (v / Dual<T, N>(c.r) - pitch_rate);  // tau_R + tau_L
+  const Dual<T, N> w = v / Dual<T, N>(c.r) - pitch_rate;  // the wheels' rate on the chassis
+  Dual<T, N> torque_sum = (two * c.b) * u - (two * c.k) * w;  // tau_R + tau_L
+  if (c.coulomb) torque_sum = torque_sum - (two * c.c) * tanh_dual(w / Dual<T, N>(c.ws));
   const Dual<T, N> F0 = c.Mpl * (sn * pitch_rate * pitch_rate) + torque_sum / Dual<T, N>(c.r);
   const Dual<T, N> F1 = (c.Mpl * c.g) * sn - torque_sum;
   const Dual<T, N> coupling = c.Mpl * cs;  // M_p l cos(pitch)

@@ -31,11 +31,6 @@ namespace {
 void require_covered_controller(const RunSpecification& spec, const DesignedController& d) {
   const std::string& source = spec.site.source;
   const ControllerSpec& c = spec.controller;
-  const std::string kinds =
-      "the certificate covers static state feedback (lqr, pp, gains), continuous or sampled";
-  if (c.type != "lqr" && c.type != "pp" && c.type != "gains")
-    throw input_error(source, "controller", c.type,
-                      "has a state of its own, an observer or sensors: " + kinds);
   const Measurement& m = spec.scenario.scenario.measurement;
   if (m.delay_s != 0.0)
     throw input_error(source, "measurement delay", format_number(m.delay_s),
@@ -48,8 +43,19 @@ void require_covered_controller(const RunSpecification& spec, const DesignedCont
                       "the certificate is about upright rest: no trim, no reference");
   ControllerSpec as_run;
   const auto built = build_run_controller(c, d, as_run, source);
-  if (built->state_dim() != 0 || built->sensors() != nullptr ||
-      dynamic_cast<const StateFeedback*>(built.get()) == nullptr)
+  // Why not, from what the kind builds (not from a list of kind names).
+  const std::string kinds =
+      "the certificate covers static state feedback (lqr, pp, gains), continuous or sampled";
+  if (built->sensors() != nullptr)
+    throw input_error(source, "controller", c.type,
+                      "reads sensors through an estimator (noisy by default: that loop never "
+                      "settles to a point, so no V decreases to 0), and the estimator's states "
+                      "are not in the proof: " + kinds);
+  if (built->state_dim() != 0)
+    throw input_error(source, "controller", c.type,
+                      "has a state of its own (an integrator, a sliding surface's integral) "
+                      "that the proof does not carry: " + kinds);
+  if (dynamic_cast<const StateFeedback*>(built.get()) == nullptr)
     throw input_error(source, "controller", c.type, "not static state feedback: " + kinds);
 }
 
@@ -68,12 +74,12 @@ CertificateLoop certificate_loop(const RunSpecification& spec, const DesignedCon
   if (spec.scenario.scenario.ground_slope_rad != 0.0)
     throw input_error(source, "slope", format_number(spec.scenario.scenario.ground_slope_rad),
                       "the certificate is about upright rest on flat ground");
-  // exact_planar.hpp writes the plain motor's terms: a gear, friction or driver limit would be
-  // silently left out of the proof.
-  if (const char* key = first_actuator_key_set(spec.robot))
+  // exact_planar.hpp writes the gear and the friction; a driver limit, dead band or the gear's
+  // play would be silently left out of the proof.
+  if (const char* key = first_unlinearized_actuator_key_set(spec.robot))
     throw input_error(source, key, format_number(spec.robot.*find_robot_param(key)->member),
-                      "the certificate models the plain motor only (docs/actuator.md); use the "
-                      "default with it");
+                      "the certificate's equations have the gear and the friction, not the "
+                      "driver's limits or the play (docs/actuator.md); use the default with it");
   require_covered_controller(spec, d);
   const auto K4 = straight_motion_gain(d.K);
   if (!K4)

@@ -39,9 +39,10 @@ bool is_plain_motor(const RobotParams& params);
 /// for the models that cannot represent them to refuse it by name.
 const char* first_actuator_key_set(const RobotParams& params);
 
-/// The first actuator key set whose effect the linearization at rest leaves out (the current
-/// limit, the dead band, the gear's play: wheel_torque_slopes takes them as inactive), or
-/// nullptr: for the analyses of the linearized loop over robot parameters to refuse by name.
+/// The first actuator key set that is not a smooth term of the law (the current limit, the
+/// dead band, the gear's play: wheel_torque_slopes takes them as inactive), or nullptr: for
+/// the analyses written on the law's smooth part (the robust margin's linearized loop, the
+/// certified region of attraction) to refuse by name.
 const char* first_unlinearized_actuator_key_set(const RobotParams& params);
 
 /// The driver's voltage after its dead band: sign(V) max(|V| - V_db, 0) (subtracted, so
