@@ -3,6 +3,7 @@
 // test, written once over the scalar type: double for points, interval::Interval for the
 // enclosures of the certified lower bound (robust_stability.cpp).
 #include <array>
+#include <iterator>
 #include <string>
 #include <utility>
 #include <vector>
@@ -10,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "interval.hpp"
+#include "twip/models/actuator.hpp"
 #include "twip/models/robot_params.hpp"
 #include "twip/types.hpp"
 
@@ -24,11 +26,17 @@ inline double sqr(double x) { return x * x; }
 template <class T>
 struct UprightParams {
   T Mp, Ip, Iyaw, l, Mw, Iw, r, D, km, ke, R, g, N, eta, mc, mv, bc, bv, ws;
+  /// The actuator at its defaults and not varied: the plain motor's b = k_m/R and
+  /// k = k_m k_e/R are computed alone, so an interval enclosure is not widened by the
+  /// rounding of the factors 1 and terms 0 (the sampled LQG proof was sensitive to it).
+  bool plain_motor = false;
 };
 
-/// The slot of a robot_param_fields() key, or nullptr when the key does not enter.
+/// The slot of a robot_param_fields() key, or nullptr when the key does not enter. A slot of
+/// the actuator's is about to vary: the parameters are then no longer the plain motor's.
 template <class T>
 T* upright_slot(UprightParams<T>& p, const std::string& key) {
+  constexpr int kPlantSlots = 12;  // the entries before gear_ratio
   const std::pair<const char*, T UprightParams<T>::*> table[] = {
       {"chassis_mass", &UprightParams<T>::Mp},
       {"chassis_pitch_inertia", &UprightParams<T>::Ip},
@@ -49,8 +57,11 @@ T* upright_slot(UprightParams<T>& p, const std::string& key) {
       {"bearing_coulomb_friction", &UprightParams<T>::bc},
       {"bearing_viscous_friction", &UprightParams<T>::bv},
       {"friction_smoothing_speed", &UprightParams<T>::ws}};
-  for (const auto& [name, member] : table)
-    if (key == name) return &(p.*member);
+  for (int i = 0; i < static_cast<int>(std::size(table)); ++i)
+    if (key == table[i].first) {
+      if (i >= kPlantSlots) p.plain_motor = false;
+      return &(p.*table[i].second);
+    }
   return nullptr;
 }
 
@@ -74,7 +85,8 @@ UprightParams<T> upright_params(const RobotParams& p) {
           p.motor_viscous_friction,
           p.bearing_coulomb_friction,
           p.bearing_viscous_friction,
-          p.friction_smoothing_speed};
+          p.friction_smoothing_speed,
+          is_plain_motor(p)};
 }
 
 /// Polynomial coefficients c[0] + c[1] s + ... + c[6] s^6.
@@ -109,10 +121,12 @@ UprightEquations<T> upright_equations(const UprightParams<T>& p) {
   for (auto& row : e.input) row.fill(zero);
   // The wheel torque's slopes at rest (wheel_torque_slopes at w = 0): tau = b u - k w with
   // b = eta N k_m/R and k = eta N (k_m k_e/R) N + (eta N c_m + c_b)/w_s + eta N m_v N + b_v;
-  // with the plain motor's defaults exactly k_m/R and k_m k_e/R.
-  const T gear = p.eta * p.N, arm = p.D / (two * p.r);
-  const T b = gear * p.km / p.R,
-          k = gear * (p.km * p.ke / p.R) * p.N + (gear * p.mc + p.bc) / p.ws + gear * p.mv * p.N + p.bv;
+  // the plain motor's are k_m/R and k_m k_e/R.
+  const T arm = p.D / (two * p.r), gear = p.eta * p.N;
+  const T b = p.plain_motor ? p.km / p.R : gear * p.km / p.R;
+  const T k = p.plain_motor ? p.km * p.ke / p.R
+                            : gear * (p.km * p.ke / p.R) * p.N + (gear * p.mc + p.bc) / p.ws +
+                                  gear * p.mv * p.N + p.bv;
   e.mass[0][0] = p.Mp + two * p.Mw + two * p.Iw / sqr(p.r);
   e.mass[0][1] = e.mass[1][0] = p.Mp * p.l;
   e.mass[1][1] = p.Ip + p.Mp * sqr(p.l);
