@@ -35,7 +35,6 @@ RobotParams perturbed(int k) {
 // the same formulas in double (the mass matrix solved by LU there, Cramer here), a few
 // roundings of terms of size |F| / det apart.
 TEST(RoaCertificate, ClosedFormIsExactsStraightMotion) {
-  using D5 = planar::Dual<double, 5>;  // seeds s, v, pitch, pitch_rate, u
   for (int k = 0; k < 12; ++k) {
     RobotParams robot = perturbed(k);
     if (k >= 6) {  // the actuator's gear and friction (smooth Coulomb included)
@@ -50,10 +49,8 @@ TEST(RoaCertificate, ClosedFormIsExactsStraightMotion) {
     const double u = 4.0 * std::sin(3.0 * k + 0.5);
     const State dy = plant->derivative_at(y, Input(u, u));
     const LinearModel lin = plant->linearize_about(y, Input(u, u));
-    D5 x[5];
-    const double values[5] = {y[kS], y[kV], y[kPitch], y[kPitchRate], u};
-    for (int i = 0; i < 5; ++i) x[i] = D5(values[i]), x[i].d[i] = 1.0;
-    const auto acc = planar::accelerations(planar::Coefficients<double>(robot), x[1], x[2], x[3], x[4]);
+    const auto acc = planar::jacobian_accelerations(
+        planar::Coefficients<double>(robot), {y[kS], y[kV], y[kPitch], y[kPitchRate]}, u);
     const int rows[2] = {kV, kPitchRate};
     for (int r = 0; r < 2; ++r) {
       const double scale = 1.0 + lin.A.row(rows[r]).cwiseAbs().maxCoeff();

@@ -159,4 +159,16 @@ std::array<Dual<T, N>, 2> accelerations(const Coefficients<T>& c, const Dual<T, 
   return {(c.A1 * F0 - coupling * F1) / det, (c.m * F1 - coupling * F0) / det};
 }
 
+/// The accelerations and their Jacobian by (s, v, pitch, pitch_rate, u): the five seeds at
+/// the state x (points or a box) with u volts on both motors.
+template <class T>
+std::array<Dual<T, 5>, 2> jacobian_accelerations(const Coefficients<T>& c,
+                                                 const std::array<T, 4>& x, const T& u) {
+  Dual<T, 5> z[5];
+  for (int i = 0; i < 4; ++i) z[i] = Dual<T, 5>(x[i]);
+  z[4] = Dual<T, 5>(u);
+  for (int i = 0; i < 5; ++i) z[i].d[i] = T(1.0);
+  return accelerations(c, z[1], z[2], z[3], z[4]);
+}
+
 }  // namespace twip::planar

@@ -58,10 +58,7 @@ struct Problem {
 /// of B by the common voltage u.
 void origin_jacobian(const planar::Coefficients<double>& c, Eigen::Matrix<double, 2, 4>& A,
                      Eigen::Vector2d& B) {
-  using D5 = planar::Dual<double, 5>;
-  D5 x[5];
-  for (int i = 0; i < 5; ++i) x[i] = D5(0.0), x[i].d[i] = 1.0;
-  const auto acc = planar::accelerations(c, x[1], x[2], x[3], x[4]);
+  const auto acc = planar::jacobian_accelerations(c, std::array<double, 4>{}, 0.0);
   for (int r = 0; r < 2; ++r) {
     for (int j = 0; j < 4; ++j) A(r, j) = acc[r].d[j];
     B[r] = acc[r].d[4];
@@ -110,15 +107,12 @@ Problem make_problem(const CertificateLoop& loop, const Eigen::Matrix4d& P, doub
 /// shell's box; only the rows v', pitch'' deviate (s' = v, pitch' = pitch_rate are exact).
 /// a = P T W, b = T W.
 Interval deviation_term(const Problem& p, Interval tau, const Vec& a, const Vec& b, Interval kw) {
-  using D5 = planar::Dual<Interval, 5>;
   const Interval arg = tau * kw;  // -K4 x on the shell, without the wrapping of -K4 x's box
   const auto [u, sigma] = p.U > 0.0 ? planar::saturation(arg, p.U)
                                     : std::array<Interval, 2>{arg, Interval(1.0)};
-  D5 x[5];
-  for (int i = 0; i < 4; ++i) x[i] = D5(tau * b[i]);
-  x[4] = D5(u);
-  for (int i = 0; i < 5; ++i) x[i].d[i] = Interval(1.0);
-  const auto acc = planar::accelerations(p.coefficients, x[1], x[2], x[3], x[4]);
+  Vec x;  // the shell's box
+  for (int i = 0; i < 4; ++i) x[i] = tau * b[i];
+  const auto acc = planar::jacobian_accelerations(p.coefficients, x, u);
   Interval state_part(0.0), input_part(0.0);
   for (int r = 0; r < 2; ++r) {
     const Interval& ar = a[2 * r + 1];

@@ -36,17 +36,6 @@ M5 augmented_jacobian(const std::array<planar::Dual<Interval, N>, 2>& acc) {
   return J;
 }
 
-/// The accelerations over the box (x, u) with the five seeds.
-std::array<planar::Dual<Interval, 5>, 2> dual_accelerations(const planar::Coefficients<Interval>& c,
-                                                            const Vec& x, Interval u) {
-  using D5 = planar::Dual<Interval, 5>;
-  D5 z[5];
-  for (int i = 0; i < 4; ++i) z[i] = D5(x[i]);
-  z[4] = D5(u);
-  for (int i = 0; i < 5; ++i) z[i].d[i] = Interval(1.0);
-  return planar::accelerations(c, z[1], z[2], z[3], z[4]);
-}
-
 /// Holds Y(theta) for theta in [0, h] where Y' = J(theta) Y, Y(0) = I, J(theta) in [J]:
 /// Gronwall gives |Y - I| <= e^{L h} - 1 (L >= ||J||_inf) entrywise, and then
 /// Y(theta) - I = int_0^theta J Y in [0, h] [J] (I + that bound). For small L h only.
@@ -111,7 +100,7 @@ std::optional<Vec> tube(const Flow& flow, const Vec& X, Interval u) {
 }  // namespace
 
 Flow::Flow(const RobotParams& robot, double T) : coefficients(robot), period_s(T) {
-  A = augmented_jacobian<5>(dual_accelerations(coefficients, Vec{}, Interval(0.0)));
+  A = augmented_jacobian<5>(planar::jacobian_accelerations(coefficients, Vec{}, Interval(0.0)));
   const Eigen::MatrixX<Interval> AT = A * Interval(T);
   hold = interval::exp_enclosure(AT);
   sweep = sweep_of(A, T);
@@ -124,7 +113,7 @@ std::optional<M5> one_period(const Flow& flow, const Vec& X, Interval u) {
   // factor inside its hull over [0, T] (the integral of an entry lies in T times its range).
   // Y = exp(A theta) + E(theta) for theta in [0, T]: with g >= ||exp(A theta)|| and
   // delta >= ||J - A|| Gronwall gives ||E|| <= g (e^{g delta T} - 1), then one refinement.
-  const M5 J = augmented_jacobian<5>(dual_accelerations(flow.coefficients, *B, u));
+  const M5 J = augmented_jacobian<5>(planar::jacobian_accelerations(flow.coefficients, *B, u));
   const M5 deviation = J - flow.A;
   const double T = flow.period_s, g = interval::inf_norm_upper(Eigen::MatrixX<Interval>(flow.sweep));
   const double delta = interval::inf_norm_upper(Eigen::MatrixX<Interval>(deviation));
@@ -176,13 +165,6 @@ struct SampledProblem {
   double mu = 0.0;  ///< proven: w^T Nc w <= -mu |w|^2
 };
 
-Mat transposed(const Mat& m) {
-  Mat t;
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) t[i][j] = m[j][i];
-  return t;
-}
-
 SampledProblem make_sampled_problem(const CertificateLoop& loop, const Eigen::Matrix4d& P,
                                     double c, int shells) {
   SampledProblem p{Flow(loop.robot, loop.sample_period_s), planar::Coefficients<double>(loop.robot),
@@ -198,9 +180,9 @@ SampledProblem make_sampled_problem(const CertificateLoop& loop, const Eigen::Ma
   }
   const Mat Mc_i = point_matrix(Mc);
   p.T_i = point_matrix(p.T), p.P_i = point_matrix(P);
-  const Mat Tt_i = transposed(p.T_i);
+  const Mat Tt_i = point_matrix(p.T.transpose());
   p.G_i = product(Tt_i, product(p.P_i, p.T_i));
-  Mat step = product(product(transposed(Mc_i), p.P_i), Mc_i);  // Mc^T P Mc - P
+  Mat step = product(product(point_matrix(Mc.transpose()), p.P_i), Mc_i);  // Mc^T P Mc - P
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j) step[i][j] -= p.P_i[i][j];
   p.Nc_i = product(Tt_i, product(step, p.T_i));
